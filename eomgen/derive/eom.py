@@ -1,0 +1,241 @@
+r"""The canonical equations of motion and the derivation trail that produced them.
+
+Both derivation methods return a :class:`Derivation` whose :attr:`~Derivation.eom`
+is an :class:`EOM` in the canonical form
+
+.. math:: M(q)\,\ddot q = f(q, \dot q, u, t)
+
+with rows ordered like ``q`` and :math:`M = \partial^2 T/\partial\dot q^2`.
+Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+
+from eomgen.notation import equation, latex, t
+
+__all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
+
+
+@dataclass(frozen=True, slots=True)
+class Force:
+    """One entry of a free-body diagram: a force (or torque) along the body's positive direction.
+
+    ``value`` is the signed component along the positive direction of the
+    body's coordinate; ``symbol`` is its short name when it is an internal
+    (constraint) force.
+    """
+
+    label: str
+    value: sp.Expr
+    internal: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """One step of a derivation: a title, one sentence, and its equations.
+
+    ``forces`` lists a free-body diagram when the step is one (``body`` names
+    the body); ``kind`` tags the step for presentation (``"fbd"``,
+    ``"energy"``, ``"kinematics"``, ``"result"``, ...).
+    """
+
+    title: str
+    text: str
+    equations: tuple[sp.Eq, ...] = ()
+    kind: str = ""
+    body: str = ""
+    forces: tuple[Force, ...] = ()
+
+
+def tidy_coefficient(c: sp.Expr) -> sp.Expr:
+    """Factor a coefficient when it is a fraction; leave plain sums alone (cheap)."""
+    if c.is_Atom:
+        return c
+    if any(p.exp.is_negative for p in c.atoms(sp.Pow) if p.exp.is_number):
+        return sp.factor(sp.cancel(c))
+    return c
+
+
+def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:
+    """Collect ``expr`` on ``variables`` (each coefficient tidied), variables first."""
+    expr = sp.expand(expr)
+    if expr == 0:
+        return expr
+    present = [v for v in variables if expr.has(v)]
+    if not present:
+        return tidy_coefficient(expr)
+    parts = sp.collect(expr, present, evaluate=False)
+    out = []
+    for key, c in parts.items():
+        out.append(tidy_coefficient(c) * key)
+    return sp.Add(*out)
+
+
+def time_variables(q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> list[sp.Expr]:
+    """The functions of time an EOM row is collected on: q'', q', q, then inputs and rates."""
+    out = [qi.diff(t, 2) for qi in q] + [qi.diff(t) for qi in q] + list(q)
+    out += [u.diff(t, 2) for u in inputs] + [u.diff(t) for u in inputs] + list(inputs)
+    return out
+
+
+def _split(row: sp.Expr, q: tuple[sp.Expr, ...]) -> tuple[sp.Expr, sp.Expr]:
+    """Split ``row`` into the terms that involve ``q`` (or its derivatives) and the rest."""
+    terms = sp.Add.make_args(sp.expand(row))
+    has_q = [a for a in terms if any(a.has(qi) for qi in q)]
+    rest = [a for a in terms if not any(a.has(qi) for qi in q)]
+    return sp.Add(*has_q), sp.Add(*rest)
+
+
+@dataclass(frozen=True, slots=True)
+class EOM:
+    r"""Equations of motion :math:`M(q)\ddot q = f(q,\dot q,u,t)`.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The generalized coordinates' names.
+    q : tuple of sympy.Expr
+        The generalized coordinates (functions of time).
+    inputs : tuple of sympy.Expr
+        The input functions (forces, torques, prescribed motions).
+    mass_matrix : sympy.ImmutableSparseMatrix
+        :math:`M`, symmetric positive semi-definite (zero rows for massless coordinates).
+    forcing : sympy.ImmutableMatrix
+        :math:`f`, a column.
+    rates : tuple
+        ``(w, v)`` pairs: the position of a velocity-driven node and its velocity input.
+    parameters : frozenset of sympy.Symbol
+        The parameters that appear.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> sdof = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)),
+    ...                           eg.Force("F", at="x")))
+    >>> eom = eg.derive(sdof).eom
+    >>> m, k = sp.symbols("m k", positive=True)
+    >>> x, F = sp.Function("x")(t), sp.Function("F")(t)
+    >>> eom.equations[0] == sp.Eq(m * x.diff(t, 2) + k * x, F)
+    True
+    """
+
+    names: tuple[str, ...]
+    q: tuple[sp.Expr, ...]
+    inputs: tuple[sp.Expr, ...]
+    mass_matrix: sp.ImmutableSparseMatrix
+    forcing: sp.ImmutableMatrix
+    rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
+    system_name: str = ""
+    parameters: frozenset[sp.Symbol] = field(default_factory=frozenset)
+
+    @property
+    def qdot(self) -> tuple[sp.Expr, ...]:
+        """The generalized velocities."""
+        return tuple(qi.diff(t) for qi in self.q)
+
+    @property
+    def qddot(self) -> tuple[sp.Expr, ...]:
+        """The generalized accelerations."""
+        return tuple(qi.diff(t, 2) for qi in self.q)
+
+    def _inertia_rows(self) -> list[sp.Expr]:
+        acc = self.qddot
+        rows: list[list[sp.Expr]] = [[] for _ in self.q]
+        for (i, j), v in self.mass_matrix.todok().items():
+            rows[i].append(v * acc[j])
+        return [sp.Add(*r) for r in rows]
+
+    def residual(self) -> sp.ImmutableMatrix:
+        r"""Return :math:`M\ddot q - f` (zero along solutions)."""
+        return sp.ImmutableMatrix(
+            [a - f for a, f in zip(self._inertia_rows(), self.forcing, strict=True)]
+        )
+
+    @property
+    def equations(self) -> tuple[sp.Eq, ...]:
+        """The equations, unknowns on the left and inputs, gravity and constants on the right."""
+        qset = set(self.q)
+        out = []
+        for inertia, f in zip(self._inertia_rows(), self.forcing, strict=True):
+            lhs = [inertia]
+            rhs = []
+            for term in sp.Add.make_args(f):
+                if term.atoms(AppliedUndef) & qset:
+                    lhs.append(-term)
+                else:
+                    rhs.append(term)
+            out.append(equation(sp.Add(*lhs), sp.Add(*rhs)))
+        return tuple(out)
+
+    def equivalent(self, other: EOM) -> bool:
+        """Return whether ``other`` states the same equations (mathematically, not structurally).
+
+        Examples
+        --------
+        >>> import eomgen as eg
+        >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Damper("c", between=("x", eg.GROUND))))
+        >>> eg.derive(s, method=eg.newton).eom.equivalent(eg.derive(s, method=eg.lagrange).eom)
+        True
+        """
+        if self.q != other.q:
+            return False
+        dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
+        df = self.forcing - other.forcing
+        return all(sp.expand(sp.cancel(e)) == 0 for e in (*dm, *df))
+
+    @property
+    def is_linear(self) -> bool:
+        """Whether :math:`f` is affine in q, its rates, the inputs and their rates."""
+        from eomgen.derive.linearity import affine_parts
+
+        return affine_parts(self) is not None
+
+    def subs(self, values: dict) -> EOM:  # type: ignore[type-arg]
+        """Return the EOM with parameters substituted."""
+        return EOM(
+            self.names,
+            self.q,
+            self.inputs,
+            sp.ImmutableSparseMatrix(self.mass_matrix.subs(values)),
+            sp.ImmutableMatrix(self.forcing.subs(values)),
+            self.rates,
+            self.system_name,
+            frozenset(x for x in self.parameters if x not in values),
+        )
+
+    def _repr_latex_(self) -> str:
+        body = r" \\ ".join(
+            f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in self.equations
+        )
+        return rf"$\begin{{aligned}} {body} \end{{aligned}}$"
+
+
+@dataclass(frozen=True, slots=True)
+class Derivation:
+    """The teaching trail of a derivation and the EOM it ends with.
+
+    ``method`` is a label only ("Newton" or "Lagrange"); ``steps`` are in order.
+    """
+
+    method: str
+    system_name: str
+    steps: tuple[Step, ...]
+    eom: EOM
+
+    def _repr_markdown_(self) -> str:
+        lines = [f"**{self.method} derivation of {self.system_name}**", ""]
+        for i, st in enumerate(self.steps, 1):
+            lines.append(f"{i}. **{st.title}.** {st.text}")
+            for f in st.forces:
+                lines.append(f"   - {f.label}: ${latex(f.value)}$")
+            if st.equations:
+                eqs = r" \\ ".join(
+                    f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in st.equations
+                )
+                lines.append(rf"   $$\begin{{aligned}} {eqs} \end{{aligned}}$$")
+        return "\n".join(lines)

@@ -1,0 +1,211 @@
+r"""Lagrange's method: kinetic and potential energy, Rayleigh dissipation, generalized forces.
+
+.. math::
+   \frac{d}{dt}\frac{\partial T}{\partial \dot q_j} - \frac{\partial T}{\partial q_j}
+   + \frac{\partial V}{\partial q_j} + \frac{\partial D}{\partial \dot q_j} = Q_j
+
+Each element contributes its own energy as a function of its own extension;
+the partial derivatives are taken element by element through the sparse
+kinematic Jacobian and stamped into the rows, so an N-body chain costs O(N)
+rather than the differentiation of a whole Lagrangian. With linear
+transformers :math:`M` is constant and :math:`\partial T/\partial q = 0`.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from eomgen.derive.common import (
+    Assembly,
+    combine,
+    display_position,
+    extension,
+    kinematics_steps,
+    stamp_branch,
+    stamp_gravity,
+    stamp_inertia,
+    stamp_sources,
+)
+from eomgen.derive.eom import EOM, Derivation, Step
+from eomgen.kinematics import Reduction, reduce
+from eomgen.model import System
+from eomgen.notation import ddt, equation, partial, t
+
+__all__ = ["lagrange"]
+
+_V = sp.Dummy("v", real=True)
+#: Lagrange equations are written out per coordinate up to this many coordinates.
+MAX_SHOWN = 60
+
+
+def _mass_coefficient(m: object) -> sp.Expr:
+    """The inertia coefficient as the second derivative of the element's kinetic energy."""
+    return sp.diff(m.kinetic_energy(_V), _V, 2)  # type: ignore[attr-defined]
+
+
+def lagrange(model: System | Reduction) -> Derivation:
+    r"""Derive the equations of motion with Lagrange's equation.
+
+    Parameters
+    ----------
+    model : System or Reduction
+        The system (reduced here) or an existing reduction.
+
+    Returns
+    -------
+    Derivation
+        The steps (kinematics; T, V, D and the generalized forces; each
+        Lagrange equation) and the canonical EOM.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> lagrange(s).eom.forcing[0] == -sp.Symbol("k", positive=True) * sp.Function("x")(t)
+    True
+    """
+    red = model if isinstance(model, Reduction) else reduce(model)
+    system = red.system
+    n = red.dof
+    kinetic, potential, dissipative, generalized = (Assembly(red) for _ in range(4))
+    stamp_inertia(red, kinetic, _mass_coefficient)
+    # V = springs + gravity (V_g = -m g gamma x, so dV/dq = -m g gamma dx/dq)
+    gravity = Assembly(red)
+    stamp_gravity(red, gravity)
+    for b in system.branches:
+        stamp_branch(red, potential, b, tension=False)
+    stamp_sources(red, generalized)
+    M = kinetic.mass_matrix()
+    forcing = combine([(1, generalized), (1, gravity), (-1, potential), (-1, kinetic)])
+    eom = EOM(
+        names=red.names,
+        q=red.q,
+        inputs=red.inputs,
+        mass_matrix=M,
+        forcing=sp.ImmutableMatrix(forcing),
+        rates=red.rates,
+        system_name=system.name,
+        parameters=system.symbols,
+    )
+    steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
+    if n <= MAX_SHOWN:
+        steps += _equation_steps(red, eom, kinetic, gravity, potential, generalized)
+    steps.append(
+        Step("Equations of motion", "In terms of " + ", ".join(red.names) + ":", eom.equations, kind="result")
+    )
+    return Derivation("Lagrange", system.name, tuple(steps), eom)
+
+
+def _equation_steps(
+    red: Reduction,
+    eom: EOM,
+    kinetic: Assembly,
+    gravity: Assembly,
+    potential: Assembly,
+    generalized: Assembly,
+) -> list[Step]:
+    """Write out each Lagrange equation: the partial derivatives, then the equation."""
+    Tsym, Vsym, Dsym = sp.symbols("T V D")
+    M = eom.mass_matrix
+    qd = eom.qdot
+    qdd = eom.qddot
+    kin_rows = combine([(1, kinetic)])
+    grav_rows = combine([(1, gravity)])
+    # split the element rows into the elastic part (q, w) and the dissipative part (q', w')
+    spring_rows, damper_rows = [], []
+    rates = {v for qi in (*red.q, *red.inputs) for v in (qi.diff(t),)}
+    for row in combine([(1, potential)]):
+        terms = sp.Add.make_args(row)
+        damp = [a for a in terms if any(a.has(r) for r in rates)]
+        spring_rows.append(sp.Add(*(a for a in terms if a not in damp)))
+        damper_rows.append(sp.Add(*damp))
+    Q_rows = combine([(1, generalized)])
+    steps = []
+    for j, name in enumerate(red.names):
+        row = M.row(j)
+        p_j = sp.Add(*(row[l_] * qd[l_] for l_ in range(len(qd)) if row[l_] != 0))
+        inertia_j = sp.Add(*(row[l_] * qdd[l_] for l_ in range(len(qdd)) if row[l_] != 0))
+        driven = kin_rows[j]
+        dV = sp.Add(spring_rows[j], -grav_rows[j])
+        dD = damper_rows[j]
+        Q = Q_rows[j]
+        qj, qdj = red.q[j], qd[j]
+        Qsym = sp.Symbol(f"Q_{name}")
+        lhs = ddt(partial(Tsym, qdj)) - partial(Tsym, qj) + partial(Vsym, qj) + partial(Dsym, qdj)
+        eqs = (
+            equation(partial(Tsym, qdj), p_j + (sp.Integer(0) if driven == 0 else sp.Symbol("p_u"))),
+            equation(ddt(partial(Tsym, qdj)), inertia_j + driven),
+            equation(partial(Tsym, qj), 0),
+            equation(partial(Vsym, qj), dV),
+            equation(partial(Dsym, qdj), dD),
+            equation(Qsym, Q),
+            equation(lhs, Qsym),
+            equation(inertia_j + driven + dV + dD, Q),
+        )
+        if driven == 0:
+            eqs = (equation(partial(Tsym, qdj), p_j), *eqs[1:])
+        else:
+            eqs = eqs[1:]
+        steps.append(
+            Step(
+                f"Lagrange's equation for {name}",
+                "The partial derivatives of T, V and D with respect to this coordinate, the "
+                "generalized force, and Lagrange's equation.",
+                eqs,
+                kind="lagrange",
+                body=name,
+            )
+        )
+    return steps
+
+
+def _energy_steps(red: Reduction) -> tuple[Step, ...]:
+    system = red.system
+    T, V, D, work = [], [], [], []
+    for m in system.inertials:
+        x = display_position(red, m.at)
+        T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
+        gamma = system.coordinate(m.at).gravity
+        if gamma != 0 and system.gravity is not None:
+            V.append(-m.inertia * system.gravity * gamma * x)
+    for b in system.branches:
+        e, edot = extension(red, b, reduced=False)
+        if (v := b.potential_energy(e)) != 0:
+            V.append(v)
+        if (d := b.dissipation(edot)) != 0:
+            D.append(d)
+    for src in system.sources:
+        if hasattr(src, "load"):
+            work.append(src.load * sp.Symbol(f"delta{src.at}"))  # type: ignore[union-attr]
+    Tsym, Vsym, Dsym = sp.symbols("T V D")
+    reduce_nodes = {
+        display_position(red, n): x
+        for n, x in zip(red.nodes, red.position, strict=True)
+        if n not in red.prescribed and display_position(red, n) != x
+    }
+    steps = []
+    for sym, terms, title, text in (
+        (Tsym, T, "Kinetic energy", "The kinetic energy of every mass and rotor:"),
+        (Vsym, V, "Potential energy", "The elastic energy of the springs and the gravitational energy:"),
+        (Dsym, D, "Rayleigh dissipation function", "Half the damping coefficient times the squared relative velocity, per damper:"),
+    ):
+        if not terms:
+            steps.append(Step(title, "There is none.", (equation(sym, 0),), kind="energy"))
+            continue
+        total = sp.Add(*terms)
+        eqs = [equation(sym, total)]
+        if reduce_nodes and len(terms) <= 30:
+            in_q = red.rate_subs(total.subs(reduce_nodes).doit())
+            eqs.append(equation(sym, sp.factor_terms(in_q)))
+        steps.append(Step(title, text, tuple(eqs), kind="energy"))
+    if work:
+        steps.append(
+            Step(
+                "Generalized forces",
+                "The virtual work of the applied forces and torques; the coefficient of each "
+                "virtual displacement of a generalized coordinate is its generalized force.",
+                (equation(sp.Symbol("delta_W"), sp.Add(*work)),),
+                kind="energy",
+            )
+        )
+    return tuple(steps)

@@ -1,0 +1,74 @@
+"""Affine structure of an EOM's forcing: the coefficients of q, q', u, u', u''.
+
+A term walk over the expanded forcing, O(number of terms): no Jacobian of
+the whole EOM is formed. Used by :func:`eomgen.linear.linearize` and by
+:attr:`EOM.is_linear`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from eomgen.notation import t
+
+if TYPE_CHECKING:
+    from eomgen.derive.eom import EOM
+
+__all__ = ["AffineParts", "affine_parts", "variables"]
+
+
+@dataclass(frozen=True, slots=True)
+class AffineParts:
+    """``f = -C q' - K q + B0 u + B1 u' + B2 u'' + f0`` as sparse dicts ``{(row, col): coeff}``."""
+
+    C: dict[tuple[int, int], sp.Expr]
+    K: dict[tuple[int, int], sp.Expr]
+    B0: dict[tuple[int, int], sp.Expr]
+    B1: dict[tuple[int, int], sp.Expr]
+    B2: dict[tuple[int, int], sp.Expr]
+    f0: dict[int, sp.Expr]
+
+
+def variables(eom: EOM) -> dict[sp.Expr, tuple[str, int]]:
+    """Map every state and input function (and rate) to (matrix, column)."""
+    out: dict[sp.Expr, tuple[str, int]] = {}
+    for j, qj in enumerate(eom.q):
+        out[qj] = ("K", j)
+        out[qj.diff(t)] = ("C", j)
+    for k, u in enumerate(eom.inputs):
+        out[u] = ("B0", k)
+        out[u.diff(t)] = ("B1", k)
+        out[u.diff(t, 2)] = ("B2", k)
+    return out
+
+
+def affine_parts(eom: EOM) -> AffineParts | None:
+    """Return the affine coefficients of the forcing, or ``None`` if it is nonlinear."""
+    table = variables(eom)
+    acc = {qj.diff(t, 2) for qj in eom.q}
+    parts: dict[str, dict] = {"C": {}, "K": {}, "B0": {}, "B1": {}, "B2": {}}  # type: ignore[type-arg]
+    f0: dict[int, sp.Expr] = {}
+    keys = set(table)
+    for i, row in enumerate(eom.forcing):
+        for term in sp.Add.make_args(sp.expand(row)):
+            if term == 0:
+                continue
+            factors = sp.Mul.make_args(term)
+            hits = [f for f in factors if f in keys]
+            rest = [f for f in factors if f not in keys]
+            if len(hits) > 1 or any(f.has(*keys) or f in acc for f in rest):
+                # A product of variables, a power, a function of a variable: nonlinear.
+                if any(r.has(*keys) for r in rest) or len(hits) > 1:
+                    return None
+            coeff = sp.Mul(*rest)
+            if not hits:
+                f0[i] = f0.get(i, 0) + coeff
+                continue
+            name, col = table[hits[0]]
+            sign = -1 if name in ("C", "K") else 1
+            d = parts[name]
+            d[(i, col)] = d.get((i, col), 0) + sign * coeff
+    return AffineParts(parts["C"], parts["K"], parts["B0"], parts["B1"], parts["B2"], f0)

@@ -1,0 +1,55 @@
+"""The eomgen exception hierarchy.
+
+Every error a caller can provoke with bad input is an :class:`EomgenError`,
+and each also subclasses the builtin a caller would naturally catch.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "DeclarationError",
+    "EomgenError",
+    "ExpressionError",
+    "IdentificationError",
+    "KinematicsError",
+    "ModelError",
+    "NonlinearError",
+    "UnboundParameterError",
+    "UnitError",
+]
+
+
+class EomgenError(Exception):
+    """Base class of every error raised by eomgen."""
+
+
+class ModelError(EomgenError, ValueError):
+    """A bad declaration: unknown node, duplicate name, wrong domain, ..."""
+
+
+class DeclarationError(ModelError):
+    """A problem in a system file; the message names the file and the element."""
+
+
+class ExpressionError(ModelError):
+    """An expression refused by the safe parser (unknown name, forbidden syntax)."""
+
+
+class UnitError(ModelError):
+    """A quantity whose unit does not fit the role of its parameter."""
+
+
+class KinematicsError(EomgenError, ValueError):
+    """Inconsistent or impossible kinematic constraints (e.g. a gear loop)."""
+
+
+class NonlinearError(EomgenError, ValueError):
+    """A linear form was asked of a nonlinear EOM without an operating point."""
+
+
+class UnboundParameterError(EomgenError, ValueError):
+    """A numeric step met free symbols; the message lists every one of them."""
+
+
+class IdentificationError(EomgenError, RuntimeError):
+    """Parameter identification failed or the parameters are not identifiable."""

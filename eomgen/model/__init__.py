@@ -1,0 +1,53 @@
+"""The model layer: elements, transformers, sources and the System that holds them."""
+
+from __future__ import annotations
+
+from eomgen.model.elements import (
+    DELTA,
+    GROUND,
+    OMEGA,
+    RATE,
+    Contact,
+    Cord,
+    Damper,
+    Domain,
+    Inertia,
+    Mass,
+    RotationalDamper,
+    Spring,
+    TorsionalSpring,
+)
+from eomgen.model.sources import Force, Motion, MotionKind, Torque
+from eomgen.model.system import Coordinate, Parameter, System
+from eomgen.model.transformers import Cable, Drum, Gear, Lever, Mesh, Pivot, Pulley, Sense
+
+__all__ = [
+    "DELTA",
+    "GROUND",
+    "OMEGA",
+    "RATE",
+    "Cable",
+    "Contact",
+    "Coordinate",
+    "Cord",
+    "Damper",
+    "Domain",
+    "Drum",
+    "Force",
+    "Gear",
+    "Inertia",
+    "Lever",
+    "Mass",
+    "Mesh",
+    "Motion",
+    "MotionKind",
+    "Parameter",
+    "Pivot",
+    "Pulley",
+    "RotationalDamper",
+    "Sense",
+    "Spring",
+    "System",
+    "Torque",
+    "TorsionalSpring",
+]

@@ -1,0 +1,405 @@
+r"""The System: an immutable graph of coordinates, elements, transformers and sources.
+
+A system is validated when it is built: every node an element refers to
+exists (or, when no coordinates are declared, the coordinates are inferred
+from the elements), every element sits on coordinates of its domain, names
+are unique, and something in the system stores kinetic energy or dissipates.
+
+Examples
+--------
+>>> from eomgen.model import Damper, Force, Mass, Spring, System, GROUND
+>>> car = System("Quarter car", elements=(
+...     Mass("m", at="z"), Spring("k", between=("z", GROUND)),
+...     Damper("c", between=("z", GROUND)), Force("F", at="z")))
+>>> [c.name for c in car.coordinates]
+['z']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
+from typing import Self
+
+import sympy as sp
+
+from eomgen.errors import ModelError
+from eomgen.model.elements import (
+    GROUND,
+    Contact,
+    Cord,
+    Damper,
+    Domain,
+    Inertia,
+    Mass,
+    RotationalDamper,
+    Spring,
+    TorsionalSpring,
+)
+from eomgen.model.sources import Force, Motion, Torque
+from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
+
+__all__ = [
+    "Branch",
+    "Coordinate",
+    "Element",
+    "Inertial",
+    "Parameter",
+    "Source",
+    "System",
+    "Transformer",
+]
+
+Inertial = Mass | Inertia
+Branch = Spring | TorsionalSpring | Damper | RotationalDamper | Cord | Contact
+Transformer = Gear | Drum | Lever | Pulley | Cable
+Source = Force | Torque | Motion
+Element = Inertial | Branch | Transformer | Source
+
+_INERTIAL = (Mass, Inertia)
+_BRANCH = (Spring, Damper, Cord, Contact)  # subclasses included by isinstance
+_TRANSFORMER = (Gear, Drum, Lever, Pulley, Cable)
+_SOURCE = (Force, Motion)
+
+
+@dataclass(frozen=True, slots=True)
+class Coordinate:
+    r"""A generalized node: a displacement or a rotation with a declared positive direction.
+
+    ``gravity`` is the component of the gravitational acceleration along the
+    positive direction, as a multiple of :math:`g`: ``1`` for a coordinate
+    positive downward, ``-1`` upward, :math:`-\sin\beta` up an incline.
+    ``positive`` describes the positive direction in words; for a rotation it
+    may be ``"cw"`` or ``"ccw"`` (the default), which gears take into account.
+    ``velocity`` optionally names the velocity (``"omega"``) for outputs.
+
+    Examples
+    --------
+    >>> Coordinate("x", positive="down", gravity=1).kind
+    <Domain.TRANSLATIONAL: 'translational'>
+    """
+
+    name: str
+    kind: Domain = Domain.TRANSLATIONAL
+    positive: str = ""
+    gravity: sp.Expr = sp.Integer(0)
+    velocity: str = ""
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.isidentifier():
+            msg = f"coordinate name {self.name!r} must be an identifier"
+            raise ModelError(msg)
+        if self.name == GROUND:
+            msg = f"'{GROUND}' is the fixed reference and cannot be declared as a coordinate"
+            raise ModelError(msg)
+        try:
+            object.__setattr__(self, "kind", Domain(self.kind))
+        except ValueError:
+            msg = f"coordinate '{self.name}': kind must be 'translational' or 'rotational', got {self.kind!r}"
+            raise ModelError(msg) from None
+        g = self.gravity
+        if isinstance(g, int | float) and not isinstance(g, bool):
+            g = sp.nsimplify(g)
+        if not isinstance(g, sp.Expr):
+            msg = f"coordinate '{self.name}': gravity component must be a number or expression"
+            raise ModelError(msg)
+        object.__setattr__(self, "gravity", g)
+        if g != 0 and self.kind == Domain.ROTATIONAL:
+            msg = f"coordinate '{self.name}': a rotation has no gravity component (use a drum)"
+            raise ModelError(msg)
+        if self.velocity and not self.velocity.isidentifier():
+            msg = f"coordinate '{self.name}': velocity name {self.velocity!r} must be an identifier"
+            raise ModelError(msg)
+
+    @property
+    def sense(self) -> Sense | None:
+        """The sense of positive rotation, when declared as cw/ccw."""
+        try:
+            return Sense(self.positive.lower())
+        except ValueError:
+            return None
+
+
+@dataclass(frozen=True, slots=True)
+class Parameter:
+    """Metadata of a parameter: a description, its SI unit and optionally an SI value.
+
+    Examples
+    --------
+    >>> Parameter("k", description="suspension stiffness", unit="N/m", value=5e4).value
+    50000.0
+    """
+
+    name: str
+    description: str = ""
+    unit: str = ""
+    value: float | None = None
+    given: str = ""  # the value as the user wrote it (e.g. "2500 lbf")
+
+    @property
+    def symbol(self) -> sp.Symbol:
+        """The parameter's symbol."""
+        return sp.Symbol(self.name, positive=True)
+
+
+def _element_nodes(e: Element) -> tuple[str, ...]:
+    match e:
+        case Mass() | Inertia() | Force() | Motion():
+            return (e.at,)
+        case Pulley():
+            return e.nodes
+        case _:
+            return tuple(e.between)  # type: ignore[union-attr]
+
+
+def _element_domains(e: Element) -> tuple[Domain | None, ...]:
+    match e:
+        case Gear() | Drum() | Lever() | Pulley() | Cable():
+            return tuple(e.domains)
+        case Motion():
+            return (None,)
+        case _:
+            return (e.domain,) * len(_element_nodes(e))  # type: ignore[union-attr]
+
+
+@dataclass(frozen=True, slots=True)
+class System:
+    """A lumped mechanical system: coordinates, elements and inputs, validated on construction.
+
+    Parameters
+    ----------
+    name : str
+        The system's name.
+    elements : tuple
+        Masses, inertias, springs, dampers, transformers and sources.
+    coordinates : tuple of Coordinate, optional
+        Declared coordinates (kind, positive direction, gravity component).
+        When empty they are inferred from the elements' domains.
+    gravity : sympy.Expr, optional
+        The gravitational acceleration (a symbol ``g`` or a number); required
+        when any coordinate has a gravity component.
+    independent : tuple of str, optional
+        Coordinates to prefer as the independent (generalized) coordinates.
+    outputs : tuple of str, optional
+        Default outputs for transfer functions (all coordinates when empty).
+    parameters : tuple of Parameter, optional
+        Descriptions, units and values of the parameters.
+    source, description : str
+        Where the system comes from (a problem number) and what it is.
+
+    Examples
+    --------
+    >>> from eomgen.model import Mass, Spring, GROUND
+    >>> System("sdof", elements=(Mass("m", at="x"), Spring("k", between=("x", GROUND)))).node_names
+    ('x',)
+    """
+
+    name: str
+    elements: tuple[Element, ...]
+    coordinates: tuple[Coordinate, ...] = ()
+    gravity: sp.Expr | None = None
+    independent: tuple[str, ...] = ()
+    outputs: tuple[str, ...] = ()
+    parameters: tuple[Parameter, ...] = ()
+    source: str = ""
+    description: str = ""
+    _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
+    _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "elements", tuple(self.elements))
+        object.__setattr__(self, "coordinates", tuple(self.coordinates))
+        object.__setattr__(self, "independent", tuple(self.independent))
+        object.__setattr__(self, "outputs", tuple(self.outputs))
+        object.__setattr__(self, "parameters", tuple(self.parameters))
+        self._validate()
+
+    # -- validation -------------------------------------------------------
+    def _validate(self) -> None:
+        index: dict[str, Element] = {}
+        for e in self.elements:
+            if not isinstance(e, _INERTIAL + _BRANCH + _TRANSFORMER + _SOURCE):
+                msg = f"system '{self.name}': {e!r} is not an eomgen element"
+                raise ModelError(msg)
+            if e.name in index:
+                msg = f"system '{self.name}': two elements are named '{e.name}'"
+                raise ModelError(msg)
+            index[e.name] = e
+        declared = {c.name: c for c in self.coordinates}
+        if len(declared) != len(self.coordinates):
+            msg = f"system '{self.name}': a coordinate is declared twice"
+            raise ModelError(msg)
+        coords = dict(declared) if declared else self._infer_coordinates()
+        for e in self.elements:
+            for node, dom in zip(_element_nodes(e), _element_domains(e), strict=True):
+                if node == GROUND:
+                    continue
+                if node not in coords:
+                    known = ", ".join(sorted(coords)) or "none"
+                    msg = f"element '{e.name}' refers to unknown node '{node}' (declared: {known})"
+                    raise ModelError(msg)
+                if dom is not None and coords[node].kind != dom:
+                    msg = (
+                        f"element '{e.name}' is {dom.value} but coordinate '{node}' "
+                        f"is {coords[node].kind.value}"
+                    )
+                    raise ModelError(msg)
+        used = {n for e in self.elements for n in _element_nodes(e)}
+        for name in coords:
+            if name not in used:
+                msg = f"coordinate '{name}' is not connected to any element"
+                raise ModelError(msg)
+        self._check_names(index, coords)
+        self._check_dangling(coords)
+        if not any(isinstance(e, _INERTIAL + (Damper, Cord, Contact)) for e in self.elements):
+            msg = f"system '{self.name}' has no dynamics: no mass, inertia or damper"
+            raise ModelError(msg)
+        grav = [c.name for c in coords.values() if c.gravity != 0]
+        if grav and self.gravity is None:
+            msg = (
+                f"coordinate '{grav[0]}' has a gravity component but system "
+                f"'{self.name}' declares no gravity"
+            )
+            raise ModelError(msg)
+        for name in self.independent:
+            if name not in coords:
+                msg = f"independent coordinate '{name}' is not a coordinate of '{self.name}'"
+                raise ModelError(msg)
+        object.__setattr__(self, "coordinates", tuple(coords.values()))
+        object.__setattr__(self, "_index", index)
+        object.__setattr__(self, "_coords", coords)
+
+    def _infer_coordinates(self) -> dict[str, Coordinate]:
+        kinds: dict[str, tuple[Domain, str]] = {}
+        order: list[str] = []
+        for e in self.elements:
+            for node, dom in zip(_element_nodes(e), _element_domains(e), strict=True):
+                if node == GROUND:
+                    continue
+                if node not in kinds and node not in order:
+                    order.append(node)
+                if dom is None:
+                    continue
+                if node in kinds and kinds[node][0] != dom:
+                    other = kinds[node][1]
+                    msg = (
+                        f"element '{e.name}' is {dom.value} but node '{node}' is "
+                        f"{kinds[node][0].value} (from element '{other}')"
+                    )
+                    raise ModelError(msg)
+                kinds.setdefault(node, (dom, e.name))
+        return {
+            n: Coordinate(n, kinds.get(n, (Domain.TRANSLATIONAL, ""))[0]) for n in order
+        }
+
+    def _check_names(self, index: dict[str, Element], coords: dict[str, Coordinate]) -> None:
+        signals = {e.name for e in self.elements if isinstance(e, _SOURCE)}
+        for name in signals & set(coords):
+            msg = f"source '{name}' has the same name as a coordinate"
+            raise ModelError(msg)
+        for c in coords.values():
+            if c.velocity and (c.velocity in coords or c.velocity in signals):
+                msg = f"coordinate '{c.name}': velocity name '{c.velocity}' is already used"
+                raise ModelError(msg)
+
+    def _check_dangling(self, coords: dict[str, Coordinate]) -> None:
+        touch: dict[str, list[Element]] = {n: [] for n in coords}
+        for e in self.elements:
+            for node in _element_nodes(e):
+                if node != GROUND:
+                    touch[node].append(e)
+        for node, els in touch.items():
+            if len(els) == 1 and isinstance(els[0], _BRANCH) and GROUND not in _element_nodes(els[0]):
+                msg = (
+                    f"node '{node}' is held only by element '{els[0].name}' "
+                    "(nothing else acts on it): is the node name mistyped?"
+                )
+                raise ModelError(msg)
+
+    # -- queries ----------------------------------------------------------
+    @property
+    def node_names(self) -> tuple[str, ...]:
+        """The coordinate names, in declaration order."""
+        return tuple(c.name for c in self.coordinates)
+
+    def coordinate(self, name: str) -> Coordinate:
+        """Return the coordinate called ``name``."""
+        if name in self._coords:
+            return self._coords[name]
+        msg = f"system '{self.name}' has no coordinate '{name}'"
+        raise ModelError(msg)
+
+    def element(self, name: str) -> Element:
+        """Return the element called ``name``.
+
+        Examples
+        --------
+        >>> from eomgen.model import Mass, Spring, GROUND
+        >>> System("s", (Mass("m", at="x"), Spring("k", between=("x", GROUND)))).element("k").k
+        k
+        """
+        try:
+            return self._index[name]
+        except KeyError:
+            msg = f"system '{self.name}' has no element '{name}'"
+            raise ModelError(msg) from None
+
+    def of_type(self, *types: type) -> tuple[Element, ...]:
+        """Return the elements that are instances of ``types``, in order."""
+        return tuple(e for e in self.elements if isinstance(e, types))
+
+    @property
+    def inertials(self) -> tuple[Inertial, ...]:
+        """Masses and inertias."""
+        return self.of_type(*_INERTIAL)  # type: ignore[return-value]
+
+    @property
+    def branches(self) -> tuple[Branch, ...]:
+        """Springs, dampers, cords and contacts."""
+        return self.of_type(*_BRANCH)  # type: ignore[return-value]
+
+    @property
+    def transformers(self) -> tuple[Transformer, ...]:
+        """Gears, drums, levers, pulleys and cables."""
+        return self.of_type(*_TRANSFORMER)  # type: ignore[return-value]
+
+    @property
+    def sources(self) -> tuple[Source, ...]:
+        """Forces, torques and motions."""
+        return self.of_type(*_SOURCE)  # type: ignore[return-value]
+
+    @property
+    def symbols(self) -> frozenset[sp.Symbol]:
+        """Every parameter symbol that appears in the system."""
+        out: set[sp.Symbol] = set()
+        for e in self.elements:
+            for f in e.__dataclass_fields__:
+                v = getattr(e, f)
+                if isinstance(v, sp.Basic):
+                    out |= {x for x in v.free_symbols if x.name not in ("delta", "v", "omega")}
+        for c in self.coordinates:
+            out |= c.gravity.free_symbols
+        if self.gravity is not None and self.coordinates_with_gravity:
+            out |= self.gravity.free_symbols
+        return frozenset(out)  # type: ignore[arg-type]
+
+    @property
+    def coordinates_with_gravity(self) -> tuple[Coordinate, ...]:
+        """Coordinates with a nonzero gravity component."""
+        return tuple(c for c in self.coordinates if c.gravity != 0)
+
+    def parameter(self, name: str) -> Parameter | None:
+        """Return the metadata of parameter ``name``, if declared."""
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        return None
+
+    def values(self) -> dict[sp.Symbol, float]:
+        """Return the SI values declared for the parameters, keyed by symbol."""
+        return {p.symbol: p.value for p in self.parameters if p.value is not None}
+
+    def with_elements(self, elements: Iterable[Element]) -> Self:
+        """Return a copy with other elements (validated again)."""
+        return replace(self, elements=tuple(elements))
