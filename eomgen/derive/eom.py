@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from eomgen.kinematics import Reduction
 from eomgen.notation import equation, latex, t
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
@@ -83,6 +84,16 @@ def time_variables(q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> list[
     return out
 
 
+def negate(term: sp.Expr) -> sp.Expr:
+    """Return ``-term`` with the sign taken into a sum factor: ``(c1 + c2) x``, not ``-(-c1 - c2) x``."""
+    factors = list(sp.Mul.make_args(term))
+    for i, f in enumerate(factors):
+        if isinstance(f, sp.Add):
+            factors[i] = -f
+            return sp.Mul(*factors)
+    return -term
+
+
 def _split(row: sp.Expr, q: tuple[sp.Expr, ...]) -> tuple[sp.Expr, sp.Expr]:
     """Split ``row`` into the terms that involve ``q`` (or its derivatives) and the rest."""
     terms = sp.Add.make_args(sp.expand(row))
@@ -132,6 +143,7 @@ class EOM:
     rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
     system_name: str = ""
     parameters: frozenset[sp.Symbol] = field(default_factory=frozenset)
+    reduction: Reduction | None = field(default=None, compare=False, repr=False)
 
     @property
     def qdot(self) -> tuple[sp.Expr, ...]:
@@ -166,7 +178,7 @@ class EOM:
             rhs = []
             for term in sp.Add.make_args(f):
                 if term.atoms(AppliedUndef) & qset:
-                    lhs.append(-term)
+                    lhs.append(negate(term))
                 else:
                     rhs.append(term)
             out.append(equation(sp.Add(*lhs), sp.Add(*rhs)))
@@ -206,6 +218,7 @@ class EOM:
             self.rates,
             self.system_name,
             frozenset(x for x in self.parameters if x not in values),
+            self.reduction,
         )
 
     def _repr_latex_(self) -> str:

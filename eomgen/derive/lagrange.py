@@ -86,6 +86,7 @@ def lagrange(model: System | Reduction) -> Derivation:
         rates=red.rates,
         system_name=system.name,
         parameters=system.symbols,
+        reduction=red,
     )
     steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
     if n <= MAX_SHOWN:

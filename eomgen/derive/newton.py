@@ -232,6 +232,7 @@ def newton(model: System | Reduction) -> Derivation:
         rates=red.rates,
         system_name=red.system.name,
         parameters=red.system.symbols,
+        reduction=red,
     )
     steps = [*kinematics_steps(red), *_fbd_steps(red)]
     steps += _internal_force_steps(red, body_eqs)

@@ -283,7 +283,7 @@ def reduce(system: System) -> Reduction:
 
 def _collect_linear(expr: sp.Expr, funcs: list[sp.Expr]) -> sp.Expr:
     """Write a linear expression as sum(coefficient * function) with tidy coefficients."""
-    present = [f for f in funcs if expr.has(f)]
+    present = [f for f in funcs if not f.is_number and expr.has(f)]  # the ground is 0
     if not present:
         return expr
     rest = expr

@@ -310,6 +310,13 @@ class System:
                 if node != GROUND:
                     touch[node].append(e)
         for node, els in touch.items():
+            if els and all(isinstance(e, _SOURCE) for e in els):
+                names = ", ".join(f"'{e.name}'" for e in els)
+                msg = (
+                    f"node '{node}' is acted on only by source {names} (no mass, spring, "
+                    "damper or transformer is there): is the node name mistyped?"
+                )
+                raise ModelError(msg)
             if len(els) == 1 and isinstance(els[0], _BRANCH) and GROUND not in _element_nodes(els[0]):
                 msg = (
                     f"node '{node}' is held only by element '{els[0].name}' "

@@ -76,6 +76,9 @@ def _positive(value: sp.Expr, name: str, what: str) -> sp.Expr:
     if value.is_number and not value > 0:
         msg = f"element '{name}': {what} must be positive, got {value}"
         raise ModelError(msg)
+    if value.is_nonpositive:  # e.g. -l with l positive: a sign belongs in mesh/pivot/sign
+        msg = f"element '{name}': {what} {value} is not positive"
+        raise ModelError(msg)
     return value
 
 

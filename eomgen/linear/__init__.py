@@ -1,0 +1,22 @@
+"""The linear layer: M, C, K, equilibria, outputs, state space and transfer functions."""
+
+from __future__ import annotations
+
+from eomgen.linear.mck import LinearModel, OperatingPoint, equilibrium, linearize
+from eomgen.linear.outputs import Output, output
+from eomgen.linear.statespace import StateSpace, state_space
+from eomgen.linear.transfer import TransferFunction, characteristic_polynomial, transfer
+
+__all__ = [
+    "LinearModel",
+    "OperatingPoint",
+    "StateSpace",
+    "Output",
+    "TransferFunction",
+    "characteristic_polynomial",
+    "equilibrium",
+    "linearize",
+    "output",
+    "state_space",
+    "transfer",
+]

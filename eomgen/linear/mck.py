@@ -1,0 +1,336 @@
+r"""Linear forms: :math:`M\ddot q + C\dot q + K q = B_0 u + B_1\dot u + B_2\ddot u + f_0`.
+
+For a linear EOM the matrices are read off the stamped forcing term by
+term (no Jacobian of the whole EOM is formed). A nonlinear EOM is
+linearized about an operating point, usually an :func:`equilibrium` for
+constant inputs; the result is then in deviation variables.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from eomgen.derive import EOM
+from eomgen.derive.linearity import affine_parts
+from eomgen.errors import ModelError, NonlinearError
+from eomgen.kinematics import Reduction
+from eomgen.notation import s, t
+
+__all__ = ["LinearModel", "OperatingPoint", "equilibrium", "linearize"]
+
+
+@dataclass(frozen=True, slots=True)
+class OperatingPoint:
+    r"""Values of coordinates, velocities and inputs about which to linearize.
+
+    ``values`` maps each :math:`q_j`, :math:`\dot q_j` and input function to a
+    value (a number or an expression in the parameters).
+    """
+
+    values: tuple[tuple[sp.Expr, sp.Expr], ...]
+
+    def as_dict(self) -> dict[sp.Expr, sp.Expr]:
+        """Return the values as a dict."""
+        return dict(self.values)
+
+    def __getitem__(self, key: sp.Expr) -> sp.Expr:
+        return self.as_dict()[key]
+
+
+@dataclass(frozen=True, slots=True)
+class LinearModel:
+    r"""The linear (or linearized) model :math:`M\ddot q + C\dot q + Kq = B_0u + B_1\dot u + B_2\ddot u + f_0`.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> car = eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", eg.GROUND)),
+    ...                         eg.Damper("c", between=("z", eg.GROUND)), eg.Force("F", at="z")))
+    >>> lin = linearize(eg.derive(car).eom)
+    >>> lin.M, lin.C, lin.K
+    (Matrix([[m]]), Matrix([[c]]), Matrix([[k]]))
+    >>> lin.order
+    2
+    """
+
+    names: tuple[str, ...]
+    q: tuple[sp.Expr, ...]
+    inputs: tuple[sp.Expr, ...]
+    M: sp.ImmutableSparseMatrix
+    C: sp.ImmutableSparseMatrix
+    K: sp.ImmutableSparseMatrix
+    B0: sp.ImmutableSparseMatrix
+    B1: sp.ImmutableSparseMatrix
+    B2: sp.ImmutableSparseMatrix
+    f0: sp.ImmutableMatrix
+    rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
+    operating_point: OperatingPoint | None = None
+    system_name: str = ""
+    reduction: Reduction | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def n(self) -> int:
+        """The number of generalized coordinates."""
+        return len(self.q)
+
+    def input_index(self, name: str) -> int:
+        """Return the column of input ``name`` (the name of its time function)."""
+        for k, u in enumerate(self.inputs):
+            if u.func.__name__ == name:
+                return k
+        known = ", ".join(u.func.__name__ for u in self.inputs) or "none"
+        msg = f"system '{self.system_name}' has no input '{name}' (inputs: {known})"
+        raise ModelError(msg)
+
+    def impedance(self) -> sp.Matrix:
+        r"""Return :math:`Z(s) = M s^2 + C s + K`."""
+        return sp.Matrix(self.M) * s**2 + sp.Matrix(self.C) * s + sp.Matrix(self.K)
+
+    def input_matrix(self) -> sp.Matrix:
+        r"""Return :math:`B(s) = B_0 + B_1 s + B_2 s^2`, velocity inputs folded in.
+
+        A velocity input :math:`v` drives its node's position :math:`w = v/s`.
+        """
+        B = sp.Matrix(self.B0) + sp.Matrix(self.B1) * s + sp.Matrix(self.B2) * s**2
+        for w, v in self.rates:
+            if w in self.inputs:
+                kw = self.inputs.index(w)
+                kv = self.inputs.index(v)
+                B[:, kv] = B[:, kv] + B[:, kw] / s
+                B[:, kw] = B[:, kw] * 0
+        return B
+
+    @property
+    def is_symmetric(self) -> bool:
+        """Whether M, C and K are symmetric."""
+        return all(sp.expand(X - X.T) == sp.zeros(self.n, self.n) for X in (self.M, self.C, self.K))
+
+    @property
+    def order(self) -> int:
+        r"""The system's order: the degree in :math:`s` of :math:`\det(Ms^2 + Cs + K)`.
+
+        Computed exactly with random rational values for the parameters (the
+        degree is generic); an N-body chain with every mass present is 2N.
+        """
+        M = self.M
+        if all(M[i, i] != 0 for i in range(self.n)) and len(M.todok()) == self.n:
+            return 2 * self.n
+        Z = self.impedance()
+        rng = random.Random(1234)
+        syms = sorted(Z.free_symbols - {s}, key=str)
+        vals = {x: sp.Rational(rng.randint(2, 97), rng.randint(2, 97)) for x in syms}
+        det = Z.xreplace(vals).det(method="berkowitz")
+        det = sp.expand(det)
+        return int(sp.Poly(det, s).degree()) if det != 0 else 0
+
+    def subs(self, values: dict) -> LinearModel:  # type: ignore[type-arg]
+        """Return the model with parameters substituted."""
+        def sub(X: sp.Basic) -> sp.Basic:
+            return X.xreplace(values)
+
+        return LinearModel(
+            self.names, self.q, self.inputs,
+            *(sp.ImmutableSparseMatrix(sub(X)) for X in (self.M, self.C, self.K, self.B0, self.B1, self.B2)),
+            sp.ImmutableMatrix(sub(self.f0)),
+            self.rates, self.operating_point, self.system_name, self.reduction,
+        )
+
+    def _repr_latex_(self) -> str:
+        from eomgen.notation import latex
+
+        q = sp.Matrix(self.q)
+        lhs = latex(sp.Matrix(self.M)) + latex(q.diff(t, 2)) + " + " + latex(sp.Matrix(self.C))
+        lhs += latex(q.diff(t)) + " + " + latex(sp.Matrix(self.K)) + latex(q)
+        rhs = latex(sp.Matrix(self.B0)) + latex(sp.Matrix(self.inputs))
+        return f"$${lhs} = {rhs} + \\dots$$"
+
+
+def _sparse(n: int, m: int, d: dict) -> sp.ImmutableSparseMatrix:  # type: ignore[type-arg]
+    return sp.ImmutableSparseMatrix(n, m, {k: v for k, v in d.items() if v != 0})
+
+
+def _placeholders(eom: EOM) -> tuple[dict, dict]:  # type: ignore[type-arg]
+    """Replace q, q', q'', inputs and their rates by plain symbols (for differentiation)."""
+    forward: dict[sp.Expr, sp.Symbol] = {}
+    for j, qj in enumerate(eom.q):
+        for d in (2, 1):
+            forward[qj.diff(t, d)] = sp.Dummy(f"{eom.names[j]}_d{d}")
+        forward[qj] = sp.Dummy(eom.names[j])
+    for u in eom.inputs:
+        for d in (2, 1):
+            forward[u.diff(t, d)] = sp.Dummy(f"{u.func.__name__}_d{d}")
+        forward[u] = sp.Dummy(u.func.__name__)
+    back = {v: k for k, v in forward.items()}
+    return forward, back
+
+
+def _subs_state(expr: sp.Expr, forward: dict) -> sp.Expr:  # type: ignore[type-arg]
+    # derivatives first: replacing q(t) inside Derivative(q(t), t) would break it
+    return expr.xreplace(forward)
+
+
+def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:  # type: ignore[type-arg]
+    r"""Return the linear model of ``eom`` (about ``at`` if it is nonlinear).
+
+    Parameters
+    ----------
+    eom : EOM
+        The equations of motion.
+    at : OperatingPoint or dict, optional
+        Where to linearize; required when the EOM is nonlinear. Keys are the
+        coordinates, their velocities and the inputs (missing ones are 0).
+
+    Returns
+    -------
+    LinearModel
+        With ``f0`` the constant forcing (gravity, preloads) for a linear EOM,
+        or the deviation-variable model about ``at``.
+
+    Raises
+    ------
+    NonlinearError
+        When the EOM is nonlinear and no operating point is given.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> a, I, tau = sp.symbols("a I tau", positive=True)
+    >>> rotor = eg.System("rotor", (eg.Inertia("I", at="theta"), eg.Torque("tau", at="theta"),
+    ...     eg.RotationalDamper("d", between=("theta", eg.GROUND), law=a * eg.OMEGA**3)))
+    >>> eom = eg.derive(rotor).eom
+    >>> lin = linearize(eom, at=equilibrium(eom, {"tau": tau}))
+    >>> sp.simplify(lin.C[0, 0] - 3 * a * (tau / a) ** sp.Rational(2, 3)) == 0
+    True
+    """
+    n, m = len(eom.q), len(eom.inputs)
+    parts = affine_parts(eom) if at is None else None
+    if parts is not None:
+        f0 = sp.ImmutableMatrix([parts.f0.get(i, sp.Integer(0)) for i in range(n)])
+        return LinearModel(
+            eom.names, eom.q, eom.inputs, eom.mass_matrix,
+            _sparse(n, n, parts.C), _sparse(n, n, parts.K),
+            _sparse(n, m, parts.B0), _sparse(n, m, parts.B1), _sparse(n, m, parts.B2),
+            f0, eom.rates, None, eom.system_name, eom.reduction,
+        )
+    if at is None:
+        msg = (
+            f"the equations of motion of '{eom.system_name}' are nonlinear: give an operating "
+            "point, e.g. linearize(eom, at=equilibrium(eom, inputs))"
+        )
+        raise NonlinearError(msg)
+    point = at.as_dict() if isinstance(at, OperatingPoint) else dict(at)
+    forward, _ = _placeholders(eom)
+    f = [_subs_state(fi, forward) for fi in eom.forcing]
+    values = {forward[k]: v for k, v in point.items() if k in forward}
+    for k, ph in forward.items():
+        values.setdefault(ph, sp.Integer(0))
+
+    def jac(var: sp.Expr) -> list[sp.Expr]:
+        ph = forward[var]
+        return [sp.diff(fi, ph).xreplace(values) for fi in f]
+
+    C = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(qj.diff(t)))}
+    K = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(qj))}
+    B0 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u))}
+    B1 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u.diff(t)))}
+    B2 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u.diff(t, 2)))}
+    M = sp.ImmutableSparseMatrix(_subs_state(sp.Matrix(eom.mass_matrix), forward).xreplace(values))
+    residual = sp.ImmutableMatrix([sp.simplify(fi.xreplace(values)) for fi in f])
+    return LinearModel(
+        eom.names, eom.q, eom.inputs, M,
+        _sparse(n, n, C), _sparse(n, n, K), _sparse(n, m, B0), _sparse(n, m, B1), _sparse(n, m, B2),
+        residual, eom.rates,
+        at if isinstance(at, OperatingPoint) else OperatingPoint(tuple(point.items())),
+        eom.system_name, eom.reduction,
+    )
+
+
+def _cyclic(eom: EOM, forward: dict) -> list[int]:  # type: ignore[type-arg]
+    """Coordinates whose position appears nowhere (a free rotor): they may turn steadily."""
+    out = []
+    for j, qj in enumerate(eom.q):
+        ph = forward[qj]
+        if not any(_subs_state(fi, forward).has(ph) for fi in eom.forcing):
+            out.append(j)
+    return out
+
+
+def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type: ignore[type-arg]
+    r"""Return the steady state of ``eom`` for constant inputs (gravity included).
+
+    Accelerations vanish; a coordinate whose position appears nowhere in the
+    equations (a rotor on bearings) may turn at a steady speed, which is
+    solved for; every other coordinate is at rest at its static position.
+
+    Parameters
+    ----------
+    eom : EOM
+        The equations of motion.
+    inputs : dict, optional
+        Constant input values keyed by input name (``{"tau": 8}``) or function;
+        inputs not given are zero.
+
+    Returns
+    -------
+    OperatingPoint
+
+    Raises
+    ------
+    NonlinearError
+        When no real steady state exists or it is not unique.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> m, k, g = sp.symbols("m k g", positive=True)
+    >>> s1 = eg.System("hang", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)),
+    ...     eg.Damper("c", between=("x", eg.GROUND))),
+    ...     coordinates=(eg.Coordinate("x", positive="down", gravity=1),), gravity=g)
+    >>> equilibrium(eg.derive(s1).eom)[sp.Function("x")(eg.t)] == m * g / k
+    True
+    """
+    forward, _ = _placeholders(eom)
+    given = {}
+    for key, value in (inputs or {}).items():
+        u = next((x for x in eom.inputs if x.func.__name__ == key or x == key), None)
+        if u is None:
+            known = ", ".join(x.func.__name__ for x in eom.inputs) or "none"
+            msg = f"system '{eom.system_name}' has no input '{key}' (inputs: {known})"
+            raise ModelError(msg)
+        given[u] = sp.sympify(value) if not isinstance(value, sp.Basic) else value
+    cyclic = _cyclic(eom, forward)
+    unknowns, point = [], {}
+    for j, qj in enumerate(eom.q):
+        point[forward[qj.diff(t, 2)]] = sp.Integer(0)
+        if j in cyclic:
+            point[forward[qj]] = sp.Integer(0)
+            unknowns.append(forward[qj.diff(t)])
+        else:
+            point[forward[qj.diff(t)]] = sp.Integer(0)
+            unknowns.append(forward[qj])
+    for u in eom.inputs:
+        for d in (1, 2):
+            point[forward[u.diff(t, d)]] = sp.Integer(0)
+        point[forward[u]] = given.get(u, sp.Integer(0))
+    eqs = [_subs_state(fi, forward).xreplace(point) for fi in eom.forcing]
+    eqs = [e for e in eqs if e != 0]
+    sols = sp.solve(eqs, unknowns, dict=True) if eqs else [dict.fromkeys(unknowns, sp.Integer(0))]
+    real = [sol for sol in sols if all(v.is_real is not False for v in sol.values())]
+    if len(real) != 1:
+        what = "no real steady state" if not real else f"{len(real)} steady states"
+        msg = f"'{eom.system_name}' has {what} for these inputs"
+        raise NonlinearError(msg)
+    sol = real[0]
+    values: list[tuple[sp.Expr, sp.Expr]] = []
+    back = {v: k for k, v in forward.items()}
+    for ph, v in point.items():
+        key = back[ph]
+        if key in eom.qddot or (v == 0 and isinstance(key, sp.Derivative) and key.expr in eom.inputs):
+            continue
+        values.append((key, v))
+    for ph in unknowns:
+        values.append((back[ph], sol.get(ph, sp.Integer(0))))
+    return OperatingPoint(tuple(values))

@@ -1,0 +1,239 @@
+r"""Outputs: linear maps :math:`y = c_q q + c_v \dot q + c_a \ddot q + d_0 u + d_1 \dot u`.
+
+An output is a coordinate, its velocity or acceleration, a relative motion,
+an element's force, or the force the elements transmit to the ground.
+:func:`output` reads a small output language: ``"x"``, ``"omega"`` (a
+declared velocity name), ``"velocity(x)"``, ``"acceleration(x)"``,
+``"x2 - x1"``, ``"force(k1)"``, ``"force(k) + force(b)"``, ``"reaction()"``.
+It is parsed with :mod:`ast` under a whitelist, never evaluated.
+
+Examples
+--------
+>>> import eomgen as eg
+>>> from eomgen.linear import linearize
+>>> s2 = eg.System("two", (eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"),
+...     eg.Spring("k", between=("x1", "x2")), eg.Spring("k0", between=("x1", eg.GROUND))))
+>>> y = output(linearize(eg.derive(s2).eom), "x2 - x1")
+>>> y.cq
+(-1, 1)
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+
+import sympy as sp
+
+from eomgen.errors import ModelError
+from eomgen.model import GROUND, Contact
+from eomgen.notation import t
+
+__all__ = ["Output", "output"]
+
+_KINDS = ("position", "velocity", "acceleration", "force", "reaction")
+
+
+@dataclass(frozen=True, slots=True)
+class Output:
+    """A linear output; ``quantity`` is what it measures (``"length"``, ``"force"``, ...)."""
+
+    label: str
+    cq: tuple[sp.Expr, ...]
+    cv: tuple[sp.Expr, ...]
+    ca: tuple[sp.Expr, ...]
+    d0: tuple[sp.Expr, ...]
+    d1: tuple[sp.Expr, ...]
+    quantity: str = ""
+
+    def __add__(self, other: Output) -> Output:
+        return Output(
+            f"{self.label} + {other.label}",
+            *(tuple(a + b for a, b in zip(x, y, strict=True)) for x, y in (
+                (self.cq, other.cq), (self.cv, other.cv), (self.ca, other.ca),
+                (self.d0, other.d0), (self.d1, other.d1))),
+            quantity=self.quantity if self.quantity == other.quantity else "",
+        )
+
+    def scaled(self, k: sp.Expr, label: str) -> Output:
+        """Return ``k`` times this output."""
+        return Output(label, *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
+                      quantity=self.quantity)
+
+    def time_expression(self, q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> sp.Expr:
+        """Return the output as an expression in q, its rates and the inputs."""
+        terms = [a * qi for a, qi in zip(self.cq, q, strict=True)]
+        terms += [a * qi.diff(t) for a, qi in zip(self.cv, q, strict=True)]
+        terms += [a * qi.diff(t, 2) for a, qi in zip(self.ca, q, strict=True)]
+        terms += [a * u for a, u in zip(self.d0, inputs, strict=True)]
+        terms += [a * u.diff(t) for a, u in zip(self.d1, inputs, strict=True)]
+        return sp.Add(*terms)
+
+
+def _zeros(n: int) -> list[sp.Expr]:
+    return [sp.Integer(0)] * n
+
+
+def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> Output:
+    """The displacement (order 0), velocity (1) or acceleration (2) of ``node``."""
+    red = lin.reduction  # type: ignore[attr-defined]
+    n, m = lin.n, len(lin.inputs)  # type: ignore[attr-defined]
+    rows = [_zeros(n), _zeros(n), _zeros(n)]
+    d0, d1 = _zeros(m), _zeros(m)
+    if node != GROUND:
+        for j, a in red.jacobian_of(node):
+            rows[order][j] += a
+        driven = red.driven_of(node)
+        if driven != 0:
+            expr = red.rate_subs(sp.diff(driven, t, order)) if order else driven
+            for k, u in enumerate(lin.inputs):  # type: ignore[attr-defined]
+                d0[k] += sp.diff(expr, u)
+                d1[k] += sp.diff(expr, u.diff(t))
+                if expr.has(u.diff(t, 2)):
+                    msg = f"output {label}: it needs the second derivative of input {u.func.__name__}"
+                    raise ModelError(msg)
+    return Output(label, tuple(rows[0]), tuple(rows[1]), tuple(rows[2]), tuple(d0), tuple(d1), quantity)
+
+
+def _element_force(lin: object, name: str) -> Output:
+    red = lin.reduction  # type: ignore[attr-defined]
+    system = red.system
+    b = system.element(name)
+    if b not in system.branches:
+        msg = f"force({name}): '{name}' is not a spring, damper, cord or contact"
+        raise ModelError(msg)
+    a, c = b.between
+    rot = b.domain.value == "rotational"
+    label = f"{'torque' if rot else 'force'} in {name}"
+    e = _node_map(lin, c, 0, label, "") + _node_map(lin, a, 0, label, "").scaled(-1, label)
+    ed = _node_map(lin, c, 1, label, "") + _node_map(lin, a, 1, label, "").scaled(-1, label)
+    k = b.stiffness
+    cc = b.damping
+    if getattr(b, "law", None) is not None:
+        k, cc = _law_slopes(lin, b)
+    out = e.scaled(k or 0, label) + ed.scaled(cc or 0, label)
+    if isinstance(b, Contact):  # a contact reports its compression, positive when pushing
+        label = f"compression force in {name}"
+        out = out.scaled(-1, label)
+    return Output(label, out.cq, out.cv, out.ca, out.d0, out.d1, "torque" if rot else "force")
+
+
+def _law_slopes(lin: object, b: object) -> tuple[sp.Expr, sp.Expr]:
+    """Slopes of a nonlinear law at the operating point (linearized element force)."""
+    from eomgen.model import DELTA
+
+    op = lin.operating_point  # type: ignore[attr-defined]
+    if op is None:
+        msg = f"force({b.name}): the element is nonlinear; linearize about an operating point first"  # type: ignore[attr-defined]
+        raise ModelError(msg)
+    red = lin.reduction  # type: ignore[attr-defined]
+    a, c = b.between  # type: ignore[attr-defined]
+    point = op.as_dict()
+    e = (red.position_of(c) - red.position_of(a)).xreplace(point)
+    ed = red.rate_subs(sp.diff(red.position_of(c) - red.position_of(a), t)).xreplace(point)
+    var = b.law_variable  # type: ignore[attr-defined]
+    slope = sp.diff(b.law, var).xreplace({var: ed if var != DELTA else e})  # type: ignore[attr-defined]
+    return (slope, sp.Integer(0)) if var == DELTA else (sp.Integer(0), slope)
+
+
+def _reaction(lin: object) -> Output:
+    red = lin.reduction  # type: ignore[attr-defined]
+    total: Output | None = None
+    for b in red.system.branches:
+        a, c = b.between
+        if GROUND not in (a, c):
+            continue
+        f = _element_force(lin, b.name)
+        if isinstance(b, Contact):
+            f = f.scaled(-1, f.label)  # back to the tension convention
+        # an element pulls the ground toward its other end with its tension
+        f = f.scaled(-1 if a != GROUND else 1, "reaction")
+        total = f if total is None else total + f
+    if total is None:
+        msg = "reaction(): no spring or damper is attached to the ground"
+        raise ModelError(msg)
+    return Output("force on the ground", total.cq, total.cv, total.ca, total.d0, total.d1, "force")
+
+
+def output(lin: object, spec: str) -> Output:
+    """Return the output described by ``spec`` for the linear model ``lin``.
+
+    Parameters
+    ----------
+    lin : LinearModel
+        The model (it must come from a derivation, so that it knows its system).
+    spec : str
+        ``"x"``, ``"omega"``, ``"velocity(x)"``, ``"acceleration(x)"``, ``"x2 - x1"``,
+        ``"force(k1)"``, ``"reaction()"``, or a sum or difference of these with numeric factors.
+
+    Returns
+    -------
+    Output
+
+    Raises
+    ------
+    ModelError
+        For an unknown node or element, or anything outside the output language.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.linear import linearize
+    >>> s1 = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> output(linearize(eg.derive(s1).eom), "force(k)").cq
+    (-k,)
+    """
+    if getattr(lin, "reduction", None) is None:
+        msg = "outputs need a model that came from a derivation (it carries its system)"
+        raise ModelError(msg)
+    if not isinstance(spec, str) or len(spec) > 200:
+        msg = f"output {spec!r}: expected a short string such as 'x' or 'force(k1)'"
+        raise ModelError(msg)
+    try:
+        tree = ast.parse(spec.strip(), mode="eval")
+    except SyntaxError:
+        msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1))"
+        raise ModelError(msg) from None
+    return _walk(lin, tree.body, spec)
+
+
+def _walk(lin: object, node: ast.AST, spec: str) -> Output:
+    red = lin.reduction  # type: ignore[attr-defined]
+    system = red.system
+    velocity_names = {c.velocity: c.name for c in system.coordinates if c.velocity}
+    match node:
+        case ast.Name(id=name) if name in system.node_names:
+            kind = system.coordinate(name).kind.value
+            return _node_map(lin, name, 0, name, "angle" if kind == "rotational" else "length")
+        case ast.Name(id=name) if name in velocity_names:
+            return _node_map(lin, velocity_names[name], 1, name, "angular_velocity")
+        case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if fn in _KINDS[:3]:
+            if arg not in system.node_names:
+                msg = f"output {spec!r}: '{arg}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
+                raise ModelError(msg)
+            rot = system.coordinate(arg).kind.value == "rotational"
+            quantity = {"position": "angle" if rot else "length",
+                        "velocity": "angular_velocity" if rot else "velocity",
+                        "acceleration": "angular_acceleration" if rot else "acceleration"}[fn]
+            return _node_map(lin, arg, _KINDS.index(fn), f"{fn} of {arg}", quantity)
+        case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
+            return _element_force(lin, arg)
+        case ast.Call(func=ast.Name(id="reaction"), args=[], keywords=[]):
+            return _reaction(lin)
+        case ast.BinOp(left=left, op=ast.Add() | ast.Sub() as op, right=right):
+            a, b = _walk(lin, left, spec), _walk(lin, right, spec)
+            if isinstance(op, ast.Sub):
+                b = b.scaled(-1, b.label)
+            total = a + b
+            return Output(ast.unparse(node), total.cq, total.cv, total.ca, total.d0, total.d1, total.quantity)
+        case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(k, int | float):
+            inner = _walk(lin, right, spec)
+            return inner.scaled(sp.nsimplify(k), ast.unparse(node))
+        case ast.UnaryOp(op=ast.USub(), operand=operand):
+            inner = _walk(lin, operand, spec)
+            return inner.scaled(-1, ast.unparse(node))
+        case ast.Name(id=name):
+            msg = f"output {spec!r}: '{name}' is neither a coordinate nor a velocity name"
+            raise ModelError(msg)
+    msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1), reaction())"
+    raise ModelError(msg)
