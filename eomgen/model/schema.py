@@ -441,7 +441,11 @@ def _parameter_entry(p: Parameter, used_role: str | None) -> dict[str, object]:
             entry["value"] = float(given) if BARE_NUMBER.fullmatch(given) else given
     elif p.unit and (used_role is None or ROLES[used_role] != p.unit):
         entry["unit"] = p.unit
-    if used_role is None and p.unit:
+    implied = ROLES[used_role] if used_role else None  # the unit its use implies
+    known = p.unit or (
+        implied and p.value is not None
+    )  # "" with a value: a pure number
+    if p.unit != implied and known:  # say the role the unit belongs to
         role = next((r for r, u in ROLES.items() if u == p.unit and r != "any"), None)
         if role is not None:
             entry["role"] = role

@@ -22,6 +22,7 @@ import random
 from dataclasses import dataclass, field
 
 import numpy as np
+import pytest
 import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -39,6 +40,7 @@ SETTINGS = settings(
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
+QUICK = settings(SETTINGS, max_examples=8)
 
 
 def pos(name: str) -> sp.Symbol:
@@ -357,6 +359,13 @@ def check_network(net: Net) -> None:
     assert same(newton.forcing, fref)
 
 
+@QUICK
+@given(networks(max_bodies=3))
+def test_small_networks(net):
+    check_network(net)
+
+
+@pytest.mark.slow
 @SETTINGS
 @given(networks(tree=False, transformers=False))
 def test_chains_without_transformers(net):
@@ -368,18 +377,21 @@ def test_chains_without_transformers(net):
     assert same(eom.forcing, fref)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(networks(tree=False, transformers=True))
 def test_chains_with_transformers(net):
     check_network(net)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(networks(tree=True, transformers=True))
 def test_trees(net):
     check_network(net)
 
 
+@pytest.mark.slow
 @SETTINGS
 @given(networks(tree=True, transformers=False))
 def test_trees_without_transformers(net):
