@@ -27,23 +27,64 @@ __version__ = "0.1.0"
 # public name -> module that defines it (one registry, checked by a test)
 _EXPORTS: dict[str, str] = {
     **dict.fromkeys(
-        ["EomgenError", "ModelError", "DeclarationError", "ExpressionError", "UnitError",
-         "KinematicsError", "NonlinearError", "UnboundParameterError", "IdentificationError"],
+        [
+            "EomgenError",
+            "ModelError",
+            "DeclarationError",
+            "ExpressionError",
+            "UnitError",
+            "KinematicsError",
+            "NonlinearError",
+            "UnboundParameterError",
+            "IdentificationError",
+        ],
         "eomgen.errors",
     ),
     **dict.fromkeys(
-        ["GROUND", "DELTA", "RATE", "OMEGA", "Mass", "Inertia", "Spring", "TorsionalSpring",
-         "Damper", "RotationalDamper", "Cord", "Contact", "Gear", "Drum", "Lever", "Pulley",
-         "Cable", "Force", "Torque", "Motion", "Coordinate", "Parameter", "System"],
+        [
+            "GROUND",
+            "DELTA",
+            "RATE",
+            "OMEGA",
+            "Mass",
+            "Inertia",
+            "Spring",
+            "TorsionalSpring",
+            "Damper",
+            "RotationalDamper",
+            "Cord",
+            "Contact",
+            "Gear",
+            "Drum",
+            "Lever",
+            "Pulley",
+            "Cable",
+            "Force",
+            "Torque",
+            "Motion",
+            "Coordinate",
+            "Parameter",
+            "System",
+        ],
         "eomgen.model",
     ),
     **dict.fromkeys(["load", "loads", "dump"], "eomgen.model.declare"),
     **dict.fromkeys(["Reduction", "reduce"], "eomgen.kinematics"),
-    **dict.fromkeys(["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derive"),
+    **dict.fromkeys(["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derivation"),
     **dict.fromkeys(
-        ["LinearModel", "OperatingPoint", "Output", "StateSpace", "TransferFunction",
-         "characteristic_polynomial", "equilibrium", "linearize", "output", "state_space",
-         "transfer"],
+        [
+            "LinearModel",
+            "OperatingPoint",
+            "Output",
+            "StateSpace",
+            "TransferFunction",
+            "characteristic_polynomial",
+            "equilibrium",
+            "linearize",
+            "output",
+            "state_space",
+            "transfer",
+        ],
         "eomgen.linear",
     ),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
@@ -67,7 +108,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    from eomgen.derive import EOM, Derivation, Step, derive, lagrange, newton
+    from eomgen.derivation import EOM, Derivation, Step, derive, lagrange, newton
     from eomgen.errors import (
         DeclarationError,
         EomgenError,

@@ -25,16 +25,16 @@ from sympy.printing.latex import LatexPrinter
 
 __all__ = [
     "Expr",
+    "Matrix",
     "Partial",
     "TimeDerivative",
+    "coordinate",
     "ddt",
     "equation",
-    "partial",
-    "Matrix",
-    "coordinate",
     "input_function",
     "latex",
     "parameter",
+    "partial",
     "s",
     "t",
     "text",
@@ -98,7 +98,6 @@ class _LatexPrinter(VectorLatexPrinter):
         if expr.args == (t,) and isinstance(type(expr), sp.core.function.UndefinedFunction):
             return VectorLatexPrinter._print_Function(self, expr, exp)  # type: ignore[no-any-return]
         return LatexPrinter._print_Function(self, expr, exp)
-
 
 
 class Partial(sp.Expr):

@@ -19,27 +19,32 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-import eomgen as eg
+from eomgen.derivation import derive, lagrange, newton
 from eomgen.errors import DeclarationError
 from eomgen.model import (
     DELTA,
     GROUND,
     OMEGA,
     RATE,
+    Cable,
     Coordinate,
     Damper,
     Drum,
     Force,
+    Gear,
+    Inertia,
     Mass,
     Motion,
     Parameter,
+    Pulley,
     Spring,
     System,
+    Torque,
 )
 from eomgen.model.declare import dump, load, loads
 from eomgen.model.schema import ALIASES, KINDS, kind_of, toml_line, toml_value
 from eomgen.model.system import Element
-from eomgen.notation import input_function, parameter
+from eomgen.notation import coordinate, input_function, parameter, t
 
 ROOT = Path(__file__).resolve().parents[1]
 SYSTEMS = sorted((ROOT / "systems").glob("*.toml"))
@@ -51,8 +56,8 @@ LBF = LB * 9.80665  # N
 INCH = 0.0254  # m
 
 
-def eom(system: System, method=eg.lagrange):
-    return eg.derive(system, method=method).eom
+def eom(system: System, method=lagrange):
+    return derive(system, method=method).eom
 
 
 def same_eom(a: System, b: System) -> bool:
@@ -70,7 +75,8 @@ def test_there_are_system_files_and_doc_examples() -> None:
 @pytest.mark.parametrize("path", SYSTEMS, ids=lambda p: p.name)
 def test_system_file_round_trip(path: Path) -> None:
     system = load(path)
-    assert system.source and system.description
+    assert system.source
+    assert system.description
     text = dump(system)
     again = loads(text, path=f"{path.name} (dumped)")
     assert same_eom(system, again)
@@ -87,7 +93,7 @@ def test_system_file_round_trip(path: Path) -> None:
 @pytest.mark.parametrize("path", SYSTEMS, ids=lambda p: p.name)
 def test_system_file_newton_agrees_with_lagrange(path: Path) -> None:
     system = load(path)
-    assert eom(system, eg.newton).equivalent(eom(system, eg.lagrange))
+    assert eom(system, newton).equivalent(eom(system, lagrange))
 
 
 @pytest.mark.parametrize("index", range(len(DOC_EXAMPLES)))
@@ -100,9 +106,7 @@ def test_doc_example_loads_and_round_trips(index: int) -> None:
 
 def test_docs_show_every_kind() -> None:
     written = {
-        entry["kind"]
-        for text in DOC_EXAMPLES
-        for entry in tomllib.loads(text).get("elements", [])
+        entry["kind"] for text in DOC_EXAMPLES for entry in tomllib.loads(text).get("elements", [])
     }
     assert written >= set(KINDS) - {"drum"} | set(ALIASES)
     text = "\n".join(DOC_EXAMPLES)
@@ -114,7 +118,7 @@ def test_docs_show_every_kind() -> None:
 # -- files against the same systems built in Python ----------------------------------
 
 P = parameter
-x, X, w = (eg.notation.coordinate(n) for n in ("x", "X", "w"))
+x, X, w = (coordinate(n) for n in ("x", "X", "w"))
 
 
 def test_sdof_file_matches_python() -> None:
@@ -131,24 +135,24 @@ def test_sdof_file_matches_python() -> None:
     assert same_eom(system, python)
     m, c, k = P("m"), P("c"), P("k")
     e = eom(system)
-    t = eg.t
     # m x'' = F - c x' - k x
     assert e.mass_matrix[0] == m
     assert sp.expand(e.forcing[0] - (input_function("F") - c * x.diff(t) - k * x)) == 0
 
 
 def test_hoist_file_matches_python_and_the_hand_derivation() -> None:
-    r, R, r1, r2, M, J, g, beta = (P(n) for n in ["r", "R", "r1", "r2", "M", "J", "g", "beta"])
+    r, R, r1, r2, M, J = (P(n) for n in ["r", "R", "r1", "r2", "M", "J"])
+    g, beta = P("g"), P("beta")
     python = System(
         "hoist",
         (
-            eg.Torque("tau", at="theta"),
-            eg.Gear("mesh", between=("theta", "phi"), r_a=r, r_b=R),
-            eg.Inertia("J", at="phi"),
+            Torque("tau", at="theta"),
+            Gear("mesh", between=("theta", "phi"), r_a=r, r_b=R),
+            Inertia("J", at="phi"),
             Drum("drum1", between=("phi", "a"), r=r1),
             Drum("drum2", between=("phi", "b"), r=r2),
-            eg.Pulley("P", center="p", ends=("a", "b")),
-            eg.Cable("cable", between=("p", "X")),
+            Pulley("P", center="p", ends=("a", "b")),
+            Cable("cable", between=("p", "X")),
             Mass("M", at="X"),
         ),
         coordinates=(
@@ -164,7 +168,7 @@ def test_hoist_file_matches_python_and_the_hand_derivation() -> None:
     )
     system = load(ROOT / "systems" / "4.4_hoist.toml")
     assert same_eom(system, python)
-    e = eom(system, eg.newton)
+    e = eom(system, newton)
     assert e.q == (X,)
     # (M + 4 J/(r1 + r2)^2) X'' = 2 R tau / (r (r1 + r2)) - M g sin(beta)
     assert sp.cancel(e.mass_matrix[0] - (M + 4 * J / (r1 + r2) ** 2)) == 0
@@ -174,9 +178,7 @@ def test_hoist_file_matches_python_and_the_hand_derivation() -> None:
 
 
 def test_hoist_values_in_si() -> None:
-    values = {
-        p.name: p.value for p in load(ROOT / "systems" / "4.4_hoist.toml").parameters
-    }
+    values = {p.name: p.value for p in load(ROOT / "systems" / "4.4_hoist.toml").parameters}
     assert values == pytest.approx(
         {
             "R": 0.4,
@@ -210,16 +212,9 @@ def test_modeling_practice_file_matches_python_and_the_hand_derivation() -> None
     system = load(ROOT / "systems" / "4.15_modeling_practice.toml")
     assert same_eom(system, python)
     M, k1, c1, k2, c2, g = (P(n) for n in ["M", "k1", "c1", "k2", "c2", "g"])
-    t, w_, F = eg.t, input_function("w"), input_function("F")
+    w_, F = input_function("w"), input_function("F")
     # M x'' = M g - k1 (x - w) - c1 (x' - w') - k2 x - c2 x' - F
-    expected = (
-        M * g
-        - k1 * (x - w_)
-        - c1 * (x.diff(t) - w_.diff(t))
-        - k2 * x
-        - c2 * x.diff(t)
-        - F
-    )
+    expected = M * g - k1 * (x - w_) - c1 * (x.diff(t) - w_.diff(t)) - k2 * x - c2 * x.diff(t) - F
     e = eom(system)
     assert e.mass_matrix[0] == M
     assert sp.expand(e.forcing[0] - expected) == 0
@@ -228,7 +223,6 @@ def test_modeling_practice_file_matches_python_and_the_hand_derivation() -> None
 def test_lever_file_reflects_the_spring_and_damper() -> None:
     m, k, b, l1, l2 = (P(n) for n in ["m", "k", "b", "l1", "l2"])
     e = eom(load(ROOT / "systems" / "4.16_lever.toml"))
-    t = eg.t
     # y = -(l2/l1) x: m x'' = F - (l2/l1)^2 (k x + b x')
     expected = input_function("F") - (l2 / l1) ** 2 * (k * x + b * x.diff(t))
     assert e.mass_matrix[0] == m
@@ -265,9 +259,7 @@ def test_weight_given_for_a_mass_is_divided_by_g0() -> None:
 
 
 def test_weight_with_an_explicit_role_in_a_compound_expression() -> None:
-    text = one_mass(
-        'W = { value = "2500 lbf", role = "mass" }\nk = {}', mass='m = "2*W"'
-    )
+    text = one_mass('W = { value = "2500 lbf", role = "mass" }\nk = {}', mass='m = "2*W"')
     assert values(text)["W"].value == pytest.approx(2500 * LB, rel=1e-12)
 
 
@@ -317,13 +309,15 @@ def test_gear_teeth_may_be_dimensionless() -> None:
 
 def test_law_variables_are_the_model_symbols() -> None:
     text = (
-        '[system]\nname = "t"\n[parameters]\nm = {}\nk1 = {}\nk3 = {}\nc3 = {}\na = {}\n'
+        '[system]\nname = "t"\n[parameters]\nm = {}\nk1 = {}\nk3 = {}\nc3 = {}\n'
+        "a = {}\n"
         'J = {}\n[[elements]]\nkind = "mass"\nname = "m"\nat = "x"\n'
         '[[elements]]\nkind = "spring"\nname = "s"\nbetween = ["x", "ground"]\n'
         'law = "k1*delta + k3*delta**3"\n'
         '[[elements]]\nkind = "damper"\nname = "d"\nbetween = ["x", "ground"]\n'
         'law = "c3*v**3"\n[[elements]]\nkind = "inertia"\nname = "J"\nat = "th"\n'
-        '[[elements]]\nkind = "rotational_damper"\nname = "r"\nbetween = ["th", "ground"]\n'
+        '[[elements]]\nkind = "rotational_damper"\nname = "r"\n'
+        'between = ["th", "ground"]\n'
         'law = "a*omega**3"\n'
     )
     system = loads(text)
@@ -421,7 +415,8 @@ SPRING = '[[elements]]\nkind = "spring"\nname = "k"\nbetween = ["x", "ground"]\n
 
 def gears(r3: str = "r1") -> str:
     """Three gears in a loop; consistent only when the last one is internal."""
-    gear = '[[elements]]\nkind = "gear"\nname = "{}"\nbetween = {}\nr_a = "{}"\nr_b = "{}"\n'
+    gear = '[[elements]]\nkind = "gear"\nname = "{}"\nbetween = {}\n'
+    gear += 'r_a = "{}"\nr_b = "{}"\n'
     return (
         '[system]\nname = "t"\n[parameters]\nJ = {}\nr1 = {}\nr2 = {}\nr3 = {}\n'
         '[[elements]]\nkind = "inertia"\nname = "J"\nat = "a"\n'
@@ -580,8 +575,7 @@ BAD = {
         "must name 2 nodes",
     ),
     "bad sign": (
-        one_mass(PARAMS)
-        + '[[elements]]\nkind = "force"\nname = "F"\nat = "x"\nsign = 2\n',
+        one_mass(PARAMS) + '[[elements]]\nkind = "force"\nname = "F"\nat = "x"\nsign = 2\n',
         "element 'F'",
         "'sign' must be 1 or -1",
     ),
@@ -670,7 +664,7 @@ def test_bad_file_is_refused_with_a_one_line_message(case: str) -> None:
 
 def test_consistent_gear_loop_is_accepted() -> None:
     text = gears().replace('r_b = "r1"', 'r_b = "r1"\nmesh = "internal"')
-    assert eom(loads(text)).q == (eg.notation.coordinate("a"),)
+    assert eom(loads(text)).q == (coordinate("a"),)
 
 
 def test_load_reads_a_file_and_reports_unreadable_ones(tmp_path: Path) -> None:

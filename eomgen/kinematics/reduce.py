@@ -225,7 +225,7 @@ def reduce(system: System) -> Reduction:
         free = [n for n in funcs if n not in dependent and expr.has(funcs[n])]
         coeffs = {n: _clean(sp.diff(expr, funcs[n])) for n in free}
         coeffs = {n: a for n, a in coeffs.items() if a != 0}
-        closes_loop = len(groups) == 1 and not fresh and len(nodes) > 1 or not coeffs
+        closes_loop = (len(groups) == 1 and not fresh and len(nodes) > 1) or not coeffs
         if closes_loop:
             residual = _clean(sp.expand(expr))
             if residual != 0:
@@ -306,6 +306,8 @@ def _sparse_row(
     return tuple((j, _clean(a)) for j, qj in enumerate(q) if (a := sp.diff(x, qj)) != 0)
 
 
-def substitute_positions(expr: sp.Expr, reduction: Reduction, values: Mapping[str, sp.Expr]) -> sp.Expr:
+def substitute_positions(
+    expr: sp.Expr, reduction: Reduction, values: Mapping[str, sp.Expr]
+) -> sp.Expr:
     """Substitute node functions by given expressions (helper for the derivations)."""
     return expr.subs({coordinate(n): v for n, v in values.items()})

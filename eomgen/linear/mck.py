@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from eomgen.derive import EOM
-from eomgen.derive.linearity import affine_parts
+from eomgen.derivation import EOM
+from eomgen.derivation.linearity import affine_parts
 from eomgen.errors import ModelError, NonlinearError
 from eomgen.kinematics import Reduction
 from eomgen.notation import s, t
@@ -128,14 +128,23 @@ class LinearModel:
 
     def subs(self, values: dict) -> LinearModel:  # type: ignore[type-arg]
         """Return the model with parameters substituted."""
+
         def sub(X: sp.Basic) -> sp.Basic:
             return X.xreplace(values)
 
         return LinearModel(
-            self.names, self.q, self.inputs,
-            *(sp.ImmutableSparseMatrix(sub(X)) for X in (self.M, self.C, self.K, self.B0, self.B1, self.B2)),
+            self.names,
+            self.q,
+            self.inputs,
+            *(
+                sp.ImmutableSparseMatrix(sub(X))
+                for X in (self.M, self.C, self.K, self.B0, self.B1, self.B2)
+            ),
             sp.ImmutableMatrix(sub(self.f0)),
-            self.rates, self.operating_point, self.system_name, self.reduction,
+            self.rates,
+            self.operating_point,
+            self.system_name,
+            self.reduction,
         )
 
     def _repr_latex_(self) -> str:
@@ -210,10 +219,20 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
     if parts is not None:
         f0 = sp.ImmutableMatrix([parts.f0.get(i, sp.Integer(0)) for i in range(n)])
         return LinearModel(
-            eom.names, eom.q, eom.inputs, eom.mass_matrix,
-            _sparse(n, n, parts.C), _sparse(n, n, parts.K),
-            _sparse(n, m, parts.B0), _sparse(n, m, parts.B1), _sparse(n, m, parts.B2),
-            f0, eom.rates, None, eom.system_name, eom.reduction,
+            eom.names,
+            eom.q,
+            eom.inputs,
+            eom.mass_matrix,
+            _sparse(n, n, parts.C),
+            _sparse(n, n, parts.K),
+            _sparse(n, m, parts.B0),
+            _sparse(n, m, parts.B1),
+            _sparse(n, m, parts.B2),
+            f0,
+            eom.rates,
+            None,
+            eom.system_name,
+            eom.reduction,
         )
     if at is None:
         msg = (
@@ -225,7 +244,7 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
     forward, _ = _placeholders(eom)
     f = [_subs_state(fi, forward) for fi in eom.forcing]
     values = {forward[k]: v for k, v in point.items() if k in forward}
-    for k, ph in forward.items():
+    for _k, ph in forward.items():
         values.setdefault(ph, sp.Integer(0))
 
     def jac(var: sp.Expr) -> list[sp.Expr]:
@@ -240,11 +259,20 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
     M = sp.ImmutableSparseMatrix(_subs_state(sp.Matrix(eom.mass_matrix), forward).xreplace(values))
     residual = sp.ImmutableMatrix([sp.simplify(fi.xreplace(values)) for fi in f])
     return LinearModel(
-        eom.names, eom.q, eom.inputs, M,
-        _sparse(n, n, C), _sparse(n, n, K), _sparse(n, m, B0), _sparse(n, m, B1), _sparse(n, m, B2),
-        residual, eom.rates,
+        eom.names,
+        eom.q,
+        eom.inputs,
+        M,
+        _sparse(n, n, C),
+        _sparse(n, n, K),
+        _sparse(n, m, B0),
+        _sparse(n, m, B1),
+        _sparse(n, m, B2),
+        residual,
+        eom.rates,
         at if isinstance(at, OperatingPoint) else OperatingPoint(tuple(point.items())),
-        eom.system_name, eom.reduction,
+        eom.system_name,
+        eom.reduction,
     )
 
 
@@ -328,7 +356,9 @@ def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type
     back = {v: k for k, v in forward.items()}
     for ph, v in point.items():
         key = back[ph]
-        if key in eom.qddot or (v == 0 and isinstance(key, sp.Derivative) and key.expr in eom.inputs):
+        if key in eom.qddot or (
+            v == 0 and isinstance(key, sp.Derivative) and key.expr in eom.inputs
+        ):
             continue
         values.append((key, v))
     for ph in unknowns:

@@ -49,16 +49,26 @@ class Output:
     def __add__(self, other: Output) -> Output:
         return Output(
             f"{self.label} + {other.label}",
-            *(tuple(a + b for a, b in zip(x, y, strict=True)) for x, y in (
-                (self.cq, other.cq), (self.cv, other.cv), (self.ca, other.ca),
-                (self.d0, other.d0), (self.d1, other.d1))),
+            *(
+                tuple(a + b for a, b in zip(x, y, strict=True))
+                for x, y in (
+                    (self.cq, other.cq),
+                    (self.cv, other.cv),
+                    (self.ca, other.ca),
+                    (self.d0, other.d0),
+                    (self.d1, other.d1),
+                )
+            ),
             quantity=self.quantity if self.quantity == other.quantity else "",
         )
 
     def scaled(self, k: sp.Expr, label: str) -> Output:
         """Return ``k`` times this output."""
-        return Output(label, *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
-                      quantity=self.quantity)
+        return Output(
+            label,
+            *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
+            quantity=self.quantity,
+        )
 
     def time_expression(self, q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> sp.Expr:
         """Return the output as an expression in q, its rates and the inputs."""
@@ -90,9 +100,13 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
                 d0[k] += sp.diff(expr, u)
                 d1[k] += sp.diff(expr, u.diff(t))
                 if expr.has(u.diff(t, 2)):
-                    msg = f"output {label}: it needs the second derivative of input {u.func.__name__}"
+                    msg = (
+                        f"output {label}: it needs the second derivative of input {u.func.__name__}"
+                    )
                     raise ModelError(msg)
-    return Output(label, tuple(rows[0]), tuple(rows[1]), tuple(rows[2]), tuple(d0), tuple(d1), quantity)
+    return Output(
+        label, tuple(rows[0]), tuple(rows[1]), tuple(rows[2]), tuple(d0), tuple(d1), quantity
+    )
 
 
 def _element_force(lin: object, name: str) -> Output:
@@ -207,14 +221,18 @@ def _walk(lin: object, node: ast.AST, spec: str) -> Output:
             return _node_map(lin, name, 0, name, "angle" if kind == "rotational" else "length")
         case ast.Name(id=name) if name in velocity_names:
             return _node_map(lin, velocity_names[name], 1, name, "angular_velocity")
-        case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if fn in _KINDS[:3]:
+        case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if (
+            fn in _KINDS[:3]
+        ):
             if arg not in system.node_names:
                 msg = f"output {spec!r}: '{arg}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
                 raise ModelError(msg)
             rot = system.coordinate(arg).kind.value == "rotational"
-            quantity = {"position": "angle" if rot else "length",
-                        "velocity": "angular_velocity" if rot else "velocity",
-                        "acceleration": "angular_acceleration" if rot else "acceleration"}[fn]
+            quantity = {
+                "position": "angle" if rot else "length",
+                "velocity": "angular_velocity" if rot else "velocity",
+                "acceleration": "angular_acceleration" if rot else "acceleration",
+            }[fn]
             return _node_map(lin, arg, _KINDS.index(fn), f"{fn} of {arg}", quantity)
         case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
             return _element_force(lin, arg)
@@ -225,8 +243,12 @@ def _walk(lin: object, node: ast.AST, spec: str) -> Output:
             if isinstance(op, ast.Sub):
                 b = b.scaled(-1, b.label)
             total = a + b
-            return Output(ast.unparse(node), total.cq, total.cv, total.ca, total.d0, total.d1, total.quantity)
-        case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(k, int | float):
+            return Output(
+                ast.unparse(node), total.cq, total.cv, total.ca, total.d0, total.d1, total.quantity
+            )
+        case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(
+            k, int | float
+        ):
             inner = _walk(lin, right, spec)
             return inner.scaled(sp.nsimplify(k), ast.unparse(node))
         case ast.UnaryOp(op=ast.USub(), operand=operand):

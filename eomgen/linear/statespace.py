@@ -56,8 +56,14 @@ class StateSpace:
 
     def subs(self, values: dict) -> StateSpace:  # type: ignore[type-arg]
         """Return the model with parameters substituted."""
-        return StateSpace(*(sp.ImmutableMatrix(X.xreplace(values)) for X in (self.A, self.B, self.C, self.D)),
-                          self.states, self.inputs, self.outputs, self.system_name, self.state_labels)
+        return StateSpace(
+            *(sp.ImmutableMatrix(X.xreplace(values)) for X in (self.A, self.B, self.C, self.D)),
+            self.states,
+            self.inputs,
+            self.outputs,
+            self.system_name,
+            self.state_labels,
+        )
 
     def _repr_latex_(self) -> str:
         x = sp.Matrix(self.states)
@@ -111,7 +117,7 @@ def state_space(
     """
     n = lin.n
     M, Cm, K = (sp.Matrix(X) for X in (lin.M, lin.C, lin.K))
-    rate_of = {w: v for w, v in lin.rates}
+    rate_of = dict(lin.rates)
     all_inputs = [u.func.__name__ for u in lin.inputs if u not in rate_of]
     chosen = inputs if inputs is not None else all_inputs
     cols = [lin.input_index(name) for name in chosen]
@@ -126,8 +132,12 @@ def state_space(
         if any(Cm[i, j] != 0 for j in range(n)):
             msg = f"'{lin.names[i]}' is massless and damped only through inertial coordinates; not supported"
             raise ModelError(msg)
-    integrators = [w for w, v in lin.rates if w in lin.inputs and any(
-        X[i, lin.inputs.index(w)] != 0 for X in (B0, B1, B2) for i in range(n))]
+    integrators = [
+        w
+        for w, v in lin.rates
+        if w in lin.inputs
+        and any(X[i, lin.inputs.index(w)] != 0 for X in (B0, B1, B2) for i in range(n))
+    ]
     # Build G(x, u): write the equations as E * d/dt [p, z, pdot, w] = F [p, z, pdot, w] + G u + H u'
     p, z, w_ = inertial, damped, static
 
@@ -178,8 +188,12 @@ def state_space(
         # w = Kww^-1 ( -K_w,nonstatic q_ns + B_w u + Bw_w wint )
         ns = p + z
         Ws = -Kww_inv * sub(K, w_, ns) * Sq.extract(ns, list(range(nx)))
-        Ws += Kww_inv * (sub(Bw, w_, list(range(Bw.shape[1]))) * sp.Matrix.hstack(*[
-            sp.eye(nx)[k, :].T for k in idx_w]).T if wcols else sp.zeros(len(w_), nx))
+        Ws += Kww_inv * (
+            sub(Bw, w_, list(range(Bw.shape[1])))
+            * sp.Matrix.hstack(*[sp.eye(nx)[k, :].T for k in idx_w]).T
+            if wcols
+            else sp.zeros(len(w_), nx)
+        )
         Wu = Kww_inv * sub(Bc0, w_, list(range(m)))
         for a, i in enumerate(w_):
             Sq[i, :] = Ws[a, :]
@@ -269,8 +283,20 @@ def state_space(
         Dy[r, :] = row_u + row_x * B1m
     labels = [f"{lin.names[i]}" for i in p] + [f"{lin.names[i]}" for i in z]
     labels += [f"{lin.names[i]}'" for i in p] + [f"{w.func.__name__}" for w in integrators]
-    states = [lin.q[i] for i in p] + [lin.q[i] for i in z] + [lin.q[i].diff(t) for i in p] + list(integrators)
+    states = (
+        [lin.q[i] for i in p]
+        + [lin.q[i] for i in z]
+        + [lin.q[i].diff(t) for i in p]
+        + list(integrators)
+    )
     return StateSpace(
-        _simplify_matrix(A), _simplify_matrix(Bt), _simplify_matrix(Cy), _simplify_matrix(Dy),
-        tuple(states), tuple(chosen), tuple(y.label for y in ys), lin.system_name, tuple(labels),
+        _simplify_matrix(A),
+        _simplify_matrix(Bt),
+        _simplify_matrix(Cy),
+        _simplify_matrix(Dy),
+        tuple(states),
+        tuple(chosen),
+        tuple(y.label for y in ys),
+        lin.system_name,
+        tuple(labels),
     )

@@ -223,8 +223,7 @@ def _law(value: object, name: str, variable: sp.Symbol) -> sp.Expr | None:
 def _integral(law: sp.Expr, variable: sp.Symbol, upper: sp.Expr) -> sp.Expr:
     xi = sp.Dummy("xi", real=True)
     integrand = law.xreplace({variable: xi})
-    result = sp.integrate(integrand, (xi, 0, upper))
-    return result  # an unevaluated Integral still differentiates correctly
+    return sp.integrate(integrand, (xi, 0, upper))
 
 
 @dataclass(frozen=True, slots=True)
@@ -516,7 +515,5 @@ def _init_one_sided(element: Cord | Contact, length_field: str) -> None:
         msg = f"element '{name}': damping must not be negative, got {c}"
         raise ModelError(msg)
     object.__setattr__(element, "c", c)
-    length = as_expr(
-        getattr(element, length_field), default="L", element=name, what=length_field
-    )
+    length = as_expr(getattr(element, length_field), default="L", element=name, what=length_field)
     object.__setattr__(element, length_field, length)

@@ -252,7 +252,7 @@ class System:
                 raise ModelError(msg)
         self._check_names(index, coords)
         self._check_dangling(coords)
-        if not any(isinstance(e, _INERTIAL + (Damper, Cord, Contact)) for e in self.elements):
+        if not any(isinstance(e, (*_INERTIAL, Damper, Cord, Contact)) for e in self.elements):
             msg = f"system '{self.name}' has no dynamics: no mass, inertia or damper"
             raise ModelError(msg)
         grav = [c.name for c in coords.values() if c.gravity != 0]
@@ -289,9 +289,7 @@ class System:
                     )
                     raise ModelError(msg)
                 kinds.setdefault(node, (dom, e.name))
-        return {
-            n: Coordinate(n, kinds.get(n, (Domain.TRANSLATIONAL, ""))[0]) for n in order
-        }
+        return {n: Coordinate(n, kinds.get(n, (Domain.TRANSLATIONAL, ""))[0]) for n in order}
 
     def _check_names(self, index: dict[str, Element], coords: dict[str, Coordinate]) -> None:
         signals = {e.name for e in self.elements if isinstance(e, _SOURCE)}
@@ -317,7 +315,11 @@ class System:
                     "damper or transformer is there): is the node name mistyped?"
                 )
                 raise ModelError(msg)
-            if len(els) == 1 and isinstance(els[0], _BRANCH) and GROUND not in _element_nodes(els[0]):
+            if (
+                len(els) == 1
+                and isinstance(els[0], _BRANCH)
+                and GROUND not in _element_nodes(els[0])
+            ):
                 msg = (
                     f"node '{node}' is held only by element '{els[0].name}' "
                     "(nothing else acts on it): is the node name mistyped?"

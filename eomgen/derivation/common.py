@@ -6,7 +6,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from eomgen.derive.eom import Step
+from eomgen.derivation.eom import Step
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
 from eomgen.model.system import Branch
@@ -103,7 +103,9 @@ def kinematics_steps(red: Reduction) -> tuple[Step, ...]:
             eqs.append(equation(lhs, 0))
         redundant = [c.element for c in red.constraints if c.redundant]
         note = (
-            " The constraint of " + ", ".join(redundant) + " is implied by the others (a consistent loop)."
+            " The constraint of "
+            + ", ".join(redundant)
+            + " is implied by the others (a consistent loop)."
             if redundant
             else ""
         )
@@ -202,14 +204,16 @@ class Assembly:
 
     def mass_matrix(self) -> sp.ImmutableSparseMatrix:
         """Return the accumulated :math:`M`."""
-        from eomgen.derive.eom import tidy_coefficient
+        from eomgen.derivation.eom import tidy_coefficient
 
         entries = {k: tidy_coefficient(sp.Add(*v)) for k, v in self.mass.items()}
-        return sp.ImmutableSparseMatrix(self.n, self.n, {k: v for k, v in entries.items() if v != 0})
+        return sp.ImmutableSparseMatrix(
+            self.n, self.n, {k: v for k, v in entries.items() if v != 0}
+        )
 
     def rows(self) -> list[sp.Expr]:
         """Return the forcing rows, collected on their variables."""
-        from eomgen.derive.eom import tidy_coefficient
+        from eomgen.derivation.eom import tidy_coefficient
 
         out = []
         for j in range(self.n):
@@ -249,7 +253,7 @@ def branch_law(b: Branch, tension: bool) -> tuple[sp.Expr | None, sp.Expr | None
 
 def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
     """Return forcing rows as the signed sum of several assemblies, collected per variable."""
-    from eomgen.derive.eom import tidy_coefficient
+    from eomgen.derivation.eom import tidy_coefficient
 
     n = parts[0][1].n
     out = []

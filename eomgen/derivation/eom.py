@@ -203,7 +203,7 @@ class EOM:
     @property
     def is_linear(self) -> bool:
         """Whether :math:`f` is affine in q, its rates, the inputs and their rates."""
-        from eomgen.derive.linearity import affine_parts
+        from eomgen.derivation.linearity import affine_parts
 
         return affine_parts(self) is not None
 
@@ -222,9 +222,7 @@ class EOM:
         )
 
     def _repr_latex_(self) -> str:
-        body = r" \\ ".join(
-            f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in self.equations
-        )
+        body = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in self.equations)
         return rf"$\begin{{aligned}} {body} \end{{aligned}}$"
 
 
@@ -247,8 +245,6 @@ class Derivation:
             for f in st.forces:
                 lines.append(f"   - {f.label}: ${latex(f.value)}$")
             if st.equations:
-                eqs = r" \\ ".join(
-                    f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in st.equations
-                )
+                eqs = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in st.equations)
                 lines.append(rf"   $$\begin{{aligned}} {eqs} \end{{aligned}}$$")
         return "\n".join(lines)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from eomgen.derive.eom import EOM, Derivation, Force, Step
-from eomgen.derive.lagrange import lagrange
-from eomgen.derive.newton import newton
+from eomgen.derivation.eom import EOM, Derivation, Force, Step
+from eomgen.derivation.lagrange import lagrange
+from eomgen.derivation.newton import newton
 from eomgen.kinematics import Reduction
 from eomgen.model import System
 

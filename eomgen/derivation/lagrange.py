@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from eomgen.derive.common import (
+from eomgen.derivation.common import (
     Assembly,
     combine,
     display_position,
@@ -26,7 +26,7 @@ from eomgen.derive.common import (
     stamp_inertia,
     stamp_sources,
 )
-from eomgen.derive.eom import EOM, Derivation, Step
+from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
 from eomgen.notation import ddt, equation, partial, t
@@ -67,7 +67,7 @@ def lagrange(model: System | Reduction) -> Derivation:
     red = model if isinstance(model, Reduction) else reduce(model)
     system = red.system
     n = red.dof
-    kinetic, potential, dissipative, generalized = (Assembly(red) for _ in range(4))
+    kinetic, potential, _dissipative, generalized = (Assembly(red) for _ in range(4))
     stamp_inertia(red, kinetic, _mass_coefficient)
     # V = springs + gravity (V_g = -m g gamma x, so dV/dq = -m g gamma dx/dq)
     gravity = Assembly(red)
@@ -92,7 +92,12 @@ def lagrange(model: System | Reduction) -> Derivation:
     if n <= MAX_SHOWN:
         steps += _equation_steps(red, eom, kinetic, gravity, potential, generalized)
     steps.append(
-        Step("Equations of motion", "In terms of " + ", ".join(red.names) + ":", eom.equations, kind="result")
+        Step(
+            "Equations of motion",
+            "In terms of " + ", ".join(red.names) + ":",
+            eom.equations,
+            kind="result",
+        )
     )
     return Derivation("Lagrange", system.name, tuple(steps), eom)
 
@@ -134,7 +139,9 @@ def _equation_steps(
         Qsym = sp.Symbol(f"Q_{name}")
         lhs = ddt(partial(Tsym, qdj)) - partial(Tsym, qj) + partial(Vsym, qj) + partial(Dsym, qdj)
         eqs = (
-            equation(partial(Tsym, qdj), p_j + (sp.Integer(0) if driven == 0 else sp.Symbol("p_u"))),
+            equation(
+                partial(Tsym, qdj), p_j + (sp.Integer(0) if driven == 0 else sp.Symbol("p_u"))
+            ),
             equation(ddt(partial(Tsym, qdj)), inertia_j + driven),
             equation(partial(Tsym, qj), 0),
             equation(partial(Vsym, qj), dV),
@@ -143,10 +150,7 @@ def _equation_steps(
             equation(lhs, Qsym),
             equation(inertia_j + driven + dV + dD, Q),
         )
-        if driven == 0:
-            eqs = (equation(partial(Tsym, qdj), p_j), *eqs[1:])
-        else:
-            eqs = eqs[1:]
+        eqs = (equation(partial(Tsym, qdj), p_j), *eqs[1:]) if driven == 0 else eqs[1:]
         steps.append(
             Step(
                 f"Lagrange's equation for {name}",
@@ -187,8 +191,18 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
     steps = []
     for sym, terms, title, text in (
         (Tsym, T, "Kinetic energy", "The kinetic energy of every mass and rotor:"),
-        (Vsym, V, "Potential energy", "The elastic energy of the springs and the gravitational energy:"),
-        (Dsym, D, "Rayleigh dissipation function", "Half the damping coefficient times the squared relative velocity, per damper:"),
+        (
+            Vsym,
+            V,
+            "Potential energy",
+            "The elastic energy of the springs and the gravitational energy:",
+        ),
+        (
+            Dsym,
+            D,
+            "Rayleigh dissipation function",
+            "Half the damping coefficient times the squared relative velocity, per damper:",
+        ),
     ):
         if not terms:
             steps.append(Step(title, "There is none.", (equation(sym, 0),), kind="energy"))

@@ -11,11 +11,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from eomgen.notation import t
 
 if TYPE_CHECKING:
-    from eomgen.derive.eom import EOM
+    from eomgen.derivation.eom import EOM
 
 __all__ = ["AffineParts", "affine_parts", "variables"]
 
@@ -48,21 +49,25 @@ def variables(eom: EOM) -> dict[sp.Expr, tuple[str, int]]:
 def affine_parts(eom: EOM) -> AffineParts | None:
     """Return the affine coefficients of the forcing, or ``None`` if it is nonlinear."""
     table = variables(eom)
-    acc = {qj.diff(t, 2) for qj in eom.q}
+    funcs = set(eom.q) | set(eom.inputs)
     parts: dict[str, dict] = {"C": {}, "K": {}, "B0": {}, "B1": {}, "B2": {}}  # type: ignore[type-arg]
     f0: dict[int, sp.Expr] = {}
-    keys = set(table)
     for i, row in enumerate(eom.forcing):
-        for term in sp.Add.make_args(sp.expand(row)):
+        for term in sp.Add.make_args(row):
             if term == 0:
                 continue
             factors = sp.Mul.make_args(term)
-            hits = [f for f in factors if f in keys]
-            rest = [f for f in factors if f not in keys]
-            if len(hits) > 1 or any(f.has(*keys) or f in acc for f in rest):
-                # A product of variables, a power, a function of a variable: nonlinear.
-                if any(r.has(*keys) for r in rest) or len(hits) > 1:
-                    return None
+            hits = [f for f in factors if f in table]
+            rest = [f for f in factors if f not in table]
+            if len(hits) > 1 or any(f.atoms(AppliedUndef) & funcs for f in rest):
+                if any(f.is_Add for f in rest) and len(hits) <= 1:
+                    # a product not yet expanded: expand this term only and retry
+                    sub = affine_terms(sp.expand(term), table, funcs)
+                    if sub is None:
+                        return None
+                    _merge(parts, f0, i, sub)
+                    continue
+                return None  # a product of variables, a power, a function of a variable
             coeff = sp.Mul(*rest)
             if not hits:
                 f0[i] = f0.get(i, 0) + coeff
@@ -72,3 +77,25 @@ def affine_parts(eom: EOM) -> AffineParts | None:
             d = parts[name]
             d[(i, col)] = d.get((i, col), 0) + sign * coeff
     return AffineParts(parts["C"], parts["K"], parts["B0"], parts["B1"], parts["B2"], f0)
+
+
+def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int, sp.Expr]] | None:  # type: ignore[type-arg]
+    """Return ``(matrix, column, coefficient)`` for each term of an expanded expression."""
+    out = []
+    for term in sp.Add.make_args(expr):
+        factors = sp.Mul.make_args(term)
+        hits = [f for f in factors if f in table]
+        rest = [f for f in factors if f not in table]
+        if len(hits) > 1 or any(f.atoms(AppliedUndef) & funcs for f in rest):
+            return None
+        out.append((*table[hits[0]], sp.Mul(*rest)) if hits else ("f0", 0, sp.Mul(*rest)))
+    return out
+
+
+def _merge(parts: dict, f0: dict, i: int, terms: list[tuple[str, int, sp.Expr]]) -> None:  # type: ignore[type-arg]
+    for name, col, coeff in terms:
+        if name == "f0":
+            f0[i] = f0.get(i, 0) + coeff
+            continue
+        sign = -1 if name in ("C", "K") else 1
+        parts[name][(i, col)] = parts[name].get((i, col), 0) + sign * coeff

@@ -16,19 +16,19 @@ import random
 import numpy as np
 import sympy as sp
 
-from eomgen.derive.common import (
+from eomgen.derivation.common import (
     Assembly,
     branch_label,
     combine,
+    display_position,
+    extension,
+    kinematics_steps,
     stamp_branch,
     stamp_gravity,
     stamp_inertia,
     stamp_sources,
-    display_position,
-    extension,
-    kinematics_steps,
 )
-from eomgen.derive.eom import EOM, Derivation, Force, Step, tidy, time_variables
+from eomgen.derivation.eom import EOM, Derivation, Force, Step, tidy, time_variables
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import GROUND, System
 from eomgen.notation import equation, t
@@ -71,7 +71,11 @@ def _constraint_forces(red: Reduction) -> dict[str, list[Force]]:
     out: dict[str, list[Force]] = {n: [] for n in red.nodes}
     for c in red.constraints:
         for n, a in c.terms:
-            out[n].append(Force(f"{c.force_name} {c.multiplier} ({c.element})", a * c.multiplier, internal=True))
+            out[n].append(
+                Force(
+                    f"{c.force_name} {c.multiplier} ({c.element})", a * c.multiplier, internal=True
+                )
+            )
     return out
 
 
@@ -137,7 +141,9 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     if len(chosen) < len(lam):
         return ()
     A = sp.Matrix([coeff[n] for n in chosen])
-    b = sp.Matrix([-(body_eqs[n] - sum(a * lk for a, lk in zip(coeff[n], lam, strict=True))) for n in chosen])
+    b = sp.Matrix(
+        [-(body_eqs[n] - sum(a * lk for a, lk in zip(coeff[n], lam, strict=True))) for n in chosen]
+    )
     sol = A.LUsolve(b)
     variables = time_variables(red.q, red.inputs)
     values = {lk: tidy(v, variables) for lk, v in zip(lam, sol, strict=True)}
@@ -221,7 +227,9 @@ def newton(model: System | Reduction) -> Derivation:
                 continue
             acc = red.rate_subs(sp.diff(red.position[i], t, 2))
             total = sp.Add(*(f.value for f in forces[node]))
-            lam = sp.Add(*(a * c.multiplier for c in red.constraints for nn, a in c.terms if nn == node))
+            lam = sp.Add(
+                *(a * c.multiplier for c in red.constraints for nn, a in c.terms if nn == node)
+            )
             body_eqs[node] = inertia[node] * acc - total - lam
     eom = EOM(
         names=red.names,
