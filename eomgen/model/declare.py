@@ -46,7 +46,9 @@ import keyword
 import os
 import re
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any, NoReturn
 
 import sympy as sp
@@ -79,6 +81,7 @@ __all__ = ["dump", "load", "loads"]
 # the variables of element laws and the parser's functions.
 _RESERVED = frozenset({"t", "s", "pi", GROUND, DELTA.name, RATE.name, OMEGA.name})
 _RESERVED |= frozenset(FUNCTIONS)
+_NO_LAW: Mapping[str, sp.Symbol] = MappingProxyType({})
 _HAS_NUMBER = re.compile(r"\s*[+-]?\s*\.?\d")
 _TYPES = {str: "a string", int: "an integer", float: "a float", bool: "a boolean"}
 _TYPES |= {list: "an array", dict: "a table"}
@@ -148,27 +151,24 @@ class _Reader:
         return tuple(value)
 
     def expression(
-        self, value: object, where: str, key: str, roles: tuple[str, ...] = ()
+        self, value: object, where: str, key: str, roles: tuple = (), law: Mapping = _NO_LAW
     ) -> sp.Expr:
-        """Parse an expression; note the parameters whose role it reveals."""
-        return self.parse(value, where, key, roles, self.symbols)
+        """Parse an expression; note the parameters whose role it reveals.
 
-    def parse(
-        self, value: object, where: str, key: str, roles: tuple, symbols: dict
-    ) -> sp.Expr:
+        ``law`` adds the law variable of the element (``{"delta": DELTA}``).
+        """
         if isinstance(value, bool) or not isinstance(value, str | int | float):
-            self.fail(
-                where, f"{key!r} must be an expression or a number, got {_show(value)}"
-            )
+            problem = f"{key!r} must be an expression or a number, got {_show(value)}"
+            self.fail(where, problem)
+        symbols = {**self.symbols, **law} if law else self.symbols
+        context = f"{self.path}: {where}, key {key!r}"
         try:
-            expr = parse_expression(
-                value, symbols, context=f"{self.path}: {where}, key {key!r}"
-            )
+            expr = parse_expression(value, symbols, context=context)
         except ExpressionError as err:
-            hint = " (declare every name in [parameters])" * (
-                "unknown name" in str(err)
-            )
-            raise DeclarationError(" ".join(str(err).split()) + hint) from None
+            message = " ".join(str(err).split())
+            if "unknown name" in message:
+                message += " (declare every name in [parameters])"
+            raise DeclarationError(message) from None
         for name, allowed in lone_parameters(expr, roles, self.symbols):
             self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
         return expr
@@ -177,7 +177,7 @@ class _Reader:
     def system(self, data: dict[str, Any]) -> System:
         for key in data:
             if key not in TOP_LEVEL_KEYS:
-                hint = " (it belongs in the [system] table)" * (key in SYSTEM_KEYS)
+                hint = " (it belongs in the [system] table)" if key in SYSTEM_KEYS else ""
                 tables = "[system], [parameters], [coordinates], [[elements]]"
                 self.fail(f"top-level key {key!r}", f"unknown{hint}; allowed: {tables}")
         if "system" not in data:
@@ -185,32 +185,21 @@ class _Reader:
         head = self.table(data["system"], "[system]", SYSTEM_KEYS)
         if "name" not in head:
             self.fail("[system]", "missing required key 'name'")
-        info = {
-            k: self.text(v, "[system]", k)
-            for k, v in head.items()
-            if k in SYSTEM_KEYS[:3]
-        }
+        info = {k: self.text(v, "[system]", k) for k, v in head.items() if k in SYSTEM_KEYS[:3]}
         self.read_parameters(self.table(data.get("parameters", {}), "[parameters]"))
         coordinates = self.read_coordinates(
             self.table(data.get("coordinates", {}), "[coordinates]")
         )
         gravity = None
         if "gravity" in head:
-            gravity = self.expression(
-                head["gravity"], "[system]", "gravity", ("acceleration",)
-            )
+            gravity = self.expression(head["gravity"], "[system]", "gravity", ("acceleration",))
         raw = data.get("elements")
         if raw is None:
             self.fail("[[elements]]", "the system has no elements")
         if not isinstance(raw, list) or not raw:
-            self.fail(
-                "[[elements]]", f"expected an array of element tables, got {_show(raw)}"
-            )
+            self.fail("[[elements]]", f"expected an array of element tables, got {_show(raw)}")
         elements = tuple(self.element(i, entry) for i, entry in enumerate(raw))
-        lists = {
-            k: self.names(head.get(k, []), "[system]", k)
-            for k in ("independent", "outputs")
-        }
+        lists = {k: self.names(head.get(k, []), "[system]", k) for k in ("independent", "outputs")}
         parameters = tuple(self.parameter(n, d) for n, d in self.declared.items())
         try:
             system = System(
@@ -221,7 +210,8 @@ class _Reader:
                 parameters=parameters,
                 source=info.get("source", ""),
                 description=info.get("description", ""),
-                **lists,
+                independent=lists["independent"],
+                outputs=lists["outputs"],
             )
         except ModelError as err:
             raise self.wrap(err) from None
@@ -233,13 +223,9 @@ class _Reader:
         for name, entry in table.items():
             where = f"parameter {name!r}"
             if not name.isidentifier() or keyword.iskeyword(name) or "__" in name:
-                self.fail(
-                    where, "a parameter name must be an identifier (letters, digits, _)"
-                )
+                self.fail(where, "a parameter name must be an identifier (letters, digits, _)")
             if name in _RESERVED:
-                self.fail(
-                    where, f"the name is reserved ({', '.join(sorted(_RESERVED))})"
-                )
+                self.fail(where, f"the name is reserved ({', '.join(sorted(_RESERVED))})")
             entry = self.table(
                 entry if isinstance(entry, dict) else {"value": entry},
                 where,
@@ -251,9 +237,7 @@ class _Reader:
             )
             if role is not None and role not in ROLES:
                 self.fail(where, f"unknown role {role!r} (roles: {', '.join(ROLES)})")
-            self.declared[name] = _Declared(
-                entry.get("value"), unit, role, description or ""
-            )
+            self.declared[name] = _Declared(entry.get("value"), unit, role, description or "")
             self.symbols[name] = parameter(name)
 
     def read_coordinates(self, table: dict[str, Any]) -> tuple[Coordinate, ...]:
@@ -290,20 +274,12 @@ class _Reader:
         kwargs: dict[str, Any] = {}
         for field in spec.fields:
             if field.key in entry:
-                law = (
-                    {spec.law_variable.name: spec.law_variable}
-                    if spec.law_variable
-                    else {}
-                )
-                kwargs[field.attribute] = self.field(
-                    field, entry[field.key], where, law
-                )
+                law = {spec.law_variable.name: spec.law_variable} if spec.law_variable else {}
+                kwargs[field.attribute] = self.field(field, entry[field.key], where, law)
             elif field.required:
-                self.fail(
-                    where, f"missing required key {field.key!r} for a {spec.kind}"
-                )
+                self.fail(where, f"missing required key {field.key!r} for a {spec.kind}")
             elif field.default is NAME_DEFAULT and "law" not in entry:
-                self.implicit_parameter(name, field, where)
+                self.implicit_parameter(entry["name"], field, where)
         try:
             return spec.cls(**kwargs)
         except ModelError as err:
@@ -317,11 +293,9 @@ class _Reader:
                 "after the element, which is not declared in [parameters]"
             )
             self.fail(where, problem)
-        self.uses.setdefault(name, []).append(
-            (field.roles, f"{where}, key {field.key!r}")
-        )
+        self.uses.setdefault(name, []).append((field.roles, f"{where}, key {field.key!r}"))
 
-    def field(self, field: FieldSpec, value: object, where: str, law: dict) -> object:
+    def field(self, field: FieldSpec, value: object, where: str, law: Mapping) -> object:
         key = field.key
         match field.what:
             case "name" | "node":
@@ -331,7 +305,7 @@ class _Reader:
             case "expr":
                 return self.expression(value, where, key, field.roles)
             case "law":
-                return self.parse(value, where, key, (), {**self.symbols, **law})
+                return self.expression(value, where, key, law=law)
             case "sign":
                 if isinstance(value, bool) or value not in (1, -1):
                     self.fail(where, f"{key!r} must be 1 or -1, got {_show(value)}")
@@ -362,8 +336,7 @@ class _Reader:
         if allowed and p.role not in allowed:
             self.fail(
                 where,
-                f"role {p.role!r} does not fit its use as {_noun(allowed[0])} "
-                f"({first})",
+                f"role {p.role!r} does not fit its use as {_noun(allowed[0])} ({first})",
             )
         return p.role
 
@@ -371,17 +344,12 @@ class _Reader:
         role = self.role(name, p)
         where = f"parameter {name!r}"
         if p.value is None:
-            unit = (
-                ROLES[role]
-                if p.unit is None
-                else self.to_si(f"1 {p.unit}", role, name).unit
-            )
+            unit = ROLES[role] if p.unit is None else self.to_si(f"1 {p.unit}", role, name).unit
             return Parameter(name, p.description, unit)
         if isinstance(p.value, bool) or not isinstance(p.value, str | int | float):
             self.fail(
                 where,
-                "'value' must be a number or a string such as '5e4 N/m', "
-                f"got {_show(p.value)}",
+                f"'value' must be a number or a string such as '5e4 N/m', got {_show(p.value)}",
             )
         text = p.value if isinstance(p.value, str) else repr(p.value)
         if not _HAS_NUMBER.match(text):
@@ -396,8 +364,7 @@ class _Reader:
         if si.value < 0:
             self.fail(
                 where,
-                f"parameters are positive symbols, got {text!r}; "
-                "put the sign in the expression",
+                f"parameters are positive symbols, got {text!r}; put the sign in the expression",
             )
         return Parameter(name, p.description, si.unit, si.value, text)
 
@@ -410,11 +377,7 @@ class _Reader:
     def check_names(self, system: System) -> None:
         """Refuse parameters named like a coordinate or input, and unknown outputs."""
         taken = {c.name: "a coordinate" for c in system.coordinates}
-        taken |= {
-            c.velocity: "a coordinate's velocity"
-            for c in system.coordinates
-            if c.velocity
-        }
+        taken |= {c.velocity: "a coordinate's velocity" for c in system.coordinates if c.velocity}
         inputs = {s.name for s in system.sources}
         for name in self.declared:
             if name in taken or name in inputs:

@@ -221,9 +221,17 @@ def _law(value: object, name: str, variable: sp.Symbol) -> sp.Expr | None:
 
 
 def _integral(law: sp.Expr, variable: sp.Symbol, upper: sp.Expr) -> sp.Expr:
+    r"""Return :math:`\int_0^{u} law(\xi)\,d\xi`: evaluated for a polynomial law, else unevaluated.
+
+    An unevaluated integral still differentiates to the law exactly (fundamental
+    theorem), which is all Lagrange's equation needs; integrating ``v*Abs(v)``
+    would give a ``Piecewise`` that hides the equality with the force law.
+    """
     xi = sp.Dummy("xi", real=True)
     integrand = law.xreplace({variable: xi})
-    return sp.integrate(integrand, (xi, 0, upper))
+    if integrand.is_polynomial(xi):
+        return sp.integrate(integrand, (xi, 0, upper))
+    return sp.Integral(integrand, (xi, 0, upper))
 
 
 @dataclass(frozen=True, slots=True)

@@ -43,7 +43,7 @@ from eomgen.model.elements import (
     TorsionalSpring,
 )
 from eomgen.model.sources import Force, Motion, Torque
-from eomgen.model.system import Parameter, System
+from eomgen.model.system import Element, Parameter, System
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley
 from eomgen.model.units import ROLES
 from eomgen.notation import parameter
@@ -163,8 +163,8 @@ def _at(coefficient: str, role: str) -> tuple[FieldSpec, ...]:
 
 
 def _branch(coefficient: str, role: str, length: str = "") -> tuple[FieldSpec, ...]:
-    fields = (_NAME, _BETWEEN, _expr(coefficient, role, default=NAME_DEFAULT))
-    fields += (FieldSpec("law", "law"),)
+    fields: tuple[FieldSpec, ...] = (_NAME, _BETWEEN)
+    fields += (_expr(coefficient, role, default=NAME_DEFAULT), FieldSpec("law", "law"))
     return fields + ((_expr("free_length", length, default=_ZERO),) if length else ())
 
 
@@ -442,9 +442,7 @@ def _parameter_entry(p: Parameter, used_role: str | None) -> dict[str, object]:
     elif p.unit and (used_role is None or ROLES[used_role] != p.unit):
         entry["unit"] = p.unit
     implied = ROLES[used_role] if used_role else None  # the unit its use implies
-    known = p.unit or (
-        implied and p.value is not None
-    )  # "" with a value: a pure number
+    known = p.unit or (implied and p.value is not None)  # "" with a value: a pure number
     if p.unit != implied and known:  # say the role the unit belongs to
         role = next((r for r, u in ROLES.items() if u == p.unit and r != "any"), None)
         if role is not None:
@@ -454,7 +452,7 @@ def _parameter_entry(p: Parameter, used_role: str | None) -> dict[str, object]:
     return entry
 
 
-def _element_entry(e: object) -> dict[str, object]:
+def _element_entry(e: Element) -> dict[str, object]:
     spec = KINDS[kind_of(e)]
     entry: dict[str, object] = {"kind": spec.kind}
     for field in spec.fields:
@@ -485,16 +483,10 @@ def write(system: System) -> str:
     'between = ["x", "ground"]'
     """
     head: dict[str, object] = {"name": system.name}
-    head |= {
-        k: getattr(system, k) for k in ("source", "description") if getattr(system, k)
-    }
+    head |= {k: getattr(system, k) for k in ("source", "description") if getattr(system, k)}
     if system.gravity is not None:
         head["gravity"] = _expression(system.gravity)
-    head |= {
-        k: list(getattr(system, k))
-        for k in ("independent", "outputs")
-        if getattr(system, k)
-    }
+    head |= {k: list(getattr(system, k)) for k in ("independent", "outputs") if getattr(system, k)}
     lines = ["[system]", *(toml_line(k, v) for k, v in head.items())]
 
     declared = {p.name: p for p in system.parameters}
@@ -504,9 +496,7 @@ def write(system: System) -> str:
     if declared:
         lines += ["", "[parameters]"]
         for name, p in declared.items():
-            lines.append(
-                f"{toml_key(name)} = {toml_value(_parameter_entry(p, roles.get(name)))}"
-            )
+            lines.append(f"{toml_key(name)} = {toml_value(_parameter_entry(p, roles.get(name)))}")
 
     lines += ["", "[coordinates]"]
     for c in system.coordinates:
