@@ -20,7 +20,8 @@ import pytest
 import sympy as sp
 
 from eomgen.derivation import derive, lagrange, newton
-from eomgen.errors import DeclarationError
+from eomgen.errors import DeclarationError, KinematicsError
+from eomgen.kinematics import reduce
 from eomgen.model import (
     DELTA,
     GROUND,
@@ -499,7 +500,6 @@ BAD = {
         "element 'k'",
         "stiffness must be positive",
     ),
-    "inconsistent gear loop": (gears(), "element 'g3'", "ratios disagree"),
     "__import__": (
         one_mass(PARAMS, mass="m = \"__import__('os').system('x')\""),
         "element 'm', key 'm'",
@@ -660,6 +660,14 @@ def test_bad_file_is_refused_with_a_one_line_message(case: str) -> None:
     assert "\n" not in message
     assert where in message
     assert problem in message
+
+
+def test_inconsistent_gear_loop_is_found_when_deriving() -> None:
+    # The kinematics layer owns the loop check (one mechanism, not two): the file
+    # loads, and reducing it names the transformer that closes the bad loop.
+    system = loads(gears(), path="loop.toml")
+    with pytest.raises(KinematicsError, match=r"'g3'.*ratios disagree"):
+        reduce(system)
 
 
 def test_consistent_gear_loop_is_accepted() -> None:

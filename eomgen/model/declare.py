@@ -216,7 +216,6 @@ class _Reader:
         except ModelError as err:
             raise self.wrap(err) from None
         self.check_names(system)
-        _check_loops(system, self)
         return system
 
     def read_parameters(self, table: dict[str, Any]) -> None:
@@ -396,48 +395,6 @@ class _Reader:
                     f"an element (known: {', '.join(known)})"
                 )
                 self.fail("[system]", problem)
-
-
-def _check_loops(system: System, reader: _Reader) -> None:
-    """Refuse a loop of two-node transformers whose ratios do not multiply to one.
-
-    The kinematics layer checks every constraint when deriving (raising
-    KinematicsError); this is the part of that check that the model layer can
-    do on its own, so that a file with an inconsistent gear train fails on load.
-    The relations are joined in declaration order; the one that closes a bad
-    loop is named.
-    """
-    senses = {c.name: c.sense for c in system.coordinates if c.sense is not None}
-    parent: dict[str, tuple[str, sp.Expr]] = {}  # x_node = ratio * x_parent
-
-    def find(node: str) -> tuple[str, sp.Expr]:
-        factor = sp.Integer(1)
-        while node in parent:
-            node, ratio = parent[node]
-            factor *= ratio
-        return node, factor
-
-    held, bad = [], []  # nodes tied to the ground; (transformer, node) of bad loops
-    for tr in system.transformers:
-        terms = tr.terms(senses)
-        if len(terms) == 1:
-            held.append(terms[0][0])
-        if len(terms) != 2:
-            continue  # tied to the ground, or a pulley: left to the kinematics
-        (a, ca), (b, cb) = terms
-        (ra, fa), (rb, fb) = find(a), find(b)
-        if ra != rb:
-            parent[rb] = (ra, -ca * fa / (cb * fb))
-        elif sp.cancel(ca * fa + cb * fb) != 0:
-            bad.append((tr.name, a))
-    grounded = {find(n)[0] for n in held}
-    for name, node in bad:
-        if find(node)[0] not in grounded:
-            problem = (
-                "closes a loop of transformers whose ratios disagree (going round it "
-                "does not give back the same motion), so the mechanism would lock"
-            )
-            reader.fail(f"element {name!r}", problem)
 
 
 def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
