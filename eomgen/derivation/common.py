@@ -241,8 +241,9 @@ def branch_law(b: Branch, tension: bool) -> tuple[sp.Expr | None, sp.Expr | None
     one = sp.Integer(1)
     zero = sp.Integer(0)
     if tension:
-        t0 = b.tension(zero, zero)
-        return b.tension(one, zero) - t0, b.tension(zero, one) - t0, t0
+        t0 = sp.expand(b.tension(zero, zero))
+        # expanded like the Lagrange branch below: k (1 - L) + k L must read k
+        return sp.expand(b.tension(one, zero) - t0), sp.expand(b.tension(zero, one) - t0), t0
     V = b.potential_energy
     D = b.dissipation
     k = sp.expand(V(one) + V(-one) - 2 * V(zero))

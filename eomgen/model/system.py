@@ -62,6 +62,16 @@ _TRANSFORMER = (Gear, Drum, Lever, Pulley, Cable)
 _SOURCE = (Force, Motion)
 
 
+# "clockwise" must not silently mean ccw: spelled-out senses are read too
+_SENSES = {
+    "cw": Sense.CW,
+    "clockwise": Sense.CW,
+    "ccw": Sense.CCW,
+    "counterclockwise": Sense.CCW,
+    "anticlockwise": Sense.CCW,
+}
+
+
 @dataclass(frozen=True, slots=True)
 class Coordinate:
     r"""A generalized node: a displacement or a rotation with a declared positive direction.
@@ -114,11 +124,9 @@ class Coordinate:
 
     @property
     def sense(self) -> Sense | None:
-        """The sense of positive rotation, when declared as cw/ccw."""
-        try:
-            return Sense(self.positive.lower())
-        except ValueError:
-            return None
+        """The sense of positive rotation, when declared as cw/ccw (or spelled out)."""
+        word = "".join(ch for ch in self.positive.lower() if ch.isalpha())
+        return _SENSES.get(word)
 
 
 @dataclass(frozen=True, slots=True)

@@ -80,7 +80,7 @@ def kane_reference(frame, q_ind, q_dep, config, bodies, loads):
     Frs = sp.Matrix(Frs).subs(dep_a).subs(dep_u)
     Fr = sp.Matrix(Fr).subs(dep_u)
     M = -Frs.jacobian(acc)
-    f = Fr + Frs.subs({a: 0 for a in acc})
+    f = Fr + Frs.subs(dict.fromkeys(acc, 0))
     back = {u[qi]: qi.diff(t) for qi in q_all}
     back_acc = {u[qi].diff(t): qi.diff(t, 2) for qi in q_all}
     M = M.subs(dep_q).subs(back_acc).subs(back)
@@ -303,3 +303,19 @@ def test_translational_413_massless_node(trans_413, method):
     Mref, fref = lagrange_reference(L, [x, y], forces, N)
     assert Mref == sp.Matrix([[M, 0], [0, 0]])  # y has no inertia: a zero row
     assert_same(eg.derive(trans_413, method=method).eom, Mref, fref)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_rotational_413_velocity_source(rot_413, method):
+    J, C1, C2 = P("J C1 C2")
+    theta, Omega = me.dynamicsymbols("theta Omega")
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    rotor_frame = N.orientnew("rotor", "Axis", [theta, N.z])
+    rotor = me.RigidBody("rotor", O, rotor_frame, 0, (me.inertia(rotor_frame, 0, 0, J), O))
+    # Rayleigh D = C1 (theta' - Omega)^2/2 + C2 theta'^2/2 as a torque on the rotor
+    D = C1 * (theta.diff(t) - Omega) ** 2 / 2 + C2 * theta.diff(t) ** 2 / 2
+    L = me.Lagrangian(N, rotor)
+    Mref, fref = lagrange_reference(L, [theta], [(rotor_frame, -sp.diff(D, theta.diff(t)) * N.z)], N)
+    assert_same(eg.derive(rot_413, method=method).eom, Mref, fref)

@@ -332,7 +332,7 @@ def derive_both(net: Net):
 
 
 def check_network(net: Net) -> None:
-    system, newton, lagrange = derive_both(net)
+    _, newton, lagrange = derive_both(net)
     assert newton.q == lagrange.q
     assert len(newton.q) == len(net.nodes) - len(net.transformers)
     # Newton and Lagrange agree

@@ -183,7 +183,7 @@ def test_hoist_44a_kinematics(hoist_44, hoist_44_theta):
 
 @pytest.mark.parametrize("method", METHODS)
 def test_hoist_44_in_theta_is_the_same_motion(hoist_44_theta, method):
-    (r, R, r1, r2, M, J, g, beta), (_, tau), meff, _ = _hoist_hand()
+    (r, R, r1, r2, M, _J, g, beta), (_, tau), meff, _ = _hoist_hand()
     theta = fn("theta")
     n = (r1 + r2) * r / (2 * R)  # X = n theta
     eom = eg.derive(hoist_44_theta, method=method).eom
@@ -219,7 +219,7 @@ def test_hoist_44c_torque_from_the_derived_equation(hoist_44, method):
 def test_hoist_44d_without_the_gear_needs_more_torque():
     # 4.4(d): the motor drives the drums directly (theta = phi), so
     # tau_d = (r1 + r2)/2 * 372.4 N = 93.1 N m, R/r = 8 times the geared torque.
-    r, r1, r2, M, J, g, beta = P("r r1 r2 M J g beta")
+    r1, r2, M, J, g, beta = P("r1 r2 M J g beta")
     direct = eg.System(
         "4.4d",
         elements=(
@@ -415,12 +415,14 @@ def test_gear_train_reversed_sense_flips_the_torque(gear_train):
 
 def test_free_length_and_driven_pulley():
     # spring from ground with free length L: m x'' = -k (x - L)
-    m, k, L = P("m k L")
+    k, L = P("k L")
     x = fn("x")
     sys1 = eg.System("L", (eg.Mass("m", at="x"), eg.Spring("k", between=(G, "x"), free_length=L)))
     for method in METHODS:
         eom = eg.derive(sys1, method=method).eom
         assert same_matrix(eom.forcing, [-k * (x - L)])
+    # and both methods print it alike (Newton once showed (-L k - k (1 - L)) x)
+    assert eg.derive(sys1, method=eg.newton).eom.forcing == eg.derive(sys1).eom.forcing
     # pulley centre c = (w + xa)/2 with w prescribed, gravity down on Mc:
     # T = ma xa'^2/2 + Mc (w' + xa')^2/8, V = k xa^2/2 - Mc g (w + xa)/2
     # => (ma + Mc/4) xa'' = Mc g/2 - Mc w''/4 - k xa

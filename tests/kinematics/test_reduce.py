@@ -315,6 +315,13 @@ def test_motion_through_a_lever():
     assert zero(red.position_of("xb") + l2 / l1 * fn("w"))
     assert zero(red.driven_of("xb") + l2 / l1 * fn("w"))
     assert red.jacobian_of("xb") == ()
+    # m x'' = -k (x - xb) = -k x - k (l2/l1) w
+    k, m = P("k m")
+    x = fn("x")
+    for method in (eg.newton, eg.lagrange):
+        eom = eg.derive(system, method=method).eom
+        assert zero(eom.mass_matrix[0, 0] - m)
+        assert zero(eom.forcing[0] - (-k * x - k * l2 / l1 * fn("w")))
 
 
 def test_two_motions_on_one_node():
@@ -323,7 +330,7 @@ def test_two_motions_on_one_node():
         (eg.Mass("m", at="x"), eg.Spring("k", between=("top", "x")),
          eg.Motion("w", at="top"), eg.Motion("v", at="top")),
     )
-    with pytest.raises(eg.KinematicsError, match="'w'.*'v'"):
+    with pytest.raises(eg.KinematicsError, match=r"'w'.*'v'"):
         eg.reduce(system)
 
 
@@ -364,3 +371,22 @@ def test_cable_anchored_to_the_ground():
     red = eg.reduce(system)
     assert red.names == ("x",)
     assert red.position_of("y") == 0
+
+
+@pytest.mark.parametrize(
+    ("positive", "sign"),
+    [("cw", 1), ("clockwise", 1), ("Clockwise", 1), ("ccw", -1), ("counter-clockwise", -1),
+     ("anticlockwise", -1), ("", -1)],
+)
+def test_spelled_out_senses_are_read(positive, sign):
+    # a spelled-out "clockwise" used to be ignored silently (taken as ccw)
+    system = eg.System(
+        "pair",
+        (*rotors("a", "b"), eg.Gear("g", between=("a", "b"), r_a=1, r_b=2)),
+        coordinates=(
+            eg.Coordinate("a", kind="rotational", positive="ccw"),
+            eg.Coordinate("b", kind="rotational", positive=positive),
+        ),
+        independent=("a",),
+    )
+    assert eg.reduce(system).position_of("b") == sign * fn("a") / 2
