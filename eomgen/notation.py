@@ -38,6 +38,7 @@ __all__ = [
     "s",
     "t",
     "text",
+    "virtual",
 ]
 
 Expr = sp.Expr
@@ -133,6 +134,32 @@ class TimeDerivative(sp.Expr):
 
     def _sympystr(self, printer: Any) -> str:
         return f"d/dt({printer._print(self.args[0])})"
+
+
+class Virtual(sp.Expr):
+    r"""A virtual displacement label :math:`\delta x` for a virtual-work step."""
+
+    is_commutative = True
+
+    def __new__(cls, of: sp.Basic) -> Virtual:
+        return sp.Expr.__new__(cls, of)
+
+    def _latex(self, printer: Any) -> str:
+        return rf"\delta {printer._print(self.args[0])}"
+
+    def _sympystr(self, printer: Any) -> str:
+        return f"delta {printer._print(self.args[0])}"
+
+
+def virtual(of: sp.Basic) -> Virtual:
+    r"""Return the label :math:`\delta\,\mathrm{of}` (a virtual displacement).
+
+    Examples
+    --------
+    >>> latex(virtual(coordinate("x")))
+    '\\delta x'
+    """
+    return Virtual(of)
 
 
 def partial(of: sp.Basic, wrt: sp.Basic) -> Partial:

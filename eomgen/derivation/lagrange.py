@@ -29,7 +29,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
-from eomgen.notation import ddt, equation, partial, t
+from eomgen.notation import ddt, equation, partial, t, virtual
 
 __all__ = ["lagrange"]
 
@@ -181,7 +181,7 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
             D.append(d)
     for src in system.sources:
         if hasattr(src, "load"):
-            work.append(src.load * sp.Symbol(f"delta{src.at}"))  # type: ignore[union-attr]
+            work.append(src.load * virtual(display_position(red, src.at)))  # type: ignore[union-attr]
     Tsym, Vsym, Dsym = sp.symbols("T V D")
     reduce_nodes = {
         display_position(red, n): x

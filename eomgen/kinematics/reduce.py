@@ -261,9 +261,14 @@ def reduce(system: System) -> Reduction:
         sp.Integer(0) if x in qindex else _clean(sp.expand(x - sp.Add(*(a * q[j] for j, a in row))))
         for x, row in zip(position, jacobian, strict=True)
     )
+    # The position of a velocity-driven node is an input only where something
+    # feels it (a spring, a cord, a transformer); dampers see its velocity alone.
+    felt = {n for b in system.branches if b.stiffness is not None for n in b.between}
+    felt |= {n for tr in system.transformers for n in tr.nodes}
     inputs = tuple(
         dict.fromkeys(
-            [s.signal for s in system.sources] + [w for w, _ in rates]  # type: ignore[union-attr]
+            [s.signal for s in system.sources]  # type: ignore[union-attr]
+            + [w for w, _ in rates if w.func.__name__ in felt]
         )
     )
     return Reduction(

@@ -259,6 +259,7 @@ class System:
                 msg = f"coordinate '{name}' is not connected to any element"
                 raise ModelError(msg)
         self._check_names(index, coords)
+        self._check_senses(coords)
         self._check_dangling(coords)
         if not any(isinstance(e, (*_INERTIAL, Damper, Cord, Contact)) for e in self.elements):
             msg = f"system '{self.name}' has no dynamics: no mass, inertia or damper"
@@ -308,6 +309,19 @@ class System:
             if c.velocity and (c.velocity in coords or c.velocity in signals):
                 msg = f"coordinate '{c.name}': velocity name '{c.velocity}' is already used"
                 raise ModelError(msg)
+
+    def _check_senses(self, coords: dict[str, Coordinate]) -> None:
+        # A gear reads the sense of rotation from the coordinate: say it plainly.
+        for e in self.elements:
+            if isinstance(e, Gear):
+                for node in e.between:
+                    c = coords.get(node)
+                    if c is not None and c.positive and c.sense is None:
+                        msg = (
+                            f"element '{e.name}': coordinate '{node}' has positive direction "
+                            f"{c.positive!r}; a geared rotation must be 'cw' or 'ccw'"
+                        )
+                        raise ModelError(msg)
 
     def _check_dangling(self, coords: dict[str, Coordinate]) -> None:
         touch: dict[str, list[Element]] = {n: [] for n in coords}
