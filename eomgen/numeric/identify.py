@@ -1,0 +1,397 @@
+r"""Identification: behaviour -> element values, and recorded data -> parameters.
+
+:func:`element_values` matches the declared model's characteristic
+polynomial to the standard forms :math:`s^2 + 2\zeta\omega_n s + \omega_n^2`
+(second order) or :math:`\tau s + 1` (first order), adds the known element
+values and relations, and solves for the unknown elements symbolically, then
+numerically in SI. :func:`behaviour_of` goes the other way.
+
+:func:`fit_response` and :func:`fit_frequency_response` fit chosen parameters
+of the symbolic model to recorded samples with
+:func:`scipy.optimize.least_squares` on the parameters' logarithms (which keeps
+them positive). Standard errors come from the Jacobian at the solution; a
+rank-deficient Jacobian raises :class:`~eomgen.errors.IdentificationError`
+naming the parameters that the data cannot tell apart.
+
+Examples
+--------
+Problem 4.10: a disk of inertia :math:`J = 10^{-3}` kg m² spins down with
+:math:`\tau = 0.5` s.
+
+>>> import eomgen as eg
+>>> from eomgen.numeric.observe import observe
+>>> disk = eg.System("disk", (eg.Inertia("J", at="theta"),
+...     eg.RotationalDamper("b", between=("theta", eg.GROUND))))
+>>> ev = element_values(disk, observe(time_constant="0.5 s"), known={"J": "1e-3 kg*m^2"})
+>>> ev.formulas, round(ev.value("b"), 6), ev.unit("b")
+(((b, J/tau),), 0.002, 'N*m*s/rad')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+import sympy as sp
+
+from eomgen.derivation import Step
+from eomgen.errors import ModelError
+from eomgen.linear import LinearModel, StateSpace, characteristic_polynomial
+from eomgen.model import System
+from eomgen.notation import parameter
+from eomgen.numeric import _behaviour as sym
+from eomgen.numeric import _fitting as core
+from eomgen.numeric.observe import Behaviour
+from eomgen.numeric.results import FrequencyResponse, TimeResponse
+
+if TYPE_CHECKING:
+    from eomgen.numeric.results import BoundStateSpace
+
+__all__ = ["ElementValues", "Fit", "behaviour_of", "element_values", "fit_frequency_response", "fit_response"]
+
+@dataclass(frozen=True, slots=True)
+class ElementValues:
+    r"""Element values solved from behaviour: formulas, SI values and units, with the steps.
+
+    ``values`` holds every unknown solved for (elements, and behaviour the
+    observations did not fix, such as :math:`\omega_n`), ``known`` the given
+    values, both in SI; ``formulas`` the symbolic solution.
+
+    Examples
+    --------
+    >>> b, J, tau = parameter("b"), parameter("J"), parameter("tau")
+    >>> ev = ElementValues((("b", 0.002),), (("b", "N*m*s/rad"),), ((b, J / tau),))
+    >>> ev.value("b"), ev.unit("b")
+    (0.002, 'N*m*s/rad')
+    """
+
+    values: tuple[tuple[str, float], ...]
+    units: tuple[tuple[str, str], ...]
+    formulas: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    known: tuple[tuple[str, float], ...] = ()
+    steps: tuple[Step, ...] = ()
+
+    def value(self, name: str) -> float:
+        """Return the SI value of ``name``."""
+        return dict(self.values)[name]
+
+    def unit(self, name: str) -> str:
+        """Return the SI unit of ``name``."""
+        return dict(self.units).get(name, "")
+
+
+def element_values(
+    model: System | LinearModel,
+    behaviour: Behaviour,
+    known: Mapping[str, float | str] | None = None,
+    relations: Sequence[str | sp.Eq] = (),
+    *,
+    solve_for: Sequence[str] = (),
+    transfer_pair: tuple[str, str] | None = None,
+) -> ElementValues:
+    r"""Solve the model's characteristic polynomial for the unknown element values.
+
+    Parameters
+    ----------
+    model : System or LinearModel
+        The declared model (first or second order, rigid-body roots aside).
+    behaviour : Behaviour
+        From :func:`eomgen.numeric.observe.observe`.
+    known : Mapping, optional
+        Known element values by name; strings may carry units (``"0.5 ozf/ft"``,
+        ``"2500 lbf"`` for a mass), numbers are SI. Values declared in the
+        system are known too, when they appear in the equations.
+    relations : sequence of str or sympy.Eq, optional
+        More equations, such as ``"m*g = k*d1"``; new names in them are
+        further unknowns (or known, when given in ``known``).
+    solve_for : sequence of str, optional
+        Parameters to solve for even though the system declares values for them.
+    transfer_pair : (str, str), optional
+        ``(input, output)`` of the transfer function whose dc gain is
+        ``behaviour.gain``; needed only when a gain was observed.
+
+    Returns
+    -------
+    ElementValues
+
+    Raises
+    ------
+    ModelError
+        When the equations do not determine the unknowns (too few or too
+        many), or the model is not of first or second order.
+    IdentificationError
+        When no positive solution exists.
+
+    Examples
+    --------
+    4.1: the string's weight per length is the balloon's stiffness.
+
+    >>> import eomgen as eg
+    >>> from eomgen.numeric.observe import observe
+    >>> balloon = eg.System("balloon", (eg.Mass("m", at="y"),
+    ...     eg.Damper("b", between=("y", eg.GROUND)), eg.Spring("k", between=("y", eg.GROUND))))
+    >>> ev = element_values(balloon, observe(half_cycle_ratio=-0.2, half_period="1.5 s"),
+    ...                     known={"k": "0.5 ozf/ft"})
+    >>> round(ev.value("m"), 4), round(ev.value("b"), 4), ev.unit("b")
+    (0.0824, 0.1767, 'N*s/m')
+    """
+    lin, system = sym.linear(model)
+    roles = sym.roles(system) if system is not None else {}
+    given = sym.si(known, roles, "known value")
+    bknown = behaviour.known()
+    poly, note, eqs = sym.behaviour_equations(lin, bknown, transfer_pair)
+    rel = [sym.relation(r) for r in relations]
+    values, unknowns = sym.split_unknowns(eqs + rel, bknown, sym.declared(system), given, solve_for)
+    sol, val = sym.solve_positive(eqs + rel, unknowns, values)
+    units = sym.units_of(unknowns, roles)
+    steps = sym.element_steps(poly, note, eqs, rel, values, sol, val, units)
+    return ElementValues(tuple((u.name, val[u]) for u in unknowns), tuple(units.items()),
+                         tuple((u, sol[u]) for u in unknowns),
+                         tuple((x.name, v) for x, v in values.items()), steps)
+
+
+def behaviour_of(model: System | LinearModel, values: Mapping[str, float | str] | None = None) -> Behaviour:
+    r"""Return :math:`\zeta, \omega_n, \omega_d` (second order) or :math:`\tau` (first order) for element values.
+
+    ``values`` (SI numbers or strings with units) add to, or override, the
+    values declared in the system.
+
+    Examples
+    --------
+    4.5(d): blocking half the coils doubles the stiffness of a critically
+    damped suspension, so :math:`\zeta = 1/\sqrt 2`.
+
+    >>> import eomgen as eg
+    >>> k = parameter("k")
+    >>> car = eg.System("car", (eg.Mass("m", at="z"), eg.Damper("b", between=("z", eg.GROUND)),
+    ...     eg.Spring("springs", between=("z", eg.GROUND), k=2 * k)))
+    >>> round(behaviour_of(car, {"m": 1.0, "k": 1.0, "b": 2.0}).zeta, 4)
+    0.7071
+    """
+    lin, system = sym.linear(model)
+    given = sym.declared(system) | sym.si(values, sym.roles(system) if system else {}, "value")
+    vals = {parameter(n): v for n, v in given.items()}
+    poly, note = sym.standard_form(characteristic_polynomial(lin))
+    return sym.behaviour_from(poly, note, vals)
+
+
+@dataclass(frozen=True, slots=True)
+class Fit:
+    r"""Parameters fitted to recorded data, with standard errors and the fitted model.
+
+    ``values`` and ``stderr`` pair each fitted parameter with its estimate and
+    standard error (SI); ``fixed`` lists the values held fixed; ``residuals``
+    are model minus data, shaped like the data; ``cost`` is half the sum of
+    squares minimized; ``model`` is the fitted
+    :class:`~eomgen.numeric.results.BoundStateSpace` from the input to the
+    recorded outputs and ``response`` its response, sampled like the data;
+    ``covariance`` is that of the estimates.
+
+    Examples
+    --------
+    4.10's disk (J = 1e-3 kg m²) spinning down from 100 rad/s with
+    :math:`\tau = J/b = 0.5` s:
+
+    >>> import eomgen as eg
+    >>> disk = eg.System("disk", (eg.Inertia("J", at="theta"),
+    ...     eg.RotationalDamper("b", between=("theta", eg.GROUND))),
+    ...     coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    >>> t = np.linspace(0, 2, 201)
+    >>> f = fit_response(disk, t, 100 * np.exp(-t / 0.5), fit="b", output="omega",
+    ...                  x0={"theta'": 100.0}, values={"J": 1e-3}, initial={"b": 0.01})
+    >>> round(f.value("b"), 9), f.response.units, f.model.states
+    (0.002, ('rad/s',), ('theta', "theta'"))
+    """
+
+    values: tuple[tuple[str, float], ...]
+    stderr: tuple[tuple[str, float], ...]
+    residuals: np.ndarray = field(repr=False)
+    model: BoundStateSpace = field(repr=False)
+    cost: float
+    success: bool
+    message: str
+    response: TimeResponse | FrequencyResponse | None = field(default=None, repr=False)
+    fixed: tuple[tuple[str, float], ...] = ()
+    covariance: np.ndarray | None = field(default=None, repr=False)
+    steps: tuple[Step, ...] = ()
+
+    def value(self, name: str) -> float:
+        """Return the estimate of ``name``."""
+        return dict(self.values)[name]
+
+    def error(self, name: str) -> float:
+        """Return the standard error of ``name``."""
+        return dict(self.stderr)[name]
+
+    def all_values(self) -> dict[str, float]:
+        """Return the fitted and the fixed values together, by name."""
+        return dict(self.fixed) | dict(self.values)
+
+
+def fit_response(
+    model: System | LinearModel | StateSpace,
+    t: Sequence[float] | np.ndarray,
+    y: Sequence[float] | np.ndarray,
+    *,
+    fit: Sequence[str] | str,
+    input: str | None = None,
+    output: str | Sequence[str] | None = None,
+    u: float | Sequence[float] | np.ndarray | None = None,
+    x0: Mapping[str, float] | Sequence[float] | None = None,
+    values: Mapping[str, float | str] | None = None,
+    initial: Mapping[str, float | str] | None = None,
+) -> Fit:
+    r"""Fit parameters of the model to a recorded time series: a step, a free decay or any input.
+
+    Parameters
+    ----------
+    model : System, LinearModel or StateSpace
+        The symbolic model.
+    t : array_like
+        Sample times, increasing (s).
+    y : array_like
+        The recorded outputs, shape ``(N,)`` or ``(len(output), N)``, SI.
+    fit : sequence of str or str
+        The parameters to estimate (``["m", "c", "k"]`` or ``"m,c,k"``).
+    input : str, optional
+        The input the samples ``u`` drive; None for a free response.
+    output : str or sequence of str, optional
+        The outputs recorded in ``y`` (default: the system's outputs).
+    u : float or array_like, optional
+        The input: a constant (a step from rest at ``t[0]``) or samples at ``t``.
+    x0 : Mapping or sequence, optional
+        The initial state, by state label (``{"x": 0.1, "x'": 0}``) or in order.
+    values : Mapping, optional
+        Values of the other parameters (default: those declared in the system).
+    initial : Mapping, optional
+        Initial guesses for the fitted parameters (default: ``values``).
+
+    Returns
+    -------
+    Fit
+
+    Raises
+    ------
+    IdentificationError
+        When the Jacobian is rank deficient: the data cannot tell the named
+        parameters apart.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> sdof = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)),
+    ...     eg.Damper("c", between=("x", eg.GROUND)), eg.Force("F", at="x")))
+    >>> t = np.linspace(0, 5, 501)
+    >>> wd = np.sqrt(3.75)  # m=1, c=1, k=4: zeta=1/4, omega_n=2
+    >>> x = (1 - np.exp(-t / 2) * (np.cos(wd * t) + np.sin(wd * t) / (2 * wd))) / 4
+    >>> f = fit_response(sdof, t, x, fit="m,c,k", input="F", output="x", u=1.0,
+    ...                  initial={"m": 2, "c": 2, "k": 2})
+    >>> [round(v, 6) for _, v in f.values]
+    [1.0, 1.0, 4.0]
+    """
+    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(model, input, output, fit, values, initial)
+    t = np.asarray(t, dtype=float)
+    y = np.atleast_2d(np.asarray(y, dtype=float))
+    if t.ndim != 1 or y.shape != (len(outs), len(t)) or not np.all(np.diff(t) > 0):
+        msg = f"need increasing times and outputs of shape ({len(outs)}, {len(t)}), got {y.shape}"
+        raise ModelError(msg)
+    if (u is None) != (input is None):
+        msg = "give both input= and its samples u=, or neither (a free response)"
+        raise ModelError(msg)
+    uu = np.zeros((len(t), 1)) if u is None else np.broadcast_to(np.asarray(u, dtype=float), t.shape)[:, None]
+    x_init = core.initial_state(ss, x0)
+
+    def predict(p: np.ndarray) -> np.ndarray:
+        A, B, C, D = matrices(np.concatenate([p, pf]))
+        return core.simulate(A, B, C, D, t, uu, x_init)
+
+    p, J, res = core.least_squares_log(lambda th: (predict(np.exp(th)) - y).ravel(), p0)
+    kw = core.finish(ss, units, names, fixed, p, J, (predict(p) - y).ravel(), res,
+                     f"{len(t)} samples of {', '.join(outs)}")
+    from eomgen.numeric.response import forced_response, initial_response
+
+    if u is None:
+        resp = initial_response(kw["model"], np.zeros(ss.n_states) if x_init is None else x_init, t)
+    else:
+        resp = forced_response(kw["model"], uu[:, 0], t, x0=x_init)
+    step = u is not None and np.ndim(u) == 0
+    resp = replace(resp, kind="step" if step else resp.kind, amplitude=float(u) if step else 1.0,  # type: ignore[arg-type]
+                   title="fitted response")
+    return Fit(residuals=resp.y - y, response=resp, **kw)
+
+
+def fit_frequency_response(
+    model: System | LinearModel | StateSpace,
+    omega: Sequence[float] | np.ndarray,
+    H: Sequence[complex] | np.ndarray,
+    *,
+    fit: Sequence[str] | str,
+    input: str,
+    output: str | Sequence[str],
+    values: Mapping[str, float | str] | None = None,
+    initial: Mapping[str, float | str] | None = None,
+    magnitude_only: bool = False,
+) -> Fit:
+    r"""Fit parameters of the model to a measured frequency response :math:`H(j\omega)`.
+
+    The residuals are relative, :math:`(H_{model} - H)/|H|` (real and
+    imaginary parts), or :math:`\ln|H_{model}| - \ln|H|` with
+    ``magnitude_only`` (when no phase was measured).
+
+    Parameters
+    ----------
+    model : System, LinearModel or StateSpace
+        The symbolic model.
+    omega : array_like
+        Frequencies (rad/s).
+    H : array_like
+        The measured response, complex (or magnitudes with ``magnitude_only``),
+        shape ``(N,)`` or ``(len(output), N)``.
+    fit, input, output, values, initial
+        As for :func:`fit_response`.
+    magnitude_only : bool, optional
+        Fit magnitudes only.
+
+    Returns
+    -------
+    Fit
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> sdof = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)),
+    ...     eg.Damper("c", between=("x", eg.GROUND)), eg.Force("F", at="x")))
+    >>> w = np.logspace(-1, 1, 50)
+    >>> H = 1 / (2 * (1j * w) ** 2 + 0.5j * w + 8)
+    >>> f = fit_frequency_response(sdof, w, H, fit="m,c,k", input="F", output="x",
+    ...                            initial={"m": 1, "c": 1, "k": 1})
+    >>> [round(v, 6) for _, v in f.values]
+    [2.0, 0.5, 8.0]
+    """
+    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(model, input, output, fit, values, initial)
+    w = np.asarray(omega, dtype=float)
+    Hd = np.atleast_2d(np.asarray(H))
+    if Hd.shape != (len(outs), len(w)) or not np.all(np.isfinite(Hd)) or np.any(Hd == 0):
+        msg = f"need finite, nonzero responses of shape ({len(outs)}, {len(w)}), got {Hd.shape}"
+        raise ModelError(msg)
+
+    def predict(p: np.ndarray) -> np.ndarray:
+        A, B, C, D = matrices(np.concatenate([p, pf]))
+        return core.frequency(A, B, C, D, w)
+
+    def resid(theta: np.ndarray) -> np.ndarray:
+        Hm = predict(np.exp(theta))
+        if magnitude_only:
+            return (np.log(np.abs(Hm)) - np.log(np.abs(Hd))).ravel()
+        e = ((Hm - Hd) / np.abs(Hd)).ravel()
+        return np.concatenate([e.real, e.imag])
+
+    p, J, res = core.least_squares_log(resid, p0)
+    kw = core.finish(ss, units, names, fixed, p, J, resid(np.log(p)), res,
+                     f"a frequency response at {len(w)} frequencies")
+    from eomgen.numeric.frequency import frequency_response
+
+    resp = replace(frequency_response(kw["model"], w), title="fitted frequency response")
+    return Fit(residuals=resp.H - Hd, response=resp, **kw)
