@@ -1,0 +1,178 @@
+"""The symbolic commands: ``derive``, ``tf`` and ``list``.
+
+``derive FILE`` prints the whole derivation (the system, its kinematics, the
+Newton and/or Lagrange steps, the EOM, the linear model, the state space and
+the transfer functions); ``tf FILE`` prints transfer functions with their
+poles, zeros and DC gain, with numbers when every parameter has a value;
+``list [DIR]`` lists the system files of a directory. The engine is imported
+when a command runs, not when the parser is built.
+
+Examples
+--------
+>>> import argparse
+>>> parser = argparse.ArgumentParser(prog="eomgen")
+>>> register(parser.add_subparsers(dest="command"))
+>>> parser.parse_args(["derive", "a.toml", "--method", "newton"]).method
+'newton'
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+from typing import Any
+
+from eomgen.cli.common import UsageError, add_common, emit, fail, load_system, render, values
+
+__all__ = ["register"]
+
+#: ``--method`` choices and the derivation functions they stand for (resolved lazily).
+METHODS = {"newton": ("newton",), "lagrange": ("lagrange",), "both": ("newton", "lagrange")}
+
+
+def derive_command(args: argparse.Namespace) -> int:
+    """Run ``eomgen derive`` (see ``eomgen derive --help``); return the exit code.
+
+    Examples
+    --------
+    >>> args = argparse.Namespace(file="x.toml", standalone=True, format="text")
+    >>> derive_command(args)
+    Traceback (most recent call last):
+      ...
+    eomgen.cli.common.UsageError: --standalone needs --format latex
+    """
+    if args.standalone and args.format != "latex":
+        msg = "--standalone needs --format latex"
+        raise UsageError(msg)
+    import eomgen.derivation as derivation
+    from eomgen.present import report
+
+    system = load_system(args)
+    methods = [getattr(derivation, name) for name in METHODS[args.method]]
+    emit(render(report(system, methods), args, standalone=args.standalone), args)
+    return 0
+
+
+def tf_command(args: argparse.Namespace) -> int:
+    """Run ``eomgen tf`` (see ``eomgen tf --help``); return the exit code.
+
+    Examples
+    --------
+    >>> tf_command(argparse.Namespace(file="no/such.toml", set=[]))
+    Traceback (most recent call last):
+      ...
+    eomgen.errors.DeclarationError: no/such.toml: cannot read the file: No such file or directory
+    """
+    from eomgen.present import transfer_report
+
+    system = load_system(args)
+    rep = transfer_report(system, args.input or None, args.output or None, values=values(system))
+    emit(render(rep, args), args)
+    return 0
+
+
+def _first_sentence(text: str, limit: int = 100) -> str:
+    text = " ".join(text.split())
+    end = text.find(". ")
+    sentence = text if end < 0 else text[: end + 1]
+    return sentence if len(sentence) <= limit else sentence[: limit - 1].rstrip() + "…"
+
+
+def _entry(path: str) -> dict[str, str]:
+    import tomllib
+
+    with open(path, "rb") as f:
+        data = tomllib.load(f)
+    table: Any = data.get("system", {})
+    if not isinstance(table, dict):
+        table = {}
+    return {
+        "file": path,
+        "name": str(table.get("name", os.path.splitext(os.path.basename(path))[0])),
+        "source": str(table.get("source", "")),
+        "description": _first_sentence(str(table.get("description", ""))),
+    }
+
+
+def list_command(args: argparse.Namespace) -> int:
+    """Run ``eomgen list``: name, source and first sentence of each ``DIR/*.toml``.
+
+    Examples
+    --------
+    >>> list_command(argparse.Namespace(directory="no/such/dir"))
+    Traceback (most recent call last):
+      ...
+    eomgen.cli.common.UsageError: no/such/dir: not a directory
+    """
+    import tomllib
+
+    if not os.path.isdir(args.directory):
+        msg = f"{args.directory}: not a directory"
+        raise UsageError(msg)
+    entries, status = [], 0
+    for path in sorted(glob.glob(os.path.join(args.directory, "*.toml"))):
+        try:
+            entries.append(_entry(path))
+        except tomllib.TOMLDecodeError as err:
+            status = fail(f"{path}: malformed TOML: {err}")
+        except (OSError, UnicodeDecodeError) as err:
+            status = fail(f"{path}: cannot read the file: {err}")
+    if args.format == "json":
+        import json
+
+        emit(json.dumps(entries, indent=2, ensure_ascii=False), args)
+        return status
+    from eomgen.present.blocks import Document, Table, line
+
+    rows = tuple((line(e["file"]), line(e["name"]), line(e["source"]), line(e["description"]))
+                 for e in entries)
+    table = Table(("File", "Name", "Source", "Description"), rows, wrap=(3,))
+    emit(render(Document(f"Systems in {args.directory}", (table,)), args), args)
+    return status
+
+
+def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is private
+    """Add ``derive``, ``tf`` and ``list`` to the ``eomgen`` command line.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser(prog="eomgen")
+    >>> register(parser.add_subparsers(dest="command"))
+    >>> parser.parse_args(["list"]).directory
+    'systems'
+    """
+    p = subparsers.add_parser(
+        "derive", help="derive the equations of motion step by step",
+        description="Derive the equations of motion of a system file and print the whole "
+                    "derivation: the system, kinematics, free-body diagrams and/or Lagrange's "
+                    "equations, the EOM, linear model, state space and transfer functions.")
+    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("--method", choices=tuple(METHODS), default="both",
+                   help="derivation method (default both, which also checks that they agree)")
+    p.add_argument("--standalone", action="store_true",
+                   help="print a complete LaTeX document that compiles with pdflatex")
+    add_common(p, default_format="latex")
+    p.set_defaults(func=derive_command)
+
+    p = subparsers.add_parser(
+        "tf", help="transfer functions, poles, zeros and DC gain",
+        description="Print the transfer function from an input to an output, symbolic and, "
+                    "when every parameter has a value, numeric, with its poles, zeros and DC gain.")
+    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("--input", action="append", metavar="NAME",
+                   help="input (force, torque or motion) name; repeatable (default: every input)")
+    p.add_argument("--output", action="append", metavar="SPEC",
+                   help="output: a coordinate, 'velocity(x)', 'acceleration(x)', 'x2 - x1', "
+                        "'force(k1)', 'reaction()'; repeatable (default: the system's outputs)")
+    add_common(p)
+    p.set_defaults(func=tf_command)
+
+    p = subparsers.add_parser(
+        "list", help="list the system files of a directory",
+        description="List the name, source and first sentence of the description of "
+                    "every DIR/*.toml.")
+    p.add_argument("directory", metavar="DIR", nargs="?", default="systems",
+                   help="directory of system files (default: systems)")
+    add_common(p, parameters=False)
+    p.set_defaults(func=list_command)
