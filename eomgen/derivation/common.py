@@ -294,22 +294,32 @@ def stamp_inertia(red: Reduction, asm: Assembly, coefficient: object) -> None:
                 asm.add_linear(j, acc_u, mass * a)
 
 
-def stamp_branch(red: Reduction, asm: Assembly, b: Branch, *, tension: bool) -> None:
-    """Stamp one spring/damper/cord/contact into the rows (as :math:`+c_j T`, to be subtracted)."""
+def stamp_branch(
+    red: Reduction, asm: Assembly, b: Branch, *, tension: bool, damping: Assembly | None = None
+) -> None:
+    r"""Stamp one spring/damper/cord/contact into the rows (as :math:`+c_j T`, to be subtracted).
+
+    With ``damping`` the dissipative part goes to that assembly instead (Lagrange
+    keeps :math:`\partial V/\partial q` and :math:`\partial D/\partial \dot q` apart).
+    """
     jac = branch_jacobian(red, b)
     if not jac:
         return
+    dis = damping if damping is not None else asm
     k, c, const = branch_law(b, tension)
     if k is None:
         e, edot = extension(red, b, reduced=True)
         if tension:
-            law = b.tension(e, edot)
+            parts = [(asm, b.tension(e, edot))]
         else:
-            law = sp.diff(b.potential_energy(_E), _E).xreplace({_E: e}) + sp.diff(
-                b.dissipation(_ED), _ED
-            ).xreplace({_ED: edot})
-        for j, cj in jac.items():
-            asm.add_term(j, cj * law)
+            parts = [
+                (asm, sp.diff(b.potential_energy(_E), _E).xreplace({_E: e})),
+                (dis, sp.diff(b.dissipation(_ED), _ED).xreplace({_ED: edot})),
+            ]
+        for target, law in parts:
+            if law != 0:
+                for j, cj in jac.items():
+                    target.add_term(j, cj * law)
         return
     e_u, edot_u = branch_input_extension(red, b)
     qd = asm.qd
@@ -318,13 +328,13 @@ def stamp_branch(red: Reduction, asm: Assembly, b: Branch, *, tension: bool) -> 
             if k != 0:
                 asm.add(j, red.q[l_], cj * k * cl)
             if c != 0:
-                asm.add(j, qd[l_], cj * c * cl)
+                dis.add(j, qd[l_], cj * c * cl)
         if const != 0:
             asm.add(j, sp.Integer(1), cj * const)
         if e_u != 0 and k != 0:
             asm.add_linear(j, e_u, cj * k)
         if edot_u != 0 and c != 0:
-            asm.add_linear(j, edot_u, cj * c)
+            dis.add_linear(j, edot_u, cj * c)
 
 
 def stamp_gravity(red: Reduction, asm: Assembly) -> None:

@@ -54,12 +54,15 @@ class Step:
 
 
 def tidy_coefficient(c: sp.Expr) -> sp.Expr:
-    """Factor a coefficient when it is a fraction; leave plain sums alone (cheap)."""
+    """Merge like terms of a coefficient without rewriting its fractions.
+
+    Products are distributed over sums (``k (1 - L) - k`` becomes ``-k L``) but
+    powers of sums are kept, so a reflected inertia reads
+    ``M + 4 J/(r1 + r2)**2`` rather than one expanded fraction.
+    """
     if c.is_Atom:
         return c
-    if any(p.exp.is_negative for p in c.atoms(sp.Pow) if p.exp.is_number):
-        return sp.factor(sp.cancel(c))
-    return c
+    return sp.expand(c, multinomial=False, power_exp=False, power_base=False, log=False)
 
 
 def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:

@@ -67,16 +67,18 @@ def lagrange(model: System | Reduction) -> Derivation:
     red = model if isinstance(model, Reduction) else reduce(model)
     system = red.system
     n = red.dof
-    kinetic, potential, _dissipative, generalized = (Assembly(red) for _ in range(4))
+    kinetic, potential, dissipative, generalized = (Assembly(red) for _ in range(4))
     stamp_inertia(red, kinetic, _mass_coefficient)
     # V = springs + gravity (V_g = -m g gamma x, so dV/dq = -m g gamma dx/dq)
     gravity = Assembly(red)
     stamp_gravity(red, gravity)
     for b in system.branches:
-        stamp_branch(red, potential, b, tension=False)
+        stamp_branch(red, potential, b, tension=False, damping=dissipative)
     stamp_sources(red, generalized)
     M = kinetic.mass_matrix()
-    forcing = combine([(1, generalized), (1, gravity), (-1, potential), (-1, kinetic)])
+    forcing = combine(
+        [(1, generalized), (1, gravity), (-1, potential), (-1, dissipative), (-1, kinetic)]
+    )
     eom = EOM(
         names=red.names,
         q=red.q,
@@ -90,7 +92,7 @@ def lagrange(model: System | Reduction) -> Derivation:
     )
     steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
     if n <= MAX_SHOWN:
-        steps += _equation_steps(red, eom, kinetic, gravity, potential, generalized)
+        steps += _equation_steps(red, eom, kinetic, gravity, potential, dissipative, generalized)
     steps.append(
         Step(
             "Equations of motion",
@@ -108,6 +110,7 @@ def _equation_steps(
     kinetic: Assembly,
     gravity: Assembly,
     potential: Assembly,
+    dissipative: Assembly,
     generalized: Assembly,
 ) -> list[Step]:
     """Write out each Lagrange equation: the partial derivatives, then the equation."""
@@ -117,14 +120,8 @@ def _equation_steps(
     qdd = eom.qddot
     kin_rows = combine([(1, kinetic)])
     grav_rows = combine([(1, gravity)])
-    # split the element rows into the elastic part (q, w) and the dissipative part (q', w')
-    spring_rows, damper_rows = [], []
-    rates = {v for qi in (*red.q, *red.inputs) for v in (qi.diff(t),)}
-    for row in combine([(1, potential)]):
-        terms = sp.Add.make_args(row)
-        damp = [a for a in terms if any(a.has(r) for r in rates)]
-        spring_rows.append(sp.Add(*(a for a in terms if a not in damp)))
-        damper_rows.append(sp.Add(*damp))
+    spring_rows = combine([(1, potential)])
+    damper_rows = combine([(1, dissipative)])
     Q_rows = combine([(1, generalized)])
     steps = []
     for j, name in enumerate(red.names):
@@ -219,7 +216,7 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
                 "Generalized forces",
                 "The virtual work of the applied forces and torques; the coefficient of each "
                 "virtual displacement of a generalized coordinate is its generalized force.",
-                (equation(sp.Symbol("delta_W"), sp.Add(*work)),),
+                (equation(virtual(sp.Symbol("W")), sp.Add(*work)),),
                 kind="energy",
             )
         )

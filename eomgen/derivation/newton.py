@@ -243,8 +243,9 @@ def newton(model: System | Reduction) -> Derivation:
         reduction=red,
     )
     steps = [*kinematics_steps(red), *_fbd_steps(red)]
-    steps += _internal_force_steps(red, body_eqs)
-    if red.constraints:
+    internal = _internal_force_steps(red, body_eqs)
+    steps += internal
+    if red.constraints and not internal:
         steps.append(
             Step(
                 "Project on the generalized coordinates",

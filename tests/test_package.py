@@ -1,0 +1,55 @@
+"""The package surface: the lazy public API, light imports, the layer contract."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import eomgen
+
+
+def test_every_public_name_resolves():
+    for name in eomgen.__all__:
+        assert getattr(eomgen, name) is not None, name
+
+
+def test_public_functions_are_functions_not_modules():
+    # a subpackage named like a function would shadow it once imported
+    import types
+
+    import eomgen.derivation  # noqa: F401  (import the subpackages first, on purpose)
+    import eomgen.linear  # noqa: F401
+
+    for name in ("derive", "linearize", "transfer", "state_space", "reduce", "load"):
+        assert not isinstance(getattr(eomgen, name), types.ModuleType), name
+
+
+def test_import_is_light():
+    code = (
+        "import sys, eomgen; heavy = [m for m in ('sympy', 'matplotlib', 'control', 'pint', "
+        "'scipy', 'scipy.optimize') if m in sys.modules]; print(','.join(heavy))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+
+
+def test_help_does_not_import_plotting_or_units():
+    code = (
+        "import sys\n"
+        "from eomgen.cli import main\n"
+        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "heavy = [m for m in ('matplotlib', 'control', 'pint', 'scipy.optimize') if m in sys.modules]\n"
+        "print('HEAVY:' + ','.join(heavy), file=sys.stderr)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "usage" in out.stdout
+    assert out.stderr.strip().splitlines()[-1] == "HEAVY:"
+
+
+@pytest.mark.skipif(shutil.which("lint-imports") is None, reason="import-linter is not installed")
+def test_layers_contract():
+    out = subprocess.run(["lint-imports"], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stdout + out.stderr
