@@ -87,6 +87,18 @@ _EXPORTS: dict[str, str] = {
         ],
         "eomgen.linear",
     ),
+    **dict.fromkeys(["step_closed_form", "laplace_solution", "first_order_response"], "eomgen.linear.laplace"),
+    **dict.fromkeys(
+        ["bind", "parameter_values", "step_response", "impulse_response", "initial_response",
+         "forced_response", "frequency_response", "magnitude_phase", "steady_state_sinusoid", "peaks",
+         "natural_frequency", "damping_ratio", "damped_frequency", "decay_rate", "time_constant",
+         "critical_damping", "modes", "step_info", "to_control", "to_scipy", "asymptotes", "poles",
+         "zeros", "dc_gain", "simulate", "observe", "element_values", "fit_response",
+         "fit_frequency_response"],
+        "eomgen.numeric",
+    ),
+    **dict.fromkeys(["to_latex", "to_markdown", "to_text", "to_json", "report"], "eomgen.present"),
+    **dict.fromkeys(["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
 }
 
@@ -134,6 +146,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         state_space,
         transfer,
     )
+    from eomgen.linear.laplace import first_order_response, laplace_solution, step_closed_form
     from eomgen.model import (
         DELTA,
         GROUND,
@@ -161,3 +174,36 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     )
     from eomgen.model.declare import dump, load, loads
     from eomgen.notation import s, t
+    from eomgen.numeric import (
+        asymptotes,
+        bind,
+        critical_damping,
+        damped_frequency,
+        damping_ratio,
+        dc_gain,
+        decay_rate,
+        element_values,
+        fit_frequency_response,
+        fit_response,
+        forced_response,
+        frequency_response,
+        impulse_response,
+        initial_response,
+        magnitude_phase,
+        modes,
+        natural_frequency,
+        observe,
+        parameter_values,
+        peaks,
+        poles,
+        simulate,
+        steady_state_sinusoid,
+        step_info,
+        step_response,
+        time_constant,
+        to_control,
+        to_scipy,
+        zeros,
+    )
+    from eomgen.present import report, to_json, to_latex, to_markdown, to_text
+    from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map

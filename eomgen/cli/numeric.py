@@ -74,7 +74,7 @@ def _tables(title: str, sections: list[Section], notes: list[str], fmt: str) -> 
                     " & ".join(map(esc, headers)) + r" \\ \hline"]
             out += [" & ".join(map(esc, r)) + r" \\" for r in cells] + [r"\end{tabular}", ""]
         else:
-            widths = [max(len(str(h)), *(len(r[i]) for r in cells)) for i, h in enumerate(headers)]
+            widths = [max([len(str(h)), *(len(r[i]) for r in cells)]) for i, h in enumerate(headers)]
             out += [heading, "  " + "  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
             out += ["  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in cells] + [""]
     return "\n".join(out + [escape_text(n) if fmt == "latex" else n for n in notes]).rstrip() + "\n"
@@ -233,8 +233,11 @@ def step_command(args: argparse.Namespace) -> int:
     lin = _linear(args, system)
     specs = args.output or [y for _, y in _pairs(args, system, lin)]
     if not args.input:
-        msg = "step needs --input NAME (the input that steps)"
-        raise UsageError(msg)
+        driving = [u.func.__name__ for u in lin.inputs if u not in {w for w, _ in lin.rates}]
+        if len(driving) != 1:
+            msg = f"step needs --input NAME (the input that steps; inputs: {', '.join(driving) or 'none'})"
+            raise UsageError(msg)
+        args.input = driving[0]
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, args.input)
     title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"

@@ -221,6 +221,11 @@ class System:
         object.__setattr__(self, "independent", tuple(self.independent))
         object.__setattr__(self, "outputs", tuple(self.outputs))
         object.__setattr__(self, "parameters", tuple(self.parameters))
+        if self.gravity is not None and not isinstance(self.gravity, sp.Basic):
+            if isinstance(self.gravity, bool) or not isinstance(self.gravity, int | float):
+                msg = f"system '{self.name}': gravity must be a number or a sympy expression"
+                raise ModelError(msg)
+            object.__setattr__(self, "gravity", sp.nsimplify(self.gravity))
         self._validate()
 
     # -- validation -------------------------------------------------------

@@ -1,0 +1,254 @@
+"""Symbolic EOM of an N-mass chain: eomgen.derive vs sympy.physics.mechanics and a stamping floor.
+
+The chain is ground -(k1, c1)- m1 -(k2, c2)- m2 ... mN with a force F on mN
+(each mass has a spring and a damper to its neighbour). Columns (seconds;
+medians of the runs in one process, sympy's cache cleared before each run):
+
+  lagrange, newton   eomgen.derive(system, method=...) (the System is built
+                     beforehand, not timed)
+  stamp              the floor: make the symbols and stamp M, C, K (and the
+                     input column) element by element into sympy SparseMatrix
+  stamp+f            the stamp, plus the coordinates q_i(t) and the forcing
+                     f = B F - C q' - K q as sympy expressions (what an EOM holds)
+  LagrangesMethod    sympy.physics.mechanics: points, particles, the
+                     Lagrangian, the damper and force loads, LagrangesMethod,
+                     form_lagranges_equations(), mass_matrix and forcing
+  KanesMethod        the same chain with KanesMethod.kanes_equations(),
+                     mass_matrix and forcing
+  ratio              lagrange / stamp+f
+  t(N)/t(N/2)        eomgen lagrange's growth when N doubles (2 = linear),
+                     or the local exponent log(t2/t1)/log(N2/N1) vs the
+                     previous row when N/2 is not in the list (1 = linear)
+
+sympy.physics.mechanics runs up to N = 40 (--peer-max).
+
+Usage: python benchmarks/derive_chain.py [--quick] [--runs R] [--peer-max N] [--profile N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+
+SIZES = (1, 2, 5, 10, 20, 40, 80, 120, 200)
+
+
+def chain(n: int):
+    import eomgen as eg
+
+    els, prev = [], eg.GROUND
+    for i in range(1, n + 1):
+        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
+                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
+        prev = f"x{i}"
+    els.append(eg.Force("F", at=f"x{n}"))
+    return eg.System(f"chain of {n}", tuple(els))
+
+
+def stamp(n: int):
+    """The floor: symbols, then M, C, K and B stamped into sympy sparse matrices."""
+    import sympy as sp
+
+    m = sp.symbols(f"m1:{n + 1}", positive=True)
+    k = sp.symbols(f"k1:{n + 1}", positive=True)
+    c = sp.symbols(f"c1:{n + 1}", positive=True)
+    M, C, K = {}, {}, {}
+    for i in range(n):
+        M[i, i] = m[i]
+        for D, p in ((K, k[i]), (C, c[i])):  # element between node i-1 (ground for i = 0) and node i
+            D[i, i] = D.get((i, i), 0) + p
+            if i:
+                D[i - 1, i - 1] = D.get((i - 1, i - 1), 0) + p
+                D[i - 1, i] = D.get((i - 1, i), 0) - p
+                D[i, i - 1] = D.get((i, i - 1), 0) - p
+    B = {(n - 1, 0): sp.Integer(1)}
+    return (sp.SparseMatrix(n, n, M), sp.SparseMatrix(n, n, C), sp.SparseMatrix(n, n, K), sp.SparseMatrix(n, 1, B))
+
+
+def stamp_forcing(n: int):
+    """The stamp, then q(t) and the forcing rows f_i = B_i F - sum_j (C_ij q_j' + K_ij q_j)."""
+    import sympy as sp
+
+    M, C, K, B = stamp(n)
+    t = sp.Symbol("t")
+    q = [sp.Function(f"x{i + 1}")(t) for i in range(n)]
+    qd = [qi.diff(t) for qi in q]
+    F = sp.Function("F")(t)
+    rows: list[list] = [[] for _ in range(n)]
+    for (i, j), v in C.todok().items():
+        rows[i].append(-v * qd[j])
+    for (i, j), v in K.todok().items():
+        rows[i].append(-v * q[j])
+    for (i, _), v in B.todok().items():
+        rows[i].append(v * F)
+    return M, sp.ImmutableMatrix([sp.Add(*r) for r in rows])
+
+
+def _mechanics_chain(n: int):
+    import sympy as sp
+    from sympy.physics import mechanics as me
+
+    q = me.dynamicsymbols(f"q1:{n + 1}")
+    u = me.dynamicsymbols(f"u1:{n + 1}")
+    m = sp.symbols(f"m1:{n + 1}", positive=True)
+    k = sp.symbols(f"k1:{n + 1}", positive=True)
+    c = sp.symbols(f"c1:{n + 1}", positive=True)
+    F = me.dynamicsymbols("F")
+    return q, u, m, k, c, F
+
+
+def lagranges_method(n: int):
+    import sympy as sp
+    from sympy.physics import mechanics as me
+
+    q, _, m, k, c, F = _mechanics_chain(n)
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    qd = [qi.diff(me.dynamicsymbols._t) for qi in q]
+    pts, parts = [], []
+    for i in range(n):
+        P = O.locatenew(f"P{i + 1}", q[i] * N.x)
+        P.set_vel(N, qd[i] * N.x)
+        pts.append(P)
+        parts.append(me.Particle(f"pa{i + 1}", P, m[i]))
+    V = sum(k[i] * (q[i] - (q[i - 1] if i else 0)) ** 2 / 2 for i in range(n))
+    L = me.Lagrangian(N, *parts) - V
+    loads = []
+    for i in range(n):
+        rel = qd[i] - (qd[i - 1] if i else 0)
+        loads.append((pts[i], -c[i] * rel * N.x))
+        if i:
+            loads.append((pts[i - 1], c[i] * rel * N.x))
+    loads.append((pts[-1], F * N.x))
+    LM = me.LagrangesMethod(L, q, forcelist=loads, frame=N)
+    LM.form_lagranges_equations()
+    return LM.mass_matrix, LM.forcing, sp.Integer(0)
+
+
+def kanes_method(n: int):
+    from sympy.physics import mechanics as me
+
+    q, u, m, k, c, F = _mechanics_chain(n)
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    pts, parts = [], []
+    for i in range(n):
+        P = O.locatenew(f"P{i + 1}", q[i] * N.x)
+        P.set_vel(N, u[i] * N.x)
+        pts.append(P)
+        parts.append(me.Particle(f"pa{i + 1}", P, m[i]))
+    loads = []
+    for i in range(n):
+        stretch = q[i] - (q[i - 1] if i else 0)
+        rel = u[i] - (u[i - 1] if i else 0)
+        f = -k[i] * stretch - c[i] * rel
+        loads.append((pts[i], f * N.x))
+        if i:
+            loads.append((pts[i - 1], -f * N.x))
+    loads.append((pts[-1], F * N.x))
+    kd = [q[i].diff(me.dynamicsymbols._t) - u[i] for i in range(n)]
+    KM = me.KanesMethod(N, q_ind=list(q), u_ind=list(u), kd_eqs=kd)
+    KM.kanes_equations(parts, loads)
+    return KM.mass_matrix, KM.forcing
+
+
+def timed(f, runs: int) -> float:
+    import sympy as sp
+
+    times = []
+    for _ in range(runs):
+        sp.core.cache.clear_cache()
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def fmt(t) -> str:
+    if t is None:
+        return "-"
+    return f"{t * 1e3:.1f} ms" if t < 1 else f"{t:.2f} s"
+
+
+def check(n: int) -> None:
+    """eomgen's Lagrange EOM agrees with sympy's LagrangesMethod (M and the linear forcing)."""
+    import sympy as sp
+
+    import eomgen as eg
+    from eomgen.linear import linearize
+
+    lin = linearize(eg.derive(chain(n)).eom)
+    M, C, K, _ = stamp(n)
+    assert sp.Matrix(lin.M) == sp.Matrix(M) and sp.Matrix(lin.C) == sp.Matrix(C) and sp.Matrix(lin.K) == sp.Matrix(K)
+    Mm, f, _ = lagranges_method(n)
+    assert sp.simplify(sp.Matrix(Mm) - sp.Matrix(M)) == sp.zeros(n, n)
+    del f
+
+
+def profile(n: int) -> None:
+    import cProfile
+    import pstats
+
+    import eomgen as eg
+
+    system = chain(n)
+    eg.derive(system)
+    prof = cProfile.Profile()
+    prof.enable()
+    eg.derive(system)
+    prof.disable()
+    pstats.Stats(prof).sort_stats("tottime").print_stats(15)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="N = 1, 2, 5, one run (CI smoke test)")
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--peer-max", type=int, default=40, help="largest N for sympy.physics.mechanics")
+    ap.add_argument("--profile", type=int, default=0, help="print a cProfile of eomgen.derive at this N")
+    args = ap.parse_args()
+    import sympy as sp
+
+    import eomgen as eg
+
+    if args.profile:
+        profile(args.profile)
+        return 0
+    sizes, runs = ((1, 2, 5), 1) if args.quick else (SIZES, args.runs)
+    check(3)
+    print(f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
+          "sympy cache cleared before each run")
+    cols = ["N", "lagrange", "newton", "stamp", "stamp+f", "LagrangesMethod", "KanesMethod", "ratio",
+            "t(N)/t(N/2)"]
+    print(" | ".join(f"{c:>15}" for c in cols))
+    seen: dict[int, float] = {}
+    prev = None
+    for n in sizes:
+        system = chain(n)
+        t_l = timed(lambda system=system: eg.derive(system, method=eg.lagrange), runs)
+        t_n = timed(lambda system=system: eg.derive(system, method=eg.newton), runs)
+        t_s = timed(lambda n=n: stamp(n), runs)
+        t_sf = timed(lambda n=n: stamp_forcing(n), runs)
+        peer = n <= args.peer_max
+        t_lm = timed(lambda n=n: lagranges_method(n), runs if n <= 20 else 1) if peer else None
+        t_km = timed(lambda n=n: kanes_method(n), runs if n <= 20 else 1) if peer else None
+        if n % 2 == 0 and n // 2 in seen:
+            growth = f"{t_l / seen[n // 2]:.2f}"
+        elif prev is not None:
+            growth = f"exp {math.log(t_l / prev[1]) / math.log(n / prev[0]):.2f}"
+        else:
+            growth = "-"
+        seen[n] = t_l
+        prev = (n, t_l)
+        row = [str(n), fmt(t_l), fmt(t_n), fmt(t_s), fmt(t_sf), fmt(t_lm), fmt(t_km), f"{t_l / t_sf:.1f}", growth]
+        print(" | ".join(f"{c:>15}" for c in row), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,128 @@
+"""Bode data of a bound N-mass chain: eomgen vs a modal floor, python-control and polynomial coefficients.
+
+The chain is ground -(k1, c1)- m1 -(k2, c2)- m2 ... mN with the force on mN;
+values are random but seeded (m in [1, 2] kg, k in [1, 2] kN/m, c in [0.5, 1.5]
+N*s/m). Each method evaluates X_N/F (the drive point) at 1e5 log-spaced
+frequencies; times are medians of warm repeats in one process. The errors are
+the largest relative errors against a direct solve of the second-order form
+(K - w^2 M + j w C) x = b at 2000 of the frequencies, for X_N/F and for the far
+output X_1/F (which falls like w^-2N at high frequency).
+
+The modal floor is the plain modal form: one eigendecomposition of A, then
+H = sum r_i / (j w - lambda_i) vectorized over all frequencies.
+
+Usage: python benchmarks/frequency_chain.py [--quick] [--threads N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+
+def _setup() -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="N = 2, 10 and 1e4 frequencies")
+    p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1: small matrices)")
+    args = p.parse_args()
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = str(args.threads)  # before numpy is imported
+    return args
+
+
+def chain(n: int):
+    import eomgen as eg
+
+    els, prev = [], eg.GROUND
+    for i in range(1, n + 1):
+        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
+                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
+        prev = f"x{i}"
+    els.append(eg.Force("F", at=f"x{n}"))
+    return eg.System(f"chain of {n}", tuple(els))
+
+
+def timed(f, repeats: int) -> tuple[float, object]:
+    out = f()  # warm-up (imports, caches)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def main() -> int:
+    args = _setup()
+    import control
+    import numpy as np
+    from scipy import signal
+
+    import eomgen as eg
+    from eomgen.numeric import bind, frequency_response
+
+    sizes, n_freq, repeats = ((2, 10), 10_000, 3) if args.quick else ((2, 10, 50), 100_000, 5)
+    w = np.geomspace(0.01, 1e3, n_freq)
+    sub = np.linspace(0, n_freq - 1, 2000).astype(int)
+    rows = []
+    for n in sizes:
+        rng = np.random.default_rng(n)
+        vals = {}
+        for i in range(1, n + 1):
+            vals.update({f"m{i}": 1 + rng.random(), f"k{i}": 1e3 * (1 + rng.random()),
+                         f"c{i}": 0.5 + rng.random()})
+        lin = bind(eg.linearize(eg.derive(chain(n)).eom), vals)
+        ss = lin.state_space(outputs=[f"x{n}", "x1"])
+        # reference: the second-order form, solved directly (LU keeps the chain's sparsity)
+        Z = lin.K[None] - (w[sub] ** 2)[:, None, None] * lin.M[None] + 1j * w[sub][:, None, None] * lin.C[None]
+        X = np.linalg.solve(Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (sub.size, n))[..., None])[..., 0]
+        ref = X[:, [n - 1, 0]].T
+
+        def err(H, ref=ref):
+            H = H[:, sub] if H.shape[1] == n_freq else H
+            return (np.abs(H - ref) / np.abs(ref)).max(axis=1)
+
+        drive = ss.select(outputs=[f"x{n}"])  # timed on the drive point, as the floor's figures are
+        t_eom, _ = timed(lambda drive=drive: frequency_response(drive, w), repeats)
+        fr = frequency_response(ss, w)
+        A, b, C, D = drive.A, drive.B[:, 0], drive.C, drive.D[:, 0]
+
+        def modal(A=A, b=b, C=C, D=D):
+            lam, V = np.linalg.eig(A)
+            R = (C @ V) * np.linalg.solve(V, b.astype(complex))[None, :]
+            return R @ (1.0 / (1j * w[None, :] - lam[:, None])) + D[:, None]  # (the floor's error: all outputs)
+
+        t_floor, _ = timed(modal, repeats)
+        H_floor = modal(C=ss.C, D=ss.D[:, 0])
+        sys_c = control.ss(A, drive.B, C, drive.D)
+        t_ctrl, _ = timed(lambda s=sys_c: control.frequency_response(s, w).complex, max(1, repeats // 2))
+        H_ctrl = control.frequency_response(control.ss(A, ss.B, ss.C, ss.D), w[sub]).complex[:, 0, :]
+        nums, den = signal.ss2tf(A, drive.B, C, drive.D)
+
+        def poly(nums=nums, den=den):
+            jw = 1j * w
+            return np.array([np.polyval(row, jw) for row in nums]) / np.polyval(den, jw)
+
+        t_poly, _ = timed(poly, repeats)
+        H_poly = poly(nums=signal.ss2tf(A, ss.B, ss.C, ss.D)[0])
+        rows.append((n, 2 * n, t_eom, t_floor, t_ctrl, t_poly, err(fr.H), err(H_floor), err(H_ctrl), err(H_poly)))
+
+    print(f"Bode of an N-mass chain, {n_freq:.0e} frequencies; medians of warm runs; "
+          f"BLAS threads = {args.threads}; python {sys.version.split()[0]}, numpy {np.__version__}, "
+          f"control {control.__version__}")
+    print("\ntimes (ms)                 eomgen  modal floor  eomgen/floor  python-control  np.polyval")
+    for n, ns, te, tf, tc, tp, *_ in rows:
+        print(f"  N = {n:3d} ({ns:3d} states)   {1e3 * te:7.1f}  {1e3 * tf:11.1f}  {te / tf:12.2f}  "
+              f"{1e3 * tc:14.1f}  {1e3 * tp:10.1f}")
+    print("\nmax relative error vs a direct solve   eomgen   modal floor  python-control  np.polyval")
+    for n, _, *_, ee, ef, ec, ep in rows:
+        for k, label in enumerate((f"X{n}/F (drive point)", "X1/F (far output)")):
+            print(f"  N = {n:3d}  {label:20s}  {ee[k]:8.1e}  {ef[k]:11.1e}  {ec[k]:14.1e}  {ep[k]:10.1e}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,472 @@
+r"""Ring algorithms for the transfer functions: sparse fraction-free elimination.
+
+:func:`bareiss` eliminates a sparse matrix of ring elements in a fill-reducing
+order (:func:`min_degree_order`). Every entry is kept as a polynomial ``R``
+times a Laurent monomial in the pivots met so far, ``R * prod(f_j**e_j)``, so
+that the row scalings of Bareiss' algorithm (``a*p_k/p_{k-1}``) cost nothing
+and products are only expanded when two terms must be added. Bareiss' exact
+division by a previous pivot is done only when the Laurent monomial of a new
+entry has a negative exponent, and only after a cheap modular test has shown
+that it divides. On a tridiagonal matrix in chain order no division happens
+and each step is the continuant recurrence
+:math:`D_k = z_{kk} D_{k-1} - z_{k,k-1} z_{k-1,k} D_{k-2}`.
+
+The elimination runs in *lanes* in lockstep: the exact polynomials
+(:class:`PolyLane`), their images in :math:`GF(p)[T]` on a random line
+through parameter space (:class:`ShadowLane`), used to certify that a
+numerator and a denominator are coprime without a multivariate gcd, and
+sympy expressions in pivot symbols (:class:`ExprLane`), for a nested form
+that is never expanded.
+"""
+
+from __future__ import annotations
+
+import heapq
+import random
+from functools import cmp_to_key
+
+import sympy as sp
+from sympy.polys.domains import ZZ
+from sympy.polys.galoistools import gf_add, gf_div, gf_gcd, gf_mul, gf_mul_ground, gf_neg, gf_pow, gf_sub
+
+__all__ = ["ExprLane", "PolyLane", "ShadowLane", "Singular", "bareiss", "exquo", "min_degree_order", "to_expr"]
+
+PRIME = 2**61 - 1
+
+
+class Singular(ArithmeticError):
+    """The matrix is singular (no nonzero pivot is left)."""
+
+
+def exquo(a, b):  # noqa: ANN001, ANN201
+    """Return ``a / b`` if ``b`` divides ``a`` exactly, else ``None`` (heap division).
+
+    The monomials are packed into integers, one byte per variable, and the
+    quotient is built term by term from a heap of pending products, so the
+    cost is about ``len(quotient) * len(b)`` term operations.
+
+    >>> from sympy.polys.rings import ring
+    >>> _, x, y = ring("x, y", ZZ)
+    >>> exquo((x + y) * (x - 2 * y) ** 2, x - 2 * y)
+    x**2 - x*y - 2*y**2
+    >>> exquo(x**2 + 1, x + 1) is None
+    True
+    """
+    ring = a.ring
+    if not b:
+        raise ZeroDivisionError("polynomial division")
+    if not a:
+        return ring.zero
+    if len(b) == 1 or ring.domain not in (ZZ, sp.QQ):
+        try:
+            return a.exquo(b)
+        except sp.polys.polyerrors.ExactQuotientFailed:
+            return None
+    nv = ring.ngens
+    top_a = [max(e) for e in zip(*a.itermonoms(), strict=True)]
+    top_b = [max(e) for e in zip(*b.itermonoms(), strict=True)]
+    if any(x > y for x, y in zip(top_b, top_a, strict=True)):
+        return None
+    if max(top_a) >= 128:
+        return _slow(a, b)
+    guard = int.from_bytes(b"\x80" * nv, "big")
+    # every field of a quotient monomial is at most deg_a - deg_b in its variable
+    qtop = int.from_bytes(bytes(x - y for x, y in zip(top_a, top_b, strict=True)), "big") | guard
+    A = sorted(((int.from_bytes(bytes(m), "big"), c) for m, c in a.items()), reverse=True)
+    B = sorted(((int.from_bytes(bytes(m), "big"), c) for m, c in b.items()), reverse=True)
+    lm, lc = B[0]
+    field = ring.domain.is_Field
+    Q: list = []
+    heap: list = []
+    ai, na, nb = 0, len(A), len(B)
+    while ai < na or heap:
+        m = A[ai][0] if ai < na else -1
+        if heap and -heap[0][0] > m:
+            m = -heap[0][0]
+        c = 0
+        if ai < na and A[ai][0] == m:
+            c = A[ai][1]
+            ai += 1
+        while heap and -heap[0][0] == m:
+            _, i, j = heapq.heappop(heap)
+            c -= Q[i][1] * B[j][1]
+            if j + 1 < nb:
+                heapq.heappush(heap, (-(Q[i][0] + B[j + 1][0]), i, j + 1))
+        if not c:
+            continue
+        d = (m | guard) - lm
+        if d & guard != guard or (qtop - (d - guard)) & guard != guard:
+            return None
+        if field:
+            qc = c / lc
+        else:
+            qc, r = divmod(c, lc)
+            if r:
+                return None
+        Q.append((d - guard, qc))
+        if nb > 1:
+            heapq.heappush(heap, (-(d - guard + B[1][0]), len(Q) - 1, 1))
+    return ring.from_dict({tuple(q.to_bytes(nv, "big")): c for q, c in Q})
+
+
+def _slow(a, b):  # noqa: ANN001, ANN202
+    try:
+        return a.exquo(b)
+    except sp.polys.polyerrors.ExactQuotientFailed:
+        return None
+
+
+class PolyLane:
+    """Exact lane: sparse polynomials of a sympy ``PolyRing``."""
+
+    exact = True
+
+    def __init__(self, ring) -> None:  # noqa: ANN001
+        self.one = ring.one
+
+    @staticmethod
+    def mul(a, b):  # noqa: ANN001, ANN205
+        return a * b
+
+    @staticmethod
+    def sub(a, b):  # noqa: ANN001, ANN205
+        return a - b
+
+    @staticmethod
+    def neg(a):  # noqa: ANN001, ANN205
+        return -a
+
+    @staticmethod
+    def is_zero(a) -> bool:  # noqa: ANN001
+        return not a
+
+    @staticmethod
+    def exquo(a, b):  # noqa: ANN001, ANN205
+        return exquo(a, b)
+
+
+class ShadowLane:
+    r"""Images in :math:`GF(p)[T]` under :math:`x_i \mapsto a_i + b_i T` (a random line).
+
+    A common factor of two polynomials stays a common factor of their images
+    and keeps its total degree (unless the random line is unlucky, with
+    probability about degree/p), so a trivial gcd of the images certifies
+    that the polynomials are coprime up to an integer.
+    """
+
+    exact = False
+
+    def __init__(self, ngens: int, seed: int = 20240611) -> None:
+        rng = random.Random(seed)
+        self.p = PRIME
+        self.line = [[rng.randrange(1, PRIME), rng.randrange(1, PRIME)] for _ in range(ngens)]
+        self._pow: dict = {}
+        self.one = [1]
+
+    def image(self, f) -> list[int]:  # noqa: ANN001
+        """Return the image of the ring element ``f``."""
+        p, out = self.p, []
+        for mon, c in f.items():
+            term = [int(c) % p]
+            for i, e in enumerate(mon):
+                if e:
+                    key = (i, e)
+                    if key not in self._pow:
+                        self._pow[key] = gf_pow(self.line[i], e, p, ZZ)
+                    term = gf_mul(term, self._pow[key], p, ZZ)
+            out = gf_add(out, term, p, ZZ)
+        return out
+
+    def mul(self, a: list, b: list) -> list:
+        return gf_mul(a, b, self.p, ZZ)
+
+    def sub(self, a: list, b: list) -> list:
+        return gf_sub(a, b, self.p, ZZ)
+
+    def neg(self, a: list) -> list:
+        return gf_neg(a, self.p, ZZ)
+
+    @staticmethod
+    def is_zero(a: list) -> bool:
+        return not a
+
+    def exquo(self, a: list, b: list) -> list | None:
+        if not b:
+            return None
+        q, r = gf_div(a, b, self.p, ZZ)
+        return None if r else q
+
+    def scale(self, a: list, k: int) -> list:
+        return gf_mul_ground(a, k % self.p, self.p, ZZ)
+
+    def gcd_degree(self, a: list, b: list) -> int:
+        """Degree of gcd(a, b); 0 when coprime."""
+        return len(gf_gcd(a, b, self.p, ZZ)) - 1
+
+
+class ExprLane:
+    """Sympy expressions, pivots replaced by symbols ``Delta_k`` (a nested form)."""
+
+    exact = True
+
+    def __init__(self) -> None:
+        self.one = sp.Integer(1)
+
+    @staticmethod
+    def mul(a, b):  # noqa: ANN001, ANN205
+        return a * b
+
+    @staticmethod
+    def sub(a, b):  # noqa: ANN001, ANN205
+        return a - b
+
+    @staticmethod
+    def neg(a):  # noqa: ANN001, ANN205
+        return -a
+
+    @staticmethod
+    def is_zero(a) -> bool:  # noqa: ANN001
+        return a == 0
+
+    @staticmethod
+    def exquo(a, b):  # noqa: ANN001, ANN205
+        return a / b
+
+
+def min_degree_order(n: int, pattern: set[tuple[int, int]], keep: frozenset[int] = frozenset()) -> list[int]:
+    """Greedy minimum-degree elimination order of nodes ``0..n-1`` of a symmetric graph.
+
+    ``pattern`` holds the nonzero positions (either triangle); nodes in
+    ``keep`` (a border) take part in the fill but are never chosen. Ties go to
+    the lowest index, so a chain is eliminated from one end.
+
+    >>> min_degree_order(4, {(0, 1), (1, 2), (2, 3), (3, 4)}, frozenset({4}))
+    [0, 1, 2, 3]
+    """
+    adj: dict[int, set[int]] = {i: set() for i in range(n)} | {k: set() for k in keep}
+    for i, j in pattern:
+        if i != j:
+            adj.setdefault(i, set()).add(j)
+            adj.setdefault(j, set()).add(i)
+    order, left = [], set(range(n))
+    while left:
+        v = min(left, key=lambda i: (len(adj[i]), i))
+        nbrs = adj.pop(v)
+        for a in nbrs:
+            adj[a].discard(v)
+            adj[a] |= nbrs - {a}
+        left.remove(v)
+        order.append(v)
+    return order
+
+
+def _ladd(a: dict, b: dict, sign: int = 1) -> dict:
+    out = dict(a)
+    for k, e in b.items():
+        v = out.get(k, 0) + sign * e
+        if v:
+            out[k] = v
+        else:
+            out.pop(k, None)
+    return out
+
+
+class _Elim:
+    """State of one elimination (see :func:`bareiss`)."""
+
+    def __init__(self, lanes: list, divide: bool) -> None:
+        self.lanes = lanes
+        self.shadow = next((i for i, ln in enumerate(lanes) if isinstance(ln, ShadowLane)), None)
+        self.divide = divide
+        self.factors: list[tuple] = []
+        self.P: list[dict] = [{}]
+
+    def expand(self, vals: tuple, lau: dict) -> tuple:
+        if not lau:
+            return vals
+        out = list(vals)
+        for j, e in sorted(lau.items(), key=lambda je: len(self.factors[je[0]][0])):
+            for _ in range(e):
+                out = [ln.mul(v, f) for ln, v, f in zip(self.lanes, out, self.factors[j], strict=True)]
+        return tuple(out)
+
+    def reduce(self, vals: tuple, lau: dict) -> tuple[tuple, dict]:
+        """Divide out pivots with negative exponents where they divide exactly."""
+        if not self.divide:
+            return vals, lau
+        for j in [j for j, e in lau.items() if e < 0]:
+            fj = self.factors[j]
+            while lau.get(j, 0) < 0:
+                sh = self.shadow
+                if sh is not None and sh != 0 and self.lanes[sh].exquo(vals[sh], fj[sh]) is None:
+                    break
+                q0 = self.lanes[0].exquo(vals[0], fj[0])
+                if q0 is None:
+                    break
+                vals = (q0, *(ln.exquo(v, f) for ln, v, f in zip(self.lanes[1:], vals[1:], fj[1:], strict=True)))
+                lau = _ladd(lau, {j: 1})
+        return vals, lau
+
+    def combine(self, t1: tuple | None, t2: tuple | None) -> tuple | None:
+        """Return ``t1 - t2`` for terms ``(lau, vals)``, with the common Laurent part kept lazy."""
+        if t1 is None:
+            return t2[0], tuple(ln.neg(v) for ln, v in zip(self.lanes, t2[1], strict=True))
+        if t2 is None:
+            return t1
+        (l1, v1), (l2, v2) = t1, t2
+        common = {k: min(l1.get(k, 0), l2.get(k, 0)) for k in set(l1) | set(l2)}
+        common = {k: e for k, e in common.items() if e}
+        a = self.expand(v1, _ladd(l1, common, -1))
+        b = self.expand(v2, _ladd(l2, common, -1))
+        vals = tuple(ln.sub(x, y) for ln, x, y in zip(self.lanes, a, b, strict=True))
+        if self.lanes[0].is_zero(vals[0]):
+            return None
+        return common, vals
+
+
+def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
+            border: int | None = None, divide: bool = True,
+            on_pivot=None) -> dict:  # noqa: ANN001
+    r"""Fraction-free elimination of the columns in ``order`` (Bareiss, sparse and lazy).
+
+    Parameters
+    ----------
+    rows : dict
+        ``rows[i][j]`` is the tuple of lane values of entry (i, j); missing entries are 0.
+        Rows and columns ``order`` are eliminated; ``border`` (row and column) is kept.
+    order : list of int
+        The pivot columns, in order; the pivot row is the same index when possible.
+    lanes : list
+        The lanes; the first decides zero tests and exactness.
+    on_pivot : callable, optional
+        ``on_pivot(k, vals) -> vals`` may replace the lane values of the ``k``-th
+        pivot (the expression lane stores a symbol).
+
+    Returns
+    -------
+    dict
+        ``factors`` (the pivots' lane values), ``det`` (the Laurent monomial of
+        the last pivot, the determinant of the eliminated block up to ``sign``),
+        ``sign``, and ``border`` (``(lau, vals)`` of the border entry, the
+        bordered determinant, or None when it is 0).
+
+    Raises
+    ------
+    Singular
+        When a column has no nonzero entry left.
+    """
+    E = _Elim(lanes, divide)
+    R = {i: {j: ({}, v) for j, v in row.items() if not lanes[0].is_zero(v[0])} for i, row in rows.items()}
+    last = dict.fromkeys(R, 0)
+    colrows: dict[int, set[int]] = {}
+    for i, row in R.items():
+        for j in row:
+            colrows.setdefault(j, set()).add(i)
+
+    def bring(i: int, k: int) -> None:
+        shift = _ladd(E.P[k], E.P[last[i]], -1)
+        if shift:
+            R[i] = {j: (_ladd(lau, shift), v) for j, (lau, v) in R[i].items()}
+        last[i] = k
+
+    prow, pcol = [], []
+    for k, col in enumerate(order, start=1):
+        cand = [i for i in colrows.get(col, ()) if i != border]
+        if not cand:
+            raise Singular(col)
+        r = col if col in cand else min(cand, key=lambda i: (len(R[i]), i))
+        prow.append(r)
+        pcol.append(col)
+        bring(r, k - 1)
+        pivot = R.pop(r)
+        for j in pivot:
+            colrows[j].discard(r)
+        plau, pvals = pivot.pop(col)
+        E.factors.append(on_pivot(k, pvals) if on_pivot else pvals)
+        Pk = _ladd(plau, {k - 1: 1})
+        Pprev = E.P[k - 1]
+        E.P.append(Pk)
+        for i in sorted(colrows.pop(col)):
+            bring(i, k - 1)
+            row = R[i]
+            aic = row.pop(col)
+            new = {}
+            for j in set(row) | set(pivot):
+                t1 = row.get(j)
+                if t1 is not None:
+                    t1 = (_ladd(t1[0], Pk), t1[1])
+                t2 = pivot.get(j)
+                if t2 is not None:
+                    t2 = (_ladd(aic[0], t2[0]), tuple(ln.mul(x, y) for ln, x, y in zip(lanes, aic[1], t2[1], strict=True)))
+                t = E.combine(t1, t2)
+                if t is None:
+                    colrows[j].discard(i)
+                    continue
+                lau = _ladd(t[0], Pprev, -1)
+                vals, lau = (t[1], lau) if t2 is None else E.reduce(t[1], lau)
+                new[j] = (lau, vals)
+                colrows.setdefault(j, set()).add(i)
+            R[i] = new
+            last[i] = k
+    n = len(order)
+    out = {"factors": E.factors, "det": E.P[n], "sign": _parity(prow) * _parity(pcol), "border": None, "elim": E}
+    if border is not None and border in R:
+        bring(border, n)
+        out["border"] = R[border].get(border)
+    return out
+
+
+def _parity(seq: list[int]) -> int:
+    """Sign of the permutation that sorts ``seq``."""
+    seen, sign = {}, 1
+    pos = {v: i for i, v in enumerate(sorted(seq))}
+    for start in range(len(seq)):
+        if start in seen:
+            continue
+        length, i = 0, start
+        while i not in seen:
+            seen[i] = True
+            i = pos[seq[i]]
+            length += 1
+        if length % 2 == 0:
+            sign = -sign
+    return sign
+
+
+def to_expr(f) -> sp.Expr:  # noqa: ANN001
+    """Return the ring element ``f`` as a sympy expression (like ``f.as_expr()``, faster).
+
+    Each term is built from cached powers in sympy's canonical order, so the
+    result is the same expression ``as_expr`` gives.
+
+    >>> from sympy.polys.rings import ring
+    >>> _, x, y = ring("x, y", ZZ)
+    >>> to_expr(3 * x**2 * y - y + 1) == (3 * x**2 * y - y + 1).as_expr()
+    True
+    """
+    ring = f.ring
+    syms = ring.symbols
+    dom = ring.domain
+    key = cmp_to_key(sp.Basic.compare)
+    pw: dict = {}
+    terms = []
+    for mon, c in f.items():
+        fs = []
+        for i, e in enumerate(mon):
+            if e:
+                x = pw.get((i, e))
+                if x is None:
+                    x = pw[(i, e)] = syms[i] ** e
+                fs.append(x)
+        if len(fs) > 1:
+            fs.sort(key=key)
+        cc = dom.to_sympy(c)
+        if not fs:
+            terms.append(cc)
+        elif cc == 1 and len(fs) == 1:
+            terms.append(fs[0])
+        elif cc.is_Rational and all(x.is_commutative for x in fs):
+            terms.append(sp.Mul._from_args(fs if cc == 1 else [cc, *fs]))
+        else:
+            terms.append(sp.Mul(cc, *fs))
+    return sp.Add(*terms)

@@ -1,0 +1,390 @@
+r"""Frequency responses: numeric Bode data, symbolic :math:`M(\omega)`, :math:`\phi(\omega)`, peaks.
+
+A bound state space is evaluated in modal form: one eigendecomposition of the
+(balanced) :math:`A`, then :math:`H(j\omega) = \sum_i r_i/(j\omega - \lambda_i) + D`
+for all frequencies at once. Where the modal terms cancel (a bound on their
+sum exceeds :math:`1000|H|`) and when :math:`A` is defective or its
+eigenvectors are ill-conditioned (a critically damped pair), the frequency is
+solved directly, :math:`(j\omega I - A)x = B`, batched; balancing keeps that
+solve accurate even for an output far from the force at high frequency. A bound transfer function is evaluated from its accurately
+computed zeros, poles and gain. Neither goes through polynomial coefficients.
+Frequencies are in rad/s (``omega``) unless a name says Hz.
+
+Examples
+--------
+>>> from eomgen.numeric.bind import BoundTransferFunction
+>>> H = BoundTransferFunction.from_coefficients([1], [1, 1, 100])  # 4.17: m = 1, b = 1, k = 100
+>>> f = frequency_response(H, [10.0])
+>>> round(float(abs(f.H[0, 0])), 12)  # 1/(b*omega) at omega = sqrt(k/m)
+0.1
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from eomgen.errors import ModelError
+from eomgen.linear import TransferFunction
+from eomgen.notation import omega as w_symbol
+from eomgen.notation import s
+from eomgen.numeric.bind import BoundTransferFunction
+from eomgen.numeric.response import _excited, as_state_space
+from eomgen.numeric.results import FrequencyResponse, MagnitudePhase, Sinusoid
+
+__all__ = [
+    "Extremum",
+    "Peaks",
+    "amplitude_ratio",
+    "frequency_response",
+    "low_frequency_limit",
+    "magnitude_phase",
+    "peaks",
+    "steady_state_sinusoid",
+]
+
+_CHUNK = 1 << 16  # entries per block of the vectorized evaluation (stays in cache)
+
+
+def _direct(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """One LU solve of (j omega I - A) x = b per frequency, batched (A balanced: keeps its sparsity)."""
+    n, eye, bc = len(A), np.eye(len(A)), b.astype(complex)
+
+    def evaluate(w: np.ndarray) -> np.ndarray:
+        out = np.empty((C.shape[0], w.size), complex)
+        step = max(1, _CHUNK // max(1, n * n))
+        for i in range(0, w.size, step):
+            jw = 1j * w[i:i + step]
+            X = np.linalg.solve(jw[:, None, None] * eye - A, np.broadcast_to(bc, (jw.size, n))[..., None])
+            out[:, i:i + step] = C @ X[..., 0].T + d
+        return out
+
+    return evaluate
+
+
+def _modal(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callable[[np.ndarray], np.ndarray] | None:
+    """Modal evaluation, a conjugate pair summed as one real second-order term (real arithmetic).
+
+    Where the modal terms cancel (the bound on their sum exceeds 1000 |H|: an
+    antiresonance, a far output at high frequency) the frequency is solved directly.
+    """
+    lam, V = np.linalg.eig(A)
+    if not np.isfinite(V).all() or np.linalg.cond(V) > 1e6:
+        return None
+    R = (C @ V) * np.linalg.solve(V, b.astype(complex))[None, :]
+    tol = 1e-12 * max(1.0, np.abs(lam).max(initial=0))
+    real, upper = np.abs(lam.imag) <= tol, lam.imag > tol
+    if upper.sum() != (lam.imag < -tol).sum():  # pragma: no cover - A is real, its eigenvalues pair up
+        return None
+    lr, rr = lam[real].real[:, None], R[:, real].real
+    lu, ru = lam[upper][:, None], R[:, upper]
+    d0, e = np.abs(lu) ** 2, 2 * lu.real
+    a, c0, ru2, rr2 = 2 * ru.real, -2 * (ru * np.conj(lu.T)).real, np.abs(ru) ** 2, rr**2
+    direct = _direct(A, b, C, d)
+
+    def evaluate(w: np.ndarray) -> np.ndarray:
+        out = np.empty((C.shape[0], w.size), complex)
+        step = max(1, _CHUNK // max(1, lam.size))
+        for i in range(0, w.size, step):
+            x = w[None, i:i + step]
+            x2 = x * x
+            dr = d0 - x2
+            di = e * x  # minus the imaginary part of the pair's denominator
+            with np.errstate(divide="ignore", invalid="ignore"):  # an undamped mode at its frequency
+                inv = 1 / (dr * dr + di * di)
+                m2 = 1 / (lr * lr + x2)
+            dr *= inv  # real part of 1/denominator
+            di *= inv  # imaginary part of 1/denominator
+            re = c0 @ dr - (a @ di) * x - rr @ (lr * m2) + d
+            im = c0 @ di + (a @ dr) * x - rr @ (x * m2)
+            out[:, i:i + step].real, out[:, i:i + step].imag = re, im
+            inv *= d0 + x2
+            bound = lam.size * (ru2 @ inv * 2 + rr2 @ m2)
+            risky = i + np.flatnonzero((bound > 1e6 * (re * re + im * im)).any(axis=0))
+            if risky.size:
+                out[:, risky] = direct(w[risky])
+        return out
+
+    return evaluate
+
+
+def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np.ndarray], Any]:
+    """Return ``omega -> H`` (outputs x frequencies) for one input, and the state space (if any)."""
+    if isinstance(model, BoundTransferFunction):
+        return (lambda w: model.evaluate(1j * np.asarray(w, float))[None, :]), None
+    from scipy.linalg import matrix_balance
+
+    ss = as_state_space(model)
+    k = ss.input_index(input)
+    d = ss.D[:, k:k + 1].copy()
+    if ss.n_states == 0:
+        return (lambda w: np.repeat(d.astype(complex), np.size(w), axis=1)), ss
+    A, (scale, _) = matrix_balance(ss.A, permute=False, separate=True)
+    b, C = ss.B[:, k] / scale, ss.C * scale[None, :]
+    inner = _modal(A, b, C, d) or _direct(A, b, C, d)
+    return (lambda w: inner(np.asarray(w, float))), ss
+
+
+def _omega(omega: Any, hz: Any, model: Any) -> np.ndarray:
+    if omega is not None and hz is not None:
+        msg = "give the frequencies either in rad/s (omega=) or in Hz (hz=), not both"
+        raise ModelError(msg)
+    if omega is None and hz is None:
+        return _default_grid(model)
+    w = np.asarray(omega if omega is not None else 2 * np.pi * np.asarray(hz, float), float).ravel()
+    if not np.isfinite(w).all() or (w < 0).any():
+        msg = "frequencies must be finite and >= 0"
+        raise ModelError(msg)
+    return w
+
+
+def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
+    roots = (np.concatenate([model.poles, model.zeros]) if isinstance(model, BoundTransferFunction)
+             else as_state_space(model).poles())
+    f = np.abs(roots[np.abs(roots) > 0])
+    lo, hi = (f.min() / 10, f.max() * 10) if f.size else (0.1, 10.0)
+    return np.unique(np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0])]))
+
+
+def frequency_response(model: Any, omega: Any = None, *, hz: Any = None, input: str | None = None,
+                       ) -> FrequencyResponse:
+    """Return :math:`H(j\\omega)` of every output of a bound model for one input.
+
+    Parameters
+    ----------
+    model : BoundStateSpace, BoundTransferFunction or BoundLinearModel
+        The bound model.
+    omega : array_like, optional
+        Frequencies in rad/s.
+    hz : array_like, optional
+        Frequencies in Hz (give ``omega`` or ``hz``, not both). With neither, a
+        logarithmic grid from a tenth of the smallest to ten times the largest
+        pole or zero frequency, with each pole's frequency included.
+    input : str, optional
+        The input (needed when there are several).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``omega`` in rad/s (``.hz`` in Hz), complex ``H`` per output.
+    """
+    w = _omega(omega, hz, model)
+    evaluate, ss = _evaluator(model, input)
+    if ss is None:
+        return FrequencyResponse(w, evaluate(w), model.input, (model.output,), (model.unit,), model.title,
+                                 model.values, model)
+    name = ss.inputs[ss.input_index(input)]
+    return FrequencyResponse(w, evaluate(w), name, ss.outputs, ss.units, ss.title, ss.values, model)
+
+
+def _parts(p: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """Real and imaginary parts of the polynomial ``p`` at s = j omega (real coefficients)."""
+    terms = sp.Poly(p, s).terms()
+    re = sp.Add(*(c * (-1) ** (k // 2) * w_symbol**k for (k,), c in terms if k % 2 == 0))
+    im = sp.Add(*(c * (-1) ** (k // 2) * w_symbol**k for (k,), c in terms if k % 2 == 1))
+    return re, im
+
+
+def magnitude_phase(tf: TransferFunction | BoundTransferFunction) -> MagnitudePhase:
+    r"""Return :math:`M(\omega)` and :math:`\phi(\omega)` with :math:`H(j\omega) = M e^{j\phi}`.
+
+    The phase is :math:`\operatorname{atan2}` of the numerator's imaginary and
+    real parts minus that of the denominator's, so it is correct in every quadrant.
+
+    Examples
+    --------
+    >>> from eomgen.notation import omega
+    >>> m, b, k = sp.symbols("m b k", positive=True)
+    >>> M, phi = magnitude_phase(TransferFunction(sp.Integer(1), m * s**2 + b * s + k, "F", "x"))
+    >>> M == 1 / sp.sqrt((k - m * omega**2)**2 + (b * omega)**2), phi == -sp.atan2(b * omega, k - m * omega**2)
+    (True, True)
+    """
+    if isinstance(tf, BoundTransferFunction):
+        num = sp.Add(*(sp.Float(c) * s**k for k, c in enumerate(reversed(tf.num.tolist()))))
+        den = sp.Add(*(sp.Float(c) * s**k for k, c in enumerate(reversed(tf.den.tolist()))))
+    else:
+        num, den = tf.num, tf.den
+    (nr, ni), (dr, di) = _parts(num), _parts(den)
+    magnitude = sp.sqrt(nr**2 + ni**2) / sp.sqrt(dr**2 + di**2)
+    return MagnitudePhase(magnitude, sp.atan2(ni, nr) - sp.atan2(di, dr))
+
+
+def steady_state_sinusoid(model_or_tf: Any, amplitude: Any, omega: Any, *, output: str | None = None,
+                          input: str | None = None) -> Sinusoid:
+    r"""Return the steady-state output to the input :math:`a\sin(\Omega t)` (4.6(c), 4.8(c), 4.14).
+
+    Parameters
+    ----------
+    model_or_tf : TransferFunction or a bound model
+        Symbolic (the answer is a formula) or bound (numbers).
+    amplitude : float or sympy.Expr
+        The input amplitude :math:`a`.
+    omega : float, array_like or sympy.Expr
+        :math:`\Omega` in rad/s.
+    output, input : str, optional
+        The output and input (needed when there are several).
+
+    Returns
+    -------
+    Sinusoid
+
+    Examples
+    --------
+    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> rotor = BoundTransferFunction.from_coefficients([1], [0.2, 2.0])  # 1/(I s + 2b), I = 0.2, b = 1
+    >>> y = steady_state_sinusoid(rotor, 10.0, 10.0)
+    >>> round(y.amplitude, 6), round(float(np.degrees(y.phase)), 6)
+    (3.535534, -45.0)
+    """
+    if isinstance(model_or_tf, TransferFunction):
+        M, phi = magnitude_phase(model_or_tf)
+        return Sinusoid(amplitude * M.subs(w_symbol, omega), phi.subs(w_symbol, omega), omega,
+                        model_or_tf.output, model_or_tf.input)
+    w = np.asarray(omega, dtype=float)
+    fr = frequency_response(model_or_tf, w.ravel(), input=input)
+    i = _output_index(fr, output)
+    H = fr.H[i].reshape(w.shape)
+    ss = as_state_space(model_or_tf)
+    poles = _excited(ss, ss.B[:, ss.input_index(fr.input)])
+    decays = bool((poles.real < -1e-12 * max(1.0, np.abs(poles).max(initial=0))).all())
+    out = (float(amplitude) * np.abs(H), np.angle(H))
+    if w.ndim == 0:
+        out = (float(out[0]), float(out[1]))
+    return Sinusoid(out[0], out[1], float(w) if w.ndim == 0 else w, fr.outputs[i], fr.input, fr.units[i],
+                    decays)
+
+
+def _output_index(fr: FrequencyResponse, output: str | None) -> int:
+    if output is None and len(fr.outputs) == 1:
+        return 0
+    if output in fr.outputs:
+        return fr.outputs.index(output)
+    msg = f"choose an output: one of {', '.join(fr.outputs)}" if output is None else (
+        f"no output '{output}' (outputs: {', '.join(fr.outputs)})")
+    raise ModelError(msg)
+
+
+def low_frequency_limit(model: Any, *, output: str | None = None, input: str | None = None) -> float:
+    r"""Return :math:`\lim_{\omega\to 0}|H(j\omega)|` (``inf`` for an integrator; 4.8(d)'s :math:`A_0/T_a`)."""
+    if isinstance(model, BoundTransferFunction):
+        return abs(model.dc_gain())
+    ss = as_state_space(model)
+    return float(abs(ss.dc_gain()[ss.output_index(output), ss.input_index(input)]))
+
+
+def amplitude_ratio(model: Any, omega: Any = None, *, hz: Any = None, output: str | None = None,
+                    input: str | None = None) -> Any:
+    r"""Return :math:`A(\Omega)/A_0 = |H(j\Omega)|/|H(0)|` (4.8(d)), a float for a scalar frequency.
+
+    Examples
+    --------
+    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> round(amplitude_ratio(BoundTransferFunction.from_coefficients([1], [0.2, 2.0]), 10.0), 6)
+    0.707107
+    """
+    shape = np.shape(omega if omega is not None else hz)
+    fr = frequency_response(model, None if omega is None else np.ravel(omega),
+                            hz=None if hz is None else np.ravel(hz), input=input)
+    ratio = np.abs(fr.H[_output_index(fr, output)]) / low_frequency_limit(model, output=output, input=input)
+    return float(ratio[0]) if shape == () else ratio.reshape(shape)
+
+
+@dataclass(frozen=True, slots=True)
+class Extremum:
+    """A local extremum of one output's :math:`|H|`, with every output's :math:`|H|` there."""
+
+    omega: float
+    magnitude: float
+    outputs: tuple[str, ...]
+    magnitudes: tuple[float, ...]
+
+    @property
+    def hz(self) -> float:
+        """The frequency in Hz."""
+        return self.omega / (2 * np.pi)
+
+    def magnitude_of(self, label: str) -> float:
+        """Return :math:`|H|` of output ``label`` at this frequency."""
+        if label not in self.outputs:
+            msg = f"no output '{label}' (outputs: {', '.join(self.outputs)})"
+            raise KeyError(msg)
+        return self.magnitudes[self.outputs.index(label)]
+
+
+@dataclass(frozen=True, slots=True)
+class Peaks:
+    """Resonances (local maxima) and antiresonances (local minima) of one output's :math:`|H|`."""
+
+    output: str
+    resonances: tuple[Extremum, ...]
+    antiresonances: tuple[Extremum, ...]
+
+
+def _refine(evaluate: Callable[[np.ndarray], np.ndarray] | None, i: int, w: np.ndarray, mag: np.ndarray,
+            j: int, highest: bool) -> float:
+    """The extremum's frequency: Brent on |H|^2 with the model, else a parabola in log-log."""
+    sign = -1.0 if highest else 1.0
+    lo, hi = np.log(w[j - 1]), np.log(w[j + 1])
+    if evaluate is None:
+        x, y = np.log(w[j - 1:j + 2]), np.log(mag[j - 1:j + 2])
+        a, b, _ = np.polyfit(x - x[1], y, 2)
+        return float(np.exp(x[1] + np.clip(-b / (2 * a), lo - x[1], hi - x[1]))) if a else float(w[j])
+    from scipy.optimize import minimize_scalar
+
+    scale = mag[j] ** 2 or 1.0
+    res = minimize_scalar(lambda x: sign * abs(evaluate(np.array([np.exp(x)]))[i, 0]) ** 2 / scale,
+                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-14})
+    return float(np.exp(res.x))
+
+
+def peaks(response: Any, output: str | None = None, *, input: str | None = None) -> Peaks:
+    """Return the resonances and antiresonances of one output, refined between samples.
+
+    Parameters
+    ----------
+    response : FrequencyResponse or a bound model
+        Sampled data (refined with its model when it has one) or a model
+        (sampled on the default grid first, which includes every pole frequency).
+    output : str, optional
+        Whose :math:`|H|` is searched (needed when there are several outputs).
+    input : str, optional
+        The input, when ``response`` is a model with several.
+
+    Returns
+    -------
+    Peaks
+        Each :class:`Extremum` also carries the other outputs' :math:`|H|`
+        (4.18: the motion of m2 where that of m1 is extreme).
+
+    Examples
+    --------
+    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> (top,) = peaks(BoundTransferFunction.from_coefficients([1], [1, 1, 100])).resonances  # 4.17
+    >>> round(top.omega, 6), round(top.magnitude, 6)  # sqrt(k/m - b^2/(2m^2)), 1/(b sqrt(k/m - b^2/4m^2))
+    (9.974969, 0.100125)
+    """
+    fr = response if isinstance(response, FrequencyResponse) else frequency_response(response, input=input)
+    i = _output_index(fr, output)
+    order = np.argsort(fr.omega)
+    w, H = fr.omega[order], fr.H[:, order]
+    mag = np.abs(H[i])
+    evaluate = _evaluator(fr.model, fr.input)[0] if fr.model is not None else None
+    found: dict[bool, list[Extremum]] = {True: [], False: []}
+    tol = 1 + 1e-10
+    for j in range(1, w.size - 1):
+        if w[j - 1] <= 0:
+            continue
+        highest = mag[j] > mag[j - 1] * tol and mag[j] * tol >= mag[j + 1]
+        if not (highest or (mag[j] * tol < mag[j - 1] and mag[j] <= mag[j + 1] * tol)):
+            continue
+        wj = _refine(evaluate, i, w, mag, j, highest)
+        if evaluate is not None:
+            here = np.abs(evaluate(np.array([wj]))[:, 0])
+        else:
+            here = np.array([np.interp(wj, w, np.abs(h)) for h in H])
+        found[highest].append(Extremum(wj, float(here[i]), fr.outputs, tuple(float(x) for x in here)))
+    return Peaks(fr.outputs[i], tuple(found[True]), tuple(found[False]))

@@ -1,0 +1,400 @@
+r"""Linear time responses of bound models: step, impulse, initial condition and forced.
+
+Every response is computed by exact discretization, not by an ODE solver.
+For an input that is constant on an interval the augmented state
+:math:`z = (x, 1)` obeys :math:`\dot z = Fz` with :math:`F = [[A, Bu], [0, 0]]`,
+so on a uniform grid :math:`z_{k} = \Phi^k z_0` with :math:`\Phi = e^{F\,\Delta t}`.
+The powers are applied in blocks (:math:`\Phi^j`, :math:`j < L \approx \sqrt{N/n}`,
+times :math:`\Phi^{Lb} z_0`): exact and vectorized. Piecewise-constant inputs
+(:class:`Piecewise`) switch exactly at their times; sampled and callable inputs
+are linear between samples (first-order hold), as in :func:`scipy.signal.lsim`.
+
+Examples
+--------
+>>> from eomgen.numeric.bind import BoundTransferFunction
+>>> car = BoundTransferFunction.from_coefficients([1], [500, 2000, 5e4], input="F", output="z")
+>>> r = step_response(car, t_final=5.0, n=501)
+>>> round(float(r.y[0, -1]) * 5e4, 4)  # settles at F/k
+1.0
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from eomgen.errors import ModelError
+from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction, bind
+from eomgen.numeric.results import BoundStateSpace, TimeResponse
+
+__all__ = [
+    "Piecewise",
+    "as_state_space",
+    "forced_response",
+    "impulse_response",
+    "initial_response",
+    "step_response",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class Piecewise:
+    """A piecewise-constant input: ``steps`` are ``(t_start, value)`` pairs, in time order.
+
+    The input is 0 before the first start and takes each value from its start
+    (inclusive) until the next. A value is a number (for the chosen input) or
+    one number per input.
+
+    Examples
+    --------
+    >>> Piecewise(((0.0, 0.5), (3.0, 0.0))).value(1.0)  # 4.10: torque on, off at t1 = 3 s
+    0.5
+    """
+
+    steps: tuple[tuple[float, Any], ...]
+
+    def __post_init__(self) -> None:
+        starts = [float(a) for a, _ in self.steps]
+        if not starts or any(b < a for a, b in itertools.pairwise(starts)):
+            msg = f"piecewise input: give (t_start, value) pairs in time order, got {self.steps!r}"
+            raise ModelError(msg)
+
+    def value(self, time: float) -> Any:
+        """Return the input's value at ``time`` (right-continuous)."""
+        return next((v for start, v in reversed(self.steps) if time >= start), 0.0)
+
+
+def as_state_space(model: Any) -> BoundStateSpace:
+    """Return the bound state space behind ``model`` (binding a symbolic model without parameters)."""
+    if isinstance(model, BoundStateSpace):
+        return model
+    if isinstance(model, BoundTransferFunction | BoundLinearModel):
+        return model.state_space()
+    if isinstance(model, TimeResponse):
+        msg = "expected a model, got a TimeResponse"
+        raise TypeError(msg)
+    return as_state_space(bind(model))
+
+
+def _modal_weights(ss: BoundStateSpace, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Poles and, when A is diagonalizable, each mode's largest contribution to the outputs."""
+    lam, V = np.linalg.eig(ss.A)
+    if not np.isfinite(V).all() or np.linalg.cond(V) > 1e10:
+        return lam, None
+    w = np.linalg.solve(V, x.astype(complex))
+    return lam, np.abs(w) * np.abs(ss.C @ V).max(axis=0, initial=0.0)
+
+
+def _excited(ss: BoundStateSpace, x: np.ndarray) -> np.ndarray:
+    """The poles a state direction ``x`` (an input column, an initial state) excites and the outputs see."""
+    if ss.n_states == 0:
+        return np.zeros(0, complex)
+    lam, weight = _modal_weights(ss, x)
+    if weight is None or not weight.any():
+        return lam
+    return lam[weight > 1e-9 * weight.max()]
+
+
+def _t_final(lam: np.ndarray, n: int) -> float:
+    """A window that shows the slowest excited mode settle, sampled finely enough to see the fastest."""
+    if lam.size == 0:
+        return 1.0
+    size = max(np.abs(lam).max(), 1e-300)
+    rate = -lam.real
+    stable = rate > 1e-9 * size
+    if stable.all():
+        end = 7.0 / rate.min()
+    else:
+        moving = np.abs(lam) > 1e-9 * size
+        end = 10.0 / np.abs(lam[moving]).min() if moving.any() else 1.0
+        if (rate < -1e-9 * size).any():
+            end = min(end, 5.0 / -rate.min())
+    spin = np.abs(lam.imag).max()
+    if spin > 0:
+        end = min(end, max(n / 20, 1) * 2 * np.pi / spin)
+    return float(end)
+
+
+def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]) -> np.ndarray:
+    if t is None:
+        end = float(t_final) if t_final is not None else _t_final(poles(), n)
+        return np.linspace(0.0, end, int(n))
+    times = np.asarray(t, dtype=float).ravel()
+    if times.size == 0 or not np.isfinite(times).all() or times[0] < 0 or (np.diff(times) < 0).any():
+        msg = "t: give finite, non-decreasing times from t >= 0"
+        raise ModelError(msg)
+    return times
+
+
+def _expm(F: np.ndarray) -> np.ndarray:
+    from scipy.linalg import expm
+
+    return expm(F)
+
+
+def _powers(Phi: np.ndarray, z: np.ndarray, count: int) -> np.ndarray:
+    """Return ``[Phi^k z for k < count]`` (rows), by blocks of about sqrt(count/size) powers."""
+    size = len(z)
+    L = max(1, round(np.sqrt(count / size)))  # balances L size^3 (powers) against count/L size^2 (starts)
+    P = np.empty((L, size, size))
+    P[0] = np.eye(size)
+    for j in range(1, L):
+        P[j] = P[j - 1] @ Phi
+    PL = P[-1] @ Phi
+    nb = -(-count // L)
+    S = np.empty((nb, size))
+    S[0] = z
+    for b in range(1, nb):
+        S[b] = PL @ S[b - 1]
+    Z = (P.reshape(L * size, size) @ S.T).reshape(L, size, nb)  # one BLAS product
+    return Z.transpose(2, 0, 1).reshape(-1, size)[:count]
+
+
+def _augmented(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    n = len(A)
+    F = np.zeros((n + 1, n + 1))
+    F[:n, :n], F[:n, n] = A, b
+    return F
+
+
+def _hold(A: np.ndarray, b: np.ndarray, x0: np.ndarray, t0: float, times: np.ndarray) -> np.ndarray:
+    """States at ``times`` (>= t0) from ``x0`` at ``t0`` under the constant forcing ``b = B u``."""
+    n = len(x0)
+    F = _augmented(A, b)
+    z0 = np.append(x0, 1.0)
+    if times.size == 0:
+        return np.zeros((0, n))
+    tau = times - t0
+    first = _expm(F * tau[0]) @ z0 if tau[0] else z0
+    steps = np.diff(tau)
+    if times.size < 3 or np.ptp(steps) <= 1e-9 * abs(steps.mean()):
+        dt = (tau[-1] - tau[0]) / (times.size - 1) if times.size > 1 else 0.0
+        return _powers(_expm(F * dt), first, times.size)[:, :n]
+    mu, W = np.linalg.eig(F)  # a non-uniform grid: modal form when F is diagonalizable
+    if np.isfinite(W).all() and np.linalg.cond(W) < 1e6:
+        w = np.linalg.solve(W, first.astype(complex))
+        return ((W * w[None, :]) @ np.exp(np.outer(mu, tau - tau[0]))).real.T[:, :n]
+    Z = np.empty((times.size, n + 1))
+    Z[0] = first
+    cache: dict[float, np.ndarray] = {}
+    for k, h in enumerate(steps):
+        if h not in cache:
+            cache[h] = _expm(F * h)
+        Z[k + 1] = cache[h] @ Z[k]
+    return Z[:, :n]
+
+
+def _result(ss: BoundStateSpace, t: np.ndarray, X: np.ndarray, U: np.ndarray, kind: str, k: int | None,
+            amplitude: float = 1.0) -> TimeResponse:
+    Y = ss.C @ X.T + ss.D @ U
+    return TimeResponse(t, Y, ss.outputs, ss.units, ss.inputs[k] if k is not None else "", kind, ss.title,
+                        ss.values, X.T.copy(), ss.states, ss, amplitude)
+
+
+def _setup(model: Any, input: str | None, t: Any, t_final: float | None, n: int) -> tuple:
+    ss = as_state_space(model)
+    k = ss.input_index(input)
+    return ss, k, _grid(t, t_final, n, lambda: _excited(ss, ss.B[:, k]))
+
+
+def step_response(model: Any, t: Any = None, *, amplitude: float = 1.0, input: str | None = None,
+                  t_final: float | None = None, n: int = 1000) -> TimeResponse:
+    """Return the response from rest to a step of one input (applied at t = 0).
+
+    Parameters
+    ----------
+    model : BoundStateSpace, BoundTransferFunction or BoundLinearModel
+        The bound model (see :func:`eomgen.bind`).
+    t : array_like, optional
+        Sample times (s), non-decreasing from 0; by default ``n`` points up to ``t_final``.
+    amplitude : float, optional
+        The step's height in the input's SI unit.
+    input : str, optional
+        Which input steps (needed when there are several).
+    t_final : float, optional
+        The window (s); by default 7 time constants of the slowest excited
+        pole, shortened so that the fastest oscillation gets 20 samples a period.
+    n : int, optional
+        The number of samples of the default grid.
+
+    Returns
+    -------
+    TimeResponse
+        ``y[:, 0]`` is the value just after the step (``D u``).
+    """
+    ss, k, times = _setup(model, input, t, t_final, n)
+    u = np.zeros(len(ss.inputs))
+    u[k] = amplitude
+    X = _hold(ss.A, ss.B @ u, np.zeros(ss.n_states), 0.0, times)
+    return _result(ss, times, X, np.repeat(u[:, None], times.size, axis=1), "step", k, amplitude)
+
+
+def impulse_response(model: Any, t: Any = None, *, amplitude: float = 1.0, input: str | None = None,
+                     t_final: float | None = None, n: int = 1000) -> TimeResponse:
+    r"""Return the response to an impulse of area ``amplitude`` in one input, at t = 0.
+
+    The state jumps to :math:`x(0^+) = B\,a`; a direct term :math:`D\,a\,\delta(t)`
+    of the output is not included. Parameters are those of :func:`step_response`.
+    """
+    ss, k, times = _setup(model, input, t, t_final, n)
+    X = _hold(ss.A, np.zeros(ss.n_states), ss.B[:, k] * amplitude, 0.0, times)
+    return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "impulse", k, amplitude)
+
+
+def _initial_state(ss: BoundStateSpace, x0: Any) -> np.ndarray:
+    if x0 is None:
+        return np.zeros(ss.n_states)
+    if not isinstance(x0, Mapping):
+        x = np.asarray(x0, dtype=float).ravel()
+        if x.size != ss.n_states:
+            msg = f"x0: expected {ss.n_states} values (states {', '.join(ss.states)}), got {x.size}"
+            raise ModelError(msg)
+        return x
+    x = np.zeros(ss.n_states)
+    index = {str(e): i for i, e in enumerate(getattr(ss.source, "states", ()))} | {
+        label: i for i, label in enumerate(ss.states)}
+    for key, value in x0.items():
+        label = str(key)
+        if label.startswith("velocity(") and label.endswith(")"):
+            label = label[len("velocity("):-1].strip() + "'"
+        if label not in index:
+            msg = f"x0: no state '{key}' (states: {', '.join(ss.states)}; a velocity is 'x'' or 'velocity(x)')"
+            raise ModelError(msg)
+        x[index[label]] = float(value)
+    return x
+
+
+def initial_response(model: Any, x0: Any, t: Any = None, *, t_final: float | None = None,
+                     n: int = 1000) -> TimeResponse:
+    """Return the free response from an initial state, all inputs zero.
+
+    Parameters
+    ----------
+    model : BoundStateSpace, BoundTransferFunction or BoundLinearModel
+        The bound model.
+    x0 : array_like or dict
+        The initial state, or values by state label: a coordinate for its
+        displacement, ``"x'"`` or ``"velocity(x)"`` for its velocity (the
+        ``y0``, ``v0`` of problems 4.5 and 4.11); states not named start at 0.
+    t, t_final, n
+        As for :func:`step_response`.
+
+    Returns
+    -------
+    TimeResponse
+    """
+    ss = as_state_space(model)
+    x = _initial_state(ss, x0)
+    times = _grid(t, t_final, n, lambda: _excited(ss, x))
+    X = _hold(ss.A, np.zeros(ss.n_states), x, 0.0, times)
+    return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "initial", None)
+
+
+def _vector(ss: BoundStateSpace, value: Any, k: int | None) -> np.ndarray:
+    v = np.atleast_1d(np.asarray(value, dtype=float))
+    if v.size == len(ss.inputs) and (v.size > 1 or k is None):
+        return v
+    if v.size != 1 or k is None:
+        msg = f"input value {value!r}: give one number for the chosen input or one per input ({', '.join(ss.inputs)})"
+        raise ModelError(msg)
+    out = np.zeros(len(ss.inputs))
+    out[k] = v[0]
+    return out
+
+
+def _piecewise(ss: BoundStateSpace, u: Piecewise, times: np.ndarray, x: np.ndarray, k: int | None) -> tuple:
+    starts = [float(a) for a, _ in u.steps]
+    edges = [0.0, *[a for a in starts if a > 0], np.inf]
+    X, U = np.zeros((times.size, ss.n_states)), np.zeros((len(ss.inputs), times.size))
+    clock = 0.0
+    for lo, hi in itertools.pairwise(edges):
+        uk = _vector(ss, u.value(lo), k)
+        sel = (times >= lo) & (times < hi)
+        X[sel] = _hold(ss.A, ss.B @ uk, x, clock, times[sel])
+        U[:, sel] = uk[:, None]
+        if np.isfinite(hi):
+            x, clock = (_expm(_augmented(ss.A, ss.B @ uk) * (hi - clock)) @ np.append(x, 1.0))[:-1], hi
+    return X, U
+
+
+def _sampled(ss: BoundStateSpace, U: np.ndarray, times: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """First-order hold: the input is linear between samples."""
+    n, m = ss.n_states, len(ss.inputs)
+    X = np.empty((times.size, n))
+    X[0] = x
+    cache: dict[float, tuple[np.ndarray, ...]] = {}
+    for k, h in enumerate(np.diff(times)):
+        if h not in cache:
+            F = np.zeros((n + 2 * m, n + 2 * m))
+            F[:n, :n], F[:n, n:n + m], F[n:n + m, n + m:] = ss.A * h, ss.B * h, np.eye(m)
+            E = _expm(F)
+            cache[h] = (E[:n, :n], E[:n, n:n + m] - E[:n, n + m:], E[:n, n + m:])
+        Phi, G0, G1 = cache[h]
+        X[k + 1] = Phi @ X[k] + G0 @ U[:, k] + G1 @ U[:, k + 1]
+    return X
+
+
+def forced_response(model: Any, u: Any, t: Any = None, *, x0: Any = None, input: str | None = None,
+                    t_final: float | None = None, n: int = 1000) -> TimeResponse:
+    """Return the response to an arbitrary input.
+
+    Parameters
+    ----------
+    model : BoundStateSpace, BoundTransferFunction or BoundLinearModel
+        The bound model.
+    u : array_like, callable, Piecewise, list of (t_start, value) or float
+        Samples at ``t`` (shape ``(len(t),)`` for the chosen input or
+        ``(n_inputs, len(t))``), a function of time, a piecewise-constant
+        input (exact switching), or a constant.
+    t : array_like, optional
+        Sample times (s); required for sampled ``u``.
+    x0 : array_like or dict, optional
+        The initial state (as in :func:`initial_response`); zero by default.
+    input : str, optional
+        The input ``u`` drives when it is one signal and the model has several.
+    t_final, n
+        The default grid, as for :func:`step_response`.
+
+    Returns
+    -------
+    TimeResponse
+    """
+    ss = as_state_space(model)
+    k = ss.input_index(input) if input is not None or len(ss.inputs) == 1 else None
+    x = _initial_state(ss, x0)
+    if isinstance(u, list | tuple) and u and all(isinstance(p, list | tuple) and len(p) == 2 for p in u):
+        u = Piecewise(tuple((float(a), v) for a, v in u))
+    if isinstance(u, int | float) and not isinstance(u, bool):
+        u = Piecewise(((0.0, float(u)),))
+    if isinstance(u, Piecewise):
+        end = t_final
+        if t is None and t_final is None:
+            end = max(float(a) for a, _ in u.steps) + _t_final(_excited(ss, ss.B.sum(axis=1) + x), n)
+        X, U = _piecewise(ss, u, times := _grid(t, end, n, lambda: np.zeros(0)), x, k)
+        return _result(ss, times, X, U, "forced", k)
+    if t is None and not callable(u):
+        msg = "forced_response: give the sample times t of the input samples u"
+        raise ModelError(msg)
+    times = _grid(t, t_final, n, lambda: _excited(ss, ss.B.sum(axis=1) + x))
+    samples = _samples(u, times) if callable(u) else np.asarray(u, dtype=float)
+    if samples.ndim == 1 and k is None:
+        msg = f"forced_response: say which input u drives (inputs: {', '.join(ss.inputs)})"
+        raise ModelError(msg)
+    U = samples if samples.ndim > 1 else np.eye(len(ss.inputs))[:, [k]] * samples[None, :]
+    if U.shape != (len(ss.inputs), times.size):
+        msg = f"u: expected {times.size} samples per input, got shape {samples.shape}"
+        raise ModelError(msg)
+    return _result(ss, times, _sampled(ss, U, times, x), U, "forced", k)
+
+
+def _samples(f: Callable[..., Any], times: np.ndarray) -> np.ndarray:
+    try:
+        if (out := np.asarray(f(times), dtype=float)).shape[-1:] == times.shape:
+            return out
+    except (TypeError, ValueError):
+        pass
+    return np.array([np.asarray(f(float(x)), dtype=float) for x in times]).T
