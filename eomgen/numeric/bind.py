@@ -160,8 +160,10 @@ class BoundTransferFunction:
         out = np.full(x.shape, self.gain, dtype=complex)
         for z in self.zeros:
             out *= x - z
-        for p in self.poles:
-            out /= x - p
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for p in self.poles:
+                out /= x - p
+        out[~np.isfinite(out)] = np.inf  # at an undamped pole
         return out
 
     def state_space(self) -> BoundStateSpace:

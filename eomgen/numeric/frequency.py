@@ -102,6 +102,7 @@ def _modal(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callab
             re = c0 @ dr - (a @ di) * x - rr @ (lr * m2) + d
             im = c0 @ di + (a @ dr) * x - rr @ (x * m2)
             out[:, i:i + step].real, out[:, i:i + step].imag = re, im
+            out[:, i:i + step][~np.isfinite(out[:, i:i + step])] = np.inf  # at an undamped mode
             inv *= d0 + x2
             bound = lam.size * (ru2 @ inv * 2 + rr2 @ m2)
             risky = i + np.flatnonzero((bound > 1e6 * (re * re + im * im)).any(axis=0))
