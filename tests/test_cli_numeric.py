@@ -142,7 +142,7 @@ def test_simulate_rotor_piecewise_torque(capsys):
     (["simulate", BUNGEE, "--initial", "q=1"], "initial condition 'q'"),
     (["simulate", FENDER, "--t-final", "0.1"], "no value for parameter(s) c"),
     (["simulate", BUNGEE, "--input", "F=1"], "no input 'F'"),
-    (["step", CAR, "--output", "z"], "step needs --input"),
+    (["step", str(ROOT / "systems" / "4.15_modeling_practice.toml"), "--output", "x"], "step needs --input"),
     (["analyze", CAR, "--set", "q=1"], "has no parameter 'q'"),
     (["step", CAR, "--input", "F", "--amplitude", "3 m"], "does not fit a force"),
 ])
@@ -161,3 +161,15 @@ def test_subprocess_simulate_json():
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
     assert [e["kind"] for e in data["events"]][:2] == ["taut", "turning point"]
+
+
+def test_step_defaults_to_the_only_input(capsys):
+    # 4.9 has one input, F: `eomgen step` needs no --input. A unit step of force
+    # on k = 5e4 N/m settles at 1/k = 2e-5 m.
+    from eomgen.cli import main
+
+    assert main(["step", CAR, "--output", "z", "--json"]) == 0
+    import json
+
+    data = json.loads(capsys.readouterr().out)
+    assert data["input"] == "F"
