@@ -10,6 +10,13 @@ library makes them; coordinates and inputs are ``sp.Function(name)(t)``.
 
 from __future__ import annotations
 
+import os
+
+# Small dense matrices (2x2 to 100x100) are slower with threaded BLAS on two cores;
+# set before numpy loads, and inherited by the notebook kernels.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("MPLBACKEND", "Agg")
+
 import pytest
 import sympy as sp
 

@@ -400,7 +400,39 @@ class RotationalDamper(Damper):
 
 
 @dataclass(frozen=True, slots=True)
-class Cord:
+class _OneSided:
+    """A spring and a damper in parallel that carry force one way only (shared laws).
+
+    Subclasses define the fields ``k`` and ``c`` and the ``free_length`` at
+    which they engage.
+    """
+
+    @property
+    def stiffness(self) -> sp.Expr:
+        """The stiffness while engaged."""
+        return self.k  # type: ignore[attr-defined,no-any-return]
+
+    @property
+    def damping(self) -> sp.Expr | None:
+        """The damping while engaged (``None`` when zero)."""
+        c = self.c  # type: ignore[attr-defined]
+        return None if c == 0 else c
+
+    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
+        """Return the tension while engaged."""
+        return self.k * (e - self.free_length) + self.c * edot  # type: ignore[attr-defined,no-any-return]
+
+    def potential_energy(self, e: sp.Expr) -> sp.Expr:
+        """Return the elastic energy while engaged."""
+        return sp.Rational(1, 2) * self.k * (e - self.free_length) ** 2  # type: ignore[attr-defined,no-any-return]
+
+    def dissipation(self, edot: sp.Expr) -> sp.Expr:
+        """Return the Rayleigh function while engaged."""
+        return sp.Rational(1, 2) * self.c * edot**2  # type: ignore[attr-defined,no-any-return]
+
+
+@dataclass(frozen=True, slots=True)
+class Cord(_OneSided):
     r"""An elastic cord that only pulls (a bungee): slack below ``slack_length``.
 
     While taut (:math:`e > L`) its tension is :math:`k (e - L) + c \dot e`;
@@ -426,39 +458,13 @@ class Cord:
         _init_one_sided(self, "slack_length")
 
     @property
-    def stiffness(self) -> sp.Expr:
-        """The stiffness while engaged."""
-        return self.k  # type: ignore[return-value]
-
-    @property
-    def damping(self) -> sp.Expr | None:
-        """The damping while engaged (``None`` when zero)."""
-        return None if self.c == 0 else self.c
-
-    @property
     def free_length(self) -> sp.Expr:
         """The extension at which the cord becomes taut."""
         return self.slack_length
 
-    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
-        """Return the tension while engaged."""
-        return self.k * (e - self.slack_length) + self.c * edot
-
-    def potential_energy(self, e: sp.Expr) -> sp.Expr:
-        """Return the elastic energy while engaged."""
-        return sp.Rational(1, 2) * self.k * (e - self.slack_length) ** 2
-
-    def dissipation(self, edot: sp.Expr) -> sp.Expr:
-        """Return the Rayleigh function while engaged."""
-        return sp.Rational(1, 2) * self.c * edot**2
-
-    def engaged(self, e: float, edot: float) -> bool:
-        """Return whether the cord is taut and pulling at this state."""
-        return bool(e > float(self.slack_length))
-
 
 @dataclass(frozen=True, slots=True)
-class Contact:
+class Contact(_OneSided):
     r"""A contact (a fender on a barrier) that only pushes: a spring and damper in parallel.
 
     The contact is closed while the extension :math:`e = x_b - x_a` is below
@@ -484,31 +490,9 @@ class Contact:
         _init_one_sided(self, "gap")
 
     @property
-    def stiffness(self) -> sp.Expr:
-        """The stiffness while closed."""
-        return self.k  # type: ignore[return-value]
-
-    @property
-    def damping(self) -> sp.Expr | None:
-        """The damping while closed (``None`` when zero)."""
-        return None if self.c == 0 else self.c
-
-    @property
     def free_length(self) -> sp.Expr:
         """The extension at which the contact closes (minus the gap)."""
         return -self.gap
-
-    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
-        """Return the tension while closed (negative: a compression)."""
-        return self.k * (e + self.gap) + self.c * edot
-
-    def potential_energy(self, e: sp.Expr) -> sp.Expr:
-        """Return the elastic energy while closed."""
-        return sp.Rational(1, 2) * self.k * (e + self.gap) ** 2
-
-    def dissipation(self, edot: sp.Expr) -> sp.Expr:
-        """Return the Rayleigh function while closed."""
-        return sp.Rational(1, 2) * self.c * edot**2
 
 
 def _init_one_sided(element: Cord | Contact, length_field: str) -> None:

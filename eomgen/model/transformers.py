@@ -24,7 +24,7 @@ from enum import StrEnum
 import sympy as sp
 
 from eomgen.errors import ModelError
-from eomgen.model.elements import GROUND, Domain, as_expr
+from eomgen.model.elements import GROUND, Domain, _check_between, _check_name, as_expr
 
 __all__ = ["Cable", "Drum", "Gear", "Lever", "Mesh", "Pivot", "Pulley", "Sense"]
 
@@ -50,26 +50,6 @@ class Pivot(StrEnum):
 
     BETWEEN = "between"
     END = "end"
-
-
-def _name(name: str) -> None:
-    if not isinstance(name, str) or not name.isidentifier():
-        msg = f"element name {name!r} must be an identifier"
-        raise ModelError(msg)
-
-
-def _pair(name: str, between: object) -> tuple[str, str]:
-    if (
-        not isinstance(between, tuple | list)
-        or len(between) != 2
-        or not all(isinstance(n, str) for n in between)
-    ):
-        msg = f"element '{name}': between must be two node names, got {between!r}"
-        raise ModelError(msg)
-    if between[0] == between[1]:
-        msg = f"element '{name}': both ends are on node '{between[0]}'"
-        raise ModelError(msg)
-    return (between[0], between[1])
 
 
 def _positive(value: sp.Expr, name: str, what: str) -> sp.Expr:
@@ -114,8 +94,8 @@ class Gear:
     force_symbol = "F"
 
     def __post_init__(self) -> None:
-        _name(self.name)
-        object.__setattr__(self, "between", _pair(self.name, self.between))
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
         for f in ("r_a", "r_b"):
             value = as_expr(getattr(self, f), default=f, element=self.name, what=f)
             object.__setattr__(self, f, _positive(value, self.name, f))
@@ -168,8 +148,8 @@ class Drum:
     force_symbol = "T"
 
     def __post_init__(self) -> None:
-        _name(self.name)
-        object.__setattr__(self, "between", _pair(self.name, self.between))
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
         r = as_expr(self.r, default="r", element=self.name, what="radius")
         object.__setattr__(self, "r", _positive(r, self.name, "radius"))
         if self.sign not in (1, -1):
@@ -216,8 +196,8 @@ class Lever:
     force_symbol = "F"
 
     def __post_init__(self) -> None:
-        _name(self.name)
-        object.__setattr__(self, "between", _pair(self.name, self.between))
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
         for f in ("l1", "l2"):
             value = as_expr(getattr(self, f), default=f, element=self.name, what=f)
             object.__setattr__(self, f, _positive(value, self.name, f))
@@ -262,8 +242,8 @@ class Pulley:
     force_symbol = "T"
 
     def __post_init__(self) -> None:
-        _name(self.name)
-        object.__setattr__(self, "ends", _pair(self.name, self.ends))
+        _check_name(self.name)
+        object.__setattr__(self, "ends", _check_between(self.name, self.ends))
         if not isinstance(self.center, str) or self.center in (*self.ends, GROUND):
             msg = f"element '{self.name}': center {self.center!r} must be its own moving node"
             raise ModelError(msg)
@@ -299,8 +279,8 @@ class Cable:
     force_symbol = "T"
 
     def __post_init__(self) -> None:
-        _name(self.name)
-        object.__setattr__(self, "between", _pair(self.name, self.between))
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
         if self.sign not in (1, -1):
             msg = f"element '{self.name}': sign must be +1 or -1"
             raise ModelError(msg)

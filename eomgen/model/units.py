@@ -391,7 +391,7 @@ def to_si(
     Traceback (most recent call last):
       ...
     eomgen.errors.UnitError: systems/a.toml: parameter 'k': unit 'in' (a length) does not fit a stiffness; expected N/m
-    """  # noqa: E501
+    """
     prefix = _prefix(name, context)
     if role not in ROLES:
         msg = f"{prefix}unknown role {role!r}; known roles: {', '.join(ROLES)}"
