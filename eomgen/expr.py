@@ -407,7 +407,7 @@ def parse_expression(
     Traceback (most recent call last):
       ...
     eomgen.errors.ExpressionError: systems/x.toml: field 'k': power exponent 99 is too large (|n| <= 12) in expression 'x**99'
-    """  # noqa: E501
+    """
     prefix = _prefix(context)
     if isinstance(text, int | float) and not isinstance(text, bool):
         try:

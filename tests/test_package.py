@@ -20,8 +20,8 @@ def test_public_functions_are_functions_not_modules():
     # a subpackage named like a function would shadow it once imported
     import types
 
-    import eomgen.derivation  # noqa: F401  (import the subpackages first, on purpose)
-    import eomgen.linear  # noqa: F401
+    import eomgen.derivation
+    import eomgen.linear
 
     for name in ("derive", "linearize", "transfer", "state_space", "reduce", "load"):
         assert not isinstance(getattr(eomgen, name), types.ModuleType), name
