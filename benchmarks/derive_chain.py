@@ -184,7 +184,9 @@ def check(n: int) -> None:
 
     lin = linearize(eg.derive(chain(n)).eom)
     M, C, K, _ = stamp(n)
-    assert sp.Matrix(lin.M) == sp.Matrix(M) and sp.Matrix(lin.C) == sp.Matrix(C) and sp.Matrix(lin.K) == sp.Matrix(K)
+    assert sp.Matrix(lin.M) == sp.Matrix(M)
+    assert sp.Matrix(lin.C) == sp.Matrix(C)
+    assert sp.Matrix(lin.K) == sp.Matrix(K)
     Mm, f, _ = lagranges_method(n)
     assert sp.simplify(sp.Matrix(Mm) - sp.Matrix(M)) == sp.zeros(n, n)
     del f

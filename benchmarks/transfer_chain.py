@@ -61,12 +61,14 @@ def model(n: int):
 def m_eomgen(lin, n):
     from eomgen.linear import transfer
 
-    H = transfer(lin, "F", f"x{n}")
-    return H
+    return transfer(lin, "F", f"x{n}")
 
 
 def m_expr(H, n):
-    return H.expr
+    from eomgen.linear import TransferFunction
+
+    fresh = TransferFunction(H.num_poly, H.den_poly, H.input, H.output)  # no cached expression
+    return fresh.expr
 
 
 def m_nested(lin, n):
@@ -201,7 +203,7 @@ def main() -> int:
         t_eg, H = timed(lambda lin=lin, n=n: m_eomgen(lin, n), runs)
         t_expr, _ = timed(lambda H=H, n=n: m_expr(H, n), 1 if n >= 8 else runs)
         t_nest, _ = timed(lambda lin=lin, n=n: m_nested(lin, n), runs)
-        t_floor, (fnum, fden) = timed(lambda lin=lin, n=n: m_floor(lin, n), runs)
+        t_floor, (_, fden) = timed(lambda lin=lin, n=n: m_floor(lin, n), runs)
         assert len(fden) == len(H.den_poly), "floor and eomgen disagree on the denominator's size"
         symbols = sorted(H.den_poly.ring.symbols, key=str)
         point = {x: sp.Rational(rng.randint(2, 50), rng.randint(2, 50)) for x in symbols}

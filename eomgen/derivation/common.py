@@ -177,7 +177,7 @@ class Assembly:
         self.mass: dict[tuple[int, int], list[sp.Expr]] = {}
         self.coeff: list[dict[sp.Expr, list[sp.Expr]]] = [{} for _ in range(n)]
         self.other: list[list[sp.Expr]] = [[] for _ in range(n)]
-        self.qd = [qi.diff(t) for qi in red.q]
+        self.qd = [velocity(qi) for qi in red.q]
 
     def add_mass(self, j: int, l_: int, value: sp.Expr) -> None:
         """Add ``value`` to :math:`M_{jl}`."""

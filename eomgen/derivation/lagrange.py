@@ -39,8 +39,13 @@ MAX_SHOWN = 60
 
 
 def _mass_coefficient(m: object) -> sp.Expr:
-    """The inertia coefficient as the second derivative of the element's kinetic energy."""
-    return sp.diff(m.kinetic_energy(_V), _V, 2)  # type: ignore[attr-defined]
+    r"""The inertia coefficient read from the element's kinetic energy, a quadratic in v.
+
+    :math:`T(1) + T(-1) - 2T(0)` is exactly :math:`\partial^2 T/\partial v^2` for a quadratic.
+    """
+    T = m.kinetic_energy  # type: ignore[attr-defined]
+    one = sp.Integer(1)
+    return sp.expand(T(one) + T(-one) - 2 * T(sp.Integer(0)))
 
 
 def lagrange(model: System | Reduction) -> Derivation:

@@ -22,14 +22,22 @@ that is never expanded.
 from __future__ import annotations
 
 import heapq
+import operator
 import random
 from functools import cmp_to_key
 
 import sympy as sp
-from sympy.polys.domains import ZZ
-from sympy.polys.galoistools import gf_add, gf_div, gf_gcd, gf_mul, gf_mul_ground, gf_neg, gf_pow, gf_sub
+from sympy.polys.constructor import construct_domain
+from sympy.polys.domains import EX, QQ, ZZ
+from sympy.polys.galoistools import gf_add, gf_div, gf_gcd, gf_mul, gf_neg, gf_pow, gf_sub
+from sympy.polys.rings import PolyElement, PolyRing
 
-__all__ = ["ExprLane", "PolyLane", "ShadowLane", "Singular", "bareiss", "exquo", "min_degree_order", "to_expr"]
+from eomgen.notation import s
+
+__all__ = [
+    "ExprLane", "PolyLane", "ShadowLane", "Singular", "bareiss", "collect_s", "exquo", "min_degree_order",
+    "product", "ring_of", "sdeg", "to_expr",
+]
 
 PRIME = 2**61 - 1
 
@@ -38,7 +46,7 @@ class Singular(ArithmeticError):
     """The matrix is singular (no nonzero pivot is left)."""
 
 
-def exquo(a, b):  # noqa: ANN001, ANN201
+def exquo(a, b):
     """Return ``a / b`` if ``b`` divides ``a`` exactly, else ``None`` (heap division).
 
     The monomials are packed into integers, one byte per variable, and the
@@ -54,14 +62,12 @@ def exquo(a, b):  # noqa: ANN001, ANN201
     """
     ring = a.ring
     if not b:
-        raise ZeroDivisionError("polynomial division")
+        msg = "polynomial division"
+        raise ZeroDivisionError(msg)
     if not a:
         return ring.zero
     if len(b) == 1 or ring.domain not in (ZZ, sp.QQ):
-        try:
-            return a.exquo(b)
-        except sp.polys.polyerrors.ExactQuotientFailed:
-            return None
+        return _slow(a, b)
     nv = ring.ngens
     top_a = [max(e) for e in zip(*a.itermonoms(), strict=True)]
     top_b = [max(e) for e in zip(*b.itermonoms(), strict=True)]
@@ -109,7 +115,7 @@ def exquo(a, b):  # noqa: ANN001, ANN201
     return ring.from_dict({tuple(q.to_bytes(nv, "big")): c for q, c in Q})
 
 
-def _slow(a, b):  # noqa: ANN001, ANN202
+def _slow(a, b):
     try:
         return a.exquo(b)
     except sp.polys.polyerrors.ExactQuotientFailed:
@@ -119,30 +125,12 @@ def _slow(a, b):  # noqa: ANN001, ANN202
 class PolyLane:
     """Exact lane: sparse polynomials of a sympy ``PolyRing``."""
 
-    exact = True
-
-    def __init__(self, ring) -> None:  # noqa: ANN001
+    def __init__(self, ring) -> None:
         self.one = ring.one
 
-    @staticmethod
-    def mul(a, b):  # noqa: ANN001, ANN205
-        return a * b
-
-    @staticmethod
-    def sub(a, b):  # noqa: ANN001, ANN205
-        return a - b
-
-    @staticmethod
-    def neg(a):  # noqa: ANN001, ANN205
-        return -a
-
-    @staticmethod
-    def is_zero(a) -> bool:  # noqa: ANN001
-        return not a
-
-    @staticmethod
-    def exquo(a, b):  # noqa: ANN001, ANN205
-        return exquo(a, b)
+    mul, sub, neg = staticmethod(operator.mul), staticmethod(operator.sub), staticmethod(operator.neg)
+    is_zero = staticmethod(operator.not_)
+    exquo = staticmethod(lambda a, b: exquo(a, b))
 
 
 class ShadowLane:
@@ -154,8 +142,6 @@ class ShadowLane:
     that the polynomials are coprime up to an integer.
     """
 
-    exact = False
-
     def __init__(self, ngens: int, seed: int = 20240611) -> None:
         rng = random.Random(seed)
         self.p = PRIME
@@ -163,7 +149,7 @@ class ShadowLane:
         self._pow: dict = {}
         self.one = [1]
 
-    def image(self, f) -> list[int]:  # noqa: ANN001
+    def image(self, f) -> list[int]:
         """Return the image of the ring element ``f``."""
         p, out = self.p, []
         for mon, c in f.items():
@@ -186,18 +172,11 @@ class ShadowLane:
     def neg(self, a: list) -> list:
         return gf_neg(a, self.p, ZZ)
 
-    @staticmethod
-    def is_zero(a: list) -> bool:
-        return not a
+    is_zero = staticmethod(operator.not_)
 
     def exquo(self, a: list, b: list) -> list | None:
-        if not b:
-            return None
-        q, r = gf_div(a, b, self.p, ZZ)
+        q, r = gf_div(a, b, self.p, ZZ) if b else (None, True)
         return None if r else q
-
-    def scale(self, a: list, k: int) -> list:
-        return gf_mul_ground(a, k % self.p, self.p, ZZ)
 
     def gcd_degree(self, a: list, b: list) -> int:
         """Degree of gcd(a, b); 0 when coprime."""
@@ -207,30 +186,10 @@ class ShadowLane:
 class ExprLane:
     """Sympy expressions, pivots replaced by symbols ``Delta_k`` (a nested form)."""
 
-    exact = True
-
-    def __init__(self) -> None:
-        self.one = sp.Integer(1)
-
-    @staticmethod
-    def mul(a, b):  # noqa: ANN001, ANN205
-        return a * b
-
-    @staticmethod
-    def sub(a, b):  # noqa: ANN001, ANN205
-        return a - b
-
-    @staticmethod
-    def neg(a):  # noqa: ANN001, ANN205
-        return -a
-
-    @staticmethod
-    def is_zero(a) -> bool:  # noqa: ANN001
-        return a == 0
-
-    @staticmethod
-    def exquo(a, b):  # noqa: ANN001, ANN205
-        return a / b
+    one = sp.Integer(1)
+    mul, sub, neg = staticmethod(operator.mul), staticmethod(operator.sub), staticmethod(operator.neg)
+    is_zero = staticmethod(lambda a: a == 0)
+    exquo = staticmethod(operator.truediv)
 
 
 def min_degree_order(n: int, pattern: set[tuple[int, int]], keep: frozenset[int] = frozenset()) -> list[int]:
@@ -274,10 +233,9 @@ def _ladd(a: dict, b: dict, sign: int = 1) -> dict:
 class _Elim:
     """State of one elimination (see :func:`bareiss`)."""
 
-    def __init__(self, lanes: list, divide: bool) -> None:
+    def __init__(self, lanes: list) -> None:
         self.lanes = lanes
         self.shadow = next((i for i, ln in enumerate(lanes) if isinstance(ln, ShadowLane)), None)
-        self.divide = divide
         self.factors: list[tuple] = []
         self.P: list[dict] = [{}]
 
@@ -292,8 +250,6 @@ class _Elim:
 
     def reduce(self, vals: tuple, lau: dict) -> tuple[tuple, dict]:
         """Divide out pivots with negative exponents where they divide exactly."""
-        if not self.divide:
-            return vals, lau
         for j in [j for j, e in lau.items() if e < 0]:
             fj = self.factors[j]
             while lau.get(j, 0) < 0:
@@ -325,8 +281,7 @@ class _Elim:
 
 
 def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
-            border: int | None = None, divide: bool = True,
-            on_pivot=None) -> dict:  # noqa: ANN001
+            border: int | None = None, on_pivot=None) -> dict:
     r"""Fraction-free elimination of the columns in ``order`` (Bareiss, sparse and lazy).
 
     Parameters
@@ -355,7 +310,7 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
     Singular
         When a column has no nonzero entry left.
     """
-    E = _Elim(lanes, divide)
+    E = _Elim(lanes)
     R = {i: {j: ({}, v) for j, v in row.items() if not lanes[0].is_zero(v[0])} for i, row in rows.items()}
     last = dict.fromkeys(R, 0)
     colrows: dict[int, set[int]] = {}
@@ -417,23 +372,11 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
 
 
 def _parity(seq: list[int]) -> int:
-    """Sign of the permutation that sorts ``seq``."""
-    seen, sign = {}, 1
-    pos = {v: i for i, v in enumerate(sorted(seq))}
-    for start in range(len(seq)):
-        if start in seen:
-            continue
-        length, i = 0, start
-        while i not in seen:
-            seen[i] = True
-            i = pos[seq[i]]
-            length += 1
-        if length % 2 == 0:
-            sign = -sign
-    return sign
+    """Sign of the permutation that sorts ``seq`` (by counting inversions)."""
+    return -1 if sum(a > b for i, a in enumerate(seq) for b in seq[i + 1:]) % 2 else 1
 
 
-def to_expr(f) -> sp.Expr:  # noqa: ANN001
+def to_expr(f) -> sp.Expr:
     """Return the ring element ``f`` as a sympy expression (like ``f.as_expr()``, faster).
 
     Each term is built from cached powers in sympy's canonical order, so the
@@ -470,3 +413,72 @@ def to_expr(f) -> sp.Expr:  # noqa: ANN001
         else:
             terms.append(sp.Mul(cc, *fs))
     return sp.Add(*terms)
+
+
+def sdeg(f: PolyElement) -> int:
+    """Degree in s (the first generator); -1 for 0."""
+    return max((m[0] for m in f.itermonoms()), default=-1) if f else -1
+
+
+def collect_s(f: PolyElement) -> sp.Expr:
+    """Write a polynomial in s as sum of (factored coefficient) * s**k, highest power first."""
+    by_k: dict[int, dict] = {}
+    for m, c in f.items():
+        by_k.setdefault(m[0], {})[(0, *m[1:])] = c
+    if set(by_k) <= {0}:
+        return to_expr(f)
+    terms = []
+    for k, d in sorted(by_k.items(), reverse=True):
+        coeff = to_expr(f.ring.from_dict(d))
+        terms.append((sp.factor(coeff) if len(d) <= 6 else coeff) * s**k)
+    return sp.Add(*terms)
+
+
+def ring_of(exprs: list[sp.Expr]) -> tuple[PolyRing, list[tuple[PolyElement, PolyElement]]]:
+    """Place expressions in a ring with s first: a (numerator, denominator) pair each.
+
+    Over ZZ when the coefficients are rational numbers (denominators cleared
+    into the pair); otherwise in a ring of s alone over sympy's EX domain.
+    """
+    K, elems = construct_domain(exprs)
+    if K.is_PolynomialRing or K.is_FractionField:
+        syms, base = tuple(K.symbols), K.domain
+    else:
+        syms, base = (), K
+    if base not in (ZZ, QQ) or any(g != s and g.has(s) for g in syms):
+        ring = PolyRing((s,), EX)
+        pairs = []
+        for e in exprs:
+            n_e, d_e = sp.fraction(sp.cancel(sp.together(e)))
+            pairs.append(tuple(ring.from_dict({(k,): EX(c) for (k,), c in sp.Poly(x, s).as_dict().items()})
+                               for x in (n_e, d_e)))
+        return ring, pairs
+    ring = PolyRing((s, *sorted((g for g in syms if g != s), key=str)), ZZ)
+    pairs = []
+    for el in elems:
+        if K.is_FractionField:
+            n_el, d_el = el.numer, el.denom
+        elif K.is_PolynomialRing:
+            n_el, d_el = el, K.ring.one
+        else:
+            n_el, d_el = (el.numerator, el.denominator) if base == QQ else (el, 1)
+            n_el, d_el = ring(n_el), ring(d_el)
+        pair = []
+        for f in (n_el, d_el):
+            if f.ring.domain == QQ:
+                c, f = f.clear_denoms()
+                pair.append((f.set_ring(f.ring.clone(domain=ZZ)), c))
+            else:
+                pair.append((f, 1))
+        (n_p, cn), (d_p, cd) = pair
+        pairs.append((n_p.set_ring(ring) * int(cd), d_p.set_ring(ring) * int(cn)))
+    return ring, pairs
+
+
+def product(items: list[PolyElement], one: PolyElement) -> PolyElement:
+    """Multiply, smallest first."""
+    items = sorted((f for f in items if f != one), key=len)
+    out = items[0] if items else one
+    for f in items[1:]:
+        out = out * f
+    return out

@@ -21,14 +21,26 @@ from dataclasses import dataclass, field
 from functools import reduce
 
 import sympy as sp
-from sympy.polys.constructor import construct_domain
 from sympy.polys.domains import EX, QQ, ZZ
-from sympy.polys.rings import PolyElement, PolyRing
+from sympy.polys.rings import PolyElement
 
 from eomgen.errors import ModelError
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
-from eomgen.linear.polyalg import ExprLane, PolyLane, ShadowLane, Singular, bareiss, exquo, min_degree_order, to_expr
+from eomgen.linear.polyalg import (
+    ExprLane,
+    PolyLane,
+    ShadowLane,
+    Singular,
+    bareiss,
+    collect_s,
+    exquo,
+    min_degree_order,
+    product,
+    ring_of,
+    sdeg,
+    to_expr,
+)
 from eomgen.notation import latex, s
 
 __all__ = ["NestedTransfer", "TransferFunction", "characteristic_polynomial", "nested_transfer", "transfer"]
@@ -65,7 +77,7 @@ class TransferFunction:
     quantity: str = ""
     _cache: dict = field(init=False, compare=False, hash=False, repr=False)
 
-    def __init__(self, num_poly: PolyElement | sp.Expr, den_poly: PolyElement | sp.Expr, input: str,  # noqa: A002
+    def __init__(self, num_poly: PolyElement | sp.Expr, den_poly: PolyElement | sp.Expr, input: str,
                  output: str, system_name: str = "", quantity: str = "") -> None:
         if not (isinstance(num_poly, PolyElement) and isinstance(den_poly, PolyElement)
                 and num_poly.ring == den_poly.ring and num_poly.ring.symbols[:1] == (s,)):
@@ -78,12 +90,12 @@ class TransferFunction:
     @property
     def num(self) -> sp.Expr:
         """The numerator, a sympy expression collected on s."""
-        return self._memo("num", lambda: _collect_s(self.num_poly))
+        return self._memo("num", lambda: collect_s(self.num_poly))
 
     @property
     def den(self) -> sp.Expr:
         """The denominator, a sympy expression collected on s."""
-        return self._memo("den", lambda: _collect_s(self.den_poly))
+        return self._memo("den", lambda: collect_s(self.den_poly))
 
     @property
     def expr(self) -> sp.Expr:
@@ -93,12 +105,12 @@ class TransferFunction:
     @property
     def order(self) -> int:
         """The degree of the denominator: the order of the input–output equation."""
-        return _sdeg(self.den_poly)
+        return sdeg(self.den_poly)
 
     @property
     def relative_degree(self) -> int:
         """Degree of the denominator minus that of the numerator."""
-        return self.order - _sdeg(self.num_poly) if self.num_poly else self.order
+        return self.order - sdeg(self.num_poly) if self.num_poly else self.order
 
     def dc_gain(self) -> sp.Expr:
         """Return :math:`H(0)` (``zoo`` when the system integrates)."""
@@ -118,7 +130,7 @@ class TransferFunction:
 
     def zeros(self) -> list[sp.Expr]:
         """Return the roots of the numerator, with multiplicity."""
-        if _sdeg(self.num_poly) <= 0:
+        if sdeg(self.num_poly) <= 0:
             return []
         return _roots(self.num, "zeros", self)
 
@@ -143,7 +155,7 @@ class TransferFunction:
             num, den = sp.fraction(sp.cancel(self.num.xreplace(vals) / self.den.xreplace(vals)))
         return TransferFunction(num, den, self.input, self.output, self.system_name, self.quantity)
 
-    def _memo(self, key: str, build):  # noqa: ANN001, ANN202
+    def _memo(self, key: str, build):
         if key not in self._cache:
             self._cache[key] = build()
         return self._cache[key]
@@ -198,26 +210,8 @@ class NestedTransfer:
         return "$$\\begin{aligned}" + r" \\ ".join(lines) + "\\end{aligned}$$"
 
 
-def _sdeg(f: PolyElement) -> int:
-    return max((m[0] for m in f.itermonoms()), default=-1) if f else -1
-
-
 def _at_s0(f: PolyElement) -> PolyElement:
     return f.ring.from_dict({m: c for m, c in f.items() if m[0] == 0})
-
-
-def _collect_s(f: PolyElement) -> sp.Expr:
-    """Write a polynomial in s as sum of (factored coefficient) * s**k, highest power first."""
-    by_k: dict[int, dict] = {}
-    for m, c in f.items():
-        by_k.setdefault(m[0], {})[(0, *m[1:])] = c
-    if set(by_k) <= {0}:
-        return to_expr(f)
-    terms = []
-    for k, d in sorted(by_k.items(), reverse=True):
-        coeff = to_expr(f.ring.from_dict(d))
-        terms.append((sp.factor(coeff) if len(d) <= 6 else coeff) * s**k)
-    return sp.Add(*terms)
 
 
 def _roots(p: sp.Expr, what: str, tf: TransferFunction) -> list[sp.Expr]:
@@ -232,82 +226,46 @@ def _roots(p: sp.Expr, what: str, tf: TransferFunction) -> list[sp.Expr]:
     return found
 
 
-def _ring_of(exprs: list[sp.Expr]) -> tuple[PolyRing, list[tuple[PolyElement, PolyElement]]]:
-    """Place expressions in a ring with s first: a (numerator, denominator) pair each.
-
-    Over ZZ when the coefficients are rational numbers (denominators cleared
-    into the pair); otherwise in a ring of s alone over sympy's EX domain.
-    """
-    K, elems = construct_domain(exprs)
-    if K.is_PolynomialRing or K.is_FractionField:
-        syms, base = tuple(K.symbols), K.domain
-    else:
-        syms, base = (), K
-    if base not in (ZZ, QQ) or any(g != s and g.has(s) for g in syms):
-        ring = PolyRing((s,), EX)
-        pairs = []
-        for e in exprs:
-            n_e, d_e = sp.fraction(sp.cancel(sp.together(e)))
-            pairs.append(tuple(ring.from_dict({(k,): EX(c) for (k,), c in sp.Poly(x, s).as_dict().items()})
-                               for x in (n_e, d_e)))
-        return ring, pairs
-    ring = PolyRing((s, *sorted((g for g in syms if g != s), key=str)), ZZ)
-    pairs = []
-    for el in elems:
-        if K.is_FractionField:
-            n_el, d_el = el.numer, el.denom
-        elif K.is_PolynomialRing:
-            n_el, d_el = el, K.ring.one
-        else:
-            n_el, d_el = (el.numerator, el.denominator) if base == QQ else (el, 1)
-            n_el, d_el = ring(n_el), ring(d_el)
-        pair = []
-        for f in (n_el, d_el):
-            if f.ring.domain == QQ:
-                c, f = f.clear_denoms()
-                pair.append((f.set_ring(f.ring.clone(domain=ZZ)), c))
-            else:
-                pair.append((f, 1))
-        (n_p, cn), (d_p, cd) = pair
-        pairs.append((n_p.set_ring(ring) * int(cd), d_p.set_ring(ring) * int(cn)))
-    return ring, pairs
-
-
 def _ring_pair(num: sp.Expr, den: sp.Expr) -> tuple[PolyElement, PolyElement]:
-    ring, pairs = _ring_of([num, den])
+    ring, pairs = ring_of([num, den])
     (n1, d1), (n2, d2) = pairs
     if d1 == ring.one and d2 == ring.one:
         return n1, n2
     n_e, d_e = sp.fraction(sp.cancel(num / den))
-    ring, ((n1, _), (n2, _)) = _ring_of([n_e, d_e])
+    ring, ((n1, _), (n2, _)) = ring_of([n_e, d_e])
     return n1, n2
 
 
-def _cleared(ring: PolyRing, rows: list[list[tuple[PolyElement, PolyElement]]]) -> list[list[PolyElement]]:
-    """Multiply each row by the lcm of its denominators (a solution is unchanged)."""
-    out = []
-    for row in rows:
+def _rows(cells: list[tuple[int, int, sp.Expr]], size: int):
+    """Ring and cleared rows {i: {j: poly}} of the cells (i, j, expr); each row's scale is at column -1."""
+    cells = [(i, j, e) for i, j, e in cells if e != 0]
+    ring, pairs = ring_of([e for _, _, e in cells] or [sp.Integer(1)])
+    full = [[(ring.zero, ring.one)] * size for _ in range(size)]
+    for (i, j, _), pair in zip(cells, pairs, strict=False):
+        full[i][j] = pair
+    rows = {}
+    for i, row in enumerate(full):  # times the lcm of its denominators: a solution is unchanged
         dens = [d for n_, d in row if n_ and d != ring.one]
         if ring.domain == ZZ:
             scale = reduce(lambda a, b: a.lcm(b), dens, ring.one)
         else:  # any common multiple clears the row
-            scale = reduce(lambda a, b: a * b, {d: None for d in dens}, ring.one)
-        out.append([n_ * exquo(scale, d) if n_ else ring.zero for n_, d in row] + [scale])
-    return out
+            scale = reduce(lambda a, b: a * b, dict.fromkeys(dens), ring.one)
+        rows[i] = {j: n_ * exquo(scale, d) for j, (n_, d) in enumerate(row) if n_}
+        rows[i][-1] = scale
+    return ring, rows
 
 
-def _impedance_rows(lin: LinearModel) -> dict[int, dict[int, sp.Expr]]:
-    rows: dict[int, dict[int, sp.Expr]] = {}
+def _cells(lin: LinearModel) -> list[tuple[int, int, sp.Expr]]:
+    Z: dict = {}
     for X, w in ((lin.M, s**2), (lin.C, s), (lin.K, sp.Integer(1))):
         for (i, j), v in X.todok().items():
-            rows.setdefault(i, {})[j] = rows.get(i, {}).get(j, sp.Integer(0)) + v * w
-    return rows
+            Z[i, j] = Z.get((i, j), 0) + v * w
+    return [(i, j, e) for (i, j), e in Z.items()]
 
 
-def _bordered(lin: LinearModel, input: str, y: Output):  # noqa: A002, ANN202
-    """Ring, entries of [[Z, b], [c, -d]] (rows cleared) and the output row's scale."""
+def _bordered(lin: LinearModel, input: str, y: Output):
+    """Ring, cleared rows of [[Z, b], [c, -d]] and the output row's scale."""
     k, n = lin.input_index(input), lin.n
-    Z = _impedance_rows(lin)
     b = lin.input_matrix()[:, k]
     c = [y.cq[j] + y.cv[j] * s + y.ca[j] * s**2 for j in range(n)]
     d = y.d0[k] + y.d1[k] * s
@@ -315,18 +273,15 @@ def _bordered(lin: LinearModel, input: str, y: Output):  # noqa: A002, ANN202
         if v == lin.inputs[k] and w in lin.inputs:
             kw = lin.inputs.index(w)
             d += (y.d0[kw] + y.d1[kw] * s) / s
-    cells = [(i, j, e) for i in range(n) for j, e in Z.get(i, {}).items()]
-    cells += [(i, n, b[i]) for i in range(n)] + [(n, j, c[j]) for j in range(n)] + [(n, n, -d)]
-    cells = [(i, j, e) for i, j, e in cells if e != 0]
-    ring, pairs = _ring_of([e for _, _, e in cells] or [sp.Integer(0)])
-    full = [[(ring.zero, ring.one)] * (n + 1) for _ in range(n + 1)]
-    for (i, j, _), pair in zip(cells, pairs, strict=False):
-        full[i][j] = pair
-    rows = _cleared(ring, full)
-    return ring, {i: {j: x for j, x in enumerate(r[:-1]) if x} for i, r in enumerate(rows)}, rows[n][-1]
+    cells = _cells(lin) + [(i, n, b[i]) for i in range(n)] + [(n, j, c[j]) for j in range(n)] + [(n, n, -d)]
+    ring, rows = _rows(cells, n + 1)
+    scale_y = rows[n].pop(-1)
+    for i in range(n):
+        rows[i].pop(-1)
+    return ring, rows, scale_y
 
 
-def _eliminate(rows: dict, n: int, lanes: list, border: int | None, system: str, on_pivot=None) -> dict:  # noqa: ANN001
+def _eliminate(rows: dict, n: int, lanes: list, border: int | None, system: str, on_pivot=None) -> dict:
     pattern = {(i, j) for i, r in rows.items() for j in r}
     keep = frozenset() if border is None else frozenset({border})
     try:
@@ -335,14 +290,6 @@ def _eliminate(rows: dict, n: int, lanes: list, border: int | None, system: str,
         msg = (f"Z(s) = M s^2 + C s + K of '{system}' is singular (its determinant is 0), so there is "
                "no transfer function: is some part of it held by nothing?")
         raise ModelError(msg) from None
-
-
-def _product(items: list[PolyElement], one: PolyElement) -> PolyElement:
-    items = sorted((f for f in items if f != one), key=len)
-    out = items[0] if items else one
-    for f in items[1:]:
-        out = out * f
-    return out
 
 
 def _normalize(num: PolyElement, den: PolyElement) -> tuple[PolyElement, PolyElement]:
@@ -354,7 +301,7 @@ def _normalize(num: PolyElement, den: PolyElement) -> tuple[PolyElement, PolyEle
         g = math.gcd(int(num.content()), int(den.content()))
         if g > 1:
             num, den = num.quo_ground(g), den.quo_ground(g)
-    top = _sdeg(den)
+    top = sdeg(den)
     lead = {m: c for m, c in den.items() if m[0] == top}
     negative = (to_expr(ring.from_dict(lead)).could_extract_minus_sign() if len(lead) <= 64
                 else ring.domain.is_negative(den.LC))
@@ -370,8 +317,8 @@ def _reduced(lanes: list, nums: list[tuple], dens: list[tuple]) -> tuple[PolyEle
     """
     poly, sh = lanes
     one = poly.one
-    num = _product([f for f, _ in nums], one)
-    den = _product([f for f, _ in dens], one)
+    num = product([f for f, _ in nums], one)
+    den = product([f for f, _ in dens], one)
     snum = reduce(sh.mul, [g for _, g in nums], [1])
     sden = reduce(sh.mul, [g for _, g in dens], [1])
     if not num or sh.gcd_degree(snum, sden) == 0:
@@ -389,7 +336,7 @@ def _reduced(lanes: list, nums: list[tuple], dens: list[tuple]) -> tuple[PolyEle
     return _normalize(num, den)
 
 
-def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> TransferFunction:  # noqa: A002
+def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> TransferFunction:
     r"""Return the transfer function from ``input`` to an output, as a reduced rational function of s.
 
     Parameters
@@ -420,47 +367,30 @@ def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> Transfe
     y = output(lin, output_spec) if isinstance(output_spec, str) else output_spec
     ring, rows, scale_y = _bordered(lin, input, y)
     n = lin.n
-    if ring.domain == EX:
-        return _transfer_ex(ring, rows, scale_y, n, input, y, lin.system_name)
+    exact = ring.domain != EX  # else floats or algebraic numbers: expressions and cancel at the end
     sh = ShadowLane(ring.ngens)
-    lanes = [PolyLane(ring), sh]
-    rows2 = {i: {j: (x, sh.image(x)) for j, x in r.items()} for i, r in rows.items()}
-    res = _eliminate(rows2, n, lanes, n, lin.system_name)
+    lanes = [PolyLane(ring), sh] if exact else [PolyLane(ring)]
+    res = _eliminate({i: {j: (x, sh.image(x)) if exact else (x,) for j, x in r.items()} for i, r in rows.items()},
+                     n, lanes, n, lin.system_name)
     if res["border"] is None:
-        num, den = ring.zero, ring.one
-    else:
-        lau, (r_poly, r_sh) = res["border"]
-        expo: dict[int, int] = dict(lau)
-        for j, e in res["det"].items():
-            expo[j] = expo.get(j, 0) - e
-        fs = res["factors"]
-        nums = [(-r_poly, sh.neg(r_sh))] + [fs[j] for j, e in expo.items() for _ in range(max(e, 0))]
-        dens = [(scale_y, sh.image(scale_y))] + [fs[j] for j, e in expo.items() for _ in range(max(-e, 0))]
-        num, den = _reduced(lanes, nums, dens)
+        return TransferFunction(ring.zero, ring.one, input, y.label, lin.system_name, y.quantity)
+    lau, vals = res["border"]
+    expo = dict(lau)
+    for j, e in res["det"].items():
+        expo[j] = expo.get(j, 0) - e
+    fs = res["factors"]
+    if not exact:
+        e = -to_expr(vals[0]) / to_expr(scale_y) * sp.Mul(*(to_expr(fs[j][0]) ** k for j, k in expo.items()))
+        num, den = sp.fraction(sp.cancel(e))
+        num, den = (-num, -den) if sp.Poly(den, s).LC().could_extract_minus_sign() else (num, den)
+        return TransferFunction(sp.expand(num), sp.expand(den), input, y.label, lin.system_name, y.quantity)
+    nums = [(-vals[0], sh.neg(vals[1]))] + [fs[j] for j, e in expo.items() for _ in range(max(e, 0))]
+    dens = [(scale_y, sh.image(scale_y))] + [fs[j] for j, e in expo.items() for _ in range(max(-e, 0))]
+    num, den = _reduced(lanes, nums, dens)
     return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
 
 
-def _transfer_ex(ring: PolyRing, rows: dict, scale_y: PolyElement, n: int, input: str,  # noqa: A002
-                 y: Output, system: str) -> TransferFunction:
-    """Coefficients outside the rationals (floats, algebraic numbers): expressions and cancel."""
-    lane = PolyLane(ring)
-    res = _eliminate({i: {j: (x,) for j, x in r.items()} for i, r in rows.items()}, n, [lane], n, system)
-    if res["border"] is None:
-        return TransferFunction(sp.Integer(0), sp.Integer(1), input, y.label, system, y.quantity)
-    lau, (r_poly,) = res["border"]
-    e = -to_expr(r_poly) / to_expr(scale_y)
-    for j, k in lau.items():
-        e *= to_expr(res["factors"][j][0]) ** k
-    for j, k in res["det"].items():
-        e /= to_expr(res["factors"][j][0]) ** k
-    num, den = sp.fraction(sp.cancel(e))
-    lead = sp.Poly(den, s).LC()
-    if lead.could_extract_minus_sign():
-        num, den = -num, -den
-    return TransferFunction(sp.expand(num), sp.expand(den), input, y.label, system, y.quantity)
-
-
-def nested_transfer(lin: LinearModel, input: str, output_spec: str | Output) -> NestedTransfer:  # noqa: A002
+def nested_transfer(lin: LinearModel, input: str, output_spec: str | Output) -> NestedTransfer:
     r"""Return the transfer function in nested form, without expanding anything.
 
     The pivots of the fill-reducing elimination become symbols
@@ -500,13 +430,13 @@ def nested_transfer(lin: LinearModel, input: str, output_spec: str | Output) -> 
         defs.append(vals[1])
         return vals[0], syms[-1]
 
-    rows2 = {i: {j: (sh.image(x), _collect_s(x)) for j, x in r.items()} for i, r in rows.items()}
+    rows2 = {i: {j: (sh.image(x), collect_s(x)) for j, x in r.items()} for i, r in rows.items()}
     res = _eliminate(rows2, n, [sh, ExprLane()], n, lin.system_name, on_pivot)
     if res["border"] is None:
         expr = sp.Integer(0)
     else:
         lau, (_, r_expr) = res["border"]
-        expr = -r_expr / _collect_s(scale_y)
+        expr = -r_expr / collect_s(scale_y)
         for j, e in lau.items():
             expr *= syms[j] ** e
         for j, e in res["det"].items():
@@ -533,25 +463,18 @@ def characteristic_polynomial(lin: LinearModel) -> sp.Expr:
     k + m*s**2
     """
     n = lin.n
-    Z = _impedance_rows(lin)
-    cells = [(i, j, e) for i in range(n) for j, e in Z.get(i, {}).items() if e != 0]
-    ring, pairs = _ring_of([e for _, _, e in cells] or [sp.Integer(1)])
-    full = [[(ring.zero, ring.one)] * n for _ in range(n)]
-    for (i, j, _), pair in zip(cells, pairs, strict=False):
-        full[i][j] = pair
-    cleared = _cleared(ring, full)
+    ring, rows = _rows(_cells(lin), n)
     exact = ring.domain == ZZ
     lanes = [PolyLane(ring)] + ([ShadowLane(ring.ngens)] if exact else [])
-    rows = {i: {j: (x, lanes[1].image(x)) if exact else (x,) for j, x in enumerate(r[:-1]) if x}
-            for i, r in enumerate(cleared)}
+    rows = {i: {j: (x, lanes[1].image(x)) if exact else (x,) for j, x in r.items() if j >= 0} for i, r in rows.items()}
     try:
         res = bareiss(rows, min_degree_order(n, {(i, j) for i, r in rows.items() for j in r}), lanes)
     except Singular:
         return sp.Integer(0)
     fs = res["factors"]
-    pos = _product([fs[j][0] for j, e in res["det"].items() for _ in range(max(e, 0))], ring.one)
+    pos = product([fs[j][0] for j, e in res["det"].items() for _ in range(max(e, 0))], ring.one)
     for j, e in res["det"].items():
         for _ in range(max(-e, 0)):
             pos = exquo(pos, fs[j][0]) if exact else pos.exquo(fs[j][0])
     det = pos * res["sign"]
-    return _collect_s(det) if det else sp.Integer(0)
+    return collect_s(det) if det else sp.Integer(0)

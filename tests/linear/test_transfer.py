@@ -11,7 +11,6 @@ from __future__ import annotations
 import random
 
 import numpy as np
-import pytest
 import sympy as sp
 
 import eomgen as eg
@@ -81,12 +80,14 @@ def test_one_dof_subs_and_constructor(sdof):
     H = transfer(lin_of(sdof), "F", "x")
     Hn = H.subs({m: 2, k: sp.Rational(9, 2), c: 1})
     # 1/(2 s^2 + s + 9/2) = 2/(4 s^2 + 2 s + 9)
-    assert same(Hn.num, 2) and same(Hn.den, 4 * s**2 + 2 * s + 9)
+    assert same(Hn.num, 2)
+    assert same(Hn.den, 4 * s**2 + 2 * s + 9)
     Hf = H.subs({m: 2.0, k: 4.5, c: 1.0})
     assert abs(complex(Hf.expr.subs(s, 1j)) - 1 / (2 * (1j) ** 2 + 1j + 4.5)) < 1e-12
     H2 = TransferFunction(sp.Integer(1), m * s**2 + c * s + k, "F", "x")
-    assert H2 == H.__class__(H.num_poly, H.den_poly, "F", "x")
-    assert H2.order == 2 and H2.expr == H.expr
+    assert H.__class__(H.num_poly, H.den_poly, "F", "x") == H2
+    assert H2.order == 2
+    assert H2.expr == H.expr
 
 
 # ---------------------------------------------------------------------------
@@ -113,7 +114,8 @@ def test_two_mass_chain_cramer():
     lin = lin_of(chain(2))
     H2 = transfer(lin, "F", "x2")
     H1 = transfer(lin, "F", "x1")
-    assert same_ratio(H2, z11, delta) and same(H2.den, delta)
+    assert same_ratio(H2, z11, delta)
+    assert same(H2.den, delta)
     assert same_ratio(H1, z12, delta)
     assert (H2.order, H2.relative_degree, H1.relative_degree) == (4, 2, 3)
     assert same(H1.dc_gain() - k2 / (k1 * k2), 0)
@@ -182,9 +184,11 @@ def test_decoupled_part_cancels():
                             eg.Damper("c2", between=(G, "x2"))))
     lin = lin_of(dec)
     H = transfer(lin, "F", "x1")
-    assert same(H.num, 1) and same(H.den, m1 * s**2 + k1)
+    assert same(H.num, 1)
+    assert same(H.den, m1 * s**2 + k1)
     H2 = transfer(lin, "F", "x2")
-    assert H2.num == 0 and H2.den == 1
+    assert H2.num == 0
+    assert H2.den == 1
     assert same(characteristic_polynomial(lin), (m1 * s**2 + k1) * (m2 * s**2 + c2 * s + k2))
 
 
@@ -220,7 +224,8 @@ def test_gear_reflected_inertia(gear_train):
     lin = lin_of(gear_train)
     H = transfer(lin, "tau", "theta2")
     assert same_ratio(H, r1 * r2, den)
-    assert same(H.num, r1 * r2) and same(H.den, den)
+    assert same(H.num, r1 * r2)
+    assert same(H.den, den)
     # Theta1/tau = n Theta2/tau = r2^2 / den;  torque in k: -k theta2
     assert same_ratio(transfer(lin, "tau", "theta1"), r2**2, den)
     assert same_ratio(transfer(lin, "tau", "force(k)"), -k * r1 * r2, den)
@@ -235,7 +240,8 @@ def test_velocity_input(rot_413):
     H = transfer(lin, "Omega", "theta")
     assert same_ratio(H, C1, s * (J * s + C1 + C2))
     Hv = transfer(lin, "Omega", "velocity(theta)")
-    assert Hv.order == 1 and same_ratio(Hv, C1, J * s + C1 + C2)
+    assert Hv.order == 1
+    assert same_ratio(Hv, C1, J * s + C1 + C2)
     # torque in C1 (between shaft and theta): C1 (theta' - Omega) = C1 (C1/(J s + C1 + C2) - 1) Omega
     assert same_ratio(transfer(lin, "Omega", "force(C1)"), -C1 * (J * s + C2), J * s + C1 + C2)
 
