@@ -18,6 +18,8 @@ import statistics
 import sys
 import time
 
+from common import chain  # the shared N-mass chain (benchmarks/common.py)
+
 
 def _setup() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -27,18 +29,6 @@ def _setup() -> argparse.Namespace:
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[var] = str(args.threads)  # before numpy is imported
     return args
-
-
-def chain(n: int):
-    import eomgen as eg
-
-    els, prev = [], eg.GROUND
-    for i in range(1, n + 1):
-        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
-                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
-        prev = f"x{i}"
-    els.append(eg.Force("F", at=f"x{n}"))
-    return eg.System(f"chain of {n}", tuple(els))
 
 
 def timed(f, repeats: int) -> tuple[float, object]:

@@ -35,17 +35,7 @@ import statistics
 import sys
 import time
 
-
-def chain(n: int):
-    import eomgen as eg
-
-    els, prev = [], eg.GROUND
-    for i in range(1, n + 1):
-        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
-                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
-        prev = f"x{i}"
-    els.append(eg.Force("F", at=f"x{n}"))
-    return eg.System(f"chain of {n}", tuple(els))
+from common import chain  # the shared N-mass chain (benchmarks/common.py)
 
 
 def model(n: int):

@@ -250,10 +250,7 @@ class _Builder:
 
     def resolve(self, name: str) -> sp.Expr:
         try:
-            if isinstance(self.symbols, Mapping):
-                value = self.symbols[name]
-            else:
-                value = self.symbols(name)
+            value = self.symbols[name] if isinstance(self.symbols, Mapping) else self.symbols(name)
         except KeyError:
             known = ""
             if isinstance(self.symbols, Mapping):
