@@ -16,7 +16,6 @@ __all__ = [
     "branch_label",
     "display_position",
     "extension",
-    "input_acceleration",
     "kinematics_steps",
 ]
 
@@ -46,15 +45,6 @@ def extension(red: Reduction, b: Branch, *, reduced: bool) -> tuple[sp.Expr, sp.
     pos = red.position_of if reduced else (lambda n: display_position(red, n))
     xa, xc = pos(a), pos(c)
     return xc - xa, red.rate_subs(velocity(xc) - velocity(xa))
-
-
-def input_acceleration(red: Reduction, i: int) -> sp.Expr:
-    """Return the part of node ``i``'s acceleration driven by the inputs alone."""
-    x = red.position[i]
-    driven = x - sp.Add(*(a * red.q[j] for j, a in red.jacobian[i]))
-    if driven == 0:
-        return sp.Integer(0)
-    return red.rate_subs(sp.diff(driven, t, 2))
 
 
 def branch_label(b: Branch) -> str:

@@ -97,14 +97,6 @@ def negate(term: sp.Expr) -> sp.Expr:
     return -term
 
 
-def _split(row: sp.Expr, q: tuple[sp.Expr, ...]) -> tuple[sp.Expr, sp.Expr]:
-    """Split ``row`` into the terms that involve ``q`` (or its derivatives) and the rest."""
-    terms = sp.Add.make_args(sp.expand(row))
-    has_q = [a for a in terms if any(a.has(qi) for qi in q)]
-    rest = [a for a in terms if not any(a.has(qi) for qi in q)]
-    return sp.Add(*has_q), sp.Add(*rest)
-
-
 @dataclass(frozen=True, slots=True)
 class EOM:
     r"""Equations of motion :math:`M(q)\ddot q = f(q,\dot q,u,t)`.

@@ -26,14 +26,13 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sympy as sp
 
 from eomgen.errors import KinematicsError
 from eomgen.model import GROUND, Motion, MotionKind, System
-from eomgen.notation import coordinate
+from eomgen.notation import coordinate, t
 
 __all__ = ["Constraint", "Reduction", "reduce"]
 
@@ -106,13 +105,12 @@ class Reduction:
 
     def velocity_of(self, node: str) -> sp.Expr:
         """Return the velocity of ``node`` (velocity inputs substituted)."""
-        return self.rate_subs(sp.diff(self.position_of(node), coordinate_time()))
+        return self.rate_subs(sp.diff(self.position_of(node), t))
 
     def rate_subs(self, expr: sp.Expr) -> sp.Expr:
         """Replace the derivatives of velocity-driven positions by their velocity inputs."""
         if not self.rates:
             return expr
-        t = coordinate_time()
         reps = {}
         for w, v in self.rates:
             reps[w.diff(t, 2)] = v.diff(t)
@@ -123,13 +121,6 @@ class Reduction:
     def dof(self) -> int:
         """The number of independent coordinates."""
         return len(self.q)
-
-
-def coordinate_time() -> sp.Symbol:
-    """Return the time symbol (re-exported for the kinematics layer)."""
-    from eomgen.notation import t
-
-    return t
 
 
 def _preference(system: System) -> dict[str, int]:
@@ -309,10 +300,3 @@ def _sparse_row(
     if not x.has(*q):
         return ()
     return tuple((j, _clean(a)) for j, qj in enumerate(q) if (a := sp.diff(x, qj)) != 0)
-
-
-def substitute_positions(
-    expr: sp.Expr, reduction: Reduction, values: Mapping[str, sp.Expr]
-) -> sp.Expr:
-    """Substitute node functions by given expressions (helper for the derivations)."""
-    return expr.subs({coordinate(n): v for n, v in values.items()})
