@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import argparse
+import os
+import statistics
+import time
+
 
 def chain(n: int):
     """Return the N-mass chain: each mass with a spring and a damper to its neighbour, F on the last."""
@@ -14,3 +19,25 @@ def chain(n: int):
         prev = f"x{i}"
     els.append(eg.Force("F", at=f"x{n}"))
     return eg.System(f"chain of {n}", tuple(els))
+
+
+def setup(doc: str, quick_help: str) -> argparse.Namespace:
+    """Parse ``--quick`` and ``--threads``; set the BLAS thread count before numpy loads."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help=quick_help)
+    p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1: small matrices)")
+    args = p.parse_args()
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = str(args.threads)  # before numpy is imported
+    return args
+
+
+def timed(f, repeats: int) -> tuple[float, object]:
+    """Return the median time of ``repeats`` calls of ``f`` (after one warm-up) and its result."""
+    out = f()  # warm-up (imports, caches)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out

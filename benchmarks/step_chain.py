@@ -12,37 +12,13 @@ Usage: python benchmarks/step_chain.py [--quick] [--threads N]
 
 from __future__ import annotations
 
-import argparse
-import os
-import statistics
 import sys
-import time
 
-from common import chain  # the shared N-mass chain (benchmarks/common.py)
-
-
-def _setup() -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="N = 2, 10 and fewer repeats")
-    p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1: small matrices)")
-    args = p.parse_args()
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = str(args.threads)  # before numpy is imported
-    return args
-
-
-def timed(f, repeats: int) -> tuple[float, object]:
-    out = f()  # warm-up
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = f()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+from common import chain, setup, timed  # shared pieces (benchmarks/common.py)
 
 
 def main() -> int:
-    args = _setup()
+    args = setup(__doc__, "N = 2, 10 and fewer repeats")
     import control
     import numpy as np
     from scipy import signal

@@ -162,8 +162,10 @@ def latex_math(expr: object) -> str:
     return _print(expr, mat_str="bmatrix", mat_delim="")
 
 
-def inline_latex(parts: Iterable[Inline]) -> str:
+def inline_latex(parts: Iterable[Inline], escape: Callable[[str], str] | None = None) -> str:
     r"""Render a line of prose and inline math as LaTeX.
+
+    ``escape`` escapes the prose (LaTeX text escaping by default; Markdown passes its own).
 
     Examples
     --------
@@ -174,7 +176,7 @@ def inline_latex(parts: Iterable[Inline]) -> str:
     for p in parts:
         match p:
             case Text(text=text):
-                out.append(escape_text(text))
+                out.append((escape or escape_text)(text))
             case Math(expr=tuple() as terms):
                 out.append(f"${join_terms(terms, latex_math)}$")
             case Math(expr=expr):

@@ -23,16 +23,15 @@ from eomgen.present.blocks import (
     Heading,
     Inline,
     Items,
-    Math,
-    Number,
     Paragraph,
     Table,
-    Text,
-    Unit,
-    join_terms,
 )
 from eomgen.present.document import document
-from eomgen.present.latex import LINE_WIDTH, align_lines, latex_math, number_latex, unit_latex
+from eomgen.present.latex import (
+    LINE_WIDTH,
+    align_lines,
+    inline_latex,
+)
 
 __all__ = ["escape_markdown", "to_markdown"]
 
@@ -51,20 +50,8 @@ def escape_markdown(text: str) -> str:
 
 
 def _inline(parts: Iterable[Inline]) -> str:
-    out = []
-    for p in parts:
-        match p:
-            case Text(text=text):
-                out.append(escape_markdown(text))
-            case Math(expr=tuple() as terms):
-                out.append(f"${join_terms(terms, latex_math)}$")
-            case Math(expr=expr):
-                out.append(f"${latex_math(expr)}$")
-            case Number(value=value):
-                out.append(f"${number_latex(value)}$")
-            case Unit(unit=unit):
-                out.append(f"${unit_latex(unit)}$")
-    return "".join(out)
+    # prose is Markdown-escaped; the math is the same $...$ as in LaTeX
+    return inline_latex(parts, escape_markdown)
 
 
 def _block(block: Block, numbers: list[int]) -> str:
