@@ -14,8 +14,11 @@ def chain(n: int):
 
     els, prev = [], eg.GROUND
     for i in range(1, n + 1):
-        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
-                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
+        els += [
+            eg.Mass(f"m{i}", at=f"x{i}"),
+            eg.Spring(f"k{i}", between=(prev, f"x{i}")),
+            eg.Damper(f"c{i}", between=(prev, f"x{i}")),
+        ]
         prev = f"x{i}"
     els.append(eg.Force("F", at=f"x{n}"))
     return eg.System(f"chain of {n}", tuple(els))
@@ -25,7 +28,9 @@ def setup(doc: str, quick_help: str) -> argparse.Namespace:
     """Parse ``--quick`` and ``--threads``; set the BLAS thread count before numpy loads."""
     p = argparse.ArgumentParser(description=doc.splitlines()[0])
     p.add_argument("--quick", action="store_true", help=quick_help)
-    p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1: small matrices)")
+    p.add_argument(
+        "--threads", type=int, default=1, help="BLAS threads (default 1: small matrices)"
+    )
     args = p.parse_args()
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[var] = str(args.threads)  # before numpy is imported

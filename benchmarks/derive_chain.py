@@ -48,14 +48,22 @@ def stamp(n: int):
     M, C, K = {}, {}, {}
     for i in range(n):
         M[i, i] = m[i]
-        for D, p in ((K, k[i]), (C, c[i])):  # element between node i-1 (ground for i = 0) and node i
+        for D, p in (
+            (K, k[i]),
+            (C, c[i]),
+        ):  # element between node i-1 (ground for i = 0) and node i
             D[i, i] = D.get((i, i), 0) + p
             if i:
                 D[i - 1, i - 1] = D.get((i - 1, i - 1), 0) + p
                 D[i - 1, i] = D.get((i - 1, i), 0) - p
                 D[i, i - 1] = D.get((i, i - 1), 0) - p
     B = {(n - 1, 0): sp.Integer(1)}
-    return (sp.SparseMatrix(n, n, M), sp.SparseMatrix(n, n, C), sp.SparseMatrix(n, n, K), sp.SparseMatrix(n, 1, B))
+    return (
+        sp.SparseMatrix(n, n, M),
+        sp.SparseMatrix(n, n, C),
+        sp.SparseMatrix(n, n, K),
+        sp.SparseMatrix(n, 1, B),
+    )
 
 
 def stamp_forcing(n: int):
@@ -201,8 +209,12 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="N = 1, 2, 5, one run (CI smoke test)")
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--peer-max", type=int, default=40, help="largest N for sympy.physics.mechanics")
-    ap.add_argument("--profile", type=int, default=0, help="print a cProfile of eomgen.derive at this N")
+    ap.add_argument(
+        "--peer-max", type=int, default=40, help="largest N for sympy.physics.mechanics"
+    )
+    ap.add_argument(
+        "--profile", type=int, default=0, help="print a cProfile of eomgen.derive at this N"
+    )
     args = ap.parse_args()
     import sympy as sp
 
@@ -213,10 +225,21 @@ def main() -> int:
         return 0
     sizes, runs = ((1, 2, 5), 1) if args.quick else (SIZES, args.runs)
     check(3)
-    print(f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
-          "sympy cache cleared before each run")
-    cols = ["N", "lagrange", "newton", "stamp", "stamp+f", "LagrangesMethod", "KanesMethod", "ratio",
-            "t(N)/t(N/2)"]
+    print(
+        f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
+        "sympy cache cleared before each run"
+    )
+    cols = [
+        "N",
+        "lagrange",
+        "newton",
+        "stamp",
+        "stamp+f",
+        "LagrangesMethod",
+        "KanesMethod",
+        "ratio",
+        "t(N)/t(N/2)",
+    ]
     print(" | ".join(f"{c:>15}" for c in cols))
     seen: dict[int, float] = {}
     prev = None
@@ -237,7 +260,17 @@ def main() -> int:
             growth = "-"
         seen[n] = t_l
         prev = (n, t_l)
-        row = [str(n), fmt(t_l), fmt(t_n), fmt(t_s), fmt(t_sf), fmt(t_lm), fmt(t_km), f"{t_l / t_sf:.1f}", growth]
+        row = [
+            str(n),
+            fmt(t_l),
+            fmt(t_n),
+            fmt(t_s),
+            fmt(t_sf),
+            fmt(t_lm),
+            fmt(t_km),
+            f"{t_l / t_sf:.1f}",
+            growth,
+        ]
         print(" | ".join(f"{c:>15}" for c in row), flush=True)
     return 0
 

@@ -38,13 +38,24 @@ def main() -> int:
         rng = np.random.default_rng(n)
         vals = {}
         for i in range(1, n + 1):
-            vals.update({f"m{i}": 1 + rng.random(), f"k{i}": 1e3 * (1 + rng.random()),
-                         f"c{i}": 0.5 + rng.random()})
+            vals.update(
+                {
+                    f"m{i}": 1 + rng.random(),
+                    f"k{i}": 1e3 * (1 + rng.random()),
+                    f"c{i}": 0.5 + rng.random(),
+                }
+            )
         lin = bind(eg.linearize(eg.derive(chain(n)).eom), vals)
         ss = lin.state_space(outputs=[f"x{n}", "x1"])
         # reference: the second-order form, solved directly (LU keeps the chain's sparsity)
-        Z = lin.K[None] - (w[sub] ** 2)[:, None, None] * lin.M[None] + 1j * w[sub][:, None, None] * lin.C[None]
-        X = np.linalg.solve(Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (sub.size, n))[..., None])[..., 0]
+        Z = (
+            lin.K[None]
+            - (w[sub] ** 2)[:, None, None] * lin.M[None]
+            + 1j * w[sub][:, None, None] * lin.C[None]
+        )
+        X = np.linalg.solve(
+            Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (sub.size, n))[..., None]
+        )[..., 0]
         ref = X[:, [n - 1, 0]].T
 
         def err(H, ref=ref):
@@ -59,13 +70,19 @@ def main() -> int:
         def modal(A=A, b=b, C=C, D=D):
             lam, V = np.linalg.eig(A)
             R = (C @ V) * np.linalg.solve(V, b.astype(complex))[None, :]
-            return R @ (1.0 / (1j * w[None, :] - lam[:, None])) + D[:, None]  # (the floor's error: all outputs)
+            return (
+                R @ (1.0 / (1j * w[None, :] - lam[:, None])) + D[:, None]
+            )  # (the floor's error: all outputs)
 
         t_floor, _ = timed(modal, repeats)
         H_floor = modal(C=ss.C, D=ss.D[:, 0])
         sys_c = control.ss(A, drive.B, C, drive.D)
-        t_ctrl, _ = timed(lambda s=sys_c: control.frequency_response(s, w).complex, max(1, repeats // 2))
-        H_ctrl = control.frequency_response(control.ss(A, ss.B, ss.C, ss.D), w[sub]).complex[:, 0, :]
+        t_ctrl, _ = timed(
+            lambda s=sys_c: control.frequency_response(s, w).complex, max(1, repeats // 2)
+        )
+        H_ctrl = control.frequency_response(control.ss(A, ss.B, ss.C, ss.D), w[sub]).complex[
+            :, 0, :
+        ]
         nums, den = signal.ss2tf(A, drive.B, C, drive.D)
 
         def poly(nums=nums, den=den):
@@ -74,19 +91,42 @@ def main() -> int:
 
         t_poly, _ = timed(poly, repeats)
         H_poly = poly(nums=signal.ss2tf(A, ss.B, ss.C, ss.D)[0])
-        rows.append((n, 2 * n, t_eom, t_floor, t_ctrl, t_poly, err(fr.H), err(H_floor), err(H_ctrl), err(H_poly)))
+        rows.append(
+            (
+                n,
+                2 * n,
+                t_eom,
+                t_floor,
+                t_ctrl,
+                t_poly,
+                err(fr.H),
+                err(H_floor),
+                err(H_ctrl),
+                err(H_poly),
+            )
+        )
 
-    print(f"Bode of an N-mass chain, {n_freq:.0e} frequencies; medians of warm runs; "
-          f"BLAS threads = {args.threads}; python {sys.version.split()[0]}, numpy {np.__version__}, "
-          f"control {control.__version__}")
-    print("\ntimes (ms)                 eomgen  modal floor  eomgen/floor  python-control  np.polyval")
+    print(
+        f"Bode of an N-mass chain, {n_freq:.0e} frequencies; medians of warm runs; "
+        f"BLAS threads = {args.threads}; python {sys.version.split()[0]}, numpy {np.__version__}, "
+        f"control {control.__version__}"
+    )
+    print(
+        "\ntimes (ms)                 eomgen  modal floor  eomgen/floor  python-control  np.polyval"
+    )
     for n, ns, te, tf, tc, tp, *_ in rows:
-        print(f"  N = {n:3d} ({ns:3d} states)   {1e3 * te:7.1f}  {1e3 * tf:11.1f}  {te / tf:12.2f}  "
-              f"{1e3 * tc:14.1f}  {1e3 * tp:10.1f}")
-    print("\nmax relative error vs a direct solve   eomgen   modal floor  python-control  np.polyval")
+        print(
+            f"  N = {n:3d} ({ns:3d} states)   {1e3 * te:7.1f}  {1e3 * tf:11.1f}  {te / tf:12.2f}  "
+            f"{1e3 * tc:14.1f}  {1e3 * tp:10.1f}"
+        )
+    print(
+        "\nmax relative error vs a direct solve   eomgen   modal floor  python-control  np.polyval"
+    )
     for n, _, *_, ee, ef, ec, ep in rows:
         for k, label in enumerate((f"X{n}/F (drive point)", "X1/F (far output)")):
-            print(f"  N = {n:3d}  {label:20s}  {ee[k]:8.1e}  {ef[k]:11.1e}  {ec[k]:14.1e}  {ep[k]:10.1e}")
+            print(
+                f"  N = {n:3d}  {label:20s}  {ee[k]:8.1e}  {ef[k]:11.1e}  {ec[k]:14.1e}  {ep[k]:10.1e}"
+            )
     return 0
 
 

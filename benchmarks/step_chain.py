@@ -34,8 +34,13 @@ def main() -> int:
         rng = np.random.default_rng(n)
         vals = {}
         for i in range(1, n + 1):
-            vals.update({f"m{i}": 1 + rng.random(), f"k{i}": 1e3 * (1 + rng.random()),
-                         f"c{i}": 0.5 + rng.random()})
+            vals.update(
+                {
+                    f"m{i}": 1 + rng.random(),
+                    f"k{i}": 1e3 * (1 + rng.random()),
+                    f"c{i}": 0.5 + rng.random(),
+                }
+            )
         ss = bind(eg.linearize(eg.derive(chain(n)).eom), vals).state_space(outputs=[f"x{n}"])
         A, B, C, D = ss.A, ss.B, ss.C, ss.D
         k = len(A)
@@ -57,15 +62,30 @@ def main() -> int:
         t_ctrl, yc = timed(lambda s=sys_c: control.step_response(s, T).outputs, repeats)
         t_sci, ys = timed(lambda s=lti: signal.step(s, T=T)[1], repeats)
         scale = np.abs(y_ref).max()
-        rows.append((n, k, t_eom, t_floor, t_ctrl, t_sci,
-                     *(np.abs(np.ravel(y) - y_ref).max() / scale for y in (r.y[0], yc, ys))))
+        rows.append(
+            (
+                n,
+                k,
+                t_eom,
+                t_floor,
+                t_ctrl,
+                t_sci,
+                *(np.abs(np.ravel(y) - y_ref).max() / scale for y in (r.y[0], yc, ys)),
+            )
+        )
 
-    print(f"Step response of an N-mass chain, {T.size} samples; medians of warm runs; BLAS threads = "
-          f"{args.threads}; python {sys.version.split()[0]}, numpy {np.__version__}, control {control.__version__}")
-    print("\ntimes (ms)                 eomgen  expm loop (floor)  eomgen/floor  python-control  scipy.signal.step")
+    print(
+        f"Step response of an N-mass chain, {T.size} samples; medians of warm runs; BLAS threads = "
+        f"{args.threads}; python {sys.version.split()[0]}, numpy {np.__version__}, control {control.__version__}"
+    )
+    print(
+        "\ntimes (ms)                 eomgen  expm loop (floor)  eomgen/floor  python-control  scipy.signal.step"
+    )
     for n, k, te, tf, tc, ts, *_ in rows:
-        print(f"  N = {n:3d} ({k:3d} states)   {1e3 * te:7.2f}  {1e3 * tf:17.1f}  {te / tf:12.3f}  "
-              f"{1e3 * tc:14.1f}  {1e3 * ts:17.1f}")
+        print(
+            f"  N = {n:3d} ({k:3d} states)   {1e3 * te:7.2f}  {1e3 * tf:17.1f}  {te / tf:12.3f}  "
+            f"{1e3 * tc:14.1f}  {1e3 * ts:17.1f}"
+        )
     print("\nmax |y - y_floor| / max |y|      eomgen  python-control  scipy.signal.step")
     for n, _, _, _, _, _, ee, ec, es in rows:
         print(f"  N = {n:3d}                     {ee:8.1e}  {ec:14.1e}  {es:17.1e}")

@@ -173,17 +173,23 @@ def fmt(t) -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="N = 1..3, baselines to N = 2, one run (CI smoke test)")
+    ap.add_argument(
+        "--quick", action="store_true", help="N = 1..3, baselines to N = 2, one run (CI smoke test)"
+    )
     ap.add_argument("--max-n", type=int, default=9, help="largest N for eomgen (default 9)")
-    ap.add_argument("--cap", type=float, default=60.0, help="hard cap for one baseline run, seconds")
+    ap.add_argument(
+        "--cap", type=float, default=60.0, help="hard cap for one baseline run, seconds"
+    )
     ap.add_argument("--runs", type=int, default=3, help="runs per measurement (median)")
     args = ap.parse_args()
     max_n, runs, base_n = (3, 1, 2) if args.quick else (args.max_n, args.runs, 99)
     import sympy as sp
 
-    print(f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
-          "sympy cache cleared before each run; baselines capped at "
-          f"{args.cap:.0f} s per run (child process), skipped after a run over 30 s")
+    print(
+        f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
+        "sympy cache cleared before each run; baselines capped at "
+        f"{args.cap:.0f} s per run (child process), skipped after a run over 30 s"
+    )
     cols = ["N", "terms", "eomgen", "+expr", "nested", "floor", *BASELINES, "LU/eomgen"]
     print(" | ".join(f"{c:>16}" if i else f"{c:>3}" for i, c in enumerate(cols)))
     skip: set[str] = set()

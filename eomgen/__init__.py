@@ -70,7 +70,9 @@ _EXPORTS: dict[str, str] = {
     ),
     **dict.fromkeys(["load", "loads", "dump"], "eomgen.model.declare"),
     **dict.fromkeys(["Reduction", "reduce"], "eomgen.kinematics"),
-    **dict.fromkeys(["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derivation"),
+    **dict.fromkeys(
+        ["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derivation"
+    ),
     **dict.fromkeys(
         [
             "LinearModel",
@@ -87,18 +89,47 @@ _EXPORTS: dict[str, str] = {
         ],
         "eomgen.linear",
     ),
-    **dict.fromkeys(["step_closed_form", "laplace_solution", "first_order_response"], "eomgen.linear.laplace"),
     **dict.fromkeys(
-        ["bind", "parameter_values", "step_response", "impulse_response", "initial_response",
-         "forced_response", "frequency_response", "magnitude_phase", "steady_state_sinusoid", "peaks",
-         "natural_frequency", "damping_ratio", "damped_frequency", "decay_rate", "time_constant",
-         "critical_damping", "modes", "step_info", "to_control", "to_scipy", "asymptotes", "poles",
-         "zeros", "dc_gain", "simulate", "observe", "element_values", "fit_response",
-         "fit_frequency_response"],
+        ["step_closed_form", "laplace_solution", "first_order_response"], "eomgen.linear.laplace"
+    ),
+    **dict.fromkeys(
+        [
+            "bind",
+            "parameter_values",
+            "step_response",
+            "impulse_response",
+            "initial_response",
+            "forced_response",
+            "frequency_response",
+            "magnitude_phase",
+            "steady_state_sinusoid",
+            "peaks",
+            "natural_frequency",
+            "damping_ratio",
+            "damped_frequency",
+            "decay_rate",
+            "time_constant",
+            "critical_damping",
+            "modes",
+            "step_info",
+            "to_control",
+            "to_scipy",
+            "asymptotes",
+            "poles",
+            "zeros",
+            "dc_gain",
+            "simulate",
+            "observe",
+            "element_values",
+            "fit_response",
+            "fit_frequency_response",
+        ],
         "eomgen.numeric",
     ),
     **dict.fromkeys(["to_latex", "to_markdown", "to_text", "to_json", "report"], "eomgen.present"),
-    **dict.fromkeys(["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"),
+    **dict.fromkeys(
+        ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
+    ),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
 }
 

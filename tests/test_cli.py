@@ -57,9 +57,11 @@ def test_no_command_is_a_usage_error(capsys):
 
 
 def test_help_imports_no_engine():
-    code = ("import sys; from eomgen.cli import build_parser; build_parser(); "
-            "print(sorted(m for m in ('sympy', 'numpy', 'matplotlib', 'control', 'pint', "
-            "'scipy.optimize') if m in sys.modules))")
+    code = (
+        "import sys; from eomgen.cli import build_parser; build_parser(); "
+        "print(sorted(m for m in ('sympy', 'numpy', 'matplotlib', 'control', 'pint', "
+        "'scipy.optimize') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 
@@ -107,7 +109,9 @@ def test_tf_numeric_poles_and_dc_gain(capsys):
     code, out, _ = run(capsys, "tf", CAR, "--input", "F", "--output", "z", "--json")
     assert code == 0
     (tf,) = json.loads(out)["transfer_functions"]
-    poles = sorted((complex(p["re"], p["im"]) for p in tf["numeric"]["poles"]), key=lambda z: z.imag)
+    poles = sorted(
+        (complex(p["re"], p["im"]) for p in tf["numeric"]["poles"]), key=lambda z: z.imag
+    )
     expected = [complex(-2, -9.797958971), complex(-2, 9.797958971)]
     assert all(abs(p - q) < 1e-6 for p, q in zip(poles, expected, strict=True))
     assert tf["numeric"]["dc_gain"]["re"] == pytest.approx(2e-5)
@@ -139,8 +143,10 @@ def test_set_converts_to_si_for_the_role():
     assert car.parameter("k").given == "18000 lbf/in"
 
 
-@pytest.mark.parametrize(("setting", "needle"), [
-    ("k", "NAME=VALUE"), ("zz=3", "no parameter 'zz'"), ("k=3 kg", "does not fit a stiffness")])
+@pytest.mark.parametrize(
+    ("setting", "needle"),
+    [("k", "NAME=VALUE"), ("zz=3", "no parameter 'zz'"), ("k=3 kg", "does not fit a stiffness")],
+)
 def test_bad_set(capsys, setting, needle):
     code, _, err = run(capsys, "tf", CAR, "--set", setting)
     assert_one_line_error(code, err, needle, "quarter_car.toml")
@@ -207,9 +213,14 @@ def test_output_file_in_missing_directory(capsys, tmp_path):
     assert_one_line_error(code, err, "No such file or directory")
 
 
-@pytest.mark.parametrize(("name", "needle"), [
-    ("malformed.toml", "malformed TOML"), ("unknown_kind.toml", "unknown kind 'flux_capacitor'"),
-    ("missing.toml", "cannot read the file")])
+@pytest.mark.parametrize(
+    ("name", "needle"),
+    [
+        ("malformed.toml", "malformed TOML"),
+        ("unknown_kind.toml", "unknown kind 'flux_capacitor'"),
+        ("missing.toml", "cannot read the file"),
+    ],
+)
 @pytest.mark.parametrize("command", ["derive", "tf"])
 def test_bad_input_is_one_line(capsys, name, needle, command):
     code, out, err = run(capsys, command, str(DATA / name))
@@ -218,12 +229,24 @@ def test_bad_input_is_one_line(capsys, name, needle, command):
 
 
 def test_python_dash_m(tmp_path):
-    ok = subprocess.run([sys.executable, "-m", "eomgen", "derive", CAR, "--format", "text"],
-                        capture_output=True, text=True, cwd=tmp_path, timeout=300, check=False)
+    ok = subprocess.run(
+        [sys.executable, "-m", "eomgen", "derive", CAR, "--format", "text"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+        check=False,
+    )
     assert ok.returncode == 0, ok.stderr
     assert "m*z'' + c*z' + k*z = F" in ok.stdout
-    bad = subprocess.run([sys.executable, "-m", "eomgen", "derive", str(DATA / "malformed.toml")],
-                         capture_output=True, text=True, cwd=tmp_path, timeout=300, check=False)
+    bad = subprocess.run(
+        [sys.executable, "-m", "eomgen", "derive", str(DATA / "malformed.toml")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=300,
+        check=False,
+    )
     assert bad.returncode == 2
     assert bad.stdout == ""
     assert len(bad.stderr.strip().splitlines()) == 1

@@ -28,8 +28,20 @@ def run(capsys, *argv):
 
 
 def test_fit_m_c_k_to_a_recorded_step(capsys):
-    code, out, err = run(capsys, "identify", SDOF, "--data", STEP, "--input", "F", "--output", "x",
-                         "--fit", "m,c,k", "--json")
+    code, out, err = run(
+        capsys,
+        "identify",
+        SDOF,
+        "--data",
+        STEP,
+        "--input",
+        "F",
+        "--output",
+        "x",
+        "--fit",
+        "m,c,k",
+        "--json",
+    )
     assert (code, err) == (0, "")
     result = json.loads(out)
     assert result["success"]
@@ -42,8 +54,21 @@ def test_fit_m_c_k_to_a_recorded_step(capsys):
 
 def test_fit_table_and_plot(capsys, tmp_path):
     png = tmp_path / "fit.png"
-    code, out, _ = run(capsys, "identify", SDOF, "--data", STEP, "--input", "F", "--output", "x",
-                       "--fit", "m,c,k", "--plot", str(png))
+    code, out, _ = run(
+        capsys,
+        "identify",
+        SDOF,
+        "--data",
+        STEP,
+        "--input",
+        "F",
+        "--output",
+        "x",
+        "--fit",
+        "m,c,k",
+        "--plot",
+        str(png),
+    )
     assert code == 0
     assert "estimate" in out
     assert "std. error" in out
@@ -52,8 +77,25 @@ def test_fit_table_and_plot(capsys, tmp_path):
 
 
 def test_fit_with_us_units(capsys):
-    code, out, _ = run(capsys, "identify", SDOF, "--data", STEP, "--input", "F", "--output", "x",
-                       "--fit", "k", "--set", "m=2 kg", "--set", "c=0.8 N*s/m", "--units", "US")
+    code, out, _ = run(
+        capsys,
+        "identify",
+        SDOF,
+        "--data",
+        STEP,
+        "--input",
+        "F",
+        "--output",
+        "x",
+        "--fit",
+        "k",
+        "--set",
+        "m=2 kg",
+        "--set",
+        "c=0.8 N*s/m",
+        "--units",
+        "US",
+    )
     assert code == 0
     assert "lbf/in" in out
     # 50 N/m = 50 * 0.0254 / 4.4482216152605 lbf/in
@@ -61,8 +103,18 @@ def test_fit_with_us_units(capsys):
 
 
 def test_balloon_41_from_observations(capsys):
-    code, out, err = run(capsys, "identify", str(DATA / "balloon.toml"), "--observe", "half_cycle_ratio=-0.2",
-                         "--observe", "half_period=1.5 s", "--known", "k=0.5 ozf/ft", "--json")
+    code, out, err = run(
+        capsys,
+        "identify",
+        str(DATA / "balloon.toml"),
+        "--observe",
+        "half_cycle_ratio=-0.2",
+        "--observe",
+        "half_period=1.5 s",
+        "--known",
+        "k=0.5 ozf/ft",
+        "--json",
+    )
     assert (code, err) == (0, "")
     values = {n: v["value"] for n, v in json.loads(out)["values"].items()}
     delta = math.log(5)
@@ -77,16 +129,26 @@ def test_balloon_41_from_observations(capsys):
 
 
 def test_balloon_41_text_shows_the_steps(capsys):
-    code, out, _ = run(capsys, "identify", str(DATA / "balloon.toml"), "--observe", "half_cycle_ratio=-0.2",
-                       "--observe", "half_period=1.5 s", "--known", "k=0.5 ozf/ft")
+    code, out, _ = run(
+        capsys,
+        "identify",
+        str(DATA / "balloon.toml"),
+        "--observe",
+        "half_cycle_ratio=-0.2",
+        "--observe",
+        "half_period=1.5 s",
+        "--known",
+        "k=0.5 ozf/ft",
+    )
     assert code == 0
     for title in ("Logarithmic decrement", "Damping ratio", "Standard form", "Element values"):
         assert title in out
 
 
 def test_disk_410_uses_the_declared_inertia(capsys):
-    code, out, _ = run(capsys, "identify", str(DATA / "disk.toml"), "--observe", "time_constant=0.5 s",
-                       "--json")
+    code, out, _ = run(
+        capsys, "identify", str(DATA / "disk.toml"), "--observe", "time_constant=0.5 s", "--json"
+    )
     assert code == 0
     values = json.loads(out)["values"]
     assert values["b"]["value"] == pytest.approx(1e-3 / 0.5)  # b = J/tau
@@ -94,8 +156,9 @@ def test_disk_410_uses_the_declared_inertia(capsys):
 
 
 def test_observations_alone_give_the_behaviour(capsys):
-    code, out, _ = run(capsys, "identify", str(DATA / "balloon.toml"), "--observe", "cycle_ratio=0.04",
-                       "--json")
+    code, out, _ = run(
+        capsys, "identify", str(DATA / "balloon.toml"), "--observe", "cycle_ratio=0.04", "--json"
+    )
     assert code == 0
     result = json.loads(out)
     assert "zeta" in result["values"]
@@ -110,8 +173,22 @@ def test_frequency_response_csv(capsys, tmp_path):
     path = tmp_path / "bode.csv"
     rows = "\n".join(f"{a},{abs(h)},{np.degrees(np.angle(h))}" for a, h in zip(w, H, strict=True))
     path.write_text("omega,x,x_phase\n" + rows + "\n")
-    code, out, _ = run(capsys, "identify", SDOF, "--data", str(path), "--omega", "omega", "--input", "F",
-                       "--output", "x", "--fit", "m,c,k", "--json")
+    code, out, _ = run(
+        capsys,
+        "identify",
+        SDOF,
+        "--data",
+        str(path),
+        "--omega",
+        "omega",
+        "--input",
+        "F",
+        "--output",
+        "x",
+        "--fit",
+        "m,c,k",
+        "--json",
+    )
     assert code == 0
     for name, true in TRUE.items():
         p = json.loads(out)["parameters"][name]
@@ -126,8 +203,19 @@ def test_free_decay_is_not_identifiable(capsys, tmp_path):
     x += np.random.default_rng(9).normal(0, 1e-3, t.size)
     path = tmp_path / "decay.csv"
     path.write_text("t,x\n" + "\n".join(f"{a},{b}" for a, b in zip(t, x, strict=True)) + "\n")
-    code, out, err = run(capsys, "identify", SDOF, "--data", str(path), "--output", "x", "--fit", "m,c,k",
-                         "--x0", "x=0.1")
+    code, out, err = run(
+        capsys,
+        "identify",
+        SDOF,
+        "--data",
+        str(path),
+        "--output",
+        "x",
+        "--fit",
+        "m,c,k",
+        "--x0",
+        "x=0.1",
+    )
     assert code == 2
     assert out == ""
     assert err.count("\n") == 1
@@ -140,7 +228,10 @@ def test_free_decay_is_not_identifiable(capsys, tmp_path):
         ("missing_column.csv", "no column 'x' (columns: t, F)"),
         ("non_numeric.csv", "line 3, column 'x': 'oops' is not a number"),
         ("non_numeric_time.csv", "line 3, column 't': 'zero' is not a number"),
-        ("non_monotonic.csv", "column 't': t must increase, but line 4 (0.1) does not come after line 3"),
+        (
+            "non_monotonic.csv",
+            "column 't': t must increase, but line 4 (0.1) does not come after line 3",
+        ),
         ("nan.csv", "line 3, column 'x': 'nan' is not a finite number"),
         ("empty.csv", "no header line"),
         ("no_such_file.csv", "No such file or directory"),
@@ -148,8 +239,9 @@ def test_free_decay_is_not_identifiable(capsys, tmp_path):
 )
 def test_bad_csv_gives_one_line_and_exit_2(capsys, name, words):
     csv = str(DATA / name)
-    code, out, err = run(capsys, "identify", SDOF, "--data", csv, "--input", "F", "--output", "x",
-                         "--fit", "m,c,k")
+    code, out, err = run(
+        capsys, "identify", SDOF, "--data", csv, "--input", "F", "--output", "x", "--fit", "m,c,k"
+    )
     assert code == 2
     assert out == ""
     assert err.startswith("eomgen: ")

@@ -45,11 +45,15 @@ def test_analyze_car_text_and_json(capsys):
     (tf,) = data["transfer_functions"]
     assert tf["dc_gain"] == pytest.approx(1 / 5e4)
     # overshoot exp(-pi zeta / sqrt(1 - zeta^2))
-    assert tf["overshoot_pct"] == pytest.approx(100 * math.exp(-math.pi * 0.2 / math.sqrt(0.96)), rel=1e-6)
+    assert tf["overshoot_pct"] == pytest.approx(
+        100 * math.exp(-math.pi * 0.2 / math.sqrt(0.96)), rel=1e-6
+    )
 
 
 def test_analyze_nonlinear_rotor_about_an_operating_point(capsys):
-    code, out, _ = run(capsys, "analyze", ROTOR, "--set", "I=1", "--set", "a=1", "--about", "tau=8", "--json")
+    code, out, _ = run(
+        capsys, "analyze", ROTOR, "--set", "I=1", "--set", "a=1", "--about", "tau=8", "--json"
+    )
     assert code == 0
     data = json.loads(out)
     # omega_e = (tau/a)^(1/3) = 2; I dw' = -3 a omega_e^2 dw + dtau: pole -12, tau = 1/12
@@ -60,8 +64,26 @@ def test_analyze_nonlinear_rotor_about_an_operating_point(capsys):
 
 def test_step_with_units_csv_and_plot(capsys, tmp_path):
     csv_path, png = tmp_path / "z.csv", tmp_path / "z.png"
-    code, out, _ = run(capsys, "step", CAR, "--input", "F", "--output", "z", "--output", "acceleration(z)",
-                       "--amplitude", "1000 lbf", "--t-final", "3", "--csv", str(csv_path), "--plot", str(png), "--json")
+    code, out, _ = run(
+        capsys,
+        "step",
+        CAR,
+        "--input",
+        "F",
+        "--output",
+        "z",
+        "--output",
+        "acceleration(z)",
+        "--amplitude",
+        "1000 lbf",
+        "--t-final",
+        "3",
+        "--csv",
+        str(csv_path),
+        "--plot",
+        str(png),
+        "--json",
+    )
     assert code == 0
     data = json.loads(out)
     assert data["amplitude"] == pytest.approx(1000 * LBF)
@@ -78,13 +100,17 @@ def test_step_with_units_csv_and_plot(capsys, tmp_path):
 
 def test_bode_breaks_and_peak(capsys, tmp_path):
     png = tmp_path / "bode.png"
-    code, out, _ = run(capsys, "bode", CAR, "--input", "F", "--output", "z", "--hz", "--plot", str(png), "--json")
+    code, out, _ = run(
+        capsys, "bode", CAR, "--input", "F", "--output", "z", "--hz", "--plot", str(png), "--json"
+    )
     assert code == 0
     data = json.loads(out)
     (brk,) = data["breaks"]
     assert (brk["omega"], brk["order"], brk["zeta"]) == (pytest.approx(10.0), 2, pytest.approx(0.2))
     (peak,) = data["peaks"]
-    assert peak["omega"] == pytest.approx(10 * math.sqrt(1 - 2 * 0.04), rel=1e-9)  # wn sqrt(1 - 2 zeta^2)
+    assert peak["omega"] == pytest.approx(
+        10 * math.sqrt(1 - 2 * 0.04), rel=1e-9
+    )  # wn sqrt(1 - 2 zeta^2)
     assert peak["magnitude"] == pytest.approx(1 / (5e4 * 2 * 0.2 * math.sqrt(0.96)), rel=1e-9)
     assert png.stat().st_size > 10_000
     code, out, _ = run(capsys, "bode", CAR, "--format", "markdown")
@@ -96,9 +122,13 @@ def test_simulate_bungee(capsys):
     assert code == 0
     data = json.loads(out)
     taut = next(e for e in data["events"] if e["kind"] == "taut")
-    assert taut["time"] == pytest.approx(math.sqrt(2 * 100 * FT / G0), rel=1e-9)  # free fall through L
+    assert taut["time"] == pytest.approx(
+        math.sqrt(2 * 100 * FT / G0), rel=1e-9
+    )  # free fall through L
     (y,) = data["outputs"]
-    assert y["maximum"] == pytest.approx((120 + math.sqrt(4400)) * FT, rel=1e-9)  # W (L + d) = k d^2 / 2
+    assert y["maximum"] == pytest.approx(
+        (120 + math.sqrt(4400)) * FT, rel=1e-9
+    )  # W (L + d) = k d^2 / 2
     assert data["engaged_at_end"] == {"bungee": False}
     code, out, _ = run(capsys, "simulate", BUNGEE, "--t-final", "8", "--set", "L=200 ft")
     assert "taut" in out
@@ -116,8 +146,18 @@ def test_simulate_fender_opens(capsys, zeta):
     else:
         wd = wn * math.sqrt(1 - zeta**2)
         t_open = (math.pi - math.atan2(2 * zeta * math.sqrt(1 - zeta**2), 1 - 2 * zeta**2)) / wd
-    code, out, _ = run(capsys, "simulate", FENDER, "--set", f"c={c!r} N*s/m", "--initial", "velocity(x)=10 mph",
-                       "--t-final", "0.3", "--json")
+    code, out, _ = run(
+        capsys,
+        "simulate",
+        FENDER,
+        "--set",
+        f"c={c!r} N*s/m",
+        "--initial",
+        "velocity(x)=10 mph",
+        "--t-final",
+        "0.3",
+        "--json",
+    )
     assert code == 0
     data = json.loads(out)
     opened = [e for e in data["events"] if e["kind"] == "open"]
@@ -126,26 +166,60 @@ def test_simulate_fender_opens(capsys, zeta):
 
 
 def test_simulate_rotor_piecewise_torque(capsys):
-    code, out, _ = run(capsys, "simulate", ROTOR, "--set", "I=1", "--set", "a=1", "--input", "tau=8 N*m",
-                       "--output", "omega", "--t-final", "5", "--json")
+    code, out, _ = run(
+        capsys,
+        "simulate",
+        ROTOR,
+        "--set",
+        "I=1",
+        "--set",
+        "a=1",
+        "--input",
+        "tau=8 N*m",
+        "--output",
+        "omega",
+        "--t-final",
+        "5",
+        "--json",
+    )
     assert code == 0
     assert json.loads(out)["outputs"][0]["final"] == pytest.approx(2.0, rel=1e-9)  # (tau/a)^(1/3)
-    code, out, _ = run(capsys, "simulate", ROTOR, "--set", "I=1", "--set", "a=1", "--input", "tau=0:8,2:0",
-                       "--output", "omega", "--t-final", "4", "--json")
+    code, out, _ = run(
+        capsys,
+        "simulate",
+        ROTOR,
+        "--set",
+        "I=1",
+        "--set",
+        "a=1",
+        "--input",
+        "tau=0:8,2:0",
+        "--output",
+        "omega",
+        "--t-final",
+        "4",
+        "--json",
+    )
     # after the torque is removed, I w' = -a w^3: w = 1/sqrt(1/w1^2 + 2 a (t - t1)/I), w1 ~ 2
     final = json.loads(out)["outputs"][0]["final"]
     assert final == pytest.approx(1 / math.sqrt(1 / 4 + 2 * 2.0), rel=1e-3)
 
 
-@pytest.mark.parametrize(("argv", "message"), [
-    (["simulate", BUNGEE, "--output", "z"], "'z' is not a coordinate"),
-    (["simulate", BUNGEE, "--initial", "q=1"], "initial condition 'q'"),
-    (["simulate", FENDER, "--t-final", "0.1"], "no value for parameter(s) c"),
-    (["simulate", BUNGEE, "--input", "F=1"], "no input 'F'"),
-    (["step", str(ROOT / "systems" / "4.15_modeling_practice.toml"), "--output", "x"], "step needs --input"),
-    (["analyze", CAR, "--set", "q=1"], "has no parameter 'q'"),
-    (["step", CAR, "--input", "F", "--amplitude", "3 m"], "does not fit a force"),
-])
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["simulate", BUNGEE, "--output", "z"], "'z' is not a coordinate"),
+        (["simulate", BUNGEE, "--initial", "q=1"], "initial condition 'q'"),
+        (["simulate", FENDER, "--t-final", "0.1"], "no value for parameter(s) c"),
+        (["simulate", BUNGEE, "--input", "F=1"], "no input 'F'"),
+        (
+            ["step", str(ROOT / "systems" / "4.15_modeling_practice.toml"), "--output", "x"],
+            "step needs --input",
+        ),
+        (["analyze", CAR, "--set", "q=1"], "has no parameter 'q'"),
+        (["step", CAR, "--input", "F", "--amplitude", "3 m"], "does not fit a force"),
+    ],
+)
 def test_errors_are_one_line_exit_2(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2
@@ -156,8 +230,14 @@ def test_errors_are_one_line_exit_2(capsys, argv, message):
 
 def test_subprocess_simulate_json():
     env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, "-m", "eomgen", "simulate", BUNGEE, "--t-final", "4", "--json"],
-                          capture_output=True, text=True, cwd=ROOT, env=env, check=False)
+    proc = subprocess.run(
+        [sys.executable, "-m", "eomgen", "simulate", BUNGEE, "--t-final", "4", "--json"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
     assert [e["kind"] for e in data["events"]][:2] == ["taut", "turning point"]

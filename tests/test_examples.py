@@ -23,7 +23,12 @@ SCRIPTS = sorted(EXAMPLES.glob("*.py"))
 def test_script_runs(path: Path, tmp_path: Path) -> None:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     out = subprocess.run(
-        [sys.executable, str(path)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+        [sys.executable, str(path)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert out.returncode == 0, out.stderr[-3000:]
 
@@ -39,6 +44,9 @@ def test_notebook_executes(path: Path) -> None:
             assert not cell.get("outputs"), f"{path.name}: saved outputs must be cleared"
     os.environ.setdefault("MPLBACKEND", "Agg")
     client = nbclient.NotebookClient(
-        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(EXAMPLES.parent)}}
+        nb,
+        timeout=600,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(EXAMPLES.parent)}},
     )
     client.execute()

@@ -295,8 +295,7 @@ def test_message_starts_with_the_context_and_names_the_problem() -> None:
     with pytest.raises(ExpressionError) as info:
         parse("x**99", context=context)
     assert str(info.value).startswith(
-        "systems/x.toml: element 'gear1', field 'ratio': "
-        "power exponent 99 is too large (|n| <= 12)"
+        "systems/x.toml: element 'gear1', field 'ratio': power exponent 99 is too large (|n| <= 12)"
     )
     assert "'x**99'" in str(info.value)
 
@@ -343,9 +342,7 @@ def test_unknown_names_from_a_callable_resolver() -> None:
     assert parse_expression("2*x", strict) == 2 * x
     with pytest.raises(ExpressionError, match=r"^f\.toml: unknown name 'q'"):
         parse_expression("x + q", strict, context="f.toml")
-    with pytest.raises(
-        ExpressionError, match=r"^f\.toml: no parameter 'q' is declared"
-    ):
+    with pytest.raises(ExpressionError, match=r"^f\.toml: no parameter 'q' is declared"):
         parse_expression("q", explaining, context="f.toml")
 
 

@@ -158,8 +158,7 @@ def test_mismatch_message_names_parameter_given_and_expected_units() -> None:
     with pytest.raises(UnitError) as info:
         to_si("2 in", "stiffness", name="k", context="systems/a.toml")
     assert str(info.value) == (
-        "systems/a.toml: parameter 'k': unit 'in' (a length) does not fit a "
-        "stiffness; expected N/m"
+        "systems/a.toml: parameter 'k': unit 'in' (a length) does not fit a stiffness; expected N/m"
     )
 
 

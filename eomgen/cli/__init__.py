@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="eomgen",
         description="Derive equations of motion of lumped mechanical systems step by step, "
-                    "and answer questions about them.",
+        "and answer questions about them.",
         epilog="Run 'eomgen COMMAND --help' for a command's options.",
     )
     parser.add_argument("--version", action="version", version=f"eomgen {__version__}")

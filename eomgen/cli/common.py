@@ -57,8 +57,9 @@ class UsageError(EomgenError, ValueError):
     """A command-line argument that cannot be used (a bad ``--set``, a clobbered input)."""
 
 
-def add_common(parser: argparse.ArgumentParser, *, default_format: str = "text",
-               parameters: bool = True) -> None:
+def add_common(
+    parser: argparse.ArgumentParser, *, default_format: str = "text", parameters: bool = True
+) -> None:
     """Add the options every command shares.
 
     Parameters
@@ -79,17 +80,34 @@ def add_common(parser: argparse.ArgumentParser, *, default_format: str = "text",
     """
     if parameters:
         parser.add_argument(
-            "--set", action="append", default=[], metavar="NAME=VALUE[unit]",
+            "--set",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE[unit]",
             help="give parameter NAME a value, e.g. --set 'k=18000 lbf/in' (converted to SI "
-                 "for the parameter's role); repeatable")
-        parser.add_argument("--units", choices=("SI", "US"), default="SI",
-                            help="units in which parameter values are shown (default SI)")
-    parser.add_argument("--format", choices=FORMATS, default=default_format,
-                        help=f"output format (default {default_format})")
-    parser.add_argument("--json", action="store_const", const="json", dest="format",
-                        help="same as --format json")
-    parser.add_argument("-o", "--output-file", metavar="OUT",
-                        help="write to OUT (atomically) instead of standard output")
+            "for the parameter's role); repeatable",
+        )
+        parser.add_argument(
+            "--units",
+            choices=("SI", "US"),
+            default="SI",
+            help="units in which parameter values are shown (default SI)",
+        )
+    parser.add_argument(
+        "--format",
+        choices=FORMATS,
+        default=default_format,
+        help=f"output format (default {default_format})",
+    )
+    parser.add_argument(
+        "--json", action="store_const", const="json", dest="format", help="same as --format json"
+    )
+    parser.add_argument(
+        "-o",
+        "--output-file",
+        metavar="OUT",
+        help="write to OUT (atomically) instead of standard output",
+    )
 
 
 def _role(unit: str) -> str:
@@ -128,7 +146,9 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
             raise UsageError(msg)
         if name not in known:
             names = ", ".join(sorted(known)) or "none"
-            msg = f"{context}: system '{system.name}' has no parameter '{name}' (parameters: {names})"
+            msg = (
+                f"{context}: system '{system.name}' has no parameter '{name}' (parameters: {names})"
+            )
             raise UsageError(msg)
         index = next((i for i, p in enumerate(params) if p.name == name), None)
         old = params[index] if index is not None else Parameter(name)
@@ -154,7 +174,9 @@ def load_system(args: argparse.Namespace) -> System:
     from eomgen.model.declare import load
 
     system = load(args.file)
-    return apply_settings(system, list(getattr(args, "set", []) or []), context=f"{args.file}: --set")
+    return apply_settings(
+        system, list(getattr(args, "set", []) or []), context=f"{args.file}: --set"
+    )
 
 
 def values(system: System) -> dict[sp.Symbol, float]:
@@ -169,7 +191,9 @@ def values(system: System) -> dict[sp.Symbol, float]:
     {m: 2.0}
     """
     by_name = {x.name: x for x in system.symbols}
-    return {by_name.get(p.name, p.symbol): p.value for p in system.parameters if p.value is not None}
+    return {
+        by_name.get(p.name, p.symbol): p.value for p in system.parameters if p.value is not None
+    }
 
 
 def render(obj: object, args: argparse.Namespace, *, standalone: bool = False) -> str:
@@ -303,4 +327,3 @@ def _quiet_stdout() -> None:
         os.dup2(devnull, sys.stdout.fileno())
     except (OSError, ValueError, AttributeError):
         pass
-

@@ -62,8 +62,11 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
 
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.reader(f)
-        rows = [(reader.line_num, r) for r in reader if r and any(x.strip() for x in r)
-                and not r[0].lstrip().startswith("#")]
+        rows = [
+            (reader.line_num, r)
+            for r in reader
+            if r and any(x.strip() for x in r) and not r[0].lstrip().startswith("#")
+        ]
     if not rows:
         raise _fail(path, "", "no header line naming the columns (the file is empty)")
     header = [h.strip() for h in rows[0][1]]
@@ -75,23 +78,33 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     out: dict[str, list[float]] = {n: [] for n in names}
     for line, row in rows[1:]:
         if len(row) != len(header):
-            raise _fail(path, f"line {line}: ", f"{len(row)} fields, but the header has {len(header)}")
+            raise _fail(
+                path, f"line {line}: ", f"{len(row)} fields, but the header has {len(header)}"
+            )
         for name in names:
             text = row[header.index(name)].strip()
             try:
                 value = float(text)
             except ValueError:
-                raise _fail(path, f"line {line}, column '{name}': ", f"{text!r} is not a number") from None
+                raise _fail(
+                    path, f"line {line}, column '{name}': ", f"{text!r} is not a number"
+                ) from None
             if not math.isfinite(value):
-                raise _fail(path, f"line {line}, column '{name}': ", f"{text!r} is not a finite number")
+                raise _fail(
+                    path, f"line {line}, column '{name}': ", f"{text!r} is not a finite number"
+                )
             out[name].append(value)
     if increasing:
         t = np.array(out[increasing])
         bad = np.flatnonzero(np.diff(t) <= 0)
         if bad.size:
             i, lines = int(bad[0]), [line for line, _ in rows[1:]]
-            raise _fail(path, f"column '{increasing}': ", f"{increasing} must increase, but line {lines[i + 1]} "
-                        f"({t[i + 1]:g}) does not come after line {lines[i]} ({t[i]:g})")
+            raise _fail(
+                path,
+                f"column '{increasing}': ",
+                f"{increasing} must increase, but line {lines[i + 1]} "
+                f"({t[i + 1]:g}) does not come after line {lines[i]} ({t[i]:g})",
+            )
     return {n: np.array(v) for n, v in out.items()}
 
 
@@ -147,8 +160,9 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         if not args.input:
             msg = "a frequency response needs --input NAME"
             raise UsageError(msg)
-        result = fit_frequency_response(system, w, H, fit=fit, input=args.input, output=outputs,
-                                        magnitude_only=not both)
+        result = fit_frequency_response(
+            system, w, H, fit=fit, input=args.input, output=outputs, magnitude_only=not both
+        )
         what = f"{len(w)} frequencies of {', '.join(outputs)}"
     else:
         tcol = args.time or ("t" if "t" in header or "time" not in header else "time")
@@ -175,10 +189,20 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
     unit = {n: _unit_of(n, system) for n, _ in result.values}
     rms = float(np.sqrt(np.mean(np.abs(result.residuals) ** 2)))
     if args.format == "json":
-        out = {"file": args.file, "data": args.data, "samples": what, "success": result.success,
-               "message": result.message, "cost": result.cost, "residual_rms": rms,
-               "parameters": {n: {"value": v, "stderr": result.error(n), "unit": unit[n]} for n, v in result.values},
-               "fixed": dict(result.fixed)}
+        out = {
+            "file": args.file,
+            "data": args.data,
+            "samples": what,
+            "success": result.success,
+            "message": result.message,
+            "cost": result.cost,
+            "residual_rms": rms,
+            "parameters": {
+                n: {"value": v, "stderr": result.error(n), "unit": unit[n]}
+                for n, v in result.values
+            },
+            "fixed": dict(result.fixed),
+        }
         emit(json.dumps(out, indent=2, ensure_ascii=False), args)
         return 0
     from eomgen.notation import parameter
@@ -196,8 +220,18 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
 
     rows = []
     for n, v in result.values:
-        (sv, su), (se, _) = _shown(v, unit[n], args.units), _shown(result.error(n), unit[n], args.units)
-        rows.append(((Math(parameter(n)),), (Number(sv),), (Number(se),), (Unit(su),) if su else (Text(""),)))
+        (sv, su), (se, _) = (
+            _shown(v, unit[n], args.units),
+            _shown(result.error(n), unit[n], args.units),
+        )
+        rows.append(
+            (
+                (Math(parameter(n)),),
+                (Number(sv),),
+                (Number(se),),
+                (Unit(su),) if su else (Text(""),),
+            )
+        )
     blocks: list[Any] = [
         Heading(1, line(f"Parameters of {system.name} fitted to {args.data}")),
         Paragraph(line(result.steps[0].text)),
@@ -208,7 +242,9 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
     return 0
 
 
-def _plot(path: str, result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace) -> None:
+def _plot(
+    path: str, result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace
+) -> None:
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -243,16 +279,26 @@ def _observe(args: argparse.Namespace, system: Any) -> int:
     behaviour = observe(_pairs(args.observe, "--observe"))
     pair = (args.input, _names(args.output)[0]) if args.input and args.output else None
     try:
-        ev = element_values(system, behaviour, _pairs(args.known, "--known"), args.relation or (),
-                            solve_for=_names(args.solve), transfer_pair=pair)
+        ev = element_values(
+            system,
+            behaviour,
+            _pairs(args.known, "--known"),
+            args.relation or (),
+            solve_for=_names(args.solve),
+            transfer_pair=pair,
+        )
         problem = ""
     except (ModelError, IdentificationError) as err:
         if args.known or args.relation or args.solve:
             raise
         ev, problem = None, str(err)
-    quantities = [("zeta", behaviour.zeta, ""), ("omega_n", behaviour.omega_n, "rad/s"),
-                  ("omega_d", behaviour.omega_d, "rad/s"), ("tau", behaviour.tau, "s"),
-                  ("gain", behaviour.gain, "")]
+    quantities = [
+        ("zeta", behaviour.zeta, ""),
+        ("omega_n", behaviour.omega_n, "rad/s"),
+        ("omega_d", behaviour.omega_d, "rad/s"),
+        ("tau", behaviour.tau, "s"),
+        ("gain", behaviour.gain, ""),
+    ]
     found = [(n, v, u, "observations") for n, v, u in quantities if v is not None]
     if ev is not None:
         seen = {q[0] for q in found}
@@ -261,8 +307,11 @@ def _observe(args: argparse.Namespace, system: Any) -> int:
     if args.format == "json":
         import json
 
-        out = {"file": args.file, "values": {n: {"value": v, "unit": u, "from": w} for n, v, u, w in found},
-               "problem": problem}
+        out = {
+            "file": args.file,
+            "values": {n: {"value": v, "unit": u, "from": w} for n, v, u, w in found},
+            "problem": problem,
+        }
         emit(json.dumps(out, indent=2, ensure_ascii=False), args)
         return 0
     from eomgen.notation import parameter
@@ -279,10 +328,15 @@ def _observe(args: argparse.Namespace, system: Any) -> int:
     )
     from eomgen.present.document import step_blocks
 
-    rows = tuple(((Math(parameter(n)),), (Number(sv),), (Unit(su),) if su else (Text(""),), (Text(w),))
-                 for n, v, u, w in found for sv, su in [_shown(v, u, args.units)])
-    blocks: list[Any] = [Heading(1, line(f"Identification of {system.name} from observations")),
-                         Table(("quantity", "value", "unit", "from"), rows)]
+    rows = tuple(
+        ((Math(parameter(n)),), (Number(sv),), (Unit(su),) if su else (Text(""),), (Text(w),))
+        for n, v, u, w in found
+        for sv, su in [_shown(v, u, args.units)]
+    )
+    blocks: list[Any] = [
+        Heading(1, line(f"Identification of {system.name} from observations")),
+        Table(("quantity", "value", "unit", "from"), rows),
+    ]
     if problem:
         blocks.append(Paragraph(line(f"The element values are not determined: {problem}.")))
     for s in (*behaviour.steps, *(ev.steps if ev else ())):
@@ -303,33 +357,66 @@ def identify_command(args: argparse.Namespace) -> int:
 def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is private
     """Add ``identify`` to the ``eomgen`` command line."""
     p = subparsers.add_parser(
-        "identify", help="identify parameters from recorded data or classic observations",
+        "identify",
+        help="identify parameters from recorded data or classic observations",
         description="Fit parameters of a system file to recorded samples (--data), or turn classic "
-                    "observations (--observe) into zeta, omega_n, omega_d, tau and element values.")
+        "observations (--observe) into zeta, omega_n, omega_d, tau and element values.",
+    )
     p.add_argument("file", metavar="FILE", help="a system file (TOML)")
     g = p.add_argument_group("recorded data")
-    g.add_argument("--data", metavar="CSV", help="samples, with a header naming the columns (SI units)")
+    g.add_argument(
+        "--data", metavar="CSV", help="samples, with a header naming the columns (SI units)"
+    )
     g.add_argument("--fit", metavar="NAMES", help="the parameters to estimate, e.g. m,c,k")
-    g.add_argument("--input", metavar="NAME", help="the input, and its column unless --step is given")
-    g.add_argument("--output", action="append", metavar="NAME",
-                   help="an output and its column; repeatable (default: the system's outputs)")
+    g.add_argument(
+        "--input", metavar="NAME", help="the input, and its column unless --step is given"
+    )
+    g.add_argument(
+        "--output",
+        action="append",
+        metavar="NAME",
+        help="an output and its column; repeatable (default: the system's outputs)",
+    )
     g.add_argument("--time", metavar="COLUMN", help="the time column (default t, else time)")
     g.add_argument("--step", metavar="VALUE", help="a constant input of this size (SI), from rest")
-    g.add_argument("--x0", action="append", metavar="STATE=VALUE",
-                   help="an initial state, e.g. x=0.1 or x'=0 (default rest); repeatable")
-    g.add_argument("--omega", metavar="COLUMN",
-                   help="frequencies (rad/s): the data are a frequency response (magnitudes, and "
-                        "OUTPUT_phase columns in degrees when measured)")
+    g.add_argument(
+        "--x0",
+        action="append",
+        metavar="STATE=VALUE",
+        help="an initial state, e.g. x=0.1 or x'=0 (default rest); repeatable",
+    )
+    g.add_argument(
+        "--omega",
+        metavar="COLUMN",
+        help="frequencies (rad/s): the data are a frequency response (magnitudes, and "
+        "OUTPUT_phase columns in degrees when measured)",
+    )
     g.add_argument("--plot", metavar="PNG", help="draw the data and the fitted response")
     o = p.add_argument_group("observations")
-    o.add_argument("--observe", action="append", metavar="KEY=VALUE",
-                   help="an observation such as half_cycle_ratio=-0.2, 'half_period=1.5 s', "
-                        "'time_constant=0.5 s', zeta=1, 'static_deflection=5 in'; repeatable")
-    o.add_argument("--known", action="append", metavar="NAME=VALUE",
-                   help="a known value, e.g. 'k=0.5 ozf/ft'; repeatable")
-    o.add_argument("--relation", action="append", metavar="'LHS = RHS'",
-                   help="a relation between parameters, e.g. 'k2 = 2*k'; repeatable")
-    o.add_argument("--solve", action="append", metavar="NAMES",
-                   help="solve for these even though FILE gives them values")
+    o.add_argument(
+        "--observe",
+        action="append",
+        metavar="KEY=VALUE",
+        help="an observation such as half_cycle_ratio=-0.2, 'half_period=1.5 s', "
+        "'time_constant=0.5 s', zeta=1, 'static_deflection=5 in'; repeatable",
+    )
+    o.add_argument(
+        "--known",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a known value, e.g. 'k=0.5 ozf/ft'; repeatable",
+    )
+    o.add_argument(
+        "--relation",
+        action="append",
+        metavar="'LHS = RHS'",
+        help="a relation between parameters, e.g. 'k2 = 2*k'; repeatable",
+    )
+    o.add_argument(
+        "--solve",
+        action="append",
+        metavar="NAMES",
+        help="solve for these even though FILE gives them values",
+    )
     add_common(p)
     p.set_defaults(func=identify_command)

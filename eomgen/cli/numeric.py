@@ -53,7 +53,11 @@ def _fmt(x: Any) -> str:
     if isinstance(x, str):
         return x
     if isinstance(x, complex):
-        return f"{x.real:.6g} {'+' if x.imag >= 0 else '-'} {abs(x.imag):.6g}j" if x.imag else f"{x.real:.6g}"
+        return (
+            f"{x.real:.6g} {'+' if x.imag >= 0 else '-'} {abs(x.imag):.6g}j"
+            if x.imag
+            else f"{x.real:.6g}"
+        )
     return f"{x + 0.0:.6g}" if math.isfinite(x) else ("∞" if x > 0 else "-∞")  # + 0.0: no "-0"
 
 
@@ -61,26 +65,47 @@ def _tables(title: str, sections: list[Section], notes: list[str], fmt: str) -> 
     """Render sections as aligned text, a Markdown or a LaTeX table."""
     from eomgen.present.latex import escape_text
 
-    out = {"text": [title, ""], "markdown": [f"## {title}", ""]}.get(fmt, [rf"\section*{{{escape_text(title)}}}"])
+    out = {"text": [title, ""], "markdown": [f"## {title}", ""]}.get(
+        fmt, [rf"\section*{{{escape_text(title)}}}"]
+    )
     for heading, headers, rows in sections:
         cells = [[_fmt(c) for c in row] for row in rows]
         if fmt == "markdown":
             bar = [h.replace("|", r"\|") for h in headers]
-            out += [f"**{heading}**", "", "| " + " | ".join(bar) + " |", "|" + "---|" * len(headers)]
-            out += ["| " + " | ".join(c.replace("|", r"\|") for c in r) + " |" for r in cells] + [""]
+            out += [
+                f"**{heading}**",
+                "",
+                "| " + " | ".join(bar) + " |",
+                "|" + "---|" * len(headers),
+            ]
+            out += ["| " + " | ".join(c.replace("|", r"\|") for c in r) + " |" for r in cells] + [
+                ""
+            ]
         elif fmt == "latex":
             esc = escape_text
-            out += [rf"\paragraph{{{esc(heading)}}}", rf"\begin{{tabular}}{{{'l' * len(headers)}}}",
-                    " & ".join(map(esc, headers)) + r" \\ \hline"]
+            out += [
+                rf"\paragraph{{{esc(heading)}}}",
+                rf"\begin{{tabular}}{{{'l' * len(headers)}}}",
+                " & ".join(map(esc, headers)) + r" \\ \hline",
+            ]
             out += [" & ".join(map(esc, r)) + r" \\" for r in cells] + [r"\end{tabular}", ""]
         else:
-            widths = [max([len(str(h)), *(len(r[i]) for r in cells)]) for i, h in enumerate(headers)]
-            out += [heading, "  " + "  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
-            out += ["  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in cells] + [""]
+            widths = [
+                max([len(str(h)), *(len(r[i]) for r in cells)]) for i, h in enumerate(headers)
+            ]
+            out += [
+                heading,
+                "  " + "  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True)),
+            ]
+            out += [
+                "  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in cells
+            ] + [""]
     return "\n".join(out + [escape_text(n) if fmt == "latex" else n for n in notes]).rstrip() + "\n"
 
 
-def _emit(args: argparse.Namespace, title: str, sections: list[Section], notes: list[str], data: dict) -> int:  # type: ignore[type-arg]
+def _emit(
+    args: argparse.Namespace, title: str, sections: list[Section], notes: list[str], data: dict
+) -> int:  # type: ignore[type-arg]
     if args.format == "json":
         emit(json.dumps(data, indent=2, ensure_ascii=False), args)
     else:
@@ -114,19 +139,31 @@ def _input_role(system: Any, name: str) -> str:
     element = next((e for e in system.elements if e.name == name), None)
     if element is None:  # not an input: the engine says so
         return "any"
-    rot = element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"
+    rot = (
+        element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"
+    )
     if isinstance(element, Torque):
         return "torque"
     if isinstance(element, Force):
         return "force"
     if isinstance(element, Motion):
-        return ("angular_velocity" if rot else "velocity") if element.kind.value == "velocity" else ("angle" if rot else "length")
+        return (
+            ("angular_velocity" if rot else "velocity")
+            if element.kind.value == "velocity"
+            else ("angle" if rot else "length")
+        )
     return "any"
 
 
 def _state_role(system: Any, key: str) -> str:
     vel = {c.velocity: c.name for c in system.coordinates if c.velocity}
-    name, order = (key[9:-1], 1) if key.startswith("velocity(") and key.endswith(")") else (vel[key], 1) if key in vel else (key, 0)
+    name, order = (
+        (key[9:-1], 1)
+        if key.startswith("velocity(") and key.endswith(")")
+        else (vel[key], 1)
+        if key in vel
+        else (key, 0)
+    )
     if name not in system.node_names:
         return "any"
     rot = system.coordinate(name).kind.value == "rotational"
@@ -146,26 +183,50 @@ def _linear(args: argparse.Namespace, system: Any) -> Any:
 
 
 def _pairs(args: argparse.Namespace, system: Any, lin: Any) -> list[tuple[str, str]]:
-    inputs = [args.input] if args.input else [u.func.__name__ for u in lin.inputs if u not in {w for w, _ in lin.rates}]
+    inputs = (
+        [args.input]
+        if args.input
+        else [u.func.__name__ for u in lin.inputs if u not in {w for w, _ in lin.rates}]
+    )
     branches = {b.name for b in system.branches}
-    outs = args.output or [f"force({o})" if o in branches else o for o in system.outputs] or list(lin.names)
+    outs = (
+        args.output
+        or [f"force({o})" if o in branches else o for o in system.outputs]
+        or list(lin.names)
+    )
     return [(u, y) for u in inputs for y in outs]
 
 
 def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignore[type-arg]
     rows, data = [], []
-    for p in sorted((complex(p) for p in poles if complex(p).imag >= -1e-12 * (1 + abs(complex(p)))),
-                    key=lambda p: (-p.real, p.imag)):
+    for p in sorted(
+        (complex(p) for p in poles if complex(p).imag >= -1e-12 * (1 + abs(complex(p)))),
+        key=lambda p: (-p.real, p.imag),
+    ):
         wn = abs(p)
         zeta = -p.real / wn if wn else None
         tau = -1 / p.real if p.real < 0 else math.inf if p.real == 0 else None
         pair = abs(p.imag) > 1e-12 * (1 + wn)
         shown = complex(p.real, abs(p.imag))
-        rows.append([(f"{_fmt(p.real)} ± {_fmt(abs(p.imag))}j" if pair else _fmt(p.real)), wn if pair else None,
-                     zeta if pair else None, abs(p.imag) if pair else None, tau])
-        data.append({"pole": _num(shown) if pair else _num(p.real), "conjugate_pair": pair, "omega_n": _num(wn) if pair else None,
-                     "zeta": _num(zeta) if pair else None, "omega_d": _num(abs(p.imag)) if pair else None,
-                     "time_constant": _num(tau)})
+        rows.append(
+            [
+                (f"{_fmt(p.real)} ± {_fmt(abs(p.imag))}j" if pair else _fmt(p.real)),
+                wn if pair else None,
+                zeta if pair else None,
+                abs(p.imag) if pair else None,
+                tau,
+            ]
+        )
+        data.append(
+            {
+                "pole": _num(shown) if pair else _num(p.real),
+                "conjugate_pair": pair,
+                "omega_n": _num(wn) if pair else None,
+                "zeta": _num(zeta) if pair else None,
+                "omega_d": _num(abs(p.imag)) if pair else None,
+                "time_constant": _num(tau),
+            }
+        )
     return rows, data
 
 
@@ -186,18 +247,46 @@ def analyze_command(args: argparse.Namespace) -> int:
         H = bind(eg.transfer(lin, u, y), vals)
         info = step_info(H) if all(p.real < 0 for p in H.poles) else None
         gain = H.dc_gain()
-        sections.append((f"Transfer function {H.output}/{u}", ["zeros [1/s]", "dc gain", "settling 2% [s]",
-                                                                 "settling 5% [s]", "overshoot [%]"],
-                         [[", ".join(_fmt(complex(z)) for z in H.zeros) or "none", gain,
-                           info and info.settling_time_2pct, info and info.settling_time_5pct, info and info.overshoot]]))
-        tfs.append({"input": u, "output": H.output, "unit": H.unit, "order": H.order, "dc_gain": _num(gain),
-                    "zeros": [_num(complex(z)) for z in H.zeros], "poles": [_num(complex(p)) for p in H.poles],
-                    "settling_time_2pct": _num(info and info.settling_time_2pct),
-                    "settling_time_5pct": _num(info and info.settling_time_5pct),
-                    "overshoot_pct": _num(info and info.overshoot), "rise_time": _num(info and info.rise_time)})
+        sections.append(
+            (
+                f"Transfer function {H.output}/{u}",
+                ["zeros [1/s]", "dc gain", "settling 2% [s]", "settling 5% [s]", "overshoot [%]"],
+                [
+                    [
+                        ", ".join(_fmt(complex(z)) for z in H.zeros) or "none",
+                        gain,
+                        info and info.settling_time_2pct,
+                        info and info.settling_time_5pct,
+                        info and info.overshoot,
+                    ]
+                ],
+            )
+        )
+        tfs.append(
+            {
+                "input": u,
+                "output": H.output,
+                "unit": H.unit,
+                "order": H.order,
+                "dc_gain": _num(gain),
+                "zeros": [_num(complex(z)) for z in H.zeros],
+                "poles": [_num(complex(p)) for p in H.poles],
+                "settling_time_2pct": _num(info and info.settling_time_2pct),
+                "settling_time_5pct": _num(info and info.settling_time_5pct),
+                "overshoot_pct": _num(info and info.overshoot),
+                "rise_time": _num(info and info.rise_time),
+            }
+        )
     title = f"Analysis of {system.name} (order {lin.order})"
-    notes = ["τ is the time constant 1/σ of each pole (σ = -Re p); settling times are those of the step response."]
-    data = {"system": system.name, "order": lin.order, "poles": pole_data, "transfer_functions": tfs}
+    notes = [
+        "τ is the time constant 1/σ of each pole (σ = -Re p); settling times are those of the step response."
+    ]
+    data = {
+        "system": system.name,
+        "order": lin.order,
+        "poles": pole_data,
+        "transfer_functions": tfs,
+    }
     return _emit(args, title, sections, notes, data)
 
 
@@ -243,18 +332,44 @@ def step_command(args: argparse.Namespace) -> int:
     title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"
     ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
-    keys = ["steady_state", "rise_time", "peak", "peak_time", "overshoot", "settling_time_2pct", "settling_time_5pct"]
+    keys = [
+        "steady_state",
+        "rise_time",
+        "peak",
+        "peak_time",
+        "overshoot",
+        "settling_time_2pct",
+        "settling_time_5pct",
+    ]
     infos = [step_info(r, output=label) for label in r.labels]
-    rows = [[spec, unit, *(getattr(i, k) for k in keys)] for spec, unit, i in zip(specs, r.units, infos, strict=True)]
+    rows = [
+        [spec, unit, *(getattr(i, k) for k in keys)]
+        for spec, unit, i in zip(specs, r.units, infos, strict=True)
+    ]
     if args.csv:
         _write_csv(args.csv, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
         _save_plot(args.plot, lambda: plot(r, title=title))
-    headers = ["output", "unit", "final", "rise [s]", "peak", "peak at [s]", "overshoot [%]", "settling 2% [s]",
-               "settling 5% [s]"]
-    data = {"system": system.name, "input": args.input, "amplitude": amplitude,
-            "outputs": [{"output": s, "unit": u, **{k: _num(getattr(i, k)) for k in keys}}
-                        for s, u, i in zip(specs, r.units, infos, strict=True)]}
+    headers = [
+        "output",
+        "unit",
+        "final",
+        "rise [s]",
+        "peak",
+        "peak at [s]",
+        "overshoot [%]",
+        "settling 2% [s]",
+        "settling 5% [s]",
+    ]
+    data = {
+        "system": system.name,
+        "input": args.input,
+        "amplitude": amplitude,
+        "outputs": [
+            {"output": s, "unit": u, **{k: _num(getattr(i, k)) for k in keys}}
+            for s, u, i in zip(specs, r.units, infos, strict=True)
+        ],
+    }
     return _emit(args, title, [("Step response", headers, rows)], [], data)
 
 
@@ -270,10 +385,24 @@ def bode_command(args: argparse.Namespace) -> int:
     H = bind(eg.transfer(lin, u, y), values(system))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
-    breaks = [[b.omega, b.hz, b.kind, b.order, b.damping_ratio if b.order == 2 else None] for b in asym.breaks]
-    peak_rows = [[kind, e.omega, e.hz, e.magnitude, 20 * math.log10(e.magnitude) if e.magnitude > 0 else None]
-                 for kind, group in (("resonance", found.resonances), ("antiresonance", found.antiresonances))
-                 for e in group]
+    breaks = [
+        [b.omega, b.hz, b.kind, b.order, b.damping_ratio if b.order == 2 else None]
+        for b in asym.breaks
+    ]
+    peak_rows = [
+        [
+            kind,
+            e.omega,
+            e.hz,
+            e.magnitude,
+            20 * math.log10(e.magnitude) if e.magnitude > 0 else None,
+        ]
+        for kind, group in (
+            ("resonance", found.resonances),
+            ("antiresonance", found.antiresonances),
+        )
+        for e in group
+    ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
     if args.plot:
         _save_plot(args.plot, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
@@ -282,13 +411,39 @@ def bode_command(args: argparse.Namespace) -> int:
         ("Peaks", ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}|", "dB"], peak_rows),
         ("Asymptotes", ["from [rad/s]", "to [rad/s]", "slope [dB/decade]"], slopes),
     ]
-    data = {"system": system.name, "input": u, "output": H.output, "dc_gain": _num(H.dc_gain()),
-            "breaks": [dict(zip(["omega", "hz", "kind", "order", "zeta"], [_num(v) if not isinstance(v, str) else v
-                                                                         for v in b], strict=True)) for b in breaks],
-            "peaks": [dict(zip(["kind", "omega", "hz", "magnitude", "db"], [p[0], *map(_num, p[1:])], strict=True))
-                      for p in peak_rows]}
-    return _emit(args, f"Frequency response {H.output}/{u}: {system.name}", sections,
-                 [f"DC gain: {_fmt(H.dc_gain())}"], data)
+    data = {
+        "system": system.name,
+        "input": u,
+        "output": H.output,
+        "dc_gain": _num(H.dc_gain()),
+        "breaks": [
+            dict(
+                zip(
+                    ["omega", "hz", "kind", "order", "zeta"],
+                    [_num(v) if not isinstance(v, str) else v for v in b],
+                    strict=True,
+                )
+            )
+            for b in breaks
+        ],
+        "peaks": [
+            dict(
+                zip(
+                    ["kind", "omega", "hz", "magnitude", "db"],
+                    [p[0], *map(_num, p[1:])],
+                    strict=True,
+                )
+            )
+            for p in peak_rows
+        ],
+    }
+    return _emit(
+        args,
+        f"Frequency response {H.output}/{u}: {system.name}",
+        sections,
+        [f"DC gain: {_fmt(H.dc_gain())}"],
+        data,
+    )
 
 
 def _input_spec(system: Any, name: str, text: str) -> Any:
@@ -306,35 +461,75 @@ def simulate_command(args: argparse.Namespace) -> int:
 
     system = load_system(args)
     inputs = {n: _input_spec(system, n, v) for n, v in (_pair(i, "--input") for i in args.input)}
-    x0 = {k: _si(v, _state_role(system, k), k) for k, v in (_pair(i, "--initial") for i in args.initial)}
-    sim = simulate(system, args.t_final, values=values(system), inputs=inputs, x0=x0, outputs=args.output or None)
+    x0 = {
+        k: _si(v, _state_role(system, k), k)
+        for k, v in (_pair(i, "--initial") for i in args.initial)
+    }
+    sim = simulate(
+        system,
+        args.t_final,
+        values=values(system),
+        inputs=inputs,
+        x0=x0,
+        outputs=args.output or None,
+    )
     one_sided = [s[len("engaged(") : -1] for s in sim.state_labels if s.startswith("engaged(")]
     ends = {name: engaged_at_end(sim, name) for name in one_sided}
     if args.csv:
         _write_csv(args.csv, sim.t, list(zip(sim.labels, sim.y, strict=True)))
     if args.plot:
         _save_plot(args.plot, lambda: plot(sim))
-    rows = [[label, unit, y[-1], y.min(), y.max()] for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)]
+    rows = [
+        [label, unit, y[-1], y.min(), y.max()]
+        for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
+    ]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
-    sections: list[Section] = [("Events", ["t [s]", "event", "element", "detail"], events),
-                               ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows)]
-    notes = [f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"
-             for n, on in ends.items()]
-    data = {"system": system.name, "t_final": _num(float(sim.t[-1])),
-            "events": [{"time": e.time, "kind": e.kind, "element": e.element, "detail": e.detail} for e in sim.events],
-            "outputs": [{"output": r[0], "unit": r[1], "final": _num(r[2]), "minimum": _num(r[3]),
-                         "maximum": _num(r[4])} for r in rows],
-            "engaged_at_end": ends}
+    sections: list[Section] = [
+        ("Events", ["t [s]", "event", "element", "detail"], events),
+        ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows),
+    ]
+    notes = [
+        f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"
+        for n, on in ends.items()
+    ]
+    data = {
+        "system": system.name,
+        "t_final": _num(float(sim.t[-1])),
+        "events": [
+            {"time": e.time, "kind": e.kind, "element": e.element, "detail": e.detail}
+            for e in sim.events
+        ],
+        "outputs": [
+            {
+                "output": r[0],
+                "unit": r[1],
+                "final": _num(r[2]),
+                "minimum": _num(r[3]),
+                "maximum": _num(r[4]),
+            }
+            for r in rows
+        ],
+        "engaged_at_end": ends,
+    }
     return _emit(args, f"Simulation of {system.name}", sections, notes, data)
 
 
 def register(subparsers: Any) -> None:
     """Add ``analyze``, ``step``, ``bode`` and ``simulate`` to the ``eomgen`` parser."""
     specs = {
-        "analyze": (analyze_command, "poles, zeros, natural frequencies, damping ratios, time constants"),
-        "step": (step_command, "step response and its figures of merit (rise, overshoot, settling)"),
+        "analyze": (
+            analyze_command,
+            "poles, zeros, natural frequencies, damping ratios, time constants",
+        ),
+        "step": (
+            step_command,
+            "step response and its figures of merit (rise, overshoot, settling)",
+        ),
         "bode": (bode_command, "frequency response: break frequencies, resonance peaks, Bode plot"),
-        "simulate": (simulate_command, "nonlinear and one-sided simulation with events (slack, open, ...)"),
+        "simulate": (
+            simulate_command,
+            "nonlinear and one-sided simulation with events (slack, open, ...)",
+        ),
     }
     for name, (func, text) in specs.items():
         p = subparsers.add_parser(name, help=text, description=text)
@@ -342,25 +537,63 @@ def register(subparsers: Any) -> None:
         add_common(p)
         if name == "simulate":
             p.add_argument("--t-final", type=float, default=5.0, help="end time in s (default 5)")
-            p.add_argument("--initial", action="append", default=[], metavar="STATE=VALUE[unit]",
-                           help="initial value: x=0.1, 'velocity(x)=10 mph' or a velocity name; repeatable")
-            p.add_argument("--input", action="append", default=[], metavar="NAME=VALUE[unit]",
-                           help="a constant input (tau=0.5) or piecewise 'tau=0:0.5,3:0' (time:value,...); repeatable")
-            p.add_argument("--output", action="append", default=[], metavar="SPEC",
-                           help="an output: y, velocity(y), acceleration(y), force(cord), engaged(cord); repeatable")
+            p.add_argument(
+                "--initial",
+                action="append",
+                default=[],
+                metavar="STATE=VALUE[unit]",
+                help="initial value: x=0.1, 'velocity(x)=10 mph' or a velocity name; repeatable",
+            )
+            p.add_argument(
+                "--input",
+                action="append",
+                default=[],
+                metavar="NAME=VALUE[unit]",
+                help="a constant input (tau=0.5) or piecewise 'tau=0:0.5,3:0' (time:value,...); repeatable",
+            )
+            p.add_argument(
+                "--output",
+                action="append",
+                default=[],
+                metavar="SPEC",
+                help="an output: y, velocity(y), acceleration(y), force(cord), engaged(cord); repeatable",
+            )
         else:
             p.add_argument("--input", metavar="NAME", help="the input (default: every input)")
-            p.add_argument("--output", action="append", default=[], metavar="SPEC",
-                           help="an output: x, velocity(x), acceleration(x), force(k), x2 - x1; repeatable")
-            p.add_argument("--about", action="append", default=[], metavar="INPUT=VALUE[unit]",
-                           help="constant input for the operating point of a nonlinear system; repeatable")
+            p.add_argument(
+                "--output",
+                action="append",
+                default=[],
+                metavar="SPEC",
+                help="an output: x, velocity(x), acceleration(x), force(k), x2 - x1; repeatable",
+            )
+            p.add_argument(
+                "--about",
+                action="append",
+                default=[],
+                metavar="INPUT=VALUE[unit]",
+                help="constant input for the operating point of a nonlinear system; repeatable",
+            )
         if name == "step":
-            p.add_argument("--amplitude", default="1", help="the step's height, with a unit if wanted (default 1)")
-            p.add_argument("--t-final", type=float, default=None, help="end time in s (default: from the poles)")
+            p.add_argument(
+                "--amplitude",
+                default="1",
+                help="the step's height, with a unit if wanted (default 1)",
+            )
+            p.add_argument(
+                "--t-final",
+                type=float,
+                default=None,
+                help="end time in s (default: from the poles)",
+            )
         if name == "bode":
             p.add_argument("--hz", action="store_true", help="frequency axis of the plot in Hz")
         if name in ("step", "simulate"):
-            p.add_argument("--csv", metavar="OUT.csv", help="write the time histories to a CSV file")
+            p.add_argument(
+                "--csv", metavar="OUT.csv", help="write the time histories to a CSV file"
+            )
         if name != "analyze":
-            p.add_argument("--plot", metavar="OUT.png", help="save a plot (PNG, PDF or SVG by extension)")
+            p.add_argument(
+                "--plot", metavar="OUT.png", help="save a plot (PNG, PDF or SVG by extension)"
+            )
         p.set_defaults(func=func)

@@ -125,8 +125,10 @@ def list_command(args: argparse.Namespace) -> int:
         return status
     from eomgen.present.blocks import Document, Table, line
 
-    rows = tuple((line(e["file"]), line(e["name"]), line(e["source"]), line(e["description"]))
-                 for e in entries)
+    rows = tuple(
+        (line(e["file"]), line(e["name"]), line(e["source"]), line(e["description"]))
+        for e in entries
+    )
     table = Table(("File", "Name", "Source", "Description"), rows, wrap=(3,))
     emit(render(Document(f"Systems in {args.directory}", (table,)), args), args)
     return status
@@ -143,36 +145,62 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
     'systems'
     """
     p = subparsers.add_parser(
-        "derive", help="derive the equations of motion step by step",
+        "derive",
+        help="derive the equations of motion step by step",
         description="Derive the equations of motion of a system file and print the whole "
-                    "derivation: the system, kinematics, free-body diagrams and/or Lagrange's "
-                    "equations, the EOM, linear model, state space and transfer functions.")
+        "derivation: the system, kinematics, free-body diagrams and/or Lagrange's "
+        "equations, the EOM, linear model, state space and transfer functions.",
+    )
     p.add_argument("file", metavar="FILE", help="a system file (TOML)")
-    p.add_argument("--method", choices=tuple(METHODS), default="both",
-                   help="derivation method (default both, which also checks that they agree)")
-    p.add_argument("--standalone", action="store_true",
-                   help="print a complete LaTeX document that compiles with pdflatex")
+    p.add_argument(
+        "--method",
+        choices=tuple(METHODS),
+        default="both",
+        help="derivation method (default both, which also checks that they agree)",
+    )
+    p.add_argument(
+        "--standalone",
+        action="store_true",
+        help="print a complete LaTeX document that compiles with pdflatex",
+    )
     add_common(p, default_format="latex")
     p.set_defaults(func=derive_command)
 
     p = subparsers.add_parser(
-        "tf", help="transfer functions, poles, zeros and DC gain",
+        "tf",
+        help="transfer functions, poles, zeros and DC gain",
         description="Print the transfer function from an input to an output, symbolic and, "
-                    "when every parameter has a value, numeric, with its poles, zeros and DC gain.")
+        "when every parameter has a value, numeric, with its poles, zeros and DC gain.",
+    )
     p.add_argument("file", metavar="FILE", help="a system file (TOML)")
-    p.add_argument("--input", action="append", metavar="NAME",
-                   help="input (force, torque or motion) name; repeatable (default: every input)")
-    p.add_argument("--output", action="append", metavar="SPEC",
-                   help="output: a coordinate, 'velocity(x)', 'acceleration(x)', 'x2 - x1', "
-                        "'force(k1)', 'reaction()'; repeatable (default: the system's outputs)")
+    p.add_argument(
+        "--input",
+        action="append",
+        metavar="NAME",
+        help="input (force, torque or motion) name; repeatable (default: every input)",
+    )
+    p.add_argument(
+        "--output",
+        action="append",
+        metavar="SPEC",
+        help="output: a coordinate, 'velocity(x)', 'acceleration(x)', 'x2 - x1', "
+        "'force(k1)', 'reaction()'; repeatable (default: the system's outputs)",
+    )
     add_common(p)
     p.set_defaults(func=tf_command)
 
     p = subparsers.add_parser(
-        "list", help="list the system files of a directory",
+        "list",
+        help="list the system files of a directory",
         description="List the name, source and first sentence of the description of "
-                    "every DIR/*.toml.")
-    p.add_argument("directory", metavar="DIR", nargs="?", default="systems",
-                   help="directory of system files (default: systems)")
+        "every DIR/*.toml.",
+    )
+    p.add_argument(
+        "directory",
+        metavar="DIR",
+        nargs="?",
+        default="systems",
+        help="directory of system files (default: systems)",
+    )
     add_common(p, parameters=False)
     p.set_defaults(func=list_command)

@@ -29,8 +29,17 @@ from eomgen.errors import ModelError
 from eomgen.linear.transfer import TransferFunction
 from eomgen.notation import s, t
 
-__all__ = ["Case", "ClosedForm", "LaplaceSolution", "ModalResponse", "ModalTerm", "first_order_response",
-           "laplace_solution", "modal_terms", "step_closed_form"]
+__all__ = [
+    "Case",
+    "ClosedForm",
+    "LaplaceSolution",
+    "ModalResponse",
+    "ModalTerm",
+    "first_order_response",
+    "laplace_solution",
+    "modal_terms",
+    "step_closed_form",
+]
 
 _T = sp.Symbol("t", positive=True)  # a real time for the algebra; results are in eomgen's t
 
@@ -84,9 +93,18 @@ def _ratio(tf: object) -> tuple[sp.Expr, sp.Expr, str, str]:
     """Numerator, denominator (floats made exact), input and output labels of a transfer function."""
     if isinstance(tf, TransferFunction):
         num, den, u, y = tf.num, tf.den, tf.input, tf.output
-    elif hasattr(tf, "num") and hasattr(tf, "den") and hasattr(tf, "poles"):  # a bound transfer function
-        num, den = (sp.Add(*(sp.nsimplify(float(a), rational=True) * s**k for k, a in enumerate(reversed(list(p)))))
-                    for p in (tf.num, tf.den))
+    elif (
+        hasattr(tf, "num") and hasattr(tf, "den") and hasattr(tf, "poles")
+    ):  # a bound transfer function
+        num, den = (
+            sp.Add(
+                *(
+                    sp.nsimplify(float(a), rational=True) * s**k
+                    for k, a in enumerate(reversed(list(p)))
+                )
+            )
+            for p in (tf.num, tf.den)
+        )
         u, y = getattr(tf, "input", "u"), getattr(tf, "output", "y")
     elif isinstance(tf, sp.Expr):
         (num, den), u, y = sp.fraction(sp.cancel(sp.together(tf))), "u", "y"
@@ -136,8 +154,10 @@ def step_closed_form(tf: object, amplitude: object = 1) -> ClosedForm:
     A, D, N = sp.sympify(amplitude), sp.Poly(den, s), sp.Poly(num, s)
     order = D.degree()
     if order not in (1, 2) or N.degree() > order or D.eval(0) == 0:
-        msg = (f"step_closed_form handles first- and second-order H(s) without a pole at s = 0 "
-               f"(got denominator {den}); use laplace_solution or modal_terms")
+        msg = (
+            f"step_closed_form handles first- and second-order H(s) without a pole at s = 0 "
+            f"(got denominator {den}); use laplace_solution or modal_terms"
+        )
         raise ModelError(msg)
     direct = N.coeff_monomial(s**order) / D.LC()  # the part of H that passes straight through
     b = [*sp.Poly(sp.expand(num - direct * den), s).all_coeffs()[::-1], 0, 0]
@@ -145,41 +165,85 @@ def step_closed_form(tf: object, amplitude: object = 1) -> ClosedForm:
     gain = _tidy(num.subs(s, 0) / a[0])  # H(0)
     if order == 1:
         T = sp.Symbol("T", positive=True)
-        compact, defs = A * gain + A * _tidy(direct - gain) * sp.exp(-t / T), (sp.Eq(T, _tidy(a[1] / a[0])),)
-        return ClosedForm((Case("first order", sp.true, compact.subs(T, defs[0].rhs), compact, defs),), u, y)
+        compact, defs = (
+            A * gain + A * _tidy(direct - gain) * sp.exp(-t / T),
+            (sp.Eq(T, _tidy(a[1] / a[0])),),
+        )
+        return ClosedForm(
+            (Case("first order", sp.true, compact.subs(T, defs[0].rhs), compact, defs),), u, y
+        )
     (a0, a1, a2), K = a, b[0] / a[0]
     P, Q = -K * a2, b[1] - K * a1  # H/s = gain/s + (P s + Q)/den, up to the direct part
     sig, wd = sp.symbols("sigma omega_d", positive=True)
     s1, s2 = sp.symbols("s_1 s_2")
     values = {sig: _tidy(a1 / (2 * a2)), wd: sp.sqrt(_tidy(4 * a0 * a2 - a1**2)) / (2 * a2)}
-    values |= {s1: -values[sig] + (root := sp.sqrt(_tidy(a1**2 - 4 * a0 * a2)) / (2 * a2)), s2: -values[sig] - root}
+    values |= {
+        s1: -values[sig] + (root := sp.sqrt(_tidy(a1**2 - 4 * a0 * a2)) / (2 * a2)),
+        s2: -values[sig] - root,
+    }
     c_cos, c_sin = _tidy(P / a2), _tidy((Q - P * values[sig]) / a2)  # Q - P sigma = b1 - K a1 / 2
-    r1, r2 = ((b[1] + K * a2 * sb) / (a2 * (sa - sb)) for sa, sb in ((s1, s2), (s2, s1)))  # s1 + s2 = -a1/a2
+    r1, r2 = (
+        (b[1] + K * a2 * sb) / (a2 * (sa - sb)) for sa, sb in ((s1, s2), (s2, s1))
+    )  # s1 + s2 = -a1/a2
     forms = {
-        "underdamped": (sp.StrictLessThan(a1**2, 4 * a0 * a2), (sig, wd),
-                        sp.exp(-sig * t) * (c_cos * sp.cos(wd * t) + c_sin / wd * sp.sin(wd * t))),
-        "critically damped": (sp.Eq(a1**2, 4 * a0 * a2, evaluate=False), (sig,), sp.exp(-sig * t) * (c_cos + c_sin * t)),
-        "overdamped": (sp.StrictGreaterThan(a1**2, 4 * a0 * a2), (s1, s2), r1 * sp.exp(s1 * t) + r2 * sp.exp(s2 * t)),
+        "underdamped": (
+            sp.StrictLessThan(a1**2, 4 * a0 * a2),
+            (sig, wd),
+            sp.exp(-sig * t) * (c_cos * sp.cos(wd * t) + c_sin / wd * sp.sin(wd * t)),
+        ),
+        "critically damped": (
+            sp.Eq(a1**2, 4 * a0 * a2, evaluate=False),
+            (sig,),
+            sp.exp(-sig * t) * (c_cos + c_sin * t),
+        ),
+        "overdamped": (
+            sp.StrictGreaterThan(a1**2, 4 * a0 * a2),
+            (s1, s2),
+            r1 * sp.exp(s1 * t) + r2 * sp.exp(s2 * t),
+        ),
     }
     disc = sp.expand(a1**2 - 4 * a0 * a2)
-    decided = [n_ for n_, known in zip(forms, (disc.is_negative, disc.is_zero, disc.is_positive), strict=True) if known]
+    decided = [
+        n_
+        for n_, known in zip(forms, (disc.is_negative, disc.is_zero, disc.is_positive), strict=True)
+        if known
+    ]
     chosen = decided or list(forms)
-    common = (sp.Eq(sp.Symbol("omega_n", positive=True), sp.sqrt(_tidy(a0 / a2))),
-              sp.Eq(sp.Symbol("zeta", positive=True), _tidy(a1 / (2 * sp.sqrt(a0 * a2)))))
+    common = (
+        sp.Eq(sp.Symbol("omega_n", positive=True), sp.sqrt(_tidy(a0 / a2))),
+        sp.Eq(sp.Symbol("zeta", positive=True), _tidy(a1 / (2 * sp.sqrt(a0 * a2)))),
+    )
     cases = []
     for label in chosen:
         cond, names, part = forms[label]
         explicit = part.xreplace({n_: values[n_] for n_ in names if n_ in (s1, s2)})
         if label == "overdamped":  # tidy each exponential's coefficient and exponent
-            explicit = sp.Add(*(_tidy(c_) * sp.exp(_tidy(e_.args[0])) for e_, c_ in sp.collect(
-                explicit, [sp.exp(s1 * t).xreplace(values), sp.exp(s2 * t).xreplace(values)], evaluate=False).items()))
+            explicit = sp.Add(
+                *(
+                    _tidy(c_) * sp.exp(_tidy(e_.args[0]))
+                    for e_, c_ in sp.collect(
+                        explicit,
+                        [sp.exp(s1 * t).xreplace(values), sp.exp(s2 * t).xreplace(values)],
+                        evaluate=False,
+                    ).items()
+                )
+            )
         explicit = explicit.xreplace({n_: values[n_] for n_ in names})
-        cases.append(Case(label, cond if not decided else sp.true, A * gain + A * explicit, A * gain + A * part,
-                          (*common, *(sp.Eq(n_, values[n_]) for n_ in names))))
+        cases.append(
+            Case(
+                label,
+                cond if not decided else sp.true,
+                A * gain + A * explicit,
+                A * gain + A * part,
+                (*common, *(sp.Eq(n_, values[n_]) for n_ in names)),
+            )
+        )
     return ClosedForm(tuple(cases), u, y)
 
 
-def first_order_response(tf: object, amplitude: object = 1, *, t1: object = None, initial: object = 0) -> ClosedForm:
+def first_order_response(
+    tf: object, amplitude: object = 1, *, t1: object = None, initial: object = 0
+) -> ClosedForm:
     r"""Return the response of :math:`H = b_0/(a_1 s + a_0)` to an input held at ``amplitude``, removed at ``t1``.
 
     With :math:`T = a_1/a_0`, :math:`y_\infty = A\,b_0/a_0`: :math:`y = y_\infty + (y_0 - y_\infty)\,e^{-t/T}`
@@ -219,10 +283,20 @@ def first_order_response(tf: object, amplitude: object = 1, *, t1: object = None
     t1 = sp.sympify(t1)
     y1, y1_v = sp.Function(y if y.isidentifier() else "y")(t1), rise.subs({T: T_v, t: t1})
     decay = y1 * sp.exp(-(t - t1) / T)
-    return ClosedForm((
-        Case("input applied", sp.And(sp.Le(0, t), sp.Lt(t, t1)), rise.subs(T, T_v), rise, defs),
-        Case("input removed", sp.Ge(t, t1), y1_v * sp.exp(-(t - t1) / T_v), decay, (*defs, sp.Eq(y1, y1_v))),
-    ), u, y)
+    return ClosedForm(
+        (
+            Case("input applied", sp.And(sp.Le(0, t), sp.Lt(t, t1)), rise.subs(T, T_v), rise, defs),
+            Case(
+                "input removed",
+                sp.Ge(t, t1),
+                y1_v * sp.exp(-(t - t1) / T_v),
+                decay,
+                (*defs, sp.Eq(y1, y1_v)),
+            ),
+        ),
+        u,
+        y,
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -273,7 +347,10 @@ def laplace_solution(tf: object, input: object = "step", amplitude: object = 1) 
     num, den, u, y = _ratio(tf)
     A, H = sp.sympify(amplitude), num / den
     Uf, Yf, yf = sp.Function("U")(s), sp.Function("Y")(s), sp.Function("y")(t)
-    choices = {"step": (A / s, f"a step of height {A} in {u}"), "impulse": (A, f"an impulse of area {A} in {u}")}
+    choices = {
+        "step": (A / s, f"a step of height {A} in {u}"),
+        "impulse": (A, f"an impulse of area {A} in {u}"),
+    }
     if isinstance(input, sp.Expr):
         U, text = A * input, f"the input {u} with transform {A * input}"
     elif isinstance(input, str) and input in choices:
@@ -284,7 +361,11 @@ def laplace_solution(tf: object, input: object = "step", amplitude: object = 1) 
     Y = sp.factor(sp.cancel(H * U))
     numeric = not (Y.free_symbols - {s})
     parts = sp.apart(Y, s, full=numeric)
-    terms = [_tidy(term) for term in sp.Add.make_args(parts.doit())] if numeric else list(sp.Add.make_args(parts))
+    terms = (
+        [_tidy(term) for term in sp.Add.make_args(parts.doit())]
+        if numeric
+        else list(sp.Add.make_args(parts))
+    )
     inverses = [sp.inverse_laplace_transform(term, s, _T) for term in terms]
     total = sp.Add(*inverses)
     if numeric:  # real form: conjugate pairs become e^{sigma t} (a cos + b sin)
@@ -294,16 +375,38 @@ def laplace_solution(tf: object, input: object = "step", amplitude: object = 1) 
     at_t, name = {_T: t}, tf.system_name if isinstance(tf, TransferFunction) else ""
     steps = (
         Step("Input transform", f"The input is {text}.", (sp.Eq(Uf, U),), kind="laplace"),
-        Step("Output transform", f"From rest, Y(s) = H(s) U(s) with H the transfer function {y}/{u}.",
-             (sp.Eq(Yf, sp.Mul(H, U, evaluate=False)), sp.Eq(Yf, Y)), kind="laplace"),
-        Step("Partial fractions", "Y(s) expanded in partial fractions" + (" over its complex poles." if numeric else "."),
-             (sp.Eq(Yf, sp.Add(*terms, evaluate=False)),), kind="laplace"),
-        Step("Inverse transform, term by term", "Each term's inverse Laplace transform, for t > 0.",
-             tuple(sp.Eq(sp.InverseLaplaceTransform(a, s, t, None), b.xreplace(at_t)) for a, b in zip(terms, inverses, strict=True)),
-             kind="laplace"),
-        Step("Response", f"The sum of the terms: the response of {y} for t > 0" + ("." if numeric else
-             " (sympy writes the oscillatory form; it holds in the other cases by analytic continuation)."),
-             (sp.Eq(yf, total.xreplace(at_t)),), kind="result"),
+        Step(
+            "Output transform",
+            f"From rest, Y(s) = H(s) U(s) with H the transfer function {y}/{u}.",
+            (sp.Eq(Yf, sp.Mul(H, U, evaluate=False)), sp.Eq(Yf, Y)),
+            kind="laplace",
+        ),
+        Step(
+            "Partial fractions",
+            "Y(s) expanded in partial fractions" + (" over its complex poles." if numeric else "."),
+            (sp.Eq(Yf, sp.Add(*terms, evaluate=False)),),
+            kind="laplace",
+        ),
+        Step(
+            "Inverse transform, term by term",
+            "Each term's inverse Laplace transform, for t > 0.",
+            tuple(
+                sp.Eq(sp.InverseLaplaceTransform(a, s, t, None), b.xreplace(at_t))
+                for a, b in zip(terms, inverses, strict=True)
+            ),
+            kind="laplace",
+        ),
+        Step(
+            "Response",
+            f"The sum of the terms: the response of {y} for t > 0"
+            + (
+                "."
+                if numeric
+                else " (sympy writes the oscillatory form; it holds in the other cases by analytic continuation)."
+            ),
+            (sp.Eq(yf, total.xreplace(at_t)),),
+            kind="result",
+        ),
     )
     return LaplaceSolution("Laplace transform", name, steps, Y, total.xreplace(at_t), u, y)
 
@@ -335,8 +438,19 @@ class ModalResponse:
     def evaluate(self, times: object) -> np.ndarray:
         """Return the response at ``times`` (t > 0, the impulse part left out)."""
         tt = np.asarray(times, dtype=float)
-        return sum((np.real((1.0 if p.pole.imag == 0 else 2.0) * p.residue * tt**p.power / float(sp.factorial(p.power))
-                            * np.exp(p.pole * tt)) for p in self.terms), np.zeros(tt.shape))
+        return sum(
+            (
+                np.real(
+                    (1.0 if p.pole.imag == 0 else 2.0)
+                    * p.residue
+                    * tt**p.power
+                    / float(sp.factorial(p.power))
+                    * np.exp(p.pole * tt)
+                )
+                for p in self.terms
+            ),
+            np.zeros(tt.shape),
+        )
 
 
 def modal_terms(bound_tf: Any, input: str = "step", amplitude: float = 1.0) -> ModalResponse:
@@ -372,29 +486,47 @@ def modal_terms(bound_tf: Any, input: str = "step", amplitude: float = 1.0) -> M
     if input not in ("step", "impulse") or len(bound_tf.zeros) > len(bound_tf.poles):
         msg = f"modal_terms needs a proper transfer function and input 'step' or 'impulse' (got {input!r})"
         raise ModelError(msg)
-    zeros, poles = np.asarray(bound_tf.zeros, dtype=complex), np.asarray(bound_tf.poles, dtype=complex)
+    zeros, poles = (
+        np.asarray(bound_tf.zeros, dtype=complex),
+        np.asarray(bound_tf.poles, dtype=complex),
+    )
     gain = float(bound_tf.gain) * float(amplitude)
     poles = np.concatenate([[0.0], poles]) if input == "step" else poles
     gaps = np.abs(poles[:, None] - poles[None, :])
     np.fill_diagonal(gaps, np.inf)
     powers = np.zeros(len(poles), dtype=int)
     if len(poles) and gaps.min() > 1e-7 * (1 + np.abs(poles).max()):
-        res = np.array([gain * np.prod(p - zeros) / np.prod(np.delete(p - poles, i)) for i, p in enumerate(poles)])
+        res = np.array(
+            [
+                gain * np.prod(p - zeros) / np.prod(np.delete(p - poles, i))
+                for i, p in enumerate(poles)
+            ]
+        )
     else:  # repeated poles: r_1/(s - p) + r_2/(s - p)^2 + ...
         from scipy.signal import residue
 
         res, poles, _ = residue(np.real(np.poly(zeros)) * gain, np.real(np.poly(poles)), tol=1e-6)
         for i in range(1, len(poles)):
-            powers[i] = powers[i - 1] + 1 if abs(poles[i] - poles[i - 1]) <= 1e-6 * (1 + abs(poles[i])) else 0
+            powers[i] = (
+                powers[i - 1] + 1
+                if abs(poles[i] - poles[i - 1]) <= 1e-6 * (1 + abs(poles[i]))
+                else 0
+            )
     terms = []
     for p, r, j in zip(map(complex, poles), map(complex, res), powers, strict=True):
         if abs(p.imag) <= 1e-12 * (1 + abs(p)):
             p, r = complex(p.real, 0.0), complex(r.real, 0.0)
             shape = sp.Float(r.real)
         elif p.imag > 0:
-            shape = sp.Float(2 * r.real) * sp.cos(sp.Float(p.imag) * t) - sp.Float(2 * r.imag) * sp.sin(sp.Float(p.imag) * t)
+            shape = sp.Float(2 * r.real) * sp.cos(sp.Float(p.imag) * t) - sp.Float(
+                2 * r.imag
+            ) * sp.sin(sp.Float(p.imag) * t)
         else:  # the conjugate partner, counted with its pair
             continue
-        terms.append(ModalTerm(p, r, int(j), t**j / sp.factorial(j) * sp.exp(sp.Float(p.real) * t) * shape))
+        terms.append(
+            ModalTerm(p, r, int(j), t**j / sp.factorial(j) * sp.exp(sp.Float(p.real) * t) * shape)
+        )
     direct = gain if input == "impulse" and len(zeros) == len(poles) else 0.0
-    return ModalResponse(tuple(terms), direct, getattr(bound_tf, "input", ""), getattr(bound_tf, "output", ""))
+    return ModalResponse(
+        tuple(terms), direct, getattr(bound_tf, "input", ""), getattr(bound_tf, "output", "")
+    )

@@ -35,8 +35,18 @@ from sympy.polys.rings import PolyElement, PolyRing
 from eomgen.notation import s
 
 __all__ = [
-    "ExprLane", "PolyLane", "ShadowLane", "Singular", "bareiss", "collect_s", "exquo", "min_degree_order",
-    "product", "ring_of", "sdeg", "to_expr",
+    "ExprLane",
+    "PolyLane",
+    "ShadowLane",
+    "Singular",
+    "bareiss",
+    "collect_s",
+    "exquo",
+    "min_degree_order",
+    "product",
+    "ring_of",
+    "sdeg",
+    "to_expr",
 ]
 
 PRIME = 2**61 - 1
@@ -128,7 +138,11 @@ class PolyLane:
     def __init__(self, ring) -> None:
         self.one = ring.one
 
-    mul, sub, neg = staticmethod(operator.mul), staticmethod(operator.sub), staticmethod(operator.neg)
+    mul, sub, neg = (
+        staticmethod(operator.mul),
+        staticmethod(operator.sub),
+        staticmethod(operator.neg),
+    )
     is_zero = staticmethod(operator.not_)
     exquo = staticmethod(lambda a, b: exquo(a, b))
 
@@ -187,12 +201,18 @@ class ExprLane:
     """Sympy expressions, pivots replaced by symbols ``Delta_k`` (a nested form)."""
 
     one = sp.Integer(1)
-    mul, sub, neg = staticmethod(operator.mul), staticmethod(operator.sub), staticmethod(operator.neg)
+    mul, sub, neg = (
+        staticmethod(operator.mul),
+        staticmethod(operator.sub),
+        staticmethod(operator.neg),
+    )
     is_zero = staticmethod(lambda a: a == 0)
     exquo = staticmethod(operator.truediv)
 
 
-def min_degree_order(n: int, pattern: set[tuple[int, int]], keep: frozenset[int] = frozenset()) -> list[int]:
+def min_degree_order(
+    n: int, pattern: set[tuple[int, int]], keep: frozenset[int] = frozenset()
+) -> list[int]:
     """Greedy minimum-degree elimination order of nodes ``0..n-1`` of a symmetric graph.
 
     ``pattern`` holds the nonzero positions (either triangle); nodes in
@@ -245,7 +265,9 @@ class _Elim:
         out = list(vals)
         for j, e in sorted(lau.items(), key=lambda je: len(self.factors[je[0]][0])):
             for _ in range(e):
-                out = [ln.mul(v, f) for ln, v, f in zip(self.lanes, out, self.factors[j], strict=True)]
+                out = [
+                    ln.mul(v, f) for ln, v, f in zip(self.lanes, out, self.factors[j], strict=True)
+                ]
         return tuple(out)
 
     def reduce(self, vals: tuple, lau: dict) -> tuple[tuple, dict]:
@@ -259,7 +281,13 @@ class _Elim:
                 q0 = self.lanes[0].exquo(vals[0], fj[0])
                 if q0 is None:
                     break
-                vals = (q0, *(ln.exquo(v, f) for ln, v, f in zip(self.lanes[1:], vals[1:], fj[1:], strict=True)))
+                vals = (
+                    q0,
+                    *(
+                        ln.exquo(v, f)
+                        for ln, v, f in zip(self.lanes[1:], vals[1:], fj[1:], strict=True)
+                    ),
+                )
                 lau = _ladd(lau, {j: 1})
         return vals, lau
 
@@ -280,8 +308,13 @@ class _Elim:
         return common, vals
 
 
-def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
-            border: int | None = None, on_pivot=None) -> dict:
+def bareiss(
+    rows: dict[int, dict[int, tuple]],
+    order: list[int],
+    lanes: list,
+    border: int | None = None,
+    on_pivot=None,
+) -> dict:
     r"""Fraction-free elimination of the columns in ``order`` (Bareiss, sparse and lazy).
 
     Parameters
@@ -311,7 +344,10 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
         When a column has no nonzero entry left.
     """
     E = _Elim(lanes)
-    R = {i: {j: ({}, v) for j, v in row.items() if not lanes[0].is_zero(v[0])} for i, row in rows.items()}
+    R = {
+        i: {j: ({}, v) for j, v in row.items() if not lanes[0].is_zero(v[0])}
+        for i, row in rows.items()
+    }
     last = dict.fromkeys(R, 0)
     colrows: dict[int, set[int]] = {}
     for i, row in R.items():
@@ -352,7 +388,10 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
                     t1 = (_ladd(t1[0], Pk), t1[1])
                 t2 = pivot.get(j)
                 if t2 is not None:
-                    t2 = (_ladd(aic[0], t2[0]), tuple(ln.mul(x, y) for ln, x, y in zip(lanes, aic[1], t2[1], strict=True)))
+                    t2 = (
+                        _ladd(aic[0], t2[0]),
+                        tuple(ln.mul(x, y) for ln, x, y in zip(lanes, aic[1], t2[1], strict=True)),
+                    )
                 t = E.combine(t1, t2)
                 if t is None:
                     colrows[j].discard(i)
@@ -364,7 +403,13 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
             R[i] = new
             last[i] = k
     n = len(order)
-    out = {"factors": E.factors, "det": E.P[n], "sign": _parity(prow) * _parity(pcol), "border": None, "elim": E}
+    out = {
+        "factors": E.factors,
+        "det": E.P[n],
+        "sign": _parity(prow) * _parity(pcol),
+        "border": None,
+        "elim": E,
+    }
     if border is not None and border in R:
         bring(border, n)
         out["border"] = R[border].get(border)
@@ -373,7 +418,7 @@ def bareiss(rows: dict[int, dict[int, tuple]], order: list[int], lanes: list,
 
 def _parity(seq: list[int]) -> int:
     """Sign of the permutation that sorts ``seq`` (by counting inversions)."""
-    return -1 if sum(a > b for i, a in enumerate(seq) for b in seq[i + 1:]) % 2 else 1
+    return -1 if sum(a > b for i, a in enumerate(seq) for b in seq[i + 1 :]) % 2 else 1
 
 
 def to_expr(f) -> sp.Expr:
@@ -450,8 +495,12 @@ def ring_of(exprs: list[sp.Expr]) -> tuple[PolyRing, list[tuple[PolyElement, Pol
         pairs = []
         for e in exprs:
             n_e, d_e = sp.fraction(sp.cancel(sp.together(e)))
-            pairs.append(tuple(ring.from_dict({(k,): EX(c) for (k,), c in sp.Poly(x, s).as_dict().items()})
-                               for x in (n_e, d_e)))
+            pairs.append(
+                tuple(
+                    ring.from_dict({(k,): EX(c) for (k,), c in sp.Poly(x, s).as_dict().items()})
+                    for x in (n_e, d_e)
+                )
+            )
         return ring, pairs
     ring = PolyRing((s, *sorted((g for g in syms if g != s), key=str)), ZZ)
     pairs = []

@@ -43,7 +43,13 @@ from eomgen.linear.polyalg import (
 )
 from eomgen.notation import latex, s
 
-__all__ = ["NestedTransfer", "TransferFunction", "characteristic_polynomial", "nested_transfer", "transfer"]
+__all__ = [
+    "NestedTransfer",
+    "TransferFunction",
+    "characteristic_polynomial",
+    "nested_transfer",
+    "transfer",
+]
 
 
 @dataclass(frozen=True, slots=True, init=False, repr=False)
@@ -77,14 +83,36 @@ class TransferFunction:
     quantity: str = ""
     _cache: dict = field(init=False, compare=False, hash=False, repr=False)
 
-    def __init__(self, num_poly: PolyElement | sp.Expr, den_poly: PolyElement | sp.Expr, input: str,
-                 output: str, system_name: str = "", quantity: str = "") -> None:
-        if not (isinstance(num_poly, PolyElement) and isinstance(den_poly, PolyElement)
-                and num_poly.ring == den_poly.ring and num_poly.ring.symbols[:1] == (s,)):
-            num_poly, den_poly = _ring_pair(*(to_expr(x) if isinstance(x, PolyElement) else sp.sympify(x)
-                                              for x in (num_poly, den_poly)))
-        for name, value in (("num_poly", num_poly), ("den_poly", den_poly), ("input", input), ("output", output),
-                            ("system_name", system_name), ("quantity", quantity), ("_cache", {})):
+    def __init__(
+        self,
+        num_poly: PolyElement | sp.Expr,
+        den_poly: PolyElement | sp.Expr,
+        input: str,
+        output: str,
+        system_name: str = "",
+        quantity: str = "",
+    ) -> None:
+        if not (
+            isinstance(num_poly, PolyElement)
+            and isinstance(den_poly, PolyElement)
+            and num_poly.ring == den_poly.ring
+            and num_poly.ring.symbols[:1] == (s,)
+        ):
+            num_poly, den_poly = _ring_pair(
+                *(
+                    to_expr(x) if isinstance(x, PolyElement) else sp.sympify(x)
+                    for x in (num_poly, den_poly)
+                )
+            )
+        for name, value in (
+            ("num_poly", num_poly),
+            ("den_poly", den_poly),
+            ("input", input),
+            ("output", output),
+            ("system_name", system_name),
+            ("quantity", quantity),
+            ("_cache", {}),
+        ):
             object.__setattr__(self, name, value)
 
     @property
@@ -142,11 +170,15 @@ class TransferFunction:
         """Return the transfer function with parameters substituted, reduced again."""
         ring = self.den_poly.ring
         vals = {sp.sympify(k): sp.sympify(v) for k, v in values.items()}
-        if ring.domain in (ZZ, QQ) and all(k in ring.symbols[1:] and v.is_Rational for k, v in vals.items()):
+        if ring.domain in (ZZ, QQ) and all(
+            k in ring.symbols[1:] and v.is_Rational for k, v in vals.items()
+        ):
             qring = ring.clone(domain=QQ)
             pts = [(qring.gens[ring.symbols.index(k)], QQ(v.p, v.q)) for k, v in vals.items()]
-            num, den = (f.set_ring(qring).evaluate(pts) if pts else f.set_ring(qring)
-                        for f in (self.num_poly, self.den_poly))
+            num, den = (
+                f.set_ring(qring).evaluate(pts) if pts else f.set_ring(qring)
+                for f in (self.num_poly, self.den_poly)
+            )
             num, den = num.cancel(den)
             (cn, num), (cd, den) = num.clear_denoms(), den.clear_denoms()
             zring = num.ring.clone(domain=ZZ)
@@ -162,10 +194,15 @@ class TransferFunction:
 
     def __repr__(self) -> str:
         size = len(self.num_poly) + len(self.den_poly)
-        body = (f"num={self.num}, den={self.den}" if size <= 400 else
-                f"num=<{len(self.num_poly)} terms>, den=<{len(self.den_poly)} terms, order {self.order}>")
-        return (f"TransferFunction({body}, input={self.input!r}, output={self.output!r}, "
-                f"system_name={self.system_name!r}, quantity={self.quantity!r})")
+        body = (
+            f"num={self.num}, den={self.den}"
+            if size <= 400
+            else f"num=<{len(self.num_poly)} terms>, den=<{len(self.den_poly)} terms, order {self.order}>"
+        )
+        return (
+            f"TransferFunction({body}, input={self.input!r}, output={self.output!r}, "
+            f"system_name={self.system_name!r}, quantity={self.quantity!r})"
+        )
 
     def _repr_latex_(self) -> str:
         label = sp.Function("H")(s)
@@ -206,7 +243,9 @@ class NestedTransfer:
         return sp.expand(out) if out.is_number else out
 
     def _repr_latex_(self) -> str:
-        lines = [f"H(s) &= {latex(self.expr)}"] + [f"{latex(k)} &= {latex(v)}" for k, v in self.definitions]
+        lines = [f"H(s) &= {latex(self.expr)}"] + [
+            f"{latex(k)} &= {latex(v)}" for k, v in self.definitions
+        ]
         return "$$\\begin{aligned}" + r" \\ ".join(lines) + "\\end{aligned}$$"
 
 
@@ -273,7 +312,12 @@ def _bordered(lin: LinearModel, input: str, y: Output):
         if v == lin.inputs[k] and w in lin.inputs:
             kw = lin.inputs.index(w)
             d += (y.d0[kw] + y.d1[kw] * s) / s
-    cells = _cells(lin) + [(i, n, b[i]) for i in range(n)] + [(n, j, c[j]) for j in range(n)] + [(n, n, -d)]
+    cells = (
+        _cells(lin)
+        + [(i, n, b[i]) for i in range(n)]
+        + [(n, j, c[j]) for j in range(n)]
+        + [(n, n, -d)]
+    )
     ring, rows = _rows(cells, n + 1)
     scale_y = rows[n].pop(-1)
     for i in range(n):
@@ -281,14 +325,18 @@ def _bordered(lin: LinearModel, input: str, y: Output):
     return ring, rows, scale_y
 
 
-def _eliminate(rows: dict, n: int, lanes: list, border: int | None, system: str, on_pivot=None) -> dict:
+def _eliminate(
+    rows: dict, n: int, lanes: list, border: int | None, system: str, on_pivot=None
+) -> dict:
     pattern = {(i, j) for i, r in rows.items() for j in r}
     keep = frozenset() if border is None else frozenset({border})
     try:
         return bareiss(rows, min_degree_order(n, pattern, keep), lanes, border, on_pivot=on_pivot)
     except Singular:
-        msg = (f"Z(s) = M s^2 + C s + K of '{system}' is singular (its determinant is 0), so there is "
-               "no transfer function: is some part of it held by nothing?")
+        msg = (
+            f"Z(s) = M s^2 + C s + K of '{system}' is singular (its determinant is 0), so there is "
+            "no transfer function: is some part of it held by nothing?"
+        )
         raise ModelError(msg) from None
 
 
@@ -303,8 +351,11 @@ def _normalize(num: PolyElement, den: PolyElement) -> tuple[PolyElement, PolyEle
             num, den = num.quo_ground(g), den.quo_ground(g)
     top = sdeg(den)
     lead = {m: c for m, c in den.items() if m[0] == top}
-    negative = (to_expr(ring.from_dict(lead)).could_extract_minus_sign() if len(lead) <= 64
-                else ring.domain.is_negative(den.LC))
+    negative = (
+        to_expr(ring.from_dict(lead)).could_extract_minus_sign()
+        if len(lead) <= 64
+        else ring.domain.is_negative(den.LC)
+    )
     return (-num, -den) if negative else (num, den)
 
 
@@ -370,8 +421,16 @@ def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> Transfe
     exact = ring.domain != EX  # else floats or algebraic numbers: expressions and cancel at the end
     sh = ShadowLane(ring.ngens)
     lanes = [PolyLane(ring), sh] if exact else [PolyLane(ring)]
-    res = _eliminate({i: {j: (x, sh.image(x)) if exact else (x,) for j, x in r.items()} for i, r in rows.items()},
-                     n, lanes, n, lin.system_name)
+    res = _eliminate(
+        {
+            i: {j: (x, sh.image(x)) if exact else (x,) for j, x in r.items()}
+            for i, r in rows.items()
+        },
+        n,
+        lanes,
+        n,
+        lin.system_name,
+    )
     if res["border"] is None:
         return TransferFunction(ring.zero, ring.one, input, y.label, lin.system_name, y.quantity)
     lau, vals = res["border"]
@@ -380,12 +439,22 @@ def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> Transfe
         expo[j] = expo.get(j, 0) - e
     fs = res["factors"]
     if not exact:
-        e = -to_expr(vals[0]) / to_expr(scale_y) * sp.Mul(*(to_expr(fs[j][0]) ** k for j, k in expo.items()))
+        e = (
+            -to_expr(vals[0])
+            / to_expr(scale_y)
+            * sp.Mul(*(to_expr(fs[j][0]) ** k for j, k in expo.items()))
+        )
         num, den = sp.fraction(sp.cancel(e))
         num, den = (-num, -den) if sp.Poly(den, s).LC().could_extract_minus_sign() else (num, den)
-        return TransferFunction(sp.expand(num), sp.expand(den), input, y.label, lin.system_name, y.quantity)
-    nums = [(-vals[0], sh.neg(vals[1]))] + [fs[j] for j, e in expo.items() for _ in range(max(e, 0))]
-    dens = [(scale_y, sh.image(scale_y))] + [fs[j] for j, e in expo.items() for _ in range(max(-e, 0))]
+        return TransferFunction(
+            sp.expand(num), sp.expand(den), input, y.label, lin.system_name, y.quantity
+        )
+    nums = [(-vals[0], sh.neg(vals[1]))] + [
+        fs[j] for j, e in expo.items() for _ in range(max(e, 0))
+    ]
+    dens = [(scale_y, sh.image(scale_y))] + [
+        fs[j] for j, e in expo.items() for _ in range(max(-e, 0))
+    ]
     num, den = _reduced(lanes, nums, dens)
     return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
 
@@ -466,9 +535,14 @@ def characteristic_polynomial(lin: LinearModel) -> sp.Expr:
     ring, rows = _rows(_cells(lin), n)
     exact = ring.domain == ZZ
     lanes = [PolyLane(ring)] + ([ShadowLane(ring.ngens)] if exact else [])
-    rows = {i: {j: (x, lanes[1].image(x)) if exact else (x,) for j, x in r.items() if j >= 0} for i, r in rows.items()}
+    rows = {
+        i: {j: (x, lanes[1].image(x)) if exact else (x,) for j, x in r.items() if j >= 0}
+        for i, r in rows.items()
+    }
     try:
-        res = bareiss(rows, min_degree_order(n, {(i, j) for i, r in rows.items() for j in r}), lanes)
+        res = bareiss(
+            rows, min_degree_order(n, {(i, j) for i, r in rows.items() for j in r}), lanes
+        )
     except Singular:
         return sp.Integer(0)
     fs = res["factors"]

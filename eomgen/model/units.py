@@ -168,9 +168,7 @@ _LEADING_NUMBER = re.compile(rf"\s*[+-]?\s*{_NUMBER}\s*")
 _NUMBER_TOKEN = re.compile(_NUMBER)
 _CALL = re.compile(r"[A-Za-z_\u00b5\u03bc\u00b0]\w*\s*\(")
 _POWER = re.compile(r"\*\*|\^")
-_EXPONENT = re.compile(
-    rf"\s*(?:\(\s*(?P<paren>[+-]?\s*{_NUMBER})\s*\)|(?P<bare>[+-]?{_NUMBER}))"
-)
+_EXPONENT = re.compile(rf"\s*(?:\(\s*(?P<paren>[+-]?\s*{_NUMBER})\s*\)|(?P<bare>[+-]?{_NUMBER}))")
 _CHAINED = re.compile(r"\s*(?:\*\*|\^)")
 _HZ_ROLES = frozenset({"angular_velocity", "frequency"})
 

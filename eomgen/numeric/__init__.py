@@ -29,24 +29,84 @@ from eomgen.numeric.simulate import simulate as simulate
 
 # public name -> module that defines it (one registry)
 _EXPORTS: dict[str, str] = {
-    **dict.fromkeys(["bind", "parameter_values", "BoundTransferFunction", "BoundLinearModel", "BoundEOM"],
-                    "eomgen.numeric.bind"),
-    **dict.fromkeys(["BoundStateSpace", "TimeResponse", "FrequencyResponse", "Event", "Simulation",
-                     "StepInfo", "Sinusoid", "Modes", "MagnitudePhase", "UNITS", "unit_of_quantity"], "eomgen.numeric.results"),
-    **dict.fromkeys(["step_response", "impulse_response", "initial_response", "forced_response",
-                     "Piecewise"], "eomgen.numeric.response"),
-    **dict.fromkeys(["frequency_response", "magnitude_phase", "steady_state_sinusoid",
-                     "peaks", "Peaks", "Extremum", "low_frequency_limit", "amplitude_ratio"],
-                    "eomgen.numeric.frequency"),
-    **dict.fromkeys(["natural_frequency", "damping_ratio", "damped_frequency", "decay_rate",
-                     "time_constant", "critical_damping", "modes", "step_info"], "eomgen.numeric.figures"),
-    **dict.fromkeys(["to_control", "to_scipy", "asymptotes", "Asymptotes", "BreakFrequency", "Segment",
-                     "poles", "zeros", "dc_gain"], "eomgen.numeric.interop"),
+    **dict.fromkeys(
+        ["bind", "parameter_values", "BoundTransferFunction", "BoundLinearModel", "BoundEOM"],
+        "eomgen.numeric.bind",
+    ),
+    **dict.fromkeys(
+        [
+            "BoundStateSpace",
+            "TimeResponse",
+            "FrequencyResponse",
+            "Event",
+            "Simulation",
+            "StepInfo",
+            "Sinusoid",
+            "Modes",
+            "MagnitudePhase",
+            "UNITS",
+            "unit_of_quantity",
+        ],
+        "eomgen.numeric.results",
+    ),
+    **dict.fromkeys(
+        ["step_response", "impulse_response", "initial_response", "forced_response", "Piecewise"],
+        "eomgen.numeric.response",
+    ),
+    **dict.fromkeys(
+        [
+            "frequency_response",
+            "magnitude_phase",
+            "steady_state_sinusoid",
+            "peaks",
+            "Peaks",
+            "Extremum",
+            "low_frequency_limit",
+            "amplitude_ratio",
+        ],
+        "eomgen.numeric.frequency",
+    ),
+    **dict.fromkeys(
+        [
+            "natural_frequency",
+            "damping_ratio",
+            "damped_frequency",
+            "decay_rate",
+            "time_constant",
+            "critical_damping",
+            "modes",
+            "step_info",
+        ],
+        "eomgen.numeric.figures",
+    ),
+    **dict.fromkeys(
+        [
+            "to_control",
+            "to_scipy",
+            "asymptotes",
+            "Asymptotes",
+            "BreakFrequency",
+            "Segment",
+            "poles",
+            "zeros",
+            "dc_gain",
+        ],
+        "eomgen.numeric.interop",
+    ),
     # the other numeric modules' entry points (simulation, observations, identification)
     **dict.fromkeys(["simulate", "engaged_at_end"], "eomgen.numeric.simulate"),
     **dict.fromkeys(["observe", "Behaviour"], "eomgen.numeric.observe"),
-    **dict.fromkeys(["Fit", "ElementValues", "behaviour_of", "element_values", "fit_frequency_response",
-                     "fit_response"], "eomgen.numeric.identify"),
+    **dict.fromkeys(
+        [
+            "Fit",
+            "ElementValues",
+            "behaviour_of",
+            "element_values",
+            "fit_frequency_response",
+            "fit_response",
+        ],
+        "eomgen.numeric.identify",
+    ),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -64,4 +124,3 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted([*globals(), *__all__])
-

@@ -30,8 +30,21 @@ from eomgen.model.units import ROLES, to_si
 from eomgen.notation import equation, parameter, s
 from eomgen.numeric.observe import GAIN, OMEGA_D, OMEGA_N, TAU, ZETA, Behaviour
 
-__all__ = ["behaviour_equations", "behaviour_from", "declared", "element_steps", "linear", "match_behaviour", "relation", "roles", "si",
-           "solve_positive", "split_unknowns", "standard_form", "units_of"]
+__all__ = [
+    "behaviour_equations",
+    "behaviour_from",
+    "declared",
+    "element_steps",
+    "linear",
+    "match_behaviour",
+    "relation",
+    "roles",
+    "si",
+    "solve_positive",
+    "split_unknowns",
+    "standard_form",
+    "units_of",
+]
 
 
 def roles(system: System) -> dict[str, str]:
@@ -51,9 +64,13 @@ def roles(system: System) -> dict[str, str]:
     return out
 
 
-def si(values: Mapping[str, float | str] | None, roles: Mapping[str, str], what: str) -> dict[str, float]:
-    return {name: to_si(v, roles.get(name, "any"), name=name, context=what).value
-            for name, v in (values or {}).items()}
+def si(
+    values: Mapping[str, float | str] | None, roles: Mapping[str, str], what: str
+) -> dict[str, float]:
+    return {
+        name: to_si(v, roles.get(name, "any"), name=name, context=what).value
+        for name, v in (values or {}).items()
+    }
 
 
 def linear(model: System | LinearModel) -> tuple[LinearModel, System | None]:
@@ -74,12 +91,16 @@ def standard_form(p: sp.Expr) -> tuple[sp.Poly, str]:
 def match_behaviour(poly: sp.Poly) -> list[sp.Eq]:
     c = poly.all_coeffs()
     if poly.degree() == 2:
-        return [sp.Eq(2 * ZETA * OMEGA_N, sp.cancel(c[1] / c[0]), evaluate=False),
-                sp.Eq(OMEGA_N**2, sp.cancel(c[2] / c[0]), evaluate=False)]
+        return [
+            sp.Eq(2 * ZETA * OMEGA_N, sp.cancel(c[1] / c[0]), evaluate=False),
+            sp.Eq(OMEGA_N**2, sp.cancel(c[2] / c[0]), evaluate=False),
+        ]
     if poly.degree() == 1:
         return [sp.Eq(TAU, sp.cancel(c[0] / c[1]), evaluate=False)]
-    msg = (f"behaviour (zeta, omega_n, tau) describes a first- or second-order model; this "
-           f"characteristic polynomial is of degree {poly.degree()}")
+    msg = (
+        f"behaviour (zeta, omega_n, tau) describes a first- or second-order model; this "
+        f"characteristic polynomial is of degree {poly.degree()}"
+    )
     raise ModelError(msg)
 
 
@@ -94,51 +115,94 @@ def relation(text: str | sp.Eq) -> sp.Eq:
     return sp.Eq(lhs, rhs, evaluate=False)
 
 
-def solve_positive(eqs: list[sp.Eq], unknowns: list[sp.Symbol],
-                   values: dict[sp.Symbol, float]) -> tuple[dict[sp.Symbol, sp.Expr], dict[sp.Symbol, float]]:
+def solve_positive(
+    eqs: list[sp.Eq], unknowns: list[sp.Symbol], values: dict[sp.Symbol, float]
+) -> tuple[dict[sp.Symbol, sp.Expr], dict[sp.Symbol, float]]:
     """Solve ``eqs`` for ``unknowns``, symbolically (else with the numbers in); keep a real, positive solution."""
     numbers = {x: sp.Float(v) for x, v in values.items()}
     for system in (eqs, [e.xreplace(numbers) for e in eqs]):
         try:
-            sols = [x for x in sp.solve(system, unknowns, dict=True) if all(u in x for u in unknowns)]
+            sols = [
+                x for x in sp.solve(system, unknowns, dict=True) if all(u in x for u in unknowns)
+            ]
         except NotImplementedError:
             sols = []
         for sol in sols:
             num = {u: complex(sp.N(sol[u].xreplace(numbers))) for u in unknowns}
-            if all(abs(z.imag) < 1e-12 * (1 + abs(z)) and (z.real > 0 or not u.is_positive)
-                   for u, z in num.items()):
+            if all(
+                abs(z.imag) < 1e-12 * (1 + abs(z)) and (z.real > 0 or not u.is_positive)
+                for u, z in num.items()
+            ):
                 return sol, {u: z.real for u, z in num.items()}
     names = ", ".join(x.name for x in unknowns)
     msg = f"no positive solution for {names}: the observations and known values disagree"
     raise IdentificationError(msg)
 
 
-def element_steps(poly: sp.Poly, note: str, eqs: list[sp.Eq], rel: list[sp.Eq], values: dict[sp.Symbol, float],
-                  sol: dict[sp.Symbol, sp.Expr], val: dict[sp.Symbol, float], units: dict[str, str]) -> tuple[Step, ...]:
+def element_steps(
+    poly: sp.Poly,
+    note: str,
+    eqs: list[sp.Eq],
+    rel: list[sp.Eq],
+    values: dict[sp.Symbol, float],
+    sol: dict[sp.Symbol, sp.Expr],
+    val: dict[sp.Symbol, float],
+    units: dict[str, str],
+) -> tuple[Step, ...]:
     """Return the derivation of element values from behaviour, step by step."""
     unknowns = list(val)
     names = ", ".join(x.name for x in unknowns)
     leading = poly.all_coeffs()[0]
     form = "s² + 2ζω_n s + ω_n²" if poly.degree() == 2 else "τ s + 1"
     return (
-        Step("Characteristic polynomial", f"The model's characteristic polynomial, det(Ms² + Cs + K).{note}",
-             (equation(sp.Symbol("p(s)"), poly.as_expr()),), kind="identification"),
-        Step("Standard form", f"Dividing by {leading} and matching {form} term by term.",
-             tuple(equation(e.lhs, e.rhs) for e in eqs), kind="identification"),
-        *((Step("Relations", "The relations that hold between the parameters.",
-                tuple(equation(e.lhs, e.rhs) for e in rel), kind="identification"),) if rel else ()),
-        Step("Known values", "The observed behaviour and the known values, in SI.",
-             tuple(equation(x, sp.Float(v, 4)) for x, v in values.items()), kind="identification"),
-        Step(f"Solve for {names}", "Solving these equations for the unknowns.",
-             tuple(equation(u, sol[u]) for u in unknowns), kind="identification"),
-        Step("Element values", "; ".join(f"{u.name} = {val[u]:.4g} {units[u.name]}".strip()
-                                         for u in unknowns) + ".",
-             tuple(equation(u, sp.Float(val[u], 4)) for u in unknowns), kind="result"),
+        Step(
+            "Characteristic polynomial",
+            f"The model's characteristic polynomial, det(Ms² + Cs + K).{note}",
+            (equation(sp.Symbol("p(s)"), poly.as_expr()),),
+            kind="identification",
+        ),
+        Step(
+            "Standard form",
+            f"Dividing by {leading} and matching {form} term by term.",
+            tuple(equation(e.lhs, e.rhs) for e in eqs),
+            kind="identification",
+        ),
+        *(
+            (
+                Step(
+                    "Relations",
+                    "The relations that hold between the parameters.",
+                    tuple(equation(e.lhs, e.rhs) for e in rel),
+                    kind="identification",
+                ),
+            )
+            if rel
+            else ()
+        ),
+        Step(
+            "Known values",
+            "The observed behaviour and the known values, in SI.",
+            tuple(equation(x, sp.Float(v, 4)) for x, v in values.items()),
+            kind="identification",
+        ),
+        Step(
+            f"Solve for {names}",
+            "Solving these equations for the unknowns.",
+            tuple(equation(u, sol[u]) for u in unknowns),
+            kind="identification",
+        ),
+        Step(
+            "Element values",
+            "; ".join(f"{u.name} = {val[u]:.4g} {units[u.name]}".strip() for u in unknowns) + ".",
+            tuple(equation(u, sp.Float(val[u], 4)) for u in unknowns),
+            kind="result",
+        ),
     )
 
 
-def behaviour_equations(lin: LinearModel, known: dict[sp.Symbol, float],
-                        transfer_pair: tuple[str, str] | None) -> tuple[sp.Poly, str, list[sp.Eq]]:
+def behaviour_equations(
+    lin: LinearModel, known: dict[sp.Symbol, float], transfer_pair: tuple[str, str] | None
+) -> tuple[sp.Poly, str, list[sp.Eq]]:
     """Return the characteristic polynomial (rigid-body roots aside) and its behaviour equations."""
     poly, note = standard_form(characteristic_polynomial(lin))
     eqs = match_behaviour(poly)
@@ -152,8 +216,13 @@ def behaviour_equations(lin: LinearModel, known: dict[sp.Symbol, float],
     return poly, note, eqs
 
 
-def split_unknowns(eqs: list[sp.Eq], behaviour: dict[sp.Symbol, float], declared: dict[str, float],
-                   given: dict[str, float], solve_for: Sequence[str]) -> tuple[dict[sp.Symbol, float], list[sp.Symbol]]:
+def split_unknowns(
+    eqs: list[sp.Eq],
+    behaviour: dict[sp.Symbol, float],
+    declared: dict[str, float],
+    given: dict[str, float],
+    solve_for: Sequence[str],
+) -> tuple[dict[sp.Symbol, float], list[sp.Symbol]]:
     """Return the known values of the equations' symbols and the unknowns, checking that they match in number."""
     free = set().union(*(e.free_symbols for e in eqs)) - {s}
     for n in [*given, *solve_for]:
@@ -161,15 +230,22 @@ def split_unknowns(eqs: list[sp.Eq], behaviour: dict[sp.Symbol, float], declared
             msg = f"{n!r} is not a parameter of the model or the relations"
             raise ModelError(msg)
     values = {x: v for x, v in behaviour.items() if x in free}
-    values |= {parameter(n): v for n, v in declared.items() if parameter(n) in free and n not in solve_for}
+    values |= {
+        parameter(n): v for n, v in declared.items() if parameter(n) in free and n not in solve_for
+    }
     values |= {parameter(n): v for n, v in given.items()}
     unknowns = sorted(free - values.keys(), key=lambda x: x.name)
     if len(eqs) != len(unknowns):
-        more = "give more known values or relations" if len(unknowns) > len(eqs) else \
-            "give fewer observations or known values"
+        more = (
+            "give more known values or relations"
+            if len(unknowns) > len(eqs)
+            else "give fewer observations or known values"
+        )
         names = ", ".join(x.name for x in unknowns) or "none"
-        msg = (f"{len(eqs)} equation{'s' * (len(eqs) != 1)} for {len(unknowns)} "
-               f"unknown{'s' * (len(unknowns) != 1)} ({names}): {more}")
+        msg = (
+            f"{len(eqs)} equation{'s' * (len(eqs) != 1)} for {len(unknowns)} "
+            f"unknown{'s' * (len(unknowns) != 1)} ({names}): {more}"
+        )
         raise ModelError(msg)
     return values, unknowns
 
@@ -189,15 +265,37 @@ def behaviour_from(poly: sp.Poly, note: str, values: dict[sp.Symbol, float]) -> 
     eqs = match_behaviour(poly)
     if poly.degree() == 1:
         tau = c[0] / c[1]
-        return Behaviour(tau=tau, steps=(Step("Time constant", f"τ = {tau:.4g} s.{note}", (
-            equation(eqs[0].lhs, eqs[0].rhs), equation(TAU, sp.Float(tau, 4))), kind="result"),))
+        return Behaviour(
+            tau=tau,
+            steps=(
+                Step(
+                    "Time constant",
+                    f"τ = {tau:.4g} s.{note}",
+                    (equation(eqs[0].lhs, eqs[0].rhs), equation(TAU, sp.Float(tau, 4))),
+                    kind="result",
+                ),
+            ),
+        )
     wn = math.sqrt(c[2] / c[0])
     zeta = c[1] / (2 * math.sqrt(c[2] * c[0]))
     wd = wn * math.sqrt(1 - zeta**2) if zeta < 1 else None
-    return Behaviour(zeta, wn, wd, steps=(Step("Behaviour", (
-        f"Matching s² + 2ζω_n s + ω_n²: ω_n = {wn:.4g} rad/s, ζ = {zeta:.4g}.{note}"), (
-        *(equation(e.lhs, e.rhs) for e in eqs), equation(OMEGA_N, sp.Float(wn, 4)),
-        equation(ZETA, sp.Float(zeta, 4))), kind="result"),))
+    return Behaviour(
+        zeta,
+        wn,
+        wd,
+        steps=(
+            Step(
+                "Behaviour",
+                (f"Matching s² + 2ζω_n s + ω_n²: ω_n = {wn:.4g} rad/s, ζ = {zeta:.4g}.{note}"),
+                (
+                    *(equation(e.lhs, e.rhs) for e in eqs),
+                    equation(OMEGA_N, sp.Float(wn, 4)),
+                    equation(ZETA, sp.Float(zeta, 4)),
+                ),
+                kind="result",
+            ),
+        ),
+    )
 
 
 _UNITS = {ZETA: "", OMEGA_N: "rad/s", OMEGA_D: "rad/s", TAU: "s", GAIN: ""}
@@ -205,4 +303,7 @@ _UNITS = {ZETA: "", OMEGA_N: "rad/s", OMEGA_D: "rad/s", TAU: "s", GAIN: ""}
 
 def units_of(unknowns: list[sp.Symbol], roles: Mapping[str, str]) -> dict[str, str]:
     """Return the SI unit of each unknown: behaviour quantities, else from the parameter's role."""
-    return {u.name: _UNITS[u] if u in _UNITS else ROLES.get(roles.get(u.name, "any"), "") for u in unknowns}
+    return {
+        u.name: _UNITS[u] if u in _UNITS else ROLES.get(roles.get(u.name, "any"), "")
+        for u in unknowns
+    }

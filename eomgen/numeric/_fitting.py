@@ -38,8 +38,17 @@ from eomgen.notation import equation, parameter
 from eomgen.numeric._behaviour import roles, si
 from eomgen.numeric.results import unit_of_quantity
 
-__all__ = ["covariance", "finish", "frequency", "initial_state", "least_squares_log", "numeric", "prepare",
-           "select", "simulate"]
+__all__ = [
+    "covariance",
+    "finish",
+    "frequency",
+    "initial_state",
+    "least_squares_log",
+    "numeric",
+    "prepare",
+    "select",
+    "simulate",
+]
 
 Matrices = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 _RANK_RTOL = 1e-7  # singular values below this fraction of the largest count as zero
@@ -64,9 +73,17 @@ def select(
     cols = [model.inputs.index(input)] if input else []
     B = model.B.extract(list(range(model.n_states)), cols) if cols else sp.zeros(model.n_states, 0)
     D = model.D.extract(rows, cols) if cols else sp.zeros(len(rows), 0)
-    ss = StateSpace(model.A, sp.ImmutableMatrix(B), sp.ImmutableMatrix(model.C.extract(rows, list(range(model.n_states)))),
-                    sp.ImmutableMatrix(D), model.states, (input,) if input else (), tuple(outputs),
-                    model.system_name, model.state_labels)
+    ss = StateSpace(
+        model.A,
+        sp.ImmutableMatrix(B),
+        sp.ImmutableMatrix(model.C.extract(rows, list(range(model.n_states)))),
+        sp.ImmutableMatrix(D),
+        model.states,
+        (input,) if input else (),
+        tuple(outputs),
+        model.system_name,
+        model.state_labels,
+    )
     return ss, ("",) * len(outputs)
 
 
@@ -75,7 +92,9 @@ def numeric(ss: StateSpace, symbols: Sequence[sp.Symbol]) -> Callable[[np.ndarra
     n, p = ss.n_states, len(ss.outputs)
     B = ss.B if ss.B.shape[1] else sp.zeros(n, 1)
     D = ss.D if ss.D.shape[1] else sp.zeros(p, 1)
-    f = sp.lambdify([list(symbols)], [sp.Matrix(ss.A), sp.Matrix(B), sp.Matrix(ss.C), sp.Matrix(D)], "numpy")
+    f = sp.lambdify(
+        [list(symbols)], [sp.Matrix(ss.A), sp.Matrix(B), sp.Matrix(ss.C), sp.Matrix(D)], "numpy"
+    )
 
     def matrices(values: np.ndarray) -> Matrices:
         A, Bn, C, Dn = (np.asarray(X, dtype=float) for X in f(values))
@@ -100,7 +119,9 @@ def _recurse(Phi: np.ndarray, drive: np.ndarray, x0: np.ndarray) -> np.ndarray:
 
     lam, V = np.linalg.eig(Phi)
     if np.linalg.cond(V) < 1e8:
-        e = np.vstack([np.linalg.solve(V, x0.astype(complex)), np.linalg.solve(V, drive.T.astype(complex)).T])
+        e = np.vstack(
+            [np.linalg.solve(V, x0.astype(complex)), np.linalg.solve(V, drive.T.astype(complex)).T]
+        )
         z = np.column_stack([lfilter([1.0], [1.0, -lam[i]], e[:, i]) for i in range(len(lam))])
         return (z @ V.T).real
     x = np.empty((len(drive) + 1, len(x0)))
@@ -110,8 +131,15 @@ def _recurse(Phi: np.ndarray, drive: np.ndarray, x0: np.ndarray) -> np.ndarray:
     return x
 
 
-def simulate(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, t: np.ndarray,
-             u: np.ndarray, x0: np.ndarray | None) -> np.ndarray:
+def simulate(
+    A: np.ndarray,
+    B: np.ndarray,
+    C: np.ndarray,
+    D: np.ndarray,
+    t: np.ndarray,
+    u: np.ndarray,
+    x0: np.ndarray | None,
+) -> np.ndarray:
     """Return the outputs (n_out, N) for input samples ``u`` (N, m) held linear between samples."""
     n = A.shape[0]
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
@@ -130,7 +158,9 @@ def simulate(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, t: np.n
     return C @ x.T + D @ u.T
 
 
-def frequency(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, omega: np.ndarray) -> np.ndarray:
+def frequency(
+    A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, omega: np.ndarray
+) -> np.ndarray:
     r"""Return :math:`H(j\omega)` of the first input, shape (n_out, len(omega))."""
     n = A.shape[0]
     Z = 1j * omega[:, None, None] * np.eye(n) - A
@@ -138,7 +168,9 @@ def frequency(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, omega:
     return (C @ X)[:, :, 0].T + D[:, :1]
 
 
-def _jacobian(fun: Callable[[np.ndarray], np.ndarray], theta: np.ndarray, h: float = 1e-5) -> np.ndarray:
+def _jacobian(
+    fun: Callable[[np.ndarray], np.ndarray], theta: np.ndarray, h: float = 1e-5
+) -> np.ndarray:
     cols = []
     for i in range(len(theta)):
         e = np.zeros_like(theta)
@@ -147,7 +179,9 @@ def _jacobian(fun: Callable[[np.ndarray], np.ndarray], theta: np.ndarray, h: flo
     return np.column_stack(cols)
 
 
-def least_squares_log(fun: Callable[[np.ndarray], np.ndarray], p0: np.ndarray) -> tuple[np.ndarray, np.ndarray, Any]:
+def least_squares_log(
+    fun: Callable[[np.ndarray], np.ndarray], p0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, Any]:
     """Minimize ``|fun(log p)|²`` from ``p0``; return p, the Jacobian in log p, and scipy's result."""
     from scipy.optimize import least_squares
 
@@ -168,10 +202,14 @@ def covariance(J: np.ndarray, residuals: np.ndarray, names: Sequence[str]) -> np
     norms = np.linalg.norm(J, axis=0)
     dead = [names[i] for i in range(p) if norms[i] <= _RANK_RTOL * max(norms.max(), 1e-300)]
     if dead:
-        msg = (f"not identifiable from this data: the response does not depend on {', '.join(dead)}; "
-               "fix them, or record data that shows them")
+        msg = (
+            f"not identifiable from this data: the response does not depend on {', '.join(dead)}; "
+            "fix them, or record data that shows them"
+        )
         raise IdentificationError(msg)
-    _, sv, Vt = np.linalg.svd(J / norms, full_matrices=False)  # columns scaled: relative sensitivities
+    _, sv, Vt = np.linalg.svd(
+        J / norms, full_matrices=False
+    )  # columns scaled: relative sensitivities
     small = [i for i in range(p) if sv[i] < _RANK_RTOL * sv[0]]
     if small:
         N = Vt[small] / norms  # null directions of the log-parameters
@@ -180,22 +218,33 @@ def covariance(J: np.ndarray, residuals: np.ndarray, names: Sequence[str]) -> np
         bad = [i for i in range(p) if null[i] > 0.1]
         who = ", ".join(names[i] for i in bad)
         powers = ", ".join(f"λ^{v[i]:.2g}" for i in bad)
-        msg = (f"not identifiable from this data: {who} cannot be told apart (multiplying them by "
-               f"{powers}, for any λ > 0, leaves the response unchanged); fix one of them, or "
-               "record data that shows it")
+        msg = (
+            f"not identifiable from this data: {who} cannot be told apart (multiplying them by "
+            f"{powers}, for any λ > 0, leaves the response unchanged); fix one of them, or "
+            "record data that shows it"
+        )
         raise IdentificationError(msg)
     Vn = Vt / norms  # back to the unscaled log-parameters
     s2 = float(residuals @ residuals) / (n - p)
     return s2 * (Vn.T / sv**2) @ Vn
 
 
-def prepare(model: System | LinearModel | StateSpace, input: str | None, outputs: Sequence[str] | None,
-             fit: Sequence[str], values: Mapping[str, float | str] | None,
-             initial: Mapping[str, float | str] | None) -> tuple:  # type: ignore[type-arg]
+def prepare(
+    model: System | LinearModel | StateSpace,
+    input: str | None,
+    outputs: Sequence[str] | None,
+    fit: Sequence[str],
+    values: Mapping[str, float | str] | None,
+    initial: Mapping[str, float | str] | None,
+) -> tuple:  # type: ignore[type-arg]
     """Select the state space and split its parameters into fitted (with guesses) and fixed."""
     if isinstance(fit, str):
         fit = [f.strip() for f in fit.split(",") if f.strip()]
-    system = model if isinstance(model, System) else getattr(getattr(model, "reduction", None), "system", None)
+    system = (
+        model
+        if isinstance(model, System)
+        else getattr(getattr(model, "reduction", None), "system", None)
+    )
     if outputs is None and isinstance(model, StateSpace):
         outputs = model.outputs
     elif outputs is None:
@@ -206,8 +255,10 @@ def prepare(model: System | LinearModel | StateSpace, input: str | None, outputs
     declared = {p.name: p.value for p in system.parameters if p.value is not None} if system else {}
     fixed = declared | si(values, known_roles, "value")
     guess = fixed | si(initial, known_roles, "initial guess")
-    symbols = sorted(ss.A.free_symbols | ss.B.free_symbols | ss.C.free_symbols | ss.D.free_symbols,
-                     key=lambda x: x.name)
+    symbols = sorted(
+        ss.A.free_symbols | ss.B.free_symbols | ss.C.free_symbols | ss.D.free_symbols,
+        key=lambda x: x.name,
+    )
     names = [x.name for x in symbols]
     for name in fit:
         if name not in names:
@@ -223,12 +274,29 @@ def prepare(model: System | LinearModel | StateSpace, input: str | None, outputs
         raise UnboundParameterError(msg)
     order = [symbols[names.index(n)] for n in [*fit, *rest]]
     p0 = np.array([guess[n] for n in fit], dtype=float)
-    return ss, tuple(outputs), units, numeric(ss, order), p0, np.array([fixed[n] for n in rest]), \
-        list(fit), {n: fixed[n] for n in rest}
+    return (
+        ss,
+        tuple(outputs),
+        units,
+        numeric(ss, order),
+        p0,
+        np.array([fixed[n] for n in rest]),
+        list(fit),
+        {n: fixed[n] for n in rest},
+    )
 
 
-def finish(ss: StateSpace, units: tuple[str, ...], fit: list[str], fixed: dict[str, float], p: np.ndarray,
-           J: np.ndarray, r: np.ndarray, res: Any, what: str) -> dict[str, Any]:
+def finish(
+    ss: StateSpace,
+    units: tuple[str, ...],
+    fit: list[str],
+    fixed: dict[str, float],
+    p: np.ndarray,
+    J: np.ndarray,
+    r: np.ndarray,
+    res: Any,
+    what: str,
+) -> dict[str, Any]:
     """Return the fields of a Fit: estimates, standard errors, covariance, fitted model and steps."""
     from dataclasses import replace
 
@@ -240,21 +308,42 @@ def finish(ss: StateSpace, units: tuple[str, ...], fit: list[str], fixed: dict[s
     model = bind(ss, dict(fixed) | dict(values))
     if any(units):
         model = replace(model, units=units)
-    text = "; ".join(f"{n} = {v:.4g} ± {e:.2g}" for (n, v), (_, e) in zip(values, stderr, strict=True))
-    steps = (
-        Step("Least squares", (
-            f"The parameters {', '.join(fit)} are fitted to {what} by least squares on their "
-            "logarithms (so they stay positive); the standard errors come from the Jacobian at "
-            "the solution, scaled by the residual variance."), kind="identification"),
-        Step("Estimates", text + ".", tuple(equation(parameter(n), sp.Float(v, 4)) for n, v in values),
-             kind="result"),
+    text = "; ".join(
+        f"{n} = {v:.4g} ± {e:.2g}" for (n, v), (_, e) in zip(values, stderr, strict=True)
     )
-    return {"values": values, "stderr": stderr, "model": model, "cost": float(res.cost),
-            "success": bool(res.success), "message": str(res.message), "fixed": tuple(fixed.items()),
-            "covariance": cov * np.outer(p, p), "steps": steps}
+    steps = (
+        Step(
+            "Least squares",
+            (
+                f"The parameters {', '.join(fit)} are fitted to {what} by least squares on their "
+                "logarithms (so they stay positive); the standard errors come from the Jacobian at "
+                "the solution, scaled by the residual variance."
+            ),
+            kind="identification",
+        ),
+        Step(
+            "Estimates",
+            text + ".",
+            tuple(equation(parameter(n), sp.Float(v, 4)) for n, v in values),
+            kind="result",
+        ),
+    )
+    return {
+        "values": values,
+        "stderr": stderr,
+        "model": model,
+        "cost": float(res.cost),
+        "success": bool(res.success),
+        "message": str(res.message),
+        "fixed": tuple(fixed.items()),
+        "covariance": cov * np.outer(p, p),
+        "steps": steps,
+    }
 
 
-def initial_state(ss: StateSpace, x0: Mapping[str, float] | Sequence[float] | None) -> np.ndarray | None:
+def initial_state(
+    ss: StateSpace, x0: Mapping[str, float] | Sequence[float] | None
+) -> np.ndarray | None:
     """Return the initial state vector from labels (``{"x": 0.1}``) or a sequence in state order."""
     if x0 is None:
         return None

@@ -69,7 +69,9 @@ def _si(name: str, value: Any, system: System | None) -> float:
     return to_si(value, role, name=name).value
 
 
-def parameter_values(system: System, overrides: Mapping[Any, Any] | None = None) -> dict[sp.Symbol, float]:
+def parameter_values(
+    system: System, overrides: Mapping[Any, Any] | None = None
+) -> dict[sp.Symbol, float]:
     """Return the SI values of ``system``'s parameters: those declared, updated by ``overrides``.
 
     Parameters
@@ -95,7 +97,11 @@ def parameter_values(system: System, overrides: Mapping[Any, Any] | None = None)
     [('k', 3.0), ('m', 2.0)]
     """
     symbols = {x.name: x for x in system.symbols}
-    out = {symbols.get(p.name, p.symbol): float(p.value) for p in system.parameters if p.value is not None}
+    out = {
+        symbols.get(p.name, p.symbol): float(p.value)
+        for p in system.parameters
+        if p.value is not None
+    }
     for key, value in (overrides or {}).items():
         name = key if isinstance(key, str) else key.name
         out[symbols.get(name, parameter(name))] = _si(name, value, system)
@@ -131,15 +137,20 @@ class BoundTransferFunction:
     source: Any = field(default=None, repr=False)
 
     @classmethod
-    def from_coefficients(cls, num: Any, den: Any, *, input: str = "u", output: str = "y",
-                          unit: str = "") -> BoundTransferFunction:
+    def from_coefficients(
+        cls, num: Any, den: Any, *, input: str = "u", output: str = "y", unit: str = ""
+    ) -> BoundTransferFunction:
         """Build from coefficient lists in s (highest power first); common factors are cancelled."""
-        expr = [sp.Add(*(sp.Rational(float(c)) * s**k for k, c in enumerate(reversed(list(p)))))
-                for p in (np.atleast_1d(num), np.atleast_1d(den))]
+        expr = [
+            sp.Add(*(sp.Rational(float(c)) * s**k for k, c in enumerate(reversed(list(p)))))
+            for p in (np.atleast_1d(num), np.atleast_1d(den))
+        ]
         from eomgen.numeric.interop import coefficients_and_roots
 
         num_c, den_c, zeros, poles, gain = coefficients_and_roots(expr[0], expr[1])
-        return cls(frozen_array(num_c, 1), frozen_array(den_c, 1), zeros, poles, gain, input, output, unit)
+        return cls(
+            frozen_array(num_c, 1), frozen_array(den_c, 1), zeros, poles, gain, input, output, unit
+        )
 
     @property
     def order(self) -> int:
@@ -171,8 +182,19 @@ class BoundTransferFunction:
         from eomgen.numeric.interop import realization
 
         A, B, C, D = realization(self)
-        return BoundStateSpace(A, B, C, D, tuple(f"x{i}" for i in range(len(A))), (self.input,),
-                               (self.output,), (self.unit,), self.values, self.title, self)
+        return BoundStateSpace(
+            A,
+            B,
+            C,
+            D,
+            tuple(f"x{i}" for i in range(len(A))),
+            (self.input,),
+            (self.output,),
+            (self.unit,),
+            self.values,
+            self.title,
+            self,
+        )
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -192,7 +214,9 @@ class BoundLinearModel:
     title: str = ""
     source: Any = field(default=None, repr=False)
 
-    def state_space(self, outputs: list[str] | None = None, inputs: list[str] | None = None) -> BoundStateSpace:
+    def state_space(
+        self, outputs: list[str] | None = None, inputs: list[str] | None = None
+    ) -> BoundStateSpace:
         """Return the numeric state space (numpy directly when every coordinate has mass).
 
         Outputs are specs as in :func:`eomgen.linear.output`; by default every coordinate.
@@ -203,30 +227,53 @@ class BoundLinearModel:
         specs = list(outputs) if outputs is not None else list(lin.names)
         chosen = list(inputs) if inputs is not None else [u.func.__name__ for u in lin.inputs]
         exact = {x: sp.Rational(v) for x, v in _symbol_values(lin, dict(self.values)).items()}
-        if lin.rates or self.B1.any() or self.B2.any() or np.linalg.matrix_rank(self.M) < len(self.names):
-            return _bind_ss(state_space(lin.subs(exact), outputs=specs, inputs=inputs), exact, self.values,
-                            lin.reduction.system if lin.reduction else None)
+        if (
+            lin.rates
+            or self.B1.any()
+            or self.B2.any()
+            or np.linalg.matrix_rank(self.M) < len(self.names)
+        ):
+            return _bind_ss(
+                state_space(lin.subs(exact), outputs=specs, inputs=inputs),
+                exact,
+                self.values,
+                lin.reduction.system if lin.reduction else None,
+            )
         cols = [lin.input_index(u) for u in chosen]
         n = len(self.names)
         sol = np.linalg.solve(self.M, np.hstack([self.K, self.C, self.B0[:, cols]]))
-        Minv_K, Minv_C, Minv_B = sol[:, :n], sol[:, n:2 * n], sol[:, 2 * n:]
+        Minv_K, Minv_C, Minv_B = sol[:, :n], sol[:, n : 2 * n], sol[:, 2 * n :]
         A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
         B = np.vstack([np.zeros((n, len(cols))), Minv_B])
         rows_c, rows_d, units, labels = [], [], [], []
         for spec in specs:
             y = output(lin, spec)
-            cq, cv, ca, d0, d1 = (_numbers(v, exact, y.label) for v in (y.cq, y.cv, y.ca, y.d0, y.d1))
+            cq, cv, ca, d0, d1 = (
+                _numbers(v, exact, y.label) for v in (y.cq, y.cv, y.ca, y.d0, y.d1)
+            )
             if d1[cols].any():
-                msg = f"output {y.label} depends on an input rate; it has no proper state-space form"
+                msg = (
+                    f"output {y.label} depends on an input rate; it has no proper state-space form"
+                )
                 raise ModelError(msg)
             rows_c.append(np.concatenate([cq - ca @ Minv_K, cv - ca @ Minv_C]))
             rows_d.append(d0[cols] + ca @ Minv_B)
             units.append(unit_of_quantity(y.quantity))
             labels.append(y.label)
         states = (*self.names, *(f"{q}'" for q in self.names))
-        return BoundStateSpace(A, B, np.array(rows_c).reshape(len(specs), 2 * n),
-                               np.array(rows_d).reshape(len(specs), len(cols)), states, tuple(chosen),
-                               tuple(labels), tuple(units), self.values, self.title, self)
+        return BoundStateSpace(
+            A,
+            B,
+            np.array(rows_c).reshape(len(specs), 2 * n),
+            np.array(rows_d).reshape(len(specs), len(cols)),
+            states,
+            tuple(chosen),
+            tuple(labels),
+            tuple(units),
+            self.values,
+            self.title,
+            self,
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -255,10 +302,14 @@ def _free(obj: Any) -> set[sp.Symbol]:
         case StateSpace():
             return set().union(*(X.free_symbols for X in (obj.A, obj.B, obj.C, obj.D)))
         case LinearModel():
-            return set().union(*(X.free_symbols for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0)))
+            return set().union(
+                *(X.free_symbols for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0))
+            )
         case EOM():
             return (obj.mass_matrix.free_symbols | obj.forcing.free_symbols) - {t}
-    msg = f"bind() takes a TransferFunction, StateSpace, LinearModel or EOM, not {type(obj).__name__}"
+    msg = (
+        f"bind() takes a TransferFunction, StateSpace, LinearModel or EOM, not {type(obj).__name__}"
+    )
     raise TypeError(msg)
 
 
@@ -268,15 +319,25 @@ def _symbol_values(obj: Any, by_name: dict[str, float]) -> dict[sp.Symbol, float
 
 def _describe(obj: Any) -> str:
     name = getattr(obj, "system_name", "")
-    what = {TransferFunction: "the transfer function", StateSpace: "the state space",
-            LinearModel: "the linear model", EOM: "the equations of motion"}[type(obj)]
+    what = {
+        TransferFunction: "the transfer function",
+        StateSpace: "the state space",
+        LinearModel: "the linear model",
+        EOM: "the equations of motion",
+    }[type(obj)]
     if isinstance(obj, TransferFunction):
         what += f" {obj.output}/{obj.input}"
     return f"{what} of '{name}'" if name else what
 
 
-def bind(obj: Any, values: Mapping[Any, Any] | System | None = None, /, *, partial: bool = False,
-         **kw: Any) -> Any:
+def bind(
+    obj: Any,
+    values: Mapping[Any, Any] | System | None = None,
+    /,
+    *,
+    partial: bool = False,
+    **kw: Any,
+) -> Any:
     """Substitute parameter values into a symbolic model and return its numeric (bound) form.
 
     Parameters
@@ -308,7 +369,9 @@ def bind(obj: Any, values: Mapping[Any, Any] | System | None = None, /, *, parti
             msg = "bind the linear model again and take its state_space(): this one was derived from it"
             raise TypeError(msg)
         merged: dict[Any, Any] = dict(obj.values)
-        merged.update(parameter_values(values) if isinstance(values, System) else dict(values or {}))
+        merged.update(
+            parameter_values(values) if isinstance(values, System) else dict(values or {})
+        )
         if isinstance(obj.source, BoundTransferFunction):  # a realization of a transfer function
             return bind(obj.source, merged, partial=partial, **kw).state_space()
         return bind(obj.source, merged, partial=partial, **kw)
@@ -336,10 +399,23 @@ def bind(obj: Any, values: Mapping[Any, Any] | System | None = None, /, *, parti
         case StateSpace():
             return _bind_ss(obj, exact, used, system)
         case LinearModel():
-            M, C, K, B0, B1, B2, f0 = (_array(X, exact) for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2,
-                                                                   obj.f0))
-            return BoundLinearModel(M, C, K, B0, B1, B2, f0.ravel(), obj.names,
-                                    tuple(u.func.__name__ for u in obj.inputs), used, obj.system_name, obj)
+            M, C, K, B0, B1, B2, f0 = (
+                _array(X, exact) for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0)
+            )
+            return BoundLinearModel(
+                M,
+                C,
+                K,
+                B0,
+                B1,
+                B2,
+                f0.ravel(),
+                obj.names,
+                tuple(u.func.__name__ for u in obj.inputs),
+                used,
+                obj.system_name,
+                obj,
+            )
     return BoundEOM(obj.subs(exact), used, obj.system_name, obj)
 
 
@@ -358,17 +434,39 @@ def _bind_ss(ss: StateSpace, exact: dict, used: Values, system: System | None) -
     A, B, C, D = (_array(X, exact) for X in (ss.A, ss.B, ss.C, ss.D))
     n, m, p = len(ss.states), len(ss.inputs), len(ss.outputs)
     labels = ss.state_labels or tuple(str(x) for x in ss.states)
-    return BoundStateSpace(A.reshape(n, n), B.reshape(n, m), C.reshape(p, n), D.reshape(p, m), labels,
-                           ss.inputs, ss.outputs, tuple(unit_of_label(o, system) for o in ss.outputs), used,
-                           ss.system_name, ss)
+    return BoundStateSpace(
+        A.reshape(n, n),
+        B.reshape(n, m),
+        C.reshape(p, n),
+        D.reshape(p, m),
+        labels,
+        ss.inputs,
+        ss.outputs,
+        tuple(unit_of_label(o, system) for o in ss.outputs),
+        used,
+        ss.system_name,
+        ss,
+    )
 
 
 def _bind_tf(tf: TransferFunction, exact: dict, used: Values) -> BoundTransferFunction:  # type: ignore[type-arg]
     from eomgen.numeric.interop import coefficients_and_roots
 
-    num, den, zeros, poles, gain = coefficients_and_roots(tf.num.xreplace(exact), tf.den.xreplace(exact))
+    num, den, zeros, poles, gain = coefficients_and_roots(
+        tf.num.xreplace(exact), tf.den.xreplace(exact)
+    )
     zeros.setflags(write=False)
     poles.setflags(write=False)
-    return BoundTransferFunction(frozen_array(num, 1), frozen_array(den, 1), zeros, poles, gain, tf.input,
-                                 tf.output, unit_of_quantity(tf.quantity), used, tf.system_name, tf)
-
+    return BoundTransferFunction(
+        frozen_array(num, 1),
+        frozen_array(den, 1),
+        zeros,
+        poles,
+        gain,
+        tf.input,
+        tf.output,
+        unit_of_quantity(tf.quantity),
+        used,
+        tf.system_name,
+        tf,
+    )

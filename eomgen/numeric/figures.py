@@ -52,6 +52,7 @@ __all__ = [
     "zeros",
 ]
 
+
 def _coefficients(obj: Any) -> tuple[list[Any], bool]:
     """The characteristic polynomial's coefficients (highest first) and whether they are symbolic."""
     match obj:
@@ -71,8 +72,10 @@ def _coefficients(obj: Any) -> tuple[list[Any], bool]:
 def _second_order(obj: Any, what: str) -> tuple[Any, Any, Any, bool]:
     c, symbolic = _coefficients(obj)
     if len(c) != 3:
-        msg = (f"{what} is defined for a second-order system; this one has order {len(c) - 1} "
-               "(use poles(), modes() or decay_rate())")
+        msg = (
+            f"{what} is defined for a second-order system; this one has order {len(c) - 1} "
+            "(use poles(), modes() or decay_rate())"
+        )
         raise ModelError(msg)
     if not symbolic and not c[2] / c[0] > 0:
         msg = f"{what}: the characteristic polynomial {c} has no natural frequency (unstable or integrating)"
@@ -140,13 +143,20 @@ def critical_damping(obj: Any, damper: str) -> Any:
         from eomgen.linear import linearize
 
         values = {x.name: v for x, v in parameter_values(obj).items()}
-        if damper in {e.name for e in obj.elements} and getattr(obj.element(damper), "damping", None) is not None:
+        if (
+            damper in {e.name for e in obj.elements}
+            and getattr(obj.element(damper), "damping", None) is not None
+        ):
             names = [x.name for x in sp.sympify(obj.element(damper).damping).free_symbols]
             damper = names[0] if len(names) == 1 else damper
         obj = linearize(derive(obj).eom)
     elif isinstance(obj, BoundTransferFunction | BoundStateSpace | BoundLinearModel):
         values = dict(obj.values)
-        obj = obj.source.source if isinstance(obj.source, BoundTransferFunction | BoundLinearModel) else obj.source
+        obj = (
+            obj.source.source
+            if isinstance(obj.source, BoundTransferFunction | BoundLinearModel)
+            else obj.source
+        )
     c, _ = _coefficients(obj)
     if len(c) != 3:
         msg = f"critical_damping needs a second-order system; this one has order {len(c) - 1}"
@@ -156,7 +166,12 @@ def critical_damping(obj: Any, damper: str) -> Any:
         msg = f"critical_damping: '{damper}' does not appear in the characteristic polynomial"
         raise ModelError(msg)
     roots = sp.solve(sp.expand(c[1] ** 2 - 4 * c[0] * c[2]), found[0])
-    subs = {x: sp.Rational(values[x.name]) for r in roots for x in r.free_symbols if values and x.name in values}
+    subs = {
+        x: sp.Rational(values[x.name])
+        for r in roots
+        for x in r.free_symbols
+        if values and x.name in values
+    }
     good = [r for r in roots if sp.sympify(r).xreplace(subs).is_positive is not False]
     if len(good) != 1:
         msg = f"critical_damping: no unique positive value of '{damper}' (solutions {roots})"
@@ -212,9 +227,15 @@ def _extreme(f: Any, t: np.ndarray, y: np.ndarray, j: int, sign: float) -> tuple
         return float(t[j]), float(y[j])
     from scipy.optimize import minimize_scalar
 
-    res = minimize_scalar(lambda x: -sign * f(x), bounds=(t[j - 1], t[j + 1]), method="bounded",
-                          options={"xatol": 1e-14 * t[j + 1]})
-    return (float(res.x), float(f(res.x))) if -res.fun >= sign * y[j] else (float(t[j]), float(y[j]))
+    res = minimize_scalar(
+        lambda x: -sign * f(x),
+        bounds=(t[j - 1], t[j + 1]),
+        method="bounded",
+        options={"xatol": 1e-14 * t[j + 1]},
+    )
+    return (
+        (float(res.x), float(f(res.x))) if -res.fun >= sign * y[j] else (float(t[j]), float(y[j]))
+    )
 
 
 def _exact(r: TimeResponse, i: int) -> Any:
@@ -235,7 +256,9 @@ def _exact(r: TimeResponse, i: int) -> Any:
     return lambda time: float(ss.C[i] @ _hold(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d
 
 
-def _settling(r: TimeResponse, i: int, f: Any, ss_value: float, band: float) -> tuple[float | None, str]:
+def _settling(
+    r: TimeResponse, i: int, f: Any, ss_value: float, band: float
+) -> tuple[float | None, str]:
     t, y = r.t, r.y[i]
     dev = y - ss_value
     out = np.flatnonzero(np.abs(dev) > band)
@@ -259,9 +282,16 @@ def _settling(r: TimeResponse, i: int, f: Any, ss_value: float, band: float) -> 
     return _crossing(g, t[j], t[j + 1], dev[j] - s0 * band, dev[j + 1] - s0 * band), ""
 
 
-def step_info(response: Any, *, output: str | None = None, input: str | None = None,
-              amplitude: float = 1.0, t_final: float | None = None, n: int = 1000,
-              rise: tuple[float, float] = (0.1, 0.9)) -> StepInfo:
+def step_info(
+    response: Any,
+    *,
+    output: str | None = None,
+    input: str | None = None,
+    amplitude: float = 1.0,
+    t_final: float | None = None,
+    n: int = 1000,
+    rise: tuple[float, float] = (0.1, 0.9),
+) -> StepInfo:
     """Return the step-response figures of one output: rise, peak, overshoot, settling at 2 % and 5 %.
 
     Parameters
@@ -301,24 +331,39 @@ def step_info(response: Any, *, output: str | None = None, input: str | None = N
         ss = as_state_space(response)
         info = None
         for attempt in range(4):
-            r = step_response(ss, amplitude=amplitude, input=input, n=n * 2**attempt,
-                              t_final=None if attempt == 0 and t_final is None else
-                              (t_final or _window(ss, input, n)) * 2**attempt)
+            r = step_response(
+                ss,
+                amplitude=amplitude,
+                input=input,
+                n=n * 2**attempt,
+                t_final=None
+                if attempt == 0 and t_final is None
+                else (t_final or _window(ss, input, n)) * 2**attempt,
+            )
             info = step_info(r, output=output, rise=rise)
             if info.settled_2pct or t_final is not None or info.steady_state is None:
                 break
         return info  # type: ignore[return-value]
     r = response
-    i = r.labels.index(output) if output in r.labels else (0 if output is None and len(r.labels) == 1 else None)
+    i = (
+        r.labels.index(output)
+        if output in r.labels
+        else (0 if output is None and len(r.labels) == 1 else None)
+    )
     if i is None:
-        msg = f"choose an output: one of {', '.join(r.labels)}" if output is None else (
-            f"no output '{output}' (outputs: {', '.join(r.labels)})")
+        msg = (
+            f"choose an output: one of {', '.join(r.labels)}"
+            if output is None
+            else (f"no output '{output}' (outputs: {', '.join(r.labels)})")
+        )
         raise ModelError(msg)
     t, y = r.t, r.y[i]
     f = _exact(r, i)
     y0 = 0.0 if r.kind == "step" else float(y[0])
     yss, source, note = _steady_state(r, i)
-    peak_t, peak = _extreme(f, t, y, int(np.abs(y).argmax()), 1.0 if y[np.abs(y).argmax()] >= 0 else -1.0)
+    peak_t, peak = _extreme(
+        f, t, y, int(np.abs(y).argmax()), 1.0 if y[np.abs(y).argmax()] >= 0 else -1.0
+    )
     tmin, ymin = _extreme(f, t, y, int(y.argmin()), -1.0)
     tmax, ymax = _extreme(f, t, y, int(y.argmax()), 1.0)
     rise_time = overshoot = undershoot = None
@@ -326,7 +371,11 @@ def step_info(response: Any, *, output: str | None = None, input: str | None = N
     settled = [False, False]
     if yss is not None:
         change = yss - y0
-        scale = abs(change) if abs(change) > 1e-14 * max(np.abs(y).max(), 1e-300) else np.abs(y - yss).max()
+        scale = (
+            abs(change)
+            if abs(change) > 1e-14 * max(np.abs(y).max(), 1e-300)
+            else np.abs(y - yss).max()
+        )
         if scale == abs(change):
             rn = (y - y0) / change
             rise_time = _rise(f, t, rn, y0, change, rise)
@@ -336,9 +385,28 @@ def step_info(response: Any, *, output: str | None = None, input: str | None = N
             settle[k], why = _settling(r, i, f, yss, pct * scale)
             settled[k] = settle[k] is not None
             note = note or why
-    return StepInfo(r.labels[i], r.units[i] if i < len(r.units) else "", y0, yss, source, rise_time, peak,
-                    peak_t, overshoot, undershoot, settle[0], settle[1], settled[0], settled[1], ymin, tmin,
-                    ymax, tmax, float(t[-1]), note)
+    return StepInfo(
+        r.labels[i],
+        r.units[i] if i < len(r.units) else "",
+        y0,
+        yss,
+        source,
+        rise_time,
+        peak,
+        peak_t,
+        overshoot,
+        undershoot,
+        settle[0],
+        settle[1],
+        settled[0],
+        settled[1],
+        ymin,
+        tmin,
+        ymax,
+        tmax,
+        float(t[-1]),
+        note,
+    )
 
 
 def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:
@@ -350,7 +418,11 @@ def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:
 def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
     ss = r.model
     if r.kind != "step" or not isinstance(ss, BoundStateSpace):
-        return float(r.y[i, -1]), "last sample", "steady state taken from the last sample (no model)"
+        return (
+            float(r.y[i, -1]),
+            "last sample",
+            "steady state taken from the last sample (no model)",
+        )
     k = ss.input_index(r.input)
     lam = _excited(ss.select(outputs=[ss.outputs[i]]), ss.B[:, k])
     if (lam.real >= -1e-12 * max(1.0, np.abs(lam).max(initial=0))).any():
@@ -361,7 +433,9 @@ def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
     return gain * r.amplitude, "dc gain", ""
 
 
-def _rise(f: Any, t: np.ndarray, rn: np.ndarray, y0: float, change: float, rise: tuple[float, float]) -> float | None:
+def _rise(
+    f: Any, t: np.ndarray, rn: np.ndarray, y0: float, change: float, rise: tuple[float, float]
+) -> float | None:
     times = []
     for level in rise:
         above = np.flatnonzero(rn >= level)

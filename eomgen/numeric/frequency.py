@@ -50,7 +50,9 @@ __all__ = [
 _CHUNK = 1 << 16  # entries per block of the vectorized evaluation (stays in cache)
 
 
-def _direct(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+def _direct(
+    A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray]:
     """One LU solve of (j omega I - A) x = b per frequency, batched (A balanced: keeps its sparsity)."""
     n, eye, bc = len(A), np.eye(len(A)), b.astype(complex)
 
@@ -58,15 +60,19 @@ def _direct(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Calla
         out = np.empty((C.shape[0], w.size), complex)
         step = max(1, _CHUNK // max(1, n * n))
         for i in range(0, w.size, step):
-            jw = 1j * w[i:i + step]
-            X = np.linalg.solve(jw[:, None, None] * eye - A, np.broadcast_to(bc, (jw.size, n))[..., None])
-            out[:, i:i + step] = C @ X[..., 0].T + d
+            jw = 1j * w[i : i + step]
+            X = np.linalg.solve(
+                jw[:, None, None] * eye - A, np.broadcast_to(bc, (jw.size, n))[..., None]
+            )
+            out[:, i : i + step] = C @ X[..., 0].T + d
         return out
 
     return evaluate
 
 
-def _modal(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callable[[np.ndarray], np.ndarray] | None:
+def _modal(
+    A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray] | None:
     """Modal evaluation, a conjugate pair summed as one real second-order term (real arithmetic).
 
     Where the modal terms cancel (the bound on their sum exceeds 1000 |H|: an
@@ -78,7 +84,9 @@ def _modal(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callab
     R = (C @ V) * np.linalg.solve(V, b.astype(complex))[None, :]
     tol = 1e-12 * max(1.0, np.abs(lam).max(initial=0))
     real, upper = np.abs(lam.imag) <= tol, lam.imag > tol
-    if upper.sum() != (lam.imag < -tol).sum():  # pragma: no cover - A is real, its eigenvalues pair up
+    if (
+        upper.sum() != (lam.imag < -tol).sum()
+    ):  # pragma: no cover - A is real, its eigenvalues pair up
         return None
     lr, rr = lam[real].real[:, None], R[:, real].real
     lu, ru = lam[upper][:, None], R[:, upper]
@@ -90,19 +98,21 @@ def _modal(A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray) -> Callab
         out = np.empty((C.shape[0], w.size), complex)
         step = max(1, _CHUNK // max(1, lam.size))
         for i in range(0, w.size, step):
-            x = w[None, i:i + step]
+            x = w[None, i : i + step]
             x2 = x * x
             dr = d0 - x2
             di = e * x  # minus the imaginary part of the pair's denominator
-            with np.errstate(divide="ignore", invalid="ignore"):  # an undamped mode at its frequency
+            with np.errstate(
+                divide="ignore", invalid="ignore"
+            ):  # an undamped mode at its frequency
                 inv = 1 / (dr * dr + di * di)
                 m2 = 1 / (lr * lr + x2)
             dr *= inv  # real part of 1/denominator
             di *= inv  # imaginary part of 1/denominator
             re = c0 @ dr - (a @ di) * x - rr @ (lr * m2) + d
             im = c0 @ di + (a @ dr) * x - rr @ (x * m2)
-            out[:, i:i + step].real, out[:, i:i + step].imag = re, im
-            out[:, i:i + step][~np.isfinite(out[:, i:i + step])] = np.inf  # at an undamped mode
+            out[:, i : i + step].real, out[:, i : i + step].imag = re, im
+            out[:, i : i + step][~np.isfinite(out[:, i : i + step])] = np.inf  # at an undamped mode
             inv *= d0 + x2
             bound = lam.size * (ru2 @ inv * 2 + rr2 @ m2)
             risky = i + np.flatnonzero((bound > 1e6 * (re * re + im * im)).any(axis=0))
@@ -121,7 +131,7 @@ def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np
 
     ss = as_state_space(model)
     k = ss.input_index(input)
-    d = ss.D[:, k:k + 1].copy()
+    d = ss.D[:, k : k + 1].copy()
     if ss.n_states == 0:
         return (lambda w: np.repeat(d.astype(complex), np.size(w), axis=1)), ss
     A, (scale, _) = matrix_balance(ss.A, permute=False, separate=True)
@@ -144,15 +154,25 @@ def _omega(omega: Any, hz: Any, model: Any) -> np.ndarray:
 
 
 def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
-    roots = (np.concatenate([model.poles, model.zeros]) if isinstance(model, BoundTransferFunction)
-             else as_state_space(model).poles())
+    roots = (
+        np.concatenate([model.poles, model.zeros])
+        if isinstance(model, BoundTransferFunction)
+        else as_state_space(model).poles()
+    )
     f = np.abs(roots[np.abs(roots) > 0])
     lo, hi = (f.min() / 10, f.max() * 10) if f.size else (0.1, 10.0)
-    return np.unique(np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0])]))
+    return np.unique(
+        np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0])])
+    )
 
 
-def frequency_response(model: Any, omega: Any = None, *, hz: Any = None, input: str | None = None,
-                       ) -> FrequencyResponse:
+def frequency_response(
+    model: Any,
+    omega: Any = None,
+    *,
+    hz: Any = None,
+    input: str | None = None,
+) -> FrequencyResponse:
     """Return :math:`H(j\\omega)` of every output of a bound model for one input.
 
     Parameters
@@ -176,8 +196,16 @@ def frequency_response(model: Any, omega: Any = None, *, hz: Any = None, input: 
     w = _omega(omega, hz, model)
     evaluate, ss = _evaluator(model, input)
     if ss is None:
-        return FrequencyResponse(w, evaluate(w), model.input, (model.output,), (model.unit,), model.title,
-                                 model.values, model)
+        return FrequencyResponse(
+            w,
+            evaluate(w),
+            model.input,
+            (model.output,),
+            (model.unit,),
+            model.title,
+            model.values,
+            model,
+        )
     name = ss.inputs[ss.input_index(input)]
     return FrequencyResponse(w, evaluate(w), name, ss.outputs, ss.units, ss.title, ss.values, model)
 
@@ -214,8 +242,14 @@ def magnitude_phase(tf: TransferFunction | BoundTransferFunction) -> MagnitudePh
     return MagnitudePhase(magnitude, sp.atan2(ni, nr) - sp.atan2(di, dr))
 
 
-def steady_state_sinusoid(model_or_tf: Any, amplitude: Any, omega: Any, *, output: str | None = None,
-                          input: str | None = None) -> Sinusoid:
+def steady_state_sinusoid(
+    model_or_tf: Any,
+    amplitude: Any,
+    omega: Any,
+    *,
+    output: str | None = None,
+    input: str | None = None,
+) -> Sinusoid:
     r"""Return the steady-state output to the input :math:`a\sin(\Omega t)` (4.6(c), 4.8(c), 4.14).
 
     Parameters
@@ -243,8 +277,13 @@ def steady_state_sinusoid(model_or_tf: Any, amplitude: Any, omega: Any, *, outpu
     """
     if isinstance(model_or_tf, TransferFunction):
         M, phi = magnitude_phase(model_or_tf)
-        return Sinusoid(amplitude * M.subs(w_symbol, omega), phi.subs(w_symbol, omega), omega,
-                        model_or_tf.output, model_or_tf.input)
+        return Sinusoid(
+            amplitude * M.subs(w_symbol, omega),
+            phi.subs(w_symbol, omega),
+            omega,
+            model_or_tf.output,
+            model_or_tf.input,
+        )
     w = np.asarray(omega, dtype=float)
     fr = frequency_response(model_or_tf, w.ravel(), input=input)
     i = _output_index(fr, output)
@@ -255,8 +294,9 @@ def steady_state_sinusoid(model_or_tf: Any, amplitude: Any, omega: Any, *, outpu
     out = (float(amplitude) * np.abs(H), np.angle(H))
     if w.ndim == 0:
         out = (float(out[0]), float(out[1]))
-    return Sinusoid(out[0], out[1], float(w) if w.ndim == 0 else w, fr.outputs[i], fr.input, fr.units[i],
-                    decays)
+    return Sinusoid(
+        out[0], out[1], float(w) if w.ndim == 0 else w, fr.outputs[i], fr.input, fr.units[i], decays
+    )
 
 
 def _output_index(fr: FrequencyResponse, output: str | None) -> int:
@@ -264,12 +304,17 @@ def _output_index(fr: FrequencyResponse, output: str | None) -> int:
         return 0
     if output in fr.outputs:
         return fr.outputs.index(output)
-    msg = f"choose an output: one of {', '.join(fr.outputs)}" if output is None else (
-        f"no output '{output}' (outputs: {', '.join(fr.outputs)})")
+    msg = (
+        f"choose an output: one of {', '.join(fr.outputs)}"
+        if output is None
+        else (f"no output '{output}' (outputs: {', '.join(fr.outputs)})")
+    )
     raise ModelError(msg)
 
 
-def low_frequency_limit(model: Any, *, output: str | None = None, input: str | None = None) -> float:
+def low_frequency_limit(
+    model: Any, *, output: str | None = None, input: str | None = None
+) -> float:
     r"""Return :math:`\lim_{\omega\to 0}|H(j\omega)|` (``inf`` for an integrator; 4.8(d)'s :math:`A_0/T_a`)."""
     if isinstance(model, BoundTransferFunction):
         return abs(model.dc_gain())
@@ -277,8 +322,14 @@ def low_frequency_limit(model: Any, *, output: str | None = None, input: str | N
     return float(abs(ss.dc_gain()[ss.output_index(output), ss.input_index(input)]))
 
 
-def amplitude_ratio(model: Any, omega: Any = None, *, hz: Any = None, output: str | None = None,
-                    input: str | None = None) -> Any:
+def amplitude_ratio(
+    model: Any,
+    omega: Any = None,
+    *,
+    hz: Any = None,
+    output: str | None = None,
+    input: str | None = None,
+) -> Any:
     r"""Return :math:`A(\Omega)/A_0 = |H(j\Omega)|/|H(0)|` (4.8(d)), a float for a scalar frequency.
 
     Examples
@@ -288,9 +339,15 @@ def amplitude_ratio(model: Any, omega: Any = None, *, hz: Any = None, output: st
     0.707107
     """
     shape = np.shape(omega if omega is not None else hz)
-    fr = frequency_response(model, None if omega is None else np.ravel(omega),
-                            hz=None if hz is None else np.ravel(hz), input=input)
-    ratio = np.abs(fr.H[_output_index(fr, output)]) / low_frequency_limit(model, output=output, input=input)
+    fr = frequency_response(
+        model,
+        None if omega is None else np.ravel(omega),
+        hz=None if hz is None else np.ravel(hz),
+        input=input,
+    )
+    ratio = np.abs(fr.H[_output_index(fr, output)]) / low_frequency_limit(
+        model, output=output, input=input
+    )
     return float(ratio[0]) if shape == () else ratio.reshape(shape)
 
 
@@ -325,20 +382,32 @@ class Peaks:
     antiresonances: tuple[Extremum, ...]
 
 
-def _refine(evaluate: Callable[[np.ndarray], np.ndarray] | None, i: int, w: np.ndarray, mag: np.ndarray,
-            j: int, highest: bool) -> float:
+def _refine(
+    evaluate: Callable[[np.ndarray], np.ndarray] | None,
+    i: int,
+    w: np.ndarray,
+    mag: np.ndarray,
+    j: int,
+    highest: bool,
+) -> float:
     """The extremum's frequency: Brent on |H|^2 with the model, else a parabola in log-log."""
     sign = -1.0 if highest else 1.0
     lo, hi = np.log(w[j - 1]), np.log(w[j + 1])
     if evaluate is None:
-        x, y = np.log(w[j - 1:j + 2]), np.log(mag[j - 1:j + 2])
+        x, y = np.log(w[j - 1 : j + 2]), np.log(mag[j - 1 : j + 2])
         a, b, _ = np.polyfit(x - x[1], y, 2)
-        return float(np.exp(x[1] + np.clip(-b / (2 * a), lo - x[1], hi - x[1]))) if a else float(w[j])
+        return (
+            float(np.exp(x[1] + np.clip(-b / (2 * a), lo - x[1], hi - x[1]))) if a else float(w[j])
+        )
     from scipy.optimize import minimize_scalar
 
     scale = mag[j] ** 2 or 1.0
-    res = minimize_scalar(lambda x: sign * abs(evaluate(np.array([np.exp(x)]))[i, 0]) ** 2 / scale,
-                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-14})
+    res = minimize_scalar(
+        lambda x: sign * abs(evaluate(np.array([np.exp(x)]))[i, 0]) ** 2 / scale,
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-14},
+    )
     return float(np.exp(res.x))
 
 
@@ -368,7 +437,11 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
     >>> round(top.omega, 6), round(top.magnitude, 6)  # sqrt(k/m - b^2/(2m^2)), 1/(b sqrt(k/m - b^2/4m^2))
     (9.974969, 0.100125)
     """
-    fr = response if isinstance(response, FrequencyResponse) else frequency_response(response, input=input)
+    fr = (
+        response
+        if isinstance(response, FrequencyResponse)
+        else frequency_response(response, input=input)
+    )
     i = _output_index(fr, output)
     order = np.argsort(fr.omega)
     w, H = fr.omega[order], fr.H[:, order]
@@ -387,5 +460,7 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
             here = np.abs(evaluate(np.array([wj]))[:, 0])
         else:
             here = np.array([np.interp(wj, w, np.abs(h)) for h in H])
-        found[highest].append(Extremum(wj, float(here[i]), fr.outputs, tuple(float(x) for x in here)))
+        found[highest].append(
+            Extremum(wj, float(here[i]), fr.outputs, tuple(float(x) for x in here))
+        )
     return Peaks(fr.outputs[i], tuple(found[True]), tuple(found[False]))

@@ -49,7 +49,15 @@ from eomgen.numeric.results import FrequencyResponse, TimeResponse
 if TYPE_CHECKING:
     from eomgen.numeric.results import BoundStateSpace
 
-__all__ = ["ElementValues", "Fit", "behaviour_of", "element_values", "fit_frequency_response", "fit_response"]
+__all__ = [
+    "ElementValues",
+    "Fit",
+    "behaviour_of",
+    "element_values",
+    "fit_frequency_response",
+    "fit_response",
+]
+
 
 @dataclass(frozen=True, slots=True)
 class ElementValues:
@@ -147,12 +155,18 @@ def element_values(
     sol, val = sym.solve_positive(eqs + rel, unknowns, values)
     units = sym.units_of(unknowns, roles)
     steps = sym.element_steps(poly, note, eqs, rel, values, sol, val, units)
-    return ElementValues(tuple((u.name, val[u]) for u in unknowns), tuple(units.items()),
-                         tuple((u, sol[u]) for u in unknowns),
-                         tuple((x.name, v) for x, v in values.items()), steps)
+    return ElementValues(
+        tuple((u.name, val[u]) for u in unknowns),
+        tuple(units.items()),
+        tuple((u, sol[u]) for u in unknowns),
+        tuple((x.name, v) for x, v in values.items()),
+        steps,
+    )
 
 
-def behaviour_of(model: System | LinearModel, values: Mapping[str, float | str] | None = None) -> Behaviour:
+def behaviour_of(
+    model: System | LinearModel, values: Mapping[str, float | str] | None = None
+) -> Behaviour:
     r"""Return :math:`\zeta, \omega_n, \omega_d` (second order) or :math:`\tau` (first order) for element values.
 
     ``values`` (SI numbers or strings with units) add to, or override, the
@@ -291,7 +305,9 @@ def fit_response(
     >>> [round(v, 6) for _, v in f.values]
     [1.0, 1.0, 4.0]
     """
-    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(model, input, output, fit, values, initial)
+    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(
+        model, input, output, fit, values, initial
+    )
     t = np.asarray(t, dtype=float)
     y = np.atleast_2d(np.asarray(y, dtype=float))
     if t.ndim != 1 or y.shape != (len(outs), len(t)) or not np.all(np.diff(t) > 0):
@@ -300,7 +316,11 @@ def fit_response(
     if (u is None) != (input is None):
         msg = "give both input= and its samples u=, or neither (a free response)"
         raise ModelError(msg)
-    uu = np.zeros((len(t), 1)) if u is None else np.broadcast_to(np.asarray(u, dtype=float), t.shape)[:, None]
+    uu = (
+        np.zeros((len(t), 1))
+        if u is None
+        else np.broadcast_to(np.asarray(u, dtype=float), t.shape)[:, None]
+    )
     x_init = core.initial_state(ss, x0)
 
     def predict(p: np.ndarray) -> np.ndarray:
@@ -308,8 +328,17 @@ def fit_response(
         return core.simulate(A, B, C, D, t, uu, x_init)
 
     p, J, res = core.least_squares_log(lambda th: (predict(np.exp(th)) - y).ravel(), p0)
-    kw = core.finish(ss, units, names, fixed, p, J, (predict(p) - y).ravel(), res,
-                     f"{len(t)} samples of {', '.join(outs)}")
+    kw = core.finish(
+        ss,
+        units,
+        names,
+        fixed,
+        p,
+        J,
+        (predict(p) - y).ravel(),
+        res,
+        f"{len(t)} samples of {', '.join(outs)}",
+    )
     from eomgen.numeric.response import forced_response, initial_response
 
     if u is None:
@@ -317,8 +346,12 @@ def fit_response(
     else:
         resp = forced_response(kw["model"], uu[:, 0], t, x0=x_init)
     step = u is not None and np.ndim(u) == 0
-    resp = replace(resp, kind="step" if step else resp.kind, amplitude=float(u) if step else 1.0,  # type: ignore[arg-type]
-                   title="fitted response")
+    resp = replace(
+        resp,
+        kind="step" if step else resp.kind,
+        amplitude=float(u) if step else 1.0,  # type: ignore[arg-type]
+        title="fitted response",
+    )
     return Fit(residuals=resp.y - y, response=resp, **kw)
 
 
@@ -370,7 +403,9 @@ def fit_frequency_response(
     >>> [round(v, 6) for _, v in f.values]
     [2.0, 0.5, 8.0]
     """
-    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(model, input, output, fit, values, initial)
+    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(
+        model, input, output, fit, values, initial
+    )
     w = np.asarray(omega, dtype=float)
     Hd = np.atleast_2d(np.asarray(H))
     if Hd.shape != (len(outs), len(w)) or not np.all(np.isfinite(Hd)) or np.any(Hd == 0):
@@ -389,8 +424,17 @@ def fit_frequency_response(
         return np.concatenate([e.real, e.imag])
 
     p, J, res = core.least_squares_log(resid, p0)
-    kw = core.finish(ss, units, names, fixed, p, J, resid(np.log(p)), res,
-                     f"a frequency response at {len(w)} frequencies")
+    kw = core.finish(
+        ss,
+        units,
+        names,
+        fixed,
+        p,
+        J,
+        resid(np.log(p)),
+        res,
+        f"a frequency response at {len(w)} frequencies",
+    )
     from eomgen.numeric.frequency import frequency_response
 
     resp = replace(frequency_response(kw["model"], w), title="fitted frequency response")

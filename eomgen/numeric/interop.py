@@ -72,11 +72,24 @@ def to_control(bound: Any) -> Any:
     import control
 
     if _kind(bound) == "tf":
-        return control.tf(list(bound.num), list(bound.den), inputs=[bound.input], outputs=[bound.output],
-                          name=bound.title or None)
+        return control.tf(
+            list(bound.num),
+            list(bound.den),
+            inputs=[bound.input],
+            outputs=[bound.output],
+            name=bound.title or None,
+        )
     ss = bound if isinstance(bound, BoundStateSpace) else bound.state_space()
-    return control.ss(ss.A, ss.B, ss.C, ss.D, inputs=list(ss.inputs), outputs=list(ss.outputs),
-                      states=list(ss.states), name=ss.title or None)
+    return control.ss(
+        ss.A,
+        ss.B,
+        ss.C,
+        ss.D,
+        inputs=list(ss.inputs),
+        outputs=list(ss.outputs),
+        states=list(ss.states),
+        name=ss.title or None,
+    )
 
 
 def to_scipy(bound: Any) -> Any:
@@ -140,7 +153,7 @@ def zeros(model: Any, *, input: str | None = None, output: str | None = None) ->
 
     ss = as_state_space(model)
     i, k, n = ss.output_index(output), ss.input_index(input), ss.n_states
-    pencil = np.block([[ss.A, ss.B[:, k:k + 1]], [ss.C[i:i + 1], ss.D[i:i + 1, k:k + 1]]])
+    pencil = np.block([[ss.A, ss.B[:, k : k + 1]], [ss.C[i : i + 1], ss.D[i : i + 1, k : k + 1]]])
     with np.errstate(divide="ignore", invalid="ignore"):
         z = eigvals(pencil, np.diag([1.0] * n + [0.0]))
     size = max(1.0, np.abs(ss.A).max(initial=0))
@@ -162,7 +175,9 @@ def realization(tf: Any) -> tuple[np.ndarray, ...]:
     num, den = np.asarray(tf.num, float), np.asarray(tf.den, float)
     n = len(den) - 1
     if len(num) > n + 1:
-        msg = f"{tf.output}/{tf.input} is improper (numerator of higher degree): no state-space form"
+        msg = (
+            f"{tf.output}/{tf.input} is improper (numerator of higher degree): no state-space form"
+        )
         raise ModelError(msg)
     num = np.concatenate([np.zeros(n + 1 - len(num)), num])
     d = num[0] / den[0]
@@ -198,7 +213,9 @@ def _roots(P: sp.Poly) -> list[complex]:
         else:
             with mpmath.workdps(40):
                 try:
-                    r = mpmath.polyroots([mpmath.mpf(x.p) / x.q for x in c], maxsteps=400, extraprec=200)
+                    r = mpmath.polyroots(
+                        [mpmath.mpf(x.p) / x.q for x in c], maxsteps=400, extraprec=200
+                    )
                 except mpmath.libmp.NoConvergence:  # pragma: no cover - very clustered roots
                     r = np.roots([float(x) for x in c])
                 found = [complex(z) for z in r]
@@ -230,7 +247,9 @@ def coefficients_and_roots(num: sp.Expr, den: sp.Expr) -> tuple[Any, ...]:
         poles = _roots(Q)
         gain = float(P.LC()) if not P.is_zero else 0.0
     else:  # irrational coefficients: double precision
-        num_c, den_c = ([complex(c).real for c in sp.Poly(sp.N(e, 30), s).all_coeffs()] for e in (num, den))
+        num_c, den_c = (
+            [complex(c).real for c in sp.Poly(sp.N(e, 30), s).all_coeffs()] for e in (num, den)
+        )
         lead = den_c[0]
         num_c, den_c = [c / lead for c in num_c], [c / lead for c in den_c]
         zeros, poles = list(np.roots(num_c)), list(np.roots(den_c))
@@ -245,7 +264,9 @@ class BreakFrequency:
     omega: float
     kind: str  # "pole" or "zero"
     order: int  # 1 for a real root, 2 for a complex pair
-    damping_ratio: float  # -Re(root)/|root|: 1 for a stable real root, negative in the right half-plane
+    damping_ratio: (
+        float  # -Re(root)/|root|: 1 for a stable real root, negative in the right half-plane
+    )
 
     @property
     def hz(self) -> float:
@@ -309,15 +330,26 @@ def asymptotes(tf: Any) -> Asymptotes:
         raise TypeError(msg)
     roots = [(z, "zero") for z in tf.zeros] + [(p, "pole") for p in tf.poles]
     size = max([1.0, *(abs(r) for r, _ in roots)])
-    breaks = sorted((BreakFrequency(float(abs(r)), kind, 2 if abs(r.imag) > 1e-12 * abs(r) else 1,
-                                    float(-r.real / abs(r)))
-                     for r, kind in roots if abs(r) > 1e-12 * size and r.imag >= -1e-12 * abs(r)),
-                    key=lambda b: b.omega)
+    breaks = sorted(
+        (
+            BreakFrequency(
+                float(abs(r)),
+                kind,
+                2 if abs(r.imag) > 1e-12 * abs(r) else 1,
+                float(-r.real / abs(r)),
+            )
+            for r, kind in roots
+            if abs(r) > 1e-12 * size and r.imag >= -1e-12 * abs(r)
+        ),
+        key=lambda b: b.omega,
+    )
     origin = sum((1 if kind == "zero" else -1) for r, kind in roots if abs(r) <= 1e-12 * size)
     result = Asymptotes(tf.gain, tf.zeros, tf.poles, tuple(breaks), ())
     edges = [0.0, *np.unique([b.omega for b in breaks]).tolist(), np.inf]
     slope, segments = 20.0 * origin, []
     for lo, hi in itertools.pairwise(edges):
-        slope += 20.0 * sum(b.order * (1 if b.kind == "zero" else -1) for b in breaks if b.omega == lo)
+        slope += 20.0 * sum(
+            b.order * (1 if b.kind == "zero" else -1) for b in breaks if b.omega == lo
+        )
         segments.append(Segment(lo, hi, slope, float(result.magnitude(lo))))
     return replace(result, segments=tuple(segments))

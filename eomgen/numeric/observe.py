@@ -66,23 +66,25 @@ _DELTA, _T = sp.symbols("delta T", positive=True)
 _RATIO = sp.Symbol("r", real=True)
 
 #: The observations :func:`observe` understands: key -> (unit role, meaning).
-OBSERVATIONS: Mapping[str, tuple[str, str]] = MappingProxyType({
-    "ratio": ("dimensionless", "x(later extreme)/x(earlier extreme), signed, over half_cycles"),
-    "half_cycles": ("dimensionless", "half cycles between the two extremes of 'ratio'"),
-    "half_cycle_ratio": ("dimensionless", "x_(n+1/2)/x_n: the next extreme, one half cycle on"),
-    "cycle_ratio": ("dimensionless", "x_(n+1)/x_n: successive peaks on the same side"),
-    "log_decrement": ("dimensionless", "ln(x_n/x_(n+1)), per full cycle"),
-    "zeta": ("dimensionless", "the damping ratio, known"),
-    "period": ("time", "the damped period T_d"),
-    "half_period": ("time", "the time of one half cycle, T_d/2"),
-    "omega_d": ("frequency", "the damped natural frequency"),
-    "omega_n": ("frequency", "the undamped natural frequency"),
-    "static_deflection": ("length", "the static deflection under the body's own weight"),
-    "time_constant": ("time", "the time constant of a first-order decay or rise"),
-    "gain": ("any", "the steady-state gain y_ss/u"),
-    "steady_state": ("any", "the steady-state output for a constant input of size 'step'"),
-    "step": ("any", "the size of the constant input that gave 'steady_state'"),
-})
+OBSERVATIONS: Mapping[str, tuple[str, str]] = MappingProxyType(
+    {
+        "ratio": ("dimensionless", "x(later extreme)/x(earlier extreme), signed, over half_cycles"),
+        "half_cycles": ("dimensionless", "half cycles between the two extremes of 'ratio'"),
+        "half_cycle_ratio": ("dimensionless", "x_(n+1/2)/x_n: the next extreme, one half cycle on"),
+        "cycle_ratio": ("dimensionless", "x_(n+1)/x_n: successive peaks on the same side"),
+        "log_decrement": ("dimensionless", "ln(x_n/x_(n+1)), per full cycle"),
+        "zeta": ("dimensionless", "the damping ratio, known"),
+        "period": ("time", "the damped period T_d"),
+        "half_period": ("time", "the time of one half cycle, T_d/2"),
+        "omega_d": ("frequency", "the damped natural frequency"),
+        "omega_n": ("frequency", "the undamped natural frequency"),
+        "static_deflection": ("length", "the static deflection under the body's own weight"),
+        "time_constant": ("time", "the time constant of a first-order decay or rise"),
+        "gain": ("any", "the steady-state gain y_ss/u"),
+        "steady_state": ("any", "the steady-state output for a constant input of size 'step'"),
+        "step": ("any", "the size of the constant input that gave 'steady_state'"),
+    }
+)
 
 
 def _f4(x: float) -> sp.Float:
@@ -259,8 +261,11 @@ class Behaviour:
     def known(self) -> dict[sp.Symbol, float]:
         r"""Return the known quantities keyed by their symbols (:data:`ZETA`, ...)."""
         syms = {"zeta": ZETA, "omega_n": OMEGA_N, "omega_d": OMEGA_D, "tau": TAU, "gain": GAIN}
-        return {syms[f.name]: getattr(self, f.name) for f in fields(self)
-                if f.name in syms and getattr(self, f.name) is not None}
+        return {
+            syms[f.name]: getattr(self, f.name)
+            for f in fields(self)
+            if f.name in syms and getattr(self, f.name) is not None
+        }
 
 
 def _read(key: str, value: float | str) -> float:
@@ -278,7 +283,9 @@ def _one_of(obs: dict[str, float], keys: tuple[str, ...]) -> str | None:
     return given[0] if given else None
 
 
-def observe(observations: Mapping[str, float | str] | None = None, /, **kw: float | str) -> Behaviour:
+def observe(
+    observations: Mapping[str, float | str] | None = None, /, **kw: float | str
+) -> Behaviour:
     r"""Turn named observations into :class:`Behaviour`, with the derivation steps.
 
     Parameters
@@ -327,16 +334,30 @@ def observe(observations: Mapping[str, float | str] | None = None, /, **kw: floa
         d = logarithmic_decrement(r, h) / 2
         n = int(h)
         apart = "one half cycle" if n == 1 else f"{n} half cycles"
-        steps.append(Step("Logarithmic decrement", (
-            f"Each half cycle multiplies the amplitude by -exp(-ζπ/√(1-ζ²)). The extremes are "
-            f"{apart} apart with the ratio r = {r:.4g}, so the decrement per half cycle is "
-            f"δ = ln(1/|r|){'' if n == 1 else f'/{n}'} = {d:.4g}."), (
-            equation(sp.Abs(_RATIO), sp.exp(-n * sp.pi * ZETA / sp.sqrt(1 - ZETA**2))),
-            equation(_DELTA, sp.log(1 / sp.Abs(_RATIO)) / n), equation(_DELTA, _f4(d))),
-            kind="observation"))
-        steps.append(Step("Damping ratio", f"Solving δ = πζ/√(1-ζ²) for ζ gives ζ = {zeta:.4g}.", (
-            equation(ZETA, _DELTA / sp.sqrt(sp.pi**2 + _DELTA**2)), equation(ZETA, _f4(zeta))),
-            kind="observation"))
+        steps.append(
+            Step(
+                "Logarithmic decrement",
+                (
+                    f"Each half cycle multiplies the amplitude by -exp(-ζπ/√(1-ζ²)). The extremes are "
+                    f"{apart} apart with the ratio r = {r:.4g}, so the decrement per half cycle is "
+                    f"δ = ln(1/|r|){'' if n == 1 else f'/{n}'} = {d:.4g}."
+                ),
+                (
+                    equation(sp.Abs(_RATIO), sp.exp(-n * sp.pi * ZETA / sp.sqrt(1 - ZETA**2))),
+                    equation(_DELTA, sp.log(1 / sp.Abs(_RATIO)) / n),
+                    equation(_DELTA, _f4(d)),
+                ),
+                kind="observation",
+            )
+        )
+        steps.append(
+            Step(
+                "Damping ratio",
+                f"Solving δ = πζ/√(1-ζ²) for ζ gives ζ = {zeta:.4g}.",
+                (equation(ZETA, _DELTA / sp.sqrt(sp.pi**2 + _DELTA**2)), equation(ZETA, _f4(zeta))),
+                kind="observation",
+            )
+        )
     if zeta is not None and zeta < 0:
         msg = f"the damping ratio must not be negative, got {zeta!r}"
         raise ModelError(msg)
@@ -345,44 +366,76 @@ def observe(observations: Mapping[str, float | str] | None = None, /, **kw: floa
         h = {"period": 2, "half_period": 1}.get(key, 0)
         omega_d = damped_frequency(obs[key], h) if h else obs[key]
         if h:
-            steps.append(Step("Damped natural frequency", (
-                f"{'One half cycle' if h == 1 else 'One full cycle'} of the damped oscillation takes "
-                f"T = {obs[key]:.4g} s, and a half cycle is π/ω_d, so ω_d = {'π' if h == 1 else '2π'}/T "
-                f"= {omega_d:.4g} rad/s."), (
-                equation(OMEGA_D, h * sp.pi / _T), equation(OMEGA_D, _f4(omega_d))),
-                kind="observation"))
+            steps.append(
+                Step(
+                    "Damped natural frequency",
+                    (
+                        f"{'One half cycle' if h == 1 else 'One full cycle'} of the damped oscillation takes "
+                        f"T = {obs[key]:.4g} s, and a half cycle is π/ω_d, so ω_d = {'π' if h == 1 else '2π'}/T "
+                        f"= {omega_d:.4g} rad/s."
+                    ),
+                    (equation(OMEGA_D, h * sp.pi / _T), equation(OMEGA_D, _f4(omega_d))),
+                    kind="observation",
+                )
+            )
     key = _one_of(obs, ("omega_n", "static_deflection"))
     if key == "omega_n":
         omega_n = obs[key]
     elif key is not None:
         omega_n = natural_frequency_from_deflection(obs[key])
         dst = sp.Symbol("delta_st", positive=True)
-        steps.append(Step("Natural frequency from the static deflection", (
-            f"The spring carries the weight, k δ_st = m g, so ω_n² = k/m = g/δ_st with "
-            f"δ_st = {obs[key]:.4g} m: ω_n = {omega_n:.4g} rad/s."), (
-            equation(OMEGA_N, sp.sqrt(sp.Symbol("g", positive=True) / dst)),
-            equation(OMEGA_N, _f4(omega_n))), kind="observation"))
+        steps.append(
+            Step(
+                "Natural frequency from the static deflection",
+                (
+                    f"The spring carries the weight, k δ_st = m g, so ω_n² = k/m = g/δ_st with "
+                    f"δ_st = {obs[key]:.4g} m: ω_n = {omega_n:.4g} rad/s."
+                ),
+                (
+                    equation(OMEGA_N, sp.sqrt(sp.Symbol("g", positive=True) / dst)),
+                    equation(OMEGA_N, _f4(omega_n)),
+                ),
+                kind="observation",
+            )
+        )
     if omega_d is not None and zeta is not None and omega_n is None:
         omega_n = natural_frequency(omega_d, zeta)
-        steps.append(Step("Undamped natural frequency", (
-            f"The damped frequency is ω_d = ω_n √(1-ζ²), so ω_n = {omega_n:.4g} rad/s."), (
-            equation(OMEGA_N, OMEGA_D / sp.sqrt(1 - ZETA**2)), equation(OMEGA_N, _f4(omega_n))),
-            kind="observation"))
+        steps.append(
+            Step(
+                "Undamped natural frequency",
+                (f"The damped frequency is ω_d = ω_n √(1-ζ²), so ω_n = {omega_n:.4g} rad/s."),
+                (
+                    equation(OMEGA_N, OMEGA_D / sp.sqrt(1 - ZETA**2)),
+                    equation(OMEGA_N, _f4(omega_n)),
+                ),
+                kind="observation",
+            )
+        )
     elif omega_d is not None and omega_n is not None and zeta is None:
         if not omega_d < omega_n:
             msg = f"the damped frequency {omega_d:.4g} must be below the natural one {omega_n:.4g}"
             raise ModelError(msg)
         zeta = math.sqrt(1 - (omega_d / omega_n) ** 2)
-        steps.append(Step("Damping ratio", f"From ω_d = ω_n √(1-ζ²): ζ = {zeta:.4g}.", (
-            equation(ZETA, sp.sqrt(1 - OMEGA_D**2 / OMEGA_N**2)), equation(ZETA, _f4(zeta))),
-            kind="observation"))
+        steps.append(
+            Step(
+                "Damping ratio",
+                f"From ω_d = ω_n √(1-ζ²): ζ = {zeta:.4g}.",
+                (equation(ZETA, sp.sqrt(1 - OMEGA_D**2 / OMEGA_N**2)), equation(ZETA, _f4(zeta))),
+                kind="observation",
+            )
+        )
     elif omega_n is not None and zeta is not None and zeta < 1 and omega_d is None:
         omega_d = omega_n * math.sqrt(1 - zeta**2)
     if "time_constant" in obs:
         tau = obs["time_constant"]
-        steps.append(Step("Time constant", (
-            f"A first-order transient decays as exp(-t/τ), observed with τ = {tau:.4g} s."),
-            (equation(TAU, _f4(tau)),), kind="observation"))
+        steps.append(
+            Step(
+                "Time constant",
+                (f"A first-order transient decays as exp(-t/τ), observed with τ = {tau:.4g} s."),
+                (equation(TAU, _f4(tau)),),
+                kind="observation",
+            )
+        )
     key = _one_of(obs, ("gain", "steady_state"))
     if key == "gain":
         gain = obs["gain"]
@@ -392,8 +445,15 @@ def observe(observations: Mapping[str, float | str] | None = None, /, **kw: floa
             raise ModelError(msg)
         gain = steady_state_gain(obs["steady_state"], obs["step"])
         y, u = sp.symbols("y_ss u_0", real=True)
-        steps.append(Step("Steady-state gain", (
-            f"A constant input u_0 = {obs['step']:.4g} settles the output at y_ss = "
-            f"{obs['steady_state']:.4g}: K = y_ss/u_0 = {gain:.4g}."),
-            (equation(GAIN, y / u), equation(GAIN, _f4(gain))), kind="observation"))
+        steps.append(
+            Step(
+                "Steady-state gain",
+                (
+                    f"A constant input u_0 = {obs['step']:.4g} settles the output at y_ss = "
+                    f"{obs['steady_state']:.4g}: K = y_ss/u_0 = {gain:.4g}."
+                ),
+                (equation(GAIN, y / u), equation(GAIN, _f4(gain))),
+                kind="observation",
+            )
+        )
     return Behaviour(zeta, omega_n, omega_d, tau, gain, tuple(steps))

@@ -124,7 +124,12 @@ def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]
         end = float(t_final) if t_final is not None else _t_final(poles(), n)
         return np.linspace(0.0, end, int(n))
     times = np.asarray(t, dtype=float).ravel()
-    if times.size == 0 or not np.isfinite(times).all() or times[0] < 0 or (np.diff(times) < 0).any():
+    if (
+        times.size == 0
+        or not np.isfinite(times).all()
+        or times[0] < 0
+        or (np.diff(times) < 0).any()
+    ):
         msg = "t: give finite, non-decreasing times from t >= 0"
         raise ModelError(msg)
     return times
@@ -139,7 +144,9 @@ def _expm(F: np.ndarray) -> np.ndarray:
 def _powers(Phi: np.ndarray, z: np.ndarray, count: int) -> np.ndarray:
     """Return ``[Phi^k z for k < count]`` (rows), by blocks of about sqrt(count/size) powers."""
     size = len(z)
-    L = max(1, round(np.sqrt(count / size)))  # balances L size^3 (powers) against count/L size^2 (starts)
+    L = max(
+        1, round(np.sqrt(count / size))
+    )  # balances L size^3 (powers) against count/L size^2 (starts)
     P = np.empty((L, size, size))
     P[0] = np.eye(size)
     for j in range(1, L):
@@ -188,11 +195,30 @@ def _hold(A: np.ndarray, b: np.ndarray, x0: np.ndarray, t0: float, times: np.nda
     return Z[:, :n]
 
 
-def _result(ss: BoundStateSpace, t: np.ndarray, X: np.ndarray, U: np.ndarray, kind: str, k: int | None,
-            amplitude: float = 1.0) -> TimeResponse:
+def _result(
+    ss: BoundStateSpace,
+    t: np.ndarray,
+    X: np.ndarray,
+    U: np.ndarray,
+    kind: str,
+    k: int | None,
+    amplitude: float = 1.0,
+) -> TimeResponse:
     Y = ss.C @ X.T + ss.D @ U
-    return TimeResponse(t, Y, ss.outputs, ss.units, ss.inputs[k] if k is not None else "", kind, ss.title,
-                        ss.values, X.T.copy(), ss.states, ss, amplitude)
+    return TimeResponse(
+        t,
+        Y,
+        ss.outputs,
+        ss.units,
+        ss.inputs[k] if k is not None else "",
+        kind,
+        ss.title,
+        ss.values,
+        X.T.copy(),
+        ss.states,
+        ss,
+        amplitude,
+    )
 
 
 def _setup(model: Any, input: str | None, t: Any, t_final: float | None, n: int) -> tuple:
@@ -201,8 +227,15 @@ def _setup(model: Any, input: str | None, t: Any, t_final: float | None, n: int)
     return ss, k, _grid(t, t_final, n, lambda: _excited(ss, ss.B[:, k]))
 
 
-def step_response(model: Any, t: Any = None, *, amplitude: float = 1.0, input: str | None = None,
-                  t_final: float | None = None, n: int = 1000) -> TimeResponse:
+def step_response(
+    model: Any,
+    t: Any = None,
+    *,
+    amplitude: float = 1.0,
+    input: str | None = None,
+    t_final: float | None = None,
+    n: int = 1000,
+) -> TimeResponse:
     """Return the response from rest to a step of one input (applied at t = 0).
 
     Parameters
@@ -233,8 +266,15 @@ def step_response(model: Any, t: Any = None, *, amplitude: float = 1.0, input: s
     return _result(ss, times, X, np.repeat(u[:, None], times.size, axis=1), "step", k, amplitude)
 
 
-def impulse_response(model: Any, t: Any = None, *, amplitude: float = 1.0, input: str | None = None,
-                     t_final: float | None = None, n: int = 1000) -> TimeResponse:
+def impulse_response(
+    model: Any,
+    t: Any = None,
+    *,
+    amplitude: float = 1.0,
+    input: str | None = None,
+    t_final: float | None = None,
+    n: int = 1000,
+) -> TimeResponse:
     r"""Return the response to an impulse of area ``amplitude`` in one input, at t = 0.
 
     The state jumps to :math:`x(0^+) = B\,a`; a direct term :math:`D\,a\,\delta(t)`
@@ -256,11 +296,12 @@ def _initial_state(ss: BoundStateSpace, x0: Any) -> np.ndarray:
         return x
     x = np.zeros(ss.n_states)
     index = {str(e): i for i, e in enumerate(getattr(ss.source, "states", ()))} | {
-        label: i for i, label in enumerate(ss.states)}
+        label: i for i, label in enumerate(ss.states)
+    }
     for key, value in x0.items():
         label = str(key)
         if label.startswith("velocity(") and label.endswith(")"):
-            label = label[len("velocity("):-1].strip() + "'"
+            label = label[len("velocity(") : -1].strip() + "'"
         if label not in index:
             msg = f"x0: no state '{key}' (states: {', '.join(ss.states)}; a velocity is 'x'' or 'velocity(x)')"
             raise ModelError(msg)
@@ -268,8 +309,9 @@ def _initial_state(ss: BoundStateSpace, x0: Any) -> np.ndarray:
     return x
 
 
-def initial_response(model: Any, x0: Any, t: Any = None, *, t_final: float | None = None,
-                     n: int = 1000) -> TimeResponse:
+def initial_response(
+    model: Any, x0: Any, t: Any = None, *, t_final: float | None = None, n: int = 1000
+) -> TimeResponse:
     """Return the free response from an initial state, all inputs zero.
 
     Parameters
@@ -306,7 +348,9 @@ def _vector(ss: BoundStateSpace, value: Any, k: int | None) -> np.ndarray:
     return out
 
 
-def _piecewise(ss: BoundStateSpace, u: Piecewise, times: np.ndarray, x: np.ndarray, k: int | None) -> tuple:
+def _piecewise(
+    ss: BoundStateSpace, u: Piecewise, times: np.ndarray, x: np.ndarray, k: int | None
+) -> tuple:
     starts = [float(a) for a, _ in u.steps]
     edges = [0.0, *[a for a in starts if a > 0], np.inf]
     X, U = np.zeros((times.size, ss.n_states)), np.zeros((len(ss.inputs), times.size))
@@ -317,7 +361,10 @@ def _piecewise(ss: BoundStateSpace, u: Piecewise, times: np.ndarray, x: np.ndarr
         X[sel] = _hold(ss.A, ss.B @ uk, x, clock, times[sel])
         U[:, sel] = uk[:, None]
         if np.isfinite(hi):
-            x, clock = (_expm(_augmented(ss.A, ss.B @ uk) * (hi - clock)) @ np.append(x, 1.0))[:-1], hi
+            x, clock = (
+                (_expm(_augmented(ss.A, ss.B @ uk) * (hi - clock)) @ np.append(x, 1.0))[:-1],
+                hi,
+            )
     return X, U
 
 
@@ -330,16 +377,24 @@ def _sampled(ss: BoundStateSpace, U: np.ndarray, times: np.ndarray, x: np.ndarra
     for k, h in enumerate(np.diff(times)):
         if h not in cache:
             F = np.zeros((n + 2 * m, n + 2 * m))
-            F[:n, :n], F[:n, n:n + m], F[n:n + m, n + m:] = ss.A * h, ss.B * h, np.eye(m)
+            F[:n, :n], F[:n, n : n + m], F[n : n + m, n + m :] = ss.A * h, ss.B * h, np.eye(m)
             E = _expm(F)
-            cache[h] = (E[:n, :n], E[:n, n:n + m] - E[:n, n + m:], E[:n, n + m:])
+            cache[h] = (E[:n, :n], E[:n, n : n + m] - E[:n, n + m :], E[:n, n + m :])
         Phi, G0, G1 = cache[h]
         X[k + 1] = Phi @ X[k] + G0 @ U[:, k] + G1 @ U[:, k + 1]
     return X
 
 
-def forced_response(model: Any, u: Any, t: Any = None, *, x0: Any = None, input: str | None = None,
-                    t_final: float | None = None, n: int = 1000) -> TimeResponse:
+def forced_response(
+    model: Any,
+    u: Any,
+    t: Any = None,
+    *,
+    x0: Any = None,
+    input: str | None = None,
+    t_final: float | None = None,
+    n: int = 1000,
+) -> TimeResponse:
     """Return the response to an arbitrary input.
 
     Parameters
@@ -366,14 +421,20 @@ def forced_response(model: Any, u: Any, t: Any = None, *, x0: Any = None, input:
     ss = as_state_space(model)
     k = ss.input_index(input) if input is not None or len(ss.inputs) == 1 else None
     x = _initial_state(ss, x0)
-    if isinstance(u, list | tuple) and u and all(isinstance(p, list | tuple) and len(p) == 2 for p in u):
+    if (
+        isinstance(u, list | tuple)
+        and u
+        and all(isinstance(p, list | tuple) and len(p) == 2 for p in u)
+    ):
         u = Piecewise(tuple((float(a), v) for a, v in u))
     if isinstance(u, int | float) and not isinstance(u, bool):
         u = Piecewise(((0.0, float(u)),))
     if isinstance(u, Piecewise):
         end = t_final
         if t is None and t_final is None:
-            end = max(float(a) for a, _ in u.steps) + _t_final(_excited(ss, ss.B.sum(axis=1) + x), n)
+            end = max(float(a) for a, _ in u.steps) + _t_final(
+                _excited(ss, ss.B.sum(axis=1) + x), n
+            )
         X, U = _piecewise(ss, u, times := _grid(t, end, n, lambda: np.zeros(0)), x, k)
         return _result(ss, times, X, U, "forced", k)
     if t is None and not callable(u):

@@ -32,8 +32,16 @@ __all__ = [
 ]
 
 #: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`).
-UNITS = {"length": "m", "angle": "rad", "velocity": "m/s", "angular_velocity": "rad/s",
-         "acceleration": "m/s^2", "angular_acceleration": "rad/s^2", "force": "N", "torque": "N*m"}
+UNITS = {
+    "length": "m",
+    "angle": "rad",
+    "velocity": "m/s",
+    "angular_velocity": "rad/s",
+    "acceleration": "m/s^2",
+    "angular_acceleration": "rad/s^2",
+    "force": "N",
+    "torque": "N*m",
+}
 
 
 def unit_of_quantity(quantity: str) -> str:
@@ -66,7 +74,11 @@ def unit_of_label(label: str, system: Any = None) -> str:
     kinds = {c.name: c.kind.value for c in system.coordinates}
     velocities = {c.velocity: c.kind.value for c in system.coordinates if c.velocity}
     match = re.fullmatch(r"(position|velocity|acceleration) of (\w+)", label)
-    what, names = (match.group(1), [match.group(2)]) if match else ("position", re.findall(r"[A-Za-z_]\w*", label))
+    what, names = (
+        (match.group(1), [match.group(2)])
+        if match
+        else ("position", re.findall(r"[A-Za-z_]\w*", label))
+    )
     if label in velocities:
         what, found = "velocity", {velocities[label]}
     else:
@@ -74,8 +86,11 @@ def unit_of_label(label: str, system: Any = None) -> str:
     if len(found) != 1 or None in found:
         return ""
     rot = found.pop() == "rotational"
-    quantity = {"position": "angle" if rot else "length", "velocity": "angular_velocity" if rot else "velocity",
-                "acceleration": "angular_acceleration" if rot else "acceleration"}[what]
+    quantity = {
+        "position": "angle" if rot else "length",
+        "velocity": "angular_velocity" if rot else "velocity",
+        "acceleration": "angular_acceleration" if rot else "acceleration",
+    }[what]
     return UNITS[quantity]
 
 
@@ -232,7 +247,9 @@ class BoundStateSpace:
         A, B, C, D = (frozen_array(X) for X in (self.A, self.B, self.C, self.D))
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
         if A.shape != (n, n) or B.shape != (n, m) or C.shape != (p, n) or D.shape != (p, m):
-            msg = f"state-space shapes do not fit: A {A.shape}, B {B.shape}, C {C.shape}, D {D.shape}"
+            msg = (
+                f"state-space shapes do not fit: A {A.shape}, B {B.shape}, C {C.shape}, D {D.shape}"
+            )
             raise ModelError(msg)
         for name, X in zip("ABCD", (A, B, C, D), strict=True):
             object.__setattr__(self, name, X)
@@ -268,13 +285,29 @@ class BoundStateSpace:
 
         return dc_gain(self)
 
-    def select(self, outputs: list[str] | None = None, inputs: list[str] | None = None) -> BoundStateSpace:
+    def select(
+        self, outputs: list[str] | None = None, inputs: list[str] | None = None
+    ) -> BoundStateSpace:
         """Return the model restricted to some outputs and inputs (by label)."""
-        rows = [self.output_index(o) for o in outputs] if outputs is not None else list(range(len(self.outputs)))
-        cols = [self.input_index(i) for i in inputs] if inputs is not None else list(range(len(self.inputs)))
-        return replace(self, B=self.B[:, cols], C=self.C[rows], D=self.D[np.ix_(rows, cols)],
-                       inputs=tuple(self.inputs[i] for i in cols),
-                       outputs=tuple(self.outputs[i] for i in rows), units=tuple(self.units[i] for i in rows))
+        rows = (
+            [self.output_index(o) for o in outputs]
+            if outputs is not None
+            else list(range(len(self.outputs)))
+        )
+        cols = (
+            [self.input_index(i) for i in inputs]
+            if inputs is not None
+            else list(range(len(self.inputs)))
+        )
+        return replace(
+            self,
+            B=self.B[:, cols],
+            C=self.C[rows],
+            D=self.D[np.ix_(rows, cols)],
+            inputs=tuple(self.inputs[i] for i in cols),
+            outputs=tuple(self.outputs[i] for i in rows),
+            units=tuple(self.units[i] for i in rows),
+        )
 
 
 def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> int:
@@ -283,8 +316,11 @@ def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> 
     if name in labels:
         return labels.index(name)
     where = f" of '{title}'" if title else ""
-    msg = (f"choose an {what}{where}: one of {', '.join(labels)}" if name is None
-           else f"no {what} '{name}'{where} ({what}s: {', '.join(labels) or 'none'})")
+    msg = (
+        f"choose an {what}{where}: one of {', '.join(labels)}"
+        if name is None
+        else f"no {what} '{name}'{where} ({what}s: {', '.join(labels) or 'none'})"
+    )
     raise ModelError(msg)
 
 

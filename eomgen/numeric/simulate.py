@@ -41,29 +41,45 @@ from eomgen.numeric.results import Event, Simulation
 
 __all__ = ["engaged_at_end", "simulate"]
 
-_UNITS = {"translational": ("m", "m/s", "m/s^2", "N"), "rotational": ("rad", "rad/s", "rad/s^2", "N*m")}
+_UNITS = {
+    "translational": ("m", "m/s", "m/s^2", "N"),
+    "rotational": ("rad", "rad/s", "rad/s^2", "N*m"),
+}
 _SWITCH = {True: ("slack", "taut"), False: ("open", "close")}  # Cord? -> (release, engage)
 _MAX_SWITCHES = 10_000
 
 
-def _signal(name: str, spec: object) -> tuple[tuple[Callable[[float], float], ...], tuple[float, ...]]:
+def _signal(
+    name: str, spec: object
+) -> tuple[tuple[Callable[[float], float], ...], tuple[float, ...]]:
     """Return the (value, rate, second rate) functions of an input, and its jump times."""
     if isinstance(spec, int | float) and not isinstance(spec, bool):
         spec = sp.Float(spec)
     if isinstance(spec, sp.Expr):
         f0, f1, f2 = (sp.lambdify(t, spec.diff(t, k), "math") for k in range(3))
         return (lambda s: float(f0(s)), lambda s: float(f1(s)), lambda s: float(f2(s))), ()
-    if isinstance(spec, list | tuple) and spec and all(isinstance(p, list | tuple) and len(p) == 2 for p in spec):
+    if (
+        isinstance(spec, list | tuple)
+        and spec
+        and all(isinstance(p, list | tuple) and len(p) == 2 for p in spec)
+    ):
         times, vals = np.array([[float(a), float(b)] for a, b in spec]).T
         if np.any(np.diff(times) <= 0):
             msg = f"input '{name}': piecewise times must increase, got {list(times)}"
             raise ModelError(msg)
         piece = np.concatenate([[0.0], vals])  # zero before the first time
-        return (lambda s: float(piece[np.searchsorted(times, s, "right")]), lambda _s: 0.0, lambda _s: 0.0), tuple(times)
+        return (
+            lambda s: float(piece[np.searchsorted(times, s, "right")]),
+            lambda _s: 0.0,
+            lambda _s: 0.0,
+        ), tuple(times)
     if callable(spec):
         f, h, h2 = spec, 1e-6, 1e-4
-        return (lambda s: float(f(s)), lambda s: (f(s + h) - f(s - h)) / (2 * h),
-                lambda s: (f(s + h2) - 2 * f(s) + f(s - h2)) / h2**2), ()
+        return (
+            lambda s: float(f(s)),
+            lambda s: (f(s + h) - f(s - h)) / (2 * h),
+            lambda s: (f(s + h2) - 2 * f(s) + f(s - h2)) / h2**2,
+        ), ()
     msg = f"input '{name}': expected a number, a sympy expression in t, a function of t or a list of (time, value) pairs, got {spec!r}"
     raise ModelError(msg)
 
@@ -77,21 +93,34 @@ class _Plant:
     def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Mapping | None) -> None:  # type: ignore[type-arg]
         red = cast(Reduction, eom.reduction)  # simulate() checked it
         self.red, self.system, self.n, self.vals = red, red.system, len(eom.q), vals
-        self.inputs = (*eom.inputs, *(w for w, _ in eom.rates if w not in eom.inputs))  # w' = v: w is a state
+        self.inputs = (
+            *eom.inputs,
+            *(w for w, _ in eom.rates if w not in eom.inputs),
+        )  # w' = v: w is a state
         self._floats, n, m = {k: sp.Float(v) for k, v in vals.items()}, self.n, len(self.inputs)
         self.Q, self.V, self.A = (sp.symbols(f"{p}0:{n}", real=True) for p in "QVA")
         U, DU, DDU = (sp.symbols(f"{p}0:{m}", real=True) for p in ("U", "DU", "DDU"))
         self.one_sided = [b for b in self.system.branches if isinstance(b, Cord | Contact)]
         self.S = sp.symbols(f"S0:{len(self.one_sided)}", real=True)
-        self.rule = {x.diff(t, k): sym[k] for x, *sym in (*zip(eom.q, self.Q, self.V, self.A, strict=True),
-                     *zip(self.inputs, U, DU, DDU, strict=True)) for k in range(3)}
+        self.rule = {
+            x.diff(t, k): sym[k]
+            for x, *sym in (
+                *zip(eom.q, self.Q, self.V, self.A, strict=True),
+                *zip(self.inputs, U, DU, DDU, strict=True),
+            )
+            for k in range(3)
+        }
         self.args = (t, *self.Q, *self.V, *self.A, *U, *DU, *DDU, *self.S)
         self.rate_index = [(self.inputs.index(w), self.inputs.index(v)) for w, v in eom.rates]
-        settable = [u.func.__name__ for k, u in enumerate(self.inputs) if k not in dict(self.rate_index)]
+        settable = [
+            u.func.__name__ for k, u in enumerate(self.inputs) if k not in dict(self.rate_index)
+        ]
         if bad := [key for key in inputs or {} if key not in settable]:
             msg = f"system '{self.system.name}' has no input '{bad[0]}' (inputs: {', '.join(settable) or 'none'})"
             raise ModelError(msg)
-        sig = [_signal(u.func.__name__, (inputs or {}).get(u.func.__name__, 0.0)) for u in self.inputs]
+        sig = [
+            _signal(u.func.__name__, (inputs or {}).get(u.func.__name__, 0.0)) for u in self.inputs
+        ]
         self.signals, self.breaks = [s for s, _ in sig], sorted({b for _, br in sig for b in br})
         Mmat = sp.Matrix(eom.mass_matrix)
         self.inertial = [i for i in range(n) if any(Mmat[i, j] != 0 for j in range(n))]
@@ -125,7 +154,9 @@ class _Plant:
         """Return the argument list at a state, with q'' solved from M q'' = f."""
         n, ii = self.n, self.inertial
         u, du, ddu = ([s[k](tt) for s in self.signals] for k in range(3))
-        for k, (iw, iv) in enumerate(self.rate_index):  # a velocity-driven node's position is a state
+        for k, (iw, iv) in enumerate(
+            self.rate_index
+        ):  # a velocity-driven node's position is a state
             u[iw], du[iw], ddu[iw] = x[n + len(ii) + k], u[iv], du[iv]
         v = np.zeros(n)
         v[ii] = x[n : n + len(ii)]  # massless rates: solved below
@@ -134,15 +165,23 @@ class _Plant:
             self._massless_rates(args)
         if ii:
             Mm = np.atleast_2d(np.asarray(self.M(*args), dtype=float))
-            for c, a in zip(ii, np.linalg.solve(Mm[np.ix_(ii, ii)], self.forces(args)[ii]), strict=True):
+            for c, a in zip(
+                ii, np.linalg.solve(Mm[np.ix_(ii, ii)], self.forces(args)[ii]), strict=True
+            ):
                 args[1 + 2 * n + c] = a
         return args
 
     def forces(self, args: list[float]) -> np.ndarray:
         """Return f with the engaged one-sided elements' generalized forces added."""
         flags = args[len(args) - len(self.S) :]
-        return sum((np.asarray(g(*args), dtype=float).reshape(-1) for on, (g, _, _) in zip(flags, self.gen, strict=True)
-                    if on), np.asarray(self.f(*args), dtype=float).reshape(-1))
+        return sum(
+            (
+                np.asarray(g(*args), dtype=float).reshape(-1)
+                for on, (g, _, _) in zip(flags, self.gen, strict=True)
+                if on
+            ),
+            np.asarray(self.f(*args), dtype=float).reshape(-1),
+        )
 
     def _massless_rates(self, args: list[float]) -> None:
         """Solve the rows f_z(q, q') = 0 of massless coordinates for their rates (Newton)."""
@@ -169,8 +208,14 @@ class _Plant:
 
         def fun(tt: float, x: np.ndarray) -> np.ndarray:
             a = self.point(tt, x, modes)
-            return np.array([*a[1 + n : 1 + 2 * n], *(a[1 + 2 * n + i] for i in ii),
-                             *(a[iu + iv] for _, iv in self.rate_index)], dtype=float)
+            return np.array(
+                [
+                    *a[1 + n : 1 + 2 * n],
+                    *(a[1 + 2 * n + i] for i in ii),
+                    *(a[iu + iv] for _, iv in self.rate_index),
+                ],
+                dtype=float,
+            )
 
         return fun
 
@@ -183,11 +228,18 @@ class _Plant:
 def _initial(plant: _Plant, x0: Mapping | None) -> np.ndarray:  # type: ignore[type-arg]
     red, n, ii = plant.red, plant.n, plant.inertial
     x = np.zeros(n + len(ii) + len(plant.rate_index))
-    keys: dict[object, int] = {k: j for j, (name, q) in enumerate(zip(red.names, red.q, strict=True)) for k in (name, q)}
+    keys: dict[object, int] = {
+        k: j for j, (name, q) in enumerate(zip(red.names, red.q, strict=True)) for k in (name, q)
+    }
     for c, j in enumerate(ii):
         vname = plant.system.coordinate(name := red.names[j]).velocity
-        keys |= dict.fromkeys([f"velocity({name})", red.q[j].diff(t), *([vname] if vname else [])], n + c)
-    keys |= {plant.inputs[iw].func.__name__: n + len(ii) + k for k, (iw, _) in enumerate(plant.rate_index)}
+        keys |= dict.fromkeys(
+            [f"velocity({name})", red.q[j].diff(t), *([vname] if vname else [])], n + c
+        )
+    keys |= {
+        plant.inputs[iw].func.__name__: n + len(ii) + k
+        for k, (iw, _) in enumerate(plant.rate_index)
+    }
     if bad := [key for key in x0 or {} if key not in keys]:
         msg = f"initial condition {bad[0]!r}: not a state of system '{plant.system.name}' (states: {', '.join(k for k in keys if isinstance(k, str))})"
         raise ModelError(msg)
@@ -196,14 +248,25 @@ def _initial(plant: _Plant, x0: Mapping | None) -> np.ndarray:  # type: ignore[t
     return x
 
 
-def _events(plant: _Plant, modes: list[bool], release: list[tuple[float, float]], t0: float, guard: float) -> list:  # type: ignore[type-arg]
+def _events(
+    plant: _Plant, modes: list[bool], release: list[tuple[float, float]], t0: float, guard: float
+) -> list:  # type: ignore[type-arg]
     """Terminal switch events (one per one-sided element), then the turning points (velocity zero)."""
     out = []
     for i, on in enumerate(modes):
         (k, c), (t_r, d0), direction = plant.kc[i], release[i], (-1.0 if on else 1.0)
 
-        def g(tt: float, x: np.ndarray, i: int = i, on: bool = on, t_r: float = t_r, d0: float = d0,
-              k: float = k, c: float = c, direction: float = direction) -> float:
+        def g(
+            tt: float,
+            x: np.ndarray,
+            i: int = i,
+            on: bool = on,
+            t_r: float = t_r,
+            d0: float = d0,
+            k: float = k,
+            c: float = c,
+            direction: float = direction,
+        ) -> float:
             if tt - t0 < guard:  # just switched: stay on the near side
                 return -direction
             st, _, force = plant.stretch(i, plant.point(tt, x, modes))
@@ -211,35 +274,60 @@ def _events(plant: _Plant, modes: list[bool], release: list[tuple[float, float]]
 
         g.terminal, g.direction = True, direction  # type: ignore[attr-defined]
         out.append(g)
-    return [*out, *((lambda _tt, x, j=j: float(x[plant.n + j])) for j in range(len(plant.inertial)))]
+    return [
+        *out,
+        *((lambda _tt, x, j=j: float(x[plant.n + j])) for j in range(len(plant.inertial))),
+    ]
 
 
-def _integrate(plant: _Plant, t_final: float, x: np.ndarray, options: dict) -> tuple[list, list[Event]]:  # type: ignore[type-arg]
+def _integrate(
+    plant: _Plant, t_final: float, x: np.ndarray, options: dict
+) -> tuple[list, list[Event]]:  # type: ignore[type-arg]
     """Integrate piecewise between switches and input jumps; return the segments and the events."""
     from scipy.integrate import solve_ivp
 
-    modes, release, args = [True] * len(plant.one_sided), [], plant.point(0.0, x, [True] * len(plant.one_sided))
-    for i in range(len(modes)):  # engaged when stretched and loaded, or at zero stretch being stretched
+    modes, release, args = (
+        [True] * len(plant.one_sided),
+        [],
+        plant.point(0.0, x, [True] * len(plant.one_sided)),
+    )
+    for i in range(
+        len(modes)
+    ):  # engaged when stretched and loaded, or at zero stretch being stretched
         st, rate, force = plant.stretch(i, args)
-        modes[i] = bool((st > (tol := 1e-12 * (1 + abs(st))) and force >= 0) or (abs(st) <= tol and rate > 0))
+        modes[i] = bool(
+            (st > (tol := 1e-12 * (1 + abs(st))) and force >= 0) or (abs(st) <= tol and rate > 0)
+        )
         release.append((0.0, max(st, 0.0)))
     guard, n, nm, tt = 1e-12 * max(t_final, 1.0), plant.n, len(modes), 0.0
     segments: list = []  # type: ignore[type-arg]  # (start, stop, dense output, modes, turning times)
     events: list[Event] = []
     while tt < t_final and len(segments) <= _MAX_SWITCHES:
         t_end = min([b for b in plant.breaks if b > tt + guard] + [t_final])
-        sol = solve_ivp(plant.derivative(list(modes)), (tt, t_end), x, events=_events(plant, modes, release, tt, guard),
-                        dense_output=True, **options)
+        sol = solve_ivp(
+            plant.derivative(list(modes)),
+            (tt, t_end),
+            x,
+            events=_events(plant, modes, release, tt, guard),
+            dense_output=True,
+            **options,
+        )
         if sol.status < 0:
             msg = f"the integration of '{plant.system.name}' failed at t = {sol.t[-1]:.6g} s: {sol.message}"
             raise ModelError(msg)
         segments.append((tt, stop := float(sol.t[-1]), sol.sol, list(modes), []))
         for j, coord in enumerate(plant.inertial):
             name = plant.red.names[coord]
-            for te, xe in ((float(a), b) for a, b in zip(sol.t_events[nm + j], sol.y_events[nm + j], strict=True) if tt + 10 * guard < a < stop):
+            for te, xe in (
+                (float(a), b)
+                for a, b in zip(sol.t_events[nm + j], sol.y_events[nm + j], strict=True)
+                if tt + 10 * guard < a < stop
+            ):
                 kind = "maximum" if plant.point(te, xe, modes)[1 + 2 * n + coord] < 0 else "minimum"
                 unit = _UNITS[plant.system.coordinate(name).kind.value][0]
-                events.append(Event(te, "turning point", name, f"{kind} of {name}: {xe[coord]:.6g} {unit}"))
+                events.append(
+                    Event(te, "turning point", name, f"{kind} of {name}: {xe[coord]:.6g} {unit}")
+                )
                 segments[-1][4].append(te)
         tt, x, args = stop, sol.y[:, -1], plant.point(stop, sol.y[:, -1], modes)
         for i, b in enumerate(plant.one_sided):
@@ -263,7 +351,9 @@ def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
         if name not in system.node_names:
             msg = f"output {spec!r}: '{name}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
             raise ModelError(msg)
-        return red.rate_subs(red.position_of(name).diff(t, order)), _UNITS[system.coordinate(name).kind.value][order]
+        return red.rate_subs(red.position_of(name).diff(t, order)), _UNITS[
+            system.coordinate(name).kind.value
+        ][order]
 
     def tension(b: Any) -> sp.Expr:  # zero while a one-sided element is released
         return b.tension(*plant.extension(b)) * flags.get(b.name, 1)
@@ -274,7 +364,11 @@ def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
                 return node(vel[name], 1)
             case ast.Name(id=name):
                 return node(name, 0)
-            case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if fn in ("position", "velocity", "acceleration"):
+            case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if fn in (
+                "position",
+                "velocity",
+                "acceleration",
+            ):
                 return node(arg, ("position", "velocity", "acceleration").index(fn))
             case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
                 b = system.element(arg)
@@ -282,7 +376,9 @@ def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
                     msg = f"output {spec!r}: '{arg}' is not a spring, damper, cord or contact"
                     raise ModelError(msg)
                 return (-1 if isinstance(b, Contact) else 1) * tension(b), _UNITS[b.domain.value][3]
-            case ast.Call(func=ast.Name(id="engaged"), args=[ast.Name(id=arg)], keywords=[]) if arg in flags:
+            case ast.Call(func=ast.Name(id="engaged"), args=[ast.Name(id=arg)], keywords=[]) if (
+                arg in flags
+            ):
                 return flags[arg], ""
             case ast.Call(func=ast.Name(id="reaction"), args=[], keywords=[]):
                 tied = [b for b in system.branches if GROUND in b.between]
@@ -291,7 +387,9 @@ def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
             case ast.BinOp(left=left, op=ast.Add() | ast.Sub() as op, right=right):
                 (a, ua), (b, ub) = walk(left), walk(right)
                 return a + (b if isinstance(op, ast.Add) else -b), ua if ua == ub else ""
-            case ast.BinOp(left=ast.Constant(value=int() | float() as k), op=ast.Mult(), right=right):
+            case ast.BinOp(
+                left=ast.Constant(value=int() | float() as k), op=ast.Mult(), right=right
+            ):
                 return k * walk(right)[0], walk(right)[1]
             case ast.UnaryOp(op=ast.USub(), operand=operand):
                 return -walk(operand)[0], walk(operand)[1]
@@ -304,11 +402,20 @@ def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
         return (str(spec).strip(), *walk(None))
 
 
-def simulate(model: EOM | System, t_final: float, *, values: Mapping | None = None,  # type: ignore[type-arg]
-             inputs: Mapping | None = None, x0: Mapping | None = None,  # type: ignore[type-arg]
-             outputs: list[str] | tuple[str, ...] | None = None, max_step: float | None = None,
-             rtol: float = 1e-9, atol: float = 1e-12, points: int = 1001,
-             method: str = "DOP853") -> Simulation:
+def simulate(
+    model: EOM | System,
+    t_final: float,
+    *,
+    values: Mapping | None = None,  # type: ignore[type-arg]
+    inputs: Mapping | None = None,
+    x0: Mapping | None = None,  # type: ignore[type-arg]
+    outputs: list[str] | tuple[str, ...] | None = None,
+    max_step: float | None = None,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    points: int = 1001,
+    method: str = "DOP853",
+) -> Simulation:
     r"""Integrate the equations of motion from ``t = 0`` to ``t_final``, switching one-sided elements.
 
     Parameters
@@ -361,12 +468,18 @@ def simulate(model: EOM | System, t_final: float, *, values: Mapping | None = No
         msg = "simulate needs an EOM that came from a derivation (it carries its system)"
         raise ModelError(msg)
     plant = _Plant(eom, parameter_values(eom.reduction.system, values), inputs)
-    default = [f"force({o})" if o in {b.name for b in plant.system.branches} else o for o in plant.system.outputs] or [
-        *plant.red.names, *(f"force({b.name})" for b in plant.one_sided)]
+    default = [
+        f"force({o})" if o in {b.name for b in plant.system.branches} else o
+        for o in plant.system.outputs
+    ] or [*plant.red.names, *(f"force({b.name})" for b in plant.one_sided)]
     compiled = [_compile(plant, s) for s in (default if outputs is None else outputs)]
     out_fn = sp.lambdify(plant.args, [plant.bound(e) for _, e, _ in compiled], "numpy", cse=True)
-    segments, events = _integrate(plant, float(t_final), _initial(plant, x0),
-                                  {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf})
+    segments, events = _integrate(
+        plant,
+        float(t_final),
+        _initial(plant, x0),
+        {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf},
+    )
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n = [], [], [], plant.n
     for a, b, dense, mode, extra in segments:
@@ -374,13 +487,30 @@ def simulate(model: EOM | System, t_final: float, *, values: Mapping | None = No
             full = plant.point(float(s), state := dense(s), mode)
             ts.append(s)
             ys.append(np.asarray(out_fn(*full), dtype=float).reshape(-1))
-            xs.append([*full[1 : 1 + 2 * n], *state[n + len(plant.inertial) :], *full[len(full) - len(mode) :]])
-    state_labels = (*plant.red.names, *(f"velocity({q})" for q in plant.red.names),
-                    *(plant.inputs[iw].func.__name__ for iw, _ in plant.rate_index), *(f"engaged({b.name})" for b in plant.one_sided))
+            xs.append(
+                [
+                    *full[1 : 1 + 2 * n],
+                    *state[n + len(plant.inertial) :],
+                    *full[len(full) - len(mode) :],
+                ]
+            )
+    state_labels = (
+        *plant.red.names,
+        *(f"velocity({q})" for q in plant.red.names),
+        *(plant.inputs[iw].func.__name__ for iw, _ in plant.rate_index),
+        *(f"engaged({b.name})" for b in plant.one_sided),
+    )
     return Simulation(
-        t=np.array(ts), y=np.array(ys).T.reshape(len(compiled), -1), labels=tuple(c[0] for c in compiled),
-        units=tuple(c[2] for c in compiled), events=tuple(events), title=f"Simulation of {plant.system.name}",
-        x=np.array(xs).T, state_labels=state_labels, values=tuple(sorted((str(k), float(v)) for k, v in plant.vals.items())))
+        t=np.array(ts),
+        y=np.array(ys).T.reshape(len(compiled), -1),
+        labels=tuple(c[0] for c in compiled),
+        units=tuple(c[2] for c in compiled),
+        events=tuple(events),
+        title=f"Simulation of {plant.system.name}",
+        x=np.array(xs).T,
+        state_labels=state_labels,
+        values=tuple(sorted((str(k), float(v)) for k, v in plant.vals.items())),
+    )
 
 
 def engaged_at_end(sim: Simulation, element: str) -> bool:

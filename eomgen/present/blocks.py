@@ -174,8 +174,30 @@ def line(*parts: str | sp.Basic | Inline) -> Line:
 
 
 # Words that are also common English: they become math only when no word follows.
-_STOP = frozenset({"a", "A", "I", "an", "as", "at", "be", "by", "in", "is", "it", "of",
-                   "on", "or", "to", "up", "no", "top", "and", "the"})
+_STOP = frozenset(
+    {
+        "a",
+        "A",
+        "I",
+        "an",
+        "as",
+        "at",
+        "be",
+        "by",
+        "in",
+        "is",
+        "it",
+        "of",
+        "on",
+        "or",
+        "to",
+        "up",
+        "no",
+        "top",
+        "and",
+        "the",
+    }
+)
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
@@ -199,11 +221,11 @@ def prose(text: str, names: Mapping[str, sp.Basic]) -> Line:
         if word not in names:
             continue
         if word in _STOP:
-            after = text[m.end():].lstrip()
+            after = text[m.end() :].lstrip()
             if after[:1].isalpha():
                 continue
         if m.start() > pos:
-            out.append(Text(text[pos:m.start()]))
+            out.append(Text(text[pos : m.start()]))
         out.append(Math(names[word]))
         pos = m.end()
     if pos < len(text):
@@ -212,7 +234,32 @@ def prose(text: str, names: Mapping[str, sp.Basic]) -> Line:
 
 
 _GREEK = frozenset(
-    ["alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu", "xi", "omicron", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega"]
+    [
+        "alpha",
+        "beta",
+        "gamma",
+        "delta",
+        "epsilon",
+        "zeta",
+        "eta",
+        "theta",
+        "iota",
+        "kappa",
+        "lambda",
+        "mu",
+        "nu",
+        "xi",
+        "omicron",
+        "pi",
+        "rho",
+        "sigma",
+        "tau",
+        "upsilon",
+        "phi",
+        "chi",
+        "psi",
+        "omega",
+    ]
 )
 
 
@@ -257,7 +304,9 @@ def width(expr: object) -> float:
         num, den = sp.fraction(expr)
         if den != 1:
             return max(width(num), width(den)) + 1
-        return sum(width(f) + (2 if isinstance(f, sp.Add) else 0) for f in expr.args) + 0.4 * (len(expr.args) - 1)
+        return sum(width(f) + (2 if isinstance(f, sp.Add) else 0) for f in expr.args) + 0.4 * (
+            len(expr.args) - 1
+        )
     if isinstance(expr, sp.Pow):
         if expr.exp.is_negative:
             return width(1 / expr) + 1

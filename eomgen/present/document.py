@@ -60,8 +60,10 @@ __all__ = [
     "system_names",
 ]
 
-_METHOD_TITLES = {"Newton": "Newton's second law (free-body diagrams)",
-                  "Lagrange": "Lagrange's equations"}
+_METHOD_TITLES = {
+    "Newton": "Newton's second law (free-body diagrams)",
+    "Lagrange": "Lagrange's equations",
+}
 
 
 @functools.singledispatch
@@ -168,7 +170,11 @@ def _element_line(e: object, names: Mapping[str, sp.Basic]) -> Line:
     details: list[list[object]] = []
     for f in dataclasses.fields(e):  # type: ignore[arg-type]
         v = getattr(e, f.name)
-        if f.name == "name" or v is None or (f.default is not dataclasses.MISSING and v == f.default):
+        if (
+            f.name == "name"
+            or v is None
+            or (f.default is not dataclasses.MISSING and v == f.default)
+        ):
             continue
         if f.name in ("at", "center"):
             details.append([f"{'at' if f.name == 'at' else 'centre'} ", _node(v)])
@@ -186,7 +192,9 @@ def _element_line(e: object, names: Mapping[str, sp.Basic]) -> Line:
     return line(*parts)  # type: ignore[arg-type]
 
 
-_GIVEN = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([A-Za-z][A-Za-z0-9*/^() ]*)?\s*")
+_GIVEN = re.compile(
+    r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([A-Za-z][A-Za-z0-9*/^() ]*)?\s*"
+)
 
 
 def _given(text: str) -> Line:
@@ -218,16 +226,30 @@ def _(system: System, *, units: str = "SI") -> Document:
         rows.append((line(x), line(""), line("—"), line("—")))
     if rows:
         blocks.append(Heading(2, line("Parameters")))
-        blocks.append(Table(("Symbol", "Description", "Given", f"{units} value"), tuple(rows), wrap=(1,)))
+        blocks.append(
+            Table(("Symbol", "Description", "Given", f"{units} value"), tuple(rows), wrap=(1,))
+        )
     g = system.gravity if system.gravity is not None else sp.Symbol("g", positive=True)
     crow = []
     for c in system.coordinates:
         grav = line(c.gravity * g) if c.gravity != 0 else line("0")
-        crow.append((line(coordinate(c.name)), line(c.kind.value), prose(c.positive or "—", names),
-                     grav, line(c.description)))
+        crow.append(
+            (
+                line(coordinate(c.name)),
+                line(c.kind.value),
+                prose(c.positive or "—", names),
+                grav,
+                line(c.description),
+            )
+        )
     blocks.append(Heading(2, line("Coordinates")))
-    blocks.append(Table(("Coordinate", "Kind", "Positive direction", "Gravity", "Description"),
-                        tuple(crow), wrap=(2, 4)))
+    blocks.append(
+        Table(
+            ("Coordinate", "Kind", "Positive direction", "Gravity", "Description"),
+            tuple(crow),
+            wrap=(2, 4),
+        )
+    )
     blocks.append(Heading(2, line("Elements")))
     blocks.append(Items(tuple(_element_line(e, names) for e in system.elements)))
     ins = [input_function(e.name) for e in system.sources]
@@ -239,7 +261,11 @@ def _(system: System, *, units: str = "SI") -> Document:
         if outs:
             parts += ["Outputs: ", *listed([names.get(o, o) for o in outs]), "."]
         blocks.append(Paragraph(line(*parts)))  # type: ignore[arg-type]
-    sub = f"Problem {system.source}" if system.source and system.source[0].isdigit() else system.source
+    sub = (
+        f"Problem {system.source}"
+        if system.source and system.source[0].isdigit()
+        else system.source
+    )
     return Document(system.name, tuple(blocks), sub)
 
 
@@ -298,8 +324,10 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
         for f in term.atoms(AppliedUndef):
             name = type(f).__name__
             if name in rank and f.args == (t,):
-                order = max((d.derivative_count for d in term.atoms(sp.Derivative) if d.expr == f),
-                            default=0)
+                order = max(
+                    (d.derivative_count for d in term.atoms(sp.Derivative) if d.expr == f),
+                    default=0,
+                )
                 best = min(best, (0, -order, rank[name]))
         return best
 
@@ -336,7 +364,9 @@ def _force_line(f: FBDForce, names: Mapping[str, sp.Basic]) -> Line:
     return (*prose(f.label, names), Text(": "), *line(f.value))
 
 
-def step_blocks(step: Step, names: Mapping[str, sp.Basic], coordinates: Sequence[str] = ()) -> list[Block]:
+def step_blocks(
+    step: Step, names: Mapping[str, sp.Basic], coordinates: Sequence[str] = ()
+) -> list[Block]:
     """Return the blocks of one derivation step (its title is a level-2 heading).
 
     Examples
@@ -418,5 +448,7 @@ def _(d: Derivation, *, units: str = "SI") -> Document:
 
 @document.register
 def _(eom: EOM, *, units: str = "SI") -> Document:
-    rows = tuple(Row(by_motion(e.lhs, eom.names), by_motion(e.rhs, eom.names)) for e in eom.equations)
+    rows = tuple(
+        Row(by_motion(e.lhs, eom.names), by_motion(e.rhs, eom.names)) for e in eom.equations
+    )
     return Document(eom.system_name, (Equations(rows),))

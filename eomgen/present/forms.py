@@ -26,8 +26,17 @@ from eomgen.notation import coordinate, input_function, s, t
 from eomgen.present.blocks import Block, Document, Equations, Paragraph, Ratio, Row, line, width
 from eomgen.present.document import document, listed
 
-__all__ = ["MatrixName", "column", "descending", "matrix_blocks", "operator_symbol", "ratio_rows", "signal", "tf_label",
-           "tf_rows"]
+__all__ = [
+    "MatrixName",
+    "column",
+    "descending",
+    "matrix_blocks",
+    "operator_symbol",
+    "ratio_rows",
+    "signal",
+    "tf_label",
+    "tf_rows",
+]
 
 _MATRIX_WIDTH = 70
 
@@ -92,10 +101,16 @@ def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
             rows.append(Row(MatrixName(label), X))
         else:
             base = sp.IndexedBase(MatrixName(label))
-            entries = tuple(Row(base[i + 1, j + 1], X[i, j]) for i in range(X.rows)
-                            for j in range(X.cols) if X[i, j] != 0)
-            blocks += [Paragraph(line(f"The nonzero entries of {label} (the others are zero):")),
-                       Equations(entries)]
+            entries = tuple(
+                Row(base[i + 1, j + 1], X[i, j])
+                for i in range(X.rows)
+                for j in range(X.cols)
+                if X[i, j] != 0
+            )
+            blocks += [
+                Paragraph(line(f"The nonzero entries of {label} (the others are zero):")),
+                Equations(entries),
+            ]
     return ([Equations(tuple(rows))] if rows else []) + blocks
 
 
@@ -106,11 +121,22 @@ def _is_zero(X: sp.MatrixBase) -> bool:
 @document.register
 def _(lin: LinearModel, *, units: str = "SI") -> Document:
     q, u = _vec("q"), _vec("u")
-    lhs = (operator_symbol("M") * q.diff(t, 2), operator_symbol("C") * q.diff(t), operator_symbol("K") * q)
-    rhs = [(operator_symbol("B_0") * u, lin.B0), (operator_symbol("B_1") * u.diff(t), lin.B1),
-           (operator_symbol("B_2") * u.diff(t, 2), lin.B2), (operator_symbol("f_0"), lin.f0)]
+    lhs = (
+        operator_symbol("M") * q.diff(t, 2),
+        operator_symbol("C") * q.diff(t),
+        operator_symbol("K") * q,
+    )
+    rhs = [
+        (operator_symbol("B_0") * u, lin.B0),
+        (operator_symbol("B_1") * u.diff(t), lin.B1),
+        (operator_symbol("B_2") * u.diff(t, 2), lin.B2),
+        (operator_symbol("f_0"), lin.f0),
+    ]
     used = [(term, X) for term, X in rhs if not _is_zero(X)]
-    rows = [Row(lhs, tuple(term for term, _ in used) or sp.Integer(0)), Row(sp.Symbol("q"), column(lin.q))]
+    rows = [
+        Row(lhs, tuple(term for term, _ in used) or sp.Integer(0)),
+        Row(sp.Symbol("q"), column(lin.q)),
+    ]
     if lin.inputs:
         rows.append(Row(sp.Symbol("u"), column(lin.inputs)))
     blocks: list[Block] = [Paragraph(line("The linear model:")), Equations(tuple(rows))]
@@ -118,8 +144,11 @@ def _(lin: LinearModel, *, units: str = "SI") -> Document:
         blocks.append(Paragraph(line("It holds in deviations from the operating point:")))
         blocks.append(Equations(tuple(Row(k, v) for k, v in lin.operating_point.values)))
     mats = [("M", lin.M), ("C", lin.C), ("K", lin.K)]
-    mats += [(label, X) for (_, X), label in zip(rhs, ("B_0", "B_1", "B_2", "f_0"), strict=True)
-             if not _is_zero(X)]
+    mats += [
+        (label, X)
+        for (_, X), label in zip(rhs, ("B_0", "B_1", "B_2", "f_0"), strict=True)
+        if not _is_zero(X)
+    ]
     blocks += matrix_blocks(mats)
     return Document(lin.system_name, tuple(blocks))
 
@@ -140,10 +169,18 @@ def _(ss: StateSpace, *, units: str = "SI") -> Document:
     x, u, y = _vec("x"), _vec("u"), _vec("y")
     driven = bool(ss.inputs)  # a system without inputs has no B, D and u
     rows = [
-        Row(x.diff(t), (operator_symbol("A") * x, operator_symbol("B") * u) if driven
-            else operator_symbol("A") * x),
-        Row(y, (operator_symbol("C") * x, operator_symbol("D") * u) if driven
-            else operator_symbol("C") * x),
+        Row(
+            x.diff(t),
+            (operator_symbol("A") * x, operator_symbol("B") * u)
+            if driven
+            else operator_symbol("A") * x,
+        ),
+        Row(
+            y,
+            (operator_symbol("C") * x, operator_symbol("D") * u)
+            if driven
+            else operator_symbol("C") * x,
+        ),
         Row(sp.Symbol("x"), column(ss.states)),
     ]
     if driven:

@@ -101,13 +101,25 @@ def _(system: System) -> dict[str, Any]:
         "description": system.description,
         "gravity": expression(system.gravity),
         "parameters": [
-            {"name": p.name, "description": p.description, "unit": p.unit,
-             "value": p.value, "given": p.given, "symbol": expression(p.symbol)}
+            {
+                "name": p.name,
+                "description": p.description,
+                "unit": p.unit,
+                "value": p.value,
+                "given": p.given,
+                "symbol": expression(p.symbol),
+            }
             for p in system.parameters
         ],
         "coordinates": [
-            {"name": c.name, "kind": c.kind.value, "positive": c.positive,
-             "gravity": expression(c.gravity), "velocity": c.velocity, "description": c.description}
+            {
+                "name": c.name,
+                "kind": c.kind.value,
+                "positive": c.positive,
+                "gravity": expression(c.gravity),
+                "velocity": c.velocity,
+                "description": c.description,
+            }
             for c in system.coordinates
         ],
         "elements": [_element(e) for e in system.elements],
@@ -122,8 +134,10 @@ def _step(step: Step) -> dict[str, Any]:
         "text": step.text,
         "kind": step.kind,
         "body": step.body,
-        "forces": [{"label": f.label, "value": expression(f.value), "internal": f.internal}
-                   for f in step.forces],
+        "forces": [
+            {"label": f.label, "value": expression(f.value), "internal": f.internal}
+            for f in step.forces
+        ],
         "equations": [{"lhs": expression(e.lhs), "rhs": expression(e.rhs)} for e in step.equations],
     }
 
@@ -144,8 +158,13 @@ def _(eom: EOM) -> dict[str, Any]:
 
 @to_json.register
 def _(d: Derivation) -> dict[str, Any]:
-    return {"type": "derivation", "method": d.method, "system": d.system_name,
-            "steps": [_step(s) for s in d.steps], "eom": to_json(d.eom)}
+    return {
+        "type": "derivation",
+        "method": d.method,
+        "system": d.system_name,
+        "steps": [_step(s) for s in d.steps],
+        "eom": to_json(d.eom),
+    }
 
 
 @to_json.register
@@ -156,11 +175,21 @@ def _(lin: LinearModel) -> dict[str, Any]:
         "system": lin.system_name,
         "coordinates": list(lin.names),
         "inputs": [u.func.__name__ for u in lin.inputs],
-        **{name: expression(sp.Matrix(X)) for name, X in (
-            ("M", lin.M), ("C", lin.C), ("K", lin.K), ("B0", lin.B0), ("B1", lin.B1),
-            ("B2", lin.B2), ("f0", lin.f0))},
-        "operating_point": None if point is None else [
-            {"variable": expression(k), "value": expression(v)} for k, v in point.values],
+        **{
+            name: expression(sp.Matrix(X))
+            for name, X in (
+                ("M", lin.M),
+                ("C", lin.C),
+                ("K", lin.K),
+                ("B0", lin.B0),
+                ("B1", lin.B1),
+                ("B2", lin.B2),
+                ("f0", lin.f0),
+            )
+        },
+        "operating_point": None
+        if point is None
+        else [{"variable": expression(k), "value": expression(v)} for k, v in point.values],
     }
 
 
@@ -192,8 +221,12 @@ def _(tf: TransferFunction) -> dict[str, Any]:
 
 
 def _entry(e: TransferEntry) -> dict[str, Any]:
-    return {"input": e.input, "output": e.output,
-            "transfer_function": None if e.tf is None else to_json(e.tf), "note": e.note}
+    return {
+        "input": e.input,
+        "output": e.output,
+        "transfer_function": None if e.tf is None else to_json(e.tf),
+        "note": e.note,
+    }
 
 
 @to_json.register
@@ -233,7 +266,9 @@ def _(rep: TransferReport) -> dict[str, Any]:
                 "zeros": None if t.zeros is None else _column(t.zeros),
                 "roots_note": t.roots_note,
                 "dc_gain": expression(t.dc_gain),
-                "numeric": None if t.numeric is None else {
+                "numeric": None
+                if t.numeric is None
+                else {
                     "expr": expression(t.numeric.expr),
                     "poles": [_complex(p) for p in t.numeric_poles],
                     "zeros": [_complex(z) for z in t.numeric_zeros],

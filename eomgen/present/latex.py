@@ -57,19 +57,95 @@ __all__ = ["align_lines", "escape_text", "number_latex", "to_latex", "unit_latex
 LINE_WIDTH = 64
 
 _SPECIAL = {
-    "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
-    "^": r"\^{}", "_": r"\_", "%": r"\%", "~": r"\textasciitilde{}", "<": r"\textless{}",
-    ">": r"\textgreater{}", "|": r"\textbar{}", "\n": " ", "\t": " ",
+    "\\": r"\textbackslash{}",
+    "{": r"\{",
+    "}": r"\}",
+    "$": r"\$",
+    "&": r"\&",
+    "#": r"\#",
+    "^": r"\^{}",
+    "_": r"\_",
+    "%": r"\%",
+    "~": r"\textasciitilde{}",
+    "<": r"\textless{}",
+    ">": r"\textgreater{}",
+    "|": r"\textbar{}",
+    "\n": " ",
+    "\t": " ",
 }
-_GREEK = {chr(0x3B1 + i): n for i, n in enumerate(
-    ["alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu", "xi", "o", "pi", "rho", "varsigma", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega"])}
-_GREEK.update({"Γ": "Gamma", "Δ": "Delta", "Θ": "Theta", "Λ": "Lambda", "Ξ": "Xi", "Π": "Pi",
-               "Σ": "Sigma", "Φ": "Phi", "Ψ": "Psi", "Ω": "Omega", "µ": "mu"})
-_MATH_CHARS = {"·": r"\cdot", "×": r"\times", "±": r"\pm", "≈": r"\approx", "≤": r"\leq",
-               "≥": r"\geq", "→": r"\to", "°": r"^\circ", "²": "^2", "³": "^3", "√": r"\surd",
-               "∞": r"\infty", "≠": r"\neq"}
-_TEXT_CHARS = {"—": "---", "–": "--", "−": "-", "‘": "`", "’": "'", "“": "``", "”": "''",
-               "…": r"\dots{}", "\u00a0": "~"}
+_GREEK = {
+    chr(0x3B1 + i): n
+    for i, n in enumerate(
+        [
+            "alpha",
+            "beta",
+            "gamma",
+            "delta",
+            "epsilon",
+            "zeta",
+            "eta",
+            "theta",
+            "iota",
+            "kappa",
+            "lambda",
+            "mu",
+            "nu",
+            "xi",
+            "o",
+            "pi",
+            "rho",
+            "varsigma",
+            "sigma",
+            "tau",
+            "upsilon",
+            "phi",
+            "chi",
+            "psi",
+            "omega",
+        ]
+    )
+}
+_GREEK.update(
+    {
+        "Γ": "Gamma",
+        "Δ": "Delta",
+        "Θ": "Theta",
+        "Λ": "Lambda",
+        "Ξ": "Xi",
+        "Π": "Pi",
+        "Σ": "Sigma",
+        "Φ": "Phi",
+        "Ψ": "Psi",
+        "Ω": "Omega",
+        "µ": "mu",
+    }
+)
+_MATH_CHARS = {
+    "·": r"\cdot",
+    "×": r"\times",
+    "±": r"\pm",
+    "≈": r"\approx",
+    "≤": r"\leq",
+    "≥": r"\geq",
+    "→": r"\to",
+    "°": r"^\circ",
+    "²": "^2",
+    "³": "^3",
+    "√": r"\surd",
+    "∞": r"\infty",
+    "≠": r"\neq",
+}
+_TEXT_CHARS = {
+    "—": "---",
+    "–": "--",
+    "−": "-",
+    "‘": "`",
+    "’": "'",
+    "“": "``",
+    "”": "''",
+    "…": r"\dots{}",
+    "\u00a0": "~",
+}
 
 
 def _char(ch: str) -> str:
@@ -134,7 +210,7 @@ def unit_latex(unit: str) -> str:
     out = []
     pos = 0
     for m in _UNIT_TOKEN.finditer(unit):
-        out.append(unit[pos:m.start()])
+        out.append(unit[pos : m.start()])
         out.append(m.group(1) or "*")
         pos = m.end()
     out.append(unit[pos:])
@@ -215,7 +291,11 @@ def _join(terms: Sequence[sp.Basic], leading: bool, printer: Callable[[sp.Basic]
     return join_terms(terms, printer, leading=leading)
 
 
-def align_lines(rows: Iterable[Row], line_width: float = LINE_WIDTH, printer: Callable[[sp.Basic], str] = latex_math) -> list[str]:
+def align_lines(
+    rows: Iterable[Row],
+    line_width: float = LINE_WIDTH,
+    printer: Callable[[sp.Basic], str] = latex_math,
+) -> list[str]:
     r"""Return the ``&=``-aligned lines of ``rows`` (without ``\\``), long sums broken.
 
     Examples
@@ -261,9 +341,17 @@ def _stack(lines: list[str]) -> str:
 # -- blocks --------------------------------------------------------------------
 def _table(t: Table) -> str:
     share = 0.45 if len(t.wrap) <= 1 else 0.5 / len(t.wrap)
-    spec = "".join(f"p{{{share:.2f}\\textwidth}}" if i in t.wrap else "l" for i in range(len(t.header)))
-    lines = [r"\begin{center}", r"\small", rf"\begin{{tabular}}{{{spec}}}", r"\hline",
-             " & ".join(escape_text(h) for h in t.header) + r" \\", r"\hline"]
+    spec = "".join(
+        f"p{{{share:.2f}\\textwidth}}" if i in t.wrap else "l" for i in range(len(t.header))
+    )
+    lines = [
+        r"\begin{center}",
+        r"\small",
+        rf"\begin{{tabular}}{{{spec}}}",
+        r"\hline",
+        " & ".join(escape_text(h) for h in t.header) + r" \\",
+        r"\hline",
+    ]
     lines += [" & ".join(inline_latex(c) for c in row) + r" \\" for row in t.rows]
     lines += [r"\hline", r"\end{tabular}", r"\end{center}"]
     return "\n".join(lines)

@@ -25,10 +25,25 @@ from eomgen.numeric.results import FrequencyResponse, Simulation, TimeResponse
 
 __all__ = ["bode", "phase_portrait", "plot", "plot_cases", "pole_zero_map"]
 
-_QUANTITY = {"m": "displacement", "rad": "angle", "m/s": "velocity", "rad/s": "angular velocity",
-             "m/s^2": "acceleration", "rad/s^2": "angular acceleration", "N": "force", "N*m": "torque", "": "value"}
+_QUANTITY = {
+    "m": "displacement",
+    "rad": "angle",
+    "m/s": "velocity",
+    "rad/s": "angular velocity",
+    "m/s^2": "acceleration",
+    "rad/s^2": "angular acceleration",
+    "N": "force",
+    "N*m": "torque",
+    "": "value",
+}
 _SWITCHES = ("slack", "taut", "open", "close", "stopped")
-_COLORS = {"slack": "tab:red", "open": "tab:red", "taut": "tab:green", "close": "tab:green", "stopped": "black"}
+_COLORS = {
+    "slack": "tab:red",
+    "open": "tab:red",
+    "taut": "tab:green",
+    "close": "tab:green",
+    "stopped": "black",
+}
 
 
 def _unit(unit: str) -> str:
@@ -74,18 +89,36 @@ def _mark_events(ax: Any, result: Simulation, index: list[int], *, legend: bool 
     switches = [e for e in result.events if e.kind in _SWITCHES]
     for e in switches[:30]:
         tag = _tag(e)
-        ax.axvline(e.time, color=_COLORS[e.kind], lw=0.8, ls=":", label=None if tag in labelled else tag)
+        ax.axvline(
+            e.time, color=_COLORS[e.kind], lw=0.8, ls=":", label=None if tag in labelled else tag
+        )
         labelled.add(tag)
     for e in result.events:
-        if e.kind == "turning point" and e.element in result.labels and result.labels.index(e.element) in index:
+        if (
+            e.kind == "turning point"
+            and e.element in result.labels
+            and result.labels.index(e.element) in index
+        ):
             value = np.interp(e.time, result.t, result.y[result.labels.index(e.element)])
-            ax.plot([e.time], [value], marker="v" if e.detail.startswith("maximum") else "^", color="black",
-                    ms=5, ls="none", label=None if "turning point" in labelled else "turning point")
+            ax.plot(
+                [e.time],
+                [value],
+                marker="v" if e.detail.startswith("maximum") else "^",
+                color="black",
+                ms=5,
+                ls="none",
+                label=None if "turning point" in labelled else "turning point",
+            )
             labelled.add("turning point")
 
 
-def plot(result: TimeResponse | Simulation | FrequencyResponse, *, outputs: Sequence[str] | None = None,
-         ax: Any = None, title: str | None = None) -> tuple[Any, tuple[Any, ...]]:
+def plot(
+    result: TimeResponse | Simulation | FrequencyResponse,
+    *,
+    outputs: Sequence[str] | None = None,
+    ax: Any = None,
+    title: str | None = None,
+) -> tuple[Any, tuple[Any, ...]]:
     """Plot a result: time histories (one axes per unit, events marked) or a Bode diagram.
 
     Parameters
@@ -119,8 +152,11 @@ def plot(result: TimeResponse | Simulation | FrequencyResponse, *, outputs: Sequ
         raise ModelError(msg)
     index = _select(result, outputs)
     units = list(dict.fromkeys(result.units[i] for i in index)) if ax is None else [None]
-    fig, axes = _new(ax, len(units), sharex=True, figsize=(7, 2.2 + 1.8 * len(units)), squeeze=False) if ax is None \
+    fig, axes = (
+        _new(ax, len(units), sharex=True, figsize=(7, 2.2 + 1.8 * len(units)), squeeze=False)
+        if ax is None
         else (ax.figure, np.array([[ax]]))
+    )
     axes = tuple(axes[:, 0])
     for a, unit in zip(axes, units, strict=True):
         group = [i for i in index if unit is None or result.units[i] == unit]
@@ -134,7 +170,7 @@ def plot(result: TimeResponse | Simulation | FrequencyResponse, *, outputs: Sequ
         if isinstance(result, Simulation):
             _mark_events(a, result, group, legend=a is axes[0])
         a.grid(visible=True, alpha=0.3)
-        if len(group) > 1 or a.get_legend_handles_labels()[0][len(group):]:
+        if len(group) > 1 or a.get_legend_handles_labels()[0][len(group) :]:
             a.legend(fontsize="small", loc="best")
     axes[-1].set_xlabel("time [s]")
     text = title if title is not None else _default_title(result)
@@ -144,13 +180,21 @@ def plot(result: TimeResponse | Simulation | FrequencyResponse, *, outputs: Sequ
 
 def _default_title(result: TimeResponse | Simulation) -> str:
     if isinstance(result, TimeResponse) and result.kind:
-        text = f"{result.kind.capitalize()} response" + (f" to {result.input}" if result.input else "")
+        text = f"{result.kind.capitalize()} response" + (
+            f" to {result.input}" if result.input else ""
+        )
         return text + (f" ({result.title})" if result.title else "")
     return result.title or "Simulation"
 
 
-def plot_cases(results: Sequence[TimeResponse | Simulation], labels: Sequence[str], output: str | None = None, *,
-               ax: Any = None, title: str | None = None) -> tuple[Any, Any]:
+def plot_cases(
+    results: Sequence[TimeResponse | Simulation],
+    labels: Sequence[str],
+    output: str | None = None,
+    *,
+    ax: Any = None,
+    title: str | None = None,
+) -> tuple[Any, Any]:
     """Plot one output of several results on the same axes (4.2(i): two jumps; 4.11: four damping ratios).
 
     Parameters
@@ -190,9 +234,20 @@ def plot_cases(results: Sequence[TimeResponse | Simulation], labels: Sequence[st
         (line,) = ax.plot(res.t, res.y[i], lw=1.5, label=label)
         if isinstance(res, Simulation):
             for e in (e for e in res.events if e.kind in _SWITCHES[:4]):
-                ax.plot([e.time], [np.interp(e.time, res.t, res.y[i])], "o", color=line.get_color(), ms=4)
+                ax.plot(
+                    [e.time],
+                    [np.interp(e.time, res.t, res.y[i])],
+                    "o",
+                    color=line.get_color(),
+                    ms=4,
+                )
     ax.legend(fontsize="small")
-    _finish(ax, "time [s]", _axis_label(name or "", unit), title if title is not None else f"{name}: {len(results)} cases")
+    _finish(
+        ax,
+        "time [s]",
+        _axis_label(name or "", unit),
+        title if title is not None else f"{name}: {len(results)} cases",
+    )
     return fig, ax
 
 
@@ -200,7 +255,11 @@ def _series(result: TimeResponse | Simulation, labels: list[str]) -> tuple[np.nd
     """The first of ``labels`` found among the outputs, then the states: (samples, unit, label)."""
     for label in labels:
         if label in result.labels:
-            return result.y[result.labels.index(label)], result.units[result.labels.index(label)], label
+            return (
+                result.y[result.labels.index(label)],
+                result.units[result.labels.index(label)],
+                label,
+            )
     for label in labels:
         if result.x is not None and label in result.state_labels:
             return result.x[result.state_labels.index(label)], "", label
@@ -208,8 +267,14 @@ def _series(result: TimeResponse | Simulation, labels: list[str]) -> tuple[np.nd
     raise ModelError(msg)
 
 
-def phase_portrait(result: TimeResponse | Simulation, coordinate: str, *, velocity: str | None = None,
-                   ax: Any = None, title: str | None = None) -> tuple[Any, Any]:
+def phase_portrait(
+    result: TimeResponse | Simulation,
+    coordinate: str,
+    *,
+    velocity: str | None = None,
+    ax: Any = None,
+    title: str | None = None,
+) -> tuple[Any, Any]:
     """Plot the velocity against the displacement of a coordinate (the MATLAB plots of 4.5 and 4.11).
 
     Parameters
@@ -239,8 +304,12 @@ def phase_portrait(result: TimeResponse | Simulation, coordinate: str, *, veloci
     ('x [m]', 'velocity(x) [m/s]')
     """
     x, ux, _ = _series(result, [coordinate])
-    v, uv, vlabel = _series(result, [velocity] if velocity else [f"velocity({coordinate})", f"velocity of {coordinate}",
-                                                                 f"{coordinate}'"])
+    v, uv, vlabel = _series(
+        result,
+        [velocity]
+        if velocity
+        else [f"velocity({coordinate})", f"velocity of {coordinate}", f"{coordinate}'"],
+    )
     uv = uv or {"m": "m/s", "rad": "rad/s"}.get(ux, "")  # a state's unit, from the coordinate's
     fig, ax = _new(ax, figsize=(5.5, 4.5))
     ax.plot(x, v, lw=1.5, color="tab:blue")
@@ -248,18 +317,29 @@ def phase_portrait(result: TimeResponse | Simulation, coordinate: str, *, veloci
     ax.plot([x[-1]], [v[-1]], "s", color="tab:red", label="end")
     if isinstance(result, Simulation):
         for e in (e for e in result.events if e.kind in _SWITCHES[:4]):
-            ax.plot([np.interp(e.time, result.t, x)], [np.interp(e.time, result.t, v)], "x", color=_COLORS[e.kind],
-                    label=f"{e.kind} ({e.element})")
+            ax.plot(
+                [np.interp(e.time, result.t, x)],
+                [np.interp(e.time, result.t, v)],
+                "x",
+                color=_COLORS[e.kind],
+                label=f"{e.kind} ({e.element})",
+            )
     keep = dict(zip(*ax.get_legend_handles_labels()[::-1], strict=True))  # each label once
     ax.legend(keep.values(), keep.keys(), fontsize="small")
     ax.axhline(0, color="gray", lw=0.6)
     ax.axvline(0, color="gray", lw=0.6)
-    _finish(ax, _axis_label(coordinate, ux), _axis_label(vlabel, uv),
-            title if title is not None else f"Velocity against displacement of {coordinate}")
+    _finish(
+        ax,
+        _axis_label(coordinate, ux),
+        _axis_label(vlabel, uv),
+        title if title is not None else f"Velocity against displacement of {coordinate}",
+    )
     return fig, ax
 
 
-def _asymptote_lines(asymptotes: Any, omega: np.ndarray, label: str = "") -> list[tuple[np.ndarray, np.ndarray, str]]:
+def _asymptote_lines(
+    asymptotes: Any, omega: np.ndarray, label: str = ""
+) -> list[tuple[np.ndarray, np.ndarray, str]]:
     """Asymptotes as (omega, |H|, label) from pairs, dicts label -> item, lists, or objects with magnitude(omega)."""
     if asymptotes is None:
         return []
@@ -268,16 +348,34 @@ def _asymptote_lines(asymptotes: Any, omega: np.ndarray, label: str = "") -> lis
     if callable(getattr(asymptotes, "magnitude", None)):  # eomgen.numeric.asymptotes(...)
         return [(omega, np.asarray(asymptotes.magnitude(omega), dtype=float), label)]
     if hasattr(asymptotes, "omega"):
-        return [(np.asarray(asymptotes.omega, dtype=float), np.asarray(asymptotes.magnitude, dtype=float), label)]
+        return [
+            (
+                np.asarray(asymptotes.omega, dtype=float),
+                np.asarray(asymptotes.magnitude, dtype=float),
+                label,
+            )
+        ]
     items = list(asymptotes)
-    if len(items) == 2 and all(np.ndim(x) == 1 and np.size(x) and np.isscalar(np.asarray(x).flat[0]) for x in items) \
-            and not any(callable(getattr(x, "magnitude", None)) for x in items):
+    if (
+        len(items) == 2
+        and all(
+            np.ndim(x) == 1 and np.size(x) and np.isscalar(np.asarray(x).flat[0]) for x in items
+        )
+        and not any(callable(getattr(x, "magnitude", None)) for x in items)
+    ):
         return [(np.asarray(items[0], dtype=float), np.asarray(items[1], dtype=float), label)]
     return [line for a in items for line in _asymptote_lines(a, omega, label)]
 
 
-def bode(response: FrequencyResponse, *, hz: bool = False, asymptotes: Any = None, db: bool = True,
-         outputs: Sequence[str] | None = None, title: str | None = None) -> tuple[Any, tuple[Any, Any]]:
+def bode(
+    response: FrequencyResponse,
+    *,
+    hz: bool = False,
+    asymptotes: Any = None,
+    db: bool = True,
+    outputs: Sequence[str] | None = None,
+    title: str | None = None,
+) -> tuple[Any, tuple[Any, Any]]:
     """Draw a Bode diagram: magnitude (dB, or log-log) over phase (degrees), against frequency.
 
     Parameters
@@ -312,38 +410,70 @@ def bode(response: FrequencyResponse, *, hz: bool = False, asymptotes: Any = Non
     """
     fig, (mag_ax, ph_ax) = _new(None, 2, sharex=True, figsize=(7, 5.5))
     scale = 1 / (2 * np.pi) if hz else 1.0
-    index = [response.outputs.index(o) for o in outputs] if outputs is not None else range(len(response.outputs))
+    index = (
+        [response.outputs.index(o) for o in outputs]
+        if outputs is not None
+        else range(len(response.outputs))
+    )
     names = [f"{response.outputs[i]}/{response.input}" for i in index]
     for i, name in zip(index, names, strict=True):
         magnitude = np.abs(response.H[i])
-        mag_ax.semilogx(response.omega * scale, 20 * np.log10(magnitude) if db else magnitude, lw=1.5, label=name)
-        ph_ax.semilogx(response.omega * scale, np.degrees(np.unwrap(np.angle(response.H[i]))), lw=1.5, label=name)
+        mag_ax.semilogx(
+            response.omega * scale,
+            20 * np.log10(magnitude) if db else magnitude,
+            lw=1.5,
+            label=name,
+        )
+        ph_ax.semilogx(
+            response.omega * scale,
+            np.degrees(np.unwrap(np.angle(response.H[i]))),
+            lw=1.5,
+            label=name,
+        )
     if not db:
         mag_ax.set_yscale("log")
     for w, m, label in _asymptote_lines(asymptotes, response.omega):
-        mag_ax.plot(w * scale, 20 * np.log10(m) if db else m, ls="--", lw=1, color="gray",
-                    label=label or ("asymptotes" if "asymptotes" not in mag_ax.get_legend_handles_labels()[1] else None))
+        mag_ax.plot(
+            w * scale,
+            20 * np.log10(m) if db else m,
+            ls="--",
+            lw=1,
+            color="gray",
+            label=label
+            or (
+                "asymptotes" if "asymptotes" not in mag_ax.get_legend_handles_labels()[1] else None
+            ),
+        )
     unit = response.units[index[0]] if response.units and len(index) == 1 else ""
     label = f"|{names[0]}|" if len(names) == 1 else "|H|"
-    mag_ax.set_ylabel(f"{label} [dB]" if db else _axis_label(label, f"{unit} per unit {response.input}" if unit else ""))
+    mag_ax.set_ylabel(
+        f"{label} [dB]"
+        if db
+        else _axis_label(label, f"{unit} per unit {response.input}" if unit else "")
+    )
     ph_ax.set_ylabel("phase [deg]")
     ph_ax.set_xlabel("frequency [Hz]" if hz else "frequency [rad/s]")
     for a in (mag_ax, ph_ax):
         a.grid(visible=True, which="both", alpha=0.3)
     if len(names) > 1 or asymptotes is not None:
         mag_ax.legend(fontsize="small")
-    phases = np.concatenate([line.get_ydata() for line in ph_ax.get_lines()])  # ticks every 45 degrees
+    phases = np.concatenate(
+        [line.get_ydata() for line in ph_ax.get_lines()]
+    )  # ticks every 45 degrees
     low = np.floor(phases.min() / 45 + 1e-9) * 45
     high = max(np.ceil(phases.max() / 45 - 1e-9) * 45, low + 45)
     ph_ax.set_yticks(np.arange(low, high + 1, 45 if high - low <= 360 else 90))
     ph_ax.set_ylim(low - 0.04 * (high - low), high + 0.04 * (high - low))
-    default = f"Bode diagram of {', '.join(names)}" + (f" ({response.title})" if response.title else "")
+    default = f"Bode diagram of {', '.join(names)}" + (
+        f" ({response.title})" if response.title else ""
+    )
     fig.suptitle(title if title is not None else default)
     return fig, (mag_ax, ph_ax)
 
 
-def pole_zero_map(poles: Any, zeros: Any = (), *, ax: Any = None, title: str | None = None,
-                  annotate: bool = True) -> tuple[Any, Any]:
+def pole_zero_map(
+    poles: Any, zeros: Any = (), *, ax: Any = None, title: str | None = None, annotate: bool = True
+) -> tuple[Any, Any]:
     r"""Plot poles (x) and zeros (o) in the complex s-plane; complex poles are annotated with :math:`\omega_n, \zeta`.
 
     Parameters
@@ -369,12 +499,25 @@ def pole_zero_map(poles: Any, zeros: Any = (), *, ax: Any = None, title: str | N
     >>> ax.get_xlabel(), ax.get_ylabel()
     ('Re(s) [1/s]', 'Im(s) [rad/s]')
     """
-    if hasattr(poles, "poles"):  # a (bound) transfer function: poles and zeros are arrays or methods
+    if hasattr(
+        poles, "poles"
+    ):  # a (bound) transfer function: poles and zeros are arrays or methods
         model, poles = poles, poles.poles() if callable(poles.poles) else poles.poles
-        zeros = model.zeros() if callable(getattr(model, "zeros", None)) else getattr(model, "zeros", ())
-        title = title if title is not None else f"Poles and zeros of {getattr(model, 'output', 'y')}/{getattr(model, 'input', 'u')}"
+        zeros = (
+            model.zeros()
+            if callable(getattr(model, "zeros", None))
+            else getattr(model, "zeros", ())
+        )
+        title = (
+            title
+            if title is not None
+            else f"Poles and zeros of {getattr(model, 'output', 'y')}/{getattr(model, 'input', 'u')}"
+        )
     try:
-        p, z = (np.asarray([complex(x) for x in np.atleast_1d(v)], dtype=complex) for v in (poles, zeros))
+        p, z = (
+            np.asarray([complex(x) for x in np.atleast_1d(v)], dtype=complex)
+            for v in (poles, zeros)
+        )
     except TypeError:
         msg = "pole_zero_map needs numbers: bind the parameters first (eomgen.bind)"
         raise ModelError(msg) from None
@@ -383,12 +526,27 @@ def pole_zero_map(poles: Any, zeros: Any = (), *, ax: Any = None, title: str | N
     ax.axvline(0, color="gray", lw=0.8)
     ax.plot(p.real, p.imag, "x", ms=9, mew=2, color="tab:red", ls="none", label="poles")
     if z.size:
-        ax.plot(z.real, z.imag, "o", ms=8, mfc="none", mew=1.5, color="tab:blue", ls="none", label="zeros")
+        ax.plot(
+            z.real,
+            z.imag,
+            "o",
+            ms=8,
+            mfc="none",
+            mew=1.5,
+            color="tab:blue",
+            ls="none",
+            label="zeros",
+        )
     if annotate:
         for x in p[p.imag > 1e-12 * (1 + np.abs(p))]:
             wn = abs(x)
-            ax.annotate(f"ωn = {wn:.4g} rad/s\nζ = {-x.real / wn:.3g}", (x.real, x.imag), textcoords="offset points",
-                        xytext=(8, 6), fontsize="small")
+            ax.annotate(
+                f"ωn = {wn:.4g} rad/s\nζ = {-x.real / wn:.3g}",
+                (x.real, x.imag),
+                textcoords="offset points",
+                xytext=(8, 6),
+                fontsize="small",
+            )
     pts = np.concatenate([p, z, [0j]])
     span = max(np.abs(pts.real).max(), np.abs(pts.imag).max(), 1e-12)
     ax.set_xlim(min(pts.real.min(), 0) - 0.25 * span, max(pts.real.max(), 0) + 0.25 * span)

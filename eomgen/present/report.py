@@ -52,7 +52,15 @@ from eomgen.present.document import (
 )
 from eomgen.present.forms import MatrixName, descending, signal, tf_rows
 
-__all__ = ["MAX_TERMS", "Report", "TransferEntry", "io_pairs", "linear_model", "report", "too_large"]
+__all__ = [
+    "MAX_TERMS",
+    "Report",
+    "TransferEntry",
+    "io_pairs",
+    "linear_model",
+    "report",
+    "too_large",
+]
 
 #: Polynomials with more terms than this are described, not printed.
 MAX_TERMS = 200
@@ -138,14 +146,20 @@ def linear_model(eom: EOM) -> tuple[LinearModel | None, str]:
         point = equilibrium(eom)
         lin = linearize(eom, at=point)
     except EomgenError as err:
-        return None, (f"The equations of motion are nonlinear and have no unique equilibrium "
-                      f"for zero inputs ({err}); no linear model is given.")
-    return lin, ("The equations of motion are nonlinear. They are linearized about their "
-                 "equilibrium for zero (constant) inputs; the linear model, state space and "
-                 "transfer functions below are in deviations from it.")
+        return None, (
+            f"The equations of motion are nonlinear and have no unique equilibrium "
+            f"for zero inputs ({err}); no linear model is given."
+        )
+    return lin, (
+        "The equations of motion are nonlinear. They are linearized about their "
+        "equilibrium for zero (constant) inputs; the linear model, state space and "
+        "transfer functions below are in deviations from it."
+    )
 
 
-def io_pairs(system: System, lin: LinearModel, ss: StateSpace | None) -> tuple[list[str], list[str]]:
+def io_pairs(
+    system: System, lin: LinearModel, ss: StateSpace | None
+) -> tuple[list[str], list[str]]:
     """Return the default inputs (not velocity-driven positions) and outputs of a system.
 
     Examples
@@ -157,8 +171,11 @@ def io_pairs(system: System, lin: LinearModel, ss: StateSpace | None) -> tuple[l
     (['F'], ['x'])
     """
     driven = {w for w, _ in lin.rates}
-    inputs = list(ss.inputs) if ss is not None else [
-        u.func.__name__ for u in lin.inputs if u not in driven]
+    inputs = (
+        list(ss.inputs)
+        if ss is not None
+        else [u.func.__name__ for u in lin.inputs if u not in driven]
+    )
     outputs = list(system.outputs) or list(lin.names)
     return inputs, outputs
 
@@ -220,15 +237,29 @@ def report(
         char = characteristic_polynomial(lin)
         n = too_large(char, limit)
         if n:
-            char, char_note = None, f"The characteristic polynomial has {n} terms; it is not printed."
+            char, char_note = (
+                None,
+                f"The characteristic polynomial has {n} terms; it is not printed.",
+            )
         try:
             ss = state_space(lin, outputs=list(system.outputs) or None)
         except EomgenError as err:
             ss_note = f"No state-space form is given: {err}."
         inputs, outputs = io_pairs(system, lin, ss)
         entries = [_entry(lin, u, y, limit) for u in inputs for y in outputs]
-    return Report(system, derivations, agree, lin, linear_note, order, char, char_note,
-                  ss, ss_note, tuple(entries))
+    return Report(
+        system,
+        derivations,
+        agree,
+        lin,
+        linear_note,
+        order,
+        char,
+        char_note,
+        ss,
+        ss_note,
+        tuple(entries),
+    )
 
 
 def _kinematic(step: Step) -> bool:
@@ -260,9 +291,18 @@ def _linear_blocks(r: Report, units: str) -> list[Block]:
         return blocks
     blocks += document(r.linear, units=units).blocks
     end = ":" if r.characteristic is not None else "."
-    blocks.append(Paragraph(line(
-        f"The system is of order {r.order}, the degree in ", s, " of its characteristic "
-        "polynomial, the determinant of ", (M * s**2, C * s, K), " (up to a constant factor)", end)))
+    blocks.append(
+        Paragraph(
+            line(
+                f"The system is of order {r.order}, the degree in ",
+                s,
+                " of its characteristic polynomial, the determinant of ",
+                (M * s**2, C * s, K),
+                " (up to a constant factor)",
+                end,
+            )
+        )
+    )
     if r.characteristic is not None:
         blocks.append(Equations((Row(sp.Function("Delta")(s), descending(r.characteristic)),)))
     elif r.characteristic_note:
@@ -280,8 +320,11 @@ def _linear_blocks(r: Report, units: str) -> list[Block]:
         if e.tf is None:
             blocks.append(Paragraph((*intro, Text(e.note))))
         else:
-            blocks += [Paragraph(intro), Equations(tf_rows(e.tf)),
-                       Paragraph(line(f"The input–output equation is of order {e.tf.order}."))]
+            blocks += [
+                Paragraph(intro),
+                Equations(tf_rows(e.tf)),
+                Paragraph(line(f"The input–output equation is of order {e.tf.order}.")),
+            ]
     return blocks
 
 
@@ -302,7 +345,9 @@ def _(r: Report, *, units: str = "SI") -> Document:
     text = "" if r.agree is None else _agreement(r) + " "
     kind = "linear" if r.eom.is_linear else "nonlinear"
     q = listed(coordinate(n) for n in r.eom.names)
-    blocks.append(Paragraph(line(f"{text}In terms of ", *q, f", the equations of motion ({kind}) are")))
+    blocks.append(
+        Paragraph(line(f"{text}In terms of ", *q, f", the equations of motion ({kind}) are"))
+    )
     blocks += document(r.eom, units=units).blocks
     blocks += _linear_blocks(r, units)
     return Document(r.system.name, tuple(blocks), sysdoc.subtitle)

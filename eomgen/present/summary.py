@@ -97,8 +97,17 @@ def _one(tf: TransferFunction, values: Mapping[sp.Symbol, float], max_degree: in
         return Transfer(tf, poles, zeros, note, dc)
     num = tf.subs(dict(values))
     gain = complex(num.dc_gain()) if num.den.subs(s, 0) != 0 else None
-    return Transfer(tf, poles, zeros, note, dc, num, _roots(num.den),
-                    _roots(num.num) if num.num.has(s) else (), gain)
+    return Transfer(
+        tf,
+        poles,
+        zeros,
+        note,
+        dc,
+        num,
+        _roots(num.den),
+        _roots(num.num) if num.num.has(s) else (),
+        gain,
+    )
 
 
 def transfer_report(
@@ -178,6 +187,7 @@ def _roots_line(roots: Sequence[complex]) -> list[Inline]:
 
 def _rounded(e: sp.Expr) -> sp.Expr:
     """``e`` with its floats shown to six significant digits (integers as integers)."""
+
     def short(f: sp.Float) -> sp.Expr:
         x = float(f"{float(f):.6g}")
         return sp.Integer(int(x)) if x.is_integer() and abs(x) < 1e15 else sp.Float(x, 6)
@@ -196,25 +206,51 @@ def _(rep: TransferReport, *, units: str = "SI") -> Document:
         blocks.append(Paragraph(line(rep.note)))
     for t in rep.transfers:
         tf = t.tf
-        blocks += [Heading(2, line("From ", signal(tf.input), " to ", signal(tf.output))),
-                   Equations(tf_rows(tf)),
-                   Paragraph(line(f"The input–output equation is of order {tf.order}."))]
+        blocks += [
+            Heading(2, line("From ", signal(tf.input), " to ", signal(tf.output))),
+            Equations(tf_rows(tf)),
+            Paragraph(line(f"The input–output equation is of order {tf.order}.")),
+        ]
         if t.poles is not None:
-            blocks.append(Paragraph(line("Poles: ", *_values(t.poles), ". Zeros: ",  # type: ignore[arg-type]
-                                         *_values(t.zeros or ()), ".")))
+            blocks.append(
+                Paragraph(
+                    line(
+                        "Poles: ",
+                        *_values(t.poles),
+                        ". Zeros: ",  # type: ignore[arg-type]
+                        *_values(t.zeros or ()),
+                        ".",
+                    )
+                )
+            )
         if t.roots_note:
             blocks.append(Paragraph(line(t.roots_note)))
         gain = line("unbounded (a pole at ", s, " = 0)") if t.dc_gain == sp.zoo else line(t.dc_gain)
         blocks.append(Paragraph(line("DC gain: ", *gain, ".")))
         if t.numeric is None:
             continue
-        blocks += [Paragraph(line("With the parameter values:")),
-                   Equations(ratio_rows(tf_label(tf), _rounded(t.numeric.num),
-                                        _rounded(t.numeric.den)))]
+        blocks += [
+            Paragraph(line("With the parameter values:")),
+            Equations(ratio_rows(tf_label(tf), _rounded(t.numeric.num), _rounded(t.numeric.den))),
+        ]
         dc = [Text("unbounded")] if t.numeric_dc_gain is None else _complex(t.numeric_dc_gain)
-        blocks.append(Paragraph((Text("Poles: "), *_roots_line(t.numeric_poles), Text(". Zeros: "),
-                                 *_roots_line(t.numeric_zeros), Text(". DC gain: "), *dc, Text("."))))
+        blocks.append(
+            Paragraph(
+                (
+                    Text("Poles: "),
+                    *_roots_line(t.numeric_poles),
+                    Text(". Zeros: "),
+                    *_roots_line(t.numeric_zeros),
+                    Text(". DC gain: "),
+                    *dc,
+                    Text("."),
+                )
+            )
+        )
     if rep.missing and rep.transfers:
-        blocks.append(Paragraph(line("No numbers: these parameters have no value: "
-                                     + ", ".join(rep.missing) + ".")))
+        blocks.append(
+            Paragraph(
+                line("No numbers: these parameters have no value: " + ", ".join(rep.missing) + ".")
+            )
+        )
     return Document(rep.system_name, tuple(blocks))

@@ -97,13 +97,17 @@ def _side(side: Side) -> list[str]:
     else:
         return [text_math(side)]
     first, *rest = terms
-    return [join_terms([first], text_math, minus="-")] + [join_terms([x], text_math, leading=False) for x in rest]
+    return [join_terms([first], text_math, minus="-")] + [
+        join_terms([x], text_math, leading=False) for x in rest
+    ]
 
 
 def _grid(X: sp.MatrixBase) -> list[str]:
     cells = [[text_math(X[i, j]) for j in range(X.cols)] for i in range(X.rows)]
     widths = [max(len(cells[i][j]) for i in range(X.rows)) for j in range(X.cols)]
-    return ["[ " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) + " ]" for r in cells]
+    return [
+        "[ " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) + " ]" for r in cells
+    ]
 
 
 def _rows(rows: Iterable[Row]) -> list[str]:
@@ -147,12 +151,17 @@ def _block(block: Block, numbers: list[int]) -> str:
         case Equations(rows=rows):
             return "\n".join("    " + x for x in _rows(rows))
         case Items(items=items):
-            return "\n".join(textwrap.fill(_inline(i), WIDTH, initial_indent="  - ",
-                                           subsequent_indent="    ") for i in items)
+            return "\n".join(
+                textwrap.fill(_inline(i), WIDTH, initial_indent="  - ", subsequent_indent="    ")
+                for i in items
+            )
         case Table(header=header, rows=rows):
             cells = [list(header)] + [[_inline(c) for c in row] for row in rows]
             widths = [max(len(r[j]) for r in cells) for j in range(len(header))]
-            lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in cells]
+            lines = [
+                "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
+                for r in cells
+            ]
             lines.insert(1, "  ".join("-" * w for w in widths))
             return "\n".join(lines)
     msg = f"unknown block {block!r}"

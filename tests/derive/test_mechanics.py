@@ -99,6 +99,7 @@ def line_point(origin, frame, name, x, direction=None):
 # 1-DOF mass-spring-damper with a force
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("method", METHODS)
 def test_sdof_lagranges_method(sdof, method):
     m, k, c = P("m k c")
@@ -131,6 +132,7 @@ def test_sdof_kanes_method(sdof, method):
 # 4.18: two masses
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("method", METHODS)
 def test_two_mass_418(two_mass_418, method):
     m1, m2, k1, k2, b1, b2 = P("m1 m2 k1 k2 b1 b2")
@@ -154,6 +156,7 @@ def test_two_mass_418(two_mass_418, method):
 # 4.4: the hoist
 # ---------------------------------------------------------------------------
 
+
 def _hoist_bodies():
     r, R, r1, r2, M, J, g, beta = P("r R r1 r2 M J g beta")
     X, phi, theta, tau = me.dynamicsymbols("X phi theta tau")
@@ -168,7 +171,14 @@ def _hoist_bodies():
     drums = me.RigidBody("drums", O, gear, 0, (me.inertia(gear, 0, 0, J), O))
     # tau turns the pinion cw: the torque vector is -tau N.z
     loads = [(p, -M * g * N.y), (pinion, -tau * N.z)]
-    return (r, R, r1, r2, M, J, g, beta), (X, phi, theta), N, (mass, drums), loads, (O, p, gear, pinion)
+    return (
+        (r, R, r1, r2, M, J, g, beta),
+        (X, phi, theta),
+        N,
+        (mass, drums),
+        loads,
+        (O, p, gear, pinion),
+    )
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -210,6 +220,7 @@ def test_hoist_44_kane_in_theta(hoist_44_theta, method):
 # ---------------------------------------------------------------------------
 # A gear train
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("method", METHODS)
 def test_gear_train_kane(gear_train, method):
@@ -259,6 +270,7 @@ def test_gear_train_kane_motor_coordinate(gear_train, method):
 # ---------------------------------------------------------------------------
 # 4.16 lever, 4.15 position source, 4.13 massless node
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("method", METHODS)
 def test_lever_416_kane(lever_416, method):
@@ -317,5 +329,7 @@ def test_rotational_413_velocity_source(rot_413, method):
     # Rayleigh D = C1 (theta' - Omega)^2/2 + C2 theta'^2/2 as a torque on the rotor
     D = C1 * (theta.diff(t) - Omega) ** 2 / 2 + C2 * theta.diff(t) ** 2 / 2
     L = me.Lagrangian(N, rotor)
-    Mref, fref = lagrange_reference(L, [theta], [(rotor_frame, -sp.diff(D, theta.diff(t)) * N.z)], N)
+    Mref, fref = lagrange_reference(
+        L, [theta], [(rotor_frame, -sp.diff(D, theta.diff(t)) * N.z)], N
+    )
     assert_same(eg.derive(rot_413, method=method).eom, Mref, fref)

@@ -55,6 +55,7 @@ def fn(name: str) -> sp.Expr:
 # Network descriptions
 # ---------------------------------------------------------------------------
 
+
 @dataclass
 class Branch:
     kind: str  # "spring" | "damper"
@@ -99,7 +100,9 @@ class Net:
             rot = "R" in (self.kinds.get(b.a), self.kinds.get(b.b))
             if b.kind == "spring":
                 cls = eg.TorsionalSpring if rot else eg.Spring
-                elements.append(cls(b.name, between=(b.a, b.b), k=b.value, free_length=b.free_length))
+                elements.append(
+                    cls(b.name, between=(b.a, b.b), k=b.value, free_length=b.free_length)
+                )
             else:
                 cls = eg.RotationalDamper if rot else eg.Damper
                 elements.append(cls(b.name, between=(b.a, b.b), c=b.value))
@@ -210,6 +213,7 @@ def networks(draw, *, tree: bool = True, transformers: bool = True, max_bodies: 
 # Independent references
 # ---------------------------------------------------------------------------
 
+
 def _value(net: Net, node: str) -> sp.Expr:
     if node == G:
         return sp.Integer(0)
@@ -259,7 +263,10 @@ def reference_lagrangian(net: Net, names: tuple[str, ...]) -> tuple[sp.Matrix, s
     rows = []
     for qj in q:
         lhs = (
-            sp.diff(T, qj.diff(t)).diff(t) - sp.diff(T, qj) + sp.diff(V, qj) + sp.diff(D, qj.diff(t))
+            sp.diff(T, qj.diff(t)).diff(t)
+            - sp.diff(T, qj)
+            + sp.diff(V, qj)
+            + sp.diff(D, qj.diff(t))
         )
         rows.append(sp.expand(lhs - sp.diff(W, qj)))
     r = sp.Matrix(rows)
@@ -303,6 +310,7 @@ def reference_stamp(net: Net) -> tuple[sp.Matrix, sp.Matrix]:
 # ---------------------------------------------------------------------------
 # Comparisons
 # ---------------------------------------------------------------------------
+
 
 def zero(expr) -> bool:
     return sp.cancel(sp.expand(expr)) == 0

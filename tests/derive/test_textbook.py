@@ -63,7 +63,9 @@ def laplace(expr: sp.Expr, funcs: dict[sp.Expr, sp.Symbol]) -> sp.Expr:
 
 def solve_tf(eom, inputs: dict[sp.Expr, sp.Symbol]) -> dict[sp.Symbol, sp.Expr]:
     """Solve the Laplace-transformed eomgen equations for the coordinates."""
-    unknowns = {qi: sp.Symbol(f"{name.upper()}_s") for qi, name in zip(eom.q, eom.names, strict=True)}
+    unknowns = {
+        qi: sp.Symbol(f"{name.upper()}_s") for qi, name in zip(eom.q, eom.names, strict=True)
+    }
     eqs = [laplace(e.lhs - e.rhs, {**unknowns, **inputs}) for e in eom.equations]
     sol = sp.solve(eqs, list(unknowns.values()), dict=True)
     assert len(sol) == 1
@@ -73,6 +75,7 @@ def solve_tf(eom, inputs: dict[sp.Expr, sp.Symbol]) -> dict[sp.Symbol, sp.Expr]:
 # ---------------------------------------------------------------------------
 # 1-DOF mass-spring-damper
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("method", METHODS)
 def test_sdof_equation_and_transfer_function(sdof, method):
@@ -91,6 +94,7 @@ def test_sdof_equation_and_transfer_function(sdof, method):
 # ---------------------------------------------------------------------------
 # 4.18: two masses
 # ---------------------------------------------------------------------------
+
 
 def _hand_418():
     m1, m2, k1, k2, b1, b2 = P("m1 m2 k1 k2 b1 b2")
@@ -142,6 +146,7 @@ def test_two_mass_418_characteristic_polynomial(two_mass_418):
 # ---------------------------------------------------------------------------
 # 4.4: the hoist
 # ---------------------------------------------------------------------------
+
 
 def _hoist_hand():
     r, R, r1, r2, M, J, g, beta = P("r R r1 r2 M J g beta")
@@ -207,8 +212,16 @@ def test_hoist_44c_torque_for_a_tenth_g():
 def test_hoist_44c_torque_from_the_derived_equation(hoist_44, method):
     syms, (X, tau), _, _ = _hoist_hand()
     r, R, r1, r2, M, J, g, beta = syms
-    values = {R: sp.Rational(2, 5), r2: sp.Rational(3, 10), r1: sp.Rational(1, 5),
-              r: sp.Rational(1, 20), M: 50, g: sp.Rational(49, 5), J: 5, beta: sp.pi / 6}
+    values = {
+        R: sp.Rational(2, 5),
+        r2: sp.Rational(3, 10),
+        r1: sp.Rational(1, 5),
+        r: sp.Rational(1, 20),
+        M: 50,
+        g: sp.Rational(49, 5),
+        J: 5,
+        beta: sp.pi / 6,
+    }
     (eq,) = eg.derive(hoist_44, method=method).eom.equations
     u = sp.Symbol("u")
     eq = (eq.lhs - eq.rhs).subs(values).subs(X.diff(t, 2), g.subs(values) / 10).subs(tau, u)
@@ -241,10 +254,18 @@ def test_hoist_44d_without_the_gear_needs_more_torque():
     )
     X, tau = fn("X"), fn("tau")
     (eq,) = eg.derive(direct, method=eg.newton).eom.equations
-    values = {r2: sp.Rational(3, 10), r1: sp.Rational(1, 5), M: 50, g: sp.Rational(49, 5),
-              J: 5, beta: sp.pi / 6}
+    values = {
+        r2: sp.Rational(3, 10),
+        r1: sp.Rational(1, 5),
+        M: 50,
+        g: sp.Rational(49, 5),
+        J: 5,
+        beta: sp.pi / 6,
+    }
     u = sp.Symbol("u")
-    (solution,) = sp.solve((eq.lhs - eq.rhs).subs(values).subs(X.diff(t, 2), sp.Rational(49, 50)).subs(tau, u), u)
+    (solution,) = sp.solve(
+        (eq.lhs - eq.rhs).subs(values).subs(X.diff(t, 2), sp.Rational(49, 50)).subs(tau, u), u
+    )
     assert float(solution) == pytest.approx(93.1, rel=1e-12)
     assert float(solution) / 11.6375 == pytest.approx(8.0)
 
@@ -271,6 +292,7 @@ def test_hoist_44b_free_body_diagrams_and_internal_forces(hoist_44):
 # 4.16: lever, small motion
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("method", METHODS)
 def test_lever_416(lever_416, method):
     m, k, b, l1, l2 = P("m k b l1 l2")
@@ -290,6 +312,7 @@ def test_lever_416(lever_416, method):
 # 4.15: position source, gravity, force against the positive direction
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("method", METHODS)
 def test_modeling_415(modeling_415, method):
     M, k1, c1, k2, c2, g = P("M k1 c1 k2 c2 g")
@@ -307,6 +330,7 @@ def test_modeling_415(modeling_415, method):
 # ---------------------------------------------------------------------------
 # 4.13: a first-order rotational system and a third-order translational one
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("method", METHODS)
 def test_rotational_413(rot_413, method):
@@ -370,7 +394,11 @@ def test_massless_series(massless_series, method):
     assert eom.q == (x, y1, y2)
     # m x'' = F - k1 (x - y1);  0 = k1 (x - y1) - c1 (y1' - y2');  0 = c1 (y1' - y2') - k2 y2
     assert same_matrix(eom.mass_matrix, sp.diag(m, 0, 0))
-    f = [F - k1 * (x - y1), k1 * (x - y1) - c1 * (y1 - y2).diff(t), c1 * (y1 - y2).diff(t) - k2 * y2]
+    f = [
+        F - k1 * (x - y1),
+        k1 * (x - y1) - c1 * (y1 - y2).diff(t),
+        c1 * (y1 - y2).diff(t) - k2 * y2,
+    ]
     assert same_matrix(eom.forcing, f)
     M, C, K = mck(eom)
     # (m s^2 + k1)[(k1 + c1 s)(c1 s + k2) - c1^2 s^2] - k1^2 (c1 s + k2): degree 3
@@ -382,6 +410,7 @@ def test_massless_series(massless_series, method):
 # ---------------------------------------------------------------------------
 # Gear-reflected inertia
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("method", METHODS)
 def test_gear_train_reflected_inertia(gear_train, method):
@@ -404,7 +433,10 @@ def test_gear_train_reversed_sense_flips_the_torque(gear_train):
     ccw = eg.System(
         "gear train ccw",
         elements=gear_train.elements,
-        coordinates=(eg.Coordinate("theta1", kind="rotational"), eg.Coordinate("theta2", kind="rotational")),
+        coordinates=(
+            eg.Coordinate("theta1", kind="rotational"),
+            eg.Coordinate("theta2", kind="rotational"),
+        ),
         independent=("theta2",),
     )
     n = r2 / r1
@@ -430,8 +462,13 @@ def test_free_length_and_driven_pulley():
     xa, w = fn("xa"), fn("w")
     sys2 = eg.System(
         "driven pulley",
-        (eg.Motion("w", at="top"), eg.Pulley("P", center="c", ends=("top", "xa")),
-         eg.Mass("Mc", at="c"), eg.Mass("ma", at="xa"), eg.Spring("k", between=("xa", G))),
+        (
+            eg.Motion("w", at="top"),
+            eg.Pulley("P", center="c", ends=("top", "xa")),
+            eg.Mass("Mc", at="c"),
+            eg.Mass("ma", at="xa"),
+            eg.Spring("k", between=("xa", G)),
+        ),
         coordinates=(eg.Coordinate("top"), eg.Coordinate("c", gravity=1), eg.Coordinate("xa")),
         gravity=g,
         independent=("xa",),
@@ -447,10 +484,21 @@ def test_free_length_and_driven_pulley():
 # Newton and Lagrange agree on every fixture
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize(
     "name",
-    ["sdof", "two_mass_418", "hoist_44", "hoist_44_theta", "lever_416", "modeling_415",
-     "rot_413", "trans_413", "gear_train", "massless_series"],
+    [
+        "sdof",
+        "two_mass_418",
+        "hoist_44",
+        "hoist_44_theta",
+        "lever_416",
+        "modeling_415",
+        "rot_413",
+        "trans_413",
+        "gear_train",
+        "massless_series",
+    ],
 )
 def test_newton_equals_lagrange(request, name):
     system = request.getfixturevalue(name)

@@ -36,6 +36,7 @@ def rotors(*names: str) -> tuple:
 # Plain systems
 # ---------------------------------------------------------------------------
 
+
 def test_sdof_reduction(sdof):
     red = eg.reduce(sdof)
     x = fn("x")
@@ -65,6 +66,7 @@ def test_massless_nodes_stay_coordinates(trans_413, massless_series):
 # ---------------------------------------------------------------------------
 # Transformers
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize(
     ("sense_a", "sense_b", "mesh", "sign"),
@@ -113,8 +115,11 @@ def test_lever_pivot_between_and_at_end():
     for pivot, sign in (("between", -1), ("end", 1)):
         system = eg.System(
             "lever",
-            (eg.Mass("ma", at="xa"), eg.Mass("mb", at="xb"),
-             eg.Lever("bar", between=("xa", "xb"), l1=l1, l2=l2, pivot=pivot)),
+            (
+                eg.Mass("ma", at="xa"),
+                eg.Mass("mb", at="xb"),
+                eg.Lever("bar", between=("xa", "xb"), l1=l1, l2=l2, pivot=pivot),
+            ),
             independent=("xa",),
         )
         # small rotation alpha: xa = l1 alpha, xb = -+ l2 alpha
@@ -126,8 +131,11 @@ def test_lever_reflected_mass():
     ma, mb, l1, l2 = P("ma mb l1 l2")
     system = eg.System(
         "lever",
-        (eg.Mass("ma", at="xa"), eg.Mass("mb", at="xb"),
-         eg.Lever("bar", between=("xa", "xb"), l1=l1, l2=l2)),
+        (
+            eg.Mass("ma", at="xa"),
+            eg.Mass("mb", at="xb"),
+            eg.Lever("bar", between=("xa", "xb"), l1=l1, l2=l2),
+        ),
         independent=("xa",),
     )
     for method in (eg.newton, eg.lagrange):
@@ -140,8 +148,12 @@ def test_drum_and_cable(sign):
     r = sp.Symbol("r", positive=True)
     system = eg.System(
         "winch",
-        (eg.Inertia("J", at="phi"), eg.Drum("d", between=("phi", "x"), r=r, sign=sign),
-         eg.Cable("rope", between=("x", "y"), sign=-1), eg.Mass("m", at="y")),
+        (
+            eg.Inertia("J", at="phi"),
+            eg.Drum("d", between=("phi", "x"), r=r, sign=sign),
+            eg.Cable("rope", between=("x", "y"), sign=-1),
+            eg.Mass("m", at="y"),
+        ),
         independent=("phi",),
     )
     red = eg.reduce(system)
@@ -181,9 +193,11 @@ def test_chain_of_transformers_composes_ratios():
     r1, r2, r3, r4 = P("r1 r2 r3 r4")
     system = eg.System(
         "two stages",
-        (*rotors("a", "b", "c"),
-         eg.Gear("g1", between=("a", "b"), r_a=r1, r_b=r2),
-         eg.Gear("g2", between=("b", "c"), r_a=r3, r_b=r4)),
+        (
+            *rotors("a", "b", "c"),
+            eg.Gear("g1", between=("a", "b"), r_a=r1, r_b=r2),
+            eg.Gear("g2", between=("b", "c"), r_a=r3, r_b=r4),
+        ),
         independent=("a",),
     )
     red = eg.reduce(system)
@@ -197,15 +211,18 @@ def test_chain_of_transformers_composes_ratios():
 # Loops
 # ---------------------------------------------------------------------------
 
+
 def test_three_external_gears_in_a_loop_lock():
     # a -> b -> c reverses twice, so c turns like a; an external mesh c -> a
     # would need it to turn the other way: the train cannot move.
     system = eg.System(
         "triangle",
-        (*rotors("a", "b", "c"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("b", "c"), r_a=2, r_b=3),
-         eg.Gear("g3", between=("c", "a"), r_a=3, r_b=1)),
+        (
+            *rotors("a", "b", "c"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("b", "c"), r_a=2, r_b=3),
+            eg.Gear("g3", between=("c", "a"), r_a=3, r_b=1),
+        ),
     )
     with pytest.raises(eg.KinematicsError, match="'g3'") as info:
         eg.reduce(system)
@@ -217,9 +234,11 @@ def test_three_external_gears_in_a_loop_lock():
 def test_parallel_gears_with_different_ratios_lock():
     system = eg.System(
         "parallel",
-        (*rotors("a", "b"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("a", "b"), r_a=1, r_b=3)),
+        (
+            *rotors("a", "b"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("a", "b"), r_a=1, r_b=3),
+        ),
     )
     with pytest.raises(eg.KinematicsError, match="'g2'"):
         eg.reduce(system)
@@ -229,9 +248,11 @@ def test_symbolic_ratios_that_disagree_lock():
     ra, rb = P("r_a r_b")
     system = eg.System(
         "parallel",
-        (*rotors("a", "b"),
-         eg.Gear("g1", between=("a", "b"), r_a=ra, r_b=rb),
-         eg.Gear("g2", between=("a", "b"), r_a=rb, r_b=ra)),
+        (
+            *rotors("a", "b"),
+            eg.Gear("g1", between=("a", "b"), r_a=ra, r_b=rb),
+            eg.Gear("g2", between=("a", "b"), r_a=rb, r_b=ra),
+        ),
     )
     with pytest.raises(eg.KinematicsError, match="'g2'"):
         eg.reduce(system)
@@ -242,12 +263,14 @@ def test_redundant_consistent_loop_is_accepted():
     Ja, Jb, Jc = P("J_a J_b J_c")
     system = eg.System(
         "consistent triangle",
-        (*rotors("a", "b", "c"),
-         eg.Gear("g1", between=("a", "b"), r_a=ra, r_b=rb),
-         eg.Gear("g2", between=("b", "c"), r_a=rb, r_b=rc),
-         # a ring gear: same direction as a, at ra/rc, as the two external meshes give
-         eg.Gear("g3", between=("a", "c"), r_a=ra, r_b=rc, mesh="internal"),
-         eg.Torque("tau", at="a")),
+        (
+            *rotors("a", "b", "c"),
+            eg.Gear("g1", between=("a", "b"), r_a=ra, r_b=rb),
+            eg.Gear("g2", between=("b", "c"), r_a=rb, r_b=rc),
+            # a ring gear: same direction as a, at ra/rc, as the two external meshes give
+            eg.Gear("g3", between=("a", "c"), r_a=ra, r_b=rc, mesh="internal"),
+            eg.Torque("tau", at="a"),
+        ),
         independent=("a",),
     )
     red = eg.reduce(system)
@@ -266,9 +289,11 @@ def test_redundant_consistent_loop_is_accepted():
 def test_duplicated_gear_is_redundant():
     system = eg.System(
         "doubled",
-        (*rotors("a", "b"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("a", "b"), r_a=2, r_b=4)),
+        (
+            *rotors("a", "b"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("a", "b"), r_a=2, r_b=4),
+        ),
         independent=("a",),
     )
     red = eg.reduce(system)
@@ -280,6 +305,7 @@ def test_duplicated_gear_is_redundant():
 # ---------------------------------------------------------------------------
 # Prescribed motions
 # ---------------------------------------------------------------------------
+
 
 def test_position_source(modeling_415):
     red = eg.reduce(modeling_415)
@@ -306,8 +332,12 @@ def test_motion_through_a_lever():
     l1, l2 = P("l1 l2")
     system = eg.System(
         "driven lever",
-        (eg.Motion("w", at="top"), eg.Lever("L", between=("top", "xb"), l1=l1, l2=l2),
-         eg.Spring("k", between=("xb", "x")), eg.Mass("m", at="x")),
+        (
+            eg.Motion("w", at="top"),
+            eg.Lever("L", between=("top", "xb"), l1=l1, l2=l2),
+            eg.Spring("k", between=("xb", "x")),
+            eg.Mass("m", at="x"),
+        ),
     )
     red = eg.reduce(system)
     assert red.names == ("x",)
@@ -327,8 +357,12 @@ def test_motion_through_a_lever():
 def test_two_motions_on_one_node():
     system = eg.System(
         "over-driven",
-        (eg.Mass("m", at="x"), eg.Spring("k", between=("top", "x")),
-         eg.Motion("w", at="top"), eg.Motion("v", at="top")),
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("top", "x")),
+            eg.Motion("w", at="top"),
+            eg.Motion("v", at="top"),
+        ),
     )
     with pytest.raises(eg.KinematicsError, match=r"'w'.*'v'"):
         eg.reduce(system)
@@ -347,8 +381,12 @@ def test_lever_pinned_to_ground_fixes_its_other_end():
     # an end on the ground cannot move, so neither can the other (pivot fixed)
     system = eg.System(
         "pinned",
-        (eg.Mass("m", at="x"), eg.Mass("m2", at="y"), eg.Spring("k", between=("x", "y")),
-         eg.Lever("L", between=("y", G), l1=1, l2=2)),
+        (
+            eg.Mass("m", at="x"),
+            eg.Mass("m2", at="y"),
+            eg.Spring("k", between=("x", "y")),
+            eg.Lever("L", between=("y", G), l1=1, l2=2),
+        ),
     )
     red = eg.reduce(system)
     assert red.names == ("x",)
@@ -365,8 +403,12 @@ def test_lever_pinned_to_ground_fixes_its_other_end():
 def test_cable_anchored_to_the_ground():
     system = eg.System(
         "anchored",
-        (eg.Mass("m", at="x"), eg.Spring("k", between=("x", "y")), eg.Mass("m2", at="y"),
-         eg.Cable("tie", between=(G, "y"))),
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", "y")),
+            eg.Mass("m2", at="y"),
+            eg.Cable("tie", between=(G, "y")),
+        ),
     )
     red = eg.reduce(system)
     assert red.names == ("x",)
@@ -375,8 +417,15 @@ def test_cable_anchored_to_the_ground():
 
 @pytest.mark.parametrize(
     ("positive", "sign"),
-    [("cw", 1), ("clockwise", 1), ("Clockwise", 1), ("ccw", -1), ("counter-clockwise", -1),
-     ("anticlockwise", -1), ("", -1)],
+    [
+        ("cw", 1),
+        ("clockwise", 1),
+        ("Clockwise", 1),
+        ("ccw", -1),
+        ("counter-clockwise", -1),
+        ("anticlockwise", -1),
+        ("", -1),
+    ],
 )
 def test_spelled_out_senses_are_read(positive, sign):
     # a spelled-out "clockwise" used to be ignored silently (taken as ccw)

@@ -25,8 +25,15 @@ CAR = {m: 500, k: 50000, c: 2000}  # 4.9 in SI
 
 @pytest.fixture(scope="module")
 def car_tf():
-    car = eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", eg.GROUND)),
-                            eg.Damper("c", between=("z", eg.GROUND)), eg.Force("F", at="z")))
+    car = eg.System(
+        "car",
+        (
+            eg.Mass("m", at="z"),
+            eg.Spring("k", between=("z", eg.GROUND)),
+            eg.Damper("c", between=("z", eg.GROUND)),
+            eg.Force("F", at="z"),
+        ),
+    )
     return transfer(linearize(eg.derive(car).eom), "F", "z")
 
 
@@ -50,7 +57,12 @@ def test_49a_underdamped_unit_step(car_tf):
     hand = (1 - np.exp(-2 * tt) * (np.cos(wd * tt) + 2 / wd * np.sin(wd * tt))) / 5e4
     assert values_at(form.y, tt) == pytest.approx(hand, rel=1e-12, abs=1e-18)
     defs = {str(d.lhs): d.rhs for d in form.cases[0].definitions}
-    assert (defs["omega_n"], defs["zeta"], defs["sigma"], defs["omega_d"]) == (10, sp.Rational(1, 5), 2, 4 * sp.sqrt(6))
+    assert (defs["omega_n"], defs["zeta"], defs["sigma"], defs["omega_d"]) == (
+        10,
+        sp.Rational(1, 5),
+        2,
+        4 * sp.sqrt(6),
+    )
 
 
 def test_49c_critical_damping(car_tf):
@@ -72,7 +84,9 @@ def test_overdamped_numbers(car_tf):
     assert values_at(form.y, tt) == pytest.approx(hand, rel=1e-12, abs=1e-18)
 
 
-@pytest.mark.parametrize(("label", "cval"), [("underdamped", 2000), ("critically damped", 10000), ("overdamped", 30000)])
+@pytest.mark.parametrize(
+    ("label", "cval"), [("underdamped", 2000), ("critically damped", 10000), ("overdamped", 30000)]
+)
 def test_symbolic_cases_solve_the_ode(car_tf, label, cval):
     form = step_closed_form(car_tf, amplitude=sp.Symbol("A", positive=True))
     assert [cs.label for cs in form.cases] == ["underdamped", "critically damped", "overdamped"]
@@ -120,7 +134,9 @@ def test_410_spin_up_and_down():
     vals = {J: Jv, b: bv, tau: tv, sp.Symbol("t_1", positive=True): t1}
     w1 = tv / bv * (1 - math.exp(-t1 * bv / Jv))
     for x in (2.6, 3.0, 5.0):
-        assert float(down.y.subs(vals).subs(t, x)) == pytest.approx(w1 * math.exp(-(x - t1) * bv / Jv), rel=1e-12)
+        assert float(down.y.subs(vals).subs(t, x)) == pytest.approx(
+            w1 * math.exp(-(x - t1) * bv / Jv), rel=1e-12
+        )
     assert {str(d.lhs): d.rhs for d in up.definitions}["T"] == J / b
     assert bool(down.condition.subs(vals).subs(t, 3.0))
     assert not bool(up.condition.subs(vals).subs(t, 3.0))
@@ -139,27 +155,44 @@ def test_modal_terms_match_scipy_for_two_masses():
 
     from eomgen.numeric.bind import bind
 
-    two = eg.System("two", (eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"), eg.Spring("k1", between=(eg.GROUND, "x1")),
-                            eg.Damper("b1", between=(eg.GROUND, "x1")), eg.Spring("k2", between=("x1", "x2")),
-                            eg.Damper("b2", between=("x1", "x2")), eg.Force("F", at="x1")))
+    two = eg.System(
+        "two",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k1", between=(eg.GROUND, "x1")),
+            eg.Damper("b1", between=(eg.GROUND, "x1")),
+            eg.Spring("k2", between=("x1", "x2")),
+            eg.Damper("b2", between=("x1", "x2")),
+            eg.Force("F", at="x1"),
+        ),
+    )
     H = transfer(linearize(eg.derive(two).eom), "F", "x2")
     Hn = bind(H, m1=1.0, m2=2.0, k1=100.0, k2=50.0, b1=1.0, b2=0.5)
     r = modal_terms(Hn, "step", amplitude=2.0)
     # by hand: H = (b2 s + k2) / [(m1 s^2 + (b1 + b2) s + k1 + k2)(m2 s^2 + b2 s + k2) - (b2 s + k2)^2]
     num = [0.5, 50.0]
-    den = np.polysub(np.polymul([1.0, 1.5, 150.0], [2.0, 0.5, 50.0]), np.polymul([0.5, 50.0], [0.5, 50.0]))
+    den = np.polysub(
+        np.polymul([1.0, 1.5, 150.0], [2.0, 0.5, 50.0]), np.polymul([0.5, 50.0], [0.5, 50.0])
+    )
     tt = np.linspace(0, 10, 400)
     _, ys = signal.step((num, den), T=tt)
     assert r.evaluate(tt) == pytest.approx(2 * ys, abs=1e-9 * np.abs(ys).max())
     assert values_at(r.expr, tt) == pytest.approx(r.evaluate(tt), abs=1e-12)
-    assert sum(1 if term.pole.imag == 0 else 2 for term in r.terms) == 5  # four poles and the step's pole at 0
+    assert (
+        sum(1 if term.pole.imag == 0 else 2 for term in r.terms) == 5
+    )  # four poles and the step's pole at 0
 
 
 def test_modal_terms_repeated_pole_and_impulse():
     H = SimpleNamespace(zeros=np.array([]), poles=np.array([-1.0, -1.0]), gain=1.0)
     tt = np.linspace(0, 5, 51)
-    assert modal_terms(H).evaluate(tt) == pytest.approx(1 - np.exp(-tt) * (1 + tt), abs=1e-9)  # 1/(s (s+1)^2)
-    G = SimpleNamespace(zeros=np.array([-3.0]), poles=np.array([-1.0]), gain=2.0)  # 2 (s + 3)/(s + 1) = 2 + 4/(s + 1)
+    assert modal_terms(H).evaluate(tt) == pytest.approx(
+        1 - np.exp(-tt) * (1 + tt), abs=1e-9
+    )  # 1/(s (s+1)^2)
+    G = SimpleNamespace(
+        zeros=np.array([-3.0]), poles=np.array([-1.0]), gain=2.0
+    )  # 2 (s + 3)/(s + 1) = 2 + 4/(s + 1)
     imp = modal_terms(G, "impulse")
     assert imp.direct == 2.0
     assert imp.evaluate(tt) == pytest.approx(4 * np.exp(-tt), rel=1e-12)

@@ -36,7 +36,11 @@ def chain(n: int, force_at: int | None = None) -> eg.System:
     prev = G
     for i in range(1, n + 1):
         x = f"x{i}"
-        els += [eg.Mass(f"m{i}", at=x), eg.Spring(f"k{i}", between=(prev, x)), eg.Damper(f"c{i}", between=(prev, x))]
+        els += [
+            eg.Mass(f"m{i}", at=x),
+            eg.Spring(f"k{i}", between=(prev, x)),
+            eg.Damper(f"c{i}", between=(prev, x)),
+        ]
         prev = x
     els.append(eg.Force("F", at=f"x{force_at or n}"))
     return eg.System(f"chain {n}", tuple(els))
@@ -56,6 +60,7 @@ def same_ratio(H: TransferFunction, num, den) -> bool:
 # ---------------------------------------------------------------------------
 # 1 DOF
 # ---------------------------------------------------------------------------
+
 
 def test_one_dof(sdof):
     m, k, c = P("m k c")
@@ -93,6 +98,7 @@ def test_one_dof_subs_and_constructor(sdof):
 # ---------------------------------------------------------------------------
 # two-mass chain: Cramer's rule
 # ---------------------------------------------------------------------------
+
 
 def _two_mass_hand():
     m1, m2, k1, k2, c1, c2 = P("m1 m2 k1 k2 c1 c2")
@@ -153,6 +159,7 @@ def test_two_mass_418_force_on_m1(two_mass_418):
 # cancellations: the result must be reduced
 # ---------------------------------------------------------------------------
 
+
 def test_pole_zero_cancellation_twin_branches():
     M, K, m, k = P("M K m k")
     # y (mass M, spring K to ground, force F) carries two identical branches
@@ -160,10 +167,18 @@ def test_pole_zero_cancellation_twin_branches():
     #   Z = [[M s^2 + K + 2k, -k, -k], [-k, q, 0], [-k, 0, q]]
     #   det Z = q ((M s^2 + K + 2k) q - 2 k^2); Y/F = q^2 / det Z = q / ((M s^2 + K + 2k) q - 2 k^2)
     # The antisymmetric mode (a - b, root of q) is not seen from y: order 4, not 6.
-    twin = eg.System("twin", (
-        eg.Mass("M", at="y"), eg.Spring("K", between=(G, "y")), eg.Force("F", at="y"),
-        eg.Mass("ma", at="a", m=m), eg.Spring("ka", between=("y", "a"), k=k),
-        eg.Mass("mb", at="b", m=m), eg.Spring("kb", between=("y", "b"), k=k)))
+    twin = eg.System(
+        "twin",
+        (
+            eg.Mass("M", at="y"),
+            eg.Spring("K", between=(G, "y")),
+            eg.Force("F", at="y"),
+            eg.Mass("ma", at="a", m=m),
+            eg.Spring("ka", between=("y", "a"), k=k),
+            eg.Mass("mb", at="b", m=m),
+            eg.Spring("kb", between=("y", "b"), k=k),
+        ),
+    )
     lin = lin_of(twin)
     q = m * s**2 + k
     reduced = (M * s**2 + K + 2 * k) * q - 2 * k**2
@@ -179,9 +194,17 @@ def test_pole_zero_cancellation_twin_branches():
 def test_decoupled_part_cancels():
     m1, k1, m2, k2, c2 = P("m1 k1 m2 k2 c2")
     # two separate oscillators; F on the first: X1/F = 1/(m1 s^2 + k1), X2/F = 0
-    dec = eg.System("dec", (eg.Mass("m1", at="x1"), eg.Spring("k1", between=(G, "x1")), eg.Force("F", at="x1"),
-                            eg.Mass("m2", at="x2"), eg.Spring("k2", between=(G, "x2")),
-                            eg.Damper("c2", between=(G, "x2"))))
+    dec = eg.System(
+        "dec",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Spring("k1", between=(G, "x1")),
+            eg.Force("F", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k2", between=(G, "x2")),
+            eg.Damper("c2", between=(G, "x2")),
+        ),
+    )
     lin = lin_of(dec)
     H = transfer(lin, "F", "x1")
     assert same(H.num, 1)
@@ -216,6 +239,7 @@ def test_massless_series_cancellation(massless_series):
 # rational coefficients and motion inputs
 # ---------------------------------------------------------------------------
 
+
 def test_gear_reflected_inertia(gear_train):
     J1, J2, c1, k, r1, r2 = P("J1 J2 c1 k r1 r2")
     # theta1 = n theta2, n = r2/r1:  (J2 + J1 n^2) theta2'' + c1 n^2 theta2' + k theta2 = n tau
@@ -229,7 +253,9 @@ def test_gear_reflected_inertia(gear_train):
     # Theta1/tau = n Theta2/tau = r2^2 / den;  torque in k: -k theta2
     assert same_ratio(transfer(lin, "tau", "theta1"), r2**2, den)
     assert same_ratio(transfer(lin, "tau", "force(k)"), -k * r1 * r2, den)
-    assert same(sp.cancel(characteristic_polynomial(lin) / den) * den, characteristic_polynomial(lin))
+    assert same(
+        sp.cancel(characteristic_polynomial(lin) / den) * den, characteristic_polynomial(lin)
+    )
 
 
 def test_velocity_input(rot_413):
@@ -261,6 +287,7 @@ def test_position_input_drives_spring_and_damper(modeling_415):
 # numeric consistency: H(s) against numpy's c Z(s)^-1 b + d
 # ---------------------------------------------------------------------------
 
+
 def _numeric_h(lin, y, input_name, values, sval):
     k = lin.input_index(input_name)
     f = sp.lambdify([], 0)
@@ -272,8 +299,12 @@ def _numeric_h(lin, y, input_name, values, sval):
     M, C, K = num(lin.M), num(lin.C), num(lin.K)
     B = num(lin.B0)[:, k] + num(lin.B1)[:, k] * sval
     Z = M * sval**2 + C * sval + K
-    c = np.array([complex(sp.sympify(y.cq[j] + y.cv[j] * sval + y.ca[j] * sval**2).xreplace(values))
-                  for j in range(lin.n)])
+    c = np.array(
+        [
+            complex(sp.sympify(y.cq[j] + y.cv[j] * sval + y.ca[j] * sval**2).xreplace(values))
+            for j in range(lin.n)
+        ]
+    )
     d = complex(sp.sympify(y.d0[k] + y.d1[k] * sval).xreplace(values))
     return c @ np.linalg.solve(Z, B) + d
 
@@ -298,8 +329,20 @@ def _check_numeric(lin, input_name, specs, seed=0):
 
 def test_numeric_chain_outputs():
     lin = lin_of(chain(4))
-    _check_numeric(lin, "F", ["x4", "x1", "x3 - x2", "velocity(x2)", "acceleration(x4)", "force(k3)",
-                              "force(c1) + force(k1)", "reaction()"])
+    _check_numeric(
+        lin,
+        "F",
+        [
+            "x4",
+            "x1",
+            "x3 - x2",
+            "velocity(x2)",
+            "acceleration(x4)",
+            "force(k3)",
+            "force(c1) + force(k1)",
+            "reaction()",
+        ],
+    )
 
 
 def test_numeric_chain_force_inside():
@@ -328,6 +371,7 @@ def test_numeric_motion_inputs(rot_413, modeling_415):
 # the nested form
 # ---------------------------------------------------------------------------
 
+
 def test_nested_form_matches_expanded():
     lin = lin_of(chain(3))
     for spec in ("x3", "x1", "force(k2)"):
@@ -344,7 +388,9 @@ def test_nested_form_of_a_long_chain_is_linear_in_size():
     # the continuant: Delta_k = z_kk Delta_{k-1} - z_{k,k-1}^2 Delta_{k-2}, H = Delta_{n-1}/Delta_n
     assert len(Hn.definitions) == n
     assert sum(sp.count_ops(v) for _, v in Hn.definitions) < 40 * n
-    values = _random_values(sorted(lin.M.free_symbols | lin.C.free_symbols | lin.K.free_symbols, key=str), 11)
+    values = _random_values(
+        sorted(lin.M.free_symbols | lin.C.free_symbols | lin.K.free_symbols, key=str), 11
+    )
     sval = complex(0.3, 1.7)
     got = complex(Hn.evaluate({**values, s: sp.nsimplify(sval)}).evalf())
     expected = _numeric_h(lin, output(lin, f"x{n}"), "F", values, sval)

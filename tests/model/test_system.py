@@ -31,12 +31,17 @@ def test_every_error_is_a_value_error():
 # Good declarations
 # ---------------------------------------------------------------------------
 
+
 def test_coordinates_are_inferred_in_order_with_their_domain():
     system = eg.System(
         "mixed",
-        (eg.Torque("tau", at="phi"), eg.Inertia("J", at="phi"),
-         eg.Drum("d", between=("phi", "x"), r="r"), eg.Mass("m", at="x"),
-         eg.Spring("k", between=("x", G))),
+        (
+            eg.Torque("tau", at="phi"),
+            eg.Inertia("J", at="phi"),
+            eg.Drum("d", between=("phi", "x"), r="r"),
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", G)),
+        ),
     )
     assert system.node_names == ("phi", "x")
     assert system.coordinate("phi").kind == "rotational"
@@ -94,6 +99,7 @@ def test_a_free_mass_with_a_damper_is_well_posed():
 # Unknown or mistyped nodes
 # ---------------------------------------------------------------------------
 
+
 def test_unknown_node_with_declared_coordinates():
     with raises("element 'k' refers to unknown node 'x2'"):
         eg.System(
@@ -107,8 +113,11 @@ def test_mistyped_node_of_a_branch():
     with raises("node 'x2' is held only by element 'k'"):
         eg.System(
             "s",
-            (eg.Mass("m", at="x1"), eg.Spring("k", between=("x1", "x2")),
-             eg.Damper("c", between=("x1", G))),
+            (
+                eg.Mass("m", at="x1"),
+                eg.Spring("k", between=("x1", "x2")),
+                eg.Damper("c", between=("x1", G)),
+            ),
         )
 
 
@@ -122,7 +131,9 @@ def test_mistyped_node_of_a_force():
 
 def test_declared_coordinate_without_elements():
     with raises("coordinate 'y' is not connected"):
-        eg.System("s", (eg.Mass("m", at="x"),), coordinates=(eg.Coordinate("x"), eg.Coordinate("y")))
+        eg.System(
+            "s", (eg.Mass("m", at="x"),), coordinates=(eg.Coordinate("x"), eg.Coordinate("y"))
+        )
 
 
 def test_unknown_independent_coordinate():
@@ -142,6 +153,7 @@ def test_elements_on_the_ground():
 # ---------------------------------------------------------------------------
 # Wrong domains
 # ---------------------------------------------------------------------------
+
 
 def test_spring_on_a_rotational_coordinate():
     with raises("element 'k' is translational but coordinate 'th' is rotational"):
@@ -167,13 +179,21 @@ def test_gear_between_translational_coordinates():
     with raises("element 'g' is rotational but coordinate 'a' is translational"):
         eg.System(
             "s",
-            (eg.Mass("ma", at="a"), eg.Mass("mb", at="b"), eg.Gear("g", between=("a", "b"), r_a=1, r_b=2)),
+            (
+                eg.Mass("ma", at="a"),
+                eg.Mass("mb", at="b"),
+                eg.Gear("g", between=("a", "b"), r_a=1, r_b=2),
+            ),
             coordinates=(eg.Coordinate("a"), eg.Coordinate("b")),
         )
     with raises("element 'g' is rotational but node 'a' is translational"):
         eg.System(
             "s",
-            (eg.Mass("ma", at="a"), eg.Mass("mb", at="b"), eg.Gear("g", between=("a", "b"), r_a=1, r_b=2)),
+            (
+                eg.Mass("ma", at="a"),
+                eg.Mass("mb", at="b"),
+                eg.Gear("g", between=("a", "b"), r_a=1, r_b=2),
+            ),
         )
 
 
@@ -181,11 +201,22 @@ def test_lever_between_rotational_and_drum_reversed():
     with raises("element 'bar' is translational"):
         eg.System(
             "s",
-            (eg.Inertia("Ja", at="a"), eg.Inertia("Jb", at="b"), eg.Lever("bar", between=("a", "b"), l1=1, l2=2)),
+            (
+                eg.Inertia("Ja", at="a"),
+                eg.Inertia("Jb", at="b"),
+                eg.Lever("bar", between=("a", "b"), l1=1, l2=2),
+            ),
         )
     # a drum goes from the shaft to the line
     with raises("element 'd' is rotational but node 'x'"):
-        eg.System("s", (eg.Inertia("J", at="th"), eg.Mass("m", at="x"), eg.Drum("d", between=("x", "th"), r=1)))
+        eg.System(
+            "s",
+            (
+                eg.Inertia("J", at="th"),
+                eg.Mass("m", at="x"),
+                eg.Drum("d", between=("x", "th"), r=1),
+            ),
+        )
 
 
 def test_gravity_on_a_rotation():
@@ -202,19 +233,26 @@ def test_bad_coordinate_kind():
 # Names and topology
 # ---------------------------------------------------------------------------
 
+
 def test_duplicate_element_names():
     with raises("two elements are named 'm'"):
         eg.System("s", (eg.Mass("m", at="x"), eg.Spring("m", between=("x", G))))
     with raises("two elements are named 'g'"):
         eg.System(
             "s",
-            (eg.Inertia("J", at="a"), eg.Inertia("g", at="b"), eg.Gear("g", between=("a", "b"), r_a=1, r_b=2)),
+            (
+                eg.Inertia("J", at="a"),
+                eg.Inertia("g", at="b"),
+                eg.Gear("g", between=("a", "b"), r_a=1, r_b=2),
+            ),
         )
 
 
 def test_duplicate_coordinates_and_clashing_source_names():
     with raises("declared twice"):
-        eg.System("s", (eg.Mass("m", at="x"),), coordinates=(eg.Coordinate("x"), eg.Coordinate("x")))
+        eg.System(
+            "s", (eg.Mass("m", at="x"),), coordinates=(eg.Coordinate("x"), eg.Coordinate("x"))
+        )
     with raises("source 'x' has the same name as a coordinate"):
         eg.System("s", (eg.Mass("m", at="x"), eg.Force("x", at="x")))
 
@@ -273,13 +311,17 @@ def test_not_an_element():
 # No dynamics
 # ---------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize(
     "elements",
     [
         (eg.Spring("k", between=("x", G)), eg.Spring("k2", between=("x", G))),
         (eg.Spring("k", between=("x", G)), eg.Force("F", at="x")),
-        (eg.TorsionalSpring("k", between=("a", G)), eg.Gear("g", between=("a", "b"), r_a=1, r_b=2),
-         eg.TorsionalSpring("k2", between=("b", G))),
+        (
+            eg.TorsionalSpring("k", between=("a", G)),
+            eg.Gear("g", between=("a", "b"), r_a=1, r_b=2),
+            eg.TorsionalSpring("k2", between=("b", G)),
+        ),
     ],
 )
 def test_system_without_dynamics(elements):
@@ -290,6 +332,7 @@ def test_system_without_dynamics(elements):
 # ---------------------------------------------------------------------------
 # Parameter values
 # ---------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize(
     ("make", "name"),
@@ -307,7 +350,10 @@ def test_system_without_dynamics(elements):
         (lambda: eg.Gear("g", between=("a", "b"), r_a=0, r_b=1), "g"),
         (lambda: eg.Gear("g", between=("a", "b"), r_a=1, r_b=-1), "g"),
         (lambda: eg.Lever("bar", between=("a", "b"), l1=0, l2=1), "bar"),
-        (lambda: eg.Lever("bar", between=("a", "b"), l1=-sp.Symbol("l", positive=True), l2=1), "bar"),
+        (
+            lambda: eg.Lever("bar", between=("a", "b"), l1=-sp.Symbol("l", positive=True), l2=1),
+            "bar",
+        ),
         (lambda: eg.Drum("d", between=("a", "b"), r=-1), "d"),
         (lambda: eg.Drum("d", between=("a", "b"), r=-sp.Symbol("r", positive=True)), "d"),
     ],
@@ -327,8 +373,14 @@ def test_parameter_strings_are_names_not_expressions():
 @pytest.mark.parametrize(
     ("make", "name"),
     [
-        (lambda: eg.Gear("g", between=("a", "b"), r_a=1, r_b=2, mesh="sideways"), "element 'g': mesh"),
-        (lambda: eg.Lever("L", between=("a", "b"), l1=1, l2=2, pivot="middle"), "element 'L': pivot"),
+        (
+            lambda: eg.Gear("g", between=("a", "b"), r_a=1, r_b=2, mesh="sideways"),
+            "element 'g': mesh",
+        ),
+        (
+            lambda: eg.Lever("L", between=("a", "b"), l1=1, l2=2, pivot="middle"),
+            "element 'L': pivot",
+        ),
         (lambda: eg.Drum("d", between=("a", "b"), r=1, sign=2), "element 'd': sign"),
         (lambda: eg.Cable("c", between=("a", "b"), sign=0), "element 'c': sign"),
         (lambda: eg.Force("F", at="x", sign=2), "source 'F': sign"),
@@ -343,6 +395,7 @@ def test_bad_options(make, name):
 # ---------------------------------------------------------------------------
 # Gravity
 # ---------------------------------------------------------------------------
+
 
 def test_gravity_component_without_gravity():
     with raises("coordinate 'x' has a gravity component but system 's' declares no gravity"):
@@ -364,6 +417,7 @@ def test_gravity_without_a_component_does_nothing(sdof):
 # Transformer loops (checked when the system is reduced)
 # ---------------------------------------------------------------------------
 
+
 def _rotors(*names):
     return tuple(eg.Inertia(f"J_{n}", at=n) for n in names)
 
@@ -371,10 +425,12 @@ def _rotors(*names):
 def test_three_external_gears_in_a_loop():
     system = eg.System(
         "triangle",
-        (*_rotors("a", "b", "c"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("b", "c"), r_a=2, r_b=3),
-         eg.Gear("g3", between=("c", "a"), r_a=3, r_b=1)),
+        (
+            *_rotors("a", "b", "c"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("b", "c"), r_a=2, r_b=3),
+            eg.Gear("g3", between=("c", "a"), r_a=3, r_b=1),
+        ),
     )
     with raises("transformer 'g3' closes a loop", eg.KinematicsError):
         eg.derive(system)
@@ -383,9 +439,11 @@ def test_three_external_gears_in_a_loop():
 def test_gear_ratios_that_disagree():
     system = eg.System(
         "parallel",
-        (*_rotors("a", "b"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("a", "b"), r_a=1, r_b=3)),
+        (
+            *_rotors("a", "b"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("a", "b"), r_a=1, r_b=3),
+        ),
     )
     with raises("transformer 'g2'", eg.KinematicsError):
         eg.derive(system, method=eg.newton)
@@ -394,10 +452,12 @@ def test_gear_ratios_that_disagree():
 def test_redundant_consistent_loop_is_accepted():
     system = eg.System(
         "consistent",
-        (*_rotors("a", "b", "c"),
-         eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
-         eg.Gear("g2", between=("b", "c"), r_a=2, r_b=4),
-         eg.Gear("g3", between=("a", "c"), r_a=1, r_b=4, mesh="internal")),
+        (
+            *_rotors("a", "b", "c"),
+            eg.Gear("g1", between=("a", "b"), r_a=1, r_b=2),
+            eg.Gear("g2", between=("b", "c"), r_a=2, r_b=4),
+            eg.Gear("g3", between=("a", "c"), r_a=1, r_b=4, mesh="internal"),
+        ),
         independent=("a",),
     )
     Ja, Jb, Jc = sp.symbols("J_a J_b J_c", positive=True)

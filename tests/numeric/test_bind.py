@@ -34,11 +34,20 @@ G0 = 9.80665
 
 @pytest.fixture
 def car() -> eg.System:
-    return eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", G)),
-                             eg.Damper("c", between=("z", G)), eg.Force("F", at="z")),
-                     parameters=(eg.Parameter("m", unit="kg", value=500.0),
-                                 eg.Parameter("k", unit="N/m", value=5e4),
-                                 eg.Parameter("c", unit="N*s/m", value=2e3)))
+    return eg.System(
+        "car",
+        (
+            eg.Mass("m", at="z"),
+            eg.Spring("k", between=("z", G)),
+            eg.Damper("c", between=("z", G)),
+            eg.Force("F", at="z"),
+        ),
+        parameters=(
+            eg.Parameter("m", unit="kg", value=500.0),
+            eg.Parameter("k", unit="N/m", value=5e4),
+            eg.Parameter("c", unit="N*s/m", value=2e3),
+        ),
+    )
 
 
 @pytest.fixture
@@ -80,15 +89,25 @@ def test_bound_transfer_function_numbers(car_lin):
 
 def test_keys_may_be_symbols_and_values_sympy_numbers(car_lin):
     m, k, _c = sp.symbols("m k c", positive=True)
-    H = bind(transfer(car_lin, "F", "z"), {m: sp.Integer(500), k: sp.Float(5e4)}, c=sp.Rational(2000))
+    H = bind(
+        transfer(car_lin, "F", "z"), {m: sp.Integer(500), k: sp.Float(5e4)}, c=sp.Rational(2000)
+    )
     np.testing.assert_allclose(H.den, [1.0, 4.0, 100.0], rtol=1e-15)
 
 
 def test_every_missing_name_is_listed():
-    s2 = eg.System("4.18", (eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"),
-                            eg.Spring("k1", between=(G, "x1")), eg.Damper("b1", between=(G, "x1")),
-                            eg.Spring("k2", between=("x1", "x2")), eg.Damper("b2", between=("x1", "x2")),
-                            eg.Force("F", at="x1")))
+    s2 = eg.System(
+        "4.18",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k1", between=(G, "x1")),
+            eg.Damper("b1", between=(G, "x1")),
+            eg.Spring("k2", between=("x1", "x2")),
+            eg.Damper("b2", between=("x1", "x2")),
+            eg.Force("F", at="x1"),
+        ),
+    )
     lin = linearize(eg.derive(s2).eom)
     H = transfer(lin, "F", "x2")
     with pytest.raises(UnboundParameterError) as err:
@@ -119,16 +138,26 @@ def test_linear_model_starts_from_the_declared_values(car_lin):
 
 
 def test_numeric_state_space_agrees_with_the_symbolic_one():
-    s2 = eg.System("4.18", (eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"),
-                            eg.Spring("k1", between=(G, "x1")), eg.Damper("b1", between=(G, "x1")),
-                            eg.Spring("k2", between=("x1", "x2")), eg.Damper("b2", between=("x1", "x2")),
-                            eg.Force("F", at="x1")))
+    s2 = eg.System(
+        "4.18",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k1", between=(G, "x1")),
+            eg.Damper("b1", between=(G, "x1")),
+            eg.Spring("k2", between=("x1", "x2")),
+            eg.Damper("b2", between=("x1", "x2")),
+            eg.Force("F", at="x1"),
+        ),
+    )
     lin = linearize(eg.derive(s2).eom)
     vals = {"m1": 25, "m2": 1, "k1": 100, "k2": 1e4, "b1": 1, "b2": 1}
     outs = ["x1", "x2", "velocity(x1)", "acceleration(x2)", "force(k2)", "x2 - x1"]
     fast = bind(lin, vals).state_space(outputs=outs)
     slow = bind(state_space(lin, outputs=outs), s2, **vals)  # the system tells lengths from angles
-    for X, Y in zip((fast.A, fast.B, fast.C, fast.D), (slow.A, slow.B, slow.C, slow.D), strict=True):
+    for X, Y in zip(
+        (fast.A, fast.B, fast.C, fast.D), (slow.A, slow.B, slow.C, slow.D), strict=True
+    ):
         np.testing.assert_allclose(X, Y, rtol=1e-13, atol=1e-13)
     assert fast.units == ("m", "m", "m/s", "m/s^2", "N", "m")
     # by hand: the acceleration of m2 is (k2 (x1 - x2) + b2 (v1 - v2)) / m2
@@ -139,8 +168,15 @@ def test_numeric_state_space_agrees_with_the_symbolic_one():
 
 def test_massless_node_goes_through_the_symbolic_state_space():
     # M x'' = F - K (x - y),  K (x - y) = C y'  (a spring in series with a damper)
-    series = eg.System("series", (eg.Mass("M", at="x"), eg.Force("F", at="x"),
-                                  eg.Spring("K", between=("x", "y")), eg.Damper("C", between=("y", G))))
+    series = eg.System(
+        "series",
+        (
+            eg.Mass("M", at="x"),
+            eg.Force("F", at="x"),
+            eg.Spring("K", between=("x", "y")),
+            eg.Damper("C", between=("y", G)),
+        ),
+    )
     ss = bind(linearize(eg.derive(series).eom), M=2.0, K=8.0, C=4.0).state_space(outputs=["x"])
     assert ss.n_states == 3
     # characteristic polynomial: M C s^3 + M K s^2 + C K s  ->  s (s^2 + 2 s + 4) after dividing by M C
@@ -148,9 +184,15 @@ def test_massless_node_goes_through_the_symbolic_state_space():
 
 
 def test_rotational_units():
-    disk = eg.System("disk", (eg.Inertia("J", at="theta"), eg.Torque("tau", at="theta"),
-                              eg.RotationalDamper("b", between=("theta", G))),
-                     coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    disk = eg.System(
+        "disk",
+        (
+            eg.Inertia("J", at="theta"),
+            eg.Torque("tau", at="theta"),
+            eg.RotationalDamper("b", between=("theta", G)),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
     lin = linearize(eg.derive(disk).eom)
     ss = bind(lin, J=1e-3, b=2e-3).state_space(outputs=["theta", "omega", "force(b)"])
     assert ss.units == ("rad", "rad/s", "N*m")

@@ -82,15 +82,21 @@ def test_settling_times_4_9_both_cases(lin):
         assert got == pytest.approx(exact, abs=1e-9)
         envelope = np.log(np.sqrt(1 + (SIG / WD) ** 2) / pct) / SIG  # the envelope crosses later
         assert exact <= envelope
-    assert under.settling_time_5pct == pytest.approx(3 / (ZETA * WN), rel=0.1)  # the 3/(zeta wn) rule: 1.5 s
-    assert under.overshoot == pytest.approx(100 * np.exp(-np.pi * ZETA / np.sqrt(1 - ZETA**2)), rel=1e-9)
+    assert under.settling_time_5pct == pytest.approx(
+        3 / (ZETA * WN), rel=0.1
+    )  # the 3/(zeta wn) rule: 1.5 s
+    assert under.overshoot == pytest.approx(
+        100 * np.exp(-np.pi * ZETA / np.sqrt(1 - ZETA**2)), rel=1e-9
+    )
     assert under.peak_time == pytest.approx(np.pi / WD, rel=1e-9)
     assert under.steady_state == pytest.approx(1 / K, rel=1e-14)
     assert under.steady_state_from == "dc gain"
     # critically damped (c = 1e4): y k = 1 - (1 + wn t) e^{-wn t}, no overshoot
     crit = step_info(bind(lin, c=1e4).state_space(outputs=["z"]))
     for pct, got in ((0.05, crit.settling_time_5pct), (0.02, crit.settling_time_2pct)):
-        exact = optimize.brentq(lambda t, p=pct: (1 + WN * t) * np.exp(-WN * t) - p, 0.1, 5, xtol=1e-15)
+        exact = optimize.brentq(
+            lambda t, p=pct: (1 + WN * t) * np.exp(-WN * t) - p, 0.1, 5, xtol=1e-15
+        )
         assert got == pytest.approx(exact, abs=1e-9)
     assert crit.settling_time_5pct == pytest.approx(4.7439 / WN, rel=1e-4)
     assert crit.overshoot == 0.0
@@ -110,7 +116,9 @@ def test_passenger_acceleration_4_9c(lin):
     assert crit.minimum_time == pytest.approx(2 / WN, rel=1e-6)
     # underdamped: a m = e^{-sigma t}(cos wd t - sigma/wd sin wd t); a' = 0 where
     # -2 sigma cos wd t + (sigma^2/wd - wd) sin wd t = 0
-    t_min = optimize.brentq(lambda t: -2 * SIG * np.cos(WD * t) + (SIG**2 / WD - WD) * np.sin(WD * t), 0.1, 0.5)
+    t_min = optimize.brentq(
+        lambda t: -2 * SIG * np.cos(WD * t) + (SIG**2 / WD - WD) * np.sin(WD * t), 0.1, 0.5
+    )
     a_min = np.exp(-SIG * t_min) * (np.cos(WD * t_min) - SIG / WD * np.sin(WD * t_min)) / M
     under = step_info(bind(lin).state_space(outputs=["acceleration(z)"]))
     assert under.minimum == pytest.approx(a_min, rel=1e-9)
@@ -128,7 +136,9 @@ def test_non_strictly_proper_response_python_control_554():
     t, y = _dense_step(num, den, 2.0)
     assert info.steady_state == pytest.approx(7515 / 7515)
     assert info.initial_value == 0.0
-    assert info.overshoot == pytest.approx(100 * (y.max() - 1), abs=1e-6)  # about 18.27 %, not 29.7 %
+    assert info.overshoot == pytest.approx(
+        100 * (y.max() - 1), abs=1e-6
+    )  # about 18.27 %, not 29.7 %
     assert info.peak_time == pytest.approx(t[y.argmax()], abs=2 * (t[1] - t[0]))
     assert y[0] == pytest.approx(0.6287 / 1.629)  # the jump D u already passes 10 %
     t90 = t[np.flatnonzero(y >= 0.9)[0]]
@@ -162,7 +172,9 @@ def test_a_response_that_does_not_settle_python_control_564(lin):
     assert info.rise_time is None
     assert info.overshoot is None
     assert "no steady state" in info.note
-    short = step_info(step_response(bind(lin).state_space(outputs=["z"]), t_final=0.5))  # stable, window short
+    short = step_info(
+        step_response(bind(lin).state_space(outputs=["z"]), t_final=0.5)
+    )  # stable, window short
     assert short.steady_state == pytest.approx(1 / K)
     assert short.settling_time_2pct is None
     assert not short.settled_2pct
@@ -198,8 +210,14 @@ def test_modes_of_the_two_mass_system_4_18():
     lin = bind(linearize(eg.derive(eg.load("systems/4.18_two_mass.toml")).eom), p)
     md = modes(lin)
     # m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2 = 0
-    a, b, c = p["m1"] * p["m2"], -(p["m1"] * p["k2"] + p["m2"] * (p["k1"] + p["k2"])), p["k1"] * p["k2"]
-    w2 = np.sort([(-b - np.sqrt(b * b - 4 * a * c)) / (2 * a), (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)])
+    a, b, c = (
+        p["m1"] * p["m2"],
+        -(p["m1"] * p["k2"] + p["m2"] * (p["k1"] + p["k2"])),
+        p["k1"] * p["k2"],
+    )
+    w2 = np.sort(
+        [(-b - np.sqrt(b * b - 4 * a * c)) / (2 * a), (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)]
+    )
     np.testing.assert_allclose(md.natural_frequencies, np.sqrt(w2), rtol=1e-12)
     np.testing.assert_allclose(md.hz, np.sqrt(w2) / (2 * np.pi), rtol=1e-12)
     for i, w2i in enumerate(w2):
@@ -219,18 +237,29 @@ def test_poles_and_zeros_of_4_18():
     def key(z):
         return (z.real, z.imag)
 
-    np.testing.assert_allclose(sorted(poles(H1), key=key), sorted(np.roots(det), key=key), rtol=1e-10)
-    np.testing.assert_allclose(sorted(zeros(H1), key=key), sorted(np.roots([1, 1, 1e4]), key=key), rtol=1e-12)
+    np.testing.assert_allclose(
+        sorted(poles(H1), key=key), sorted(np.roots(det), key=key), rtol=1e-10
+    )
+    np.testing.assert_allclose(
+        sorted(zeros(H1), key=key), sorted(np.roots([1, 1, 1e4]), key=key), rtol=1e-12
+    )
     ss = bind(lin).state_space(outputs=["x1", "x2"])
-    np.testing.assert_allclose(sorted(zeros(ss, output="x1"), key=key), sorted(np.roots([1, 1, 1e4]), key=key),
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        sorted(zeros(ss, output="x1"), key=key), sorted(np.roots([1, 1, 1e4]), key=key), rtol=1e-9
+    )
     np.testing.assert_allclose(zeros(ss, output="x2"), [-1e4], rtol=1e-9)  # b2 s + k2
 
 
 def test_disk_time_constant_4_10():
-    disk = eg.System("disk", (eg.Inertia("J", at="theta"), eg.Torque("T", at="theta"),
-                              eg.RotationalDamper("b", between=("theta", eg.GROUND))),
-                     coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    disk = eg.System(
+        "disk",
+        (
+            eg.Inertia("J", at="theta"),
+            eg.Torque("T", at="theta"),
+            eg.RotationalDamper("b", between=("theta", eg.GROUND)),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
     H = transfer(linearize(eg.derive(disk).eom), "T", "omega")
     J, b = sp.symbols("J b", positive=True)
     assert sp.simplify(time_constant(H) - J / b) == 0

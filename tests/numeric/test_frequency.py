@@ -68,8 +68,9 @@ def test_magnitude_and_phase_formulas_4_14_and_4_17(damped):
         assert float(phi.subs(at)) == pytest.approx(float(phi_hand.subs(at)), rel=1e-14, abs=1e-15)
         assert float(phi.subs(at)) == pytest.approx(-np.arctan2(bw, kk), rel=1e-14, abs=1e-15)
     num = frequency_response(bind(H, m=1, k=100, **({"b": 1} if damped else {})), [3.0, 9.5, 31.0])
-    np.testing.assert_allclose(np.abs(num.H[0]), [float(M.subs({**values, omega: w})) for w in (3, 9.5, 31)],
-                               rtol=1e-13)
+    np.testing.assert_allclose(
+        np.abs(num.H[0]), [float(M.subs({**values, omega: w})) for w in (3, 9.5, 31)], rtol=1e-13
+    )
 
 
 def test_bode_data_agree_with_python_control():
@@ -99,24 +100,38 @@ def test_defective_matrix_uses_the_schur_solve():
     H = BoundTransferFunction.from_coefficients([1], [500, 1e4, 5e4])
     ss = H.state_space()
     w = np.geomspace(0.01, 1e3, 3000)
-    np.testing.assert_allclose(frequency_response(ss, w).H[0], 1 / (5e4 - 500 * w**2 + 1e4j * w), rtol=1e-12)
+    np.testing.assert_allclose(
+        frequency_response(ss, w).H[0], 1 / (5e4 - 500 * w**2 + 1e4j * w), rtol=1e-12
+    )
 
 
 def test_ten_mass_chain_against_a_direct_solve():
     n = 10
     els, prev = [], G
     for i in range(1, n + 1):
-        els += [eg.Mass(f"m{i}", at=f"x{i}"), eg.Spring(f"k{i}", between=(prev, f"x{i}")),
-                eg.Damper(f"c{i}", between=(prev, f"x{i}"))]
+        els += [
+            eg.Mass(f"m{i}", at=f"x{i}"),
+            eg.Spring(f"k{i}", between=(prev, f"x{i}")),
+            eg.Damper(f"c{i}", between=(prev, f"x{i}")),
+        ]
         prev = f"x{i}"
     els.append(eg.Force("F", at=f"x{n}"))
     rng = np.random.default_rng(7)
-    vals = {f"{p}{i}": v for i in range(1, n + 1)
-            for p, v in (("m", 1 + rng.random()), ("k", 1e3 * (1 + rng.random())), ("c", 0.2 + rng.random()))}
+    vals = {
+        f"{p}{i}": v
+        for i in range(1, n + 1)
+        for p, v in (
+            ("m", 1 + rng.random()),
+            ("k", 1e3 * (1 + rng.random())),
+            ("c", 0.2 + rng.random()),
+        )
+    }
     lin = bind(linearize(eg.derive(eg.System("chain", tuple(els))).eom), vals)
     w = np.geomspace(0.1, 1e3, 400)
     Z = lin.K[None] - (w**2)[:, None, None] * lin.M[None] + 1j * w[:, None, None] * lin.C[None]
-    ref = np.linalg.solve(Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (w.size, n))[..., None])[:, :, 0]
+    ref = np.linalg.solve(Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (w.size, n))[..., None])[
+        :, :, 0
+    ]
     fr = frequency_response(lin.state_space(outputs=["x1", f"x{n}"]), w)
     np.testing.assert_allclose(fr.H, ref[:, [0, n - 1]].T, rtol=1e-9)
 
@@ -128,10 +143,16 @@ def test_both_omega_and_hz_is_an_error():
 
 def rotor(I: float = 0.2, b: float = 0.5):
     """4.8: I w' + 2 b w = T (two bearings, each b)."""
-    s = eg.System("rotor", (eg.Inertia("I", at="theta"), eg.Torque("T", at="theta"),
-                            eg.RotationalDamper("b1", between=("theta", G)),
-                            eg.RotationalDamper("b2", between=("theta", G))),
-                  coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    s = eg.System(
+        "rotor",
+        (
+            eg.Inertia("I", at="theta"),
+            eg.Torque("T", at="theta"),
+            eg.RotationalDamper("b1", between=("theta", G)),
+            eg.RotationalDamper("b2", between=("theta", G)),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
     return transfer(linearize(eg.derive(s).eom), "T", "omega"), {"I": I, "b1": b, "b2": b}
 
 
@@ -145,15 +166,26 @@ def test_rotor_steady_state_sinusoid_and_amplitude_ratio_4_8():
         assert y.phase == pytest.approx(-np.arctan(I * W / b2), rel=1e-13)
         assert y.unit == "rad/s"
         assert y.decays is True
-        assert amplitude_ratio(Hn, W) == pytest.approx(1 / np.sqrt(1 + (I * W / b2) ** 2), rel=1e-13)
+        assert amplitude_ratio(Hn, W) == pytest.approx(
+            1 / np.sqrt(1 + (I * W / b2) ** 2), rel=1e-13
+        )
     assert low_frequency_limit(Hn) * Ta == pytest.approx(Ta / b2)  # A0 = 10 rad/s
     ys = steady_state_sinusoid(bind(rotor()[0], vals).state_space(), Ta, np.array([50.0, 5.0]))
-    np.testing.assert_allclose(ys.amplitude, Ta / np.hypot(b2, I * np.array([50.0, 5.0])), rtol=1e-13)
+    np.testing.assert_allclose(
+        ys.amplitude, Ta / np.hypot(b2, I * np.array([50.0, 5.0])), rtol=1e-13
+    )
 
 
 def test_symbolic_steady_state_4_6():
-    block = eg.System("engine", (eg.Mass("M", at="x"), eg.Spring("k", between=(G, "x")),
-                                 eg.Damper("c", between=(G, "x")), eg.Force("f", at="x")))
+    block = eg.System(
+        "engine",
+        (
+            eg.Mass("M", at="x"),
+            eg.Spring("k", between=(G, "x")),
+            eg.Damper("c", between=(G, "x")),
+            eg.Force("f", at="x"),
+        ),
+    )
     H = transfer(linearize(eg.derive(block).eom), "f", "x")
     fa, W = sp.symbols("f_a Omega", positive=True)
     Me, k, c = sp.symbols("M k c", positive=True)

@@ -34,8 +34,15 @@ FT, INCH, LBF = 0.3048, 0.0254, 0.45359237 * 9.80665
 
 
 def sdof() -> eg.System:
-    return eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", G)),
-                              eg.Damper("c", between=("x", G)), eg.Force("F", at="x")))
+    return eg.System(
+        "sdof",
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", G)),
+            eg.Damper("c", between=("x", G)),
+            eg.Force("F", at="x"),
+        ),
+    )
 
 
 # -- behaviour -> element values ------------------------------------------------------------
@@ -56,8 +63,9 @@ def test_balloon_41_m_b_k_worked_by_hand():
     assert (k, m, b) == pytest.approx((0.456059, 0.0823551, 0.176727), rel=1e-5)
 
     balloon = eg.load(DATA / "balloon.toml")
-    ev = element_values(balloon, observe(half_cycle_ratio=-0.2, half_period="1.5 s"),
-                        known={"k": "0.5 ozf/ft"})
+    ev = element_values(
+        balloon, observe(half_cycle_ratio=-0.2, half_period="1.5 s"), known={"k": "0.5 ozf/ft"}
+    )
     assert ev.value("m") == pytest.approx(m, rel=1e-10)
     assert ev.value("b") == pytest.approx(b, rel=1e-10)
     assert dict(ev.known)["k"] == pytest.approx(k, rel=1e-12)
@@ -84,7 +92,9 @@ def test_disk_410_b_from_the_time_constant():
     assert "root s = 0" in ev.steps[0].text
     assert behaviour_of(disk, {"J": J, "b": b}).tau == pytest.approx(tau)
     # the file declares J = 1e-3 kg*m^2: it is known without being repeated
-    assert element_values(disk, observe(time_constant=0.5)).value("b") == pytest.approx(b, rel=1e-12)
+    assert element_values(disk, observe(time_constant=0.5)).value("b") == pytest.approx(
+        b, rel=1e-12
+    )
     with pytest.raises(ModelError, match="1 equation for 2 unknowns"):
         element_values(disk, observe(time_constant=0.5), solve_for=["J"])
 
@@ -98,17 +108,29 @@ def test_blocked_springs_45_before_and_after():
     wn = math.sqrt(k / m)  # (b) before; sqrt(2) wn after
     b = 2 * 1.0 * math.sqrt(k * m)  # (c) critically damped: b = 2 zeta sqrt(k m)
     zeta_after = b / (2 * math.sqrt(2 * k * m))  # (d) = 1/sqrt(2)
-    car = eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", G)),
-                            eg.Damper("b", between=("z", G))))
-    ev = element_values(car, observe(zeta=1), known={"m": "2500 lbf", "g": 9.80665, "rise": "2.5 in"},
-                        relations=["m*g = k*d1", "m*g = 2*k*d2", "d1 - d2 = rise"])
+    car = eg.System(
+        "car",
+        (eg.Mass("m", at="z"), eg.Spring("k", between=("z", G)), eg.Damper("b", between=("z", G))),
+    )
+    ev = element_values(
+        car,
+        observe(zeta=1),
+        known={"m": "2500 lbf", "g": 9.80665, "rise": "2.5 in"},
+        relations=["m*g = k*d1", "m*g = 2*k*d2", "d1 - d2 = rise"],
+    )
     assert ev.value("k") == pytest.approx(k, rel=1e-10)
     assert ev.value("b") == pytest.approx(b, rel=1e-10)
     assert ev.value("omega_n") == pytest.approx(wn, rel=1e-10)
     assert ev.value("d1") == pytest.approx(2 * rise, rel=1e-10)
     kk = sp.Symbol("k", positive=True)
-    after = eg.System("car after", (eg.Mass("m", at="z"), eg.Spring("springs", between=("z", G), k=2 * kk),
-                                    eg.Damper("b", between=("z", G))))
+    after = eg.System(
+        "car after",
+        (
+            eg.Mass("m", at="z"),
+            eg.Spring("springs", between=("z", G), k=2 * kk),
+            eg.Damper("b", between=("z", G)),
+        ),
+    )
     beh = behaviour_of(after, {"m": m, "k": k, "b": b})
     assert beh.zeta == pytest.approx(zeta_after, rel=1e-12)
     assert beh.omega_n == pytest.approx(math.sqrt(2) * wn, rel=1e-12)
@@ -117,16 +139,23 @@ def test_blocked_springs_45_before_and_after():
 def test_a_steady_state_gain_gives_the_damping_of_a_rotor():
     # J omega' + b omega = T: omega_ss = T/b, so 10 N*m holding 50 rad/s means b = 0.2
     disk = eg.load(DATA / "disk.toml")
-    ev = element_values(disk, observe(steady_state="50 rad/s", step=10), known={"J": 1e-3},
-                        transfer_pair=("tau_m", "omega"))
+    ev = element_values(
+        disk,
+        observe(steady_state="50 rad/s", step=10),
+        known={"J": 1e-3},
+        transfer_pair=("tau_m", "omega"),
+    )
     assert ev.value("tau") == pytest.approx(1e-3 / 0.2)
     assert ev.value("b") == pytest.approx(0.2)
 
 
 @pytest.mark.parametrize(
     ("known", "words"),
-    [({}, "2 equations for 3 unknowns"), ({"k": 1.0, "m": 1.0}, "give fewer"),
-     ({"q": 1.0}, "'q' is not a parameter")],
+    [
+        ({}, "2 equations for 3 unknowns"),
+        ({"k": 1.0, "m": 1.0}, "give fewer"),
+        ({"q": 1.0}, "'q' is not a parameter"),
+    ],
 )
 def test_equations_that_do_not_determine_the_elements(known, words):
     balloon = eg.load(DATA / "balloon.toml")
@@ -137,7 +166,9 @@ def test_equations_that_do_not_determine_the_elements(known, words):
 def test_no_positive_solution():
     balloon = eg.load(DATA / "balloon.toml")
     with pytest.raises(IdentificationError, match="no positive solution"):
-        element_values(balloon, observe(half_cycle_ratio=-0.2, half_period=1.5), relations=["b = 0*m"])
+        element_values(
+            balloon, observe(half_cycle_ratio=-0.2, half_period=1.5), relations=["b = 0*m"]
+        )
 
 
 # -- data fits ----------------------------------------------------------------------------------
@@ -163,8 +194,16 @@ def test_sdof_fit_recovers_m_c_k_and_stderr_shrinks_with_noise(kind):
     errors = []
     for sigma in (1e-3, 1e-4):
         data = y + rng.normal(0.0, sigma, t.size)
-        f = fit_response(sdof(), t, data, fit="m,c,k", input="F", output="x",
-                         u=10.0 if kind == "step" else u, initial={"m": 1.0, "c": 1.0, "k": 30.0})
+        f = fit_response(
+            sdof(),
+            t,
+            data,
+            fit="m,c,k",
+            input="F",
+            output="x",
+            u=10.0 if kind == "step" else u,
+            initial={"m": 1.0, "c": 1.0, "k": 30.0},
+        )
         assert f.success
         assert_within_3_stderr(f, true)
         assert f.response.kind == kind
@@ -177,8 +216,17 @@ def test_sdof_fit_recovers_m_c_k_and_stderr_shrinks_with_noise(kind):
 def test_fitted_model_is_bound_with_every_value():
     t = np.linspace(0.0, 5.0, 501)
     _, y, _ = lsim(sdof_matrices(1.0, 1.0, 4.0), np.ones_like(t), t)
-    f = fit_response(sdof(), t, y + np.random.default_rng(1).normal(0, 1e-4, t.size), fit=["k"],
-                     input="F", output="x", u=1.0, values={"m": 1.0, "c": 1.0}, initial={"k": 1.0})
+    f = fit_response(
+        sdof(),
+        t,
+        y + np.random.default_rng(1).normal(0, 1e-4, t.size),
+        fit=["k"],
+        input="F",
+        output="x",
+        u=1.0,
+        values={"m": 1.0, "c": 1.0},
+        initial={"k": 1.0},
+    )
     assert f.model.A.shape == (2, 2)
     assert f.model.A[1, 0] == pytest.approx(-f.value("k"))
     assert f.all_values()["m"] == 1.0
@@ -191,8 +239,16 @@ def test_free_decay_with_the_mass_known():
     t = np.linspace(0.0, 10.0, 1001)
     _, y, _ = lsim(sdof_matrices(**true), np.zeros_like(t), t, X0=[0.1, 0.0])
     data = y + np.random.default_rng(3).normal(0.0, 1e-3, t.size)
-    f = fit_response(sdof(), t, data, fit="c,k", output="x", x0={"x": 0.1}, values={"m": 2.0},
-                     initial={"c": 1.0, "k": 30.0})
+    f = fit_response(
+        sdof(),
+        t,
+        data,
+        fit="c,k",
+        output="x",
+        x0={"x": 0.1},
+        values={"m": 2.0},
+        initial={"c": 1.0, "k": 30.0},
+    )
     assert f.response.kind == "initial"
     assert_within_3_stderr(f, true)
 
@@ -203,17 +259,32 @@ def test_free_decay_cannot_tell_m_c_k_apart():
     _, y, _ = lsim(sdof_matrices(2.0, 0.8, 50.0), np.zeros_like(t), t, X0=[0.1, 0.0])
     data = y + np.random.default_rng(4).normal(0.0, 1e-3, t.size)
     with pytest.raises(IdentificationError, match="not identifiable from this data") as err:
-        fit_response(sdof(), t, data, fit="m,c,k", output="x", x0=[0.1, 0.0],
-                     initial={"m": 1.0, "c": 1.0, "k": 30.0})
+        fit_response(
+            sdof(),
+            t,
+            data,
+            fit="m,c,k",
+            output="x",
+            x0=[0.1, 0.0],
+            initial={"m": 1.0, "c": 1.0, "k": 30.0},
+        )
     assert "m, c, k cannot be told apart" in str(err.value)
     assert "\n" not in str(err.value)
 
 
 def two_mass() -> eg.System:
-    return eg.System("two", (
-        eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"), eg.Spring("k1", between=(G, "x1")),
-        eg.Damper("b1", between=(G, "x1")), eg.Spring("k2", between=("x1", "x2")),
-        eg.Damper("b2", between=("x1", "x2")), eg.Force("F", at="x1")))
+    return eg.System(
+        "two",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k1", between=(G, "x1")),
+            eg.Damper("b1", between=(G, "x1")),
+            eg.Spring("k2", between=("x1", "x2")),
+            eg.Damper("b2", between=("x1", "x2")),
+            eg.Force("F", at="x1"),
+        ),
+    )
 
 
 def test_two_mass_fit_recovers_all_six_parameters():
@@ -230,8 +301,16 @@ def test_two_mass_fit_recovers_all_six_parameters():
     rng = np.random.default_rng(11)
     errors = []
     for sigma in (1e-3, 1e-4):
-        f = fit_response(two_mass(), t, y.T + rng.normal(0.0, sigma, (2, t.size)), fit=list(true),
-                         input="F", output=["x1", "x2"], u=u, initial={n: 1.5 * v for n, v in true.items()})
+        f = fit_response(
+            two_mass(),
+            t,
+            y.T + rng.normal(0.0, sigma, (2, t.size)),
+            fit=list(true),
+            input="F",
+            output=["x1", "x2"],
+            u=u,
+            initial={n: 1.5 * v for n, v in true.items()},
+        )
         assert_within_3_stderr(f, true)
         errors.append(np.array([f.error(n) for n in true]))
     assert np.all(errors[1] < errors[0] / 5)
@@ -243,12 +322,21 @@ def test_frequency_response_fit():
     H = 1 / (true["m"] * (1j * w) ** 2 + true["c"] * 1j * w + true["k"])
     rng = np.random.default_rng(5)
     noisy = H * (1 + rng.normal(0, 0.01, w.size) + 1j * rng.normal(0, 0.01, w.size))
-    f = fit_frequency_response(sdof(), w, noisy, fit="m,c,k", input="F", output="x",
-                               initial={"m": 1.0, "c": 1.0, "k": 1.0})
+    f = fit_frequency_response(
+        sdof(), w, noisy, fit="m,c,k", input="F", output="x", initial={"m": 1.0, "c": 1.0, "k": 1.0}
+    )
     assert_within_3_stderr(f, true)
     assert f.response.H.shape == (1, w.size)
-    mag = fit_frequency_response(sdof(), w, np.abs(noisy), fit="m,c,k", input="F", output="x",
-                                 initial={"m": 1.0, "c": 1.0, "k": 1.0}, magnitude_only=True)
+    mag = fit_frequency_response(
+        sdof(),
+        w,
+        np.abs(noisy),
+        fit="m,c,k",
+        input="F",
+        output="x",
+        initial={"m": 1.0, "c": 1.0, "k": 1.0},
+        magnitude_only=True,
+    )
     assert_within_3_stderr(mag, true)
 
 
@@ -260,7 +348,18 @@ def test_fit_argument_errors():
     with pytest.raises(ModelError, match="initial guess for 'k'"):
         fit_response(sdof(), t, y, fit="k", input="F", output="x", u=1.0, values={"m": 1, "c": 1})
     with pytest.raises(UnboundParameterError, match="no values for c"):
-        fit_response(sdof(), t, y, fit="k", input="F", output="x", u=1.0, values={"m": 1}, initial={"k": 1})
+        fit_response(
+            sdof(), t, y, fit="k", input="F", output="x", u=1.0, values={"m": 1}, initial={"k": 1}
+        )
     with pytest.raises(ModelError, match="increasing"):
-        fit_response(sdof(), t[::-1], y, fit="k", input="F", output="x", u=1.0,
-                     values={"m": 1, "c": 1}, initial={"k": 1})
+        fit_response(
+            sdof(),
+            t[::-1],
+            y,
+            fit="k",
+            input="F",
+            output="x",
+            u=1.0,
+            values={"m": 1, "c": 1},
+            initial={"k": 1},
+        )

@@ -53,9 +53,12 @@ def test_state_space_to_control_keeps_names_and_numbers(two_mass):
     assert sys.output_labels == ["x1", "velocity of x2"]
     assert sys.state_labels == ["x1", "x2", "x1'", "x2'"]
     w = np.geomspace(0.1, 500, 300)
-    np.testing.assert_allclose(control.frequency_response(sys, w).complex[:, 0, :],
-                               frequency_response(ss, w).H, rtol=1e-8)
-    assert isinstance(to_control(bind(lin)), control.StateSpace)  # a linear model: every coordinate out
+    np.testing.assert_allclose(
+        control.frequency_response(sys, w).complex[:, 0, :], frequency_response(ss, w).H, rtol=1e-8
+    )
+    assert isinstance(
+        to_control(bind(lin)), control.StateSpace
+    )  # a linear model: every coordinate out
 
 
 def test_to_scipy(two_mass):
@@ -65,19 +68,27 @@ def test_to_scipy(two_mass):
     assert isinstance(sys, signal.StateSpace)
     t = np.linspace(0, 10, 2001)
     ref = signal.step(sys, T=t)[1]
-    np.testing.assert_allclose(step_response(ss, t).y[0], ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
+    np.testing.assert_allclose(
+        step_response(ss, t).y[0], ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max()
+    )
     tf = to_scipy(BoundTransferFunction.from_coefficients([2], [1, 3, 2]))
     assert isinstance(tf, signal.TransferFunction)
     np.testing.assert_allclose(sorted(tf.poles), [-2, -1])
 
 
 def test_realization_reproduces_the_transfer_function():
-    H = BoundTransferFunction.from_coefficients([1, 0, 0], [1, 4, 100])  # s^2/(s^2 + 4 s + 100): D = 1
+    H = BoundTransferFunction.from_coefficients(
+        [1, 0, 0], [1, 4, 100]
+    )  # s^2/(s^2 + 4 s + 100): D = 1
     A, B, C, D = realization(H)
     w = np.geomspace(0.1, 1e3, 50)
-    ss_H = (C @ np.linalg.solve(1j * w[:, None, None] * np.eye(2) - A, np.broadcast_to(B, (w.size, 2, 1))))
+    ss_H = C @ np.linalg.solve(
+        1j * w[:, None, None] * np.eye(2) - A, np.broadcast_to(B, (w.size, 2, 1))
+    )
     # D + C x cancels at low frequency (H ~ 1e-4 there), hence 1e-10
-    np.testing.assert_allclose(ss_H[:, 0, 0] + D[0, 0], (1j * w) ** 2 / ((1j * w) ** 2 + 4j * w + 100), rtol=1e-10)
+    np.testing.assert_allclose(
+        ss_H[:, 0, 0] + D[0, 0], (1j * w) ** 2 / ((1j * w) ** 2 + 4j * w + 100), rtol=1e-10
+    )
     with pytest.raises(ModelError, match="improper"):
         realization(BoundTransferFunction.from_coefficients([1, 0, 0], [1, 1]))
 
@@ -85,7 +96,9 @@ def test_realization_reproduces_the_transfer_function():
 def test_irrational_coefficients_fall_back_to_double_precision():
     _num, den, z, p, k = coefficients_and_roots(sp.sqrt(2) * s + 1, s**2 + sp.sqrt(3) * s + 1)
     np.testing.assert_allclose(den, [1, np.sqrt(3), 1])
-    np.testing.assert_allclose(sorted(p, key=lambda x: x.imag), np.sort_complex(np.roots([1, np.sqrt(3), 1])))
+    np.testing.assert_allclose(
+        sorted(p, key=lambda x: x.imag), np.sort_complex(np.roots([1, np.sqrt(3), 1]))
+    )
     assert k == pytest.approx(np.sqrt(2))
     assert z[0] == pytest.approx(-1 / np.sqrt(2))
 

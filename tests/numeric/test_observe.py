@@ -44,8 +44,12 @@ def test_balloon_41_zeta_omega_d_omega_n_by_hand():
 def test_balloon_41_steps_read_like_the_hand_solution():
     b = ob.observe(half_cycle_ratio=-0.2, half_period=1.5)
     titles = [s.title for s in b.steps]
-    assert titles == ["Logarithmic decrement", "Damping ratio", "Damped natural frequency",
-                      "Undamped natural frequency"]
+    assert titles == [
+        "Logarithmic decrement",
+        "Damping ratio",
+        "Damped natural frequency",
+        "Undamped natural frequency",
+    ]
     zeta_step = b.steps[1]
     delta = sp.Symbol("delta", positive=True)
     assert zeta_step.equations[0].rhs == delta / sp.sqrt(sp.pi**2 + delta**2)

@@ -30,9 +30,18 @@ WN = np.sqrt(K / M)  # 10 rad/s
 
 
 def sdof(c: float):
-    car = eg.System("sdof", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", G)),
-                             eg.Damper("c", between=("z", G)), eg.Force("F", at="z")))
-    return bind(linearize(eg.derive(car).eom), m=M, k=K, c=c).state_space(outputs=["z", "velocity(z)"])
+    car = eg.System(
+        "sdof",
+        (
+            eg.Mass("m", at="z"),
+            eg.Spring("k", between=("z", G)),
+            eg.Damper("c", between=("z", G)),
+            eg.Force("F", at="z"),
+        ),
+    )
+    return bind(linearize(eg.derive(car).eom), m=M, k=K, c=c).state_space(
+        outputs=["z", "velocity(z)"]
+    )
 
 
 def closed_forms(zeta: float, t: np.ndarray, y0: float, v0: float) -> dict[str, np.ndarray]:
@@ -95,16 +104,24 @@ def test_step_and_impulse_agree_with_python_control_on_4_18():
     theirs = control.step_response(sys, t).outputs[:, 0, :]
     np.testing.assert_allclose(ours.y, theirs, rtol=1e-8, atol=1e-8 * np.abs(theirs).max())
     theirs = control.impulse_response(sys, t).outputs[:, 0, :]
-    np.testing.assert_allclose(impulse_response(ss, t).y, theirs, rtol=1e-8, atol=1e-8 * np.abs(theirs).max())
+    np.testing.assert_allclose(
+        impulse_response(ss, t).y, theirs, rtol=1e-8, atol=1e-8 * np.abs(theirs).max()
+    )
 
 
 def test_disk_drive_torque_on_then_off_4_10():
     # J w' + b w = tau_m; tau = J/b = 0.5 s; on with 0.5 N*m, off at t1 (not on the grid)
     J, tau, Tm, t1 = 1e-3, 0.5, 0.5, 2.0137
     b = J / tau
-    disk = eg.System("disk", (eg.Inertia("J", at="theta"), eg.Torque("T", at="theta"),
-                              eg.RotationalDamper("b", between=("theta", G))),
-                     coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    disk = eg.System(
+        "disk",
+        (
+            eg.Inertia("J", at="theta"),
+            eg.Torque("T", at="theta"),
+            eg.RotationalDamper("b", between=("theta", G)),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
     ss = bind(linearize(eg.derive(disk).eom), J=J, b=b).state_space(outputs=["omega"])
     t = np.linspace(0, 5, 1001)
     r = forced_response(ss, [(0.0, Tm), (t1, 0.0)], t)
@@ -122,7 +139,9 @@ def test_sampled_and_callable_inputs_match_scipy_lsim():
     t = np.linspace(0, 2, 2001)
     u = 100 * np.sin(7 * t) + 20 * t
     ref = signal.lsim((ss.A, ss.B, ss.C, ss.D), u, t)[1].T  # linear interpolation between samples
-    np.testing.assert_allclose(forced_response(ss, u, t).y, ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
+    np.testing.assert_allclose(
+        forced_response(ss, u, t).y, ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max()
+    )
     r = forced_response(ss, lambda x: 100 * np.sin(7 * x) + 20 * x, t)
     np.testing.assert_allclose(r.y, ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
 
@@ -143,8 +162,15 @@ def test_bad_arguments_are_clear():
         initial_response(ss, {"q": 1.0})
     with pytest.raises(ModelError, match="non-decreasing"):
         step_response(ss, [0.0, 2.0, 1.0])
-    two = eg.System("two", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", G)),
-                            eg.Force("F", at="x"), eg.Force("P", at="x")))
+    two = eg.System(
+        "two",
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", G)),
+            eg.Force("F", at="x"),
+            eg.Force("P", at="x"),
+        ),
+    )
     ss2 = bind(linearize(eg.derive(two).eom), m=1, k=1).state_space()
     with pytest.raises(ModelError, match=r"choose an input.*F, P"):
         step_response(ss2)

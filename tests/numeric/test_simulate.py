@@ -55,7 +55,9 @@ def hand_jump(L: float) -> tuple[float, float, float, float]:
 @pytest.mark.parametrize("L", [L_CORD, 2 * L_CORD], ids=["A", "A_prime"])
 def test_bungee_low_point_and_accelerations(L):
     sim = simulate(
-        bungee(), 8.0, values={"m": M_JUMPER, "bungee": K_CORD, "L": L, "g": G0},
+        bungee(),
+        8.0,
+        values={"m": M_JUMPER, "bungee": K_CORD, "L": L, "g": G0},
         outputs=["y", "acceleration(y)", "force(bungee)"],
     )
     low, up, t1, tA = hand_jump(L)
@@ -85,11 +87,17 @@ def test_bungee_numbers_in_feet():
     assert up_b / G0 > up_a / G0  # the longer cord gives the harder pull at the bottom
 
 
-@pytest.mark.parametrize(("L", "rest"), [(L_CORD, 120 * FT), (2 * L_CORD, 220 * FT)], ids=["B", "B_prime"])
+@pytest.mark.parametrize(
+    ("L", "rest"), [(L_CORD, 120 * FT), (2 * L_CORD, 220 * FT)], ids=["B", "B_prime"]
+)
 def test_bungee_comes_to_rest_at_B(L, rest):
     c = 0.3 * 2 * math.sqrt(K_CORD * M_JUMPER)  # some damping in the cord
-    sim = simulate(bungee(c=True), 60.0, values={"m": M_JUMPER, "bungee": K_CORD, "L": L, "g": G0, "c": c},
-                   outputs=["y"])
+    sim = simulate(
+        bungee(c=True),
+        60.0,
+        values={"m": M_JUMPER, "bungee": K_CORD, "L": L, "g": G0, "c": c},
+        outputs=["y"],
+    )
     assert sim.output("y")[-1] == pytest.approx(rest, rel=1e-6)  # B = L + W/k
     assert engaged_at_end(sim, "bungee")
 
@@ -117,13 +125,23 @@ def hand_exit(zeta: float) -> tuple[float, float]:
     wd, sig = WN * math.sqrt(1 - zeta**2), zeta * WN
     # x = v/wd e^{-sig t} sin(wd t); P = 0 <=> (1 - 2 zeta^2) sin + 2 zeta sqrt(1 - zeta^2) cos = 0
     t_open = (math.pi - math.atan2(2 * zeta * math.sqrt(1 - zeta**2), 1 - 2 * zeta**2)) / wd
-    v_exit = V0 / wd * math.exp(-sig * t_open) * (wd * math.cos(wd * t_open) - sig * math.sin(wd * t_open))
+    v_exit = (
+        V0
+        / wd
+        * math.exp(-sig * t_open)
+        * (wd * math.cos(wd * t_open) - sig * math.sin(wd * t_open))
+    )
     return t_open, v_exit
 
 
 def test_fender_undamped_stiffness_and_peak_deceleration():
-    sim = simulate(fender(), 0.2, values={"m": M_CAR, "fender": K_FENDER, "c": 0.0},
-                   x0={"velocity(x)": V0}, outputs=["x", "acceleration(x)"])
+    sim = simulate(
+        fender(),
+        0.2,
+        values={"m": M_CAR, "fender": K_FENDER, "c": 0.0},
+        x0={"velocity(x)": V0},
+        outputs=["x", "acceleration(x)"],
+    )
     # in US units: (2000/32.174 slug) (14.667 ft/s)^2 / (0.5 ft)^2 = 53 490 lbf/ft = 4457 lbf/in
     k_us = K_FENDER / (LBF / 0.0254)
     assert k_us == pytest.approx(2000 / 32.174 * (44 / 3) ** 2 / 0.5**2 / 12, rel=1e-4)
@@ -136,14 +154,21 @@ def test_fender_undamped_stiffness_and_peak_deceleration():
 @pytest.mark.parametrize("zeta", [0.25, 0.5, 0.75, 1.0])
 def test_fender_with_dampers_opens_when_the_force_reaches_zero(zeta):
     c = 2 * zeta * math.sqrt(K_FENDER * M_CAR)
-    sim = simulate(fender(), 0.3, values={"m": M_CAR, "fender": K_FENDER, "c": c}, x0={"velocity(x)": V0},
-                   outputs=["x", "velocity(x)", "acceleration(x)", "force(fender)", "reaction()"])
+    sim = simulate(
+        fender(),
+        0.3,
+        values={"m": M_CAR, "fender": K_FENDER, "c": c},
+        x0={"velocity(x)": V0},
+        outputs=["x", "velocity(x)", "acceleration(x)", "force(fender)", "reaction()"],
+    )
     t_open, v_exit = hand_exit(zeta)
     opened = [e for e in sim.events if e.kind == "open"]
     assert len(opened) == 1
     assert opened[0].time == pytest.approx(t_open, rel=1e-9)
     assert sim.output("velocity(x)")[-1] == pytest.approx(v_exit, rel=1e-9)
-    assert not engaged_at_end(sim, "fender")  # 4.11(g): the vehicle leaves the barrier in every case
+    assert not engaged_at_end(
+        sim, "fender"
+    )  # 4.11(g): the vehicle leaves the barrier in every case
     assert not any(e.kind == "close" for e in sim.events)
     # the force on the barrier is the fender's compression, never tensile, zero after the opening
     force = sim.output("force(fender)")
@@ -161,8 +186,12 @@ def test_fender_with_dampers_opens_when_the_force_reaches_zero(zeta):
 def test_fender_bounces_back_into_a_gap_and_closes_again():
     # a mass dropped a height h onto an undamped pad (gap h): it closes at sqrt(2h/g) and leaves at its mirror time
     h, m, k = 1.0, 1.0, 1000.0
-    drop = eg.System("drop", (eg.Mass("m", at="x"), eg.Contact("pad", between=("x", eg.GROUND), gap="h")),
-                     coordinates=(eg.Coordinate("x", positive="down", gravity=1),), gravity=g)
+    drop = eg.System(
+        "drop",
+        (eg.Mass("m", at="x"), eg.Contact("pad", between=("x", eg.GROUND), gap="h")),
+        coordinates=(eg.Coordinate("x", positive="down", gravity=1),),
+        gravity=g,
+    )
     sim = simulate(drop, 1.5, values={"m": m, "pad": k, "h": h, "g": G0}, outputs=["x"])
     kinds = [(e.kind, round(e.time, 9)) for e in sim.events if e.kind != "turning point"]
     t1 = math.sqrt(2 * h / G0)
@@ -180,9 +209,15 @@ def test_fender_bounces_back_into_a_gap_and_closes_again():
 @pytest.mark.parametrize(("tau", "speed"), [(1.0, 1.0), (8.0, 2.0), (64.0, 4.0)])
 def test_rotor_412_reaches_its_equilibrium_speed(tau, speed):
     a = sp.Symbol("a", positive=True)
-    rotor = eg.System("rotor", (eg.Inertia("I", at="theta"), eg.Torque("tau", at="theta"),
-                                eg.RotationalDamper("C", between=("theta", eg.GROUND), law=a * eg.OMEGA**3)),
-                      coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
+    rotor = eg.System(
+        "rotor",
+        (
+            eg.Inertia("I", at="theta"),
+            eg.Torque("tau", at="theta"),
+            eg.RotationalDamper("C", between=("theta", eg.GROUND), law=a * eg.OMEGA**3),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
     sim = simulate(rotor, 10.0, values={"I": 1.0, "a": 1.0}, inputs={"tau": tau}, outputs=["omega"])
     assert sim.output("omega")[-1] == pytest.approx((tau / 1.0) ** (1 / 3), rel=1e-9)
     assert sim.units == ("rad/s",)
@@ -191,11 +226,23 @@ def test_rotor_412_reaches_its_equilibrium_speed(tau, speed):
 
 def test_disk_spin_up_and_down_410_piecewise_torque():
     J, b, tau, t1 = 1e-3, 2e-3, 0.5, 3.0  # b = J / (0.5 s)
-    disk = eg.System("disk", (eg.Inertia("J", at="theta"), eg.Torque("tau", at="theta"),
-                              eg.RotationalDamper("b", between=("theta", eg.GROUND))),
-                     coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),))
-    sim = simulate(disk, 6.0, values={"J": J, "b": b}, inputs={"tau": [(0.0, tau), (t1, 0.0)]},
-                   outputs=["omega"], points=601)
+    disk = eg.System(
+        "disk",
+        (
+            eg.Inertia("J", at="theta"),
+            eg.Torque("tau", at="theta"),
+            eg.RotationalDamper("b", between=("theta", eg.GROUND)),
+        ),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
+    sim = simulate(
+        disk,
+        6.0,
+        values={"J": J, "b": b},
+        inputs={"tau": [(0.0, tau), (t1, 0.0)]},
+        outputs=["omega"],
+        points=601,
+    )
     w = sim.output("omega")
     up = tau / b * (1 - np.exp(-sim.t * b / J))
     w1 = tau / b * (1 - math.exp(-t1 * b / J))
@@ -208,24 +255,46 @@ def test_disk_spin_up_and_down_410_piecewise_torque():
 
 def test_massless_node_and_velocity_input():
     # a force on a massless node held by a spring and a damper: y = F/k (1 - e^{-k t / c})
-    s1 = eg.System("kelvin", (eg.Spring("k", between=("y", eg.GROUND)), eg.Damper("c", between=("y", eg.GROUND)),
-                              eg.Force("F", at="y")))
-    sim = simulate(s1, 2.0, values={"k": 4.0, "c": 2.0}, inputs={"F": 8.0}, outputs=["y", "velocity(y)"])
+    s1 = eg.System(
+        "kelvin",
+        (
+            eg.Spring("k", between=("y", eg.GROUND)),
+            eg.Damper("c", between=("y", eg.GROUND)),
+            eg.Force("F", at="y"),
+        ),
+    )
+    sim = simulate(
+        s1, 2.0, values={"k": 4.0, "c": 2.0}, inputs={"F": 8.0}, outputs=["y", "velocity(y)"]
+    )
     assert sim.output("y") == pytest.approx(2 * (1 - np.exp(-2 * sim.t)), abs=1e-9)
     assert sim.output("velocity(y)") == pytest.approx(4 * np.exp(-2 * sim.t), abs=1e-7)
     # an angular-velocity source drives J through C1; C2 to ground: w = C1 W/(C1+C2) (1 - e^{-(C1+C2) t/J})
-    s2 = eg.System("drive", (eg.Motion("Omega", at="shaft", kind="velocity"), eg.Inertia("J", at="theta"),
-                             eg.RotationalDamper("C1", between=("shaft", "theta")),
-                             eg.RotationalDamper("C2", between=("theta", eg.GROUND))))
-    sim = simulate(s2, 1.0, values={"J": 0.5, "C1": 1.0, "C2": 1.0}, inputs={"Omega": 10.0},
-                   outputs=["velocity(theta)", "shaft"])
+    s2 = eg.System(
+        "drive",
+        (
+            eg.Motion("Omega", at="shaft", kind="velocity"),
+            eg.Inertia("J", at="theta"),
+            eg.RotationalDamper("C1", between=("shaft", "theta")),
+            eg.RotationalDamper("C2", between=("theta", eg.GROUND)),
+        ),
+    )
+    sim = simulate(
+        s2,
+        1.0,
+        values={"J": 0.5, "C1": 1.0, "C2": 1.0},
+        inputs={"Omega": 10.0},
+        outputs=["velocity(theta)", "shaft"],
+    )
     assert sim.output("velocity(theta)") == pytest.approx(5 * (1 - np.exp(-4 * sim.t)), abs=1e-8)
     assert sim.output("shaft") == pytest.approx(10 * sim.t, abs=1e-8)
     assert "shaft" in sim.state_labels
 
 
 def test_inputs_as_expression_and_callable_agree():
-    sdof = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)), eg.Force("F", at="x")))
+    sdof = eg.System(
+        "sdof",
+        (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)), eg.Force("F", at="x")),
+    )
     vals = {"m": 1.0, "k": 4.0}
     a = simulate(sdof, 3.0, values=vals, inputs={"F": sp.sin(eg.t)}, outputs=["x"])
     b = simulate(sdof, 3.0, values=vals, inputs={"F": math.sin}, outputs=["x"])

@@ -32,10 +32,15 @@ G = eg.GROUND
 def sdof() -> eg.System:
     return eg.System(
         "sdof",
-        (eg.Mass("m", at="x"), eg.Spring("k", between=("x", G)),
-         eg.Damper("c", between=("x", G)), eg.Force("F", at="x")),
-        parameters=(eg.Parameter("m", description="mass of the cart", unit="kg", value=2.0,
-                                 given="2 kg"),),
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", G)),
+            eg.Damper("c", between=("x", G)),
+            eg.Force("F", at="x"),
+        ),
+        parameters=(
+            eg.Parameter("m", description="mass of the cart", unit="kg", value=2.0, given="2 kg"),
+        ),
     )
 
 
@@ -44,8 +49,12 @@ def underscored() -> eg.System:
     """Names with underscores and a title with LaTeX specials."""
     return eg.System(
         "wheel_hop & 100% test",
-        (eg.Mass("m_s", at="x_s"), eg.Spring("left_spring", between=("x_s", G), k="k_1"),
-         eg.Damper("shock_absorber", between=("x_s", G), c="c_1"), eg.Force("F_in", at="x_s")),
+        (
+            eg.Mass("m_s", at="x_s"),
+            eg.Spring("left_spring", between=("x_s", G), k="k_1"),
+            eg.Damper("shock_absorber", between=("x_s", G), c="c_1"),
+            eg.Force("F_in", at="x_s"),
+        ),
         description="A #1 test of {escaping}: T_drum ~ 5 $ and a backslash \\.",
     )
 
@@ -54,9 +63,14 @@ def underscored() -> eg.System:
 def two_mass() -> eg.System:
     return eg.System(
         "two",
-        (eg.Mass("m1", at="x1"), eg.Mass("m2", at="x2"), eg.Spring("k1", between=(G, "x1")),
-         eg.Spring("k2", between=("x1", "x2")), eg.Damper("b2", between=("x1", "x2")),
-         eg.Force("F", at="x1")),
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Spring("k1", between=(G, "x1")),
+            eg.Spring("k2", between=("x1", "x2")),
+            eg.Damper("b2", between=("x1", "x2")),
+            eg.Force("F", at="x1"),
+        ),
     )
 
 
@@ -108,7 +122,10 @@ def test_escaping_of_names_and_text(underscored):
     assert r"left\_spring" in tex
     assert r"shock\_absorber" in tex
     assert r"wheel\_hop \& 100\% test" in tex
-    assert r"A \#1 test of \{escaping\}: T\_drum \textasciitilde{} 5 \$ and a backslash \textbackslash{}." in tex
+    assert (
+        r"A \#1 test of \{escaping\}: T\_drum \textasciitilde{} 5 \$ and a backslash \textbackslash{}."
+        in tex
+    )
     assert "$k_{1}$" in tex  # the stiffness parameter prints as math
 
 
@@ -129,7 +146,9 @@ def test_numbers_and_units():
 def test_long_equation_is_broken_between_terms():
     xs = sp.symbols("a0:14")
     lhs = sp.Symbol("y")
-    lines = align_lines([Row(lhs, sp.Add(*[x * sp.Symbol(f"long_name_{i}") for i, x in enumerate(xs)]))])
+    lines = align_lines(
+        [Row(lhs, sp.Add(*[x * sp.Symbol(f"long_name_{i}") for i, x in enumerate(xs)]))]
+    )
     assert len(lines) > 1
     assert lines[0].startswith("y &= ")
     assert all(x.startswith(r"&\quad + ") for x in lines[1:])
@@ -164,8 +183,12 @@ def test_report_sections_and_agreement(sdof):
     tex = to_latex(report(sdof), standalone=True)
     assert tex.startswith(r"\documentclass")
     assert tex.rstrip().endswith(r"\end{document}")
-    for needed in (r"\usepackage{amsmath}", r"\usepackage{amssymb}", r"\usepackage[T1]{fontenc}",
-                   "geometry"):
+    for needed in (
+        r"\usepackage{amsmath}",
+        r"\usepackage{amssymb}",
+        r"\usepackage[T1]{fontenc}",
+        "geometry",
+    ):
         assert needed in tex
     assert "The Newton and Lagrange derivations agree." in tex
     assert r"\section{State space}" in tex
@@ -175,8 +198,14 @@ def test_report_sections_and_agreement(sdof):
 
 def test_report_nonlinear_is_linearized_about_equilibrium():
     a = sp.Symbol("a", positive=True)
-    rotor = eg.System("rotor", (eg.Inertia("I", at="theta"), eg.Torque("tau", at="theta"),
-                                eg.RotationalDamper("d", between=("theta", G), law=a * eg.OMEGA**3)))
+    rotor = eg.System(
+        "rotor",
+        (
+            eg.Inertia("I", at="theta"),
+            eg.Torque("tau", at="theta"),
+            eg.RotationalDamper("d", between=("theta", G), law=a * eg.OMEGA**3),
+        ),
+    )
     r = report(rotor)
     assert r.linear is not None
     assert r.linear.operating_point is not None

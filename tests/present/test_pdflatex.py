@@ -40,7 +40,11 @@ def test_standalone_derivation_compiles(path, pdflatex, tmp_path):
     (tmp_path / "doc.tex").write_text(tex, encoding="utf-8")
     run = subprocess.run(
         [pdflatex, "-halt-on-error", "-interaction=nonstopmode", "doc.tex"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
     )
     log = run.stdout[-3000:]
     assert run.returncode == 0, f"pdflatex failed on {path.name}:\n{log}"

@@ -29,9 +29,21 @@ def bungee_like() -> Simulation:
     y = np.where(tt < 2, 4.9 * tt**2, 19.6 + 19.6 * np.sin(tt - 2))
     force = np.where(tt < 2, 0.0, 100 * np.sin(tt - 2))
     x = np.vstack([y, np.gradient(y, tt), (tt >= 2).astype(float)])
-    events = (Event(2.0, "taut", "bungee", ""), Event(3.57, "turning point", "y", "maximum of y: 39.2 m"))
-    return Simulation(tt, np.vstack([y, force]), ("y", "force(bungee)"), ("m", "N"), events, "jump", (),
-                      x, ("y", "velocity(y)", "engaged(bungee)"))
+    events = (
+        Event(2.0, "taut", "bungee", ""),
+        Event(3.57, "turning point", "y", "maximum of y: 39.2 m"),
+    )
+    return Simulation(
+        tt,
+        np.vstack([y, force]),
+        ("y", "force(bungee)"),
+        ("m", "N"),
+        events,
+        "jump",
+        (),
+        x,
+        ("y", "velocity(y)", "engaged(bungee)"),
+    )
 
 
 def test_simulation_one_axes_per_unit_with_events(tmp_path):
@@ -42,7 +54,9 @@ def test_simulation_one_axes_per_unit_with_events(tmp_path):
     assert fig._suptitle.get_text() == "jump"
     legend = [t.get_text() for t in axes[0].get_legend().get_texts()]
     assert legend == ["y", "taut (bungee)", "turning point"]
-    assert any(abs(line.get_xdata()[0] - 2.0) < 1e-12 for line in axes[1].get_lines()[1:])  # the switch line
+    assert any(
+        abs(line.get_xdata()[0] - 2.0) < 1e-12 for line in axes[1].get_lines()[1:]
+    )  # the switch line
     path = tmp_path / "sim.png"
     fig.savefig(path)
     assert path.stat().st_size > 10_000
@@ -50,7 +64,15 @@ def test_simulation_one_axes_per_unit_with_events(tmp_path):
 
 def test_time_response_groups_outputs_by_unit():
     tt = np.linspace(0, 1, 11)
-    r = TimeResponse(tt, np.vstack([tt, 2 * tt, tt**2]), ("x1", "x2", "force in k"), ("m", "m", "N"), "F", "step", "car")
+    r = TimeResponse(
+        tt,
+        np.vstack([tt, 2 * tt, tt**2]),
+        ("x1", "x2", "force in k"),
+        ("m", "m", "N"),
+        "F",
+        "step",
+        "car",
+    )
     fig, axes = plot(r)
     assert [a.get_ylabel() for a in axes] == ["displacement [m]", "force in k [N]"]
     assert len(axes[0].get_lines()) == 2
@@ -97,13 +119,17 @@ def test_bode_magnitude_phase_and_asymptotes():
     w = np.geomspace(0.1, 1000, 500)
     H = 1 / (1 - (w / 10) ** 2 + 0.4j * w / 10)  # wn = 10, zeta = 0.2
     fr = FrequencyResponse(w, H[None, :], "F", ("z",), ("m",), "car")
-    fig, (mag, ph) = bode(fr, asymptotes={"low": ([0.1, 10], [1, 1]), "high": ([10, 1000], [1, 1e-4])})
+    fig, (mag, ph) = bode(
+        fr, asymptotes={"low": ([0.1, 10], [1, 1]), "high": ([10, 1000], [1, 1e-4])}
+    )
     assert mag.get_ylabel() == "|z/F| [dB]"
     assert ph.get_ylabel() == "phase [deg]"
     assert ph.get_xlabel() == "frequency [rad/s]"
     assert fig._suptitle.get_text() == "Bode diagram of z/F (car)"
     curve = mag.get_lines()[0]
-    assert curve.get_ydata().max() == pytest.approx(20 * np.log10(1 / (2 * 0.2 * np.sqrt(1 - 0.04))), abs=0.05)
+    assert curve.get_ydata().max() == pytest.approx(
+        20 * np.log10(1 / (2 * 0.2 * np.sqrt(1 - 0.04))), abs=0.05
+    )
     assert [line.get_linestyle() for line in mag.get_lines()[1:]] == ["--", "--"]
     assert ph.get_lines()[0].get_ydata()[-1] == pytest.approx(-180, abs=2)
     assert list(ph.get_yticks()) == [-180, -135, -90, -45, 0]

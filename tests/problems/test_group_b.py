@@ -61,7 +61,9 @@ def test_44a_kinematics_of_the_reduction() -> None:
 
     system = load("4.4_hoist.toml")
     red = eg.reduce(dataclasses.replace(system, independent=("theta",)))
-    Rs, rs, r1s, r2s = (next(x for x in system.symbols if x.name == n) for n in ("R", "r", "r1", "r2"))
+    Rs, rs, r1s, r2s = (
+        next(x for x in system.symbols if x.name == n) for n in ("R", "r", "r1", "r2")
+    )
     theta = red.q[0]
     assert sp.simplify(red.position_of("X") - (r1s + r2s) * rs * theta / (2 * Rs)) == 0
 
@@ -69,7 +71,9 @@ def test_44a_kinematics_of_the_reduction() -> None:
 @pytest.mark.parametrize("name", ["4.4_hoist.toml", "4.4_hoist_direct.toml"])
 def test_44b_newton_and_lagrange_agree(name: str) -> None:
     system = load(name)
-    assert eg.derive(system, method=eg.newton).eom.equivalent(eg.derive(system, method=eg.lagrange).eom)
+    assert eg.derive(system, method=eg.newton).eom.equivalent(
+        eg.derive(system, method=eg.lagrange).eom
+    )
 
 
 def test_44c_torque_with_the_gear() -> None:
@@ -86,7 +90,9 @@ def test_44d_torque_without_the_gear() -> None:
 
 
 def test_44e_the_gear_divides_the_motor_torque_by_R_over_r() -> None:
-    ratio = torque_for_acceleration("4.4_hoist_direct.toml", 0.1) / torque_for_acceleration("4.4_hoist.toml", 0.1)
+    ratio = torque_for_acceleration("4.4_hoist_direct.toml", 0.1) / torque_for_acceleration(
+        "4.4_hoist.toml", 0.1
+    )
     assert ratio == pytest.approx(R / r, rel=REL)  # = 8
 
 
@@ -198,7 +204,9 @@ def test_48d_amplitude_ratio(Omega: float) -> None:
     _, Hn = rotor_tf()
     # A0 = Ta / (b1 + b2) = 20 rad/s; A/A0 = 1 / sqrt(1 + (I Omega / (b1 + b2))^2)
     assert TA * num.low_frequency_limit(Hn) == pytest.approx(TA / (B1 + B2), rel=REL)
-    assert num.amplitude_ratio(Hn, Omega) == pytest.approx(1 / math.sqrt(1 + (I8 * Omega / (B1 + B2)) ** 2), rel=REL)
+    assert num.amplitude_ratio(Hn, Omega) == pytest.approx(
+        1 / math.sqrt(1 + (I8 * Omega / (B1 + B2)) ** 2), rel=REL
+    )
 
 
 def test_48e_break_frequency() -> None:
@@ -213,7 +221,9 @@ J10, TAU10, TM = 1e-3, 0.5, 0.5  # kg m^2, s, N m
 
 
 def test_410c_damping_from_the_time_constant() -> None:
-    ev = element_values(load("4.10_disk_drive.toml"), observe(time_constant=f"{TAU10} s"), solve_for=["b"])
+    ev = element_values(
+        load("4.10_disk_drive.toml"), observe(time_constant=f"{TAU10} s"), solve_for=["b"]
+    )
     assert ev.value("b") == pytest.approx(J10 / TAU10, rel=REL)  # b = J / tau = 2e-3 N m s/rad
 
 
@@ -229,7 +239,9 @@ def test_410bd_spin_up_and_down() -> None:
     resp = num.forced_response(Hn, [(0.0, TM), (t1, 0.0)], times)
     # omega = (tau_m/b)(1 - exp(-t/tau)) for t < t1, omega(t1) exp(-(t - t1)/tau) after
     w1 = TM / b * (1 - math.exp(-t1 / TAU10))
-    hand = np.where(times < t1, TM / b * (1 - np.exp(-times / TAU10)), w1 * np.exp(-(times - t1) / TAU10))
+    hand = np.where(
+        times < t1, TM / b * (1 - np.exp(-times / TAU10)), w1 * np.exp(-(times - t1) / TAU10)
+    )
     assert resp.y[0] == pytest.approx(hand, rel=1e-9, abs=1e-9)
     form = first_order_response(H, TM, t1=t1)
     Js, bs = sp.symbols("J b", positive=True)
@@ -239,17 +251,23 @@ def test_410bd_spin_up_and_down() -> None:
 
 # -- 4.12 Nonlinear rotational system ------------------------------------------------
 
+
 @pytest.mark.parametrize("tau_i", [1, 8, 64])
 def test_412_equilibrium_linearization_and_pole(tau_i: int) -> None:
     system = load("4.12_nonlinear_rotor.toml")
     eom = eg.derive(system).eom
     values = num.parameter_values(system)
-    I, a = values[next(x for x in system.symbols if x.name == "I")], values[next(x for x in system.symbols if x.name == "a")]
+    I, a = (
+        values[next(x for x in system.symbols if x.name == "I")],
+        values[next(x for x in system.symbols if x.name == "a")],
+    )
     op = eg.equilibrium(eom, {"tau": tau_i})
     w_e = (tau_i / a) ** (1 / 3)  # a w^3 = tau: 1, 2, 4 rad/s
     assert float(op[eom.q[0].diff(t)].xreplace(values)) == pytest.approx(w_e, rel=REL)
     lin = eg.linearize(eom, at=op)
-    assert float(lin.C[0, 0].xreplace(values)) == pytest.approx(3 * a * w_e**2, rel=REL)  # I dw' + 3 a w^2 dw = dtau
+    assert float(lin.C[0, 0].xreplace(values)) == pytest.approx(
+        3 * a * w_e**2, rel=REL
+    )  # I dw' + 3 a w^2 dw = dtau
     Hn = num.bind(eg.transfer(lin, "tau", "omega"), system)
     assert Hn.poles[0].real == pytest.approx(-3 * a * w_e**2 / I, rel=REL)  # -3, -12, -48 1/s
 
@@ -259,13 +277,16 @@ def test_412d_nonlinear_step_settles_at_the_new_equilibrium(tau_i: int) -> None:
     system = load("4.12_nonlinear_rotor.toml")
     w_e = tau_i ** (1 / 3)
     T = 1 / (3 * w_e**2)  # the linearized time constant I / (3 a w^2)
-    sim = num.simulate(system, 12 * T, inputs={"tau": 1.01 * tau_i}, x0={"omega": w_e}, outputs=["omega"])
+    sim = num.simulate(
+        system, 12 * T, inputs={"tau": 1.01 * tau_i}, x0={"omega": w_e}, outputs=["omega"]
+    )
     # a w^3 = 1.01 tau_i; the linear model predicts w_e (1 + 0.01/3)
     assert sim.output("omega")[-1] == pytest.approx((1.01 * tau_i) ** (1 / 3), rel=1e-7)
     assert sim.output("omega")[-1] == pytest.approx(w_e * (1 + 0.01 / 3), rel=5e-5)
 
 
 # -- 4.13 Developing differential equations -----------------------------------------
+
 
 def io_coefficients(H: eg.TransferFunction) -> tuple[list[sp.Expr], list[sp.Expr]]:
     """Coefficients of the input-output ODE den(d/dt) y = num(d/dt) u, highest derivative first."""

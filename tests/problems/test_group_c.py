@@ -177,7 +177,12 @@ def deceleration(zeta: float, x: np.ndarray) -> np.ndarray:
         return V11 * WN11 * np.exp(-WN11 * x) * (2 - WN11 * x)
     beta = math.sqrt(1 - zeta**2)  # x = (v0/wd) e^{-zeta wn t} sin wd t
     tau = WN11 * x
-    return V11 * WN11 * np.exp(-zeta * tau) * (2 * zeta * np.cos(beta * tau) + (1 - 2 * zeta**2) / beta * np.sin(beta * tau))
+    return (
+        V11
+        * WN11
+        * np.exp(-zeta * tau)
+        * (2 * zeta * np.cos(beta * tau) + (1 - 2 * zeta**2) / beta * np.sin(beta * tau))
+    )
 
 
 def release_time(zeta: float) -> float:
@@ -190,8 +195,13 @@ def release_time(zeta: float) -> float:
 
 @functools.cache
 def crash(zeta: float) -> num.Simulation:
-    return num.simulate(load(FENDER), 0.15, values={"zeta": zeta}, x0={"velocity(x)": V11},
-                        outputs=["x", "-acceleration(x)", "force(fender)"])
+    return num.simulate(
+        load(FENDER),
+        0.15,
+        values={"zeta": zeta},
+        x0={"velocity(x)": V11},
+        outputs=["x", "-acceleration(x)", "force(fender)"],
+    )
 
 
 def test_411_given_data_in_si():
@@ -307,8 +317,12 @@ def test_415_equation_of_motion(method):
     # M x'' + (c1 + c2) x' + (k1 + k2) x = M g + k1 w + c1 w' - F
     Mm, k1, k2, c1, c2, g = (symbol(PRACTICE, n) for n in ("M", "k1", "k2", "c1", "c2", "g"))
     x, w, F = coordinate("x"), input_function("w"), input_function("F")
-    expected = (Mm * x.diff(t, 2) + (c1 + c2) * x.diff(t) + (k1 + k2) * x
-                - (Mm * g + k1 * w + c1 * w.diff(t) - F))
+    expected = (
+        Mm * x.diff(t, 2)
+        + (c1 + c2) * x.diff(t)
+        + (k1 + k2) * x
+        - (Mm * g + k1 * w + c1 * w.diff(t) - F)
+    )
     (eq,) = eg.derive(load(PRACTICE), method=method).eom.equations
     assert zero(eq.lhs - eq.rhs - expected)
 
@@ -395,11 +409,15 @@ def test_418_relative_minimum_of_m1():
 
 def test_418_zeros_and_damping_ratios():
     # zeros of H1: m2 s^2 + b2 s + k2, wz = sqrt(k2/m2) = 100 rad/s, zeta_z = b2/(2 sqrt(k2 m2)) = 0.005
-    z = next(r for r in num.bind(eg.transfer(linear(TWO), "F", "x1"), load(TWO)).zeros if r.imag > 0)
+    z = next(
+        r for r in num.bind(eg.transfer(linear(TWO), "F", "x1"), load(TWO)).zeros if r.imag > 0
+    )
     assert close(abs(z), math.sqrt(K2 / M2), 1e-9)
     assert close(-z.real / abs(z), B2 / (2 * math.sqrt(K2 * M2)), 1e-9)
     # poles: the roots of the textbook determinant
-    poly = np.polysub(np.polymul([M1, B1 + B2, K1 + K2], [M2, B2, K2]), np.polymul([B2, K2], [B2, K2]))
+    poly = np.polysub(
+        np.polymul([M1, B1 + B2, K1 + K2], [M2, B2, K2]), np.polymul([B2, K2], [B2, K2])
+    )
     expected = np.sort_complex(np.roots(poly))
     got = np.sort_complex(num.bind(eg.transfer(linear(TWO), "F", "x1"), load(TWO)).poles)
     assert np.allclose(got, expected, rtol=1e-9)
