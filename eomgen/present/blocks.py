@@ -31,6 +31,7 @@ __all__ = [
     "Block",
     "Document",
     "Equations",
+    "Figure",
     "Heading",
     "Inline",
     "Items",
@@ -142,7 +143,17 @@ class Table:
     wrap: tuple[int, ...] = ()
 
 
-Block: TypeAlias = Heading | Paragraph | Equations | Items | Table
+@dataclass(frozen=True, slots=True)
+class Figure:
+    """A drawing: the schematic of ``source`` (a System), or the free-body diagram of
+    ``body`` from ``source`` (a Newton Derivation). Drawn by the renderer that shows it
+    (TikZ in standalone LaTeX, SVG in Markdown); plain text leaves it out."""
+
+    source: object
+    body: str = ""
+
+
+Block: TypeAlias = Heading | Paragraph | Equations | Items | Table | Figure
 
 
 @dataclass(frozen=True, slots=True)

@@ -34,6 +34,7 @@ from eomgen.notation import latex as _print
 from eomgen.present.blocks import (
     Block,
     Equations,
+    Figure,
     Heading,
     Inline,
     Items,
@@ -357,6 +358,13 @@ def _table(t: Table) -> str:
     return "\n".join(lines)
 
 
+def figure_drawing(fig: Figure):
+    """Return the :class:`~eomgen.present.draw.Drawing` a figure block shows."""
+    from eomgen.present.draw import draw
+
+    return draw(fig.source, body=fig.body or None)  # type: ignore[arg-type]
+
+
 def render_block(block: Block) -> str:
     r"""Render one block as LaTeX.
 
@@ -379,6 +387,8 @@ def render_block(block: Block) -> str:
             return "\\begin{itemize}\\setlength{\\itemsep}{0pt}\n" + inner + "\n\\end{itemize}"
         case Table():
             return _table(block)
+        case Figure():
+            return "\\begin{center}\n" + figure_drawing(block).tikz() + "\n\\end{center}"
     msg = f"unknown block {block!r}"
     raise TypeError(msg)
 
@@ -388,6 +398,7 @@ _PREAMBLE = r"""\documentclass[11pt]{article}
 \IfFileExists{lmodern.sty}{\usepackage{lmodern}}{}
 \usepackage{amsmath}
 \usepackage{amssymb}
+\usepackage{tikz}
 \usepackage[margin=2.5cm]{geometry}
 \allowdisplaybreaks
 \setlength{\parindent}{0pt}
@@ -421,7 +432,10 @@ def to_latex(obj: object, *, standalone: bool = False, units: str = "SI") -> str
     True
     """
     doc = document(obj, units=units)
-    body = "\n\n".join(render_block(b) for b in doc.blocks)
+    # drawings need TikZ, which the standalone preamble loads
+    body = "\n\n".join(
+        render_block(b) for b in doc.blocks if standalone or not isinstance(b, Figure)
+    )
     if not standalone:
         return body
     title = [r"\begin{center}", rf"{{\LARGE\bfseries {escape_text(doc.title)}}}"]

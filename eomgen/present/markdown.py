@@ -14,12 +14,14 @@ Examples
 
 from __future__ import annotations
 
+import base64
 import re
 from collections.abc import Iterable
 
 from eomgen.present.blocks import (
     Block,
     Equations,
+    Figure,
     Heading,
     Inline,
     Items,
@@ -71,6 +73,12 @@ def _block(block: Block, numbers: list[int]) -> str:
             return "$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}\n$$"
         case Items(items=items):
             return "\n".join(f"- {_inline(i)}" for i in items)
+        case Figure():
+            from eomgen.present.latex import figure_drawing
+
+            data = base64.b64encode(figure_drawing(block).svg().encode("utf-8")).decode("ascii")
+            what = f"free-body diagram of {block.body}" if block.body else "schematic"
+            return f"![{what}](data:image/svg+xml;base64,{data})"
         case Table(header=header, rows=rows):
             head = "| " + " | ".join(escape_markdown(h) for h in header) + " |"
             rule = "|" + "|".join(" --- " for _ in header) + "|"

@@ -41,7 +41,17 @@ from eomgen.linear import (
 )
 from eomgen.model import System
 from eomgen.notation import coordinate, s
-from eomgen.present.blocks import Block, Document, Equations, Heading, Paragraph, Row, Text, line
+from eomgen.present.blocks import (
+    Block,
+    Document,
+    Equations,
+    Figure,
+    Heading,
+    Paragraph,
+    Row,
+    Text,
+    line,
+)
 from eomgen.present.document import (
     coordinate_order,
     derivation_names,
@@ -271,7 +281,10 @@ def _method_blocks(d: Derivation, names: dict[str, sp.Basic], skip_kinematics: b
     order = coordinate_order(d)
     for st in d.steps:
         if not (skip_kinematics and _kinematic(st)):
-            blocks += step_blocks(st, names, order)
+            more = step_blocks(st, names, order)
+            if st.kind == "fbd" and st.body:
+                more.insert(1, Figure(d, st.body))  # the diagram next to its equations
+            blocks += more
     return blocks
 
 
@@ -332,6 +345,7 @@ def _linear_blocks(r: Report, units: str) -> list[Block]:
 def _(r: Report, *, units: str = "SI") -> Document:
     sysdoc = document(r.system, units=units)
     blocks: list[Block] = list(sysdoc.blocks)
+    blocks.insert(1, Figure(r.system))  # the schematic, under the system's heading
     first = r.derivations[0]
     names = derivation_names(first)
     kin = [st for st in first.steps if _kinematic(st)]

@@ -27,6 +27,7 @@ from eomgen.notation import text as _print
 from eomgen.present.blocks import (
     Block,
     Equations,
+    Figure,
     Heading,
     Inline,
     Items,
@@ -191,7 +192,7 @@ def to_text(obj: object, *, units: str = "SI") -> str:
     """
     doc = document(obj, units=units)
     numbers: list[int] = []
-    parts = [_block(b, numbers) for b in doc.blocks]
+    parts = [_block(b, numbers) for b in doc.blocks if not isinstance(b, Figure)]
     if doc.blocks and isinstance(doc.blocks[0], Heading):
         title = doc.title + (f" ({doc.subtitle})" if doc.subtitle else "")
         parts.insert(0, title + "\n" + "#" * len(title))

@@ -17,7 +17,7 @@ Examples
 1
 >>> fbd = draw(eg.derive(car, method=eg.newton), body="z")
 >>> sorted(g.name for g in fbd.scene.glyphs if g.kind == "force")
-['F', 'c', 'suspension']
+['F', 'c', 'k']
 """
 
 from __future__ import annotations

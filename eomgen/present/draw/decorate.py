@@ -22,8 +22,8 @@ from eomgen.model import GROUND
 from eomgen.model.sources import Motion, MotionKind, Torque
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import element_label, symbol_label
-from eomgen.present.draw.schematic import DOWN, RIGHT, UP, Body, _add, _neg, _perp
 from eomgen.present.draw.scene import bounds, rect
+from eomgen.present.draw.schematic import DOWN, RIGHT, UP, Body, _add, _neg, _perp
 from eomgen.present.draw.text import Run, text_width
 
 __all__ = ["arrow_beside", "finish", "turn_arrow"]
@@ -31,10 +31,24 @@ __all__ = ["arrow_beside", "finish", "turn_arrow"]
 Point = tuple[float, float]
 
 
-def arrow_beside(canvas, body: Body, d: Point, kind: str, name: str, *, length: float = 40.0, dash: bool = False, offsets=(16.0, 30.0, 44.0, 58.0, 72.0, 86.0)) -> tuple[Point, Point] | None:  # noqa: ANN001
+def arrow_beside(
+    canvas,
+    body: Body,
+    d: Point,
+    kind: str,
+    name: str,
+    *,
+    length: float = 40.0,
+    dash: bool = False,
+    offsets=(16.0, 30.0, 44.0, 58.0, 72.0, 86.0),
+) -> tuple[Point, Point] | None:
     """Put an arrow along ``d`` beside ``body`` (on either side), where it overlaps nothing; return its ends."""
     v = _perp(d)
-    half = body.hu if body.rotational else (body.hv if abs(d[0] * body.u[0] + d[1] * body.u[1]) > 0.5 else body.hu)
+    half = (
+        body.hu
+        if body.rotational
+        else (body.hv if abs(d[0] * body.u[0] + d[1] * body.u[1]) > 0.5 else body.hu)
+    )
     for off in offsets:
         for sgn in (-1, 1):
             side = _add(body.center, v, sgn * (half + off))
@@ -50,9 +64,27 @@ def arrow_beside(canvas, body: Body, d: Point, kind: str, name: str, *, length: 
     return p0, p1
 
 
-def turn_arrow(canvas, body: Body, sense: int, kind: str, name: str, *, gaps=(10.0, 22.0, 34.0, 46.0, 58.0), dash: bool = False) -> Point:  # noqa: ANN001
+def turn_arrow(
+    canvas,
+    body: Body,
+    sense: int,
+    kind: str,
+    name: str,
+    *,
+    gaps=(10.0, 22.0, 34.0, 46.0, 58.0),
+    dash: bool = False,
+) -> Point:
     """Put a curved arrow round ``body`` (``sense`` +1 ccw) where it overlaps nothing; return its head."""
-    windows = [(55, 125), (235, 305), (145, 215), (-35, 35), (100, 170), (280, 350), (10, 80), (190, 260)]
+    windows = [
+        (55, 125),
+        (235, 305),
+        (145, 215),
+        (-35, 35),
+        (100, 170),
+        (280, 350),
+        (10, 80),
+        (190, 260),
+    ]
     for gap in gaps:
         r = body.hu + gap
         for a0, a1 in windows:
@@ -62,7 +94,9 @@ def turn_arrow(canvas, body: Body, sense: int, kind: str, name: str, *, gaps=(10
                 canvas.glyph(kind, name, prims, sh)
                 return G.arc_points(body.x, body.y, r, s0, s1, 1)[-1]
     r = body.hu + gaps[-1] + 12
-    prims, sh = G.arc_arrow(body.x, body.y, r, 55 if sense > 0 else 125, 125 if sense > 0 else 55, dash=dash)
+    prims, sh = G.arc_arrow(
+        body.x, body.y, r, 55 if sense > 0 else 125, 125 if sense > 0 else 55, dash=dash
+    )
     canvas.glyph(kind, name, prims, sh)
     return G.arc_points(body.x, body.y, r, 55, 125, 1)[-1]
 
@@ -71,7 +105,7 @@ def _near(p: Point, q: Point) -> Point:
     return q
 
 
-def _sources(b) -> None:  # noqa: ANN001
+def _sources(b) -> None:
     c = b.lay.canvas
     for src in b.s.sources:
         B = b.lay.bodies.get(src.at)
@@ -86,8 +120,10 @@ def _sources(b) -> None:  # noqa: ANN001
             if B.rotational:
                 head = turn_arrow(c, B, B.sense, "source", src.name)
             else:
-                p0, head = arrow_beside(c, B, B.pos, "source", src.name, length=46)
-            b.lay.pending.append(((label, tex, head, ("right", "above", "left", "below")), src.name))
+                _, head = arrow_beside(c, B, B.pos, "source", src.name, length=46)
+            b.lay.pending.append(
+                ((label, tex, head, ("right", "above", "left", "below")), src.name)
+            )
             del dots
             continue
         sign = getattr(src, "sign", 1)
@@ -99,7 +135,7 @@ def _sources(b) -> None:  # noqa: ANN001
         b.lay.pending.append(((runs, tex, head, ("right", "above", "left", "below")), src.name))
 
 
-def _force_arrow(c, B: Body, d: Point, name: str) -> Point:  # noqa: ANN001
+def _force_arrow(c, B: Body, d: Point, name: str) -> Point:
     """An input force: pushing on the face opposite to ``d`` if free, else beside the body."""
     for face, push in ((_neg(d), True), (d, False)):
         p_face = B.face(face)
@@ -115,7 +151,7 @@ def _force_arrow(c, B: Body, d: Point, name: str) -> Point:  # noqa: ANN001
     return ends[1] if ends else B.center
 
 
-def _coordinates(b) -> None:  # noqa: ANN001
+def _coordinates(b) -> None:
     c = b.lay.canvas
     for n, B in b.lay.bodies.items():
         if n == GROUND:
@@ -124,17 +160,17 @@ def _coordinates(b) -> None:  # noqa: ANN001
         if B.rotational:
             head = turn_arrow(c, B, B.sense, "coordinate", n)
         else:
-            p0, head = arrow_beside(c, B, B.pos, "coordinate", n, length=34)
+            _, head = arrow_beside(c, B, B.pos, "coordinate", n, length=34)
             # a short tick at the tail marks the reference
         b.lay.pending.append(((runs, tex, head, ("right", "above", "left", "below")), n))
 
 
-def _gravity(b) -> None:  # noqa: ANN001
+def _gravity(b) -> None:
     if b.s.gravity is None:
         return
     c = b.lay.canvas
     shapes = c.occupied() or [rect(0, 0, 1, 1)]
-    x0, y0, x1, y1 = bounds(shapes)
+    x0, y0, x1, _ = bounds(shapes)
     for dy in range(0, 400, 20):
         for x in (x1 + 30, x1 + 10, x0 - 30):
             p0, p1 = (x, y0 + dy), (x, y0 + dy + 40)
@@ -146,7 +182,7 @@ def _gravity(b) -> None:  # noqa: ANN001
                 return
 
 
-def _body_names(b) -> None:  # noqa: ANN001
+def _body_names(b) -> None:
     c = b.lay.canvas
     for m in b.s.inertials:
         B = b.lay.bodies.get(m.at)
@@ -161,16 +197,18 @@ def _body_names(b) -> None:  # noqa: ANN001
         if B.rotational and w < room - 6 and B.hu > 18:
             c.labels.append(_inside(runs, tex, B, m.name, dy=-B.hu * 0.35))
             continue
-        b.lay.pending.insert(0, ((runs, tex, B.center, ("above", "below", "left", "right")), m.name))
+        b.lay.pending.insert(
+            0, ((runs, tex, B.center, ("above", "below", "left", "right")), m.name)
+        )
 
 
-def _inside(runs, tex: str, B: Body, ref: str, dy: float = 0.0):  # noqa: ANN001, ANN202
+def _inside(runs, tex: str, B: Body, ref: str, dy: float = 0.0):
     from eomgen.present.draw.scene import Label
 
     return Label(runs, tex, B.x, B.y + dy + 15.0 * 0.3, 15.0, "middle", ref, "body")
 
 
-def finish(b) -> None:  # noqa: ANN001
+def finish(b) -> None:
     """Add sources, coordinate arrows, gravity and every label to the layout's canvas."""
     _sources(b)
     _coordinates(b)

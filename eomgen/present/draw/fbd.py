@@ -69,7 +69,19 @@ def _element(label: str) -> str:
 def _lone(b: Body, n_forces: int) -> Body:
     """The body as drawn alone: the schematic's look, large enough for its arrows."""
     if b.rotational:
-        return Body(b.name, True, 0.0, 0.0, b.u, b.pos, max(b.hu, 30.0), max(b.hu, 30.0), b.massive, b.sense, look="disk")
+        return Body(
+            b.name,
+            True,
+            0.0,
+            0.0,
+            b.u,
+            b.pos,
+            max(b.hu, 30.0),
+            max(b.hu, 30.0),
+            b.massive,
+            b.sense,
+            look="disk",
+        )
     look = "mass" if b.look == "mass" else "plate"
     hv = max(30.0, 9.0 * n_forces + 10)
     hu = 24.0 if look == "mass" else 4.0
@@ -91,7 +103,9 @@ def _body_glyph(c: Canvas, B: Body, name: str, inertia: sp.Expr) -> None:
         from eomgen.present.draw.text import text_width
 
         if text_width(runs, 14.0) < (2 * B.hv if abs(B.u[1]) > 0.5 else 2 * B.hu) - 6:
-            c.labels.append(Label(runs, f"${latex(inertia)}$", 0.0, 14.0 * 0.3, 14.0, "middle", name, "body"))
+            c.labels.append(
+                Label(runs, f"${latex(inertia)}$", 0.0, 14.0 * 0.3, 14.0, "middle", name, "body")
+            )
 
 
 def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
@@ -133,7 +147,12 @@ def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
     B = _lone(sb, len(step.forces))
     c = Canvas()
     lhs = step.equations[0].lhs if step.equations else sp.Integer(0)
-    inertia = lhs.as_coeff_mul()[0] * sp.Mul(*[f for f in sp.Mul.make_args(lhs) if not f.has(sp.Derivative)]) if lhs != 0 else sp.Integer(0)
+    inertia = (
+        lhs.as_coeff_mul()[0]
+        * sp.Mul(*[f for f in sp.Mul.make_args(lhs) if not f.has(sp.Derivative)])
+        if lhs != 0
+        else sp.Integer(0)
+    )
     _body_glyph(c, B, body, inertia)
     used: dict[tuple[int, int], int] = {}
     heads: list[tuple[Point, sp.Expr, str]] = []
@@ -143,7 +162,9 @@ def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
         term = -v if sense < 0 else v
         element = _element(f.label)
         if B.rotational:
-            head = turn_arrow(c, B, B.sense * sense, "torque", element, gaps=(10.0, 24.0, 38.0, 52.0, 66.0, 80.0))
+            head = turn_arrow(
+                c, B, B.sense * sense, "torque", element, gaps=(10.0, 24.0, 38.0, 52.0, 66.0, 80.0)
+            )
             c.glyphs[-1] = _with_term(c.glyphs[-1], term, sense)
             heads.append((head, term, element))
             continue
@@ -168,26 +189,78 @@ def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
     if B.rotational:
         head = turn_arrow(c, B, B.sense, "coordinate", body, gaps=(94.0, 108.0, 122.0))
     else:
-        _, head = arrow_beside(c, B, B.pos, "coordinate", body, length=34, offsets=(70.0, 84.0, 98.0, 112.0))
+        _, head = arrow_beside(
+            c, B, B.pos, "coordinate", body, length=34, offsets=(70.0, 84.0, 98.0, 112.0)
+        )
     accel = None
     if inertia != 0 and lhs != 0:
         if B.rotational:
             ahead = turn_arrow(c, B, B.sense, "acceleration", body, gaps=(136.0, 150.0), dash=True)
         else:
-            _, ahead = arrow_beside(c, B, B.pos, "acceleration", body, length=44, dash=True, offsets=(126.0, 140.0, 154.0))
+            _, ahead = arrow_beside(
+                c,
+                B,
+                B.pos,
+                "acceleration",
+                body,
+                length=44,
+                dash=True,
+                offsets=(126.0, 140.0, 154.0),
+            )
         accel = (ahead, lhs)
     for at, term, element in heads:
-        c.label(runs_of(term), f"${latex(term)}$", at, prefer=_prefer(B, at), size=13.0, ref=element, role="term")
+        c.label(
+            runs_of(term),
+            f"${latex(term)}$",
+            at,
+            prefer=_prefer(B, at),
+            size=13.0,
+            ref=element,
+            role="term",
+        )
     c.label(runs, tex, head, ref=body, role="coordinate")
     if accel is not None:
-        c.label(runs_of(accel[1]), f"${latex(accel[1])}$", accel[0], prefer=("right", "above", "left", "below"), ref=body, role="inertia")
+        c.label(
+            runs_of(accel[1]),
+            f"${latex(accel[1])}$",
+            accel[0],
+            prefer=("right", "above", "left", "below"),
+            ref=body,
+            role="inertia",
+        )
     if not B.massive:
-        c.label((Run("massless"),), r"massless", (0.0, 0.0), prefer=("below", "above"), size=12.0, ref=body, role="note", gap=B.hv + 6)
+        c.label(
+            (Run("massless"),),
+            r"massless",
+            (0.0, 0.0),
+            prefer=("below", "above"),
+            size=12.0,
+            ref=body,
+            role="note",
+            gap=B.hv + 6,
+        )
     title = f"Free-body diagram of {body}"
     cap = (Run("Free-body diagram of "), *name_runs(body))
     scene = c.freeze("fbd", title, body)
-    top = Label(cap, f"Free-body diagram of ${latex(sp.Symbol(body))}$", 12.0, 14.0, 13.0, "start", body, "caption")
-    return Scene(scene.kind, scene.title, max(scene.width, 200.0), scene.height + 22, tuple(_shift(g, 22) for g in scene.glyphs), (top, *(_shift_label(lab, 22) for lab in scene.labels)), body)
+    top = Label(
+        cap,
+        f"Free-body diagram of ${latex(sp.Symbol(body))}$",
+        12.0,
+        14.0,
+        13.0,
+        "start",
+        body,
+        "caption",
+    )
+    return Scene(
+        scene.kind,
+        scene.title,
+        max(scene.width, 200.0),
+        scene.height + 22,
+        tuple(_shift(g, 22) for g in scene.glyphs),
+        (top, *(_shift_label(lab, 22) for lab in scene.labels)),
+        body,
+    )
 
 
 def _prefer(B: Body, at: Point) -> tuple[str, ...]:
@@ -201,13 +274,13 @@ def _prefer(B: Body, at: Point) -> tuple[str, ...]:
     return ("right", "left", "above", "below")
 
 
-def _with_term(g, term: sp.Expr, sense: int):  # noqa: ANN001, ANN202
+def _with_term(g, term: sp.Expr, sense: int):
     from eomgen.present.draw.scene import Glyph
 
     return Glyph(g.kind, g.name, g.primitives, g.shapes, sp.sstr(term), sense)
 
 
-def _shift(g, dy: float):  # noqa: ANN001, ANN202
+def _shift(g, dy: float):
     from eomgen.present.draw.scene import _move_glyph
 
     return _move_glyph(g, 0.0, dy)

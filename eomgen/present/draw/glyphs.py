@@ -55,7 +55,7 @@ def oriented_box(p0: Point, p1: Point, half: float) -> Shape:
     >>> oriented_box((0, 0), (10, 0), 2)
     ((0.0, 2.0), (10.0, 2.0), (10.0, -2.0), (0.0, -2.0))
     """
-    ux, uy, vx, vy, _ = _unit(p0, p1)
+    _, _, vx, vy, _ = _unit(p0, p1)
     return (
         (p0[0] + vx * half, p0[1] + vy * half),
         (p1[0] + vx * half, p1[1] + vy * half),
@@ -92,7 +92,9 @@ def hull(points: Sequence[Point]) -> Shape:
     return tuple(lower[:-1] + upper[:-1])
 
 
-def spring(p0: Point, p1: Point, *, amplitude: float = 7.0, coils: int = 6, lead: float = 0.22) -> Parts:
+def spring(
+    p0: Point, p1: Point, *, amplitude: float = 7.0, coils: int = 6, lead: float = 0.22
+) -> Parts:
     """Return a zigzag spring from ``p0`` to ``p1`` (leads at both ends)."""
     ux, uy, vx, vy, n = _unit(p0, p1)
     a, b = n * lead, n * (1 - lead)
@@ -116,7 +118,14 @@ def damper(p0: Point, p1: Point, *, half: float = 8.0) -> Parts:
     piston = n * 0.55
     prims: list[Primitive] = [
         Line([p0, _at(p0, u, v, c0, 0)]),
-        Line([_at(p0, u, v, c1, half), _at(p0, u, v, c0, half), _at(p0, u, v, c0, -half), _at(p0, u, v, c1, -half)]),
+        Line(
+            [
+                _at(p0, u, v, c1, half),
+                _at(p0, u, v, c0, half),
+                _at(p0, u, v, c0, -half),
+                _at(p0, u, v, c1, -half),
+            ]
+        ),
         Line([_at(p0, u, v, piston, half - 3), _at(p0, u, v, piston, -(half - 3))], width=2.2),
         Line([_at(p0, u, v, piston, 0), p1]),
     ]
@@ -183,11 +192,23 @@ def ground(p0: Point, p1: Point, *, outside: int = 1, depth: float = 9.0) -> Par
     return prims, [hull(pts)]
 
 
-def arrow(p0: Point, p1: Point, *, width: float = 1.6, head: float = 9.0, dash: bool = False, color: str = "black") -> Parts:
+def arrow(
+    p0: Point,
+    p1: Point,
+    *,
+    width: float = 1.6,
+    head: float = 9.0,
+    dash: bool = False,
+    color: str = "black",
+) -> Parts:
     """Return a straight arrow from ``p0`` to its head at ``p1``."""
-    ux, uy, vx, vy, n = _unit(p0, p1)
+    ux, uy, vx, vy, _ = _unit(p0, p1)
     base = _at(p1, (ux, uy), (vx, vy), -head, 0)
-    tip = [p1, _at(base, (ux, uy), (vx, vy), 0, head * 0.38), _at(base, (ux, uy), (vx, vy), 0, -head * 0.38)]
+    tip = [
+        p1,
+        _at(base, (ux, uy), (vx, vy), 0, head * 0.38),
+        _at(base, (ux, uy), (vx, vy), 0, -head * 0.38),
+    ]
     prims: list[Primitive] = [
         Line([p0, base], width=width, dash=dash, color=color),
         Line(tip, closed=True, fill=color, width=0.8, color=color),
@@ -204,7 +225,17 @@ def arc_points(cx: float, cy: float, r: float, a0: float, a1: float, n: int = 24
     return out
 
 
-def arc_arrow(cx: float, cy: float, r: float, a0: float, a1: float, *, width: float = 1.6, dash: bool = False, color: str = "black") -> Parts:
+def arc_arrow(
+    cx: float,
+    cy: float,
+    r: float,
+    a0: float,
+    a1: float,
+    *,
+    width: float = 1.6,
+    dash: bool = False,
+    color: str = "black",
+) -> Parts:
     """Return a curved arrow on the circle of radius ``r`` from ``a0`` to the head at ``a1`` (degrees)."""
     pts = arc_points(cx, cy, r, a0, a1)
     head = 9.0
@@ -215,9 +246,13 @@ def arc_arrow(cx: float, cy: float, r: float, a0: float, a1: float, *, width: fl
     base = (tip[0] - tx * head, tip[1] - ty * head)
     nx, ny = -ty, tx
     prims: list[Primitive] = [
-        Line(pts[:-2] + [base], width=width, dash=dash, color=color),
+        Line([*pts[:-2], base], width=width, dash=dash, color=color),
         Line(
-            [tip, (base[0] + nx * head * 0.38, base[1] + ny * head * 0.38), (base[0] - nx * head * 0.38, base[1] - ny * head * 0.38)],
+            [
+                tip,
+                (base[0] + nx * head * 0.38, base[1] + ny * head * 0.38),
+                (base[0] - nx * head * 0.38, base[1] - ny * head * 0.38),
+            ],
             closed=True,
             fill=color,
             width=0.8,
@@ -228,19 +263,39 @@ def arc_arrow(cx: float, cy: float, r: float, a0: float, a1: float, *, width: fl
     chunk = 6
     for i in range(0, len(pts) - 1, chunk):
         seg = pts[i : i + chunk + 1]
-        grown = [(x + dx, y + dy) for x, y in seg for dx, dy in ((3, 3), (-3, -3), (3, -3), (-3, 3))]
+        grown = [
+            (x + dx, y + dy) for x, y in seg for dx, dy in ((3, 3), (-3, -3), (3, -3), (-3, 3))
+        ]
         shapes.append(hull(grown))
     return prims, shapes
 
 
 def dimension(p0: Point, p1: Point, *, offset: float) -> Parts:
     """Return a dimension line between ``p0`` and ``p1``, drawn ``offset`` away, with extension lines."""
-    ux, uy, vx, vy, n = _unit(p0, p1)
+    _, _, vx, vy, _ = _unit(p0, p1)
     a = (p0[0] + vx * offset, p0[1] + vy * offset)
     b = (p1[0] + vx * offset, p1[1] + vy * offset)
     prims: list[Primitive] = [
-        Line([p0, (a[0] + vx * 4 * math.copysign(1, offset), a[1] + vy * 4 * math.copysign(1, offset))], width=0.7),
-        Line([p1, (b[0] + vx * 4 * math.copysign(1, offset), b[1] + vy * 4 * math.copysign(1, offset))], width=0.7),
+        Line(
+            [
+                p0,
+                (
+                    a[0] + vx * 4 * math.copysign(1, offset),
+                    a[1] + vy * 4 * math.copysign(1, offset),
+                ),
+            ],
+            width=0.7,
+        ),
+        Line(
+            [
+                p1,
+                (
+                    b[0] + vx * 4 * math.copysign(1, offset),
+                    b[1] + vy * 4 * math.copysign(1, offset),
+                ),
+            ],
+            width=0.7,
+        ),
     ]
     for start, end in ((a, b), (b, a)):
         mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)

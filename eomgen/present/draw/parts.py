@@ -26,8 +26,16 @@ from eomgen.present.draw.text import Run, Runs, name_runs, runs_of
 
 __all__ = ["direction_word", "element_label", "element_text", "lengths", "symbol_label"]
 
-_COEFF = {"Mass": "m", "Inertia": "J", "Spring": "k", "TorsionalSpring": "k", "Damper": "c",
-          "RotationalDamper": "c", "Cord": "k", "Contact": "k"}
+_COEFF = {
+    "Mass": "m",
+    "Inertia": "J",
+    "Spring": "k",
+    "TorsionalSpring": "k",
+    "Damper": "c",
+    "RotationalDamper": "c",
+    "Cord": "k",
+    "Contact": "k",
+}
 
 
 def _coefficient(e: object) -> sp.Expr | None:
@@ -101,7 +109,9 @@ def direction_word(positive: str) -> str:
     return ""
 
 
-def lengths(system: System, exprs: dict[str, sp.Expr], lo: float, hi: float, default: dict[str, float]) -> dict[str, float]:
+def lengths(
+    system: System, exprs: dict[str, sp.Expr], lo: float, hi: float, default: dict[str, float]
+) -> dict[str, float]:
     """Return drawing lengths for named sizes: proportional to their values, within ``[lo, hi]``.
 
     ``exprs`` maps a key to an expression (a radius, an arm); when every one

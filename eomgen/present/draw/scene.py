@@ -202,7 +202,10 @@ def overlaps(scene: Scene, tolerance: float = 0.5) -> list[tuple[str, str]]:
         (f"{g.kind} {g.name}", g.shapes) for g in scene.glyphs
     ]
     inside = {len(items) + k for k, lab in enumerate(scene.labels) if lab.role == "body"}
-    items += [(f"label {lab.ref or ''}:{''.join(r.text for r in lab.runs)}", (lab.box,)) for lab in scene.labels]
+    items += [
+        (f"label {lab.ref or ''}:{''.join(r.text for r in lab.runs)}", (lab.box,))
+        for lab in scene.labels
+    ]
     boxes = [bounds(s) if s else None for _, s in items]
     out = []
     for i in range(len(items)):
@@ -214,15 +217,20 @@ def overlaps(scene: Scene, tolerance: float = 0.5) -> list[tuple[str, str]]:
                 continue
             if j in inside and i < len(scene.glyphs) and _contains(bi, bj):
                 continue  # a body's name written inside it
-            if any(
-                penetration(a, b) > tolerance for a in items[i][1] for b in items[j][1]
-            ):
+            if any(penetration(a, b) > tolerance for a in items[i][1] for b in items[j][1]):
                 out.append((items[i][0], items[j][0]))
     return out
 
 
-def _contains(outer: tuple[float, float, float, float], inner: tuple[float, float, float, float]) -> bool:
-    return outer[0] <= inner[0] and outer[1] <= inner[1] and inner[2] <= outer[2] and inner[3] <= outer[3]
+def _contains(
+    outer: tuple[float, float, float, float], inner: tuple[float, float, float, float]
+) -> bool:
+    return (
+        outer[0] <= inner[0]
+        and outer[1] <= inner[1]
+        and inner[2] <= outer[2]
+        and inner[3] <= outer[3]
+    )
 
 
 def translate(shape: Shape, dx: float, dy: float) -> Shape:
@@ -314,7 +322,15 @@ class Canvas:
 
 
 def _at_side(
-    runs: Runs, latex: str, x: float, y: float, side: str, d: float, size: float, ref: str, role: str
+    runs: Runs,
+    latex: str,
+    x: float,
+    y: float,
+    side: str,
+    d: float,
+    size: float,
+    ref: str,
+    role: str,
 ) -> Label:
     mid = 0.26 * size  # baseline offset that centres the text vertically on y
     match side:
@@ -329,11 +345,15 @@ def _at_side(
         case "above-right":
             return Label(runs, latex, x + d * 0.7, y - d * 0.7, size, "start", ref, role)
         case "below-right":
-            return Label(runs, latex, x + d * 0.7, y + d * 0.7 + 0.78 * size, size, "start", ref, role)
+            return Label(
+                runs, latex, x + d * 0.7, y + d * 0.7 + 0.78 * size, size, "start", ref, role
+            )
         case "above-left":
             return Label(runs, latex, x - d * 0.7, y - d * 0.7, size, "end", ref, role)
         case "below-left":
-            return Label(runs, latex, x - d * 0.7, y + d * 0.7 + 0.78 * size, size, "end", ref, role)
+            return Label(
+                runs, latex, x - d * 0.7, y + d * 0.7 + 0.78 * size, size, "end", ref, role
+            )
     msg = f"unknown label side {side!r}"
     raise ValueError(msg)
 
@@ -362,7 +382,9 @@ def _move_glyph(g: Glyph, dx: float, dy: float) -> Glyph:
 
 
 def _move_label(lab: Label, dx: float, dy: float) -> Label:
-    return Label(lab.runs, lab.latex, lab.x + dx, lab.y + dy, lab.size, lab.anchor, lab.ref, lab.role)
+    return Label(
+        lab.runs, lab.latex, lab.x + dx, lab.y + dy, lab.size, lab.anchor, lab.ref, lab.role
+    )
 
 
 _ = Run  # re-exported type used in annotations of callers

@@ -17,7 +17,7 @@ Examples
 >>> s = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
 >>> lay = layout(s)
 >>> sorted(g.name for g in lay.canvas.glyphs if g.kind in ("mass", "spring"))
-['k', 'm']
+['k', 'x']
 """
 
 from __future__ import annotations
@@ -312,7 +312,16 @@ class Builder:
 
     # -- placing a group --------------------------------------------------------
 
-    def place_group(self, gi: int, start: str | None, at: Point, u: Point, *, ground_end: bool, pos_hint: Point | None = None) -> None:
+    def place_group(
+        self,
+        gi: int,
+        start: str | None,
+        at: Point,
+        u: Point,
+        *,
+        ground_end: bool,
+        pos_hint: Point | None = None,
+    ) -> None:
         s = self.s
         group = self.groups[gi]
         order = _chain_order(s, group, start)
@@ -324,7 +333,11 @@ class Builder:
         # a one-sided element says on which side the ground is
         if start is None and nslots == 1:
             for b in branches:
-                if isinstance(b, Contact | Cord) and b.between[1] == GROUND and isinstance(b, Contact):
+                if (
+                    isinstance(b, Contact | Cord)
+                    and b.between[1] == GROUND
+                    and isinstance(b, Contact)
+                ):
                     ground_slot = nslots
         spans = []
         for b in branches:
@@ -352,7 +365,11 @@ class Builder:
                     sense = s.coordinate(n).sense
                     b.sense = -1 if sense == Sense.CW else 1
                 else:
-                    hv = max(30.0, half_lanes + 16) if look in ("mass", "carriage") else max(12.0, half_lanes + 8)
+                    hv = (
+                        max(30.0, half_lanes + 16)
+                        if look in ("mass", "carriage")
+                        else max(12.0, half_lanes + 8)
+                    )
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
                     if look == "dot":
                         hv = 3.5
@@ -364,20 +381,28 @@ class Builder:
             if self.lay.shapes_free([x for sh in shapes for x in sh]):
                 break
         for n, b in bodies.items():
-            b.pos = self._positive(n, b, start, ground_slot >= nslots and start is None, ground_slot, slot)
+            b.pos = self._positive(
+                n, b, start, ground_slot >= nslots and start is None, ground_slot, slot
+            )
             self.lay.bodies[n] = b
             self._draw_body(b)
         self.placed_groups.add(gi)
         # ground wall(s) and elements
-        wall = _add(origin, u, PITCH * ground_slot - (PITCH / 2 - 24) * (1 if ground_slot >= nslots else -1))
-        ground_lanes = [lane for (i, j), lane in zip(spans, lanes, strict=True) if ground_slot in (i, j)]
+        wall = _add(
+            origin, u, PITCH * ground_slot - (PITCH / 2 - 24) * (1 if ground_slot >= nslots else -1)
+        )
+        ground_lanes = [
+            lane for (i, j), lane in zip(spans, lanes, strict=True) if ground_slot in (i, j)
+        ]
         if ground_lanes:
             lo, hi = min(ground_lanes) * lane_w - 16, max(ground_lanes) * lane_w + 16
             if rotational:
                 lo, hi = min(lo, -24), max(hi, 24)
             p0, p1 = _add(wall, v, lo), _add(wall, v, hi)
             outside = 1 if ground_slot >= nslots else -1
-            prims, sh = G.ground(p0, p1, outside=-outside if (u[0] * v[1] - u[1] * v[0]) > 0 else outside)
+            prims, sh = G.ground(
+                p0, p1, outside=-outside if (u[0] * v[1] - u[1] * v[0]) > 0 else outside
+            )
             prims, sh = self._ground(p0, p1, _add((0, 0), u, outside))
             self.lay.canvas.glyph("ground", GROUND, prims, sh)
         for b, (i, j), lane in zip(branches, spans, lanes, strict=True):
@@ -398,7 +423,15 @@ class Builder:
         pts = [_add(_add(b.center, u, su * b.hu), v, sv * b.hv) for su in (-1, 1) for sv in (-1, 1)]
         return [G.hull(pts)]
 
-    def _positive(self, n: str, b: Body, start: str | None, ground_at_end: bool, ground_slot: int, slot: dict[str, int]) -> Point:
+    def _positive(
+        self,
+        n: str,
+        b: Body,
+        start: str | None,
+        ground_at_end: bool,
+        ground_slot: int,
+        slot: dict[str, int],
+    ) -> Point:
         if b.rotational:
             return b.u
         word = direction_word(self.s.coordinate(n).positive)
@@ -438,13 +471,29 @@ class Builder:
             prims, sh = G.mass(b.x, b.y, 2 * b.hu, 2 * b.hv, angle=angle)
             if b.look == "carriage":
                 prims[0] = Line(prims[0].points, closed=True, fill="#cccccc", width=1.6)
-        c.glyph("mass" if b.look == "mass" else ("carriage" if b.look == "carriage" else "node"), b.name, prims, sh)
+        c.glyph(
+            "mass" if b.look == "mass" else ("carriage" if b.look == "carriage" else "node"),
+            b.name,
+            prims,
+            sh,
+        )
 
-    def _draw_branch(self, b: object, i: int, j: int, offset: float, order: list[str], ground_slot: int, wall: Point, u: Point, v: Point) -> None:
+    def _draw_branch(
+        self,
+        b: object,
+        i: int,
+        j: int,
+        offset: float,
+        order: list[str],
+        ground_slot: int,
+        wall: Point,
+        u: Point,
+        v: Point,
+    ) -> None:
         def end(k: int, toward: Point) -> Point:
             if k == ground_slot:
                 return _add(wall, v, offset)
-            return self.lay.bodies[order[k]].face(toward, offset) if not self.lay.bodies[order[k]].rotational else self.lay.bodies[order[k]].face(toward, offset)
+            return self.lay.bodies[order[k]].face(toward, offset)
 
         p0 = end(i, u)
         p1 = end(j, _neg(u))
@@ -474,17 +523,35 @@ class Builder:
             extra = "slack"
         if isinstance(b, Contact) and b.gap != 0:
             extra = "gap"
-        self.lay.pending.append(((runs, tex, mid, ("above", "below", "right", "left") if abs(u[0]) > 0.5 else ("right", "left", "above", "below")), name))
+        self.lay.pending.append(
+            (
+                (
+                    runs,
+                    tex,
+                    mid,
+                    ("above", "below", "right", "left")
+                    if abs(u[0]) > 0.5
+                    else ("right", "left", "above", "below"),
+                ),
+                name,
+            )
+        )
         if extra:
             value = b.slack_length if extra == "slack" else b.gap  # type: ignore[attr-defined]
-            from eomgen.present.draw.text import Run, runs_of
             from eomgen.notation import latex
+            from eomgen.present.draw.text import Run, runs_of
 
             r2 = (Run(f"{extra} "), *runs_of(value))
-            t2 = rf"\text{{{extra} }}${latex(value)}$".replace(r"\text{" + extra + " }$", rf"{extra} $")
-            self.lay.pending.append(((r2, t2, _add(mid, v, 20), ("below", "above", "right", "left")), name))
+            t2 = rf"\text{{{extra} }}${latex(value)}$".replace(
+                r"\text{" + extra + " }$", rf"{extra} $"
+            )
+            self.lay.pending.append(
+                ((r2, t2, _add(mid, v, 20), ("below", "above", "right", "left")), name)
+            )
 
-    def _contact(self, p0: Point, p1: Point, b: Contact, ground_first: bool, u: Point, v: Point) -> tuple[list, list]:
+    def _contact(
+        self, p0: Point, p1: Point, b: Contact, ground_first: bool, u: Point, v: Point
+    ) -> tuple[list, list]:
         """A spring (and damper) on a pad that stops short of the ground by the gap."""
         gap = 12.0
         a, z = (p1, p0) if ground_first else (p0, p1)  # a: body side, z: ground side
@@ -539,8 +606,16 @@ class Builder:
             if not queue:
                 rest = [i for i in range(len(self.groups)) if i not in self.placed_groups]
                 if rest:
-                    box = bounds([s_ for g in self.lay.canvas.glyphs for s_ in g.shapes] or [((0, 0),)])
-                    self.place_group(rest[0], None, (box[2] + PITCH, 0.0), self._root_axis(rest[0]), ground_end=False)
+                    box = bounds(
+                        [s_ for g in self.lay.canvas.glyphs for s_ in g.shapes] or [((0, 0),)]
+                    )
+                    self.place_group(
+                        rest[0],
+                        None,
+                        (box[2] + PITCH, 0.0),
+                        self._root_axis(rest[0]),
+                        ground_end=False,
+                    )
                     queue.append(rest[0])
         for tr in s.transformers:
             if tr.name not in done:
@@ -556,7 +631,11 @@ class Builder:
                 c = self.s.coordinate(n)
                 if c.gravity == 1 or direction_word(c.positive) == "down":
                     return DOWN
-            return UP if any(GROUND in b.between and set(b.between) & set(g) for b in self.s.branches) else DOWN
+            return (
+                UP
+                if any(GROUND in b.between and set(b.between) & set(g) for b in self.s.branches)
+                else DOWN
+            )
         return RIGHT
 
     def _free_dir(self, b: Body, prefs: list[Point]) -> Point:

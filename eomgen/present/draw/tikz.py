@@ -85,6 +85,8 @@ def to_tikz(scene: Scene, *, width_pt: float = WIDTH_PT) -> str:
         cx = (box[0][0] + box[1][0]) / 2
         size = lab.size * k * 0.95
         font = rf"\fontsize{{{size:.1f}}}{{{size * 1.2:.1f}}}\selectfont"
-        out.append(rf"\node[anchor=base,inner sep=0pt,font={font}] at {pt(cx, lab.y)} {{{lab.latex}}};")
+        out.append(
+            rf"\node[anchor=base,inner sep=0pt,font={font}] at {pt(cx, lab.y)} {{{lab.latex}}};"
+        )
     out.append(r"\end{tikzpicture}")
     return "\n".join(out)

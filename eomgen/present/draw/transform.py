@@ -22,7 +22,7 @@ from eomgen.model import GROUND
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pivot, Pulley
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import element_label, lengths, symbol_label
-from eomgen.present.draw.scene import Circle, Line, rect
+from eomgen.present.draw.scene import Circle, Line
 from eomgen.present.draw.schematic import DOWN, LEFT, RIGHT, UP, Body, _add, _neg, _perp
 
 __all__ = ["attach"]
@@ -31,26 +31,26 @@ Point = tuple[float, float]
 ROPE = 80.0
 
 
-def _label(b, name: str, at: Point, prefer=("right", "left", "below", "above"), runs=None) -> None:  # noqa: ANN001
+def _label(b, name: str, at: Point, prefer=("right", "left", "below", "above"), runs=None) -> None:
     if runs is None:
         runs = element_label(b.s.element(name))
     b.lay.pending.append(((runs[0], runs[1], at, prefer), name))
 
 
-def _rope(b, name: str, pts: list[Point]) -> None:  # noqa: ANN001
+def _rope(b, name: str, pts: list[Point]) -> None:
     b.lay.canvas.glyph("rope", name, [Line(pts, width=1.3)], [])
 
 
-def _pulley_glyph(b, name: str, c: Point, r: float, *, fixed: bool) -> None:  # noqa: ANN001
+def _pulley_glyph(b, name: str, c: Point, r: float, *, fixed: bool) -> None:
     prims, sh = G.disk(c[0], c[1], r, fill="white")
     b.lay.canvas.glyph("pulley", name, prims, sh)
 
 
-def _free(b, shapes) -> bool:  # noqa: ANN001
+def _free(b, shapes) -> bool:
     return b.lay.shapes_free(list(shapes))
 
 
-def attach(b, tr: object, gi: int) -> list[int]:  # noqa: ANN001, C901
+def attach(b, tr: object, gi: int) -> list[int]:
     """Draw transformer ``tr`` and place the groups it reaches from group ``gi``."""
     bodies: dict[str, Body] = b.lay.bodies
     before = set(b.placed_groups)
@@ -68,7 +68,7 @@ def attach(b, tr: object, gi: int) -> list[int]:  # noqa: ANN001, C901
     return [g for g in b.placed_groups if g not in before]
 
 
-def _both_placed_link(b, tr, p: Body, q: Body) -> None:  # noqa: ANN001
+def _both_placed_link(b, tr, p: Body, q: Body) -> None:
     _rope(b, tr.name, [p.center, q.center])
     b.lay.canvas.glyphs[-1] = type(b.lay.canvas.glyphs[-1])(
         "link", tr.name, (Line([p.center, q.center], width=1.0, dash=True),), ()
@@ -77,7 +77,7 @@ def _both_placed_link(b, tr, p: Body, q: Body) -> None:  # noqa: ANN001
     _label(b, tr.name, mid)
 
 
-def _gear(b, tr: Gear, bodies) -> None:  # noqa: ANN001
+def _gear(b, tr: Gear, bodies) -> None:
     a, c = tr.between
     if a in bodies and c in bodies:
         _both_placed_link(b, tr, bodies[a], bodies[c])
@@ -102,7 +102,7 @@ def _gear(b, tr: Gear, bodies) -> None:  # noqa: ANN001
     _label(b, tr.name, contact, ("above", "below") if abs(d[0]) > 0.5 else ("right", "left"))
 
 
-def _drum(b, tr: Drum, bodies) -> None:  # noqa: ANN001
+def _drum(b, tr: Drum, bodies) -> None:
     shaft, line = tr.between
     r = b.radius[f"{tr.name}:r"]
     if shaft in bodies and line not in bodies:
@@ -116,7 +116,12 @@ def _drum(b, tr: Drum, bodies) -> None:  # noqa: ANN001
         _rope(b, tr.name, [rim, L.face(UP)])
         b.lay.sides[(tr.name, line)] = UP
         b.lay.sides[(tr.name, shaft)] = side
-        _label(b, tr.name, _add(rim, DOWN, S.hu + 14), ("right", "left") if side == RIGHT else ("left", "right"))
+        _label(
+            b,
+            tr.name,
+            _add(rim, DOWN, S.hu + 14),
+            ("right", "left") if side == RIGHT else ("left", "right"),
+        )
         return
     if line in bodies and shaft not in bodies:
         L = bodies[line]
@@ -134,7 +139,7 @@ def _drum(b, tr: Drum, bodies) -> None:  # noqa: ANN001
     _both_placed_link(b, tr, bodies[shaft], bodies[line])
 
 
-def _pulley(b, tr: Pulley, bodies) -> None:  # noqa: ANN001
+def _pulley(b, tr: Pulley, bodies) -> None:
     c = tr.center
     ea, eb = tr.ends
     placed_ends = [e for e in (ea, eb) if e in bodies]
@@ -207,7 +212,7 @@ def _pulley(b, tr: Pulley, bodies) -> None:  # noqa: ANN001
     _label(b, tr.name, _add(axle, _neg(w), R), ("left", "right", "below"))
 
 
-def _center(b, tr: Pulley, axle: Point, R: float, d: Point) -> None:  # noqa: ANN001
+def _center(b, tr: Pulley, axle: Point, R: float, d: Point) -> None:
     c = tr.center
     bodies = b.lay.bodies
     if c in bodies:
@@ -216,13 +221,15 @@ def _center(b, tr: Pulley, axle: Point, R: float, d: Point) -> None:  # noqa: AN
     b.place_group(gi, c, axle, d, ground_end=True)
     C = bodies[c]
     if C.look == "dot":  # the pulley's axle is the body
-        b.lay.canvas.glyphs = [g for g in b.lay.canvas.glyphs if not (g.name == c and g.kind == "node")]
+        b.lay.canvas.glyphs = [
+            g for g in b.lay.canvas.glyphs if not (g.name == c and g.kind == "node")
+        ]
         C.look = "axle"
         C.hu = C.hv = R
     b.lay.sides[(tr.name, c)] = _neg(d)
 
 
-def _cable(b, tr: Cable, bodies) -> None:  # noqa: ANN001
+def _cable(b, tr: Cable, bodies) -> None:
     a, c = tr.between
     if a in bodies and c in bodies:
         _both_placed_link(b, tr, bodies[a], bodies[c])
@@ -277,7 +284,9 @@ def _cable(b, tr: Cable, bodies) -> None:  # noqa: ANN001
         corner = _add(start, d, ROPE)
         axle = _add(corner, DOWN, R)
         _pulley_glyph(b, tr.name + "_guide", axle, R, fixed=True)
-        prims, sh = b._ground(_add(axle, (d[0] * (R + 22), -14), 0), _add(axle, (d[0] * (R + 22), 14), 0), d)
+        prims, sh = b._ground(
+            _add(axle, (d[0] * (R + 22), -14), 0), _add(axle, (d[0] * (R + 22), 14), 0), d
+        )
         b.lay.canvas.glyph("ground", GROUND, prims, sh)
         b.lay.canvas.glyph("bracket", tr.name, [Line([axle, _add(axle, d, R + 22)], width=1.2)], [])
         tan = _add(axle, d, R)
@@ -297,14 +306,14 @@ def _cable(b, tr: Cable, bodies) -> None:  # noqa: ANN001
     _label(b, tr.name, _add(start, d, ROPE / 2), ("right", "left", "above", "below"))
 
 
-def _screen_word(b, n: str) -> Point | None:  # noqa: ANN001
+def _screen_word(b, n: str) -> Point | None:
     from eomgen.present.draw.parts import direction_word
 
     word = direction_word(b.s.coordinate(n).positive)
     return {"up": UP, "down": DOWN, "left": LEFT, "right": RIGHT}.get(word)
 
 
-def _u_turn(b, tr: Cable, P: Body, child: str, start: Point, d: Point) -> None:  # noqa: ANN001
+def _u_turn(b, tr: Cable, P: Body, child: str, start: Point, d: Point) -> None:
     """The cable runs on along ``d``, turns round a fixed pulley and comes back to ``child``."""
     bodies = b.lay.bodies
     R = 20.0
@@ -333,13 +342,14 @@ def _u_turn(b, tr: Cable, P: Body, child: str, start: Point, d: Point) -> None: 
     _label(b, tr.name, _add(axle, w, R + 2), ("right", "left", "above", "below"))
 
 
-def _side_has_element(b, P: Body, d: Point) -> bool:  # noqa: ANN001
+def _side_has_element(b, P: Body, d: Point) -> bool:
     return any(
-        node == P.name and abs(v[0] - d[0]) + abs(v[1] - d[1]) < 0.1 for (_, node), v in b.lay.sides.items()
+        node == P.name and abs(v[0] - d[0]) + abs(v[1] - d[1]) < 0.1
+        for (_, node), v in b.lay.sides.items()
     )
 
 
-def _incline(b, C: Body, down: Point, normal: Point, beta: float, axle: Point, R: float) -> None:  # noqa: ANN001
+def _incline(b, C: Body, down: Point, normal: Point, beta: float, axle: Point, R: float) -> None:
     """Draw the incline under the block ``C`` (sliding along ``down``) with the angle β marked."""
     top = _add(axle, normal, -R)  # the guide pulley sits on the top corner
     under = _add(C.center, normal, -C.hv)  # the slope under the block
@@ -347,7 +357,9 @@ def _incline(b, C: Body, down: Point, normal: Point, beta: float, axle: Point, R
     bottom = _add(top, down, along + C.hu + 70)
     corner = (top[0], bottom[1])
     pts = [top, bottom, corner]
-    b.lay.canvas.glyph("incline", "incline", [Line(pts, closed=True, fill="#f4f4f4", width=1.4)], [tuple(pts)])
+    b.lay.canvas.glyph(
+        "incline", "incline", [Line(pts, closed=True, fill="#f4f4f4", width=1.4)], [tuple(pts)]
+    )
     prims, sh = b._ground(_add(bottom, LEFT, 20), _add(corner, RIGHT, 20), DOWN)
     b.lay.canvas.glyph("ground", GROUND, prims, sh)
     r = 46.0
@@ -356,16 +368,18 @@ def _incline(b, C: Body, down: Point, normal: Point, beta: float, axle: Point, R
     beta_name = _incline_symbol(b, C.name)
     runs = symbol_label(beta_name)
     mid = G.arc_points(bottom[0], bottom[1], r + 10, 0.0, math.degrees(beta) / 2, 1)[-1]
-    b.lay.pending.append(((runs[0], runs[1], mid, ("right", "below-right", "above-right")), beta_name))
+    b.lay.pending.append(
+        ((runs[0], runs[1], mid, ("right", "below-right", "above-right")), beta_name)
+    )
 
 
-def _incline_symbol(b, node: str) -> str:  # noqa: ANN001
+def _incline_symbol(b, node: str) -> str:
     g = b.s.coordinate(node).gravity
     syms = sorted(str(x) for x in g.free_symbols)
     return syms[0] if syms else "beta"
 
 
-def _lever(b, tr: Lever, bodies) -> None:  # noqa: ANN001
+def _lever(b, tr: Lever, bodies) -> None:
     a, c = tr.between
     if a in bodies and c in bodies:
         _both_placed_link(b, tr, bodies[a], bodies[c])
@@ -381,7 +395,13 @@ def _lever(b, tr: Lever, bodies) -> None:  # noqa: ANN001
     w = _perp(d) if abs(d[1]) > 0.5 else DOWN
     if w[0] < 0:
         w = _neg(w)
-    arms = lengths(b.s, {"l1": tr.l1, "l2": tr.l2}, 50.0, 170.0, {"l1": 100.0, "l2": 100.0 if tr.l1 == tr.l2 else 150.0})
+    arms = lengths(
+        b.s,
+        {"l1": tr.l1, "l2": tr.l2},
+        50.0,
+        170.0,
+        {"l1": 100.0, "l2": 100.0 if tr.l1 == tr.l2 else 150.0},
+    )
     L1, L2 = max(arms["l1"], 60.0), max(arms["l2"], 60.0)
     bar_at = _add(P.face(d), d, 16.0)
     # positions along the bar (w) of end a, the pivot and end b
@@ -404,7 +424,12 @@ def _lever(b, tr: Lever, bodies) -> None:  # noqa: ANN001
     b.lay.canvas.glyph("lever", tr.name, [Line([p0, p1], width=4.0)], shapes)
     # the pivot: a triangle on the far side from the parent, on hatched ground
     tri = [pivot, _add(_add(pivot, d, 18), w, -10), _add(_add(pivot, d, 18), w, 10)]
-    b.lay.canvas.glyph("pivot", tr.name + "_pivot", [Line(tri, closed=True, fill="white"), Circle(pivot[0], pivot[1], 2.5, fill="black")], [tuple(tri)])
+    b.lay.canvas.glyph(
+        "pivot",
+        tr.name + "_pivot",
+        [Line(tri, closed=True, fill="white"), Circle(pivot[0], pivot[1], 2.5, fill="black")],
+        [tuple(tri)],
+    )
     base = _add(pivot, d, 18)
     prims, sh = b._ground(_add(base, w, -16), _add(base, w, 16), d)
     b.lay.canvas.glyph("ground", GROUND, prims, sh)
@@ -416,14 +441,14 @@ def _lever(b, tr: Lever, bodies) -> None:  # noqa: ANN001
     b.lay.sides[(tr.name, child)] = _neg(d)
     C.used.add(f"{round(-d[0])},{round(-d[1])}")
     # arms dimensioned on the parent's side of the bar
-    off = -9.0 if d == DOWN or d == RIGHT else 9.0
+    off = -9.0 if d in (DOWN, RIGHT) else 9.0
     for (t0, t1), arm in (((min(ta, tp), max(ta, tp)), tr.l1), ((min(tb, tp), max(tb, tp)), tr.l2)):
         q0, q1 = _add(bar_at, w, t0 + 3), _add(bar_at, w, t1 - 3)
         prims, sh = G.dimension(q0, q1, offset=off * (1 if w[0] > 0 else -1))
         arm_name = str(arm)
         b.lay.canvas.glyph("dimension", arm_name, prims, sh)
-        from eomgen.present.draw.text import runs_of
         from eomgen.notation import latex
+        from eomgen.present.draw.text import runs_of
 
         mid = _add(((q0[0] + q1[0]) / 2, (q0[1] + q1[1]) / 2), _neg(d), 14)
         b.lay.pending.append(((runs_of(arm), f"${latex(arm)}$", mid, ("above", "below")), arm_name))
