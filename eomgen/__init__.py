@@ -130,6 +130,7 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(
         ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
     ),
+    **dict.fromkeys(["draw", "Drawing"], "eomgen.present.draw"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
 }
 
