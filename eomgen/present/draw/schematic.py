@@ -217,26 +217,42 @@ def _chain_order(system: System, group: list[str], start: str | None) -> list[st
     return order
 
 
-def _lanes(spans: list[tuple[int, int]], slots: int) -> list[int]:
-    """Assign each span (slot i < slot j) a lane so that none overlaps another or crosses a body."""
+def _lanes(
+    spans: list[tuple[int, int]], slots: int, inner: dict[int, int] | None = None
+) -> list[int]:
+    """Assign each span (slot i < slot j) a lane so that none overlaps another or crosses a body.
+
+    A body spans the lanes of the elements attached to it, symmetrically
+    about the axis (its half-width is the largest lane); an element that
+    passes over a body takes a lane outside it, and a body may not grow
+    over an element already passing it.
+    """
     order = sorted(range(len(spans)), key=lambda k: (spans[k][1] - spans[k][0], k))
     lanes = [0] * len(spans)
-    taken: dict[int, list[tuple[int, int]]] = {}
-    extent: dict[int, list[int]] = {i: [] for i in range(-1, slots + 1)}
-    candidates = [0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6, -7, 7, -8, 8]
+    done: list[int] = []
+    reach: dict[int, int] = dict(inner or {})  # slot -> largest |lane| inside the body
+    candidates = [0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6, -7, 7, -8, 8, -9, 9, -10, 10]
+
+    def ok(k: int, lane: int, strict: bool = True) -> bool:
+        i, j = spans[k]
+        for m in done:
+            a, b = spans[m]
+            if lanes[m] == lane and not (j <= a or b <= i):
+                return False
+            if strict and (a < i < b or a < j < b):  # m passes an end of k: keep that body inside
+                if abs(lanes[m]) <= abs(lane):
+                    return False
+        return all(abs(lane) > reach.get(s_, -1) for s_ in range(i + 1, j))
+
     for k in order:
         i, j = spans[k]
-        for lane in candidates:
-            if any(not (j <= a or b <= i) for a, b in taken.get(lane, [])):
-                continue
-            inner = [extent[s] for s in range(i + 1, j)]
-            if any(e and min(e) - 1 <= lane <= max(e) + 1 for e in inner):
-                continue
-            break
+        lane = next((c for c in candidates if ok(k, c)), None)
+        if lane is None:  # no lane avoids every body: keep the elements apart at least
+            lane = next((c for c in candidates if ok(k, c, strict=False)), candidates[-1])
         lanes[k] = lane
-        taken.setdefault(lane, []).append((i, j))
-        extent[i].append(lane)
-        extent[j].append(lane)
+        done.append(k)
+        for s_ in (i, j):
+            reach[s_] = max(reach.get(s_, 0), abs(lane))
     return lanes
 
 
@@ -343,7 +359,12 @@ class Builder:
         for b in branches:
             i, j = (slot.get(n, ground_slot) for n in b.between)
             spans.append((min(i, j), max(i, j)))
-        lanes = _lanes(spans, nslots)
+        masses_at = {
+            slot[n]: 1
+            for n in order
+            if _node_look(s, n, self.masses, self.prescribed) in ("mass", "carriage")
+        }
+        lanes = _lanes(spans, nslots, {} if rotational else masses_at)
         lane_w = 18.0 if rotational else LANE
         ext: dict[int, list[int]] = {}
         for (i, j), lane in zip(spans, lanes, strict=True):
