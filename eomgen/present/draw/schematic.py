@@ -239,9 +239,9 @@ def _lanes(
             a, b = spans[m]
             if lanes[m] == lane and not (j <= a or b <= i):
                 return False
-            if strict and (a < i < b or a < j < b):  # m passes an end of k: keep that body inside
-                if abs(lanes[m]) <= abs(lane):
-                    return False
+            # m passes an end of k: keep that body inside
+            if strict and (a < i < b or a < j < b) and abs(lanes[m]) <= abs(lane):
+                return False
         return all(abs(lane) > reach.get(s_, -1) for s_ in range(i + 1, j))
 
     for k in order:
