@@ -226,11 +226,9 @@ def _networks():
 )
 @given(_networks()(max_bodies=4))
 def test_random_networks_draw(net):
-    # Known limit: in random networks a spring that skips a body can still cross it
-    # (bodies are symmetric about the chain's axis); the system files are checked for
-    # overlaps above. Here: every network draws, with every name, and its FBDs.
     system = net.system()
     pic = draw(system)
+    assert overlaps(pic.scene) == []
     _, texts = read(pic.svg())
     shown = [text.replace(",", "") for _, _, text in texts]
     for e in system.elements:

@@ -72,6 +72,7 @@ class Body:
     sense: int = 1  # rotations: +1 ccw, -1 cw on screen
     used: set[str] = field(default_factory=set)
     look: str = "mass"  # mass | plate | dot | disk | carriage
+    shift: float = 0.0  # how far the centre sits off the chain's axis (across it)
 
     @property
     def center(self) -> Point:
@@ -218,20 +219,66 @@ def _chain_order(system: System, group: list[str], start: str | None) -> list[st
 
 
 def _lanes(
-    spans: list[tuple[int, int]], slots: int, inner: dict[int, int] | None = None
-) -> list[int]:
+    spans: list[tuple[int, int]], pads: dict[int, float], width: float, *, symmetric: bool = False
+) -> tuple[list[int], dict[int, tuple[int, int]]]:
     """Assign each span (slot i < slot j) a lane so that none overlaps another or crosses a body.
 
-    A body spans the lanes of the elements attached to it, symmetrically
-    about the axis (its half-width is the largest lane); an element that
-    passes over a body takes a lane outside it, and a body may not grow
-    over an element already passing it.
+    A body at slot ``s`` spans the lanes of the elements attached to it,
+    ``[lo, hi]`` (always containing the axis, lane 0), plus ``pads[s]`` on each
+    side; ``symmetric`` bodies (disks) span ``[-m, m]``. An element that passes
+    over a body takes a lane outside it, and a body may not grow over an
+    element already passing it. Returns the lanes and each body's lane range.
     """
-    order = sorted(range(len(spans)), key=lambda k: (spans[k][1] - spans[k][0], k))
+    import random
+
+    base = sorted(range(len(spans)), key=lambda k: (spans[k][1] - spans[k][0], k))
+    orders = [
+        base,
+        sorted(
+            base,
+            key=lambda k: (spans[k][0] < 0 or spans[k][1] >= len(pads), spans[k][1] - spans[k][0]),
+        ),
+    ]
+    shuffle = random.Random(12)
+    for _ in range(30):
+        o = list(base)
+        shuffle.shuffle(o)
+        orders.append(sorted(o, key=lambda k: spans[k][1] - spans[k][0]))
+    best = None
+    for order in orders:
+        result = _assign(spans, pads, width, symmetric, order)
+        if best is None or result[2] < best[2]:
+            best = result
+        if result[2] == 0:
+            break
+    assert best is not None
+    return best[0], best[1]
+
+
+def _assign(
+    spans: list[tuple[int, int]],
+    pads: dict[int, float],
+    width: float,
+    symmetric: bool,
+    order: list[int],
+) -> tuple[list[int], dict[int, tuple[int, int]], int]:
     lanes = [0] * len(spans)
     done: list[int] = []
-    reach: dict[int, int] = dict(inner or {})  # slot -> largest |lane| inside the body
+    misses = 0
+    rng: dict[int, tuple[int, int]] = dict.fromkeys(pads, (0, 0))
+    half = 10.0  # half the thickness of an element on a lane
     candidates = [0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6, -7, 7, -8, 8, -9, 9, -10, 10]
+
+    def extent(s_: int, r: tuple[int, int]) -> tuple[float, float]:
+        lo, hi = r
+        if symmetric:
+            m = max(-lo, hi)
+            lo, hi = -m, m
+        return lo * width - pads[s_], hi * width + pads[s_]
+
+    def outside(px: float, s_: int, r: tuple[int, int]) -> bool:
+        lo, hi = extent(s_, r)
+        return px - half >= hi or px + half <= lo
 
     def ok(k: int, lane: int, strict: bool = True) -> bool:
         i, j = spans[k]
@@ -239,21 +286,34 @@ def _lanes(
             a, b = spans[m]
             if lanes[m] == lane and not (j <= a or b <= i):
                 return False
-            # m passes an end of k: keep that body inside
-            if strict and (a < i < b or a < j < b) and abs(lanes[m]) <= abs(lane):
-                return False
-        return all(abs(lane) > reach.get(s_, -1) for s_ in range(i + 1, j))
+        if not all(outside(lane * width, s_, rng[s_]) for s_ in range(i + 1, j) if s_ in rng):
+            return False
+        if not strict:
+            return True
+        for e in (i, j):
+            if e not in rng:
+                continue
+            grown = (min(rng[e][0], lane), max(rng[e][1], lane))
+            for m in done:
+                a, b = spans[m]
+                if a < e < b and not outside(lanes[m] * width, e, grown):
+                    return False
+        return True
 
     for k in order:
         i, j = spans[k]
         lane = next((c for c in candidates if ok(k, c)), None)
         if lane is None:  # no lane avoids every body: keep the elements apart at least
+            misses += 1
             lane = next((c for c in candidates if ok(k, c, strict=False)), candidates[-1])
         lanes[k] = lane
         done.append(k)
-        for s_ in (i, j):
-            reach[s_] = max(reach.get(s_, 0), abs(lane))
-    return lanes
+        for e in (i, j):
+            if e in rng:
+                rng[e] = (min(rng[e][0], lane), max(rng[e][1], lane))
+    if symmetric:
+        rng = {s_: (-max(-lo, hi), max(-lo, hi)) for s_, (lo, hi) in rng.items()}
+    return lanes, rng, misses
 
 
 def _node_look(system: System, n: str, masses: dict[str, list], prescribed: set[str]) -> str:
@@ -346,6 +406,11 @@ class Builder:
         nslots = len(order)
         ground_slot = nslots if ground_end else -1
         branches = [b for b in s.branches if set(b.between) & set(group)]
+        local: list = []  # rotors past the first: their ground elements go down to a frame
+        if rotational and nslots > 1:
+            first = order[-1] if ground_end else order[0]
+            local = [b for b in branches if GROUND in b.between and first not in b.between]
+            branches = [b for b in branches if b not in local]
         # a one-sided element says on which side the ground is
         if start is None and nslots == 1:
             for b in branches:
@@ -359,46 +424,71 @@ class Builder:
         for b in branches:
             i, j = (slot.get(n, ground_slot) for n in b.between)
             spans.append((min(i, j), max(i, j)))
-        masses_at = {
-            slot[n]: 1
-            for n in order
-            if _node_look(s, n, self.masses, self.prescribed) in ("mass", "carriage")
-        }
-        lanes = _lanes(spans, nslots, {} if rotational else masses_at)
         lane_w = 18.0 if rotational else LANE
-        ext: dict[int, list[int]] = {}
-        for (i, j), lane in zip(spans, lanes, strict=True):
-            ext.setdefault(i, []).append(lane)
-            ext.setdefault(j, []).append(lane)
+        looks = {n: _node_look(s, n, self.masses, self.prescribed) for n in order}
+        pads = {}
+        for n in order:
+            look = looks[n]
+            if rotational:
+                pads[slot[n]] = self.rotor_radius(n)
+            elif look in ("mass", "carriage"):
+                pads[slot[n]] = 20.0 if n in self.lay.incline else 30.0
+            else:
+                pads[slot[n]] = 3.5 if look == "dot" else 10.0
+        lanes, ranges = _lanes(spans, pads, lane_w, symmetric=rotational)
         v = _perp(u)
+        radius = (
+            {
+                k: max(self.rotor_radius(n), ranges[slot[n]][1] * lane_w + 12)
+                for n, k in slot.items()
+            }
+            if rotational
+            else {}
+        )
+        along = {}
+        acc = 0.0
+        for k in range(nslots):
+            if rotational and k:
+                acc += max(PITCH, radius[k - 1] + radius[k] + 90)
+            elif k:
+                acc += PITCH
+            along[k] = acc
+        along[-1] = -PITCH
+        along[nslots] = acc + PITCH
+        lanes_px = [abs(x) * lane_w for x in lanes] or [0.0]
         for attempt in range(14):
             origin = _add(at, u, 40.0 * attempt)
             bodies = {}
             for n in order:
                 k = slot[n]
-                c = _add(origin, u, PITCH * k)
-                look = _node_look(s, n, self.masses, self.prescribed)
-                e = ext.get(k, [0])
-                half_lanes = max(abs(min(e)), abs(max(e))) * lane_w
+                lo, hi = ranges[k]
+                look = looks[n]
                 if rotational:
-                    r = max(self.rotor_radius(n), half_lanes + 12)
+                    c = _add(origin, u, along[k])
+                    r = radius[k]
                     b = Body(n, True, c[0], c[1], u, u, r, r, bool(self.masses.get(n)), look=look)
                     sense = s.coordinate(n).sense
                     b.sense = -1 if sense == Sense.CW else 1
                 else:
-                    hv = (
-                        max(30.0, half_lanes + 16)
-                        if look in ("mass", "carriage")
-                        else max(12.0, half_lanes + 8)
-                    )
+                    shift = (lo + hi) / 2 * lane_w
+                    c = _add(_add(origin, u, along[k]), v, shift)
+                    hv = (hi - lo) / 2 * lane_w + pads[k]
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
-                    if look == "dot":
-                        hv = 3.5
-                    if n in self.lay.incline and look == "mass":
-                        hv = max(20.0, half_lanes + 10)
                     b = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
+                    b.shift = shift
                 bodies[n] = b
             shapes = [self._body_shapes(b) for b in bodies.values()]
+            first = _add(
+                origin, u, along[min(0, ground_slot)] + (PITCH / 2 - 24 if ground_slot < 0 else 0)
+            )
+            last = _add(
+                origin,
+                u,
+                along[max(nslots - 1, ground_slot)]
+                - (PITCH / 2 - 24 if ground_slot >= nslots else 0),
+            )
+            if spans and first != last:  # the elements between the bodies, and the ground
+                shapes.append([G.oriented_box(first, last, max(lanes_px) + 12)])
             if self.lay.shapes_free([x for sh in shapes for x in sh]):
                 break
         for n, b in bodies.items():
@@ -410,7 +500,7 @@ class Builder:
         self.placed_groups.add(gi)
         # ground wall(s) and elements
         wall = _add(
-            origin, u, PITCH * ground_slot - (PITCH / 2 - 24) * (1 if ground_slot >= nslots else -1)
+            origin, u, along[ground_slot] - (PITCH / 2 - 24) * (1 if ground_slot >= nslots else -1)
         )
         ground_lanes = [
             lane for (i, j), lane in zip(spans, lanes, strict=True) if ground_slot in (i, j)
@@ -428,6 +518,30 @@ class Builder:
             self.lay.canvas.glyph("ground", GROUND, prims, sh)
         for b, (i, j), lane in zip(branches, spans, lanes, strict=True):
             self._draw_branch(b, i, j, lane * lane_w, order, ground_slot, wall, u, v)
+        self._frame_branches(local)
+
+    def _frame_branches(self, local: list) -> None:
+        """Rotor-to-ground elements drawn down from the rotor to a frame under it."""
+        count: dict[str, int] = {}
+        for b in local:
+            n = b.between[0] if b.between[1] == GROUND else b.between[1]
+            B = self.lay.bodies[n]
+            k = count.get(n, 0)
+            count[n] = k + 1
+            dx = (0.0, -26.0, 26.0, -52.0, 52.0)[k % 5]
+            top = B.face(DOWN, dx)
+            p0, p1 = top, (top[0], B.y + B.hu + 110)
+            if isinstance(b, Spring):
+                prims, sh = G.spring(p0, p1)
+            else:
+                prims, sh = G.damper(p0, p1)
+            self.lay.canvas.glyph(type(b).__name__.lower(), b.name, prims, sh)
+            gp, gs = self._ground((p1[0] - 9, p1[1]), (p1[0] + 9, p1[1]), DOWN)
+            self.lay.canvas.glyph("ground", GROUND, gp, gs)
+            self.lay.sides[(b.name, n)] = DOWN
+            runs, tex = element_label(b)
+            mid = ((p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2)
+            self.lay.pending.append(((runs, tex, mid, ("right", "left")), b.name))
 
     def _ground(self, p0: Point, p1: Point, out: Point) -> tuple[list, list]:
         """A ground line whose hatches point away along ``out``."""
@@ -514,7 +628,8 @@ class Builder:
         def end(k: int, toward: Point) -> Point:
             if k == ground_slot:
                 return _add(wall, v, offset)
-            return self.lay.bodies[order[k]].face(toward, offset)
+            body = self.lay.bodies[order[k]]
+            return body.face(toward, offset - body.shift)
 
         p0 = end(i, u)
         p1 = end(j, _neg(u))

@@ -403,9 +403,7 @@ def _lever(b, tr: Lever, bodies) -> None:
         {"l1": 100.0, "l2": 100.0 if tr.l1 == tr.l2 else 150.0},
     )
     L1, L2 = max(arms["l1"], 60.0), max(arms["l2"], 60.0)
-    bar_at = _add(P.face(d), d, 16.0)
-    # positions along the bar (w) of end a, the pivot and end b
-    if tr.pivot == Pivot.BETWEEN:
+    if tr.pivot == Pivot.BETWEEN:  # positions along the bar (w) of end a, the pivot, end b
         ta, tp, tb = 0.0, L1, L1 + L2
     else:
         ta, tp, tb = 0.0, -L1, -L1 + L2
@@ -413,14 +411,26 @@ def _lever(b, tr: Lever, bodies) -> None:
             tb = -L1 + L2 * 1.6
     if parent == c:  # the placed end is end b: measure from it
         ta, tp, tb = ta - tb, tp - tb, 0.0
-    ends = {a: _add(bar_at, w, ta), c: _add(bar_at, w, tb)}
-    pivot = _add(bar_at, w, tp)
     lo, hi = min(ta, tp, tb), max(ta, tp, tb)
-    p0, p1 = _add(bar_at, w, lo), _add(bar_at, w, hi)
-    shapes = []
-    for s0, s1 in ((lo + 12, tp - 12), (tp + 12, hi - 12)):
-        if s1 - s0 > 4:
-            shapes.append(G.oriented_box(_add(bar_at, w, s0), _add(bar_at, w, s1), 3.0))
+    first = 36 if tr.pivot == Pivot.END else 0  # room for two dimension lines on the parent's side
+    for extra in range(first, 600, 40):  # further out along d while the bar would overlap something
+        bar_at = _add(P.face(d), d, 16.0 + extra)
+        ends = {a: _add(bar_at, w, ta), c: _add(bar_at, w, tb)}
+        pivot = _add(bar_at, w, tp)
+        p0, p1 = _add(bar_at, w, lo), _add(bar_at, w, hi)
+        shapes = []
+        for s0, s1 in ((lo + 12, tp - 12), (tp + 12, hi - 12)):
+            if s1 - s0 > 4:
+                shapes.append(G.oriented_box(_add(bar_at, w, s0), _add(bar_at, w, s1), 3.0))
+        probe = [
+            G.oriented_box(
+                _add(_add(bar_at, w, lo - 4), _neg(d), 0),
+                _add(_add(bar_at, w, hi + 4), _neg(d), 0),
+                40.0,
+            )
+        ]
+        if _free(b, probe):
+            break
     b.lay.canvas.glyph("lever", tr.name, [Line([p0, p1], width=4.0)], shapes)
     # the pivot: a triangle on the far side from the parent, on hatched ground
     tri = [pivot, _add(_add(pivot, d, 18), w, -10), _add(_add(pivot, d, 18), w, 10)]
@@ -442,14 +452,17 @@ def _lever(b, tr: Lever, bodies) -> None:
     C.used.add(f"{round(-d[0])},{round(-d[1])}")
     # arms dimensioned on the parent's side of the bar
     off = -9.0 if d in (DOWN, RIGHT) else 9.0
-    for (t0, t1), arm in (((min(ta, tp), max(ta, tp)), tr.l1), ((min(tb, tp), max(tb, tp)), tr.l2)):
+    arms = (((min(ta, tp), max(ta, tp)), tr.l1, 1.0), ((min(tb, tp), max(tb, tp)), tr.l2, 1.0))
+    if tr.pivot == Pivot.END:  # both arms start at the pivot: the second one further out
+        arms = (arms[0], (arms[1][0], tr.l2, 3.2))
+    for (t0, t1), arm, level in arms:
         q0, q1 = _add(bar_at, w, t0 + 3), _add(bar_at, w, t1 - 3)
-        prims, sh = G.dimension(q0, q1, offset=off * (1 if w[0] > 0 else -1))
+        prims, sh = G.dimension(q0, q1, offset=level * off * (1 if w[0] > 0 else -1))
         arm_name = str(arm)
         b.lay.canvas.glyph("dimension", arm_name, prims, sh)
         from eomgen.notation import latex
         from eomgen.present.draw.text import runs_of
 
-        mid = _add(((q0[0] + q1[0]) / 2, (q0[1] + q1[1]) / 2), _neg(d), 14)
+        mid = _add(((q0[0] + q1[0]) / 2, (q0[1] + q1[1]) / 2), _neg(d), 14 if level < 2 else 36)
         b.lay.pending.append(((runs_of(arm), f"${latex(arm)}$", mid, ("above", "below")), arm_name))
     _label(b, tr.name, _add(pivot, d, 30), ("right", "left", "below"))
