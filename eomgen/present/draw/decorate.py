@@ -131,13 +131,16 @@ def _sources(b) -> None:
             head = turn_arrow(c, B, B.sense * sign, "torque", src.name)
         else:
             d = B.pos if sign > 0 else _neg(B.pos)
-            head = _force_arrow(c, B, d, src.name)
+            head = _force_arrow(c, B, d, src.name, b.lay.sides)
         b.lay.pending.append(((runs, tex, head, ("right", "above", "left", "below")), src.name))
 
 
-def _force_arrow(c, B: Body, d: Point, name: str) -> Point:
-    """An input force: pushing on the face opposite to ``d`` if free, else beside the body."""
+def _force_arrow(c, B: Body, d: Point, name: str, sides=None) -> Point:
+    """An input force: pushing on the face opposite to ``d`` if no element is there, else beside."""
+    taken = {(round(v[0]), round(v[1])) for (_, n), v in (sides or {}).items() if n == B.name}
     for face, push in ((_neg(d), True), (d, False)):
+        if (round(face[0]), round(face[1])) in taken:
+            continue
         p_face = B.face(face)
         if push:
             p0, p1 = _add(p_face, face, 50), _add(p_face, face, 2)

@@ -103,8 +103,11 @@ def _body_glyph(c: Canvas, B: Body, name: str, inertia: sp.Expr) -> None:
         from eomgen.present.draw.text import text_width
 
         if text_width(runs, 14.0) < (2 * B.hv if abs(B.u[1]) > 0.5 else 2 * B.hu) - 6:
+            dy = -0.4 * B.hu if B.rotational else 0.0  # above the axle of a rotor
             c.labels.append(
-                Label(runs, f"${latex(inertia)}$", 0.0, 14.0 * 0.3, 14.0, "middle", name, "body")
+                Label(
+                    runs, f"${latex(inertia)}$", 0.0, dy + 14.0 * 0.3, 14.0, "middle", name, "body"
+                )
             )
 
 
@@ -187,7 +190,8 @@ def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
     # positive direction and acceleration
     runs, tex = symbol_label(body)
     if B.rotational:
-        head = turn_arrow(c, B, B.sense, "coordinate", body, gaps=(94.0, 108.0, 122.0))
+        g0 = 24.0 + 14.0 * len(step.forces)
+        head = turn_arrow(c, B, B.sense, "coordinate", body, gaps=(g0, g0 + 14, g0 + 28, g0 + 42))
     else:
         _, head = arrow_beside(
             c, B, B.pos, "coordinate", body, length=34, offsets=(70.0, 84.0, 98.0, 112.0)
@@ -195,7 +199,9 @@ def free_body(d: Derivation, body: str, lay: Layout | None = None) -> Scene:
     accel = None
     if inertia != 0 and lhs != 0:
         if B.rotational:
-            ahead = turn_arrow(c, B, B.sense, "acceleration", body, gaps=(136.0, 150.0), dash=True)
+            g1 = 52.0 + 14.0 * len(step.forces)
+            gaps = (g1, g1 + 14, g1 + 28)
+            ahead = turn_arrow(c, B, B.sense, "acceleration", body, gaps=gaps, dash=True)
         else:
             _, ahead = arrow_beside(
                 c,
