@@ -260,13 +260,10 @@ def arc_arrow(
         ),
     ]
     shapes = []
-    chunk = 6
+    chunk = 4  # chords of 1/6 of the arc: within a pixel of it for the radii drawn
     for i in range(0, len(pts) - 1, chunk):
         seg = pts[i : i + chunk + 1]
-        grown = [
-            (x + dx, y + dy) for x, y in seg for dx, dy in ((3, 3), (-3, -3), (3, -3), (-3, 3))
-        ]
-        shapes.append(hull(grown))
+        shapes.append(oriented_box(seg[0], seg[-1], 4.0))
     return prims, shapes
 
 
