@@ -42,7 +42,16 @@ def arrow_beside(
     dash: bool = False,
     offsets=(16.0, 30.0, 44.0, 58.0, 72.0, 86.0),
 ) -> tuple[Point, Point] | None:
-    """Put an arrow along ``d`` beside ``body`` (on either side), where it overlaps nothing; return its ends."""
+    """Put an arrow along ``d`` beside ``body`` (on either side), where it overlaps nothing; return its ends.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.present.draw.schematic import layout
+    >>> lay = layout(eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)))))
+    >>> arrow_beside(lay.canvas, lay.bodies["x"], (0.0, 1.0), "coordinate", "x") is not None
+    True
+    """
     v = _perp(d)
     half = (
         body.hu
@@ -74,7 +83,17 @@ def turn_arrow(
     gaps=(10.0, 22.0, 34.0, 46.0, 58.0),
     dash: bool = False,
 ) -> Point:
-    """Put a curved arrow round ``body`` (``sense`` +1 ccw) where it overlaps nothing; return its head."""
+    """Put a curved arrow round ``body`` (``sense`` +1 ccw) where it overlaps nothing; return its head.
+
+    Examples
+    --------
+    >>> from eomgen.present.draw.scene import Canvas
+    >>> from eomgen.present.draw.schematic import Body
+    >>> c = Canvas()
+    >>> head = turn_arrow(c, Body("t", True, 0.0, 0.0, hu=20.0, hv=20.0), 1, "coordinate", "t")
+    >>> c.glyphs[0].kind
+    'coordinate'
+    """
     windows = [
         (55, 125),
         (235, 305),
@@ -212,7 +231,16 @@ def _inside(runs, tex: str, B: Body, ref: str, dy: float = 0.0):
 
 
 def finish(b) -> None:
-    """Add sources, coordinate arrows, gravity and every label to the layout's canvas."""
+    """Add sources, coordinate arrows, gravity and every label to the layout's canvas.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.present.draw.schematic import layout
+    >>> lay = layout(eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)))))
+    >>> sorted(lab.ref for lab in lay.canvas.labels)
+    ['k', 'm', 'x']
+    """
     _sources(b)
     _coordinates(b)
     _gravity(b)

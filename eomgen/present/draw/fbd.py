@@ -44,7 +44,17 @@ Point = tuple[float, float]
 
 
 def fbd_steps(d: Derivation) -> tuple[Step, ...]:
-    """Return the free-body-diagram steps of a derivation (empty for Lagrange)."""
+    """Return the free-body-diagram steps of a derivation (empty for Lagrange).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Damper("c", between=("x", eg.GROUND))))
+    >>> [st.body for st in fbd_steps(eg.derive(s, method=eg.newton))]
+    ['x']
+    >>> fbd_steps(eg.derive(s, method=eg.lagrange))
+    ()
+    """
     return tuple(st for st in d.steps if st.kind == "fbd")
 
 

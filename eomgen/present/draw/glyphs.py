@@ -95,7 +95,14 @@ def hull(points: Sequence[Point]) -> Shape:
 def spring(
     p0: Point, p1: Point, *, amplitude: float = 7.0, coils: int = 6, lead: float = 0.22
 ) -> Parts:
-    """Return a zigzag spring from ``p0`` to ``p1`` (leads at both ends)."""
+    """Return a zigzag spring from ``p0`` to ``p1`` (leads at both ends).
+
+    Examples
+    --------
+    >>> prims, shapes = spring((0, 0), (0, 100))
+    >>> len(prims[0].points) > 10
+    True
+    """
     ux, uy, vx, vy, n = _unit(p0, p1)
     a, b = n * lead, n * (1 - lead)
     pts = [p0, _at(p0, (ux, uy), (vx, vy), a, 0)]
@@ -111,7 +118,13 @@ def spring(
 
 
 def damper(p0: Point, p1: Point, *, half: float = 8.0) -> Parts:
-    """Return a dashpot (cylinder and piston) from ``p0`` to ``p1``."""
+    """Return a dashpot (cylinder and piston) from ``p0`` to ``p1``.
+
+    Examples
+    --------
+    >>> len(damper((0, 0), (100, 0))[0])
+    4
+    """
     ux, uy, vx, vy, n = _unit(p0, p1)
     u, v = (ux, uy), (vx, vy)
     c0, c1 = n * 0.3, n * 0.7  # cylinder from c0 to c1, open towards p1
@@ -134,7 +147,13 @@ def damper(p0: Point, p1: Point, *, half: float = 8.0) -> Parts:
 
 
 def mass(cx: float, cy: float, w: float, h: float, *, angle: float = 0.0) -> Parts:
-    """Return a block of size ``w`` × ``h`` centred at ``(cx, cy)``, turned by ``angle`` (rad)."""
+    """Return a block of size ``w`` × ``h`` centred at ``(cx, cy)``, turned by ``angle`` (rad).
+
+    Examples
+    --------
+    >>> mass(0, 0, 40, 20)[1][0][0]
+    (-20.0, -10.0)
+    """
     c, s = math.cos(angle), math.sin(angle)
     pts = [
         (cx + c * x - s * y, cy + s * x + c * y)
@@ -144,7 +163,13 @@ def mass(cx: float, cy: float, w: float, h: float, *, angle: float = 0.0) -> Par
 
 
 def plate(cx: float, cy: float, half: float, *, vertical_axis: bool) -> Parts:
-    """Return a massless node: a short thick bar across the chain's axis."""
+    """Return a massless node: a short thick bar across the chain's axis.
+
+    Examples
+    --------
+    >>> plate(0, 0, 10, vertical_axis=True)[0][0].points
+    ((-10.0, 0.0), (10.0, 0.0))
+    """
     if vertical_axis:
         p0, p1 = (cx - half, cy), (cx + half, cy)
         shape = rect(cx - half, cy - 2.5, cx + half, cy + 2.5)
@@ -155,12 +180,24 @@ def plate(cx: float, cy: float, half: float, *, vertical_axis: bool) -> Parts:
 
 
 def dot(cx: float, cy: float, r: float = 3.5) -> Parts:
-    """Return a small filled dot (a massless point on a cable)."""
+    """Return a small filled dot (a massless point on a cable).
+
+    Examples
+    --------
+    >>> dot(0, 0)[0][0].fill
+    'black'
+    """
     return [Circle(cx, cy, r, fill="black")], [rect(cx - r, cy - r, cx + r, cy + r)]
 
 
 def circle_shape(cx: float, cy: float, r: float) -> Shape:
-    """Return the regular 16-gon inscribed in the circle (touching circles do not overlap)."""
+    """Return the regular 16-gon inscribed in the circle (touching circles do not overlap).
+
+    Examples
+    --------
+    >>> len(circle_shape(0, 0, 10))
+    16
+    """
     R = r
     return tuple(
         (cx + R * math.cos(2 * math.pi * i / 16), cy + R * math.sin(2 * math.pi * i / 16))
@@ -169,7 +206,13 @@ def circle_shape(cx: float, cy: float, r: float) -> Shape:
 
 
 def disk(cx: float, cy: float, r: float, *, fill: str = "#eeeeee", teeth: bool = False) -> Parts:
-    """Return a rotor seen face-on: a disk with its axle (teeth marks for a gear)."""
+    """Return a rotor seen face-on: a disk with its axle (teeth marks for a gear).
+
+    Examples
+    --------
+    >>> len(disk(0, 0, 20, teeth=True)[0])
+    3
+    """
     prims: list[Primitive] = [Circle(cx, cy, r, fill=fill, width=1.6)]
     if teeth:
         prims.append(Circle(cx, cy, r - 4, dash=True, width=0.8))
@@ -178,7 +221,14 @@ def disk(cx: float, cy: float, r: float, *, fill: str = "#eeeeee", teeth: bool =
 
 
 def ground(p0: Point, p1: Point, *, outside: int = 1, depth: float = 9.0) -> Parts:
-    """Return a hatched ground line from ``p0`` to ``p1``; hatches on the ``outside`` (+1/-1) side."""
+    """Return a hatched ground line from ``p0`` to ``p1``; hatches on the ``outside`` (+1/-1) side.
+
+    Examples
+    --------
+    >>> prims, shapes = ground((0, 0), (40, 0))
+    >>> len(prims) > 4
+    True
+    """
     ux, uy, vx, vy, n = _unit(p0, p1)
     v = (vx * outside, vy * outside)
     prims: list[Primitive] = [Line([p0, p1], width=2.0)]
@@ -201,7 +251,13 @@ def arrow(
     dash: bool = False,
     color: str = "black",
 ) -> Parts:
-    """Return a straight arrow from ``p0`` to its head at ``p1``."""
+    """Return a straight arrow from ``p0`` to its head at ``p1``.
+
+    Examples
+    --------
+    >>> arrow((0, 0), (50, 0))[0][1].points[0]
+    (50.0, 0.0)
+    """
     ux, uy, vx, vy, _ = _unit(p0, p1)
     base = _at(p1, (ux, uy), (vx, vy), -head, 0)
     tip = [
@@ -217,7 +273,13 @@ def arrow(
 
 
 def arc_points(cx: float, cy: float, r: float, a0: float, a1: float, n: int = 24) -> list[Point]:
-    """Return points on the arc from angle ``a0`` to ``a1`` (degrees, counter-clockwise on screen)."""
+    """Return points on the arc from angle ``a0`` to ``a1`` (degrees, counter-clockwise on screen).
+
+    Examples
+    --------
+    >>> [tuple(round(c) for c in p) for p in arc_points(0, 0, 10, 0, 90, 1)]
+    [(10, 0), (0, -10)]
+    """
     out = []
     for i in range(n + 1):
         a = math.radians(a0 + (a1 - a0) * i / n)
@@ -236,7 +298,14 @@ def arc_arrow(
     dash: bool = False,
     color: str = "black",
 ) -> Parts:
-    """Return a curved arrow on the circle of radius ``r`` from ``a0`` to the head at ``a1`` (degrees)."""
+    """Return a curved arrow on the circle of radius ``r`` from ``a0`` to the head at ``a1`` (degrees).
+
+    Examples
+    --------
+    >>> prims, shapes = arc_arrow(0, 0, 30, 45, 135)
+    >>> len(shapes)
+    6
+    """
     pts = arc_points(cx, cy, r, a0, a1)
     head = 9.0
     tip = pts[-1]
@@ -268,7 +337,14 @@ def arc_arrow(
 
 
 def dimension(p0: Point, p1: Point, *, offset: float) -> Parts:
-    """Return a dimension line between ``p0`` and ``p1``, drawn ``offset`` away, with extension lines."""
+    """Return a dimension line between ``p0`` and ``p1``, drawn ``offset`` away, with extension lines.
+
+    Examples
+    --------
+    >>> prims, shapes = dimension((0, 0), (100, 0), offset=-9)
+    >>> len(shapes)
+    1
+    """
     _, _, vx, vy, _ = _unit(p0, p1)
     a = (p0[0] + vx * offset, p0[1] + vy * offset)
     b = (p1[0] + vx * offset, p1[1] + vy * offset)

@@ -49,7 +49,14 @@ def _coefficient(e: object) -> sp.Expr | None:
 
 
 def element_text(e: object) -> str:
-    """Return the plain text of an element's label: its name, and its coefficient if different."""
+    """Return the plain text of an element's label: its name, and its coefficient if different.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> element_text(eg.Spring("k1", between=("x", eg.GROUND)))
+    'k1'
+    """
     name = e.name  # type: ignore[attr-defined]
     c = _coefficient(e)
     if c is not None and str(c) != name and (c.is_Symbol or c.is_Number):
@@ -58,7 +65,14 @@ def element_text(e: object) -> str:
 
 
 def element_label(e: object) -> tuple[Runs, str]:
-    """Return the runs and LaTeX of an element's label (name, then ``: coefficient``)."""
+    """Return the runs and LaTeX of an element's label (name, then ``: coefficient``).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> element_label(eg.Mass("car", at="x", m="M"))[1]
+    '$car: M$'
+    """
     name = e.name  # type: ignore[attr-defined]
     runs = list(name_runs(name))
     tex = latex(sp.Symbol(name))
@@ -74,7 +88,13 @@ def element_label(e: object) -> tuple[Runs, str]:
 
 
 def symbol_label(name: str, dots: int = 0) -> tuple[Runs, str]:
-    """Return the runs and LaTeX of a bare name (a coordinate, an input)."""
+    """Return the runs and LaTeX of a bare name (a coordinate, an input).
+
+    Examples
+    --------
+    >>> symbol_label("x_p")[1]
+    '$x_{p}$'
+    """
     tex = latex(sp.Symbol(name))
     if dots == 1:
         tex = rf"\dot{{{tex}}}"
@@ -118,6 +138,14 @@ def lengths(
     has a numeric value the longest gets ``hi`` and the rest scale (but not
     below ``lo``); otherwise the ``default`` lengths are used, made unequal
     only where the expressions differ.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> import sympy as sp
+    >>> s = eg.System("s", (eg.Mass("m", at="x"),))
+    >>> lengths(s, {"a": sp.Integer(1), "b": sp.Integer(2)}, 10, 100, {})
+    {'a': 50.0, 'b': 100.0}
     """
     values = system.values()
     nums: dict[str, float] = {}

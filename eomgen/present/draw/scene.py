@@ -181,7 +181,13 @@ def penetration(a: Shape, b: Shape) -> float:
 
 
 def bounds(shapes: Iterable[Shape]) -> tuple[float, float, float, float]:
-    """Return ``(x0, y0, x1, y1)`` around the shapes."""
+    """Return ``(x0, y0, x1, y1)`` around the shapes.
+
+    Examples
+    --------
+    >>> bounds([rect(0, 0, 2, 1), rect(1, 1, 3, 4)])
+    (0, 0, 3, 4)
+    """
     xs = [x for s in shapes for x, _ in s]
     ys = [y for s in shapes for _, y in s]
     return (min(xs), min(ys), max(xs), max(ys))
@@ -234,7 +240,13 @@ def _contains(
 
 
 def translate(shape: Shape, dx: float, dy: float) -> Shape:
-    """Return ``shape`` moved by ``(dx, dy)``."""
+    """Return ``shape`` moved by ``(dx, dy)``.
+
+    Examples
+    --------
+    >>> translate(((0, 0), (1, 0)), 2, 3)
+    ((2, 3), (3, 3))
+    """
     return tuple((x + dx, y + dy) for x, y in shape)
 
 
