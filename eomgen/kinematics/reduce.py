@@ -252,14 +252,13 @@ def reduce(system: System) -> Reduction:
         sp.Integer(0) if x in qindex else _clean(sp.expand(x - sp.Add(*(a * q[j] for j, a in row))))
         for x, row in zip(position, jacobian, strict=True)
     )
-    # The position of a velocity-driven node is an input only where something
-    # feels it (a spring, a cord, a transformer); dampers see its velocity alone.
-    felt = {n for b in system.branches if b.stiffness is not None for n in b.between}
-    felt |= {n for tr in system.transformers for n in tr.nodes}
+    # The position w of every velocity-driven node is carried as an input tied to
+    # its velocity input by ``rates`` (w' = v), whether or not an element feels it:
+    # an output may ask for it (docs/engine.md, "Velocity sources").
     inputs = tuple(
         dict.fromkeys(
             [s.signal for s in system.sources]  # type: ignore[union-attr]
-            + [w for w, _ in rates if w.func.__name__ in felt]
+            + [w for w, _ in rates]
         )
     )
     return Reduction(

@@ -132,11 +132,17 @@ def state_space(
         if any(Cm[i, j] != 0 for j in range(n)):
             msg = f"'{lin.names[i]}' is massless and damped only through inertial coordinates; not supported"
             raise ModelError(msg)
+    specs = outputs if outputs is not None else list(lin.names)
+    ys = [output(lin, o) if isinstance(o, str) else o for o in specs]
     integrators = [
         w
         for w, v in lin.rates
         if w in lin.inputs
-        and any(X[i, lin.inputs.index(w)] != 0 for X in (B0, B1, B2) for i in range(n))
+        and v.func.__name__ in chosen
+        and (
+            any(X[i, lin.inputs.index(w)] != 0 for X in (B0, B1, B2) for i in range(n))
+            or any(y.d0[lin.inputs.index(w)] != 0 for y in ys)
+        )
     ]
     # Build G(x, u): write the equations as E * d/dt [p, z, pdot, w] = F [p, z, pdot, w] + G u + H u'
     p, z, w_ = inertial, damped, static
@@ -253,9 +259,6 @@ def state_space(
     _ = U, Bw1
     # absorb u' terms: x~ = x - B1m u  ->  x~' = A x~ + (B + A B1m) u ; x = x~ + B1m u
     Bt = Bm + A * B1m
-    # outputs
-    specs = outputs if outputs is not None else list(lin.names)
-    ys = [output(lin, o) if isinstance(o, str) else o for o in specs]
     Cy = sp.zeros(len(ys), nx)
     Dy = sp.zeros(len(ys), m)
     acc_x = sp.zeros(n, nx)
@@ -275,6 +278,10 @@ def state_space(
             kk = lin.input_index(name)
             row_u[0, k] += y.d0[kk]
             row_u1[0, k] += y.d1[kk]
+        for a, w in enumerate(integrators):  # a velocity-driven position is a state
+            kw = lin.inputs.index(w)
+            row_x[0, idx_w[a]] += y.d0[kw]
+            row_u[0, chosen.index(rate_of[w].func.__name__)] += y.d1[kw]
         if any(e != 0 for e in row_u1):
             msg = f"output {y.label} depends on an input rate; it has no proper state-space form"
             raise ModelError(msg)
