@@ -1,12 +1,18 @@
 r"""Symbolic state space :math:`\dot x = Ax + Bu`, :math:`y = Cx + Du` from a linear model.
 
-The coordinates split three ways. *Inertial* ones (a nonzero row of
-:math:`M`) give two states, position and velocity. *Massless* ones with
-damping (a spring in series with a damper) give one state, their position,
-from a first-order equation. Massless ones with neither mass nor damping are
-eliminated by static condensation. Inputs that enter through their rates (a
-damper on a prescribed motion) are absorbed by the standard change of state
-:math:`\tilde x = x - B_1 u`, so the realization stays proper.
+The model is written as a descriptor system (:mod:`eomgen.linear.descriptor`)
+in the positions, the velocities and the positions of the velocity-driven
+nodes that matter, and its algebraic part is eliminated: an *inertial*
+coordinate keeps two states, a *massless* one held by a damper one (its
+position), a massless one held only by springs none, and a network whose
+damping is singular among its massless nodes as many as its order. The
+result has as many states as the system's order, plus one integrator
+:math:`\dot w = v` per velocity-driven node whose position an element feels or
+an output asks for. Input rates that the elimination (or a damper on a
+prescribed motion, or a mass moved by a position source) brings in are
+absorbed by the change of state
+:math:`\tilde x = x - \sum_{k\ge1} G_k u^{(k-1)}`, so the realization is proper;
+an output whose transfer function is improper is refused.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from eomgen.errors import ModelError
+from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
 from eomgen.notation import latex, t
@@ -79,6 +86,93 @@ def _simplify_matrix(X: sp.Matrix) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(X.applyfunc(lambda e: sp.factor(sp.cancel(e)) if e != 0 else e))
 
 
+def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
+    """The inputs to realize: every input but the velocity-driven positions, or those named."""
+    driven = {w.func.__name__: v.func.__name__ for w, v in lin.rates}
+    if inputs is None:
+        return [u.func.__name__ for u in lin.inputs if u.func.__name__ not in driven]
+    for name in inputs:
+        lin.input_index(name)  # raises for an unknown name
+        if name in driven:
+            msg = (
+                f"'{name}' is the position of a node driven at the velocity '{driven[name]}': "
+                f"it is the integral of that input, not an input of its own (use '{driven[name]}')"
+            )
+            raise ModelError(msg)
+    return list(inputs)
+
+
+def _output_rows(lin: LinearModel, y: Output, chosen: list[str], d: Descriptor) -> tuple:
+    """Rows over the first-order variables x0 and their rates, and the D_k, of one output."""
+    n, m = lin.n, len(chosen)
+    col = {name: k for k, name in enumerate(chosen)}
+    N0 = len(d.original)
+    cx, cxd = sp.zeros(1, N0), sp.zeros(1, N0)
+    D = [sp.zeros(1, m), sp.zeros(1, m)]
+    for j in range(n):
+        cx[0, j] += y.cq[j]
+        cx[0, n + j] += y.cv[j]
+        cxd[0, n + j] += y.ca[j]
+    wvar = {v.expr: 2 * n + a for a, v in enumerate(d.original[2 * n :])}
+    rate_of = dict(lin.rates)
+    for k, u in enumerate(lin.inputs):
+        name = u.func.__name__
+        if name in col:
+            D[0][0, col[name]] += y.d0[k]
+            D[1][0, col[name]] += y.d1[k]
+        elif u in rate_of:  # a velocity-driven position: w is a state, w' = v
+            v = rate_of[u].func.__name__
+            if y.d0[k] != 0 and u in wvar:
+                cx[0, wvar[u]] += y.d0[k]
+            if v in col:
+                D[0][0, col[v]] += y.d1[k]
+    return cx, cxd, D
+
+
+def _realize_output(
+    cx: sp.Matrix, cxd: sp.Matrix, D: list[sp.Matrix], ode: Descriptor, G: list[sp.Matrix]
+) -> tuple[sp.Matrix, list[sp.Matrix]]:
+    r"""C and the coefficients of :math:`u^{(k)}` of one output in the shifted state.
+
+    :math:`y = c_x x_0 + c_{\dot x} \dot x_0 + \sum_k D_k u^{(k)}`, :math:`x_0 = Px + \sum_k Q_k u^{(k)}`,
+    :math:`\dot x = Fx + \sum_k H_k u^{(k)}` and :math:`x = \tilde x + \sum_{k\ge1} G_k u^{(k-1)}`.
+    """
+    F, H, P, Q = ode.A, ode.B, ode.P, ode.Q
+    m = D[0].cols
+    K = max(len(H), len(Q) + 1, len(D))
+    H, Q, D, G = (list(X) + [None] * (K + 1 - len(X)) for X in (H, Q, D, G))
+    C = cx * P + cxd * P * F
+    out = []
+    for k in range(K + 1):
+        term = sp.zeros(1, m)
+        if Q[k] is not None:
+            term += cx * Q[k]
+        if H[k] is not None:
+            term += cxd * P * H[k]
+        if k and Q[k - 1] is not None:
+            term += cxd * Q[k - 1]
+        if D[k] is not None:
+            term += D[k]
+        if k + 1 < len(G) and G[k + 1] is not None:
+            term += C * G[k + 1]
+        out.append(term)
+    return C, out
+
+
+def _absorb(ode: Descriptor) -> tuple[sp.Matrix, list[sp.Matrix]]:
+    r"""B of the shifted state and the shifts :math:`G_k` (:math:`G_0` is B).
+
+    :math:`G_K = H_K`, :math:`G_k = H_k + F G_{k+1}`: with
+    :math:`\tilde x = x - \sum_{k\ge1} G_k u^{(k-1)}`, :math:`\dot{\tilde x} = F\tilde x + G_0 u`.
+    """
+    F, H = ode.A, list(ode.B)
+    G: list[sp.Matrix] = [None] * len(H)  # type: ignore[list-item]
+    G[-1] = H[-1]
+    for k in range(len(H) - 2, -1, -1):
+        G[k] = H[k] + F * G[k + 1]
+    return G[0], G
+
+
 def state_space(
     lin: LinearModel,
     outputs: list[str | Output] | None = None,
@@ -94,17 +188,21 @@ def state_space(
         Output specifications (default: every coordinate).
     inputs : list of str, optional
         Input names (default: every input; the positions of velocity-driven
-        nodes are replaced by their velocity inputs).
+        nodes are not inputs of their own but integrator states of their
+        velocity inputs).
 
     Returns
     -------
     StateSpace
+        With :math:`C(sI - A)^{-1}B + D` equal to :func:`eomgen.linear.transfer`
+        for every output and input.
 
     Raises
     ------
     ModelError
-        When the massless part is singular (a node held by nothing) or an
-        output needs an input derivative that the realization cannot supply.
+        When the model is singular (a node held by nothing), or an output's
+        transfer function is improper (it needs an input's derivative, such as
+        the acceleration of a node driven at a prescribed velocity).
 
     Examples
     --------
@@ -115,195 +213,43 @@ def state_space(
     >>> state_space(linearize(eg.derive(s2).eom), outputs=["x"]).n_states
     3
     """
-    n = lin.n
-    M, Cm, K = (sp.Matrix(X) for X in (lin.M, lin.C, lin.K))
-    rate_of = dict(lin.rates)
-    all_inputs = [u.func.__name__ for u in lin.inputs if u not in rate_of]
-    chosen = inputs if inputs is not None else all_inputs
-    cols = [lin.input_index(name) for name in chosen]
-    # Input matrices in terms of the chosen inputs; a velocity-driven position w enters
-    # as the integral of v: treat w as an extra integrator state when it is used.
-    B0, B1, B2 = (sp.Matrix(X) for X in (lin.B0, lin.B1, lin.B2))
-    inertial = [i for i in range(n) if any(M[i, j] != 0 for j in range(n))]
-    rest = [i for i in range(n) if i not in inertial]
-    damped = [i for i in rest if any(Cm[i, j] != 0 for j in rest)]
-    static = [i for i in rest if i not in damped]
-    for i in static:
-        if any(Cm[i, j] != 0 for j in range(n)):
-            msg = f"'{lin.names[i]}' is massless and damped only through inertial coordinates; not supported"
-            raise ModelError(msg)
+    chosen = _chosen_inputs(lin, inputs)
     specs = outputs if outputs is not None else list(lin.names)
     ys = [output(lin, o) if isinstance(o, str) else o for o in specs]
-    integrators = [
-        w
-        for w, v in lin.rates
-        if w in lin.inputs
-        and v.func.__name__ in chosen
-        and (
-            any(X[i, lin.inputs.index(w)] != 0 for X in (B0, B1, B2) for i in range(n))
-            or any(y.d0[lin.inputs.index(w)] != 0 for y in ys)
-        )
-    ]
-    # Build G(x, u): write the equations as E * d/dt [p, z, pdot, w] = F [p, z, pdot, w] + G u + H u'
-    p, z, w_ = inertial, damped, static
-
-    def sub(X: sp.Matrix, rows: list[int], cols_: list[int]) -> sp.Matrix:
-        return X.extract(rows, cols_) if rows and cols_ else sp.zeros(len(rows), len(cols_))
-
-    Bc0 = sp.Matrix.hstack(*[B0[:, k] for k in cols]) if cols else sp.zeros(n, 0)
-    Bc1 = sp.Matrix.hstack(*[B1[:, k] for k in cols]) if cols else sp.zeros(n, 0)
-    Bc2 = sp.Matrix.hstack(*[B2[:, k] for k in cols]) if cols else sp.zeros(n, 0)
-    # velocity inputs: B0 column of w (position of a velocity-driven node) acts on its
-    # integral; add integrator states for them.
-    wcols = [lin.inputs.index(w) for w in integrators]
-    Bw = sp.Matrix.hstack(*[B0[:, k] for k in wcols]) if wcols else sp.zeros(n, 0)
-    Bw1 = sp.Matrix.hstack(*[B1[:, k] for k in wcols]) if wcols else sp.zeros(n, 0)
-    if any(Bc2[i, j] != 0 for i in range(n) for j in range(Bc2.shape[1])):
-        msg = "inputs that enter through their second derivative are not supported in state space"
-        raise ModelError(msg)
-    # static condensation: K_ww w = -K_wp p - K_wz z + B_w u (+ B_w1 u' must vanish)
-    if w_:
-        Kww = sub(K, w_, w_)
-        if Kww.det() == 0:
-            msg = "a massless, undamped node is not held by any spring: the model is singular"
-            raise ModelError(msg)
-        Kww_inv = Kww.inv()
-        if any(e != 0 for e in sub(Bc1, w_, list(range(Bc1.shape[1])))):
-            msg = "a massless, undamped node is driven by an input rate; not supported"
-            raise ModelError(msg)
-    nx = len(p) * 2 + len(z) + len(integrators)
-    m = len(cols)
-    # Unknown vector ordering: states x = [p, z, pdot, wint]
-    idx_p = list(range(len(p)))
-    idx_z = list(range(len(p), len(p) + len(z)))
-    idx_v = list(range(len(p) + len(z), 2 * len(p) + len(z)))
-    idx_w = list(range(2 * len(p) + len(z), nx))
-    # q = S x + T u   for the non-static coordinates; static w = Ws x + Wu u
-    Sq = sp.zeros(n, nx)
-    Tq = sp.zeros(n, m)
-    Sv = sp.zeros(n, nx)  # qdot = Sv x + Tv u  (for p: velocity states; z: from first-order eq.)
-    Tv = sp.zeros(n, m)
-    for a, i in enumerate(p):
-        Sq[i, idx_p[a]] = 1
-        Sv[i, idx_v[a]] = 1
-    for a, i in enumerate(z):
-        Sq[i, idx_z[a]] = 1
-    U = sp.Matrix.hstack(Bc0, Bw) if wcols else Bc0  # forcing coefficient on [u, w_int]
-    # express forcing from q and qdot: f = -C qdot - K q + Bc0 u + Bc1 u' + Bw wint + Bw1 v
-    if w_:
-        # w = Kww^-1 ( -K_w,nonstatic q_ns + B_w u + Bw_w wint )
-        ns = p + z
-        Ws = -Kww_inv * sub(K, w_, ns) * Sq.extract(ns, list(range(nx)))
-        Ws += Kww_inv * (
-            sub(Bw, w_, list(range(Bw.shape[1])))
-            * sp.Matrix.hstack(*[sp.eye(nx)[k, :].T for k in idx_w]).T
-            if wcols
-            else sp.zeros(len(w_), nx)
-        )
-        Wu = Kww_inv * sub(Bc0, w_, list(range(m)))
-        for a, i in enumerate(w_):
-            Sq[i, :] = Ws[a, :]
-            Tq[i, :] = Wu[a, :]
-    # first-order equations for z: C_zz zdot = -C_zp pdot - K_z q + B_z u + B1_z u'
-    A = sp.zeros(nx, nx)
-    Bm = sp.zeros(nx, m)
-    B1m = sp.zeros(nx, m)  # coefficient of u' in xdot (absorbed below)
-    for a, _i in enumerate(p):
-        A[idx_p[a], idx_v[a]] = 1
-    wint = sp.zeros(Bw.shape[1], nx)
-    for a, k in enumerate(idx_w):
-        wint[a, k] = 1
-    if z:
-        Czz = sub(Cm, z, z)
-        if Czz.det() == 0:
-            msg = "the damping among massless nodes is singular"
-            raise ModelError(msg)
-        Czz_inv = Czz.inv()
-        rhs_x = -sub(Cm, z, p) * Sv.extract(p, list(range(nx))) - K.extract(z, list(range(n))) * Sq
-        rhs_u = -K.extract(z, list(range(n))) * Tq + sub(Bc0, z, list(range(m)))
-        if wcols:
-            rhs_x += sub(Bw, z, list(range(Bw.shape[1]))) * wint
-        rhs_u1 = sub(Bc1, z, list(range(m)))
-        zx = Czz_inv * rhs_x
-        zu = Czz_inv * rhs_u
-        zu1 = Czz_inv * rhs_u1
-        for a, i in enumerate(z):
-            A[idx_z[a], :] = zx[a, :]
-            Bm[idx_z[a], :] = zu[a, :]
-            B1m[idx_z[a], :] = zu1[a, :]
-            Sv[i, :] = zx[a, :]
-            Tv[i, :] = zu[a, :]
-    T1v = sp.zeros(n, m)
-    for a, i in enumerate(z):
-        T1v[i, :] = B1m[idx_z[a], :]
-    if p:
-        Mpp_inv = sub(M, p, p).inv()
-        allc = list(range(n))
-        fx = -Cm.extract(p, allc) * Sv - K.extract(p, allc) * Sq
-        fu = -Cm.extract(p, allc) * Tv - K.extract(p, allc) * Tq + sub(Bc0, p, list(range(m)))
-        fu1 = -Cm.extract(p, allc) * T1v + sub(Bc1, p, list(range(m)))
-        if wcols:
-            fx += sub(Bw, p, list(range(Bw.shape[1]))) * wint
-        ax, au, au1 = Mpp_inv * fx, Mpp_inv * fu, Mpp_inv * fu1
-        for a, _i in enumerate(p):
-            A[idx_v[a], :] = ax[a, :]
-            Bm[idx_v[a], :] = au[a, :]
-            B1m[idx_v[a], :] = au1[a, :]
-    for a, w in enumerate(integrators):
-        v = rate_of[w]
-        kv = chosen.index(v.func.__name__) if v.func.__name__ in chosen else None
-        if kv is None:
-            msg = f"velocity input {v.func.__name__} must be among the inputs"
-            raise ModelError(msg)
-        Bm[idx_w[a], kv] = 1
-    _ = U, Bw1
-    # absorb u' terms: x~ = x - B1m u  ->  x~' = A x~ + (B + A B1m) u ; x = x~ + B1m u
-    Bt = Bm + A * B1m
-    Cy = sp.zeros(len(ys), nx)
-    Dy = sp.zeros(len(ys), m)
-    acc_x = sp.zeros(n, nx)
-    acc_u = sp.zeros(n, m)
-    for a, i in enumerate(p):
-        acc_x[i, :] = A[idx_v[a], :]
-        acc_u[i, :] = Bm[idx_v[a], :]
-    for r, y in enumerate(ys):
-        cq, cv, ca = sp.Matrix([list(y.cq)]), sp.Matrix([list(y.cv)]), sp.Matrix([list(y.ca)])
-        if any(y.ca[i] != 0 for i in rest) or any(y.cv[i] != 0 for i in w_):
-            msg = f"output {y.label} needs a derivative the state does not carry"
-            raise ModelError(msg)
-        row_x = cq * Sq + cv * Sv + ca * acc_x
-        row_u = cq * Tq + cv * Tv + ca * acc_u
-        row_u1 = cv * T1v
-        for k, name in enumerate(chosen):
-            kk = lin.input_index(name)
-            row_u[0, k] += y.d0[kk]
-            row_u1[0, k] += y.d1[kk]
-        for a, w in enumerate(integrators):  # a velocity-driven position is a state
-            kw = lin.inputs.index(w)
-            row_x[0, idx_w[a]] += y.d0[kw]
-            row_u[0, chosen.index(rate_of[w].func.__name__)] += y.d1[kw]
-        if any(e != 0 for e in row_u1):
-            msg = f"output {y.label} depends on an input rate; it has no proper state-space form"
-            raise ModelError(msg)
-        # y = row_x x + row_u u with x = x~ + B1m u
-        Cy[r, :] = row_x
-        Dy[r, :] = row_u + row_x * B1m
-    labels = [f"{lin.names[i]}" for i in p] + [f"{lin.names[i]}" for i in z]
-    labels += [f"{lin.names[i]}'" for i in p] + [f"{w.func.__name__}" for w in integrators]
-    states = (
-        [lin.q[i] for i in p]
-        + [lin.q[i] for i in z]
-        + [lin.q[i].diff(t) for i in p]
-        + list(integrators)
-    )
+    needed = {
+        u
+        for k, u in enumerate(lin.inputs)
+        if u in dict(lin.rates) and any(y.d0[k] != 0 for y in ys)
+    }
+    first = descriptor(lin, chosen, needed)
+    ode = reduce_descriptor(first)
+    B, G = _absorb(ode)
+    rows_c, rows_d = [], []
+    for y in ys:
+        cx, cxd, D = _output_rows(lin, y, chosen, first)
+        C, terms = _realize_output(cx, cxd, D, ode, G)
+        for k, term in enumerate(terms[1:], start=1):
+            for j, e in enumerate(term):
+                if sp.cancel(e) != 0:
+                    what = "rate" if k == 1 else f"derivative of order {k}"
+                    msg = (
+                        f"output {y.label} depends on the {what} of input {chosen[j]}: its "
+                        "transfer function is improper, so it has no state-space form"
+                    )
+                    raise ModelError(msg)
+        rows_c.append(C)
+        rows_d.append(terms[0])
+    nx, m = ode.A.rows, len(chosen)
+    Cy = sp.Matrix.vstack(*rows_c) if rows_c else sp.zeros(0, nx)
+    Dy = sp.Matrix.vstack(*rows_d) if rows_d else sp.zeros(0, m)
     return StateSpace(
-        _simplify_matrix(A),
-        _simplify_matrix(Bt),
+        _simplify_matrix(ode.A),
+        _simplify_matrix(B),
         _simplify_matrix(Cy),
         _simplify_matrix(Dy),
-        tuple(states),
+        tuple(v.expr for v in ode.variables),
         tuple(chosen),
         tuple(y.label for y in ys),
         lin.system_name,
-        tuple(labels),
+        tuple(v.label for v in ode.variables),
     )
