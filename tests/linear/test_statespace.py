@@ -237,3 +237,93 @@ def test_state_space_equals_transfer_over_the_library(name):
             assert np.all(np.abs(got[:, r, 0] - want) <= 1e-8 * scale + 1e-12), (name, u, o)
             checked += 1
     assert checked >= len(outs) // 2 or not inputs
+
+
+# ---- random networks: the two routes agree, and the realization has the system's order ----
+
+
+def _random_network(seed: int) -> eg.System | None:
+    """Masses or massless nodes, springs and dampers, one transformer, one source; shuffled."""
+    rng = random.Random(seed)
+    nodes = [f"n{i}" for i in range(rng.randint(2, 4))]
+    el: list[object] = []
+    for i, x in enumerate(nodes):
+        if rng.random() < 0.5:
+            el.append(eg.Mass(f"m{i}", at=x))
+    ends = [*nodes, G]
+    for j in range(rng.randint(len(nodes), len(nodes) + 3)):
+        a, b = rng.sample(ends, 2)
+        kind = rng.choice([eg.Spring, eg.Damper, eg.Spring])
+        el.append(kind(f"{'k' if kind is eg.Spring else 'c'}{j}", between=(a, b)))
+    if len(nodes) >= 3 and rng.random() < 0.6:
+        a, b, cc = rng.sample(nodes, 3)
+        el.append(
+            rng.choice(
+                [
+                    eg.Cable("rope", between=(a, b), sign=rng.choice([1, -1])),
+                    eg.Lever("bar", between=(a, b), l1=sp.Symbol("l1", positive=True), l2=2),
+                    eg.Lever(
+                        "bar", between=(a, b), l1=3, l2=sp.Symbol("l2", positive=True), pivot="end"
+                    ),
+                    eg.Pulley("P", center=cc, ends=(a, b)),
+                ]
+            )
+        )
+    at = rng.choice(nodes)
+    el.append(
+        rng.choice(
+            [
+                eg.Force("u", at=at),
+                eg.Motion("u", at=at),
+                eg.Motion("u", at=at, kind="velocity"),
+            ]
+        )
+    )
+    rng.shuffle(el)
+    try:
+        return eg.System(f"random{seed}", elements=tuple(el))
+    except ModelError:
+        return None
+
+
+def _check_network(system: eg.System) -> int:
+    """Compare the routes for every output; return how many outputs were compared (-1: singular)."""
+    try:
+        lin = linearize(eg.derive(system).eom)
+    except eg.errors.KinematicsError:
+        return -1
+    outs = _outputs(system, lin)
+    try:
+        tfs = {o: transfer(lin, "u", o) for o in outs}
+    except ModelError:  # det(M s^2 + C s + K) = 0: both routes refuse
+        with pytest.raises(ModelError, match="singular"):
+            transfer(lin, "u", outs[0])
+        with pytest.raises(ModelError, match="singular"):
+            state_space(lin, outputs=outs[:1])
+        return -1
+    proper = [o for o, H in tfs.items() if not H.num_poly or H.relative_degree >= 0]
+    for o in set(outs) - set(proper):
+        with pytest.raises(ModelError, match="improper"):
+            state_space(lin, outputs=[o])
+    ss = state_space(lin, outputs=proper)
+    integrators = sum(1 for w, _ in lin.rates if w in ss.states)
+    assert ss.n_states == lin.order + integrators, system
+    syms = set().union(*(X.free_symbols for X in (ss.A, ss.B, ss.C, ss.D, lin.M, lin.C, lin.K)))
+    vals = _values(syms, 3)
+    rng = random.Random(system.name)
+    points = [complex(rng.uniform(-2, 1), rng.uniform(0.3, 4)) for _ in range(2)]
+    got = _ss_at(ss, vals, points)
+    for r, o in enumerate(proper):
+        H = sp.lambdify(s, tfs[o].expr.xreplace(vals), "numpy")
+        want = np.array([complex(H(z)) for z in points])
+        assert np.allclose(got[:, r, 0], want, rtol=1e-8, atol=1e-12), (system, o)
+    return len(proper)
+
+
+@pytest.mark.parametrize(
+    "block", [0, *(pytest.param(b, marks=pytest.mark.slow) for b in range(1, 8))]
+)
+def test_random_networks_state_space_equals_transfer(block):
+    seeds = range(block * 5, block * 5 + 5)
+    compared = [_check_network(n) for seed in seeds if (n := _random_network(seed))]
+    assert sum(1 for c in compared if c > 0) >= 2  # most networks are regular

@@ -168,3 +168,43 @@ def test_419_step_and_frequency_response_of_the_shaft_torque():
     assert abs(fr.H[0][0]) == pytest.approx(mag, rel=1e-9)
     tf = bind(transfer(lin, "Omega", "force(k)"), v)
     assert abs(tf.evaluate(100j)) == pytest.approx(mag, rel=1e-9)
+
+
+def test_419_simulation_agrees_with_the_state_space_and_carries_phi():
+    # simulate integrates the EOM with phi as a state (phi' = Omega); the linear step
+    # response comes from the realization: the two must agree for force(k), omega and phi.
+    from eomgen.numeric import bind, simulate, step_response
+
+    system, lin, v = _p419()
+    t = np.linspace(0.0, 0.2, 401)
+    outs = ["force(k)", "omega", "phi", "theta - phi"]
+    sim = simulate(system, 0.2, inputs={"Omega": 1.0}, outputs=outs, points=401)
+    r = step_response(bind(lin, v).state_space(outputs=outs, inputs=["Omega"]), sim.t)
+    for i, o in enumerate(outs):
+        scale = max(1.0, float(np.max(np.abs(r.y[i]))))
+        assert np.max(np.abs(sim.output(o) - r.y[i])) < 1e-6 * scale, o
+    assert np.allclose(sim.output("phi"), sim.t, atol=1e-9)  # phi = integral of a unit step
+    assert t[-1] == sim.t[-1]
+
+
+def test_damper_driven_node_simulation_and_state_space_agree():
+    # defect 2's system: b is the integral of v; the simulated b and x - b equal the step response
+    from eomgen.numeric import bind, simulate, step_response
+
+    system = eg.System(
+        "v",
+        elements=(
+            eg.Motion("v", at="b", kind="velocity"),
+            eg.Damper("c", between=("b", "x")),
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", G)),
+        ),
+    )
+    vals = {"m": 2.0, "c": 3.0, "k": 50.0}
+    lin = linearize(eg.derive(system).eom)
+    outs = ["b", "x - b", "x"]
+    sim = simulate(system, 2.0, values=vals, inputs={"v": 1.0}, outputs=outs, points=201)
+    r = step_response(bind(lin, vals).state_space(outputs=outs), sim.t)
+    for i, o in enumerate(outs):
+        assert np.max(np.abs(sim.output(o) - r.y[i])) < 1e-7, o
+    assert np.allclose(r.y[0], sim.t)  # b = t for a unit step of v
