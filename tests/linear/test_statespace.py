@@ -327,3 +327,17 @@ def test_random_networks_state_space_equals_transfer(block):
     seeds = range(block * 5, block * 5 + 5)
     compared = [_check_network(n) for seed in seeds if (n := _random_network(seed))]
     assert sum(1 for c in compared if c > 0) >= 2  # most networks are regular
+
+
+def test_generic_rank_exact_and_floating_point():
+    from eomgen.linear.generic import GenericPoint
+
+    a, b, beta = sp.symbols("a b beta", positive=True)
+    point = GenericPoint([a, b, beta])
+    # exact path: rows (a, b) and (a^2, a b) are proportional; the column (1, 0) is not
+    assert point.independent(sp.Matrix([[a, b, 1], [a**2, a * b, 0]])) == [0, 2]
+    # floating-point path (sin(beta) is not rational at a rational point): rank 1 of 2
+    M = sp.Matrix([[sp.sin(beta), 1], [sp.sin(beta) ** 2, sp.sin(beta)]])
+    assert point.rank(M) == 1
+    assert point.rank(sp.Matrix([[sp.sin(beta), 1], [1, sp.cos(beta)]])) == 2
+    assert point.independent(sp.zeros(2, 2)) == []

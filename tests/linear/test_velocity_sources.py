@@ -65,16 +65,18 @@ def test_spring_on_a_velocity_source_transfer_and_state_space_agree_with_hand_an
     assert ss.inputs == ("V",)
 
 
-@pytest.mark.parametrize("tie", ["cable", "lever_between", "lever_end"])
+@pytest.mark.parametrize("tie", ["cable", "lever_between", "lever_end", "pulley"])
 def test_nodes_tied_to_the_source_by_a_transformer(tie):
     # The spring now hangs from y, tied to the driven node b: y = r b with
-    # r = 1 (cable), -l2/l1 (lever, pivot between the ends), +l2/l1 (pivot at an end).
+    # r = 1 (cable), -l2/l1 (lever, pivot between the ends), +l2/l1 (pivot at an end),
+    # 1/2 (y the centre of a pulley whose rope runs from b to the ground: y = (b + 0)/2).
     # m x'' = k (y - x) => x = k/(m s^2 + k) y; y = r V/s.
     # force(k) = k (x - y) = -k m s/(m s^2 + k) r V;  x - b = (k r/(m s^2 + k) - 1) V/s.
     tr, r = {
         "cable": (eg.Cable("rope", between=("b", "y")), sp.Integer(1)),
         "lever_between": (eg.Lever("bar", between=("b", "y"), l1=l1, l2=l2), -l2 / l1),
         "lever_end": (eg.Lever("bar", between=("b", "y"), l1=l1, l2=l2, pivot="end"), l2 / l1),
+        "pulley": (eg.Pulley("P", center="y", ends=("b", G)), sp.Rational(1, 2)),
     }[tie]
     lin = lin_of(
         eg.Motion("V", at="b", kind="velocity"),
