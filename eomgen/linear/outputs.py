@@ -1,4 +1,4 @@
-r"""Outputs: linear maps :math:`y = c_q q + c_v \dot q + c_a \ddot q + d_0 u + d_1 \dot u`.
+r"""Outputs: linear maps :math:`y = c_q q + c_v \dot q + c_a \ddot q + d_0 u + d_1 \dot u + d_2 \ddot u`.
 
 An output is a coordinate, its velocity or acceleration, a relative motion,
 an element's force, or the force the elements transmit to the ground.
@@ -36,7 +36,11 @@ _KINDS = ("position", "velocity", "acceleration", "force", "reaction")
 
 @dataclass(frozen=True, slots=True)
 class Output:
-    """A linear output; ``quantity`` is what it measures (``"length"``, ``"force"``, ...)."""
+    """A linear output; ``quantity`` is what it measures (``"length"``, ``"force"``, ...).
+
+    ``d2`` holds the coefficients of the inputs' second derivatives (the
+    acceleration of a node moved by a position source); empty means zero.
+    """
 
     label: str
     cq: tuple[sp.Expr, ...]
@@ -45,6 +49,12 @@ class Output:
     d0: tuple[sp.Expr, ...]
     d1: tuple[sp.Expr, ...]
     quantity: str = ""
+    d2: tuple[sp.Expr, ...] = ()
+
+    @property
+    def dd(self) -> tuple[sp.Expr, ...]:
+        """The coefficients of the inputs' second derivatives, zeros included."""
+        return self.d2 or tuple(sp.Integer(0) for _ in self.d0)
 
     def __add__(self, other: Output) -> Output:
         return Output(
@@ -60,6 +70,7 @@ class Output:
                 )
             ),
             quantity=self.quantity if self.quantity == other.quantity else "",
+            d2=tuple(a + b for a, b in zip(self.dd, other.dd, strict=True)),
         )
 
     def scaled(self, k: sp.Expr, label: str) -> Output:
@@ -68,7 +79,13 @@ class Output:
             label,
             *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
             quantity=self.quantity,
+            d2=tuple(k * a for a in self.dd),
         )
+
+    def relabel(self, label: str, quantity: str | None = None) -> Output:
+        """Return the same output under another label (and quantity)."""
+        q = self.quantity if quantity is None else quantity
+        return Output(label, self.cq, self.cv, self.ca, self.d0, self.d1, q, self.d2)
 
     def time_expression(self, q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> sp.Expr:
         """Return the output as an expression in q, its rates and the inputs."""
@@ -77,6 +94,7 @@ class Output:
         terms += [a * qi.diff(t, 2) for a, qi in zip(self.ca, q, strict=True)]
         terms += [a * u for a, u in zip(self.d0, inputs, strict=True)]
         terms += [a * u.diff(t) for a, u in zip(self.d1, inputs, strict=True)]
+        terms += [a * u.diff(t, 2) for a, u in zip(self.dd, inputs, strict=True)]
         return sp.Add(*terms)
 
 
@@ -89,7 +107,7 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
     red = lin.reduction  # type: ignore[attr-defined]
     n, m = lin.n, len(lin.inputs)  # type: ignore[attr-defined]
     rows = [_zeros(n), _zeros(n), _zeros(n)]
-    d0, d1 = _zeros(m), _zeros(m)
+    d = [_zeros(m), _zeros(m), _zeros(m)]
     if node != GROUND:
         for j, a in red.jacobian_of(node):
             rows[order][j] += a
@@ -97,15 +115,20 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
         if driven != 0:
             expr = red.rate_subs(sp.diff(driven, t, order)) if order else driven
             for k, u in enumerate(lin.inputs):  # type: ignore[attr-defined]
-                d0[k] += sp.diff(expr, u)
-                d1[k] += sp.diff(expr, u.diff(t))
-                if expr.has(u.diff(t, 2)):
-                    msg = (
-                        f"output {label}: it needs the second derivative of input {u.func.__name__}"
-                    )
-                    raise ModelError(msg)
+                marks = [sp.Dummy(f"d{i}") for i in range(3)]
+                e = expr.xreplace({u.diff(t, 2): marks[2]}).xreplace({u.diff(t): marks[1]})
+                e = e.xreplace({u: marks[0]})
+                for i in range(3):
+                    d[i][k] += sp.diff(e, marks[i])
     return Output(
-        label, tuple(rows[0]), tuple(rows[1]), tuple(rows[2]), tuple(d0), tuple(d1), quantity
+        label,
+        tuple(rows[0]),
+        tuple(rows[1]),
+        tuple(rows[2]),
+        tuple(d[0]),
+        tuple(d[1]),
+        quantity,
+        tuple(d[2]) if any(x != 0 for x in d[2]) else (),
     )
 
 
@@ -129,7 +152,7 @@ def _element_force(lin: object, name: str) -> Output:
     if isinstance(b, Contact):  # a contact reports its compression, positive when pushing
         label = f"compression force in {name}"
         out = out.scaled(-1, label)
-    return Output(label, out.cq, out.cv, out.ca, out.d0, out.d1, "torque" if rot else "force")
+    return out.relabel(label, "torque" if rot else "force")
 
 
 def _law_slopes(lin: object, b: object) -> tuple[sp.Expr, sp.Expr]:
@@ -166,7 +189,7 @@ def _reaction(lin: object) -> Output:
     if total is None:
         msg = "reaction(): no spring or damper is attached to the ground"
         raise ModelError(msg)
-    return Output("force on the ground", total.cq, total.cv, total.ca, total.d0, total.d1, "force")
+    return total.relabel("force on the ground", "force")
 
 
 def output(lin: object, spec: str) -> Output:
@@ -242,10 +265,7 @@ def _walk(lin: object, node: ast.AST, spec: str) -> Output:
             a, b = _walk(lin, left, spec), _walk(lin, right, spec)
             if isinstance(op, ast.Sub):
                 b = b.scaled(-1, b.label)
-            total = a + b
-            return Output(
-                ast.unparse(node), total.cq, total.cv, total.ca, total.d0, total.d1, total.quantity
-            )
+            return (a + b).relabel(ast.unparse(node))
         case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(
             k, int | float
         ):

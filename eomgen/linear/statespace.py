@@ -108,24 +108,29 @@ def _output_rows(lin: LinearModel, y: Output, chosen: list[str], d: Descriptor) 
     col = {name: k for k, name in enumerate(chosen)}
     N0 = len(d.original)
     cx, cxd = sp.zeros(1, N0), sp.zeros(1, N0)
-    D = [sp.zeros(1, m), sp.zeros(1, m)]
+    D = [sp.zeros(1, m), sp.zeros(1, m), sp.zeros(1, m)]
     for j in range(n):
         cx[0, j] += y.cq[j]
         cx[0, n + j] += y.cv[j]
         cxd[0, n + j] += y.ca[j]
     wvar = {v.expr: 2 * n + a for a, v in enumerate(d.original[2 * n :])}
     rate_of = dict(lin.rates)
+    dd = y.dd
     for k, u in enumerate(lin.inputs):
         name = u.func.__name__
         if name in col:
             D[0][0, col[name]] += y.d0[k]
             D[1][0, col[name]] += y.d1[k]
+            D[2][0, col[name]] += dd[k]
         elif u in rate_of:  # a velocity-driven position: w is a state, w' = v
             v = rate_of[u].func.__name__
             if y.d0[k] != 0 and u in wvar:
                 cx[0, wvar[u]] += y.d0[k]
             if v in col:
                 D[0][0, col[v]] += y.d1[k]
+                D[1][0, col[v]] += dd[k]
+    while len(D) > 1 and D[-1].is_zero_matrix:
+        D.pop()
     return cx, cxd, D
 
 

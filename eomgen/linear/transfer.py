@@ -307,11 +307,12 @@ def _bordered(lin: LinearModel, input: str, y: Output):
     k, n = lin.input_index(input), lin.n
     b = lin.input_matrix()[:, k]
     c = [y.cq[j] + y.cv[j] * s + y.ca[j] * s**2 for j in range(n)]
-    d = y.d0[k] + y.d1[k] * s
+    dd = y.dd
+    d = y.d0[k] + y.d1[k] * s + dd[k] * s**2
     for w, v in lin.rates:  # a velocity input v drives its node's position w = v/s
         if v == lin.inputs[k] and w in lin.inputs:
             kw = lin.inputs.index(w)
-            d += (y.d0[kw] + y.d1[kw] * s) / s
+            d += (y.d0[kw] + y.d1[kw] * s + dd[kw] * s**2) / s
     cells = (
         _cells(lin)
         + [(i, n, b[i]) for i in range(n)]

@@ -251,7 +251,7 @@ class BoundLinearModel:
             cq, cv, ca, d0, d1 = (
                 _numbers(v, exact, y.label) for v in (y.cq, y.cv, y.ca, y.d0, y.d1)
             )
-            if d1[cols].any():
+            if d1[cols].any() or _numbers(y.dd, exact, y.label)[cols].any():
                 msg = (
                     f"output {y.label} depends on an input rate; it has no proper state-space form"
                 )

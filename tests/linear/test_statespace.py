@@ -153,6 +153,31 @@ def test_massless_chain_condensed_and_first_order_parts():
         assert same(transfer(lin, "F", spec).expr, value), spec
 
 
+def test_an_output_with_a_position_input_s_second_derivative():
+    # y is tied to the driven node a by a cable (y = w); x hangs from y by k and carries m and F.
+    # acceleration(y) = w'': 0 for F, s^2 for w (improper: refused for w only).
+    # m x'' = F - k (x - w)  =>  x/F = 1/(m s^2 + k): acceleration(x)/F = s^2/(m s^2 + k),
+    # i.e. D = 1/m and C = (-k/m, 0) on (x, x').
+    lin = lin_of(
+        eg.Motion("w", at="a"),
+        eg.Force("F", at="x"),
+        eg.Cable("r", between=("a", "y")),
+        eg.Spring("k", between=("y", "x")),
+        eg.Mass("m", at="x"),
+        eg.Damper("c", between=("y", G)),
+    )
+    assert eg.output(lin, "acceleration(y)").dd == (1, 0)
+    assert transfer(lin, "F", "acceleration(y)").expr == 0
+    assert transfer(lin, "w", "acceleration(y)").expr == s**2
+    ss = state_space(lin, outputs=["acceleration(y)", "acceleration(x)"], inputs=["F"])
+    assert (ss.D - sp.Matrix([[0], [1 / m]])).is_zero_matrix
+    assert (ss.C - sp.Matrix([[0, 0], [-k / m, 0]])).is_zero_matrix
+    with pytest.raises(
+        ModelError, match="acceleration of y depends on the derivative of order 2 of input w"
+    ):
+        state_space(lin, outputs=["acceleration(y)"])
+
+
 # ---- cross-route: C (sI - A)^-1 B + D against transfer(), over the library -------------
 
 
@@ -165,19 +190,7 @@ def _outputs(system: eg.System, lin: eg.LinearModel) -> list[str]:
         outs.append("reaction()")
     branches = {b.name for b in system.branches}
     outs += [f"force({o})" if o in branches else o for o in system.outputs]
-    outs = list(dict.fromkeys(outs))
-    kept = []
-    for o in outs:
-        try:
-            eg.output(lin, o)
-        except ModelError:  # the second derivative of a position input: both routes refuse
-            with pytest.raises(ModelError, match="second derivative"):
-                transfer(lin, lin.inputs[0].func.__name__, o)
-            with pytest.raises(ModelError, match="second derivative"):
-                state_space(lin, outputs=[o])
-            continue
-        kept.append(o)
-    return kept
+    return list(dict.fromkeys(outs))
 
 
 @functools.cache
