@@ -178,6 +178,47 @@ def test_an_output_with_a_position_input_s_second_derivative():
         state_space(lin, outputs=["acceleration(y)"])
 
 
+def test_singular_mass_matrix_without_zero_rows():
+    # A mass m on the centre of a pulley whose rope ends a and b are the coordinates:
+    # c = (a + b)/2, T = m (a' + b')^2/8, so M = m/4 [[1, 1], [1, 1]] (singular, no zero row).
+    # Springs k1 (a-ground), k2 (b-ground), a damper d between a and b, F on a:
+    #   m/4 (a'' + b'') = F - k1 a + d (b' - a'),   m/4 (a'' + b'') = -k2 b - d (b' - a').
+    # With sigma = a + b, delta = b - a (their sum and difference):
+    #   (m s^2 + k1 + k2) sigma - (k1 - k2) delta = 2F,   (k2 - k1) sigma + (k1 + k2 + 4 d s) delta = -2F.
+    # Order 3 (sigma second order, delta first order): three states.
+    d = sp.Symbol("d", positive=True)
+    system = eg.System(
+        "pulley centre mass",
+        elements=(
+            eg.Pulley("P", center="c", ends=("a", "b")),
+            eg.Mass("m", at="c"),
+            eg.Spring("k1", between=("a", G)),
+            eg.Spring("k2", between=("b", G)),
+            eg.Damper("d", between=("a", "b")),
+            eg.Force("F", at="a"),
+        ),
+        independent=("a", "b"),
+    )
+    lin = linearize(eg.derive(system).eom)
+    assert lin.names == ("a", "b")
+    assert lin.M.rank() == 1 and all(lin.M[i, i] != 0 for i in range(2))
+    sig, dlt = sp.symbols("sigma delta")
+    sol = sp.solve(
+        [
+            (m * s**2 + k1 + k2) * sig - (k1 - k2) * dlt - 2,
+            (k2 - k1) * sig + (k1 + k2 + 4 * d * s) * dlt + 2,
+        ],
+        [sig, dlt],
+    )
+    expected = {"a": (sol[sig] - sol[dlt]) / 2, "b": (sol[sig] + sol[dlt]) / 2, "c": sol[sig] / 2}
+    ss = state_space(lin, outputs=list(expected))
+    assert ss.n_states == 3 == lin.order
+    H = ss_tf(ss)
+    for r, (spec, value) in enumerate(expected.items()):
+        assert same(H[r, 0], value), spec
+        assert same(transfer(lin, "F", spec).expr, value), spec
+
+
 # ---- cross-route: C (sI - A)^-1 B + D against transfer(), over the library -------------
 
 
