@@ -201,7 +201,8 @@ def test_singular_mass_matrix_without_zero_rows():
     )
     lin = linearize(eg.derive(system).eom)
     assert lin.names == ("a", "b")
-    assert lin.M.rank() == 1 and all(lin.M[i, i] != 0 for i in range(2))
+    assert lin.M.rank() == 1
+    assert all(lin.M[i, i] != 0 for i in range(2))
     sig, dlt = sp.symbols("sigma delta")
     sol = sp.solve(
         [
