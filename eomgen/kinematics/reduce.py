@@ -1,14 +1,26 @@
 r"""Reduce a System to independent generalized coordinates.
 
-Every transformer states a linear relation between node displacements; the
-ground is fixed and prescribed motions are known functions of time. The
-relations are taken one at a time, in declaration order. A relation that
-joins nodes not yet related makes one of its nodes *dependent*: the least
-preferred one (preference: the system's ``independent`` list, then nodes
-carrying a mass or inertia, then declaration order). A relation among nodes
-that are already related closes a loop: it must then hold identically (it is
-*redundant*), otherwise the loop's ratios disagree and the mechanism would
-lock, which is a :class:`~eomgen.errors.KinematicsError`.
+Every transformer states a linear relation between node displacements (a
+*row*); the ground is fixed and prescribed motions are known functions of
+time. Redundancy and consistency are decided by rank, so the verdict does not
+depend on the order of declaration: the rows are eliminated exactly and
+fraction-free over the parameters (:mod:`eomgen.kinematics.elimination`).
+
+* A row that does not lie in the span of the rows taken before (over the
+  unknown nodes) makes one of its nodes *dependent*: the least preferred one
+  left in the reduced row (preference: the system's ``independent`` list, then
+  nodes carrying a mass or inertia, then declaration order). The dependent set
+  is the same whatever the order of the rows.
+* A row in that span is *redundant* when its remainder vanishes identically;
+  otherwise it contradicts the others on the ground or the inputs and the
+  mechanism would lock.
+* Transformers that touch neither the ground nor a driven node may carry
+  their nodes along but never hold one at rest by themselves; if they do (three
+  external gears in a ring, two gear pairs of different ratios between the same
+  shafts), the ratios around a loop disagree and the mechanism would lock.
+
+Either lock is a :class:`~eomgen.errors.KinematicsError` naming the
+transformer that closes the loop.
 
 Examples
 --------
@@ -31,6 +43,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from eomgen.errors import KinematicsError
+from eomgen.kinematics.elimination import Echelon, as_exprs, polynomial_rows
 from eomgen.model import GROUND, Motion, MotionKind, System
 from eomgen.notation import coordinate, t
 
@@ -131,23 +144,25 @@ def _preference(system: System) -> dict[str, int]:
     return {n: i for i, n in enumerate(order)}
 
 
-class _Components:
-    """Union-find over node names; all known nodes share the component ``GROUND``."""
+def _check_floating(floating: Echelon, row: dict, name: str) -> None:
+    """Add a transformer touching neither the ground nor a driven node; refuse a jam.
 
-    def __init__(self) -> None:
-        self.parent: dict[str, str] = {}
-
-    def find(self, n: str) -> str:
-        self.parent.setdefault(n, n)
-        while self.parent[n] != n:
-            self.parent[n] = self.parent[self.parent[n]]
-            n = self.parent[n]
-        return n
-
-    def union(self, nodes: list[str]) -> None:
-        roots = [self.find(n) for n in nodes]
-        for r in roots[1:]:
-            self.parent[r] = roots[0]
+    Such transformers can carry their nodes with them but never hold one at
+    rest by themselves: if they do, the ratios around a loop disagree.
+    """
+    rest = floating.reduce(row)
+    if not rest:
+        return
+    touched = floating.add(rest, floating.pivot_of(rest, set(rest)))
+    lone = floating.lone_pivots(touched)
+    if lone:
+        held = ", ".join(f"'{n}'" for n in sorted(lone, key=str))
+        msg = (
+            f"transformer '{name}' closes a loop whose ratios disagree: with it, transformers "
+            f"attached to neither the ground nor a driven node hold {held} at rest, "
+            "which would lock the mechanism"
+        )
+        raise KinematicsError(msg)
 
 
 def _clean(expr: sp.Expr) -> sp.Expr:
@@ -197,29 +212,26 @@ def reduce(system: System) -> Reduction:
             rates.append((w, m.signal))
     funcs = {n: coordinate(n) for n in system.node_names if n not in known}
     rank = _preference(system)
-    dependent: dict[str, sp.Expr] = {}
-    comps = _Components()
+    transformers = system.transformers
+    terms_of = [tr.terms(senses) for tr in transformers]
+    raw: list[dict[str, sp.Expr]] = []
+    for terms in terms_of:
+        row: dict[str, sp.Expr] = {}
+        for n, a in terms:
+            row[n] = row.get(n, sp.Integer(0)) + a
+        raw.append(row)
+    ring, rows = polynomial_rows(raw)
+    main = Echelon(ring, key=rank.__getitem__)
+    floating = Echelon(ring, key=rank.__getitem__)
     constraints: list[Constraint] = []
-
-    def value(node: str) -> sp.Expr:
-        if node in known:
-            return known[node]
-        return dependent.get(node, funcs[node])
-
-    for tr in system.transformers:
-        terms = tr.terms(senses)
+    for tr, terms, row in zip(transformers, terms_of, rows, strict=True):
         lam = sp.Symbol(f"{tr.force_symbol}_{tr.name}", real=True)
-        nodes = [n for n, _ in terms]
-        groups = {comps.find(GROUND if n in known else n) for n in nodes}
-        fresh = [n for n in nodes if n not in known and n not in comps.parent]
-        expr = sp.Add(*(a * value(n) for n, a in terms))
-        free = [n for n in funcs if n not in dependent and expr.has(funcs[n])]
-        coeffs = {n: _clean(sp.diff(expr, funcs[n])) for n in free}
-        coeffs = {n: a for n, a in coeffs.items() if a != 0}
-        closes_loop = (len(groups) == 1 and not fresh and len(nodes) > 1) or not coeffs
-        if closes_loop:
-            residual = _clean(sp.expand(expr))
-            if residual != 0:
+        if not any(n == GROUND or n in known for n in tr.nodes):
+            _check_floating(floating, row, tr.name)
+        rest = main.reduce(row)
+        if not any(c in funcs for c in rest):
+            if rest:
+                residual = _clean(sp.Add(*(a.as_expr() * known[c] for c, a in rest.items())))
                 msg = (
                     f"transformer '{tr.name}' closes a loop whose ratios disagree: it "
                     f"requires {residual} = 0, which would lock the mechanism"
@@ -227,31 +239,27 @@ def reduce(system: System) -> Reduction:
                 raise KinematicsError(msg)
             constraints.append(Constraint(tr.name, tr.force_name, terms, lam, redundant=True))
             continue
-        dep = max(coeffs, key=lambda n: rank[n])
-        solution = _clean(-(expr - coeffs[dep] * funcs[dep]) / coeffs[dep])
-        solution = sp.expand(solution) if solution.is_Add or solution.is_Mul else solution
-        solution = _collect_linear(solution, list(funcs.values()) + list(known.values()))
-        dependent = {
-            n: _collect_linear(e.subs(funcs[dep], solution), list(funcs.values()))
-            for n, e in dependent.items()
-        }
-        dependent[dep] = solution
-        comps.union([GROUND if n in known else n for n in nodes])
+        main.add(rest, main.pivot_of(rest, set(funcs)))
         constraints.append(Constraint(tr.name, tr.force_name, terms, lam))
 
-    names = tuple(n for n in system.node_names if n in funcs and n not in dependent)
+    names = tuple(n for n in system.node_names if n in funcs and n not in main.rows)
     if not names:
         msg = f"system '{system.name}' has no independent coordinate left: every node is fixed or driven"
         raise KinematicsError(msg)
     q = tuple(funcs[n] for n in names)
+    qindex = {n: j for j, n in enumerate(names)}
     nodes = system.node_names
-    position = tuple(value(n) for n in nodes)
-    qindex = {qi: j for j, qi in enumerate(q)}
-    jacobian = tuple(_sparse_row(x, q, qindex) for x in position)
-    driven = tuple(
-        sp.Integer(0) if x in qindex else _clean(sp.expand(x - sp.Add(*(a * q[j] for j, a in row))))
-        for x, row in zip(position, jacobian, strict=True)
-    )
+    position, jacobian, driven = [], [], []
+    for n in nodes:
+        if n in qindex:
+            x, row, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
+        elif n in known:
+            x, row, d = known[n], (), known[n]
+        else:
+            x, row, d = _solve(as_exprs(main.rows[n]), n, qindex, q, known)
+        position.append(x)
+        jacobian.append(row)
+        driven.append(d)
     # The position of a velocity-driven node is an input only where something
     # feels it (a spring, a cord, a transformer); dampers see its velocity alone.
     felt = {n for b in system.branches if b.stiffness is not None for n in b.between}
@@ -267,36 +275,27 @@ def reduce(system: System) -> Reduction:
         names=names,
         q=q,
         nodes=nodes,
-        position=position,
-        jacobian=jacobian,
+        position=tuple(position),
+        jacobian=tuple(jacobian),
         constraints=tuple(constraints),
         prescribed=tuple(motions),
         inputs=inputs,
         rates=tuple(rates),
-        driven=driven,
+        driven=tuple(driven),
     )
 
 
-def _collect_linear(expr: sp.Expr, funcs: list[sp.Expr]) -> sp.Expr:
-    """Write a linear expression as sum(coefficient * function) with tidy coefficients."""
-    present = [f for f in funcs if not f.is_number and expr.has(f)]  # the ground is 0
-    if not present:
-        return expr
-    rest = expr
-    out = []
-    for f in present:
-        a = sp.diff(expr, f)
-        out.append(_clean(a) * f)
-        rest = rest - a * f
-    rest = _clean(sp.expand(rest))
-    return sp.Add(*out, rest)
-
-
-def _sparse_row(
-    x: sp.Expr, q: tuple[sp.Expr, ...], qindex: dict[sp.Expr, int]
-) -> tuple[tuple[int, sp.Expr], ...]:
-    if x in qindex:  # fast path: an independent node
-        return ((qindex[x], sp.Integer(1)),)
-    if not x.has(*q):
-        return ()
-    return tuple((j, _clean(a)) for j, qj in enumerate(q) if (a := sp.diff(x, qj)) != 0)
+def _solve(
+    row: dict[str, sp.Expr],
+    node: str,
+    qindex: dict[str, int],
+    q: tuple[sp.Expr, ...],
+    known: dict[str, sp.Expr],
+) -> tuple[sp.Expr, SparseRow, sp.Expr]:
+    """Solve a reduced row for its pivot ``node``: position, Jacobian row, driven part."""
+    pivot = row[node]
+    jac = sorted((qindex[c], _clean(-a / pivot)) for c, a in row.items() if c in qindex)
+    driven = _clean(
+        sp.expand(sp.Add(*(-a / pivot * known[c] for c, a in row.items() if c in known)))
+    )
+    return sp.Add(*(a * q[j] for j, a in jac), driven), tuple(jac), driven
