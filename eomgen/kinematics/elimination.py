@@ -48,7 +48,6 @@ import random
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from functools import reduce as fold
 
-import mpmath
 import sympy as sp
 from sympy.polys.rings import PolyElement, PolyRing, sring
 
@@ -108,13 +107,12 @@ def _polynomial_in_symbols(expr: sp.Expr) -> bool:
 def _vanishes_at_probes(expr: sp.Expr) -> bool:
     symbols = sorted(expr.free_symbols, key=str)
     rng = random.Random(20261217)
-    with mpmath.workdps(_DIGITS):
-        for _ in range(_PROBES):
-            point = {s: sp.Rational(rng.randint(101, 997), rng.randint(101, 997)) for s in symbols}
-            value = sp.N(expr.subs(point), _DIGITS)
-            scale = max(1, *(abs(sp.N(a.subs(point), _DIGITS)) for a in sp.Add.make_args(expr)))
-            if not value.is_number or abs(value) > scale * sp.Float(10) ** (5 - _DIGITS):
-                return False
+    for _ in range(_PROBES):
+        point = {s: sp.Rational(rng.randint(101, 997), rng.randint(101, 997)) for s in symbols}
+        value = sp.N(expr.subs(point), _DIGITS)
+        scale = max(1, *(abs(sp.N(a.subs(point), _DIGITS)) for a in sp.Add.make_args(expr)))
+        if not value.is_number or abs(value) > scale * sp.Float(10) ** (5 - _DIGITS):
+            return False
     return True
 
 
@@ -127,6 +125,9 @@ def polynomial_rows(
     ----------
     rows : sequence of mappings
         Each maps a column to a coefficient (an expression in the parameters).
+
+    A floating-point number in a coefficient is read as the decimal it prints
+    as (``0.1`` as 1/10), so that ``0.1*3`` and ``0.3`` agree exactly.
 
     Returns
     -------
@@ -145,7 +146,7 @@ def polynomial_rows(
     """
     cleared: list[dict[Hashable, sp.Expr]] = []
     for row in rows:
-        fractions = {c: sp.fraction(sp.together(sp.sympify(a))) for c, a in row.items()}
+        fractions = {c: sp.fraction(sp.together(_exact(a))) for c, a in row.items()}
         dens = [d for _, d in fractions.values() if d != 1]
         lcm = fold(sp.lcm, dens) if dens else sp.Integer(1)
         cleared.append(
@@ -162,6 +163,12 @@ def polynomial_rows(
         out.append({c: next(it) for c in row})
     echelon = Echelon(ring)
     return ring, [echelon.primitive(r) for r in out]
+
+
+def _exact(a: sp.Expr) -> sp.Expr:
+    """A coefficient with its floating-point numbers read as the decimals they print as."""
+    a = sp.sympify(a)
+    return sp.nsimplify(a, rational=True) if a.has(sp.Float) else a
 
 
 def _integral(exprs: list[sp.Expr]) -> bool:
