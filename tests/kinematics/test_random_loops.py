@@ -22,8 +22,8 @@ code with the engine), whether the mechanism is acceptable:
 3. at least one coordinate is left: rank A < number of unknown nodes.
 
 An accepted mechanism must reduce, in every order tried, to rank-A fewer
-coordinates, chosen as the greedy matroid basis of the preference (massive
-nodes first, then declaration order); and every node's position in those
+coordinates, chosen as the greedy matroid basis of the preference (the
+``independent`` list, then massive nodes, then declaration order); and every node's position in those
 coordinates must satisfy every row identically (checked at random values of
 the coordinates, the inputs and the parameters). A refused one must raise
 KinematicsError in every order.
@@ -177,11 +177,13 @@ def test_random_loops_accept_exactly_the_consistent_mechanisms():
         values = {R1: sp.Float(rng.uniform(0.5, 2.5)), R2: sp.Float(rng.uniform(0.5, 2.5))}
         values[R3] = sp.Float(rng.uniform(0.5, 2.5))
         elements = [*transformers, *others]
+        nodes = sorted({n for rel in relations for n, _ in rel} - {G, *driven})
+        independent = tuple(rng.sample(nodes, k=min(len(nodes), rng.choice([0, 0, 1, 2]))))
         verdicts = set()
         for _ in range(ORDERS):
             rng.shuffle(elements)
             try:
-                system = eg.System(f"case{case}", tuple(elements))
+                system = eg.System(f"case{case}", tuple(elements), independent=independent)
             except eg.ModelError:  # e.g. a drum on a node also used as rotational
                 break
             unknown = [n for n in system.node_names if n not in driven]
@@ -196,8 +198,9 @@ def test_random_loops_accept_exactly_the_consistent_mechanisms():
             verdicts.add(True)
             assert red.dof == len(unknown) - rank_a
             massive = {e.at for e in system.inertials}
-            preference = [n for n in system.node_names if n in massive]
-            preference += [n for n in system.node_names if n not in massive]
+            preference = list(independent)
+            preference += [n for n in system.node_names if n in massive and n not in preference]
+            preference += [n for n in system.node_names if n not in preference]
             assert list(red.names) == greedy_coordinates(rows_a, unknown, preference)
             _check_rows(red, relations, values, rng)
         if verdicts:
