@@ -2,7 +2,8 @@
 
 For every file in ``systems/``, every input and every output (the declared
 ones, every node's position and velocity, driven nodes included, every
-coordinate's acceleration, every element force), the numbers
+coordinate's acceleration, every element force, the extension of every element
+between two nodes, the reaction on the ground), the numbers
 eomgen computes by independent routes must agree:
 
 * the transfer function (fraction-free elimination of the bordered nodal
@@ -65,6 +66,11 @@ def _outputs(system: eg.System, lin) -> list[str]:
     outs += [f"velocity({n})" for n in system.node_names]
     outs += [f"acceleration({n})" for n in lin.names]
     outs += [f"force({b})" for b in sorted(branches)]
+    outs += [
+        f"{b} - {a}" for e in system.branches for a, b in [e.between] if eg.GROUND not in e.between
+    ]
+    if any(eg.GROUND in e.between for e in system.branches):
+        outs.append("reaction()")
     return list(dict.fromkeys(outs))
 
 
