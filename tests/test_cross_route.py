@@ -250,9 +250,9 @@ def _simulated(eom, point, values, u, inputs, expr, t_final, outs) -> dict[str, 
     if point:  # start from the equilibrium of the steady input
         x0 = {}
         for qi, name in zip(eom.q, eom.names, strict=True):
-            x0[name] = float(sp.sympify(point.as_dict().get(qi, 0)).subs(_symbols(values, eom)))
+            x0[name] = float(sp.Add(point.as_dict().get(qi, 0)).subs(_symbols(values, eom)))
             rate = point.as_dict().get(qi.diff(eg.t), 0)
-            x0[f"velocity({name})"] = float(sp.sympify(rate).subs(_symbols(values, eom)))
+            x0[f"velocity({name})"] = float(sp.Add(rate).subs(_symbols(values, eom)))
     amp = EPS if point else 1.0
     stepped = dict(base)
     stepped[u] = base[u] + amp * expr

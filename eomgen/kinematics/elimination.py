@@ -81,7 +81,7 @@ def is_zero(expr: sp.Expr) -> bool:
     >>> is_zero(sp.sin(a) ** 2 + sp.cos(a) ** 2 - 1)
     True
     """
-    expr = sp.sympify(expr)
+    expr = _number(expr)
     if expr.is_zero:
         return True
     if expr.is_number:
@@ -92,6 +92,15 @@ def is_zero(expr: sp.Expr) -> bool:
     if _polynomial_in_symbols(num):
         return False  # a nonzero polynomial in independent indeterminates
     return _vanishes_at_probes(num)
+
+
+def _number(a: sp.Expr | int | float) -> sp.Expr:
+    """A coefficient as a sympy object (plain Python numbers only are converted)."""
+    if isinstance(a, int):
+        return sp.Integer(a)
+    if isinstance(a, float):
+        return sp.Float(a)
+    return a
 
 
 def _polynomial_in_symbols(expr: sp.Expr) -> bool:
@@ -167,7 +176,7 @@ def polynomial_rows(
 
 def _exact(a: sp.Expr) -> sp.Expr:
     """A coefficient with its floating-point numbers read as the decimals they print as."""
-    a = sp.sympify(a)
+    a = _number(a)
     return sp.nsimplify(a, rational=True) if a.has(sp.Float) else a
 
 

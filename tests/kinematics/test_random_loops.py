@@ -122,7 +122,7 @@ def _restated(tr, name: str):
 
 
 def _numeric(expr, values):
-    return complex(sp.sympify(expr).xreplace(values))
+    return complex(sp.Integer(expr) if isinstance(expr, int) else expr.xreplace(values))
 
 
 def _rank(rows: list[list[float]]) -> int:
