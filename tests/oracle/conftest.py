@@ -1,0 +1,10 @@
+"""The oracle's helper modules import one another by name: put this folder on sys.path."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+HERE = str(Path(__file__).resolve().parent)
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
