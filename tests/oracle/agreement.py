@@ -26,11 +26,11 @@ import traceback
 from dataclasses import dataclass, field
 
 import numpy as np
+from bridge import Engine
+from networks import features
+from nodal import Network, analyse, order, relative_growth, solve, static
 
 import eomgen as eg
-from bridge import Engine
-from nodal import Network, analyse, order, relative_growth, solve, static
-from networks import features
 
 __all__ = ["KNOWN", "Case", "classify", "run_network", "tally"]
 
@@ -79,17 +79,24 @@ def _close(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(np.all(np.abs(a - b) <= RTOL * np.maximum(np.abs(a), np.abs(b)) + ATOL))
 
 
-def classify(route: str, feats: list[str], refused: str = "") -> str:
+def classify(route: str, feats: list[str], refused: str = "", detail: str = "") -> str:
     """The defect class of a disagreement on ``route`` for a network with ``feats``."""
+    if route == "acceptance" and detail.startswith("locking loop accepted"):
+        return "lock-accepted"
     if refused:
         if route == "acceptance" and refused == "KinematicsError" and "pulley" in feats:
             return "pulley-loop-refused"
         if route == "state space":
             return "ss-refused"
+        if route in ("transfer", "static") and "second derivative" in detail:
+            return "tf-refused"
         return "unexplained"
     if route == "state space" and "velocity" in feats:
         return "ss-velocity-source"
-    if route in ("transfer", "state space", "static") and "velocity node held by dampers only" in feats:
+    if (
+        route in ("transfer", "state space", "static")
+        and "velocity node held by dampers only" in feats
+    ):
         return "velocity-node-dampers"
     return "unexplained"
 
@@ -109,7 +116,7 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     cases: list[Case] = []
 
     def case(route, status="agree", u="", y="", detail="", refused=""):
-        defect = classify(route, feats, refused) if status == "disagree" else ""
+        defect = classify(route, feats, refused, detail) if status == "disagree" else ""
         cases.append(Case(label, route, u, y, status, defect, detail, feats))
 
     svals = frequencies(net, n_s)
@@ -179,7 +186,11 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
             np.abs(ratio - ratio[0]) <= RTOL * np.abs(ratio[0])
         )
         ok = ok and abs(ratio[0]) > 0
-        case("determinant", "agree" if ok else "disagree", detail="" if ok else f"ratio {_show(ratio)}")
+        case(
+            "determinant",
+            "agree" if ok else "disagree",
+            detail="" if ok else f"ratio {_show(ratio)}",
+        )
     except eg.EomgenError as exc:
         case("determinant", "disagree", detail=str(exc), refused=type(exc).__name__)
     o_eng, o_orc = eng.order, order(net)
@@ -198,7 +209,13 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
                 for r, b in zip(defined, got, strict=True):
                     y, a = specs[r], expect[r]
                     ok = abs(a - b) <= RTOL * scale
-                    case("static", "agree" if ok else "disagree", "g", y, "" if ok else f"expected {a:.6g} got {b:.6g}")
+                    case(
+                        "static",
+                        "agree" if ok else "disagree",
+                        "g",
+                        y,
+                        "" if ok else f"expected {a:.6g} got {b:.6g}",
+                    )
     return cases
 
 
@@ -215,12 +232,26 @@ def _state_space(eng, sol, svals, outputs, inputs, case) -> None:
                 _state_space(eng, sol, svals, [y], inputs, case)
             return
         for u in inputs:
-            case("state space", "disagree", u, outputs[0], f"{type(exc).__name__}: {exc}", refused=type(exc).__name__)
+            case(
+                "state space",
+                "disagree",
+                u,
+                outputs[0],
+                f"{type(exc).__name__}: {exc}",
+                refused=type(exc).__name__,
+            )
         return
     for r, y in enumerate(outputs):
         for u in inputs:
             if u not in names:
-                case("state space", "disagree", u, y, f"input {u} missing from {names}", refused="missing")
+                case(
+                    "state space",
+                    "disagree",
+                    u,
+                    y,
+                    f"input {u} missing from {names}",
+                    refused="missing",
+                )
                 continue
             got = H[:, r, names.index(u)]
             expect = sol.response[u, y]
@@ -253,6 +284,15 @@ def safe_run(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
     """Like :func:`run_network`, but an unexpected exception becomes one disagreement."""
     try:
         return run_network(net, n_s, numbers)
-    except Exception as exc:  # noqa: BLE001 - a crash of either side is a finding
+    except Exception as exc:
         tb = traceback.format_exc(limit=3)
-        return [Case(net.label, "crash", status="disagree", defect="unexplained", detail=f"{exc!r}\n{tb}", features=features(net))]
+        return [
+            Case(
+                net.label,
+                "crash",
+                status="disagree",
+                defect="unexplained",
+                detail=f"{exc!r}\n{tb}",
+                features=features(net),
+            )
+        ]

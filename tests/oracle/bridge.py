@@ -12,7 +12,7 @@ Examples
 ...     outputs=(Output.of("x"),))
 >>> e = Engine(net)
 >>> H = e.transfer("F", "x")
->>> bool(abs(H([2j])[0] - 1 / (2 * (2j) ** 2 + 8)) < 1e-12)
+>>> bool(abs(H([1j])[0] - 1 / (2 * (1j) ** 2 + 8)) < 1e-12)
 True
 """
 
@@ -22,9 +22,9 @@ from fractions import Fraction
 
 import numpy as np
 import sympy as sp
+from nodal import GROUND, Network, Part
 
 import eomgen as eg
-from nodal import GROUND, Network, Part
 
 __all__ = ["Engine", "build_system"]
 
@@ -78,7 +78,9 @@ def build_system(net: Network, numbers: bool = False) -> eg.System:
     coords = []
     for x in net.nodes:
         if x.kind == "R":
-            coords.append(eg.Coordinate(x.name, "rotational", positive=x.sense, velocity=x.velocity))
+            coords.append(
+                eg.Coordinate(x.name, "rotational", positive=x.sense, velocity=x.velocity)
+            )
         else:
             coords.append(eg.Coordinate(x.name, gravity=_rational(x.gravity)))
     gravity = None
@@ -171,7 +173,9 @@ class Engine:
             out = []
             for z in np.asarray(s, dtype=complex):
                 n = A.shape[0]
-                resolvent = np.linalg.solve(z * np.eye(n) - A, B) if n else np.zeros((0, B.shape[1]))
+                resolvent = (
+                    np.linalg.solve(z * np.eye(n) - A, B) if n else np.zeros((0, B.shape[1]))
+                )
                 out.append(C @ resolvent + D)
             return np.array(out)
 
@@ -195,7 +199,9 @@ class Engine:
         vals = []
         for spec in outputs:
             y = self.output(spec)
-            vals.append(complex(sp.Add(*(a * b for a, b in zip(y.cq, q0, strict=True))).xreplace(self.subs)))
+            vals.append(
+                complex(sp.Add(*(a * b for a, b in zip(y.cq, q0, strict=True))).xreplace(self.subs))
+            )
         return np.array(vals)
 
 

@@ -25,9 +25,20 @@ from __future__ import annotations
 import random
 from fractions import Fraction
 
-from nodal import BRANCHES, GROUND, SOURCES, TRANSFORMERS, Network, Node, Output, Part, Term, analyse
+from nodal import (
+    BRANCHES,
+    GROUND,
+    SOURCES,
+    TRANSFORMERS,
+    Network,
+    Node,
+    Output,
+    Part,
+    Term,
+    analyse,
+)
 
-__all__ = ["features", "random_network"]
+__all__ = ["features", "issue_networks", "random_network"]
 
 _GRAVITY = (1.0, -1.0, 0.5, -0.6, 0.8, 0.0)
 
@@ -67,7 +78,9 @@ class _Builder:
             shaft, line = (a, b) if ka == "R" else (b, a)
             name = self.name("dr")
             self.parts.append(
-                Part("drum", name, (shaft, line), ((f"r_{name}", self.value()),), rng.choice((1, -1)))
+                Part(
+                    "drum", name, (shaft, line), ((f"r_{name}", self.value()),), rng.choice((1, -1))
+                )
             )
             return
         choices = ["spring"] * 3 + ["damper"] * 2 + ["both"]
@@ -175,7 +188,13 @@ def _draw(rng: random.Random, seed: int) -> Network:
         node = rng.choice(names if rng.random() < 0.1 or not free else free)
         rot = b.nodes[node].kind == "R"
         b.parts.append(
-            Part("torque" if rot else "force", b.name("tau" if rot else "F"), (node,), (), rng.choice((1, -1)))
+            Part(
+                "torque" if rot else "force",
+                b.name("tau" if rot else "F"),
+                (node,),
+                (),
+                rng.choice((1, -1)),
+            )
         )
     g = None
     if rng.random() < 0.4 and any(x.kind == "T" for x in nodes):
@@ -258,3 +277,127 @@ def features(net: Network) -> list[str]:
 def as_fraction(x: float) -> Fraction:
     """A float given with a few decimals, as the exact fraction it stands for."""
     return Fraction(str(x))
+
+
+def _p(
+    kind: str,
+    name: str,
+    nodes: tuple[str, ...] | str,
+    value: float | None = None,
+    option: str | int = "",
+) -> Part:
+    nodes = (nodes,) if isinstance(nodes, str) else nodes
+    params = () if value is None else ((name, value),)
+    return Part(kind, name, nodes, params, option)
+
+
+def _with_outputs(
+    label: str, nodes: tuple[Node, ...], parts: tuple[Part, ...], extra: tuple[Output, ...] = ()
+) -> Network:
+    net = Network(nodes, parts, label=label)
+    rng = random.Random(label)
+    return Network(nodes, parts, _outputs(rng, net) + extra, None, "lagrange", label)
+
+
+def issue_networks() -> list[Network]:
+    """The minimal networks of issue 9 (and of the defects the oracle found), as plain data.
+
+    Examples
+    --------
+    >>> [n.label for n in issue_networks()][:2]
+    ['issue 9 defect 1', 'issue 9 defect 1 (cable)']
+    """
+    T = Node
+    return [
+        _with_outputs(
+            "issue 9 defect 1",
+            (T("b"), T("x")),
+            (
+                _p("velocity", "V", "b"),
+                _p("spring", "k", ("b", "x"), 1.3),
+                _p("mass", "m", "x", 0.7),
+            ),
+        ),
+        _with_outputs(
+            "issue 9 defect 1 (cable)",
+            (T("b"), T("y"), T("x")),
+            (
+                _p("velocity", "V", "b"),
+                _p("cable", "rope", ("b", "y"), None, -1),
+                _p("spring", "k", ("y", "x"), 1.3),
+                _p("mass", "m", "x", 0.7),
+                _p("damper", "c", ("x", GROUND), 0.4),
+            ),
+        ),
+        _with_outputs(
+            "issue 9 defect 2",
+            (T("b"), T("x")),
+            (
+                _p("velocity", "v", "b"),
+                _p("damper", "c", ("b", "x"), 0.9),
+                _p("mass", "m", "x", 1.1),
+                _p("spring", "k", ("x", GROUND), 1.7),
+            ),
+        ),
+        _with_outputs(
+            "issue 9 defect 3",
+            (T("L"), T("a"), T("e")),
+            (
+                Part("pulley", "P", ("L", "a", "e")),
+                _p("cable", "rope", ("a", "L"), None, -1),
+                _p("mass", "m", "L", 1.2),
+                _p("spring", "k", ("L", GROUND), 2.1),
+                _p("force", "F", "e", None, 1),
+            ),
+        ),
+        _with_outputs(
+            "issue 9 defect 4",
+            (T("y1"), T("y2")),
+            (
+                _p("force", "F", "y1", None, 1),
+                _p("spring", "k1", ("y1", GROUND), 1.4),
+                _p("spring", "k2", ("y2", GROUND), 0.8),
+                _p("damper", "c", ("y1", "y2"), 0.6),
+            ),
+        ),
+        _with_outputs(
+            "issue 9 defect 4 (pulley)",
+            (T("a"), T("L"), T("b")),
+            (
+                _p("position", "w", "a"),
+                Part("pulley", "P", ("L", "a", "b")),
+                _p("mass", "M", "L", 1.5),
+                _p("spring", "k", ("L", GROUND), 1.1),
+                _p("mass", "m2", "b", 0.6),
+                _p("spring", "k2", ("b", GROUND), 0.9),
+            ),
+        ),
+        _with_outputs(
+            "oracle: silent lock",
+            (T("c"), T("a"), T("b")),
+            (
+                Part("pulley", "P2", ("c", "a", GROUND)),
+                Part("pulley", "P1", ("c", "a", "b")),
+                _p("mass", "m1", "c", 1.0),
+                _p("mass", "m2", "a", 1.3),
+                _p("mass", "m3", "b", 0.8),
+                _p("spring", "k1", ("c", GROUND), 1.0),
+                _p("spring", "k2", ("a", GROUND), 1.2),
+                _p("spring", "k3", ("b", GROUND), 0.7),
+                _p("force", "F", "b", None, 1),
+            ),
+        ),
+        _with_outputs(
+            "oracle: output needs one input's second derivative",
+            (T("a"), T("x"), T("y")),
+            (
+                _p("position", "w", "a"),
+                _p("cable", "rope", ("a", "x"), None, 1),
+                _p("mass", "m", "x", 1.0),
+                _p("spring", "k", ("x", "y"), 1.5),
+                _p("mass", "m2", "y", 0.5),
+                _p("force", "F", "y", None, 1),
+            ),
+            (Output("acceleration(x)", (Term(1.0, "acceleration", "x"),)),),
+        ),
+    ]

@@ -1,0 +1,347 @@
+"""The oracle itself, checked against answers worked by hand (no eomgen here).
+
+Each test states its hand derivation; the oracle must reproduce it at random
+complex frequencies. Parameter values are arbitrary positive numbers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from nodal import (
+    GROUND,
+    Network,
+    Node,
+    Output,
+    Part,
+    Term,
+    analyse,
+    order,
+    relative_growth,
+    solve,
+    static,
+)
+
+S = np.array([0.7 + 1.1j, -0.4 + 2.0j, 1.3 + 0.2j, 0.05 + 0.9j])
+m, k, c, J, r, l1, l2, g = 1.3, 2.9, 0.7, 0.45, 0.6, 0.8, 1.7, 9.81
+
+
+def P(kind, name, nodes, *values, option=""):
+    nodes = (nodes,) if isinstance(nodes, str) else tuple(nodes)
+    return Part(kind, name, nodes, tuple((f"{name}_{i}", v) for i, v in enumerate(values)), option)
+
+
+def force(name, at, sign=1):
+    return Part("force", name, (at,), (), sign)
+
+
+def out(spec, *terms):
+    return Output(spec, tuple(Term(*t) for t in terms))
+
+
+def close(a, b):
+    return np.allclose(a, b, rtol=1e-10, atol=1e-13)
+
+
+def test_sdof_position_velocity_reaction() -> None:
+    # m x'' + c x' + k x = F; the spring and damper push the ground with k x + c x'
+    net = Network(
+        (Node("x"),),
+        (
+            P("mass", "m", "x", m),
+            P("spring", "k", ("x", GROUND), k),
+            P("damper", "c", (GROUND, "x"), c),
+            force("F", "x"),
+        ),
+        (
+            Output.of("x"),
+            out("velocity(x)", (1, "velocity", "x")),
+            out("reaction()", (1, "reaction")),
+        ),
+    )
+    H = solve(net, S).response
+    Z = m * S**2 + c * S + k
+    assert close(H["F", "x"], 1 / Z)
+    assert close(H["F", "velocity(x)"], S / Z)
+    assert close(H["F", "reaction()"], (c * S + k) / Z)
+
+
+def test_lever_pivot_between_416() -> None:
+    # x_b = -(l2/l1) x: virtual work gives (m s^2 + (l2/l1)^2 (c s + k)) X = F
+    net = Network(
+        (Node("x"), Node("xb")),
+        (
+            P("lever", "bar", ("x", "xb"), l1, l2, option="between"),
+            P("mass", "m", "x", m),
+            P("spring", "k", ("xb", GROUND), k),
+            P("damper", "c", ("xb", GROUND), c),
+            force("F", "x"),
+        ),
+        (Output.of("x"), Output.of("xb")),
+    )
+    H = solve(net, S).response
+    n2 = (l2 / l1) ** 2
+    assert close(H["F", "x"], 1 / (m * S**2 + n2 * (c * S + k)))
+    assert close(H["F", "xb"], -(l2 / l1) / (m * S**2 + n2 * (c * S + k)))
+
+
+def test_lever_pivot_at_end_moves_ends_together() -> None:
+    net = Network(
+        (Node("x"), Node("xb")),
+        (
+            P("lever", "bar", ("x", "xb"), l1, l2, option="end"),
+            P("mass", "m", "xb", m),
+            P("spring", "k", ("x", GROUND), k),
+            force("F", "xb"),
+        ),
+        (Output.of("x"),),
+    )
+    # x = (l1/l2) xb: (m s^2 + (l1/l2)^2 k) xb = F
+    H = solve(net, S).response
+    assert close(H["F", "x"], (l1 / l2) / (m * S**2 + (l1 / l2) ** 2 * k))
+
+
+@pytest.mark.parametrize("cable_first", [True, False])
+def test_three_to_one_tackle_any_order(cable_first: bool) -> None:
+    # Pulley centre L with ends a, e; cable x_L = -x_a; so x_e = 2 L - x_a = 3 L.
+    # Virtual work: F dx_e = 3 F dL, hence m L'' + k L = 3 F.
+    parts = [
+        P("pulley", "P", ("L", "a", "e")),
+        P("cable", "rope", ("a", "L"), option=-1),
+        P("mass", "m", "L", m),
+        P("spring", "k", ("L", GROUND), k),
+        force("F", "e"),
+    ]
+    if cable_first:
+        parts[0], parts[1] = parts[1], parts[0]
+    net = Network((Node("L"), Node("a"), Node("e")), tuple(parts), (Output.of("L"), Output.of("e")))
+    H = solve(net, S).response
+    assert close(H["F", "L"], 3 / (m * S**2 + k))
+    assert close(H["F", "e"], 9 / (m * S**2 + k))
+
+
+def test_velocity_source_spring_force_issue9() -> None:
+    # V drives b: b = V/s; m s^2 x = k (b - x) -> x = k b/(m s^2 + k);
+    # force(k) = k (x - b) = -k m s V/(m s^2 + k)  (the issue's right answer)
+    net = Network(
+        (Node("b"), Node("x")),
+        (
+            Part("velocity", "V", ("b",)),
+            Part("spring", "k", ("b", "x"), (("k", k),)),
+            P("mass", "m", "x", m),
+        ),
+        (
+            out("force(k)", (1, "force", "k")),
+            Output.of("b"),
+            out("x - b", (1, "position", "x"), (-1, "position", "b")),
+        ),
+    )
+    H = solve(net, S).response
+    Z = m * S**2 + k
+    assert close(H["V", "force(k)"], -k * m * S / Z)
+    assert close(H["V", "b"], 1 / S)
+    assert close(H["V", "x - b"], -m * S / Z)
+
+
+def test_velocity_source_on_shaft_419() -> None:
+    # Omega drives the shaft end b; k and c in parallel between b and the propeller J:
+    # J s^2 th = (k + c s)(b - th), b = Omega/s -> torque k (th - b) = -J k s Omega/(J s^2 + c s + k)
+    net = Network(
+        (Node("b", "R"), Node("th", "R")),
+        (
+            Part("velocity", "Om", ("b",)),
+            Part("tspring", "k", ("b", "th"), (("k", k),)),
+            Part("rdamper", "c", ("b", "th"), (("c", c),)),
+            P("inertia", "J", "th", J),
+        ),
+        (out("force(k)", (1, "force", "k")),),
+    )
+    H = solve(net, S).response
+    assert close(H["Om", "force(k)"], -J * k * S / (J * S**2 + c * S + k))
+
+
+def test_velocity_node_held_by_a_damper_only_issue9() -> None:
+    # b = v/s whatever holds it; m s^2 x + c s x + k x = c s b
+    net = Network(
+        (Node("b"), Node("x")),
+        (
+            Part("velocity", "v", ("b",)),
+            Part("damper", "c", ("b", "x"), (("c", c),)),
+            P("mass", "m", "x", m),
+            Part("spring", "k", ("x", GROUND), (("k", k),)),
+        ),
+        (Output.of("b"), out("x - b", (1, "position", "x"), (-1, "position", "b"))),
+    )
+    H = solve(net, S).response
+    Z = m * S**2 + c * S + k
+    assert close(H["v", "b"], 1 / S)
+    assert close(H["v", "x - b"], -(m * S**2 + k) / (S * Z))
+
+
+def test_position_source_node_and_base_excitation() -> None:
+    # w drives the top of k and c: m s^2 x = (k + c s)(w - x)
+    net = Network(
+        (Node("top"), Node("x")),
+        (
+            Part("position", "w", ("top",)),
+            Part("spring", "k", ("top", "x"), (("k", k),)),
+            Part("damper", "c", ("top", "x"), (("c", c),)),
+            P("mass", "m", "x", m),
+        ),
+        (Output.of("top"), Output.of("x"), out("acceleration(top)", (1, "acceleration", "top"))),
+    )
+    H = solve(net, S).response
+    assert close(H["w", "top"], np.ones_like(S))
+    assert close(H["w", "x"], (k + c * S) / (m * S**2 + c * S + k))
+    assert close(H["w", "acceleration(top)"], S**2)
+
+
+@pytest.mark.parametrize(
+    ("sense2", "mesh", "ratio_sign"),
+    [
+        ("cw", "external", 1),
+        ("ccw", "external", -1),
+        ("ccw", "internal", 1),
+        ("cw", "internal", -1),
+    ],
+)
+def test_gear_pair_senses(sense2: str, mesh: str, ratio_sign: int) -> None:
+    # External mesh: the gears turn opposite ways, so th2 (cw) = +(r1/r2) th1 (ccw);
+    # internal: the same way. (J1 + n^2 J2) s^2 th1 + n^2 k th1 = tau with n = r1/r2.
+    r1, r2 = 0.6, 1.5
+    n = r1 / r2
+    net = Network(
+        (Node("th1", "R", "ccw"), Node("th2", "R", sense2)),
+        (
+            Part("gear", "mesh", ("th1", "th2"), (("r1", r1), ("r2", r2)), mesh),
+            P("inertia", "J1", "th1", J),
+            P("inertia", "J2", "th2", 2 * J),
+            Part("tspring", "k", ("th2", GROUND), (("k", k),)),
+            Part("torque", "tau", ("th1",), (), 1),
+        ),
+        (Output.of("th1"), Output.of("th2")),
+    )
+    H = solve(net, S).response
+    th1 = 1 / ((J + n**2 * 2 * J) * S**2 + n**2 * k)
+    assert close(H["tau", "th1"], th1)
+    assert close(H["tau", "th2"], ratio_sign * n * th1)
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_drum_hoist(sign: int) -> None:
+    # x = sign r th: (J + m r^2) s^2 th + k r^2 th = tau
+    net = Network(
+        (Node("th", "R"), Node("x")),
+        (
+            Part("drum", "d", ("th", "x"), (("r", r),), sign),
+            P("inertia", "J", "th", J),
+            P("mass", "m", "x", m),
+            Part("spring", "k", ("x", GROUND), (("k", k),)),
+            Part("torque", "tau", ("th",), (), 1),
+        ),
+        (Output.of("x"),),
+    )
+    H = solve(net, S).response
+    assert close(H["tau", "x"], sign * r / ((J + m * r**2) * S**2 + k * r**2))
+
+
+def test_massless_node_series_spring_damper_413_order() -> None:
+    # x: m, k1 to ground, k2 to the massless y, y damper c to ground: order 3;
+    # Y = k2 X/(c s + k2); (m s^2 + k1 + k2 - k2^2/(c s + k2)) X = F
+    k1, k2 = k, 1.9
+    net = Network(
+        (Node("x"), Node("y")),
+        (
+            P("mass", "m", "x", m),
+            force("F", "x"),
+            Part("spring", "k1", ("x", GROUND), (("k1", k1),)),
+            Part("spring", "k2", ("x", "y"), (("k2", k2),)),
+            Part("damper", "c", ("y", GROUND), (("c", c),)),
+        ),
+        (Output.of("x"),),
+    )
+    H = solve(net, S).response
+    assert close(H["F", "x"], 1 / (m * S**2 + k1 + k2 - k2**2 / (c * S + k2)))
+    assert order(net) == 3
+
+
+def test_first_order_network_of_issue9_defect4() -> None:
+    # F at y1; k1 y1-ground; k2 y2-ground; c y1-y2 (no mass): H = (c s + k2)/(c (k1+k2) s + k1 k2)
+    k1, k2 = k, 1.9
+    net = Network(
+        (Node("y1"), Node("y2")),
+        (
+            force("F", "y1"),
+            Part("spring", "k1", ("y1", GROUND), (("k1", k1),)),
+            Part("spring", "k2", ("y2", GROUND), (("k2", k2),)),
+            Part("damper", "c", ("y1", "y2"), (("c", c),)),
+        ),
+        (Output.of("y1"),),
+    )
+    assert close(solve(net, S).response["F", "y1"], (c * S + k2) / (c * (k1 + k2) * S + k1 * k2))
+    assert order(net) == 1
+    assert relative_growth(net)["F", "y1"] == 0
+
+
+def test_gravity_static_deflection_two_springs() -> None:
+    # m hangs from k1 (to ground) and carries m2 below it through k2, x positive down:
+    # static: x1 = (m + m2) g/k1, x2 = x1 + m2 g/k2; force(k2) = k2 (x2 - x1) = m2 g
+    m2, k1, k2 = 0.8, k, 1.9
+    net = Network(
+        (Node("x1", gravity=1.0), Node("x2", gravity=1.0)),
+        (
+            P("mass", "m", "x1", m),
+            Part("mass", "m2", ("x2",), (("m2", m2),)),
+            Part("spring", "k1", (GROUND, "x1"), (("k1", k1),)),
+            Part("spring", "k2", ("x1", "x2"), (("k2", k2),)),
+        ),
+        (
+            Output.of("x1"),
+            Output.of("x2"),
+            out("force(k2)", (1, "force", "k2")),
+            out("reaction()", (1, "reaction")),
+        ),
+        g=g,
+    )
+    x1 = (m + m2) * g / k1
+    # the spring k1 (ground, x1) pulls the ground toward x1 (down) with k1 x1 = total weight
+    assert close(static(net), [x1, x1 + m2 * g / k2, m2 * g, (m + m2) * g])
+
+
+def test_free_mass_has_no_static_position() -> None:
+    net = Network(
+        (Node("x", gravity=1.0),), (P("mass", "m", "x", m), force("F", "x")), (Output.of("x"),), g=g
+    )
+    assert static(net) is None
+    assert close(solve(net, S).response["F", "x"], 1 / (m * S**2))
+
+
+def test_kinematic_rank_decisions() -> None:
+    R = lambda n: Node(n, "R")  # noqa: E731
+    ring = Network(
+        (R("a"), R("b"), R("c")),
+        tuple(
+            Part("gear", f"g{i}", pair, (("ra", 1.0), ("rb", 2.0)), "internal")
+            for i, pair in enumerate([("a", "b"), ("b", "c"), ("c", "a")])
+        ),
+    )
+    assert analyse(ring).locked == ["a", "b", "c"]  # ratios multiply to 1/8, not 1
+    consistent = Network(
+        (R("a"), R("b"), R("c")),
+        (
+            Part("gear", "g1", ("a", "b"), (("ra", 1.0), ("rb", 2.0)), "internal"),
+            Part("gear", "g2", ("b", "c"), (("ra", 1.0), ("rb", 1.0)), "internal"),
+            Part("gear", "g3", ("a", "c"), (("ra", 1.0), ("rb", 2.0)), "internal"),
+        ),
+    )
+    an = analyse(consistent)
+    assert (an.locked, an.redundant, an.dof) == ([], 1, 1)
+    conflict = Network(
+        (Node("a"), Node("b")),
+        (
+            Part("position", "w1", ("a",)),
+            Part("position", "w2", ("b",)),
+            Part("cable", "rope", ("a", "b"), (), 1),
+        ),
+    )
+    assert analyse(conflict).conflict

@@ -1,0 +1,111 @@
+"""eomgen against the independent nodal oracle on seeded random networks.
+
+Every network (see ``networks.py``) is derived once; every (input, output)
+pair is compared by two engine routes (``transfer`` and ``state_space``) with
+the oracle at several random complex frequencies, and so are the
+characteristic polynomial (up to a constant), the order, the static response
+under gravity and whether the network is accepted at all. Each comparison is
+a case; the suite runs well over 1,000 of them. Most networks give eomgen
+their parameter values as exact rationals (fast); a share keep every
+parameter symbolic, and the symbolic answers are evaluated at the same values.
+
+A disagreement is filed in a defect class (``agreement.classify``). The test
+per class asserts that the class is empty; classes of known engine defects
+are ``xfail(strict=True)`` until the fix lands, so a fix turns them into
+errors that ask for the mark to go.
+
+``benchmarks/oracle_nightly.py`` runs the same comparison on 100,000 cases.
+"""
+
+from __future__ import annotations
+
+import pytest
+from agreement import KNOWN, Case, run_network, tally
+from networks import issue_networks, random_network
+
+NUMERIC_SEEDS = range(0, 26)
+SYMBOLIC_SEEDS = range(10_000, 10_008)
+
+#: Classes of engine defects not yet fixed on this branch: class -> reason.
+XFAIL: dict[str, str] = {
+    "ss-velocity-source": "issue 9 defect 1 (i9-linear)",
+    "velocity-node-dampers": "issue 9 defect 2 (i9-linear)",
+    "pulley-loop-refused": "issue 9 defect 3 (i9-loops)",
+    "ss-refused": "issue 9 defect 4 (i9-linear)",
+    "lock-accepted": "a loop that pins a node is accepted when it is not detected as a loop (i9-loops)",
+    "tf-refused": "an output needing one input's second derivative is refused for every input (i9-linear)",
+}
+CLASSES = [*KNOWN, "lock-accepted", "tf-refused", "unexplained"]
+
+
+@pytest.fixture(scope="module")
+def cases() -> list[Case]:
+    out: list[Case] = []
+    for seed in NUMERIC_SEEDS:
+        out += run_network(random_network(seed), numbers=True)
+    for seed in SYMBOLIC_SEEDS:
+        out += run_network(random_network(seed), numbers=False)
+    for net in issue_networks():
+        out += run_network(net, numbers=False)
+    return out
+
+
+def _network(label: str):
+    if label.startswith("seed "):
+        return random_network(int(label.split()[-1]))
+    return next(n for n in issue_networks() if n.label == label)
+
+
+def _report(bad: list[Case]) -> str:
+    lines = []
+    for c in bad[:6]:
+        net = _network(c.network)
+        parts = "; ".join(
+            f"{p.kind} {p.name} {p.nodes}" + (f" {p.option}" if p.option != "" else "")
+            for p in net.parts
+        )
+        lines.append(f"{c.network} [{c.route}] {c.input} -> {c.output}: {c.detail}\n    {parts}")
+    return f"{len(bad)} disagreement(s):\n" + "\n".join(lines)
+
+
+def test_enough_cases_and_every_kind(cases: list[Case]) -> None:
+    assert len(cases) >= 1000
+    routes = {c.route for c in cases}
+    assert routes >= {"acceptance", "transfer", "state space", "determinant", "order", "static"}
+    outputs = " ".join(c.output for c in cases)
+    for kind in ("velocity(", "acceleration(", " - ", "force(", "reaction()", "om", "2*"):
+        assert kind in outputs, kind
+    feats = {f for c in cases for f in c.features}
+    for f in (
+        "mass",
+        "inertia",
+        "massless node",
+        "lever (between)",
+        "lever (end)",
+        "cable (+)",
+        "cable (-)",
+        "pulley",
+        "gear (external)",
+        "gear (internal)",
+        "drum",
+        "force",
+        "torque",
+        "position",
+        "velocity",
+        "gravity",
+    ):
+        assert f in feats, f
+    agree = tally(cases)["all"]["agree"]
+    assert agree >= 0.8 * len(cases)
+
+
+@pytest.mark.parametrize(
+    "defect",
+    [
+        pytest.param(d, marks=pytest.mark.xfail(strict=True, reason=XFAIL[d])) if d in XFAIL else d
+        for d in CLASSES
+    ],
+)
+def test_no_disagreement_in_class(cases: list[Case], defect: str) -> None:
+    bad = [c for c in cases if c.status == "disagree" and c.defect == defect]
+    assert not bad, _report(bad)
