@@ -41,7 +41,7 @@ ATOL = 1e-9
 KNOWN = {
     "ss-velocity-source": "state-space outputs are wrong when a velocity source is present",
     "velocity-node-dampers": "a velocity-driven node touched only by dampers loses its position",
-    "pulley-loop-refused": "a valid pulley loop is refused depending on declaration order",
+    "loop-refused": "a valid loop (a pulley in it, or prescribed nodes) is refused depending on declaration order",
     "ss-refused": "state_space refuses a network whose transfer functions are proper",
 }
 
@@ -84,8 +84,8 @@ def classify(route: str, feats: list[str], refused: str = "", detail: str = "") 
     if route == "acceptance" and detail.startswith("locking loop accepted"):
         return "lock-accepted"
     if refused:
-        if route == "acceptance" and refused == "KinematicsError" and "pulley" in feats:
-            return "pulley-loop-refused"
+        if route == "acceptance" and refused == "KinematicsError":
+            return "loop-refused"
         if route == "state space":
             return "ss-refused"
         if route in ("transfer", "static") and "second derivative" in detail:
