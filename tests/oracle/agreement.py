@@ -32,7 +32,7 @@ from nodal import Network, analyse, order, relative_growth, solve, static
 
 import eomgen as eg
 
-__all__ = ["KNOWN", "Case", "classify", "run_network", "tally"]
+__all__ = ["FOUND", "KNOWN", "Case", "classify", "run_network", "tally"]
 
 RTOL = 1e-7
 ATOL = 1e-9
@@ -43,6 +43,12 @@ KNOWN = {
     "velocity-node-dampers": "a velocity-driven node touched only by dampers loses its position",
     "loop-refused": "a valid loop (a pulley in it, or prescribed nodes) is refused depending on declaration order",
     "ss-refused": "state_space refuses a network whose transfer functions are proper",
+}
+
+#: Defect classes the oracle found beyond those the issue lists.
+FOUND = {
+    "lock-accepted": "constraints that pin a node are accepted when no loop is detected",
+    "tf-refused": "an output needing one input's second derivative is refused for every input",
 }
 
 
@@ -86,10 +92,10 @@ def classify(route: str, feats: list[str], refused: str = "", detail: str = "") 
     if refused:
         if route == "acceptance" and refused == "KinematicsError":
             return "loop-refused"
+        if "second derivative of input" in detail:
+            return "tf-refused"  # the output itself is refused, whatever the route
         if route == "state space":
             return "ss-refused"
-        if route in ("transfer", "static") and "second derivative" in detail:
-            return "tf-refused"
         return "unexplained"
     if route == "state space" and "velocity" in feats:
         return "ss-velocity-source"

@@ -20,7 +20,7 @@ errors that ask for the mark to go.
 from __future__ import annotations
 
 import pytest
-from agreement import KNOWN, Case, run_network, tally
+from agreement import FOUND, KNOWN, Case, run_network, tally
 from networks import issue_networks, random_network
 
 NUMERIC_SEEDS = range(0, 26)
@@ -33,7 +33,7 @@ XFAIL: dict[str, str] = {
     "lock-accepted": "a loop that pins a node is accepted when it is not detected as a loop (i9-loops)",
     "tf-refused": "an output needing one input's second derivative is refused for every input (i9-linear)",
 }
-CLASSES = [*KNOWN, "lock-accepted", "tf-refused", "unexplained"]
+CLASSES = [*KNOWN, *FOUND, "unexplained"]
 
 
 @pytest.fixture(scope="module")
