@@ -13,8 +13,8 @@ A disagreement is put in a *defect class*; the classes named in
 
 Examples
 --------
->>> from networks import random_network
->>> cases = run_network(random_network(1))
+>>> from networks import issue_networks
+>>> cases = run_network(issue_networks()[0])
 >>> {c.route for c in cases} >= {"acceptance", "transfer"}
 True
 """
@@ -47,7 +47,7 @@ KNOWN = {
 
 #: Defect classes the oracle found beyond those the issue lists.
 FOUND = {
-    "lock-accepted": "constraints that pin a node are accepted when no loop is detected",
+    "lock-accepted": "a loop that locks (floating transformers hold a node at rest) or conflicting motions are accepted",
     "tf-refused": "an output needing one input's second derivative is refused for every input",
 }
 
@@ -128,7 +128,7 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     svals = frequencies(net, n_s)
     an = analyse(net)
     sol = solve(net, svals)
-    locked = bool(an.locked)
+    locked = bool(an.locked) or an.conflict
     try:
         eng = Engine(net, numbers)
     except eg.EomgenError as exc:
@@ -139,7 +139,8 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
             case("acceptance", "disagree", detail=f"{kind}: {exc}", refused=kind)
         return cases
     if locked:
-        case("acceptance", "disagree", detail=f"locking loop accepted (locked: {an.locked})")
+        what = f"locked: {an.locked}" if an.locked else "prescribed motions conflict"
+        case("acceptance", "disagree", detail=f"locking loop accepted ({what})")
     elif not sol.singular:
         case("acceptance")
     specs = [y.spec for y in net.outputs]

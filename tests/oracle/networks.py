@@ -134,8 +134,7 @@ def _acceptable(net: Network) -> bool:
     for p in net.of_kind("pulley"):
         if p.nodes[1] == p.nodes[2]:
             return False
-    an = analyse(net)
-    return an.dof >= 1 and not an.conflict
+    return analyse(net).dof >= 1
 
 
 def random_network(seed: int) -> Network:
@@ -263,6 +262,10 @@ def features(net: Network) -> list[str]:
         out.add("redundant loop")
     if an.locked:
         out.add("locking loop")
+    elif an.pinned:
+        out.add("node pinned through the ground")
+    if an.conflict:
+        out.add("conflicting motions")
     if len(net.of_kind(*TRANSFORMERS)) >= 2:
         out.add("2+ transformers")
     for node, src in net.prescribed.items():
@@ -373,7 +376,7 @@ def issue_networks() -> list[Network]:
             ),
         ),
         _with_outputs(
-            "oracle: silent lock",
+            "oracle: node pinned through the ground",
             (T("c"), T("a"), T("b")),
             (
                 Part("pulley", "P2", ("c", "a", GROUND)),

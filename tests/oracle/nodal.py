@@ -242,13 +242,25 @@ def _row_basis(G: np.ndarray) -> np.ndarray:
     return vt[:r]
 
 
+def _pinned(G: np.ndarray, names: list[str]) -> list[str]:
+    """Nodes i whose e_i lies in the row space of the orthonormal rows ``G``."""
+    out = []
+    for i, n in enumerate(names):
+        if G.shape[0] and np.linalg.norm(G[:, i]) > 1 - 1e-7:  # |projection of e_i| = 1
+            out.append(n)
+    return out
+
+
 @dataclass
 class Analysis:
     """What the kinematics alone say: the constraint basis and the ill-posed cases.
 
-    ``locked`` lists nodes that the transformers pin to zero (a loop whose
-    ratios disagree); ``conflict`` is true when prescribed motions cannot all
-    hold at once; ``redundant`` counts constraint rows implied by the others.
+    ``locked`` lists nodes that the floating transformers (touching neither the
+    ground nor a driven node) hold at rest by themselves: a loop whose ratios
+    disagree. ``pinned`` lists every node the constraints hold at rest (also
+    through the ground: such a node is simply fixed). ``conflict`` is true when
+    prescribed motions cannot all hold at once; ``redundant`` counts constraint
+    rows implied by the others.
     """
 
     names: list[str]
@@ -257,6 +269,7 @@ class Analysis:
     A: np.ndarray
     prescribed: list[str]
     locked: list[str]
+    pinned: list[str]
     conflict: bool
     redundant: int
     dof: int
@@ -282,23 +295,22 @@ def analyse(net: Network) -> Analysis:
     """
     names = [n.name for n in net.nodes]
     index = {n: i for i, n in enumerate(names)}
-    rows = []
+    prescribed = list(net.prescribed)
+    rows, floating = [], []
     for p in net.of_kind(*TRANSFORMERS):
         row = np.zeros(len(names))
         for node, g in _constraint(net, p).items():
             row[index[node]] += g
         rows.append(row)
+        if GROUND not in p.nodes and not any(n in prescribed for n in p.nodes):
+            floating.append(row)
     G0 = np.array(rows).reshape(len(rows), len(names))
     G = _row_basis(G0)
-    locked = []
-    if G.shape[0]:
-        for n, i in index.items():
-            e = np.zeros(len(names))
-            e[i] = 1.0
-            residual = e - G.T @ (G @ e)  # distance of e_i from the row space
-            if np.linalg.norm(residual) < 1e-7:
-                locked.append(n)
-    prescribed = list(net.prescribed)
+    # docs/engine.md: transformers touching neither the ground nor a driven node may
+    # carry their nodes along but never hold one at rest by themselves (a lock); a node
+    # held at rest through a transformer on the ground is simply fixed.
+    locked = _pinned(_row_basis(np.array(floating).reshape(len(floating), len(names))), names)
+    pinned = _pinned(G, names)
     E = np.zeros((len(prescribed), len(names)))
     for k, n in enumerate(prescribed):
         E[k, index[n]] = 1.0
@@ -312,6 +324,7 @@ def analyse(net: Network) -> Analysis:
         A,
         prescribed,
         locked,
+        pinned,
         conflict,
         G0.shape[0] - G.shape[0],
         len(names) - rank_a,
@@ -444,7 +457,8 @@ def solve(net: Network, s_values, *, check: bool = True) -> Solution:
     """
     an = analyse(net)
     sol = Solution(np.asarray(s_values, dtype=complex), an)
-    if an.conflict:
+    if an.conflict:  # no motion of the nodes satisfies every prescription
+        sol.singular = True
         return sol
     dets = []
     cols: dict[tuple[str, str], list[complex]] = {}

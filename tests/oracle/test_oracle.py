@@ -28,9 +28,6 @@ SYMBOLIC_SEEDS = range(10_000, 10_008)
 
 #: Classes of engine defects not yet fixed on this branch: class -> reason.
 XFAIL: dict[str, str] = {
-    "loop-refused": "issue 9 defect 3 (i9-loops)",
-    "ss-refused": "issue 9 defect 4 (i9-linear)",
-    "lock-accepted": "a loop that pins a node is accepted when it is not detected as a loop (i9-loops)",
     "tf-refused": "an output needing one input's second derivative is refused for every input (i9-linear)",
 }
 CLASSES = [*KNOWN, *FOUND, "unexplained"]
