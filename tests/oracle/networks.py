@@ -403,4 +403,20 @@ def issue_networks() -> list[Network]:
             ),
             (Output("acceleration(x)", (Term(1.0, "acceleration", "x"),)),),
         ),
+        _with_outputs(
+            "oracle: acceleration through a pulley from a position source",
+            (T("a"), T("L"), T("b")),
+            (
+                _p("position", "w", "a"),
+                Part("pulley", "P", ("L", "a", "b")),
+                _p("mass", "M", "L", 1.4),
+                _p("spring", "k", ("L", GROUND), 2.2),
+                _p("mass", "m2", "b", 0.9),
+                _p("force", "F", "b", None, 1),
+            ),
+            (
+                Output("acceleration(L)", (Term(1.0, "acceleration", "L"),)),
+                Output("acceleration(b)", (Term(1.0, "acceleration", "b"),)),
+            ),
+        ),
     ]

@@ -345,3 +345,30 @@ def test_kinematic_rank_decisions() -> None:
         ),
     )
     assert analyse(conflict).conflict
+
+
+def test_acceleration_through_a_pulley_from_a_position_source() -> None:
+    # L = (w + b)/2; with w = 0, L = b/2: T = M (b'/2)^2/2 + m2 b'^2/2, V = k (b/2)^2/2, Q_b = F
+    # -> (M/4 + m2) b'' + (k/4) b = F, so acceleration(L)/F = 2 s^2/((M + 4 m2) s^2 + k): proper
+    M, m2 = 1.4, 0.9
+    net = Network(
+        (Node("a"), Node("L"), Node("b")),
+        (
+            Part("position", "w", ("a",)),
+            Part("pulley", "P", ("L", "a", "b")),
+            P("mass", "M", "L", M),
+            Part("spring", "k", ("L", GROUND), (("k", k),)),
+            P("mass", "m2", "b", m2),
+            force("F", "b"),
+        ),
+        (
+            out("acceleration(L)", (1, "acceleration", "L")),
+            out("acceleration(b)", (1, "acceleration", "b")),
+        ),
+    )
+    H = solve(net, S).response
+    assert close(H["F", "acceleration(L)"], 2 * S**2 / ((M + 4 * m2) * S**2 + k))
+    assert close(H["F", "acceleration(b)"], 4 * S**2 / ((M + 4 * m2) * S**2 + k))  # b = 2L - w
+    growth = relative_growth(net)
+    assert growth["F", "acceleration(L)"] == 0
+    assert growth["w", "acceleration(L)"] == 2  # improper for w: its refusal is right
