@@ -203,10 +203,28 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     o_eng, o_orc = eng.order, order(net)
     case("order", "agree" if o_eng == o_orc else "disagree", detail=f"expected {o_orc} got {o_eng}")
     # -- gravity: static response -------------------------------------------
-    if "gravity" in feats:
+    if (
+        "gravity" in feats
+        or "free length" in feats
+        or any(p.kind in ("cord", "contact") for p in net.parts)
+    ):
         expect = static(net)
         if expect is not None:
-            defined = [r for r, y in enumerate(specs) if y not in refused_outputs]
+            # eomgen's outputs are linear maps of the coordinates: with free lengths a
+            # force's static value has a constant part they do not carry; compare positions
+            preload = any(
+                q.kind in ("cord", "contact")
+                or (q.kind in ("spring", "tspring") and len(q.params) > 1)
+                for q in net.parts
+            )
+            defined = [
+                r
+                for r, y in enumerate(specs)
+                if y not in refused_outputs
+                and not (
+                    preload and any(t.what in ("force", "reaction") for t in net.outputs[r].terms)
+                )
+            ]
             try:
                 got = eng.static([specs[r] for r in defined])
             except eg.EomgenError as exc:

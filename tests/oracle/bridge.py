@@ -43,9 +43,15 @@ def _element(p: Part, numbers: bool):
         case "inertia":
             return eg.Inertia(p.name, at=n[0], J=par[0])
         case "spring":
-            return eg.Spring(p.name, between=n, k=par[0])
+            return eg.Spring(p.name, between=n, k=par[0], free_length=par[1] if len(par) > 1 else 0)
         case "tspring":
-            return eg.TorsionalSpring(p.name, between=n, k=par[0])
+            return eg.TorsionalSpring(
+                p.name, between=n, k=par[0], free_length=par[1] if len(par) > 1 else 0
+            )
+        case "cord":
+            return eg.Cord(p.name, between=n, k=par[0], c=par[1], slack_length=par[2])
+        case "contact":
+            return eg.Contact(p.name, between=n, k=par[0], c=par[1], gap=par[2])
         case "damper":
             return eg.Damper(p.name, between=n, c=par[0])
         case "rdamper":
@@ -91,6 +97,7 @@ def build_system(net: Network, numbers: bool = False) -> eg.System:
         tuple(_element(p, numbers) for p in net.parts),
         coordinates=tuple(coords),
         gravity=gravity,
+        independent=net.independent,
     )
 
 

@@ -67,7 +67,18 @@ class _Builder:
         ]
         name = self.name({"spring": "k", "tspring": "kt", "damper": "c", "rdamper": "ct"}[kind])
         ends = (a, b) if self.rng.random() < 0.5 else (b, a)
-        self.parts.append(Part(kind, name, ends, ((name, self.value()),)))
+        params = ((name, self.value()),)
+        if kind in ("spring", "tspring") and self.rng.random() < 0.25:
+            params += ((f"L_{name}", round(self.rng.uniform(-1.0, 1.0), 3)),)
+        self.parts.append(Part(kind, name, ends, params))
+
+    def one_sided(self, a: str, b: str) -> None:
+        kind = self.rng.choice(("cord", "contact"))
+        name = self.name("cd" if kind == "cord" else "ct_")
+        ends = (a, b) if self.rng.random() < 0.5 else (b, a)
+        params = ((f"k_{name}", self.value()), (f"c_{name}", self.value()))
+        params += ((f"L_{name}", round(self.rng.uniform(0.0, 1.0), 3)),)
+        self.parts.append(Part(kind, name, ends, params))
 
     def link(self, a: str, b: str) -> None:
         """Join ``a`` (a node) to ``b`` (a node or the ground) with a random part."""
@@ -87,9 +98,11 @@ class _Builder:
         if b != GROUND:
             choices += ["gear"] * 2 if ka == "R" else ["lever", "lever", "cable", "cable"]
         if ka == "T":
-            choices += ["pulley"]
+            choices += ["pulley", "one-sided"]
         what = rng.choice(choices)
-        if what == "both":
+        if what == "one-sided":
+            self.one_sided(a, b)
+        elif what == "both":
             self.branch(a, b, "spring")
             self.branch(a, b, "damper")
         elif what in ("spring", "damper"):
@@ -204,8 +217,11 @@ def _draw(rng: random.Random, seed: int) -> Network:
         ]
     parts = b.parts[:]
     rng.shuffle(parts)
+    independent = tuple(rng.sample(names, rng.randint(1, n))) if rng.random() < 0.4 else ()
     net = Network(tuple(nodes), tuple(parts), g=g, method=rng.choice(("lagrange", "newton")))
-    return Network(net.nodes, net.parts, _outputs(rng, net), g, net.method, f"seed {seed}")
+    return Network(
+        net.nodes, net.parts, _outputs(rng, net), g, net.method, f"seed {seed}", independent
+    )
 
 
 def _outputs(rng: random.Random, net: Network) -> tuple[Output, ...]:
@@ -242,7 +258,18 @@ def features(net: Network) -> list[str]:
     """
     out = set()
     kinds = {p.kind for p in net.parts}
-    for k in ("mass", "inertia", "force", "torque", "position", "velocity", "pulley", "drum"):
+    for k in (
+        "mass",
+        "inertia",
+        "force",
+        "torque",
+        "position",
+        "velocity",
+        "pulley",
+        "drum",
+        "cord",
+        "contact",
+    ):
         if k in kinds:
             out.add(k)
     for p in net.parts:
@@ -257,6 +284,10 @@ def features(net: Network) -> list[str]:
         out.add("massless node")
     if net.g is not None and any(x.gravity for x in net.nodes):
         out.add("gravity")
+    if any(len(p.params) > 1 and p.kind in ("spring", "tspring") for p in net.parts):
+        out.add("free length")
+    if net.independent:
+        out.add("independent preference")
     an = analyse(net)
     if an.redundant:
         out.add("redundant loop")

@@ -72,7 +72,8 @@ __all__ = [
 GROUND = "ground"
 
 INERTIALS = ("mass", "inertia")
-BRANCHES = ("spring", "damper", "tspring", "rdamper")
+BRANCHES = ("spring", "damper", "tspring", "rdamper", "cord", "contact")
+ONE_SIDED = ("cord", "contact")
 TRANSFORMERS = ("gear", "drum", "lever", "pulley", "cable")
 SOURCES = ("force", "torque", "position", "velocity")
 
@@ -101,7 +102,12 @@ class Part:
     """One element: ``kind`` names it, ``nodes`` are its terminals, ``params`` its values.
 
     * inertials ``mass``/``inertia``: ``nodes=(at,)``, one parameter;
-    * branches ``spring``/``damper``/``tspring``/``rdamper``: ``nodes=(a, b)``, one parameter;
+    * branches ``spring``/``damper``/``tspring``/``rdamper``: ``nodes=(a, b)``, one parameter
+      (a spring may carry a second one, its free length ``L``: ``T = k (e - L)``);
+    * ``cord``/``contact`` (engaged: a spring and a damper in parallel): ``(a, b)``,
+      parameters ``(k, c, length)``; a cord's length is its slack length ``L``
+      (``T = k (e - L) + c e'``), a contact's its gap ``g`` (``T = k (e + g) + c e'``,
+      its ``force`` output is the compression ``-T``);
     * ``gear``: ``(a, b)``, parameters ``(r_a, r_b)``, ``option`` "external"/"internal";
     * ``drum``: ``(shaft, line)``, parameter ``r``, ``option`` +1/-1;
     * ``lever``: ``(a, b)``, parameters ``(l1, l2)``, ``option`` "between"/"end";
@@ -165,6 +171,7 @@ class Network:
     g: float | None = None
     method: str = "lagrange"
     label: str = ""
+    independent: tuple[str, ...] = ()  # eomgen's coordinate preference; the oracle ignores it
 
     def node(self, name: str) -> Node:
         """Return the node called ``name``."""
@@ -349,6 +356,8 @@ def _stamp(net: Network, an: Analysis, s: complex, *, statics: bool = False) -> 
                 if statics:
                     continue
                 y = p.value() * s
+            elif p.kind in ONE_SIDED:
+                y = p.value(0) + (0 if statics else p.value(1) * s)
             else:
                 y = p.value()
             ends = [an.index[x] for x in p.nodes if x != GROUND]
@@ -384,8 +393,19 @@ def _loads(net: Network, an: Analysis, s: complex) -> np.ndarray:
 
 
 def _gravity(net: Network, an: Analysis) -> np.ndarray:
-    """The right-hand side of the weights (prescribed nodes held where they are)."""
+    """The constant loads: weights and spring preloads (prescribed nodes held where they are).
+
+    A branch with free length ``L`` has the tension ``k e - k L``: its constant
+    part ``-k L`` pushes terminal ``a`` with ``-k L`` and terminal ``b`` with ``+k L``.
+    """
     f = np.zeros(len(an.names) + an.A.shape[0], dtype=complex)
+    for p in net.of_kind(*BRANCHES):
+        L = _free_length(p)
+        if L:
+            a, b = p.nodes
+            for node, sign in ((a, -1.0), (b, 1.0)):
+                if node != GROUND:
+                    f[an.index[node]] += sign * p.value(0) * L
     if net.g is None:
         return f
     for p in net.of_kind("mass"):
@@ -399,8 +419,13 @@ def _singular(big: np.ndarray) -> bool:
     return bool(sv[-1] <= 1e-11 * sv[0])
 
 
-def _measure(net: Network, an: Analysis, X: np.ndarray, s: complex) -> np.ndarray:
-    """Every output's value for node transforms ``X`` (rows: nodes, columns: cases)."""
+def _measure(
+    net: Network, an: Analysis, X: np.ndarray, s: complex, *, statics: bool = False
+) -> np.ndarray:
+    """Every output's value for node transforms ``X`` (rows: nodes, columns: cases).
+
+    With ``statics`` the forces are total forces (free lengths included), not increments.
+    """
 
     def x(node: str) -> np.ndarray:
         return np.zeros(X.shape[1], dtype=complex) if node == GROUND else X[an.index[node]]
@@ -414,23 +439,38 @@ def _measure(net: Network, an: Analysis, X: np.ndarray, s: complex) -> np.ndarra
                 power = ("position", "velocity", "acceleration").index(term.what)
                 out[r] += term.coef * s**power * x(node)
             elif term.what == "force":
-                out[r] += term.coef * _tension(net.part(term.arg), x, s)
+                p = net.part(term.arg)
+                sign = -1 if p.kind == "contact" else 1  # a contact reports its compression
+                out[r] += term.coef * sign * _tension(p, x, s, statics)
             elif term.what == "reaction":
                 for p in net.of_kind(*BRANCHES):
                     a, b = p.nodes
                     if GROUND not in (a, b):
                         continue
                     # the branch pushes its 'a' terminal with +T and its 'b' terminal with -T
-                    out[r] += term.coef * (1 if a == GROUND else -1) * _tension(p, x, s)
+                    out[r] += term.coef * (1 if a == GROUND else -1) * _tension(p, x, s, statics)
             else:  # pragma: no cover
                 raise ValueError(term.what)
     return out
 
 
-def _tension(p: Part, x, s: complex) -> np.ndarray:
+def _tension(p: Part, x, s: complex, statics: bool = False) -> np.ndarray:
     a, b = p.nodes
     e = x(b) - x(a)
-    return p.value() * (s * e if p.kind in ("damper", "rdamper") else e)
+    if p.kind in ("damper", "rdamper"):
+        return p.value() * s * e
+    if p.kind in ONE_SIDED:
+        return p.value(0) * (e - (_free_length(p) if statics else 0)) + p.value(1) * s * e
+    return p.value() * (e - (_free_length(p) if statics else 0))
+
+
+def _free_length(p: Part) -> float:
+    """The extension at which a branch carries no spring force."""
+    if p.kind == "cord":
+        return p.value(2)
+    if p.kind == "contact":
+        return -p.value(2)
+    return p.value(1) if p.kind in ("spring", "tspring") and len(p.params) > 1 else 0.0
 
 
 @dataclass
@@ -525,7 +565,7 @@ def relative_growth(net: Network, big_s: float = 1e2) -> dict[tuple[str, str], i
 
 
 def static(net: Network) -> np.ndarray | None:
-    """The outputs' static values under gravity alone (inputs zero), or None if not grounded.
+    """The outputs' static values under gravity and preloads (inputs zero), or None if not grounded.
 
     At s = 0 masses and dampers carry nothing; the springs and the
     constraints must hold every node, otherwise there is no unique static
@@ -546,4 +586,4 @@ def static(net: Network) -> np.ndarray | None:
     if _singular(big):
         return None
     X = np.linalg.solve(big, _gravity(net, an)[:, None])[: len(an.names)]
-    return _measure(net, an, X, 0.0)[:, 0]
+    return _measure(net, an, X, 0.0, statics=True)[:, 0]

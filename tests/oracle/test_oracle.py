@@ -88,6 +88,10 @@ def test_enough_cases_and_every_kind(cases: list[Case]) -> None:
         "position",
         "velocity",
         "gravity",
+        "cord",
+        "contact",
+        "free length",
+        "independent preference",
     ):
         assert f in feats, f
     agree = tally(cases)["all"]["agree"]
