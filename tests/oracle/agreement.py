@@ -177,6 +177,18 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     # -- state space: one realization for every output proper for every input
     proper = [y for y in specs if all(growth[u, y] <= 0 for u in inputs)]
     _state_space(eng, sol, svals, proper, inputs, case)
+    o_orc = order(net)
+    if proper and getattr(eng, "n_states", None) is not None:
+        # docs/engine.md: the number of states is the system's order plus at most one
+        # integrator per velocity source (its driven position)
+        n, lo = eng.n_states, o_orc
+        hi = o_orc + len(net.of_kind("velocity"))
+        ok = lo <= n <= hi
+        case(
+            "states",
+            "agree" if ok else "disagree",
+            detail=f"{n} states, order {o_orc}, at most {hi}",
+        )
     for y in specs:
         if y in proper:
             continue
@@ -200,7 +212,7 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
         )
     except eg.EomgenError as exc:
         case("determinant", "disagree", detail=str(exc), refused=type(exc).__name__)
-    o_eng, o_orc = eng.order, order(net)
+    o_eng = eng.order
     case("order", "agree" if o_eng == o_orc else "disagree", detail=f"expected {o_orc} got {o_eng}")
     # -- gravity: static response -------------------------------------------
     if (

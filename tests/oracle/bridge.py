@@ -186,6 +186,7 @@ class Engine:
                 out.append(C @ resolvent + D)
             return np.array(out)
 
+        self.n_states = ss.n_states
         return f, list(ss.inputs)
 
     def determinant(self):
