@@ -27,9 +27,7 @@ NUMERIC_SEEDS = range(0, 26)
 SYMBOLIC_SEEDS = range(10_000, 10_008)
 
 #: Classes of engine defects not yet fixed on this branch: class -> reason.
-XFAIL: dict[str, str] = {
-    "tf-refused": "an output needing one input's second derivative is refused for every input (i9-linear)",
-}
+XFAIL: dict[str, str] = {}
 CLASSES = [*KNOWN, *FOUND, "unexplained"]
 
 
@@ -66,7 +64,15 @@ def _report(bad: list[Case]) -> str:
 def test_enough_cases_and_every_kind(cases: list[Case]) -> None:
     assert len(cases) >= 1000
     routes = {c.route for c in cases}
-    assert routes >= {"acceptance", "transfer", "state space", "determinant", "order", "static", "states"}
+    assert routes >= {
+        "acceptance",
+        "transfer",
+        "state space",
+        "determinant",
+        "order",
+        "static",
+        "states",
+    }
     outputs = " ".join(c.output for c in cases)
     for kind in ("velocity(", "acceleration(", " - ", "force(", "reaction()", "om", "2*"):
         assert kind in outputs, kind
