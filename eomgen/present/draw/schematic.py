@@ -31,8 +31,18 @@ import sympy as sp
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
 from eomgen.model.sources import Motion
-from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pivot, Pulley, Sense
+from eomgen.model.transformers import Cable, Drum, Gear, Pivot, Sense
 from eomgen.present.draw import glyphs as G
+from eomgen.present.draw.chains import (
+    chain_order,
+    groups,
+    incline_nodes,
+    node_look,
+    root_group,
+    transformer_nodes,
+    vertical_nodes,
+)
+from eomgen.present.draw.chains import lanes as assign_lanes
 from eomgen.present.draw.parts import direction_word, element_label, lengths, symbol_label
 from eomgen.present.draw.scene import Canvas, Line, Shape, bounds, penetration, rect
 
@@ -122,212 +132,6 @@ class Layout:
         return True
 
 
-# ----------------------------------------------------------------------------
-# groups and their order
-# ----------------------------------------------------------------------------
-
-
-def _groups(system: System) -> list[list[str]]:
-    parent = {n: n for n in system.node_names}
-
-    def find(n: str) -> str:
-        while parent[n] != n:
-            parent[n] = parent[parent[n]]
-            n = parent[n]
-        return n
-
-    for b in system.branches:
-        a, c = b.between
-        if GROUND not in (a, c):
-            parent[find(a)] = find(c)
-    groups: dict[str, list[str]] = {}
-    for n in system.node_names:
-        groups.setdefault(find(n), []).append(n)
-    return list(groups.values())
-
-
-def _tr_nodes(tr: object) -> tuple[str, ...]:
-    if isinstance(tr, Pulley):
-        return (tr.center, *tr.ends)
-    return tuple(tr.between)  # type: ignore[attr-defined]
-
-
-def _vertical_nodes(system: System) -> set[str]:
-    out = set()
-    for c in system.coordinates:
-        if c.kind == Domain.TRANSLATIONAL and (
-            direction_word(c.positive) in ("up", "down") or c.gravity in (1, -1)
-        ):
-            out.add(c.name)
-    for tr in system.transformers:
-        if isinstance(tr, Lever | Pulley):
-            out.update(n for n in _tr_nodes(tr) if n != GROUND)
-        if isinstance(tr, Drum):
-            out.add(tr.between[1])
-    return out
-
-
-def _incline_nodes(system: System) -> dict[str, sp.Expr]:
-    out = {}
-    for c in system.coordinates:
-        g = c.gravity
-        if c.kind == Domain.TRANSLATIONAL and g != 0 and g.has(sp.sin, sp.cos):
-            out[c.name] = g
-    return out
-
-
-def _root(system: System, groups: list[list[str]]) -> int:
-    srcs = [s.at for s in system.sources if not isinstance(s, Motion)]
-    for i, g in enumerate(groups):
-        if any(system.coordinate(n).kind == Domain.ROTATIONAL and n in srcs for n in g):
-            return i
-    for i, g in enumerate(groups):
-        if any(n in srcs for n in g):
-            return i
-    for i, g in enumerate(groups):
-        if any(GROUND in b.between and (set(b.between) & set(g)) for b in system.branches):
-            return i
-    return 0
-
-
-# ----------------------------------------------------------------------------
-# chains
-# ----------------------------------------------------------------------------
-
-
-def _chain_order(system: System, group: list[str], start: str | None) -> list[str]:
-    adj: dict[str, list[str]] = {n: [] for n in group}
-    grounded = []
-    for b in system.branches:
-        a, c = b.between
-        if GROUND in (a, c):
-            grounded.append(c if a == GROUND else a)
-        elif a in adj:
-            adj[a].append(c)
-            adj[c].append(a)
-    seeds = [start] if start else [n for n in group if n in grounded][:1] or [group[0]]
-    seen, order, queue = set(seeds), [], deque(seeds)
-    while queue:
-        n = queue.popleft()
-        order.append(n)
-        for m in adj[n]:
-            if m not in seen:
-                seen.add(m)
-                queue.append(m)
-    order += [n for n in group if n not in seen]
-    return order
-
-
-def _lanes(
-    spans: list[tuple[int, int]], pads: dict[int, float], width: float, *, symmetric: bool = False
-) -> tuple[list[int], dict[int, tuple[int, int]]]:
-    """Assign each span (slot i < slot j) a lane so that none overlaps another or crosses a body.
-
-    A body at slot ``s`` spans the lanes of the elements attached to it,
-    ``[lo, hi]`` (always containing the axis, lane 0), plus ``pads[s]`` on each
-    side; ``symmetric`` bodies (disks) span ``[-m, m]``. An element that passes
-    over a body takes a lane outside it, and a body may not grow over an
-    element already passing it. Returns the lanes and each body's lane range.
-    """
-    import random
-
-    base = sorted(range(len(spans)), key=lambda k: (spans[k][1] - spans[k][0], k))
-    orders = [
-        base,
-        sorted(
-            base,
-            key=lambda k: (spans[k][0] < 0 or spans[k][1] >= len(pads), spans[k][1] - spans[k][0]),
-        ),
-    ]
-    shuffle = random.Random(12)
-    for _ in range(30):
-        o = list(base)
-        shuffle.shuffle(o)
-        orders.append(sorted(o, key=lambda k: spans[k][1] - spans[k][0]))
-    best = None
-    for order in orders:
-        result = _assign(spans, pads, width, symmetric, order)
-        if best is None or result[2] < best[2]:
-            best = result
-        if result[2] == 0:
-            break
-    assert best is not None
-    return best[0], best[1]
-
-
-def _assign(
-    spans: list[tuple[int, int]],
-    pads: dict[int, float],
-    width: float,
-    symmetric: bool,
-    order: list[int],
-) -> tuple[list[int], dict[int, tuple[int, int]], int]:
-    lanes = [0] * len(spans)
-    done: list[int] = []
-    misses = 0
-    rng: dict[int, tuple[int, int]] = dict.fromkeys(pads, (0, 0))
-    half = 10.0  # half the thickness of an element on a lane
-    candidates = [0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6, -7, 7, -8, 8, -9, 9, -10, 10]
-
-    def extent(s_: int, r: tuple[int, int]) -> tuple[float, float]:
-        lo, hi = r
-        if symmetric:
-            m = max(-lo, hi)
-            lo, hi = -m, m
-        return lo * width - pads[s_], hi * width + pads[s_]
-
-    def outside(px: float, s_: int, r: tuple[int, int]) -> bool:
-        lo, hi = extent(s_, r)
-        return px - half >= hi or px + half <= lo
-
-    def ok(k: int, lane: int, strict: bool = True) -> bool:
-        i, j = spans[k]
-        for m in done:
-            a, b = spans[m]
-            if lanes[m] == lane and not (j <= a or b <= i):
-                return False
-        if not all(outside(lane * width, s_, rng[s_]) for s_ in range(i + 1, j) if s_ in rng):
-            return False
-        if not strict:
-            return True
-        for e in (i, j):
-            if e not in rng:
-                continue
-            grown = (min(rng[e][0], lane), max(rng[e][1], lane))
-            for m in done:
-                a, b = spans[m]
-                if a < e < b and not outside(lanes[m] * width, e, grown):
-                    return False
-        return True
-
-    for k in order:
-        i, j = spans[k]
-        lane = next((c for c in candidates if ok(k, c)), None)
-        if lane is None:  # no lane avoids every body: keep the elements apart at least
-            misses += 1
-            lane = next((c for c in candidates if ok(k, c, strict=False)), candidates[-1])
-        lanes[k] = lane
-        done.append(k)
-        for e in (i, j):
-            if e in rng:
-                rng[e] = (min(rng[e][0], lane), max(rng[e][1], lane))
-    if symmetric:
-        rng = {s_: (-max(-lo, hi), max(-lo, hi)) for s_, (lo, hi) in rng.items()}
-    return lanes, rng, misses
-
-
-def _node_look(system: System, n: str, masses: dict[str, list], prescribed: set[str]) -> str:
-    if n in prescribed:
-        return "carriage"
-    if system.coordinate(n).kind == Domain.ROTATIONAL:
-        return "disk"
-    if masses.get(n):
-        return "mass"
-    if any(n in b.between for b in system.branches):
-        return "plate"
-    return "dot"
-
-
 class Builder:
     """Places groups and transformers; draws bodies, elements and labels onto a canvas."""
 
@@ -338,11 +142,11 @@ class Builder:
         for m in system.inertials:
             self.masses.setdefault(m.at, []).append(m)
         self.prescribed = {src.at for src in system.sources if isinstance(src, Motion)}
-        self.vertical = _vertical_nodes(system)
-        self.inclines = _incline_nodes(system)
+        self.vertical = vertical_nodes(system)
+        self.inclines = incline_nodes(system)
         self.radius = self._radii()
         self.group_of: dict[str, int] = {}
-        self.groups = _groups(system)
+        self.groups = groups(system)
         for i, g in enumerate(self.groups):
             for n in g:
                 self.group_of[n] = i
@@ -400,7 +204,7 @@ class Builder:
     ) -> None:
         s = self.s
         group = self.groups[gi]
-        order = _chain_order(s, group, start)
+        order = chain_order(s, group, start)
         rotational = s.coordinate(order[0]).kind == Domain.ROTATIONAL
         slot = {n: i for i, n in enumerate(order)}
         nslots = len(order)
@@ -425,7 +229,7 @@ class Builder:
             i, j = (slot.get(n, ground_slot) for n in b.between)
             spans.append((min(i, j), max(i, j)))
         lane_w = 18.0 if rotational else LANE
-        looks = {n: _node_look(s, n, self.masses, self.prescribed) for n in order}
+        looks = {n: node_look(s, n, self.masses, self.prescribed) for n in order}
         pads = {}
         for n in order:
             look = looks[n]
@@ -435,7 +239,7 @@ class Builder:
                 pads[slot[n]] = 20.0 if n in self.lay.incline else 30.0
             else:
                 pads[slot[n]] = 3.5 if look == "dot" else 10.0
-        lanes, ranges = _lanes(spans, pads, lane_w, symmetric=rotational)
+        lanes, ranges = assign_lanes(spans, pads, lane_w, symmetric=rotational)
         v = _perp(u)
         radius = (
             {
@@ -717,7 +521,7 @@ class Builder:
 
     def run(self) -> Layout:
         s = self.s
-        root = _root(s, self.groups)
+        root = root_group(s, self.groups)
         for n in self.groups[root]:
             if n in self.inclines:
                 self.lay.incline[n] = math.radians(30)
@@ -730,7 +534,7 @@ class Builder:
             for tr in s.transformers:
                 if tr.name in done:
                     continue
-                nodes = [n for n in _tr_nodes(tr) if n != GROUND]
+                nodes = [n for n in transformer_nodes(tr) if n != GROUND]
                 if not any(self.group_of[n] == gi for n in nodes):
                     continue
                 done.add(tr.name)
