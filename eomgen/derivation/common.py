@@ -264,14 +264,17 @@ def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
     return out
 
 
-def stamp_inertia(red: Reduction, asm: Assembly, coefficient: object) -> None:
+def stamp_inertia(
+    red: Reduction, asm: Assembly, coefficient: object, *, only: str | None = None
+) -> None:
     """Stamp every mass and rotor into M; input-driven accelerations into the rows.
 
     ``coefficient(element)`` returns the element's inertia coefficient (from
     :math:`m\\ddot x` for Newton, from :math:`\\partial^2 T/\\partial v^2` for Lagrange).
+    With ``only`` just the element of that name is stamped (its contribution alone).
     """
     for m in red.system.inertials:
-        if m.at in red.prescribed:
+        if m.at in red.prescribed or (only is not None and m.name != only):
             continue
         jac = red.jacobian_of(m.at)
         mass = coefficient(m)  # type: ignore[operator]
@@ -327,22 +330,22 @@ def stamp_branch(
             dis.add_linear(j, edot_u, cj * c)
 
 
-def stamp_gravity(red: Reduction, asm: Assembly) -> None:
-    """Stamp the weights :math:`m g \\gamma\\,\\partial x/\\partial q_j`."""
+def stamp_gravity(red: Reduction, asm: Assembly, *, only: str | None = None) -> None:
+    """Stamp the weights :math:`m g \\gamma\\,\\partial x/\\partial q_j` (``only``: one mass's)."""
     g = red.system.gravity
     if g is None:
         return
     for m in red.system.inertials:
         gamma = red.system.coordinate(m.at).gravity
-        if gamma == 0 or m.at in red.prescribed:
+        if gamma == 0 or m.at in red.prescribed or (only is not None and m.name != only):
             continue
         for j, a in red.jacobian_of(m.at):
             asm.add(j, sp.Integer(1), m.inertia * g * gamma * a)
 
 
-def stamp_sources(red: Reduction, asm: Assembly) -> None:
-    """Stamp the applied forces and torques (their virtual work)."""
+def stamp_sources(red: Reduction, asm: Assembly, *, only: str | None = None) -> None:
+    """Stamp the applied forces and torques (their virtual work; ``only``: one source's)."""
     for src in red.system.sources:
-        if hasattr(src, "load"):
+        if hasattr(src, "load") and (only is None or src.name == only):
             for j, a in red.jacobian_of(src.at):  # type: ignore[union-attr]
                 asm.add(j, src.signal, a * src.sign)  # type: ignore[union-attr]
