@@ -131,6 +131,7 @@ _EXPORTS: dict[str, str] = {
         ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
     ),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
+    **dict.fromkeys(["check", "CheckResult"], "eomgen.checking"),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -151,6 +152,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    from eomgen.checking import CheckResult, check
     from eomgen.derivation import EOM, Derivation, Step, derive, lagrange, newton
     from eomgen.errors import (
         DeclarationError,

@@ -22,7 +22,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from eomgen.cli import symbolic
+from eomgen.cli import check, symbolic
 from eomgen.cli.common import guarded
 
 __all__ = ["build_parser", "main"]
@@ -50,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"eomgen {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     symbolic.register(sub)
+    check.register(sub)
     for name in OPTIONAL:
         try:
             module = importlib.import_module(name)
