@@ -214,7 +214,12 @@ def diagnose_row(
             continue
         owners = exp.owners(j, key)
         if owners:
-            raws.extend(_explain(key, a, owners))
+            found = _explain(key, a, owners)
+            if len(found) == 1 and found[0].kind == "scaled" and _rank(found[0].alpha) == 9:
+                d = a - row.get(key, sp.Integer(0))
+                if _elsewhere(exp, d, j) is not None:  # k*x' next to c*x': an extra term
+                    found = [_Raw(key, "extra", sp.nan, (), sp.Integer(0), d)]
+            raws.extend(found)
         else:
             raws.append(_Raw(key, "extra", sp.nan, (), sp.Integer(0), a))
     return _group(raws, j, exp, red)
