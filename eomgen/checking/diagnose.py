@@ -188,6 +188,10 @@ def _elsewhere(exp: Expected, coeff: sp.Expr, j: int) -> Contribution | None:
     return None
 
 
+def _term(terms: Terms) -> sp.Expr:
+    return sp.Add(*(c * k for k, c in terms.items()))
+
+
 def diagnose_row(
     answer: Terms, factor: sp.Expr, j: int, exp: Expected, red: Reduction
 ) -> list[Finding]:
@@ -244,7 +248,27 @@ def _group(raws: list[_Raw], j: int, exp: Expected, red: Reduction) -> list[Find
         if kind == "extra":
             coeff = rs[0].found
             owner = _elsewhere(exp, coeff, j) if len(rs) == 1 else None
-            if owner is not None:
+            here = owner is not None and any(c == owner for c, _ in exp.parts[j])
+            if here:
+                out.append(
+                    Finding(
+                        "extra",
+                        (
+                            "an extra term ",
+                            got,
+                            f" in the equation of {name} belongs to no element "
+                            f"(its coefficient is that of {owner.label}, whose term here is ",
+                            dict(exp.parts[j])[owner] and _term(dict(exp.parts[j])[owner]),
+                            ")",
+                        ),
+                        name,
+                        None,
+                        sp.Integer(0),
+                        found_term,
+                        (owner.element,),
+                    )
+                )
+            elif owner is not None:
                 acts = ", ".join(_node_of(owner, red))
                 out.append(
                     Finding(

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from itertools import combinations, permutations
 
 import sympy as sp
@@ -180,6 +181,7 @@ def _ratio_text(tr: Lever | Gear) -> tuple:
     return (f"{what} is inverted (", wrong, " where ", right, ")")
 
 
+@lru_cache(maxsize=64)
 def _inverted(red: Reduction, tr: Lever | Gear) -> Reduction | None:
     if isinstance(tr, Lever):
         new = replace(tr, l1=tr.l2, l2=tr.l1)

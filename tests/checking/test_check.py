@@ -21,7 +21,7 @@ from eomgen.notation import text as print_text
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted((ROOT / "systems").glob("*.toml"))
 IDS = [p.stem for p in FILES]
-FAST = {"sdof", "4.18_two_mass", "4.4_hoist", "4.13_translational", "4.15_modeling_practice"}
+FAST = {"sdof"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -127,7 +127,9 @@ def test_each_element_mistake_is_named(path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "path", [p for p in FILES if p.stem not in FAST], ids=[p.stem for p in FILES if p.stem not in FAST]
+    "path",
+    [p for p in FILES if p.stem not in FAST],
+    ids=[p.stem for p in FILES if p.stem not in FAST],
 )
 def test_each_element_mistake_is_named_in_every_file(path):
     _check_mutations(path)
@@ -159,7 +161,11 @@ def test_hostile_answer_exits_2_with_one_line_and_runs_nothing(text, capsys, tmp
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_another_systems_answer_is_reported_as_such(path):
     system, red, eom = loaded(path)
-    other = ROOT / "systems" / ("4.4_hoist.toml" if path.stem == "4.18_two_mass" else "4.18_two_mass.toml")
+    other = (
+        ROOT
+        / "systems"
+        / ("4.4_hoist.toml" if path.stem == "4.18_two_mass" else "4.18_two_mass.toml")
+    )
     _, _, other_eom = loaded(other)
     answer = [f"{as_text(e.lhs)} = {as_text(e.rhs)}" for e in other_eom.equations]
     result = eg.check(answer, system)
@@ -192,7 +198,9 @@ def test_hoist_in_theta_is_correct():
 
 
 def test_gravity_sign_names_the_direction():
-    r = eg.check("(M + 4*J/(r1 + r2)^2)*X'' = 2*R*tau/(r*(r1 + r2)) + M*g*sin(beta)", sys_("4.4_hoist"))
+    r = eg.check(
+        "(M + 4*J/(r1 + r2)^2)*X'' = 2*R*tau/(r*(r1 + r2)) + M*g*sin(beta)", sys_("4.4_hoist")
+    )
     (f,) = r.findings
     assert f.kind == "gravity_sign" and "up the incline" in f.text
 
@@ -245,12 +253,11 @@ def test_transfer_functions():
     assert "order" in {f.kind for f in r.findings}
     r = eg.check("X(s)/F(s) = 2/(m*s^2 + c*s + k)", sdof)
     assert {f.kind for f in r.findings} == {"dc_gain"}
-    # 4.19: theta/Omega has the zero of the damper: c s / (J s^2 + c s + k)... read from the file
-    prop = sys_("4.19_propeller_shaft")
-    G = eg.transfer(eg.linearize(eg.derive(prop).eom), "phi", "theta").expr
-    num, den = sp.fraction(sp.cancel(G))
-    assert sp.degree(num, eg.s) == 1
-    r = eg.check(f"G(s) = {as_text(sp.LC(num, eg.s) and num.subs(eg.s, 0))}/({as_text(den)})", prop, input="phi", output="theta")
+    # 4.15: the road input w acts through k1 and c1, so X/W = (c1 s + k1)/(M s^2 + (c1+c2) s + k1+k2)
+    practice = sys_("4.15_modeling_practice")
+    right = "X(s)/W(s) = (c1*s + k1)/(M*s^2 + (c1 + c2)*s + k1 + k2)"
+    assert eg.check(right, practice, input="w", output="x").correct
+    r = eg.check("X(s)/W(s) = k1/(M*s^2 + (c1 + c2)*s + k1 + k2)", practice)
     assert "missing_zero" in {f.kind for f in r.findings}
 
 
@@ -265,9 +272,10 @@ def test_mck_answer():
 def test_every_format_renders(capsys):
     path = str(ROOT / "systems" / "4.4_hoist.toml")
     answer = "M*X'' = 2*R*tau/(r*(r1 + r2)) - M*g*sin(beta)"
-    for fmt in ("text", "markdown", "latex"):
-        assert main(["check", path, "--eom", answer, "--format", fmt]) == 0
-        assert "J" in capsys.readouterr().out
+    result = eg.check(answer, sys_("4.4_hoist"))
+    assert "4*J" in eg.to_text(result)
+    assert r"\frac{4 J}" in eg.to_markdown(result)
+    assert r"\begin{itemize}" in eg.to_latex(result)
     assert main(["check", path, "--eom", answer, "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["verdict"] == "incorrect"
