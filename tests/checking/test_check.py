@@ -24,7 +24,7 @@ IDS = [p.stem for p in FILES]
 FAST = {"sdof"}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def loaded(path: Path):
     system = eg.load(path)
     red = reduction_of(system)
@@ -45,7 +45,7 @@ def flip(expr: sp.Expr, q: sp.Expr) -> sp.Expr:
 
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_contributions_add_up_to_the_residual(path):
-    system, red, eom = loaded(path)
+    _system, red, eom = loaded(path)
     parts = contributions(red)
     for j, r in enumerate(eom.residual()):
         total = sp.Add(*(c.rows[j] for c in parts))
@@ -54,7 +54,7 @@ def test_contributions_add_up_to_the_residual(path):
 
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_derived_eom_checks_as_correct_after_each_normalization(path):
-    system, red, eom = loaded(path)
+    system, _red, eom = loaded(path)
     # as derived, sides as the EOM prints them
     answer = [f"{as_text(e.lhs)} = {as_text(e.rhs)}" for e in eom.equations]
     assert eg.check(answer, system).verdict == Verdict.CORRECT
@@ -93,7 +93,7 @@ def _reproduces(answer_rows, exp, finding, red) -> bool:
 
 
 def _mutations(path):
-    system, red, eom = loaded(path)
+    _system, red, _eom = loaded(path)
     exp = expected(red)
     for j, row in enumerate(exp.parts):
         for c, _ in row:
@@ -104,9 +104,9 @@ def _mutations(path):
 
 
 def _check_mutations(path):
-    system, red, eom = loaded(path)
+    system, red, _eom = loaded(path)
     exp = expected(red)
-    for c, how, j, rows in _mutations(path):
+    for c, how, _j, rows in _mutations(path):
         result = eg.check([eq_text(r) for r in rows], system)
         assert result.verdict != Verdict.CORRECT, (c.label, how)
         if c.element in result.elements:
@@ -154,13 +154,14 @@ def test_hostile_answer_exits_2_with_one_line_and_runs_nothing(text, capsys, tmp
     path = str(ROOT / "systems" / "sdof.toml")
     assert main(["check", path, "--eom", text]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("eomgen: ")
+    assert err.count("\n") == 1
+    assert err.startswith("eomgen: ")
     assert not (tmp_path / "PWNED").exists()
 
 
 @pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_another_systems_answer_is_reported_as_such(path):
-    system, red, eom = loaded(path)
+    system, _red, _eom = loaded(path)
     other = (
         ROOT
         / "systems"
@@ -180,7 +181,8 @@ def sys_(name):
 def test_hoist_without_reflected_inertia():
     r = eg.check("M*X'' = 2*R*tau/(r*(r1 + r2)) - M*g*sin(beta)", sys_("4.4_hoist"))
     (f,) = r.findings
-    assert f.kind == "reflected_inertia_missing" and f.element == "J"
+    assert f.kind == "reflected_inertia_missing"
+    assert f.element == "J"
     J, M, r1, r2 = sp.symbols("J M r1 r2", positive=True)
     X = sp.Function("X")(t)
     assert sp.simplify(f.expected - (M + 4 * J / (r1 + r2) ** 2) * X.diff(t, 2)) == 0
@@ -202,12 +204,14 @@ def test_gravity_sign_names_the_direction():
         "(M + 4*J/(r1 + r2)^2)*X'' = 2*R*tau/(r*(r1 + r2)) + M*g*sin(beta)", sys_("4.4_hoist")
     )
     (f,) = r.findings
-    assert f.kind == "gravity_sign" and "up the incline" in f.text
+    assert f.kind == "gravity_sign"
+    assert "up the incline" in f.text
 
 
 def test_lever_ratio_inverted():
     r = eg.check("m*x'' + (l1/l2)^2*(b*x' + k*x) = F", sys_("4.16_lever"))
-    assert r.findings[0].kind == "ratio_inverted" and r.findings[0].element == "lever"
+    assert r.findings[0].kind == "ratio_inverted"
+    assert r.findings[0].element == "lever"
 
 
 def test_relative_displacement_sign():
@@ -216,14 +220,17 @@ def test_relative_displacement_sign():
         "m2*x2'' + b2*(x2' - x1') + k2*(x2 - x1) = 0",
     ]
     (f,) = eg.check(answer, sys_("4.18_two_mass")).findings
-    assert f.kind == "wrong_sign" and f.element == "k2" and f.equation == "x1"
+    assert f.kind == "wrong_sign"
+    assert f.element == "k2"
+    assert f.equation == "x1"
     assert "relative displacement" in f.text
 
 
 def test_missing_massless_node_equation_and_series_as_parallel():
     r = eg.check("M*X'' + C*X' + (K1 + K2)*X = F", sys_("4.13_translational"))
     kinds = {f.kind for f in r.findings}
-    assert "missing_equation" in kinds and "misplaced" in kinds
+    assert "missing_equation" in kinds
+    assert "misplaced" in kinds
     assert any(f.element == "C" for f in r.findings if f.kind == "misplaced")
 
 
@@ -248,7 +255,8 @@ def test_transfer_functions():
     sdof = sys_("sdof")
     assert eg.check("X(s)/F(s) = 1/(m*s^2 + c*s + k)", sdof).correct
     r = eg.check("X(s)/F(s) = 1/(m*s^2 + k)", sdof)
-    assert r.findings[0].kind == "poles_of_other_system" and r.findings[0].element == "c"
+    assert r.findings[0].kind == "poles_of_other_system"
+    assert r.findings[0].element == "c"
     r = eg.check("X(s)/F(s) = 1/(c*s + k)", sdof)
     assert "order" in {f.kind for f in r.findings}
     r = eg.check("X(s)/F(s) = 2/(m*s^2 + c*s + k)", sdof)
@@ -300,4 +308,5 @@ def test_batch(tmp_path, capsys):
     assert rows[1]["findings"][0]["element"] == "k"
     assert main(["check", path, "--batch", str(csv)]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0] == "id,verdict,elements,findings" and len(lines) == 5
+    assert lines[0] == "id,verdict,elements,findings"
+    assert len(lines) == 5
