@@ -64,7 +64,7 @@ def reduction_of(model: System | Derivation | EOM | Reduction) -> Reduction:
 
 def _equations(answer: str | Sequence[str]) -> list[str]:
     texts = [answer] if isinstance(answer, str) else list(answer)
-    out = []
+    out: list[str] = []
     for text in texts:
         if not isinstance(text, str):
             msg = f"answer: expected text, got {type(text).__name__}"

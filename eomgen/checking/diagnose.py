@@ -113,7 +113,7 @@ def _node_of(c: Contribution, red: Reduction) -> tuple[str, ...]:
     e = red.system.element(c.element)
     if hasattr(e, "between"):
         return tuple(n for n in e.between if n != GROUND)  # type: ignore[attr-defined]
-    return (e.at,)  # type: ignore[attr-defined]
+    return (e.at,)  # type: ignore[union-attr]
 
 
 def _names(cs: Sequence[Contribution]) -> str:
@@ -229,6 +229,56 @@ def diagnose_row(
     return _group(raws, j, exp, red)
 
 
+def _extra(
+    rs: list[_Raw], j: int, exp: Expected, red: Reduction, got: sp.Expr, found_term: sp.Expr
+) -> Finding:
+    """A term no element puts here: misplaced if its coefficient is another coordinate's."""
+    name = exp.names[j]
+    owner = _elsewhere(exp, rs[0].found, j) if len(rs) == 1 else None
+    if owner is None:
+        return Finding(
+            "extra",
+            ("an extra term ", got, f" in the equation of {name} belongs to no element"),
+            name,
+            None,
+            sp.Integer(0),
+            found_term,
+        )
+    own = dict(exp.parts[j]).get(owner)
+    if own is not None:  # k*x' next to k*x: the coefficient of an element acting here
+        return Finding(
+            "extra",
+            (
+                "an extra term ",
+                got,
+                f" in the equation of {name} belongs to no element (its coefficient is that "
+                f"of {owner.label}, whose term here is ",
+                _term(own),
+                ")",
+            ),
+            name,
+            None,
+            sp.Integer(0),
+            found_term,
+            (owner.element,),
+        )
+    acts = ", ".join(_node_of(owner, red))
+    return Finding(
+        "misplaced",
+        (
+            "the term ",
+            got,
+            f" in the equation of {name} belongs to {owner.label}, which does not act on "
+            f"{name} directly (it acts on {acts})",
+        ),
+        name,
+        owner.element,
+        sp.Integer(0),
+        found_term,
+        (owner.element,),
+    )
+
+
 def _group(raws: list[_Raw], j: int, exp: Expected, red: Reduction) -> list[Finding]:
     name = exp.names[j]
     q = exp.q
@@ -246,61 +296,7 @@ def _group(raws: list[_Raw], j: int, exp: Expected, red: Reduction) -> list[Find
         shown, where = _side(exp_term, q)
         got, _ = _side(found_term, q)
         if kind == "extra":
-            coeff = rs[0].found
-            owner = _elsewhere(exp, coeff, j) if len(rs) == 1 else None
-            here = owner is not None and any(c == owner for c, _ in exp.parts[j])
-            if here:
-                out.append(
-                    Finding(
-                        "extra",
-                        (
-                            "an extra term ",
-                            got,
-                            f" in the equation of {name} belongs to no element "
-                            f"(its coefficient is that of {owner.label}, whose term here is ",
-                            dict(exp.parts[j])[owner] and _term(dict(exp.parts[j])[owner]),
-                            ")",
-                        ),
-                        name,
-                        None,
-                        sp.Integer(0),
-                        found_term,
-                        (owner.element,),
-                    )
-                )
-            elif owner is not None:
-                acts = ", ".join(_node_of(owner, red))
-                out.append(
-                    Finding(
-                        "misplaced",
-                        (
-                            "the term ",
-                            got,
-                            f" in the equation of {name} belongs to ",
-                            f"{owner.label}, which does not act on {name} directly (it acts on {acts})",
-                        ),
-                        name,
-                        owner.element,
-                        sp.Integer(0),
-                        found_term,
-                        (owner.element,),
-                    )
-                )
-            else:
-                out.append(
-                    Finding(
-                        "extra",
-                        (
-                            "an extra term ",
-                            got,
-                            f" in the equation of {name} belongs to no element",
-                        ),
-                        name,
-                        None,
-                        sp.Integer(0),
-                        found_term,
-                    )
-                )
+            out.append(_extra(rs, j, exp, red, got, found_term))
             continue
         label = _names(owners)
         whole = len(owners) == 1 and {r.key for r in rs} == set(

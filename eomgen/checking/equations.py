@@ -24,6 +24,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from itertools import combinations, permutations
+from typing import cast
 
 import sympy as sp
 
@@ -183,6 +184,7 @@ def _ratio_text(tr: Lever | Gear) -> tuple:
 
 @lru_cache(maxsize=64)
 def _inverted(red: Reduction, tr: Lever | Gear) -> Reduction | None:
+    new: Lever | Gear
     if isinstance(tr, Lever):
         new = replace(tr, l1=tr.l2, l2=tr.l1)
     else:
@@ -283,7 +285,7 @@ def check_rows(
         return CheckResult(
             red.system.name, kind, tuple(texts), Verdict.OTHER_SYSTEM, (), (other,), (), eqs
         )
-    unknown = ()
+    unknown: tuple[Finding, ...] = ()
     if foreign:
         known = ", ".join(sorted(map(str, red.system.symbols), key=str.lower))
         unknown = (
@@ -327,7 +329,7 @@ def check_rows(
                     way = f" (the file has {n} positive {positive})" if positive else ""
                     notes.append((f"{n} is measured the other way{way}",))
                 return result(Verdict.EQUIVALENT, reading, notes, direct.findings)
-    best, extra = direct, ()
+    best, extra = direct, cast("tuple[Finding, ...]", ())
     for tr in red.system.of_type(Lever, Gear):
         alt = _inverted(red, tr)  # type: ignore[arg-type]
         if alt is None:

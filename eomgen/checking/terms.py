@@ -64,7 +64,8 @@ def split(expr: sp.Expr) -> Terms:
     """
     out: dict[sp.Expr, list[sp.Expr]] = {}
     for term in sp.Add.make_args(sp.expand(expr)):
-        timed, rest = [], []
+        timed: list[sp.Expr] = []
+        rest: list[sp.Expr] = []
         for f in sp.Mul.make_args(term):
             (timed if f.has(t) else rest).append(f)
         out.setdefault(sp.Mul(*timed), []).append(sp.Mul(*rest))

@@ -77,8 +77,8 @@ def _variants(red: Reduction, exp: Expected) -> list[tuple[str, str, sp.Expr]]:
     for label, (c, by_row) in seen.items():
         for alpha, words in _SCALES:
             rows = []
-            for j, row in enumerate(exp.rows):
-                new = dict(row)
+            for j, terms in enumerate(exp.rows):
+                new = dict(terms)
                 for k, v in by_row.get(j, {}).items():
                     new[k] = new.get(k, 0) + (alpha - 1) * v
                 rows.append(new)

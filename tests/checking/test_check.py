@@ -151,6 +151,13 @@ HOSTILE = [
 @pytest.mark.parametrize("text", HOSTILE)
 def test_hostile_answer_exits_2_with_one_line_and_runs_nothing(text, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+
+    def no_derivation(*args, **kwargs):
+        raise AssertionError("a derivation ran for unreadable answer text")
+
+    import eomgen.checking.equations as equations
+
+    monkeypatch.setattr(equations, "expected", no_derivation)
     path = str(ROOT / "systems" / "sdof.toml")
     assert main(["check", path, "--eom", text]) == 2
     err = capsys.readouterr().err
