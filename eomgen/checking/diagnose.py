@@ -15,17 +15,17 @@ are reported together.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from functools import lru_cache
 from itertools import combinations
 
 import sympy as sp
 
 from eomgen.checking.result import Finding
-from eomgen.checking.terms import Expected, Terms, is_zero
+from eomgen.checking.terms import Expected, Terms, constant_ratio, is_zero, rates, signature
 from eomgen.derivation.contributions import Contribution
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND
-from eomgen.notation import t
 
 __all__ = ["RowMatch", "diagnose_row", "match_row"]
 
@@ -34,22 +34,39 @@ __all__ = ["RowMatch", "diagnose_row", "match_row"]
 class RowMatch:
     """How well an answer row matches an expected row: agreeing terms and the common factor.
 
-    ``candidates`` holds every factor that makes at least one term agree, the
-    one agreeing on the leading term (the highest derivative of the row's own
-    coordinate) first.
+    ``pairs`` holds, per candidate factor, an (answer, expected) pair of
+    coefficients whose ratio it is: most agreeing terms first, and among
+    equals the one agreeing on the leading term (the highest derivative of
+    the row's own coordinate). The factors themselves are simplified only
+    when asked for (:attr:`candidates`).
     """
 
     agree: int
-    factor: sp.Expr
-    candidates: tuple[sp.Expr, ...] = ()
+    pairs: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
+
+    @property
+    def candidates(self) -> tuple[sp.Expr, ...]:
+        """The candidate factors, simplified."""
+        return tuple(_ratio(a, b) for a, b in self.pairs)
+
+    @property
+    def factor(self) -> sp.Expr:
+        """The best candidate factor (1 when no term agrees)."""
+        return _ratio(*self.pairs[0]) if self.pairs else sp.Integer(1)
 
 
+@lru_cache(maxsize=4096)
 def _ratio(a: sp.Expr, b: sp.Expr) -> sp.Expr:
     return sp.factor(sp.cancel(sp.together(a / b)))
 
 
+@lru_cache(maxsize=4096)
+def _tidy(c: sp.Expr) -> sp.Expr:
+    return sp.cancel(c) if not c.is_Atom else c
+
+
 def match_row(answer: Terms, row: Terms, lead: sp.Expr | None = None) -> RowMatch:
-    """Return the common factor that makes most terms agree, and how many then agree.
+    """Return how many terms agree at best, and the common factors that make them agree.
 
     Examples
     --------
@@ -59,22 +76,16 @@ def match_row(answer: Terms, row: Terms, lead: sp.Expr | None = None) -> RowMatc
     >>> match_row({x.diff(t, 2): 1, x: k / m}, {x.diff(t, 2): m, x: k}).factor
     1/m
     """
-    shared = [k for k in row if k in answer]
-    if not shared:
-        return RowMatch(0, sp.Integer(1))
-    candidates: list[sp.Expr] = []
-    for k in ([lead] if lead in shared else []) + shared:
-        lam = _ratio(answer[k], row[k])
-        if lam.has(sp.zoo, sp.nan) or lam == 0:
-            continue
-        if not any(is_zero(lam - c) for c in candidates):
-            candidates.append(lam)
-    best = RowMatch(0, sp.Integer(1))
-    for lam in candidates:
-        agree = sum(is_zero(answer[k] - lam * row[k]) for k in shared)
-        if agree > best.agree:
-            best = RowMatch(agree, lam)
-    return replace(best, candidates=tuple(candidates))
+    groups: dict[object, list[sp.Expr]] = {}
+    for k in row:
+        if k in answer:
+            sig = signature(answer[k] / row[k])
+            groups.setdefault(sig if sig is not None else k, []).append(k)
+    ranked = sorted(groups.values(), key=lambda ks: (-len(ks), lead not in ks))
+    ranked = [ks for ks in ranked if answer[ks[0]] != 0]
+    if not ranked:
+        return RowMatch(0)
+    return RowMatch(len(ranked[0]), tuple((answer[ks[0]], row[ks[0]]) for ks in ranked))
 
 
 def _rank(alpha: sp.Expr) -> int:
@@ -145,7 +156,8 @@ def _explain(key: sp.Expr, a: sp.Expr, owners: list[tuple[Contribution, sp.Expr]
     d = a - r
     best: list[tuple[int, sp.Expr, Contribution, sp.Expr]] = []
     for c, ce in owners:
-        alpha = _ratio(ce + d, ce)
+        ratio = constant_ratio(ce + d, ce)
+        alpha = ratio if ratio is not None else sp.Symbol("alpha")
         rank = _rank(alpha)
         if rank < 9:
             best.append((rank, alpha, c, ce))
@@ -209,7 +221,7 @@ def diagnose_row(
     ['the term of spring k in the equation of x has the wrong sign: expected k*x, got -k*x']
     """
     row = exp.rows[j]
-    scaled = {k: sp.cancel(v / factor) for k, v in answer.items()} if factor != 1 else answer
+    scaled = {k: v / factor for k, v in answer.items()} if factor != 1 else answer
     keys = list(row) + [k for k in scaled if k not in row]
     raws: list[_Raw] = []
     for key in keys:
@@ -290,7 +302,7 @@ def _group(raws: list[_Raw], j: int, exp: Expected, red: Reduction) -> list[Find
     for (kind, _labels, _tag), rs in groups.items():
         owners = rs[0].owners
         exp_term = sp.Add(*(r.expected * r.key for r in rs))
-        found_term = sp.Add(*(r.found * r.key for r in rs))
+        found_term = sp.Add(*(_tidy(r.found) * r.key for r in rs))
         names = tuple(c.element for c in owners)
         element = names[0] if names else None
         shown, where = _side(exp_term, q)
@@ -309,7 +321,7 @@ def _group(raws: list[_Raw], j: int, exp: Expected, red: Reduction) -> list[Find
             if path:
                 key = rs[0].key
                 total = exp.rows[j].get(key, sp.Integer(0))
-                if exp.mass_matrix is not None and key == exp.q[j].diff(t, 2):
+                if exp.mass_matrix is not None and key == rates(exp.q[j])[2]:
                     total = exp.mass_matrix[j, j]
                 through = ", ".join(path)
                 out.append(

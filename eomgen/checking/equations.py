@@ -28,13 +28,13 @@ from typing import cast
 
 import sympy as sp
 
-from eomgen.checking.diagnose import diagnose_row, match_row
+from eomgen.checking.diagnose import RowMatch, diagnose_row, match_row
 from eomgen.checking.result import CheckResult, Finding, Verdict
-from eomgen.checking.terms import Expected, Terms, expected, split
+from eomgen.checking.terms import Expected, Terms, expected, is_zero, rates, split
 from eomgen.errors import KinematicsError
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import Gear, Lever
-from eomgen.notation import equation, t
+from eomgen.notation import equation
 
 __all__ = ["check_rows", "expected_equations"]
 
@@ -112,7 +112,7 @@ def _read(
                 )
             )
             continue
-        factor, found = _best_factor(answer[i], scores[i][j].candidates, j, exp, red)
+        factor, found = _best_factor(answer[i], scores[i][j], j, exp, red)
         if factor not in (1, -1):
             notes.append(
                 (f"equation {i + 1} is the equation of {exp.names[j]} multiplied by ", factor)
@@ -121,7 +121,7 @@ def _read(
     eqs = expected_equations(exp)
     for j in range(n_e):
         if j not in assign:
-            massless = not any(k.has(exp.q[j].diff(t, 2)) for k in exp.rows[j])
+            massless = not any(k.has(rates(exp.q[j])[2]) for k in exp.rows[j])
             why = f" ({exp.names[j]} is a massless node: its forces balance)" if massless else ""
             findings.append(
                 Finding(
@@ -138,22 +138,27 @@ def _read(
 
 def _lead(qj: sp.Expr, row: Terms) -> sp.Expr | None:
     """The leading term of a row: the highest derivative of its own coordinate present."""
-    for key in (qj.diff(t, 2), qj.diff(t), qj):
+    for key in rates(qj)[::-1]:
         if key in row:
             return key
     return None
 
 
 def _best_factor(
-    answer: Terms, candidates: Sequence[sp.Expr], j: int, exp: Expected, red: Reduction
+    answer: Terms, match: RowMatch, j: int, exp: Expected, red: Reduction
 ) -> tuple[sp.Expr, list[Finding]]:
-    """The common factor giving the fewest findings (ties: the leading term's factor)."""
-    best: tuple[int, sp.Expr, list[Finding]] | None = None
-    for lam in candidates or (sp.Integer(1),):
+    """The common factor giving the fewest findings (ties: the one agreeing on the leading term)."""
+    lead = _lead(exp.q[j], exp.rows[j])
+    best: tuple[tuple[int, bool], sp.Expr, list[Finding]] | None = None
+    for lam in match.candidates or (sp.Integer(1),):
         found = diagnose_row(answer, lam, j, exp, red)
-        if best is None or len(found) < best[0]:
-            best = (len(found), lam, found)
-        if not found:
+        leads = (
+            lead is not None and lead in answer and is_zero(answer[lead] - lam * exp.rows[j][lead])
+        )
+        rank = (len(found), not leads)
+        if best is None or rank < best[0]:
+            best = (rank, lam, found)
+        if rank == (0, False):
             break
     assert best is not None
     return best[1], best[2]
@@ -162,7 +167,7 @@ def _best_factor(
 def _flip(rows: Sequence[sp.Expr], q: Sequence[sp.Expr]) -> list[sp.Expr]:
     table = {}
     for qi in q:
-        table.update({qi.diff(t, 2): -qi.diff(t, 2), qi.diff(t): -qi.diff(t), qi: -qi})
+        table.update({x: -x for x in rates(qi)})
     return [r.xreplace(table) for r in rows]
 
 

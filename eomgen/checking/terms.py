@@ -20,6 +20,7 @@ True
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -30,26 +31,138 @@ from eomgen.derivation.contributions import Contribution, contributions
 from eomgen.kinematics import Reduction
 from eomgen.notation import t
 
-__all__ = ["Expected", "expected", "is_zero", "split"]
+__all__ = [
+    "Expected",
+    "constant_ratio",
+    "expected",
+    "is_zero",
+    "rates",
+    "sample",
+    "signature",
+    "split",
+]
 
 Terms = dict[sp.Expr, sp.Expr]
 
 
+@lru_cache(maxsize=1024)
+def rates(q: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Return ``(q, q', q'')`` (cached: sympy's derivatives are slow to build).
+
+    Examples
+    --------
+    >>> rates(sp.Function("x")(t))[2]
+    Derivative(x(t), (t, 2))
+    """
+    return q, q.diff(t), q.diff(t, 2)
+
+
+def _value(symbol: sp.Symbol, point: int) -> sp.Rational:
+    """A fixed random positive rational for ``symbol`` at sample point 0 or 1."""
+    h = zlib.crc32(f"{symbol.name}:{point}".encode())
+    return sp.Rational(101 + h % 8887, 97 + (h >> 16) % 6011)
+
+
+def sample(expr: sp.Expr, point: int) -> sp.Expr | None:
+    """Return ``expr`` with every symbol replaced by its value at sample ``point`` (or None).
+
+    The values are exact rationals, so a rational function evaluates exactly; ``None``
+    means the expression is undefined there (a division by zero).
+
+    Examples
+    --------
+    >>> k = sp.Symbol("k", positive=True)
+    >>> sample(k - k, 0), sample(k, 0).is_Rational
+    (0, True)
+    """
+    if expr.is_Number:
+        return expr
+    value = expr.xreplace({x: _value(x, point) for x in expr.free_symbols})
+    if value.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+        return None
+    return value
+
+
+def _numeric(value: sp.Expr) -> complex | None:
+    try:
+        return complex(value.evalf(40))
+    except (TypeError, ValueError):
+        return None
+
+
 def is_zero(expr: sp.Expr) -> bool:
-    """Whether a time-free coefficient is identically zero (rational simplification).
+    """Whether a time-free coefficient is identically zero.
+
+    Decided at two sample points of exact rational parameter values (a
+    rational function that vanishes at both is zero with overwhelming
+    probability; the values are fixed, so the answer is deterministic), with
+    a symbolic ``cancel`` where a sample is undefined or not a number.
 
     Examples
     --------
     >>> a, b = sp.symbols("a b", positive=True)
-    >>> is_zero(1/(a + b) - 1/(a*(1 + b/a)))
-    True
+    >>> is_zero(1/(a + b) - 1/(a*(1 + b/a))), is_zero(a - b)
+    (True, False)
     """
     if expr == 0:
         return True
+    for point in (0, 1):
+        value = sample(expr, point)
+        if value is None:
+            return _symbolic_zero(expr)
+        if value == 0:
+            continue
+        if value.is_Rational:
+            return False
+        number = _numeric(value)
+        if number is None:
+            return _symbolic_zero(expr)
+        if abs(number) > 1e-25:
+            return False
+    return True
+
+
+def _symbolic_zero(expr: sp.Expr) -> bool:
     value = sp.cancel(sp.together(expr))
-    if value == 0:
-        return True
-    return sp.expand(value) == 0
+    return value == 0 or sp.expand(value) == 0
+
+
+def signature(expr: sp.Expr) -> tuple[str, str] | None:
+    """Two numbers identifying ``expr`` up to equality (its values at the sample points)."""
+    out = []
+    for point in (0, 1):
+        value = sample(expr, point)
+        if value is not None and value.is_Rational:
+            out.append(str(value))
+            continue
+        number = None if value is None else _numeric(value)
+        if number is None:
+            return None
+        out.append(f"{number.real:.12g},{number.imag:.12g}")
+    return out[0], out[1]
+
+
+def constant_ratio(a: sp.Expr, b: sp.Expr) -> sp.Expr | None:
+    """Return ``a/b`` if it is a constant (the same at both sample points), else ``None``.
+
+    Examples
+    --------
+    >>> k, m = sp.symbols("k m", positive=True)
+    >>> constant_ratio(-2 * k / m, k / m), constant_ratio(k, m)
+    (-2, None)
+    """
+    values = []
+    for point in (0, 1):
+        va, vb = sample(a, point), sample(b, point)
+        if va is None or vb is None or vb == 0:
+            return None
+        values.append(va / vb)
+    if values[0].is_Rational and values[1].is_Rational:
+        return values[0] if values[0] == values[1] else None
+    n0, n1 = _numeric(values[0]), _numeric(values[1])
+    if n0 is None or n1 is None or abs(n0 - n1) > 1e-20 * (1 + abs(n0)):
+        return None
+    return sp.factor(sp.cancel(sp.together(a / b)))
 
 
 def split(expr: sp.Expr) -> Terms:

@@ -113,7 +113,9 @@ def _check_mutations(path):
             continue
         # the same answer is one mistake of another element away (a two-term row such as
         # m x'' = F: "m with the wrong sign" reads as "F with the wrong sign")
-        assert any(_reproduces(rows, exp, f, red) for f in result.findings), (
+        assert any(
+            _reproduces(rows, exp, f, red) for f in (*result.findings, *result.alternatives)
+        ), (
             c.label,
             how,
             result.summary(),
