@@ -322,7 +322,9 @@ def check_rows(
         )
     if not direct.findings and not unknown:
         return result(Verdict.CORRECT, direct)
-    if not unknown:
+    # reversing coordinates only changes signs: it can fix nothing but sign errors
+    signs_only = all(f.kind in ("wrong_sign", "gravity_sign") for f in direct.findings)
+    if not unknown and signs_only:
         for subset in _subsets(len(red.q)):
             flipped = _flip(residuals, [red.q[i] for i in subset])
             reading = _read(terms(flipped), exp, red, fixed=fixed, kind=kind)
