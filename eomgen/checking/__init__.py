@@ -23,6 +23,7 @@ the term of spring k in the equation of x has the wrong sign: expected k*x, got 
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Mapping, Sequence
 
@@ -35,21 +36,23 @@ from eomgen.derivation import EOM, Derivation
 from eomgen.errors import ExpressionError
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
+from eomgen.model.declare import load
 
 __all__ = ["CheckResult", "Finding", "Verdict", "check", "reduction_of"]
 
 _TRANSFER = re.compile(r"^\s*[^\W\d]\w*\s*\(\s*s\s*\)")
 
 
-def reduction_of(model: System | Derivation | EOM | Reduction) -> Reduction:
-    """Return the reduction behind a system, derivation or EOM.
+def reduction_of(model: System | Derivation | EOM | Reduction | str | os.PathLike) -> Reduction:
+    """Return the reduction behind a system (or system file), derivation or EOM.
 
     Examples
     --------
-    >>> import eomgen as eg
-    >>> reduction_of(eg.load("systems/sdof.toml")).names
+    >>> reduction_of("systems/sdof.toml").names
     ('x',)
     """
+    if isinstance(model, str | os.PathLike):
+        model = load(model)
     if isinstance(model, Reduction):
         return model
     if isinstance(model, Derivation):
@@ -78,7 +81,7 @@ def _equations(answer: str | Sequence[str]) -> list[str]:
 
 def check(
     answer: str | Sequence[str] | Mapping[str, str],
-    model: System | Derivation | EOM | Reduction,
+    model: System | Derivation | EOM | Reduction | str | os.PathLike,
     *,
     input: str | None = None,
     output: str | None = None,
@@ -92,8 +95,8 @@ def check(
         equations separated by ``;`` or new lines), e.g. ``"m*x'' + c*x' +
         k*x = F"``; a transfer function ``"X(s)/F(s) = 1/(m*s^2 + c*s + k)"``;
         or ``{"M": ..., "C": ..., "K": ...}`` with matrices as text.
-    model : System, Derivation, EOM or Reduction
-        What the answer should describe.
+    model : System, Derivation, EOM, Reduction or path
+        What the answer should describe (a path is loaded as a system file).
     input, output : str, optional
         For a transfer function: its input and output (default: from the
         answer's left side, ``X(s)/F(s)``).
