@@ -47,6 +47,7 @@ class _Reading:
     notes: tuple[tuple, ...]
     agree: int
     total: int
+    alternatives: tuple[Finding, ...] = ()
 
 
 def expected_equations(exp: Expected) -> tuple[sp.Eq, ...]:
@@ -95,6 +96,7 @@ def _read(
 
     assign = max(_assignments(n_a, n_e, fixed), key=score)
     findings: list[Finding] = []
+    alternatives: list[Finding] = []
     notes: list[tuple] = []
     if any(j is not None and j != i for i, j in enumerate(assign)):
         order = ", ".join(
@@ -112,7 +114,8 @@ def _read(
                 )
             )
             continue
-        factor, found = _best_factor(answer[i], scores[i][j], j, exp, red)
+        factor, found, other = _best_factor(answer[i], scores[i][j], j, exp, red)
+        alternatives.extend(other)
         if factor not in (1, -1):
             notes.append(
                 (f"equation {i + 1} is the equation of {exp.names[j]} multiplied by ", factor)
@@ -133,7 +136,7 @@ def _read(
             )
     agree = score(assign)[0]
     total = max(sum(map(len, answer)), sum(map(len, exp.rows)))
-    return _Reading(tuple(findings), tuple(notes), agree, total)
+    return _Reading(tuple(findings), tuple(notes), agree, total, tuple(alternatives))
 
 
 def _lead(qj: sp.Expr, row: Terms) -> sp.Expr | None:
@@ -146,22 +149,28 @@ def _lead(qj: sp.Expr, row: Terms) -> sp.Expr | None:
 
 def _best_factor(
     answer: Terms, match: RowMatch, j: int, exp: Expected, red: Reduction
-) -> tuple[sp.Expr, list[Finding]]:
-    """The common factor giving the fewest findings (ties: the one agreeing on the leading term)."""
+) -> tuple[sp.Expr, list[Finding], list[Finding]]:
+    """The common factor giving the fewest findings (ties: the one agreeing on the leading term).
+
+    Also returns the findings of an equally short reading with another factor
+    (``-m x'' = F`` reads as "F has the wrong sign" or as "m has the wrong sign").
+    """
     lead = _lead(exp.q[j], exp.rows[j])
-    best: tuple[tuple[int, bool], sp.Expr, list[Finding]] | None = None
+    readings: list[tuple[tuple[int, bool], sp.Expr, list[Finding]]] = []
     for lam in match.candidates or (sp.Integer(1),):
         found = diagnose_row(answer, lam, j, exp, red)
         leads = (
             lead is not None and lead in answer and is_zero(answer[lead] - lam * exp.rows[j][lead])
         )
-        rank = (len(found), not leads)
-        if best is None or rank < best[0]:
-            best = (rank, lam, found)
-        if rank == (0, False):
+        readings.append(((len(found), not leads), lam, found))
+        if not found:
             break
-    assert best is not None
-    return best[1], best[2]
+    readings.sort(key=lambda r: r[0])
+    rank, lam, found = readings[0]
+    same = [r[2] for r in readings[1:] if r[0][0] == rank[0] and rank[0] <= 2]
+    names = {n for f in found for n in f.names}
+    other = next((f for f in same if {n for g in f for n in g.names} != names), [])
+    return lam, found, other
 
 
 def _flip(rows: Sequence[sp.Expr], q: Sequence[sp.Expr]) -> list[sp.Expr]:
@@ -265,7 +274,7 @@ def check_rows(
             verdict,
             (*pre, *reading.notes, *notes),
             reading.findings,
-            tuple(alternatives),
+            tuple(alternatives) or reading.alternatives,
             eqs,
         )
 
@@ -335,7 +344,9 @@ def check_rows(
                     positive = red.system.coordinate(n).positive
                     way = f" (the file has {n} positive {positive})" if positive else ""
                     notes.append((f"{n} is measured the other way{way}",))
-                return result(Verdict.EQUIVALENT, reading, notes, direct.findings)
+                return result(
+                    Verdict.EQUIVALENT, reading, notes, (*direct.findings, *direct.alternatives)
+                )
     best, extra = direct, cast("tuple[Finding, ...]", ())
     for tr in red.system.of_type(Lever, Gear):
         alt = _inverted(red, tr)  # type: ignore[arg-type]

@@ -119,8 +119,10 @@ class CheckResult:
     findings : tuple of Finding
         What is wrong, per equation and term.
     alternatives : tuple of Finding
-        An equally valid reading when a normalization and an error cannot be
-        told apart (``x`` measured the other way, or the sign of ``F`` wrong).
+        An equally valid reading when two explanations cannot be told apart:
+        a normalization or an error (``x`` measured the other way, or the sign
+        of ``F`` wrong), or two elements (in ``-m*x'' = F`` the sign of ``m``
+        or that of ``F``).
     expected : tuple of sympy.Basic
         The expected equations (or transfer function, or matrices).
     """

@@ -44,7 +44,7 @@ def _(r: CheckResult, *, units: str = "SI") -> Document:
         blocks.append(Paragraph(line("Findings:")))
         blocks.append(Items(tuple(_parts(f.parts) for f in r.findings)))
     if r.alternatives:
-        blocks.append(Paragraph(line("Or, with the coordinates as the file measures them:")))
+        blocks.append(Paragraph(line("The same answer also reads as:")))
         blocks.append(Items(tuple(_parts(f.parts) for f in r.alternatives)))
     if r.expected and r.verdict != "correct":
         rows = tuple(Row(e.lhs, e.rhs) for e in r.expected if isinstance(e, sp.Eq))
