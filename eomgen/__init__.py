@@ -132,6 +132,7 @@ _EXPORTS: dict[str, str] = {
     ),
     **dict.fromkeys(["draw", "Drawing"], "eomgen.present.draw"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
+    **dict.fromkeys(["check", "CheckResult"], "eomgen.checking"),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -152,6 +153,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    from eomgen.checking import CheckResult, check
     from eomgen.derivation import EOM, Derivation, Step, derive, lagrange, newton
     from eomgen.errors import (
         DeclarationError,
