@@ -49,6 +49,8 @@ def test_help_does_not_import_plotting_or_units():
 
 def test_layers_contract():
     # import-linter is a test dependency: a missing tool fails here, it is never skipped.
-    assert shutil.which("lint-imports") is not None, "install the test extra: pip install -e .[test]"
+    assert shutil.which("lint-imports") is not None, (
+        "install the test extra: pip install -e .[test]"
+    )
     out = subprocess.run(["lint-imports"], capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stdout + out.stderr
