@@ -20,6 +20,10 @@ strings, comparisons, keyword arguments, ...) raises
 The size of the input is bounded too: at most 500 characters, 200 expression
 nodes and a nesting depth of 30 (a chain such as ``a + b - c`` counts as one
 level), and numeric powers may not build numbers of more than 1000 digits.
+Every part of an expression that is a plain number (``exp(exp(100))``) is
+evaluated in floating point as it is built (:func:`approximate`); one whose
+value overflows a float is refused as too large, so that no later sign test
+or comparison runs sympy at unbounded precision.
 
 Examples
 --------
@@ -32,6 +36,7 @@ True
 from __future__ import annotations
 
 import ast
+import cmath
 import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
@@ -47,6 +52,7 @@ __all__ = [
     "MAX_EXPONENT",
     "MAX_LENGTH",
     "MAX_NODES",
+    "approximate",
     "parse_expression",
 ]
 
@@ -147,6 +153,92 @@ _FORBIDDEN: Mapping[type[ast.AST], str] = MappingProxyType(
 )
 
 
+_FLOAT_FUNCTIONS: Mapping[type, Callable[..., complex]] = MappingProxyType(
+    {
+        sp.sin: cmath.sin,
+        sp.cos: cmath.cos,
+        sp.tan: cmath.tan,
+        sp.asin: cmath.asin,
+        sp.acos: cmath.acos,
+        sp.atan: cmath.atan,
+        sp.sinh: cmath.sinh,
+        sp.cosh: cmath.cosh,
+        sp.tanh: cmath.tanh,
+        sp.exp: cmath.exp,
+        sp.log: cmath.log,
+        sp.Abs: lambda z: complex(abs(z)),
+    }
+)
+
+
+def _finite(z: complex) -> complex:
+    if not (math.isfinite(z.real) and math.isfinite(z.imag)):
+        msg = "the value overflows a float"
+        raise OverflowError(msg)
+    return z
+
+
+def approximate(expr: sp.Basic) -> complex | None:
+    """Return the value of a constant expression in floating point, in bounded time.
+
+    The expression is evaluated bottom-up with Python floats (no sympy
+    arbitrary precision), so ``exp(exp(exp(100)))`` fails at once rather
+    than running for ever.
+
+    Parameters
+    ----------
+    expr : sympy.Basic
+        An expression.
+
+    Returns
+    -------
+    complex or None
+        The value; None when ``expr`` has free symbols or a part this
+        evaluator does not know.
+
+    Raises
+    ------
+    OverflowError
+        If a part of the value is beyond the range of a float.
+    ZeroDivisionError
+        If a part divides by zero.
+
+    Examples
+    --------
+    >>> approximate(sp.sqrt(2) * sp.pi)
+    (4.442882938158366+0j)
+    >>> approximate(sp.exp(sp.exp(100)))
+    Traceback (most recent call last):
+      ...
+    OverflowError: math range error
+    >>> approximate(sp.Symbol("k")) is None
+    True
+    """
+    if expr.is_Rational:
+        return _finite(complex(int(expr.p) / int(expr.q)))
+    if expr.is_Float or expr in (sp.pi, sp.E):
+        return _finite(complex(float(expr)))
+    if expr is sp.I:
+        return 1j
+    if expr.is_Symbol or not expr.args:
+        return None
+    args = [approximate(a) for a in expr.args]
+    if any(a is None for a in args):
+        return None
+    values: list[complex] = [a for a in args if a is not None]
+    if expr.is_Add:
+        return _finite(sum(values, 0j))
+    if expr.is_Mul:
+        return _finite(math.prod(values, start=1 + 0j))
+    if expr.is_Pow:
+        base, power = values
+        if base.imag == 0 and power.imag == 0 and (base.real > 0 or power.real.is_integer()):
+            return _finite(complex(math.pow(base.real, power.real)))
+        return _finite(complex(base**power))
+    func = _FLOAT_FUNCTIONS.get(type(expr))
+    return None if func is None else _finite(complex(func(*values)))
+
+
 def _family(op: ast.operator) -> int:
     """Group ``+ -`` and ``* /`` (each a chain of one level); ``**`` apart."""
     if isinstance(op, ast.Add | ast.Sub):
@@ -206,6 +298,23 @@ class _Builder:
     # -- walking ------------------------------------------------------------
 
     def build(self, node: ast.AST, depth: int) -> sp.Expr:
+        result = self.build_node(node, depth)
+        if not isinstance(node, ast.Name) and not result.free_symbols:
+            self.bounded(result, node)
+        return result
+
+    def bounded(self, value: sp.Expr, node: ast.AST) -> complex | None:
+        """Evaluate the constant ``value`` (built from ``node``) in floats, or refuse it."""
+        try:
+            return approximate(value)
+        except (OverflowError, ValueError):
+            msg = f"the number {self.source(node)!r} is too large to evaluate (beyond 1.8e308)"
+            raise self.error(msg) from None
+        except ZeroDivisionError:
+            msg = f"{self.source(node)!r} divides by zero"
+            raise self.error(msg) from None
+
+    def build_node(self, node: ast.AST, depth: int) -> sp.Expr:
         if depth > MAX_DEPTH:
             msg = f"nesting is too deep (more than {MAX_DEPTH} levels)"
             raise self.error(msg)
@@ -304,17 +413,15 @@ class _Builder:
             return left * right
         if op is ast.Div:
             return left / right
-        return self.power(left, right)
+        return self.power(left, right, node.right)
 
-    def power(self, base: sp.Expr, exponent: sp.Expr) -> sp.Expr:
+    def power(self, base: sp.Expr, exponent: sp.Expr, node: ast.AST) -> sp.Expr:
         shown = _shorten(str(exponent))
-        if not exponent.is_number:
+        if exponent.free_symbols or not exponent.is_number:
             msg = f"power exponent {shown} is not a number"
             raise self.error(msg)
-        try:
-            small = bool(sp.Abs(exponent) <= MAX_EXPONENT)
-        except TypeError:
-            small = False
+        value = self.bounded(exponent, node)  # never a sympy comparison: it may not end
+        small = value is not None and value.imag == 0 and abs(value.real) <= MAX_EXPONENT
         if not small:
             msg = f"power exponent {shown} is too large (|n| <= {MAX_EXPONENT})"
             raise self.error(msg)

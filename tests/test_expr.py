@@ -260,9 +260,20 @@ def test_the_parser_never_references_eval_or_sympify() -> None:
 
 
 def test_length_limit_is_checked_before_parsing() -> None:
-    assert parse("1" * 500) == sp.Integer("1" * 500)
+    assert parse("1" * 300) == sp.Integer("1" * 300)
     with pytest.raises(ExpressionError, match=r"too long \(501 characters"):
         parse("1" * 501)
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["1" * 500, "1e308*10", "exp(exp(100))", "k*sin(exp(exp(100)))", "2**exp(exp(exp(100)))"],
+)
+def test_numbers_beyond_a_float_are_refused_at_once(text: str) -> None:
+    # exp(exp(100)) = e**(2.7e43) overflows a float (1.8e308); sympy would compare it at
+    # ever higher precision.
+    with pytest.raises(ExpressionError, match="too large to evaluate"):
+        parse_expression(text, {"k": x})
 
 
 def test_node_limit() -> None:

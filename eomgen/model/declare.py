@@ -56,6 +56,7 @@ import sympy as sp
 from eomgen.errors import DeclarationError, ExpressionError, ModelError, UnitError
 from eomgen.expr import FUNCTIONS, parse_expression
 from eomgen.model.elements import DELTA, GROUND, OMEGA, RATE
+from eomgen.model.ranges import expression_problem, value_problem
 from eomgen.model.schema import (
     ALIASES,
     BARE_NUMBER,
@@ -63,7 +64,6 @@ from eomgen.model.schema import (
     KINDS,
     NAME_DEFAULT,
     PARAMETER_KEYS,
-    POSITIVE_ROLES,
     SYSTEM_KEYS,
     TOP_LEVEL_KEYS,
     FieldSpec,
@@ -72,6 +72,7 @@ from eomgen.model.schema import (
 )
 from eomgen.model.sources import Force, Motion
 from eomgen.model.system import Coordinate, Parameter, System
+from eomgen.model.textfile import read_text
 from eomgen.model.units import ROLES, SIValue, to_si
 from eomgen.notation import parameter
 
@@ -83,8 +84,14 @@ _RESERVED = frozenset({"t", "s", "pi", GROUND, DELTA.name, RATE.name, OMEGA.name
 _RESERVED |= frozenset(FUNCTIONS)
 _NO_LAW: Mapping[str, sp.Symbol] = MappingProxyType({})
 _HAS_NUMBER = re.compile(r"\s*[+-]?\s*\.?\d")
+_NOT_FINITE = re.compile(r"\s*[+-]?\s*(nan|inf|infinity)\b", re.IGNORECASE)
 _TYPES = {str: "a string", int: "an integer", float: "a float", bool: "a boolean"}
 _TYPES |= {list: "an array", dict: "a table"}
+
+
+def _shorten(text: str) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _show(value: object) -> str:
@@ -169,6 +176,9 @@ class _Reader:
             if "unknown name" in message:
                 message += " (declare every name in [parameters])"
             raise DeclarationError(message) from None
+        problem = expression_problem(expr)
+        if problem:
+            self.fail(f"{where}, key {key!r}", f"{problem}: {_shorten(str(value))!r}")
         for name, allowed in lone_parameters(expr, roles, self.symbols):
             self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
         return expr
@@ -225,6 +235,12 @@ class _Reader:
                 self.fail(where, "a parameter name must be an identifier (letters, digits, _)")
             if name in _RESERVED:
                 self.fail(where, f"the name is reserved ({', '.join(sorted(_RESERVED))})")
+            if name == "gravity":
+                self.fail(
+                    where,
+                    "'gravity' belongs in the [system] table (gravity = \"9.81 m/s^2\"); "
+                    "name a parameter for it otherwise, e.g. g",
+                )
             entry = self.table(
                 entry if isinstance(entry, dict) else {"value": entry},
                 where,
@@ -270,6 +286,14 @@ class _Reader:
         if spec is None:
             self.fail(where, f"unknown kind {kind!r} (kinds: {kinds})")
         self.table(entry, where + f" ({spec.kind})", ("kind", *spec.keys))
+        if "law" in entry:
+            both = [f.key for f in spec.fields if f.default is NAME_DEFAULT and f.key in entry]
+            if both:
+                self.fail(
+                    where,
+                    f"give either 'law' or {both[0]!r}, not both (a law replaces the "
+                    f"coefficient {both[0]!r})",
+                )
         kwargs: dict[str, Any] = {}
         for field in spec.fields:
             if field.key in entry:
@@ -351,6 +375,8 @@ class _Reader:
                 f"'value' must be a number or a string such as '5e4 N/m', got {_show(p.value)}",
             )
         text = p.value if isinstance(p.value, str) else repr(p.value)
+        if _NOT_FINITE.match(text):
+            self.fail(where, f"the value {text!r} is not a finite number")
         if not _HAS_NUMBER.match(text):
             self.fail(where, f"the value {text!r} has no number")
         if p.unit is not None:
@@ -358,13 +384,9 @@ class _Reader:
                 self.fail(where, "give the unit in 'value' or in 'unit', not in both")
             text = f"{text.strip()} {p.unit}"
         si = self.to_si(text, role, name)
-        if role in POSITIVE_ROLES and si.value <= 0:
-            self.fail(where, f"{_noun(role)} must be positive, got {text!r}")
-        if si.value < 0:
-            self.fail(
-                where,
-                f"parameters are positive symbols, got {text!r}; put the sign in the expression",
-            )
+        problem = value_problem(role, si.value, text)
+        if problem:
+            self.fail(where, problem)
         return Parameter(name, p.description, si.unit, si.value, text)
 
     def to_si(self, text: str, role: str, name: str) -> SIValue:
@@ -446,7 +468,14 @@ def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
     eomgen.errors.DeclarationError: x.toml: [system]: unknown key 'mass' (allowed:
     name, source, description, gravity, independent, outputs)
     """
-    where = str(path)
+    where = os.fspath(path) if isinstance(path, str | os.PathLike) else str(path)
+    if not isinstance(text, str):
+        hint = " (decode it first: data.decode('utf-8'))" if isinstance(text, bytes) else ""
+        msg = (
+            f"{where}: expected the text of a system file (a str), got {type(text).__name__}{hint}"
+        )
+        raise DeclarationError(msg)
+    text = text.removeprefix("\ufeff")  # a byte-order mark, as spreadsheet exports write
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -484,16 +513,7 @@ def load(path: str | os.PathLike[str]) -> System:
     eomgen.errors.DeclarationError: no/such/file.toml: cannot read the file: No such
     file or directory
     """
-    try:
-        with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
-    except OSError as err:
-        msg = f"{path}: cannot read the file: {err.strerror or err}"
-        raise DeclarationError(msg) from None
-    except UnicodeDecodeError as err:
-        msg = f"{path}: the file is not UTF-8 text ({err.reason} at byte {err.start})"
-        raise DeclarationError(msg) from None
-    return loads(text, path=path)
+    return loads(read_text(path, what="system file"), path=path)
 
 
 def dump(system: System) -> str:

@@ -323,6 +323,13 @@ def _pint_problem(err: Exception) -> str:
         return f"unknown unit {names}"
     if isinstance(err, pint.OffsetUnitCalculusError):
         return "offset units such as degC are not supported"
+    if isinstance(err, pint.DimensionalityError):
+        return (
+            f"it adds or compares quantities of different dimensions "
+            f"({_shorten(str(err.units1))} and {_shorten(str(err.units2))})"
+        )
+    if isinstance(err, ZeroDivisionError):
+        return "it divides by zero"
     return "invalid syntax"
 
 
