@@ -52,8 +52,7 @@ def test_help(capsys, command):
 
 def test_no_command_is_a_usage_error(capsys):
     code, _, err = run(capsys)
-    assert code == 2
-    assert "usage:" in err
+    assert_one_line_error(code, err, "required: COMMAND", "eomgen --help")
 
 
 def test_help_imports_no_engine():
@@ -210,7 +209,7 @@ def test_output_file_refuses_the_input(capsys, tmp_path):
 
 def test_output_file_in_missing_directory(capsys, tmp_path):
     code, _, err = run(capsys, "derive", CAR, "-o", str(tmp_path / "no" / "x.tex"))
-    assert_one_line_error(code, err, "No such file or directory")
+    assert_one_line_error(code, err, "-o", "does not exist")
 
 
 @pytest.mark.parametrize(

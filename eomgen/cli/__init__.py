@@ -5,8 +5,10 @@ subcommands with ``set_defaults(func=...)``; ``func(args) -> int`` is the
 exit code. :func:`main` builds the parser from :mod:`eomgen.cli.symbolic`
 and, when they are installed, ``eomgen.cli.numeric`` and
 ``eomgen.cli.identify``. Building the parser imports no engine code, so
-``eomgen --help`` is fast. Exit codes: 0 success, 2 bad input (one line on
-stderr, no traceback), 1 when the output pipe was closed.
+``eomgen --help`` is fast. Exit codes: 0 success, 2 bad input or usage (one
+line on stderr, no traceback), 1 when the output pipe was closed, 3 an
+internal error, 130 interrupted. ``docs/cli.md`` lists what the command line
+promises about errors and files.
 
 Examples
 --------
@@ -24,6 +26,7 @@ from collections.abc import Sequence
 
 from eomgen.cli import symbolic
 from eomgen.cli.common import guarded
+from eomgen.cli.validate import Parser, one_line
 
 __all__ = ["build_parser", "main"]
 
@@ -41,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     """
     from eomgen import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="eomgen",
         description="Derive equations of motion of lumped mechanical systems step by step, "
         "and answer questions about them.",
@@ -81,9 +84,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
-    except SystemExit as stop:  # --help, --version, usage errors
+        args, extra = parser.parse_known_args(argv)
+    except SystemExit as stop:  # --help, --version, usage errors (one line, see Parser)
         return stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 2)
+    if extra:
+        command = getattr(args, "command", None)
+        where = f"{command}: " if command else ""
+        shown = one_line(" ".join(extra))
+        hint = f"eomgen {command} --help" if command else "eomgen --help"
+        print(f"eomgen: {where}unrecognized arguments: {shown} (see '{hint}')", file=sys.stderr)
+        return 2
     try:
         return guarded(args.func)(args)
     except KeyboardInterrupt:

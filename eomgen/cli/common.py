@@ -24,7 +24,6 @@ import argparse
 import functools
 import os
 import sys
-import tempfile
 from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
@@ -134,6 +133,7 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
     2000.0
     """
     from eomgen.model import Parameter
+    from eomgen.model.ranges import value_problem
     from eomgen.model.units import to_si
 
     params = list(system.parameters)
@@ -152,7 +152,12 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
             raise UsageError(msg)
         index = next((i for i, p in enumerate(params) if p.name == name), None)
         old = params[index] if index is not None else Parameter(name)
-        si = to_si(given, _role(old.unit), name=name, context=context)
+        role = _role(old.unit)
+        si = to_si(given, role, name=name, context=context)
+        problem = value_problem(role, si.value, given)
+        if problem:
+            msg = f"{context}: parameter '{name}': {problem}"
+            raise UsageError(msg)
         new = replace(old, value=si.value, given=given, unit=old.unit or si.unit)
         if index is None:
             params.append(new)
@@ -171,9 +176,12 @@ def load_system(args: argparse.Namespace) -> System:
       ...
     eomgen.errors.DeclarationError: no/such.toml: cannot read the file: No such file or directory
     """
+    from eomgen.cli.progress import stage
     from eomgen.model.declare import load
 
+    stage("reading the system file")
     system = load(args.file)
+    stage("working")
     return apply_settings(
         system, list(getattr(args, "set", []) or []), context=f"{args.file}: --set"
     )
@@ -222,54 +230,29 @@ def render(obj: object, args: argparse.Namespace, *, standalone: bool = False) -
             return present.to_text(obj, units=units)
 
 
-def _same_file(a: str, b: str) -> bool:
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return os.path.realpath(a) == os.path.realpath(b)
-
-
 def emit(text: str, args: argparse.Namespace) -> None:
-    """Write ``text`` to ``args.output_file`` atomically, or to standard output.
+    """Write the staged files of the command, then ``text`` to ``args.output_file`` or stdout.
 
-    The file is written to a temporary file in the same directory, then moved
-    over the target with :func:`os.replace`, so a reader never sees half a
-    file. Writing over the input file (``args.file``) is refused.
+    ``-o`` is written as every output file is (:mod:`eomgen.cli.files`): a
+    temporary file beside it, renamed over it, so a reader never sees half a
+    file; a device or pipe is written directly. Writing over the input file
+    (``args.file``) is refused.
 
     Examples
     --------
     >>> emit("hello", argparse.Namespace(output_file=None))
     hello
     """
+    from eomgen.cli import files
+
     if not text.endswith("\n"):
         text += "\n"
-    out = getattr(args, "output_file", None)
-    if not out:
-        sys.stdout.write(text)
-        sys.stdout.flush()
+    if getattr(args, "output_file", None):
+        files.stage(args, "output_file", text)
+        files.commit(args)
         return
-    source = getattr(args, "file", None)
-    if source and _same_file(out, source):
-        msg = f"{out}: refusing to overwrite the input file"
-        raise UsageError(msg)
-    directory = os.path.dirname(os.path.abspath(out))
-    mode = os.stat(out).st_mode & 0o777 if os.path.exists(out) else 0o666 & ~_umask()
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(out)}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.chmod(tmp, mode)
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    files.commit(args)
+    files.write_stdout(text)
 
 
 def fail(message: str) -> int:
@@ -284,8 +267,69 @@ def fail(message: str) -> int:
     return 2
 
 
+#: Exceptions that a numeric step raises on values it cannot work with; the CLI reports
+#: them as bad input, naming the command and the values given.
+_NUMERIC_FAILURES = (ArithmeticError, ValueError, TypeError, IndexError, RecursionError)
+
+
+def _where(args: argparse.Namespace) -> str:
+    where = getattr(args, "file", None)
+    return where if isinstance(where, str) and where else ""
+
+
+def _settings(args: argparse.Namespace) -> str:
+    given = [f"--set {s}" for s in getattr(args, "set", None) or []]
+    return f" (with {', '.join(given)})" if given else ""
+
+
+def _report(err: BaseException, args: argparse.Namespace) -> int:
+    """Turn an exception into one line on stderr; return the exit code."""
+    import tomllib
+
+    where = _where(args)
+    command = getattr(args, "command", None) or "eomgen"
+    if isinstance(err, UsageError):  # names the option at fault itself
+        return fail(str(err))
+    if isinstance(err, EomgenError):
+        message = " ".join(str(err).split())
+        if where and not message.startswith(f"{where}:"):
+            message = f"{where}: {message}"  # every message names the file
+        return fail(message)
+    if isinstance(err, tomllib.TOMLDecodeError):
+        return fail(f"{where}: malformed TOML: {err}")
+    if isinstance(err, UnicodeDecodeError):
+        return fail(f"{where}: not UTF-8 text ({err.reason})")
+    if isinstance(err, OSError):
+        return fail(f"{err.filename or where}: {err.strerror or err}")
+    if isinstance(err, MemoryError):
+        return fail(f"{where}: {command}: out of memory{_settings(args)}")
+    detail = " ".join(str(err).split()) or type(err).__name__
+    if isinstance(err, _NUMERIC_FAILURES):
+        return fail(
+            f"{where}: {command} cannot compute with these values{_settings(args)}: "
+            f"{type(err).__name__}: {detail}"
+        )
+    fail(
+        f"{where}: {command}: internal error {type(err).__name__}: {detail} "
+        f"(a bug in eomgen; set {DEBUG}=1 to see the traceback)"
+    )
+    return 3
+
+
+#: Set this environment variable to let unexpected exceptions show their traceback.
+DEBUG = "EOMGEN_DEBUG"
+
+
 def guarded(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
-    """Wrap a command so expected failures become one stderr line and exit code 2.
+    """Wrap a command so failures become one stderr line and an exit code, never a traceback.
+
+    Before the command runs, every output file it was given is checked
+    (:func:`eomgen.cli.files.check_outputs`). Bad input (an
+    :class:`~eomgen.errors.EomgenError`, an unreadable file, malformed TOML, a
+    value a numeric step cannot work with) exits with 2; an unexpected
+    exception (a bug) with 3, its traceback shown only when ``EOMGEN_DEBUG``
+    is set; a closed output pipe with 1. Warnings raised while the command
+    runs are printed as ``eomgen: warning: ...`` lines when it succeeds.
 
     Examples
     --------
@@ -294,28 +338,30 @@ def guarded(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Nam
     >>> guarded(command)(argparse.Namespace(file="a.toml"))
     2
     """
-    import tomllib
+    import warnings
+
+    from eomgen.cli import files
+    from eomgen.cli.progress import Heartbeat
 
     @functools.wraps(func)
     def run(args: argparse.Namespace) -> int:
-        try:
-            return int(func(args) or 0)
-        except EomgenError as err:
-            where = getattr(args, "file", None)
-            message = " ".join(str(err).split())
-            if where and not message.startswith(f"{where}:"):
-                message = f"{where}: {message}"  # every message names the file
-            return fail(message)
-        except tomllib.TOMLDecodeError as err:
-            return fail(f"{getattr(args, 'file', '')}: malformed TOML: {err}")
-        except BrokenPipeError:
-            _quiet_stdout()
-            return 1
-        except OSError as err:
-            where = err.filename or getattr(args, "file", "")
-            return fail(f"{where}: {err.strerror or err}")
-        except UnicodeDecodeError as err:
-            return fail(f"{getattr(args, 'file', '')}: not UTF-8 text ({err.reason})")
+        what = " ".join(x for x in (getattr(args, "command", None), _where(args)) if x)
+        with warnings.catch_warnings(record=True) as caught, Heartbeat(what or "eomgen"):
+            warnings.simplefilter("always")
+            try:
+                files.check_outputs(args)
+                code = int(func(args) or 0)
+                files.commit(args)
+            except BrokenPipeError:
+                _quiet_stdout()
+                return 1
+            except Exception as err:
+                if os.environ.get(DEBUG):
+                    raise
+                return _report(err, args)
+        for message in dict.fromkeys(" ".join(str(w.message).split()) for w in caught):
+            print(f"eomgen: warning: {message}", file=sys.stderr)
+        return code
 
     return run
 

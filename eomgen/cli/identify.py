@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import math
 from typing import Any
 
@@ -60,13 +61,15 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     """
     import numpy as np
 
-    with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.reader(f)
+    reader = csv.reader(io.StringIO(_text(path), newline=""))
+    try:
         rows = [
             (reader.line_num, r)
             for r in reader
             if r and any(x.strip() for x in r) and not r[0].lstrip().startswith("#")
         ]
+    except csv.Error as err:  # a field over the size limit, a NUL byte
+        raise _fail(path, f"line {reader.line_num}: ", f"not a readable CSV line ({err})") from None
     if not rows:
         raise _fail(path, "", "no header line naming the columns (the file is empty)")
     header = [h.strip() for h in rows[0][1]]
@@ -76,13 +79,14 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     if len(rows) < 3:
         raise _fail(path, "", f"{len(rows) - 1} data line(s); at least 2 are needed")
     out: dict[str, list[float]] = {n: [] for n in names}
+    where = [(name, header.index(name)) for name in names]
     for line, row in rows[1:]:
         if len(row) != len(header):
             raise _fail(
                 path, f"line {line}: ", f"{len(row)} fields, but the header has {len(header)}"
             )
-        for name in names:
-            text = row[header.index(name)].strip()
+        for name, column in where:
+            text = row[column].strip()
             try:
                 value = float(text)
             except ValueError:
@@ -106,6 +110,13 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
                 f"({t[i + 1]:g}) does not come after line {lines[i]} ({t[i]:g})",
             )
     return {n: np.array(v) for n, v in out.items()}
+
+
+def _text(path: str) -> str:
+    """The text of a CSV file: a regular file under the input size limit, UTF-8, BOM dropped."""
+    from eomgen.model.textfile import read_text
+
+    return read_text(path, what="CSV file")
 
 
 def _pairs(items: list[str] | None, option: str) -> dict[str, str]:
@@ -147,8 +158,11 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         raise UsageError(msg)
     outputs = _names(args.output) or list(system.outputs or system.node_names)
     path = args.data
-    with open(path, newline="", encoding="utf-8") as f:
-        header = next((r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")), [])
+    try:
+        lines = csv.reader(io.StringIO(_text(path), newline=""))
+        header = next((r for r in lines if r and not r[0].lstrip().startswith("#")), [])
+    except csv.Error:
+        header = []  # read_columns names the line
     header = [h.strip() for h in header]
     if args.omega:
         phases = [f"{o}_phase" for o in outputs if f"{o}_phase" in header]
@@ -177,7 +191,7 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         result = fit_response(system, t, y, fit=fit, input=args.input, output=outputs, u=u, x0=x0)
         what = f"{len(t)} samples of {', '.join(outputs)}"
     if args.plot:
-        _plot(args.plot, result, data, outputs, args)
+        _plot(result, data, outputs, args)
     return _report_fit(args, system, result, what)
 
 
@@ -242,9 +256,7 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
     return 0
 
 
-def _plot(
-    path: str, result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace
-) -> None:
+def _plot(result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace) -> None:
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -262,7 +274,9 @@ def _plot(
             ax.set_xlabel("t [s]")
         ax.set_ylabel(f"{o} [{resp.units[i]}]" if resp.units[i] else o)
         ax.legend()
-    fig.savefig(path, dpi=120)
+    from eomgen.cli import files
+
+    files.stage(args, "plot", files.figure_data(fig, args.plot))
 
 
 def _unit_of(name: str, system: Any) -> str:

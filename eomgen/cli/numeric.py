@@ -31,6 +31,7 @@ import math
 from typing import Any
 
 from eomgen.cli.common import UsageError, add_common, emit, load_system, values
+from eomgen.cli.validate import piecewise, time_value
 
 __all__ = ["register"]
 
@@ -290,27 +291,35 @@ def analyze_command(args: argparse.Namespace) -> int:
     return _emit(args, title, sections, notes, data)
 
 
-def _save_plot(path: str, draw: Any) -> None:
+def _save_plot(args: argparse.Namespace, draw: Any) -> None:
+    """Render the figure in memory; it is written with the other outputs at the end."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from eomgen.cli import files
+
     fig = draw()[0]
     try:
-        fig.savefig(path, dpi=120)
+        files.stage(args, "plot", files.figure_data(fig, args.plot))
     finally:
         plt.close(fig)
 
 
-def _write_csv(path: str, t: Any, columns: list[tuple[str, Any]]) -> None:
+def _write_csv(args: argparse.Namespace, t: Any, columns: list[tuple[str, Any]]) -> None:
+    """Make the CSV text; it is written with the other outputs at the end."""
     import csv
+    import io
 
-    with open(path, "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(["t", *(name for name, _ in columns)])
-        for i, ti in enumerate(t):
-            w.writerow([repr(float(ti)), *(repr(float(c[i])) for _, c in columns)])
+    from eomgen.cli import files
+
+    text = io.StringIO(newline="")
+    w = csv.writer(text)
+    w.writerow(["t", *(name for name, _ in columns)])
+    for i, ti in enumerate(t):
+        w.writerow([repr(float(ti)), *(repr(float(c[i])) for _, c in columns)])
+    files.stage(args, "csv", text.getvalue())
 
 
 def step_command(args: argparse.Namespace) -> int:
@@ -347,9 +356,9 @@ def step_command(args: argparse.Namespace) -> int:
         for spec, unit, i in zip(specs, r.units, infos, strict=True)
     ]
     if args.csv:
-        _write_csv(args.csv, r.t, list(zip(specs, r.y, strict=True)))
+        _write_csv(args, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(r, title=title))
+        _save_plot(args, lambda: plot(r, title=title))
     headers = [
         "output",
         "unit",
@@ -381,7 +390,11 @@ def bode_command(args: argparse.Namespace) -> int:
 
     system = load_system(args)
     lin = _linear(args, system)
-    (u, y), *_ = _pairs(args, system, lin)
+    pairs = _pairs(args, system, lin)
+    if not pairs:
+        msg = f"bode needs an input and an output; system '{system.name}' has no input"
+        raise UsageError(msg)
+    (u, y), *_ = pairs
     H = bind(eg.transfer(lin, u, y), values(system))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
@@ -405,7 +418,7 @@ def bode_command(args: argparse.Namespace) -> int:
     ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
     if args.plot:
-        _save_plot(args.plot, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
+        _save_plot(args, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
     sections: list[Section] = [
         ("Break frequencies", ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ"], breaks),
         ("Peaks", ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}|", "dB"], peak_rows),
@@ -450,8 +463,7 @@ def _input_spec(system: Any, name: str, text: str) -> Any:
     role = _input_role(system, name)
     if ":" not in text:
         return _si(text, role, name)
-    pieces = [_pair(p.replace(":", "=", 1), f"--input {name}") for p in text.split(",")]
-    return [(float(a), _si(b, role, name)) for a, b in pieces]
+    return piecewise(text, f"--input {name}", lambda value: _si(value, role, name))
 
 
 def simulate_command(args: argparse.Namespace) -> int:
@@ -476,9 +488,9 @@ def simulate_command(args: argparse.Namespace) -> int:
     one_sided = [s[len("engaged(") : -1] for s in sim.state_labels if s.startswith("engaged(")]
     ends = {name: engaged_at_end(sim, name) for name in one_sided}
     if args.csv:
-        _write_csv(args.csv, sim.t, list(zip(sim.labels, sim.y, strict=True)))
+        _write_csv(args, sim.t, list(zip(sim.labels, sim.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(sim))
+        _save_plot(args, lambda: plot(sim))
     rows = [
         [label, unit, y[-1], y.min(), y.max()]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
@@ -536,7 +548,9 @@ def register(subparsers: Any) -> None:
         p.add_argument("file", metavar="FILE", help="the system file (TOML)")
         add_common(p)
         if name == "simulate":
-            p.add_argument("--t-final", type=float, default=5.0, help="end time in s (default 5)")
+            p.add_argument(
+                "--t-final", type=time_value, default=5.0, help="end time in s (default 5)"
+            )
             p.add_argument(
                 "--initial",
                 action="append",
@@ -582,7 +596,7 @@ def register(subparsers: Any) -> None:
             )
             p.add_argument(
                 "--t-final",
-                type=float,
+                type=time_value,
                 default=None,
                 help="end time in s (default: from the poles)",
             )

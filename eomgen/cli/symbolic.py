@@ -24,6 +24,7 @@ import os
 from typing import Any
 
 from eomgen.cli.common import UsageError, add_common, emit, fail, load_system, render, values
+from eomgen.errors import EomgenError
 
 __all__ = ["register"]
 
@@ -82,8 +83,9 @@ def _first_sentence(text: str, limit: int = 100) -> str:
 def _entry(path: str) -> dict[str, str]:
     import tomllib
 
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
+    from eomgen.model.textfile import read_text
+
+    data = tomllib.loads(read_text(path, what="system file"))
     table: Any = data.get("system", {})
     if not isinstance(table, dict):
         table = {}
@@ -116,8 +118,10 @@ def list_command(args: argparse.Namespace) -> int:
             entries.append(_entry(path))
         except tomllib.TOMLDecodeError as err:
             status = fail(f"{path}: malformed TOML: {err}")
-        except (OSError, UnicodeDecodeError) as err:
-            status = fail(f"{path}: cannot read the file: {err}")
+        except RecursionError:
+            status = fail(f"{path}: malformed TOML: arrays or tables nested too deeply")
+        except EomgenError as err:  # not a regular file, too large, not UTF-8
+            status = fail(str(err))
     if args.format == "json":
         import json
 

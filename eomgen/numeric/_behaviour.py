@@ -28,6 +28,7 @@ from eomgen.model import System
 from eomgen.model.schema import KINDS, kind_of, lone_parameters
 from eomgen.model.units import ROLES, to_si
 from eomgen.notation import equation, parameter, s
+from eomgen.numeric._budget import solve_seconds, time_limit
 from eomgen.numeric.observe import GAIN, OMEGA_D, OMEGA_N, TAU, ZETA, Behaviour
 
 __all__ = [
@@ -121,10 +122,11 @@ def solve_positive(
     """Solve ``eqs`` for ``unknowns``, symbolically (else with the numbers in); keep a real, positive solution."""
     numbers = {x: sp.Float(v) for x, v in values.items()}
     for system in (eqs, [e.xreplace(numbers) for e in eqs]):
+        names = ", ".join(x.name for x in unknowns)
         try:
-            sols = [
-                x for x in sp.solve(system, unknowns, dict=True) if all(u in x for u in unknowns)
-            ]
+            with time_limit(solve_seconds(), f"solving the relations for {names}"):
+                found = sp.solve(system, unknowns, dict=True)
+            sols = [x for x in found if all(u in x for u in unknowns)]
         except NotImplementedError:
             sols = []
         for sol in sols:
