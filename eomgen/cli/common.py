@@ -277,6 +277,13 @@ def _where(args: argparse.Namespace) -> str:
     return where if isinstance(where, str) and where else ""
 
 
+def _inputs(args: argparse.Namespace) -> list[str]:
+    """The input files of the command (FILE, ``--data``): a message naming one needs no prefix."""
+    from eomgen.cli.files import INPUTS
+
+    return [p for p in (getattr(args, a, None) for a in INPUTS) if isinstance(p, str) and p]
+
+
 def _settings(args: argparse.Namespace) -> str:
     given = [f"--set {s}" for s in getattr(args, "set", None) or []]
     return f" (with {', '.join(given)})" if given else ""
@@ -292,7 +299,8 @@ def _report(err: BaseException, args: argparse.Namespace) -> int:
         return fail(str(err))
     if isinstance(err, EomgenError):
         message = " ".join(str(err).split())
-        if where and not message.startswith(f"{where}:"):
+        named = [p for p in _inputs(args) if message.startswith(f"{p}:")]
+        if where and not named:
             message = f"{where}: {message}"  # every message names the file
         return fail(message)
     if isinstance(err, tomllib.TOMLDecodeError):
@@ -342,6 +350,7 @@ def guarded(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Nam
 
     from eomgen.cli import files
     from eomgen.cli.progress import Heartbeat
+    from eomgen.cli.validate import check_arguments
 
     @functools.wraps(func)
     def run(args: argparse.Namespace) -> int:
@@ -349,6 +358,7 @@ def guarded(func: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Nam
         with warnings.catch_warnings(record=True) as caught, Heartbeat(what or "eomgen"):
             warnings.simplefilter("always")
             try:
+                check_arguments(args)
                 files.check_outputs(args)
                 code = int(func(args) or 0)
                 files.commit(args)

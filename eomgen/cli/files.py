@@ -39,6 +39,7 @@ eomgen.cli.common.UsageError: --csv ...x.csv: refusing to overwrite the input fi
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import stat
 import sys
@@ -248,7 +249,18 @@ def write(target: Target, data: str | bytes) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     if target.direct:
         try:
-            with open(target.real, "wb") as f:
+            # O_NONBLOCK: a pipe nobody reads fails at once (ENXIO) instead of waiting
+            fd = os.open(target.real, os.O_WRONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+        except OSError as err:
+            problem = (
+                "no program is reading the named pipe"
+                if err.errno == errno.ENXIO
+                else f"cannot write: {err.strerror or err}"
+            )
+            raise _fail(target.option, target.path, problem) from None
+        try:
+            os.set_blocking(fd, True)
+            with os.fdopen(fd, "wb") as f:
                 f.write(raw)
         except OSError as err:
             raise _fail(

@@ -122,10 +122,19 @@ def _pair(item: str, what: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def _si(text: str, role: str, name: str) -> float:
+def _si(text: str, role: str, option: str) -> float:
+    """The SI value of an option's value; errors name the option (``--amplitude``)."""
+    from eomgen.model.ranges import LARGEST, SMALLEST
     from eomgen.model.units import to_si
 
-    return to_si(text, role, name=name).value
+    value = to_si(text, role, context=option).value
+    if value and not SMALLEST <= abs(value) <= LARGEST:
+        msg = (
+            f"{option}: the value {text!r} is outside the range eomgen computes with "
+            f"({SMALLEST:g} to {LARGEST:g} in SI)"
+        )
+        raise UsageError(msg)
+    return value
 
 
 def _with_unit(value: float, role: str) -> str:
@@ -179,7 +188,7 @@ def _linear(args: argparse.Namespace, system: Any) -> Any:
     about = dict(_pair(a, "--about") for a in args.about)
     if eom.is_linear and not about:
         return eg.linearize(eom)
-    inputs = {k: _si(v, _input_role(system, k), k) for k, v in about.items()}
+    inputs = {k: _si(v, _input_role(system, k), f"--about {k}") for k, v in about.items()}
     return eg.linearize(eom, eg.equilibrium(eom, inputs))
 
 
@@ -337,7 +346,7 @@ def step_command(args: argparse.Namespace) -> int:
             raise UsageError(msg)
         args.input = driving[0]
     role = _input_role(system, args.input)
-    amplitude = _si(args.amplitude, role, args.input)
+    amplitude = _si(args.amplitude, role, "--amplitude")
     title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"
     ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
@@ -462,8 +471,8 @@ def bode_command(args: argparse.Namespace) -> int:
 def _input_spec(system: Any, name: str, text: str) -> Any:
     role = _input_role(system, name)
     if ":" not in text:
-        return _si(text, role, name)
-    return piecewise(text, f"--input {name}", lambda value: _si(value, role, name))
+        return _si(text, role, f"--input {name}")
+    return piecewise(text, f"--input {name}", lambda value: _si(value, role, f"--input {name}"))
 
 
 def simulate_command(args: argparse.Namespace) -> int:
@@ -474,7 +483,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     system = load_system(args)
     inputs = {n: _input_spec(system, n, v) for n, v in (_pair(i, "--input") for i in args.input)}
     x0 = {
-        k: _si(v, _state_role(system, k), k)
+        k: _si(v, _state_role(system, k), f"--initial {k}")
         for k, v in (_pair(i, "--initial") for i in args.initial)
     }
     sim = simulate(

@@ -21,6 +21,7 @@ argparse.ArgumentTypeError: must be a finite time above 0 s, got '-1'
 from __future__ import annotations
 
 import argparse
+import ast
 import math
 import sys
 from collections.abc import Callable
@@ -28,7 +29,15 @@ from typing import NoReturn
 
 from eomgen.cli.common import UsageError
 
-__all__ = ["LONGEST_TIME", "Parser", "one_line", "piecewise", "time_value"]
+__all__ = [
+    "LONGEST_TIME",
+    "Parser",
+    "check_arguments",
+    "check_output_spec",
+    "one_line",
+    "piecewise",
+    "time_value",
+]
 
 #: The longest simulated or plotted time accepted, in seconds (about 32 years).
 LONGEST_TIME = 1e9
@@ -167,3 +176,63 @@ def piecewise(text: str, option: str, value: Callable[[str], float]) -> list[tup
             raise UsageError(msg)
         out.append((t, value(what.strip())))
     return out
+
+
+def check_output_spec(spec: str, option: str = "--output") -> None:
+    """Refuse an output whose numeric factors are not finite or out of range (``1e400*x``).
+
+    Anything else about the output (its names, its form) is left to the
+    engine, which knows the system.
+
+    Raises
+    ------
+    UsageError
+        Naming the option, the output and the factor.
+
+    Examples
+    --------
+    >>> check_output_spec("2*x - 0.5*y")
+    >>> check_output_spec("1e400*x")
+    Traceback (most recent call last):
+      ...
+    eomgen.cli.common.UsageError: --output '1e400*x': the factor '1e400' is not a finite number
+    """
+    from eomgen.model.ranges import LARGEST, SMALLEST
+
+    if not isinstance(spec, str) or len(spec) > 1000:
+        return  # the engine names it
+    try:
+        tree = ast.parse(spec.strip(), mode="eval")
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        return
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Constant) and isinstance(node.value, int | float):
+            shown = ast.get_source_segment(spec.strip(), node) or repr(node.value)
+            try:
+                value = abs(float(node.value))
+            except OverflowError:
+                value = math.inf
+            if not math.isfinite(value):
+                msg = f"{option} {spec!r}: the factor {shown!r} is not a finite number"
+                raise UsageError(msg)
+            if value and not SMALLEST <= value <= LARGEST:
+                msg = (
+                    f"{option} {spec!r}: the factor {shown!r} is outside the range eomgen "
+                    f"computes with ({SMALLEST:g} to {LARGEST:g})"
+                )
+                raise UsageError(msg)
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Check the arguments every command shares the meaning of, before it runs.
+
+    Today: each ``--output`` (a string or a list of them) with
+    :func:`check_output_spec`.
+
+    Examples
+    --------
+    >>> check_arguments(argparse.Namespace(output=["x", "2*x"]))
+    """
+    given = getattr(args, "output", None)
+    for spec in [given] if isinstance(given, str) else given or []:
+        check_output_spec(spec)
