@@ -87,6 +87,10 @@ OBSERVATIONS: Mapping[str, tuple[str, str]] = MappingProxyType(
 )
 
 
+# Observations that are durations, frequencies or deflections: only positive values mean anything.
+_POSITIVE = frozenset({"time", "frequency", "length"})
+
+
 def _f4(x: float) -> sp.Float:
     return sp.Float(x, 4)
 
@@ -272,7 +276,12 @@ def _read(key: str, value: float | str) -> float:
     if key not in OBSERVATIONS:
         msg = f"unknown observation {key!r}; known: {', '.join(OBSERVATIONS)}"
         raise ModelError(msg)
-    return to_si(value, OBSERVATIONS[key][0], name=key, context="observation").value
+    role = OBSERVATIONS[key][0]
+    si = to_si(value, role, name=key, context="observation").value
+    if role in _POSITIVE and not si > 0:
+        msg = f"observation: {key!r} must be positive, got {value!r}"
+        raise ModelError(msg)
+    return si
 
 
 def _one_of(obs: dict[str, float], keys: tuple[str, ...]) -> str | None:
