@@ -118,8 +118,8 @@ def list_command(args: argparse.Namespace) -> int:
             entries.append(_entry(path))
         except tomllib.TOMLDecodeError as err:
             status = fail(f"{path}: malformed TOML: {err}")
-        except RecursionError:
-            status = fail(f"{path}: malformed TOML: arrays or tables nested too deeply")
+        except (RecursionError, ValueError):
+            status = fail(f"{path}: malformed TOML: nested too deeply or a number too long")
         except EomgenError as err:  # not a regular file, too large, not UTF-8
             status = fail(str(err))
     if args.format == "json":

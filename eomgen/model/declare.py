@@ -378,7 +378,11 @@ class _Reader:
         if _NOT_FINITE.match(text):
             self.fail(where, f"the value {text!r} is not a finite number")
         if not _HAS_NUMBER.match(text):
-            self.fail(where, f"the value {text!r} has no number")
+            self.fail(
+                where,
+                f"the value {text!r} has no number (a value is a number with a unit such as "
+                "'500 kg'; formulas belong in the elements)",
+            )
         if p.unit is not None:
             if not BARE_NUMBER.fullmatch(text):
                 self.fail(where, "give the unit in 'value' or in 'unit', not in both")
@@ -483,6 +487,9 @@ def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
         raise DeclarationError(msg) from None
     except RecursionError:
         msg = f"{where}: malformed TOML: arrays or tables nested too deeply"
+        raise DeclarationError(msg) from None
+    except ValueError as err:  # an integer of more than 4300 digits
+        msg = f"{where}: malformed TOML: {' '.join(str(err).split()[:12])}"
         raise DeclarationError(msg) from None
     return _Reader(where).system(data)
 

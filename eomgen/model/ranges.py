@@ -84,7 +84,8 @@ def value_problem(role: str, value: float, given: str) -> str | None:
 def expression_problem(expr: sp.Expr) -> str | None:
     """Return what is wrong with an expression of a system file, or None.
 
-    An expression must be real: no imaginary unit (``sqrt(-1)``), and no
+    An expression must be real: no imaginary unit (``sqrt(-1)``), no
+    number outside :data:`SMALLEST` to :data:`LARGEST` (``k*1e308*10``), and no
     constant part whose value is complex (``acos(2)``) or beyond a float.
 
     Examples
@@ -99,6 +100,17 @@ def expression_problem(expr: sp.Expr) -> str | None:
     """
     if expr.has(sp.I):
         return "the expression is not real (it contains the imaginary unit)"
+    for number in expr.atoms(sp.Number):
+        try:
+            size = abs(float(number))
+        except (OverflowError, TypeError, ValueError):
+            size = math.inf
+        if size and not SMALLEST <= size <= LARGEST:
+            shown = f"{size:g}" if math.isfinite(size) else "a number beyond 1.8e308"
+            return (
+                f"the number {shown} is outside the range eomgen computes with "
+                f"({SMALLEST:g} to {LARGEST:g})"
+            )
     for part in sp.preorder_traversal(expr):
         if part.free_symbols or part.is_Atom:
             continue
