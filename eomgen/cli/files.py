@@ -134,14 +134,18 @@ def check_target(path: object, option: str) -> Target:
     if "\0" in path:
         raise _fail(option, repr(path), "the file name contains a NUL character")
     try:
-        real = os.path.realpath(path, strict=False)
-        info = os.stat(real)
+        info = os.stat(path)  # through every link, as the kernel follows them
     except FileNotFoundError:
-        info = None
-    except (OSError, RuntimeError) as err:  # a loop of symbolic links
+        info = None  # a new file, or a link to one
+    except (OSError, ValueError) as err:  # a loop of links, a name too long
         raise _fail(
-            option, path, f"cannot follow the path: {getattr(err, 'strerror', err)}"
+            option, path, f"cannot follow the path: {getattr(err, 'strerror', None) or err}"
         ) from None
+    if info is not None and (stat.S_ISCHR(info.st_mode) or stat.S_ISFIFO(info.st_mode)):
+        if not os.access(path, os.W_OK):
+            raise _fail(option, path, "the device or pipe cannot be written (permission denied)")
+        return Target(option, path, path, direct=True, mode=None)  # /dev/stdout -> a pipe
+    real = os.path.realpath(path)
     if info is None:
         folder = os.path.dirname(real) or "."
         shown = os.path.dirname(path) or "."
@@ -153,10 +157,6 @@ def check_target(path: object, option: str) -> Target:
     mode = info.st_mode
     if stat.S_ISDIR(mode):
         raise _fail(option, path, "is a directory; give a file name")
-    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
-        if not os.access(real, os.W_OK):
-            raise _fail(option, path, "the device or pipe cannot be written (permission denied)")
-        return Target(option, path, real, direct=True, mode=None)
     if not stat.S_ISREG(mode):
         kind = "a block device" if stat.S_ISBLK(mode) else "a socket or special file"
         raise _fail(option, path, f"is {kind}; refusing to write to it")
@@ -195,12 +195,12 @@ def check_outputs(args: argparse.Namespace) -> dict[str, Target]:
         if path is None:
             continue
         target = check_target(path, option)
-        if attr in FIGURES:
-            _figure_format(path, option)
         for source, name in INPUTS.items():
             given = getattr(args, source, None)
             if isinstance(given, str) and given and _same(target.real, given):
                 raise _fail(option, path, f"refusing to overwrite the input file {name}")
+        if attr in FIGURES:
+            _figure_format(path, option)
         for other in targets.values():
             devices = target.direct and other.direct  # /dev/null twice is harmless
             if not devices and _same(target.real, other.real):

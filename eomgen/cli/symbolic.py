@@ -118,10 +118,10 @@ def list_command(args: argparse.Namespace) -> int:
             entries.append(_entry(path))
         except tomllib.TOMLDecodeError as err:
             status = fail(f"{path}: malformed TOML: {err}")
-        except (RecursionError, ValueError):
-            status = fail(f"{path}: malformed TOML: nested too deeply or a number too long")
         except EomgenError as err:  # not a regular file, too large, not UTF-8
             status = fail(str(err))
+        except (RecursionError, ValueError):
+            status = fail(f"{path}: malformed TOML: nested too deeply or a number too long")
     if args.format == "json":
         import json
 

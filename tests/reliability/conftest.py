@@ -69,9 +69,12 @@ def workspace(tmp_path_factory) -> Path:
     (ws / "locked").mkdir()
     os.chmod(ws / "locked", 0o555)
     os.symlink("car.toml", ws / "link-to-car.toml")
+    os.symlink("sdof.toml", ws / "link-to-sdof.toml")
     os.symlink("loop-b.toml", ws / "loop-a.toml")
     os.symlink("loop-a.toml", ws / "loop-b.toml")
     os.mkfifo(ws / "pipe")
+    (ws / "systems").mkdir()
+    shutil.copy(DATA / "quarter_car.toml", ws / "systems" / "car.toml")
     return ws
 
 
@@ -98,6 +101,6 @@ def refused(workspace, capsys):
         for needle in needles:
             assert needle in line, f"{needle!r} not in {line!r}"
         assert snapshot(workspace) == before, f"{argv} changed a file"
-        return line
+        return line.replace(str(workspace), "{ws}")
 
     return run
