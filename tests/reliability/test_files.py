@@ -296,7 +296,7 @@ def test_bad_csv(refused, workspace, kind):
     path = write(workspace, "data.csv", CSV[kind][0])
     argv = ["identify", "{ws}/sdof.toml", "--data", path, "--fit", "k", "--input", "F"]
     line = refused(argv, CSV[kind][1])
-    assert line.startswith(f"eomgen: {path}:")  # the CSV is at fault, not the system file
+    assert line.startswith("eomgen: {ws}/files/data.csv:")  # the CSV is at fault, not FILE
 
 
 CSV_FILES = {
@@ -311,7 +311,7 @@ def test_csv_not_text(refused, workspace, kind):
     path = write(workspace, "data.csv", CSV_FILES[kind][0])
     argv = ["identify", "{ws}/sdof.toml", "--data", path, "--fit", "k", "--input", "F"]
     line = refused(argv, CSV_FILES[kind][1], "CSV file")
-    assert line.startswith(f"eomgen: {path}:")
+    assert line.startswith("eomgen: {ws}/files/data.csv:")
 
 
 @pytest.mark.parametrize(
