@@ -122,7 +122,11 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
     """Return ``system`` with the ``NAME=VALUE[unit]`` settings applied to its parameters.
 
     The value is converted to SI with :func:`eomgen.model.units.to_si` for the
-    role the parameter's unit shows (any unit when it is not known).
+    role the parameter's unit shows (any unit when it is not known), and
+    checked as a value in a system file is (:func:`eomgen.model.ranges.value_problem`),
+    except that zero is accepted for a damping or a stiffness: ``--set c=0``
+    neglects the damper. A mass or inertia of zero is refused (the node would
+    become massless and the order change).
 
     Examples
     --------
@@ -154,7 +158,7 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
         old = params[index] if index is not None else Parameter(name)
         role = _role(old.unit)
         si = to_si(given, role, name=name, context=context)
-        problem = value_problem(role, si.value, given)
+        problem = value_problem(role, si.value, given, neglect=True)
         if problem:
             msg = f"{context}: parameter '{name}': {problem}"
             raise UsageError(msg)

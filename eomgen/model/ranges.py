@@ -28,16 +28,19 @@ import sympy as sp
 from eomgen.expr import approximate
 from eomgen.model.schema import POSITIVE_ROLES
 
-__all__ = ["LARGEST", "SMALLEST", "expression_problem", "value_problem"]
+__all__ = ["LARGEST", "NEGLIGIBLE", "SMALLEST", "expression_problem", "value_problem"]
 
 #: The largest magnitude of a parameter value, in SI.
 LARGEST = 1e100
 #: The smallest magnitude of a non-zero parameter value, in SI.
 SMALLEST = 1e-100
+#: Roles whose element may be neglected by a value of zero given on the command line
+#: (``--set c=0``: no damping); a mass or inertia of zero would change the order.
+NEGLIGIBLE = frozenset({"damping", "rotational_damping", "stiffness", "rotational_stiffness"})
 _MASSLESS = {"mass": "a massless node", "inertia": "a node without inertia"}
 
 
-def value_problem(role: str, value: float, given: str) -> str | None:
+def value_problem(role: str, value: float, given: str, *, neglect: bool = False) -> str | None:
     """Return what is wrong with the SI ``value`` of a parameter of ``role``, or None.
 
     Parameters
@@ -48,6 +51,9 @@ def value_problem(role: str, value: float, given: str) -> str | None:
         The value in SI.
     given : str
         The value as written, quoted in the message.
+    neglect : bool
+        Accept zero for the roles of :data:`NEGLIGIBLE` (a ``--set`` that
+        neglects a damper or a spring).
 
     Returns
     -------
@@ -58,6 +64,8 @@ def value_problem(role: str, value: float, given: str) -> str | None:
     --------
     >>> value_problem("mass", 0.0, "0 kg")
     "a mass must be positive, got '0 kg' (for a massless node, remove the mass element)"
+    >>> value_problem("damping", 0.0, "0", neglect=True) is None
+    True
     >>> value_problem("force", 1e300, "1e300")
     "the value '1e300' (1e+300 in SI) is outside the range eomgen computes with (1e-100 to 1e+100 in SI)"
     """
@@ -66,7 +74,11 @@ def value_problem(role: str, value: float, given: str) -> str | None:
     value = float(getattr(value, "real", value))
     if not math.isfinite(value):
         return f"the value {given!r} is not a finite number"
-    if role in POSITIVE_ROLES and value <= 0:
+    if (
+        role in POSITIVE_ROLES
+        and value <= 0
+        and not (neglect and role in NEGLIGIBLE and value == 0)
+    ):
         noun = "an" if role[0] in "aeiou" else "a"
         massless = role in _MASSLESS and value == 0
         hint = f" (for {_MASSLESS[role]}, remove the {role} element)" if massless else ""

@@ -37,6 +37,8 @@ def _set_cases():
     for command in COMMANDS_WITH_SET:
         for name in SET_UNITS:
             for kind, (value, needle) in SET_VALUES.items():
+                if kind == "zero" and name != "m":
+                    continue  # --set c=0 neglects the damper (test_set_zero_neglects)
                 text = f"{name}={value}" if value else name
                 yield pytest.param(command, text, needle, id=f"{command}-set-{name}-{kind}")
 
@@ -45,6 +47,21 @@ def _set_cases():
 def test_set(refused, command, setting, needle):
     line = refused([command, CAR, "--set", setting, *EXTRA.get(command, [])], needle)
     assert "--set" in line
+
+
+def test_set_zero_neglects_a_damper_not_a_mass(capsys, workspace):
+    from eomgen.cli import main
+
+    car = str(workspace / "car.toml")
+    assert main(["analyze", car, "--set", "c=0", "--json"]) == 0
+    import json
+
+    poles = json.loads(capsys.readouterr().out)["poles"]
+    # undamped: s = ±j sqrt(k/m) = ±j sqrt(5e4/500) = ±10j
+    assert poles[0]["pole"]["re"] == pytest.approx(0, abs=1e-9)
+    assert poles[0]["omega_n"] == pytest.approx(10)
+    assert main(["analyze", car, "--set", "m=0"]) == 2
+    assert "massless" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("command", COMMANDS_WITH_SET)
