@@ -61,7 +61,11 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     """
     import numpy as np
 
-    reader = csv.reader(io.StringIO(_text(path), newline=""))
+    text = _text(path)
+    fast = _fast_columns(text, names)
+    if fast is not None and (not increasing or (np.diff(fast[increasing]) > 0).all()):
+        return fast  # else the careful reader below names the lines
+    reader = csv.reader(io.StringIO(text, newline=""))
     try:
         rows = [
             (reader.line_num, r)
@@ -98,25 +102,78 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
                     path, f"line {line}, column '{name}': ", f"{text!r} is not a finite number"
                 )
             out[name].append(value)
-    if increasing:
-        t = np.array(out[increasing])
-        bad = np.flatnonzero(np.diff(t) <= 0)
-        if bad.size:
-            i, lines = int(bad[0]), [line for line, _ in rows[1:]]
-            raise _fail(
-                path,
-                f"column '{increasing}': ",
-                f"{increasing} must increase, but line {lines[i + 1]} "
-                f"({t[i + 1]:g}) does not come after line {lines[i]} ({t[i]:g})",
+    data = {n: np.array(v) for n, v in out.items()}
+    _check_increasing(path, data, increasing, [line for line, _ in rows[1:]])
+    return data
+
+
+def _fast_columns(text: str, names: list[str]) -> dict[str, Any] | None:
+    """The columns by numpy's C reader when the file is clean (a 10^6-row file in about 1 s).
+
+    Returns None when anything is unusual (a missing column, a field that is not
+    a finite number, rows of different lengths, quotes), so that the careful
+    reader of :func:`read_columns` names the line and column at fault.
+    """
+    import warnings
+
+    import numpy as np
+
+    lines = csv.reader(io.StringIO(text[:100_000], newline=""))
+    try:
+        header = next(
+            (
+                r
+                for r in lines
+                if r and any(x.strip() for x in r) and not r[0].lstrip().startswith("#")
+            ),
+            None,
+        )
+    except csv.Error:
+        return None
+    header = [h.strip() for h in header or []]
+    if not header or any(n not in header for n in names) or '"' in text:
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            table = np.loadtxt(
+                io.StringIO(text, newline=""),
+                delimiter=",",
+                comments="#",
+                skiprows=lines.line_num,
+                dtype=float,
+                ndmin=2,
             )
-    return {n: np.array(v) for n, v in out.items()}
+    except (ValueError, OverflowError):
+        return None
+    if table.shape[0] < 2 or table.shape[1] != len(header) or not np.isfinite(table).all():
+        return None
+    return {n: np.ascontiguousarray(table[:, header.index(n)]) for n in names}
+
+
+def _check_increasing(path: str, data: dict[str, Any], increasing: str, lines: list[int]) -> None:
+    """Refuse a time (or frequency) column that does not increase, naming the lines."""
+    import numpy as np
+
+    if not increasing:
+        return
+    t = data[increasing]
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if bad.size:
+        i = int(bad[0])
+        raise _fail(
+            path,
+            f"column '{increasing}': ",
+            f"{increasing} must increase, but line {lines[i + 1]} ({t[i + 1]:g}) does not come "
+            f"after line {lines[i]} ({t[i]:g})",
+        )
 
 
 def _text(path: str) -> str:
     """The text of a CSV file: a regular file under the input size limit, UTF-8, BOM dropped."""
     from eomgen.model.textfile import read_text
 
-    return read_text(path, what="CSV file")
+    return read_text(path, what="CSV file", data=True)
 
 
 def _pairs(items: list[str] | None, option: str) -> dict[str, str]:

@@ -123,6 +123,8 @@ class _Reader:
         self.symbols: dict[str, sp.Symbol] = {}
         # parameter -> [(roles its uses allow, where it is used alone)]
         self.uses: dict[str, list[tuple[tuple[str, ...], str]]] = {}
+        # (value, law variables, roles) -> (expression, lone parameters), for repeats
+        self.parsed: dict[tuple, tuple[sp.Expr, list[tuple[str, tuple[str, ...]]]]] = {}
 
     # -- errors and plain values ---------------------------------------------
     def fail(self, where: str, problem: str) -> NoReturn:
@@ -167,6 +169,13 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, str | int | float):
             problem = f"{key!r} must be an expression or a number, got {_show(value)}"
             self.fail(where, problem)
+        # A large network repeats the same few expressions ("k") thousands of times.
+        memo = (type(value), value, tuple(law), roles)
+        if memo in self.parsed:
+            expr, lone = self.parsed[memo]
+            for name, allowed in lone:
+                self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
+            return expr
         symbols = {**self.symbols, **law} if law else self.symbols
         context = f"{self.path}: {where}, key {key!r}"
         try:
@@ -179,8 +188,10 @@ class _Reader:
         problem = expression_problem(expr)
         if problem:
             self.fail(f"{where}, key {key!r}", f"{problem}: {_shorten(str(value))!r}")
-        for name, allowed in lone_parameters(expr, roles, self.symbols):
+        lone = lone_parameters(expr, roles, self.symbols)
+        for name, allowed in lone:
             self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
+        self.parsed[memo] = (expr, lone)
         return expr
 
     # -- the tables ----------------------------------------------------------
@@ -423,6 +434,23 @@ class _Reader:
                 self.fail("[system]", problem)
 
 
+def _parse_toml(text: str) -> dict[str, Any]:
+    """Parse TOML with ``rtoml`` when it is installed (5x faster on large files), else tomllib.
+
+    Any failure of rtoml is parsed again by tomllib, so that every message
+    about a malformed file is tomllib's, whichever parser is installed.
+    """
+    try:
+        import rtoml  # the optional extra eomgen[fast]
+    except ImportError:
+        return tomllib.loads(text)
+    try:
+        data = rtoml.loads(text)
+    except Exception:  # rtoml's errors carry no position; tomllib says where
+        return tomllib.loads(text)
+    return data if isinstance(data, dict) else tomllib.loads(text)
+
+
 def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
     """Read a system from the text of a system file.
 
@@ -481,7 +509,7 @@ def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
         raise DeclarationError(msg)
     text = text.removeprefix("\ufeff")  # a byte-order mark, as spreadsheet exports write
     try:
-        data = tomllib.loads(text)
+        data = _parse_toml(text)
     except tomllib.TOMLDecodeError as err:
         msg = f"{where}: malformed TOML: {err}"
         raise DeclarationError(msg) from None

@@ -286,13 +286,12 @@ class System:
 
     def _infer_coordinates(self) -> dict[str, Coordinate]:
         kinds: dict[str, tuple[Domain, str]] = {}
-        order: list[str] = []
+        order: dict[str, None] = {}  # the nodes in order of first use (a dict: O(1) lookups)
         for e in self.elements:
             for node, dom in zip(_element_nodes(e), _element_domains(e), strict=True):
                 if node == GROUND:
                     continue
-                if node not in kinds and node not in order:
-                    order.append(node)
+                order.setdefault(node, None)
                 if dom is None:
                     continue
                 if node in kinds and kinds[node][0] != dom:

@@ -4,9 +4,12 @@ Every file eomgen reads (a system file, a CSV of samples) goes through
 :func:`read_text`. A file that is not a regular file (``/dev/zero``, a
 directory, a named pipe) or is larger than the limit is refused before a
 byte is read, so a mistyped path never hangs the program or fills memory.
-The limit is :data:`DEFAULT_MAX_BYTES` (10 MB) unless the environment
-variable ``EOMGEN_MAX_INPUT_SIZE`` sets another (bytes, or a number with
-``k``, ``M`` or ``G``: ``"50M"``). A UTF-8 byte-order mark, which spreadsheet
+The limit is :data:`DEFAULT_MAX_BYTES` (32 MB, a network of about 250,000
+elements) for a system file and :data:`DEFAULT_MAX_DATA_BYTES` (256 MB,
+about 15 million rows of three columns) for a data file, unless the
+environment variable ``EOMGEN_MAX_INPUT_SIZE`` (system files) or
+``EOMGEN_MAX_DATA_SIZE`` (data files) sets another: bytes, or a number with
+``k``, ``M`` or ``G`` (``"50M"``). A UTF-8 byte-order mark, which spreadsheet
 programs write at the start of their exports, is accepted and dropped.
 
 Examples
@@ -31,12 +34,23 @@ import stat
 
 from eomgen.errors import DeclarationError
 
-__all__ = ["DEFAULT_MAX_BYTES", "ENVIRONMENT", "max_input_bytes", "read_text"]
+__all__ = [
+    "DATA_ENVIRONMENT",
+    "DEFAULT_MAX_BYTES",
+    "DEFAULT_MAX_DATA_BYTES",
+    "ENVIRONMENT",
+    "max_input_bytes",
+    "read_text",
+]
 
-#: The largest input file read unless ``EOMGEN_MAX_INPUT_SIZE`` says otherwise (10 MB).
-DEFAULT_MAX_BYTES = 10_000_000
-#: The environment variable that sets the limit.
+#: The largest system file read unless ``EOMGEN_MAX_INPUT_SIZE`` says otherwise (32 MB).
+DEFAULT_MAX_BYTES = 32_000_000
+#: The largest data file (CSV) read unless ``EOMGEN_MAX_DATA_SIZE`` says otherwise (256 MB).
+DEFAULT_MAX_DATA_BYTES = 256_000_000
+#: The environment variable that sets the limit of system files.
 ENVIRONMENT = "EOMGEN_MAX_INPUT_SIZE"
+#: The environment variable that sets the limit of data files.
+DATA_ENVIRONMENT = "EOMGEN_MAX_DATA_SIZE"
 _SIZE = re.compile(r"\s*(\d+(?:\.\d*)?)\s*([kKMG]?)B?\s*")
 _FACTORS = {"": 1, "k": 1e3, "K": 1e3, "M": 1e6, "G": 1e9}
 _KINDS = (
@@ -48,8 +62,8 @@ _KINDS = (
 )
 
 
-def max_input_bytes() -> int:
-    """Return the input size limit in bytes (``EOMGEN_MAX_INPUT_SIZE``, default 10 MB).
+def max_input_bytes(*, data: bool = False) -> int:
+    """Return the size limit in bytes of a system file, or of a data file if ``data``.
 
     Raises
     ------
@@ -61,12 +75,13 @@ def max_input_bytes() -> int:
     >>> max_input_bytes() >= 1
     True
     """
-    text = os.environ.get(ENVIRONMENT, "")
+    variable = DATA_ENVIRONMENT if data else ENVIRONMENT
+    text = os.environ.get(variable, "")
     if not text.strip():
-        return DEFAULT_MAX_BYTES
+        return DEFAULT_MAX_DATA_BYTES if data else DEFAULT_MAX_BYTES
     match = _SIZE.fullmatch(text)
     if match is None or float(match[1]) <= 0:
-        msg = f"{ENVIRONMENT}={text!r}: expected a size in bytes such as 10000000 or '50M'"
+        msg = f"{variable}={text!r}: expected a size in bytes such as 10000000 or '50M'"
         raise DeclarationError(msg)
     return max(1, int(float(match[1]) * _FACTORS[match[2]]))
 
@@ -75,19 +90,25 @@ def _kind(mode: int) -> str:
     return next((name for test, name in _KINDS if test(mode)), "not a regular file")
 
 
-def _check(shown: str, info: os.stat_result, what: str, limit: int) -> None:
+def _check(shown: str, info: os.stat_result, what: str, limit: int, variable: str) -> None:
     if not stat.S_ISREG(info.st_mode):
         msg = f"{shown}: not a regular file ({_kind(info.st_mode)}); give a file"
         raise DeclarationError(msg)
     if info.st_size > limit:
         msg = (
             f"{shown}: the {what} is too large ({info.st_size:,} bytes; the limit is "
-            f"{limit:,} bytes, set {ENVIRONMENT} to raise it)"
+            f"{limit:,} bytes, set {variable} to raise it)"
         )
         raise DeclarationError(msg)
 
 
-def read_text(path: str | os.PathLike[str], *, what: str = "file", limit: int | None = None) -> str:
+def read_text(
+    path: str | os.PathLike[str],
+    *,
+    what: str = "file",
+    limit: int | None = None,
+    data: bool = False,
+) -> str:
     """Return the text of the regular file ``path`` (UTF-8, a leading BOM dropped).
 
     Parameters
@@ -98,6 +119,8 @@ def read_text(path: str | os.PathLike[str], *, what: str = "file", limit: int | 
         What the file is, for messages (``"system file"``, ``"CSV file"``).
     limit : int, optional
         The largest size accepted, in bytes (default :func:`max_input_bytes`).
+    data : bool
+        The file holds data (a CSV), with the larger limit of data files.
 
     Returns
     -------
@@ -125,18 +148,19 @@ def read_text(path: str | os.PathLike[str], *, what: str = "file", limit: int | 
     if not shown:
         msg = f"the path of the {what} is empty"
         raise DeclarationError(msg)
+    variable = DATA_ENVIRONMENT if data else ENVIRONMENT
     if limit is None:
-        limit = max_input_bytes()
+        limit = max_input_bytes(data=data)
     try:
-        _check(shown, os.stat(path), what, limit)  # before opening: a pipe would wait
+        _check(shown, os.stat(path), what, limit, variable)  # before opening: a pipe would wait
         with open(path, "rb") as f:
-            _check(shown, os.fstat(f.fileno()), what, limit)  # the file opened
+            _check(shown, os.fstat(f.fileno()), what, limit, variable)  # the file opened
             data = f.read(limit + 1)
     except OSError as err:
         msg = f"{shown}: cannot read the file: {err.strerror or err}"
         raise DeclarationError(msg) from None
     if len(data) > limit:  # it grew while being read
-        msg = f"{shown}: the {what} is too large (over {limit:,} bytes; set {ENVIRONMENT})"
+        msg = f"{shown}: the {what} is too large (over {limit:,} bytes; set {variable})"
         raise DeclarationError(msg)
     try:
         text = data.decode("utf-8")

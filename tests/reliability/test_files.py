@@ -323,6 +323,6 @@ def test_csv_not_a_regular_file(refused, path, needle):
 
 
 def test_csv_over_the_size_limit(refused, monkeypatch):
-    monkeypatch.setenv("EOMGEN_MAX_INPUT_SIZE", "2k")
+    monkeypatch.setenv("EOMGEN_MAX_DATA_SIZE", "2k")
     argv = ["identify", "{ws}/sdof.toml", "--data", "{ws}/step.csv", "--fit", "k", "--input", "F"]
-    refused(argv, "step.csv", "too large")
+    refused(argv, "step.csv", "too large", "EOMGEN_MAX_DATA_SIZE")
