@@ -120,7 +120,15 @@ def _t_final(lam: np.ndarray, n: int) -> float:
 
 
 def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]) -> np.ndarray:
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 2 <= n <= 10**7:
+        msg = f"n: give a number of samples from 2 to 10^7, got {n!r}"
+        raise ModelError(msg)
     if t is None:
+        if t_final is not None and (
+            isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9
+        ):
+            msg = f"t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
+            raise ModelError(msg)
         end = float(t_final) if t_final is not None else _t_final(poles(), n)
         return np.linspace(0.0, end, int(n))
     times = np.asarray(t, dtype=float).ravel()

@@ -463,6 +463,9 @@ def simulate(
     >>> [(e.kind, e.element) for e in sim.events if e.kind != "turning point"][:2]
     [('close', 'pad'), ('open', 'pad')]
     """
+    if isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9:
+        msg = f"simulate: t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
+        raise ModelError(msg)
     eom = derive(model).eom if isinstance(model, System) else model
     if eom.reduction is None:
         msg = "simulate needs an EOM that came from a derivation (it carries its system)"
