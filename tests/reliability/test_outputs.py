@@ -346,6 +346,7 @@ def test_subprocess_one_line_exit_2(argv, needle):
     assert needle in done.stderr
 
 
+@pytest.mark.slow  # a fresh interpreter imports sympy (a few seconds)
 def test_subprocess_output_to_dev_stdout():
     done = _cli("tf", "tests/data/quarter_car.toml", "-o", "/dev/stdout")
     assert done.returncode == 0, done.stderr
@@ -354,6 +355,7 @@ def test_subprocess_output_to_dev_stdout():
     assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
 
 
+@pytest.mark.slow  # a fresh interpreter imports sympy (a few seconds)
 def test_no_progress_lines_into_a_pipe():
     done = _cli("tf", "tests/data/quarter_car.toml")
     assert done.returncode == 0
