@@ -89,8 +89,14 @@ def _batch(args: argparse.Namespace) -> int:
     from eomgen.present.checked import result_json
 
     system = load_system(args)
-    with open(args.batch, encoding="utf-8", newline="") as f:
-        rows = list(csv.DictReader(f))
+    from eomgen.model.textfile import read_text
+
+    text = read_text(args.batch, what="CSV file", data=True)  # regular, size-limited, BOM dropped
+    try:
+        rows = list(csv.DictReader(io.StringIO(text, newline="")))
+    except csv.Error as err:  # a field over the size limit, a NUL byte
+        msg = f"{args.batch}: not a readable CSV file ({err})"
+        raise UsageError(msg) from None
     if len(rows) > MAX_BATCH:
         msg = f"{args.batch}: more than {MAX_BATCH} answers"
         raise UsageError(msg)

@@ -65,7 +65,7 @@ __all__ = [
 #: Attributes of a command's arguments that name output files, with their option.
 OUTPUTS = {"output_file": "-o", "csv": "--csv", "plot": "--plot"}
 #: Attributes that name input files, which no output may overwrite.
-INPUTS = {"file": "FILE", "data": "--data"}
+INPUTS = {"file": "FILE", "data": "--data", "batch": "--batch"}
 #: Options whose file is a figure: its extension must be a format matplotlib writes.
 FIGURES = frozenset({"plot"})
 _CHECKED = "_eomgen_targets"

@@ -13,9 +13,12 @@ import pytest
 
 CAR = "{ws}/car.toml"
 SDOF = "{ws}/sdof.toml"
-COMMANDS_WITH_SET = ["derive", "tf", "analyze", "step", "bode", "simulate", "identify"]
+COMMANDS_WITH_SET = ["derive", "tf", "analyze", "step", "bode", "simulate", "identify", "check"]
 FIT = ["identify", SDOF, "--data", "{ws}/step.csv", "--fit", "k", "--input", "F"]
-EXTRA = {"identify": ["--observe", "zeta=0.5"]}  # identify needs one of --data/--observe
+EXTRA = {  # identify needs one of --data/--observe, check an answer
+    "identify": ["--observe", "zeta=0.5"],
+    "check": ["--eom", "m*z'' + c*z' + k*z = F"],
+}
 
 # --set on a mass, a stiffness and a damping of the quarter car (all must be positive).
 SET_VALUES = {
@@ -201,7 +204,7 @@ def test_input_without_value(refused, command):
     refused([command, CAR, "--input"], "--input", "expected one argument")
 
 
-ALL = ["derive", "tf", "analyze", "step", "bode", "simulate", "identify", "list"]
+ALL = ["derive", "tf", "analyze", "step", "bode", "simulate", "identify", "list", "check"]
 
 
 @pytest.mark.parametrize("command", ALL)
@@ -317,3 +320,38 @@ def test_identify_unknown_time_column(refused):
         "step.csv",
         "no column 'when'",
     )
+
+
+ANSWERS = {
+    "none": ([], "exactly one of"),
+    "two kinds": (["--eom", "m*z'' = F", "--tf", "Z(s)/F(s) = 1/(m*s^2)"], "exactly one of"),
+    "code": (["--eom", "__import__('os')"], "unknown function '__import__'"),
+    "attribute": (["--eom", "m.__class__ = F"], "answer"),
+    "bad mck": (["--mck", "Q=1"], "--mck"),
+    "batch and eom": (["--batch", "{ws}/step.csv", "--eom", "m*z'' = F"], "--batch"),
+}
+
+
+@pytest.mark.parametrize("kind", ANSWERS)
+def test_check_answers(refused, kind):
+    extra, needle = ANSWERS[kind]
+    refused(["check", CAR, *extra], needle)
+
+
+BATCHES = {
+    "device": ("/dev/zero", "character device"),
+    "directory": ("{ws}/folder.csv", "directory"),
+    "pipe": ("{ws}/pipe", "named pipe"),
+    "missing": ("{ws}/nosuch.csv", "No such file"),
+    "no answer column": ("{ws}/step.csv", "no 'answer' column"),
+}
+
+
+@pytest.mark.parametrize("kind", BATCHES)
+def test_check_batch(refused, kind):
+    path, needle = BATCHES[kind]
+    refused(["check", CAR, "--batch", path], needle)
+
+
+def test_check_output_onto_the_batch(refused):
+    refused(["check", CAR, "--batch", "{ws}/step.csv", "-o", "{ws}/step.csv"], "--batch")

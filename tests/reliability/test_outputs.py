@@ -41,6 +41,7 @@ COMMANDS = {
     "simulate": (["simulate", CAR, "--t-final", "0.5"], ["-o", "--csv", "--plot"]),
     "identify": (["identify", SDOF, *FIT], ["-o", "--plot"]),
     "list": (["list", "{ws}/systems"], ["-o"]),
+    "check": (["check", CAR, "--eom", "m*z'' + c*z' + k*z = F"], ["-o"]),
 }
 EXT = {"-o": "tex", "--csv": "csv", "--plot": "png"}
 TARGETS = {  # a target for an option (EXT is its extension) and what the message says
