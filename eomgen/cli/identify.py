@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import math
 from typing import Any
 
@@ -60,13 +61,19 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     """
     import numpy as np
 
-    with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.reader(f)
+    text = _text(path)
+    fast = _fast_columns(text, names)
+    if fast is not None and (not increasing or (np.diff(fast[increasing]) > 0).all()):
+        return fast  # else the careful reader below names the lines
+    reader = csv.reader(io.StringIO(text, newline=""))
+    try:
         rows = [
             (reader.line_num, r)
             for r in reader
             if r and any(x.strip() for x in r) and not r[0].lstrip().startswith("#")
         ]
+    except csv.Error as err:  # a field over the size limit, a NUL byte
+        raise _fail(path, f"line {reader.line_num}: ", f"not a readable CSV line ({err})") from None
     if not rows:
         raise _fail(path, "", "no header line naming the columns (the file is empty)")
     header = [h.strip() for h in rows[0][1]]
@@ -76,13 +83,14 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
     if len(rows) < 3:
         raise _fail(path, "", f"{len(rows) - 1} data line(s); at least 2 are needed")
     out: dict[str, list[float]] = {n: [] for n in names}
+    where = [(name, header.index(name)) for name in names]
     for line, row in rows[1:]:
         if len(row) != len(header):
             raise _fail(
                 path, f"line {line}: ", f"{len(row)} fields, but the header has {len(header)}"
             )
-        for name in names:
-            text = row[header.index(name)].strip()
+        for name, column in where:
+            text = row[column].strip()
             try:
                 value = float(text)
             except ValueError:
@@ -94,18 +102,78 @@ def read_columns(path: str, names: list[str], increasing: str = "") -> dict[str,
                     path, f"line {line}, column '{name}': ", f"{text!r} is not a finite number"
                 )
             out[name].append(value)
-    if increasing:
-        t = np.array(out[increasing])
-        bad = np.flatnonzero(np.diff(t) <= 0)
-        if bad.size:
-            i, lines = int(bad[0]), [line for line, _ in rows[1:]]
-            raise _fail(
-                path,
-                f"column '{increasing}': ",
-                f"{increasing} must increase, but line {lines[i + 1]} "
-                f"({t[i + 1]:g}) does not come after line {lines[i]} ({t[i]:g})",
+    data = {n: np.array(v) for n, v in out.items()}
+    _check_increasing(path, data, increasing, [line for line, _ in rows[1:]])
+    return data
+
+
+def _fast_columns(text: str, names: list[str]) -> dict[str, Any] | None:
+    """The columns by numpy's C reader when the file is clean (a 10^6-row file in about 1 s).
+
+    Returns None when anything is unusual (a missing column, a field that is not
+    a finite number, rows of different lengths, quotes), so that the careful
+    reader of :func:`read_columns` names the line and column at fault.
+    """
+    import warnings
+
+    import numpy as np
+
+    lines = csv.reader(io.StringIO(text[:100_000], newline=""))
+    try:
+        header = next(
+            (
+                r
+                for r in lines
+                if r and any(x.strip() for x in r) and not r[0].lstrip().startswith("#")
+            ),
+            None,
+        )
+    except csv.Error:
+        return None
+    header = [h.strip() for h in header or []]
+    if not header or any(n not in header for n in names) or '"' in text:
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            table = np.loadtxt(
+                io.StringIO(text, newline=""),
+                delimiter=",",
+                comments="#",
+                skiprows=lines.line_num,
+                dtype=float,
+                ndmin=2,
             )
-    return {n: np.array(v) for n, v in out.items()}
+    except (ValueError, OverflowError):
+        return None
+    if table.shape[0] < 2 or table.shape[1] != len(header) or not np.isfinite(table).all():
+        return None
+    return {n: np.ascontiguousarray(table[:, header.index(n)]) for n in names}
+
+
+def _check_increasing(path: str, data: dict[str, Any], increasing: str, lines: list[int]) -> None:
+    """Refuse a time (or frequency) column that does not increase, naming the lines."""
+    import numpy as np
+
+    if not increasing:
+        return
+    t = data[increasing]
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if bad.size:
+        i = int(bad[0])
+        raise _fail(
+            path,
+            f"column '{increasing}': ",
+            f"{increasing} must increase, but line {lines[i + 1]} ({t[i + 1]:g}) does not come "
+            f"after line {lines[i]} ({t[i]:g})",
+        )
+
+
+def _text(path: str) -> str:
+    """The text of a CSV file: a regular file under the input size limit, UTF-8, BOM dropped."""
+    from eomgen.model.textfile import read_text
+
+    return read_text(path, what="CSV file", data=True)
 
 
 def _pairs(items: list[str] | None, option: str) -> dict[str, str]:
@@ -147,8 +215,11 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         raise UsageError(msg)
     outputs = _names(args.output) or list(system.outputs or system.node_names)
     path = args.data
-    with open(path, newline="", encoding="utf-8") as f:
-        header = next((r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")), [])
+    try:
+        lines = csv.reader(io.StringIO(_text(path), newline=""))
+        header = next((r for r in lines if r and not r[0].lstrip().startswith("#")), [])
+    except csv.Error:
+        header = []  # read_columns names the line
     header = [h.strip() for h in header]
     if args.omega:
         phases = [f"{o}_phase" for o in outputs if f"{o}_phase" in header]
@@ -177,7 +248,7 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         result = fit_response(system, t, y, fit=fit, input=args.input, output=outputs, u=u, x0=x0)
         what = f"{len(t)} samples of {', '.join(outputs)}"
     if args.plot:
-        _plot(args.plot, result, data, outputs, args)
+        _plot(result, data, outputs, args)
     return _report_fit(args, system, result, what)
 
 
@@ -242,9 +313,7 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
     return 0
 
 
-def _plot(
-    path: str, result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace
-) -> None:
+def _plot(result: Any, data: dict[str, Any], outputs: list[str], args: argparse.Namespace) -> None:
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -262,7 +331,9 @@ def _plot(
             ax.set_xlabel("t [s]")
         ax.set_ylabel(f"{o} [{resp.units[i]}]" if resp.units[i] else o)
         ax.legend()
-    fig.savefig(path, dpi=120)
+    from eomgen.cli import files
+
+    files.stage(args, "plot", files.figure_data(fig, args.plot))
 
 
 def _unit_of(name: str, system: Any) -> str:

@@ -31,6 +31,7 @@ import math
 from typing import Any
 
 from eomgen.cli.common import UsageError, add_common, emit, load_system, values
+from eomgen.cli.validate import piecewise, time_value
 
 __all__ = ["register"]
 
@@ -121,10 +122,19 @@ def _pair(item: str, what: str) -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def _si(text: str, role: str, name: str) -> float:
+def _si(text: str, role: str, option: str) -> float:
+    """The SI value of an option's value; errors name the option (``--amplitude``)."""
+    from eomgen.model.ranges import LARGEST, SMALLEST
     from eomgen.model.units import to_si
 
-    return to_si(text, role, name=name).value
+    value = to_si(text, role, context=option).value
+    if value and not SMALLEST <= abs(value) <= LARGEST:
+        msg = (
+            f"{option}: the value {text!r} is outside the range eomgen computes with "
+            f"({SMALLEST:g} to {LARGEST:g} in SI)"
+        )
+        raise UsageError(msg)
+    return value
 
 
 def _with_unit(value: float, role: str) -> str:
@@ -178,7 +188,7 @@ def _linear(args: argparse.Namespace, system: Any) -> Any:
     about = dict(_pair(a, "--about") for a in args.about)
     if eom.is_linear and not about:
         return eg.linearize(eom)
-    inputs = {k: _si(v, _input_role(system, k), k) for k, v in about.items()}
+    inputs = {k: _si(v, _input_role(system, k), f"--about {k}") for k, v in about.items()}
     return eg.linearize(eom, eg.equilibrium(eom, inputs))
 
 
@@ -290,27 +300,35 @@ def analyze_command(args: argparse.Namespace) -> int:
     return _emit(args, title, sections, notes, data)
 
 
-def _save_plot(path: str, draw: Any) -> None:
+def _save_plot(args: argparse.Namespace, draw: Any) -> None:
+    """Render the figure in memory; it is written with the other outputs at the end."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from eomgen.cli import files
+
     fig = draw()[0]
     try:
-        fig.savefig(path, dpi=120)
+        files.stage(args, "plot", files.figure_data(fig, args.plot))
     finally:
         plt.close(fig)
 
 
-def _write_csv(path: str, t: Any, columns: list[tuple[str, Any]]) -> None:
+def _write_csv(args: argparse.Namespace, t: Any, columns: list[tuple[str, Any]]) -> None:
+    """Make the CSV text; it is written with the other outputs at the end."""
     import csv
+    import io
 
-    with open(path, "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(["t", *(name for name, _ in columns)])
-        for i, ti in enumerate(t):
-            w.writerow([repr(float(ti)), *(repr(float(c[i])) for _, c in columns)])
+    from eomgen.cli import files
+
+    text = io.StringIO(newline="")
+    w = csv.writer(text)
+    w.writerow(["t", *(name for name, _ in columns)])
+    for i, ti in enumerate(t):
+        w.writerow([repr(float(ti)), *(repr(float(c[i])) for _, c in columns)])
+    files.stage(args, "csv", text.getvalue())
 
 
 def step_command(args: argparse.Namespace) -> int:
@@ -328,7 +346,7 @@ def step_command(args: argparse.Namespace) -> int:
             raise UsageError(msg)
         args.input = driving[0]
     role = _input_role(system, args.input)
-    amplitude = _si(args.amplitude, role, args.input)
+    amplitude = _si(args.amplitude, role, "--amplitude")
     title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"
     ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
@@ -347,9 +365,9 @@ def step_command(args: argparse.Namespace) -> int:
         for spec, unit, i in zip(specs, r.units, infos, strict=True)
     ]
     if args.csv:
-        _write_csv(args.csv, r.t, list(zip(specs, r.y, strict=True)))
+        _write_csv(args, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(r, title=title))
+        _save_plot(args, lambda: plot(r, title=title))
     headers = [
         "output",
         "unit",
@@ -381,7 +399,11 @@ def bode_command(args: argparse.Namespace) -> int:
 
     system = load_system(args)
     lin = _linear(args, system)
-    (u, y), *_ = _pairs(args, system, lin)
+    pairs = _pairs(args, system, lin)
+    if not pairs:
+        msg = f"bode needs an input and an output; system '{system.name}' has no input"
+        raise UsageError(msg)
+    (u, y), *_ = pairs
     H = bind(eg.transfer(lin, u, y), values(system))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
@@ -405,7 +427,7 @@ def bode_command(args: argparse.Namespace) -> int:
     ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
     if args.plot:
-        _save_plot(args.plot, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
+        _save_plot(args, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
     sections: list[Section] = [
         ("Break frequencies", ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ"], breaks),
         ("Peaks", ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}|", "dB"], peak_rows),
@@ -449,9 +471,8 @@ def bode_command(args: argparse.Namespace) -> int:
 def _input_spec(system: Any, name: str, text: str) -> Any:
     role = _input_role(system, name)
     if ":" not in text:
-        return _si(text, role, name)
-    pieces = [_pair(p.replace(":", "=", 1), f"--input {name}") for p in text.split(",")]
-    return [(float(a), _si(b, role, name)) for a, b in pieces]
+        return _si(text, role, f"--input {name}")
+    return piecewise(text, f"--input {name}", lambda value: _si(value, role, f"--input {name}"))
 
 
 def simulate_command(args: argparse.Namespace) -> int:
@@ -462,7 +483,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     system = load_system(args)
     inputs = {n: _input_spec(system, n, v) for n, v in (_pair(i, "--input") for i in args.input)}
     x0 = {
-        k: _si(v, _state_role(system, k), k)
+        k: _si(v, _state_role(system, k), f"--initial {k}")
         for k, v in (_pair(i, "--initial") for i in args.initial)
     }
     sim = simulate(
@@ -476,9 +497,9 @@ def simulate_command(args: argparse.Namespace) -> int:
     one_sided = [s[len("engaged(") : -1] for s in sim.state_labels if s.startswith("engaged(")]
     ends = {name: engaged_at_end(sim, name) for name in one_sided}
     if args.csv:
-        _write_csv(args.csv, sim.t, list(zip(sim.labels, sim.y, strict=True)))
+        _write_csv(args, sim.t, list(zip(sim.labels, sim.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(sim))
+        _save_plot(args, lambda: plot(sim))
     rows = [
         [label, unit, y[-1], y.min(), y.max()]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
@@ -536,7 +557,9 @@ def register(subparsers: Any) -> None:
         p.add_argument("file", metavar="FILE", help="the system file (TOML)")
         add_common(p)
         if name == "simulate":
-            p.add_argument("--t-final", type=float, default=5.0, help="end time in s (default 5)")
+            p.add_argument(
+                "--t-final", type=time_value, default=5.0, help="end time in s (default 5)"
+            )
             p.add_argument(
                 "--initial",
                 action="append",
@@ -582,7 +605,7 @@ def register(subparsers: Any) -> None:
             )
             p.add_argument(
                 "--t-final",
-                type=float,
+                type=time_value,
                 default=None,
                 help="end time in s (default: from the poles)",
             )

@@ -56,6 +56,7 @@ import sympy as sp
 from eomgen.errors import DeclarationError, ExpressionError, ModelError, UnitError
 from eomgen.expr import FUNCTIONS, parse_expression
 from eomgen.model.elements import DELTA, GROUND, OMEGA, RATE
+from eomgen.model.ranges import expression_problem, value_problem
 from eomgen.model.schema import (
     ALIASES,
     BARE_NUMBER,
@@ -63,7 +64,6 @@ from eomgen.model.schema import (
     KINDS,
     NAME_DEFAULT,
     PARAMETER_KEYS,
-    POSITIVE_ROLES,
     SYSTEM_KEYS,
     TOP_LEVEL_KEYS,
     FieldSpec,
@@ -72,6 +72,7 @@ from eomgen.model.schema import (
 )
 from eomgen.model.sources import Force, Motion
 from eomgen.model.system import Coordinate, Parameter, System
+from eomgen.model.textfile import read_text
 from eomgen.model.units import ROLES, SIValue, to_si
 from eomgen.notation import parameter
 
@@ -83,8 +84,14 @@ _RESERVED = frozenset({"t", "s", "pi", GROUND, DELTA.name, RATE.name, OMEGA.name
 _RESERVED |= frozenset(FUNCTIONS)
 _NO_LAW: Mapping[str, sp.Symbol] = MappingProxyType({})
 _HAS_NUMBER = re.compile(r"\s*[+-]?\s*\.?\d")
+_NOT_FINITE = re.compile(r"\s*[+-]?\s*(nan|inf|infinity)\b", re.IGNORECASE)
 _TYPES = {str: "a string", int: "an integer", float: "a float", bool: "a boolean"}
 _TYPES |= {list: "an array", dict: "a table"}
+
+
+def _shorten(text: str) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _show(value: object) -> str:
@@ -116,6 +123,8 @@ class _Reader:
         self.symbols: dict[str, sp.Symbol] = {}
         # parameter -> [(roles its uses allow, where it is used alone)]
         self.uses: dict[str, list[tuple[tuple[str, ...], str]]] = {}
+        # (value, law variables, roles) -> (expression, lone parameters), for repeats
+        self.parsed: dict[tuple, tuple[sp.Expr, list[tuple[str, tuple[str, ...]]]]] = {}
 
     # -- errors and plain values ---------------------------------------------
     def fail(self, where: str, problem: str) -> NoReturn:
@@ -160,6 +169,13 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, str | int | float):
             problem = f"{key!r} must be an expression or a number, got {_show(value)}"
             self.fail(where, problem)
+        # A large network repeats the same few expressions ("k") thousands of times.
+        memo = (type(value), value, tuple(law), roles)
+        if memo in self.parsed:
+            expr, lone = self.parsed[memo]
+            for name, allowed in lone:
+                self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
+            return expr
         symbols = {**self.symbols, **law} if law else self.symbols
         context = f"{self.path}: {where}, key {key!r}"
         try:
@@ -169,8 +185,13 @@ class _Reader:
             if "unknown name" in message:
                 message += " (declare every name in [parameters])"
             raise DeclarationError(message) from None
-        for name, allowed in lone_parameters(expr, roles, self.symbols):
+        problem = expression_problem(expr)
+        if problem:
+            self.fail(f"{where}, key {key!r}", f"{problem}: {_shorten(str(value))!r}")
+        lone = lone_parameters(expr, roles, self.symbols)
+        for name, allowed in lone:
             self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
+        self.parsed[memo] = (expr, lone)
         return expr
 
     # -- the tables ----------------------------------------------------------
@@ -225,6 +246,12 @@ class _Reader:
                 self.fail(where, "a parameter name must be an identifier (letters, digits, _)")
             if name in _RESERVED:
                 self.fail(where, f"the name is reserved ({', '.join(sorted(_RESERVED))})")
+            if name == "gravity":
+                self.fail(
+                    where,
+                    "'gravity' belongs in the [system] table (gravity = \"9.81 m/s^2\"); "
+                    "name a parameter for it otherwise, e.g. g",
+                )
             entry = self.table(
                 entry if isinstance(entry, dict) else {"value": entry},
                 where,
@@ -270,6 +297,14 @@ class _Reader:
         if spec is None:
             self.fail(where, f"unknown kind {kind!r} (kinds: {kinds})")
         self.table(entry, where + f" ({spec.kind})", ("kind", *spec.keys))
+        if "law" in entry:
+            both = [f.key for f in spec.fields if f.default is NAME_DEFAULT and f.key in entry]
+            if both:
+                self.fail(
+                    where,
+                    f"give either 'law' or {both[0]!r}, not both (a law replaces the "
+                    f"coefficient {both[0]!r})",
+                )
         kwargs: dict[str, Any] = {}
         for field in spec.fields:
             if field.key in entry:
@@ -351,20 +386,22 @@ class _Reader:
                 f"'value' must be a number or a string such as '5e4 N/m', got {_show(p.value)}",
             )
         text = p.value if isinstance(p.value, str) else repr(p.value)
+        if _NOT_FINITE.match(text):
+            self.fail(where, f"the value {text!r} is not a finite number")
         if not _HAS_NUMBER.match(text):
-            self.fail(where, f"the value {text!r} has no number")
+            self.fail(
+                where,
+                f"the value {text!r} has no number (a value is a number with a unit such as "
+                "'500 kg'; formulas belong in the elements)",
+            )
         if p.unit is not None:
             if not BARE_NUMBER.fullmatch(text):
                 self.fail(where, "give the unit in 'value' or in 'unit', not in both")
             text = f"{text.strip()} {p.unit}"
         si = self.to_si(text, role, name)
-        if role in POSITIVE_ROLES and si.value <= 0:
-            self.fail(where, f"{_noun(role)} must be positive, got {text!r}")
-        if si.value < 0:
-            self.fail(
-                where,
-                f"parameters are positive symbols, got {text!r}; put the sign in the expression",
-            )
+        problem = value_problem(role, si.value, text)
+        if problem:
+            self.fail(where, problem)
         return Parameter(name, p.description, si.unit, si.value, text)
 
     def to_si(self, text: str, role: str, name: str) -> SIValue:
@@ -395,6 +432,23 @@ class _Reader:
                     f"an element (known: {', '.join(known)})"
                 )
                 self.fail("[system]", problem)
+
+
+def _parse_toml(text: str) -> dict[str, Any]:
+    """Parse TOML with ``rtoml`` when it is installed (5x faster on large files), else tomllib.
+
+    Any failure of rtoml is parsed again by tomllib, so that every message
+    about a malformed file is tomllib's, whichever parser is installed.
+    """
+    try:
+        import rtoml  # the optional extra eomgen[fast]
+    except ImportError:
+        return tomllib.loads(text)
+    try:
+        data = rtoml.loads(text)
+    except Exception:  # rtoml's errors carry no position; tomllib says where
+        return tomllib.loads(text)
+    return data if isinstance(data, dict) else tomllib.loads(text)
 
 
 def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
@@ -446,14 +500,24 @@ def loads(text: str, *, path: str | os.PathLike[str] = "<string>") -> System:
     eomgen.errors.DeclarationError: x.toml: [system]: unknown key 'mass' (allowed:
     name, source, description, gravity, independent, outputs)
     """
-    where = str(path)
+    where = os.fspath(path) if isinstance(path, str | os.PathLike) else str(path)
+    if not isinstance(text, str):
+        hint = " (decode it first: data.decode('utf-8'))" if isinstance(text, bytes) else ""
+        msg = (
+            f"{where}: expected the text of a system file (a str), got {type(text).__name__}{hint}"
+        )
+        raise DeclarationError(msg)
+    text = text.removeprefix("\ufeff")  # a byte-order mark, as spreadsheet exports write
     try:
-        data = tomllib.loads(text)
+        data = _parse_toml(text)
     except tomllib.TOMLDecodeError as err:
         msg = f"{where}: malformed TOML: {err}"
         raise DeclarationError(msg) from None
     except RecursionError:
         msg = f"{where}: malformed TOML: arrays or tables nested too deeply"
+        raise DeclarationError(msg) from None
+    except ValueError as err:  # an integer of more than 4300 digits
+        msg = f"{where}: malformed TOML: {' '.join(str(err).split()[:12])}"
         raise DeclarationError(msg) from None
     return _Reader(where).system(data)
 
@@ -484,16 +548,7 @@ def load(path: str | os.PathLike[str]) -> System:
     eomgen.errors.DeclarationError: no/such/file.toml: cannot read the file: No such
     file or directory
     """
-    try:
-        with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
-    except OSError as err:
-        msg = f"{path}: cannot read the file: {err.strerror or err}"
-        raise DeclarationError(msg) from None
-    except UnicodeDecodeError as err:
-        msg = f"{path}: the file is not UTF-8 text ({err.reason} at byte {err.start})"
-        raise DeclarationError(msg) from None
-    return loads(text, path=path)
+    return loads(read_text(path, what="system file"), path=path)
 
 
 def dump(system: System) -> str:
