@@ -19,38 +19,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
-import tempfile
 from typing import Any
 
-from eomgen.cli.common import UsageError, _same_file, load_system
+from eomgen.cli import files
+from eomgen.cli.common import UsageError, load_system
 
 __all__ = ["draw_command", "register"]
 
 FORMATS = ("svg", "png", "pdf")
-
-
-def _write(data: bytes, out: str, source: str) -> None:
-    """Write ``data`` to ``out`` atomically (a temporary file moved over it)."""
-    if os.path.exists(out) and _same_file(out, source):
-        msg = f"{out}: refusing to overwrite the input file"
-        raise UsageError(msg)
-    directory = os.path.dirname(os.path.abspath(out))
-    if not os.path.isdir(directory):
-        msg = f"{out}: no such directory '{directory}'"
-        raise UsageError(msg)
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(out)}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def draw_command(args: argparse.Namespace) -> int:
@@ -86,10 +62,9 @@ def draw_command(args: argparse.Namespace) -> int:
         picture = draw(system)
     data = picture.to_bytes(fmt)
     if not out:
-        sys.stdout.write(data.decode("utf-8"))
-        sys.stdout.flush()
+        files.write_stdout(data.decode("utf-8"))
         return 0
-    _write(data, out, args.file)
+    files.stage(args, "output_file", data)  # written whole once the command has succeeded
     return 0
 
 
