@@ -37,6 +37,8 @@ _EXPORTS: dict[str, str] = {
             "NonlinearError",
             "UnboundParameterError",
             "IdentificationError",
+            "NumericalError",
+            "SimulationError",
         ],
         "eomgen.errors",
     ),
@@ -160,6 +162,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         KinematicsError,
         ModelError,
         NonlinearError,
+        NumericalError,
+        SimulationError,
         UnboundParameterError,
         UnitError,
     )

@@ -14,6 +14,8 @@ __all__ = [
     "KinematicsError",
     "ModelError",
     "NonlinearError",
+    "NumericalError",
+    "SimulationError",
     "UnboundParameterError",
     "UnitError",
 ]
@@ -53,3 +55,18 @@ class UnboundParameterError(EomgenError, ValueError):
 
 class IdentificationError(EomgenError, RuntimeError):
     """Parameter identification failed or the parameters are not identifiable."""
+
+
+class NumericalError(EomgenError, ArithmeticError):
+    """A numeric result that cannot be computed accurately in floating point (never returned as NaN)."""
+
+
+class SimulationError(EomgenError, RuntimeError):
+    """A simulation that could not reach its end time (e.g. a one-sided element chattering).
+
+    ``simulation`` holds the run up to where it stopped (or ``None``).
+    """
+
+    def __init__(self, message: str, simulation: object = None) -> None:
+        super().__init__(message)
+        self.simulation = simulation

@@ -253,3 +253,69 @@ def test_step_defaults_to_the_only_input(capsys):
 
     data = json.loads(capsys.readouterr().out)
     assert data["input"] == "F"
+
+
+PAD = """
+[system]
+name = "pad"
+gravity = "g"
+[parameters]
+m = {{ value = "1 kg" }}
+k = {{ value = "{k} N/m" }}
+h = {{ value = "{h} m", role = "length" }}
+g = {{ value = "9.80665 m/s^2" }}
+[coordinates]
+x = {{ kind = "translational", positive = "down", gravity = 1 }}
+[[elements]]
+kind = "mass"
+name = "m"
+at = "x"
+[[elements]]
+kind = "contact"
+name = "pad"
+between = ["x", "ground"]
+k = "k"
+gap = "h"
+"""
+
+
+def test_simulate_fender_at_rest_has_no_events(capsys):
+    code, out, _ = run(capsys, "simulate", str(ROOT / "systems" / "4.11_fender.toml"), "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert data["events"] == []
+    assert data["outputs"][0]["minimum"] == data["outputs"][0]["maximum"] == 0.0
+
+
+def test_simulate_caps_the_printed_events(capsys, tmp_path):
+    # a mass dropped 1 m onto an undamped pad: close at sqrt(2h/g) = 0.4516 s, then a bounce about
+    # every 0.9 s, with turning points between: more events in 8 s than the table shows
+    path = tmp_path / "pad.toml"
+    path.write_text(PAD.format(k=1000, h=1), encoding="utf-8")
+    code, out, _ = run(capsys, "simulate", str(path), "--t-final", "8", "--json")
+    assert code == 0
+    events = json.loads(out)["events"]
+    assert len(events) > 25
+    assert events[0]["kind"] == "close"
+    assert events[0]["time"] == pytest.approx(math.sqrt(2 / G0), rel=1e-9)
+    code, out, _ = run(capsys, "simulate", str(path), "--t-final", "8")
+    assert code == 0
+    table = out.split("Outputs")[0]
+    assert len([r for r in table.splitlines() if r.strip()[:1].isdigit()]) == 20
+    assert f"{len(events) - 20} more" in table
+    assert f"{len(events)} events: the table shows the first 15 and the last 5" in out
+
+
+def test_simulate_stopped_by_the_switch_limit_exits_non_zero(capsys, tmp_path, monkeypatch):
+    # elastic bounces of 1 um on a stiff pad: a switch every few ms for ever (true chattering)
+    import importlib
+
+    monkeypatch.setattr(importlib.import_module("eomgen.numeric.simulate"), "_MAX_SWITCHES", 30)
+    path = tmp_path / "chatter.toml"
+    path.write_text(PAD.format(k=1e6, h=1e-6), encoding="utf-8")
+    code, out, err = run(capsys, "simulate", str(path), "--t-final", "10")
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1
+    assert err.startswith(f"eomgen: {path}: simulation of 'pad' stopped at t = ")
+    assert "after 30 switches of pad (chattering" in err

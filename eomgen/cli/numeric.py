@@ -454,6 +454,17 @@ def _input_spec(system: Any, name: str, text: str) -> Any:
     return [(float(a), _si(b, role, name)) for a, b in pieces]
 
 
+_HEAD, _TAIL = 15, 5  # events shown in the printed table; --json has them all
+
+
+def _capped(rows: list[list[Any]]) -> tuple[list[list[Any]], int]:
+    """Return the event rows to print (the first and the last, a "…" row between) and how many are left out."""
+    if len(rows) <= _HEAD + _TAIL + 1:
+        return rows, 0
+    hidden = len(rows) - _HEAD - _TAIL
+    return [*rows[:_HEAD], ["…", f"{hidden} more", "", ""], *rows[-_TAIL:]], hidden
+
+
 def simulate_command(args: argparse.Namespace) -> int:
     """Run ``eomgen simulate``."""
     from eomgen.numeric import engaged_at_end, simulate
@@ -484,14 +495,20 @@ def simulate_command(args: argparse.Namespace) -> int:
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
     ]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
+    shown, hidden = _capped(events)
     sections: list[Section] = [
-        ("Events", ["t [s]", "event", "element", "detail"], events),
+        ("Events", ["t [s]", "event", "element", "detail"], shown),
         ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows),
     ]
     notes = [
         f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"
         for n, on in ends.items()
     ]
+    if hidden:
+        notes.append(
+            f"{len(events)} events: the table shows the first {_HEAD} and the last {_TAIL} "
+            "(every event: --json)"
+        )
     data = {
         "system": system.name,
         "t_final": _num(float(sim.t[-1])),

@@ -32,7 +32,7 @@ import numpy as np
 import sympy as sp
 
 from eomgen.derivation import EOM, derive
-from eomgen.errors import ModelError, UnboundParameterError
+from eomgen.errors import ModelError, SimulationError, UnboundParameterError
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, System
 from eomgen.notation import t
@@ -46,7 +46,8 @@ _UNITS = {
     "rotational": ("rad", "rad/s", "rad/s^2", "N*m"),
 }
 _SWITCH = {True: ("slack", "taut"), False: ("open", "close")}  # Cord? -> (release, engage)
-_MAX_SWITCHES = 10_000
+_MAX_SWITCHES = 10_000  # segments (switches and input jumps) before a run is stopped
+_TINY = 1e-300  # an event function's exact zero, moved to the side the element is on
 
 
 def _signal(
@@ -131,9 +132,11 @@ class _Plant:
             jac = sp.Matrix([e.diff(q) for q in eom.q])
             f += b.tension(e, ed) * jac  # the forcing without this element (derived engaged)
             sigma, offset = (1, b.slack_length) if isinstance(b, Cord) else (-1, -b.gap)
-            gens.append((-b.tension(e, ed) * jac, sigma * (e - offset), sigma * ed))
+            gens.append(
+                (-b.tension(e, ed) * jac, sigma * (e - offset), sigma * ed, sigma * ed.diff(t))
+            )
         self.M, self.f = self.fn(Mmat), self.fn(f)
-        self.gen = [(self.fn(g), self.fn(st), self.fn(rt)) for g, st, rt in gens]
+        self.gen = [tuple(self.fn(x) for x in g) for g in gens]
         self.kc = [(float(self.bound(b.k)), float(self.bound(b.c))) for b in self.one_sided]
 
     def extension(self, b: Any) -> tuple[sp.Expr, sp.Expr]:
@@ -177,7 +180,7 @@ class _Plant:
         return sum(
             (
                 np.asarray(g(*args), dtype=float).reshape(-1)
-                for on, (g, _, _) in zip(flags, self.gen, strict=True)
+                for on, (g, *_) in zip(flags, self.gen, strict=True)
                 if on
             ),
             np.asarray(self.f(*args), dtype=float).reshape(-1),
@@ -223,6 +226,24 @@ class _Plant:
         """Return element ``i``'s stretch (positive when engaged), its rate and its force."""
         s, r = float(self.gen[i][1](*args)), float(self.gen[i][2](*args))
         return s, r, self.kc[i][0] * s + self.kc[i][1] * r
+
+    def engages(self, i: int, tt: float, x: np.ndarray, modes: list[bool], tol: float) -> bool:
+        """Decide whether element ``i`` is engaged at this state, as event-driven simulators do.
+
+        Stretched and loaded (the force it would carry ``k s + c s'`` not tensile): engaged;
+        slack: released. At zero stretch the sign of the stretch rate decides (approaching:
+        engaged), and at zero rate too the stretch acceleration of the free motion (the
+        element released: it carries no force there either way). With no approach at all
+        (a contact at rest) the element keeps its state: no event.
+        """
+        st, rate, force = self.stretch(i, self.point(tt, x, modes))
+        if abs(st) > tol * (1 + abs(st)):
+            return st > 0 and force >= 0
+        if abs(rate) > tol * (1 + abs(rate)):
+            return rate > 0
+        free = [on and k != i for k, on in enumerate(modes)]
+        accel = float(self.gen[i][3](*self.point(tt, x, free)))
+        return accel > 0 if abs(accel) > tol * (1 + abs(accel)) else modes[i]
 
 
 def _initial(plant: _Plant, x0: Mapping | None) -> np.ndarray:  # type: ignore[type-arg]
@@ -270,39 +291,39 @@ def _events(
             if tt - t0 < guard:  # just switched: stay on the near side
                 return -direction
             st, _, force = plant.stretch(i, plant.point(tt, x, modes))
-            return force if on else st - (d0 * np.exp(-(tt - t_r) * k / c) if c else 0.0)
+            value = force if on else st - (d0 * np.exp(-(tt - t_r) * k / c) if c else 0.0)
+            return value or -direction * _TINY  # zero is the near side: at rest, no event
 
         g.terminal, g.direction = True, direction  # type: ignore[attr-defined]
         out.append(g)
     return [
         *out,
-        *((lambda _tt, x, j=j: float(x[plant.n + j])) for j in range(len(plant.inertial))),
+        *(
+            (lambda _tt, x, j=j: float(x[plant.n + j]) or _TINY)  # at rest: no turning point
+            for j in range(len(plant.inertial))
+        ),
     ]
 
 
 def _integrate(
-    plant: _Plant, t_final: float, x: np.ndarray, options: dict
-) -> tuple[list, list[Event]]:  # type: ignore[type-arg]
-    """Integrate piecewise between switches and input jumps; return the segments and the events."""
+    plant: _Plant, t_final: float, x: np.ndarray, options: dict, limit: int
+) -> tuple[list, list[Event], bool]:  # type: ignore[type-arg]
+    """Integrate piecewise between switches and input jumps.
+
+    Return the segments, the events and whether the run was stopped by the switch limit.
+    """
     from scipy.integrate import solve_ivp
 
-    modes, release, args = (
-        [True] * len(plant.one_sided),
-        [],
-        plant.point(0.0, x, [True] * len(plant.one_sided)),
-    )
-    for i in range(
-        len(modes)
-    ):  # engaged when stretched and loaded, or at zero stretch being stretched
-        st, rate, force = plant.stretch(i, args)
-        modes[i] = bool(
-            (st > (tol := 1e-12 * (1 + abs(st))) and force >= 0) or (abs(st) <= tol and rate > 0)
-        )
-        release.append((0.0, max(st, 0.0)))
+    tol = max(float(options.get("atol", 1e-12)), 1e-12)
+    modes = [False] * len(plant.one_sided)
+    for i in range(len(modes)):  # at zero stretch the approach decides (released if none)
+        modes[i] = plant.engages(i, 0.0, x, modes, tol)
+    args = plant.point(0.0, x, modes)
+    release = [(0.0, max(plant.stretch(i, args)[0], 0.0)) for i in range(len(modes))]
     guard, n, nm, tt = 1e-12 * max(t_final, 1.0), plant.n, len(modes), 0.0
     segments: list = []  # type: ignore[type-arg]  # (start, stop, dense output, modes, turning times)
     events: list[Event] = []
-    while tt < t_final and len(segments) <= _MAX_SWITCHES:
+    while tt < t_final and len(segments) < limit:
         t_end = min([b for b in plant.breaks if b > tt + guard] + [t_final])
         sol = solve_ivp(
             plant.derivative(list(modes)),
@@ -333,12 +354,17 @@ def _integrate(
         for i, b in enumerate(plant.one_sided):
             if sol.status == 1 and len(sol.t_events[i]) and abs(sol.t_events[i][0] - tt) <= guard:
                 st, rate, _ = plant.stretch(i, args)
-                modes[i], release[i] = not modes[i], (tt, max(st, 0.0))
+                grazing = abs(st) <= tol * (1 + abs(st)) and abs(rate) <= tol * (1 + abs(rate))
+                now = plant.engages(i, tt, x, modes, tol) if grazing else not modes[i]
+                if now == modes[i]:  # a touch without approach: no switch
+                    continue
+                modes[i], release[i] = now, (tt, max(st, 0.0))
                 kind = _SWITCH[isinstance(b, Cord)][modes[i]]
                 events.append(Event(tt, kind, b.name, f"stretch {st:.6g}, stretch rate {rate:.6g}"))
-    if tt < t_final:
-        events.append(Event(tt, "stopped", "", f"more than {_MAX_SWITCHES} switches (chattering)"))
-    return segments, sorted(events, key=lambda e: e.time)
+    stopped = tt < t_final
+    if stopped:
+        events.append(Event(tt, "stopped", "", f"more than {limit} switches (chattering)"))
+    return segments, sorted(events, key=lambda e: e.time), stopped
 
 
 def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
@@ -415,6 +441,7 @@ def simulate(
     atol: float = 1e-12,
     points: int = 1001,
     method: str = "DOP853",
+    max_switches: int | None = None,
 ) -> Simulation:
     r"""Integrate the equations of motion from ``t = 0`` to ``t_final``, switching one-sided elements.
 
@@ -442,6 +469,8 @@ def simulate(
     points : int, optional
         Evenly spaced samples; the turning points and the switch times (twice: just before
         and just after) are added.
+    max_switches : int, optional
+        Stop after this many integration segments (switches and input jumps; default 10,000).
 
     Returns
     -------
@@ -453,6 +482,9 @@ def simulate(
     ------
     UnboundParameterError, ModelError
         A parameter without a value; an unknown input, initial condition or output.
+    SimulationError
+        The switch limit was reached before ``t_final`` (an element chattering); the
+        error's ``simulation`` holds the run up to there, ending with a ``"stopped"`` event.
 
     Examples
     --------
@@ -474,11 +506,13 @@ def simulate(
     ] or [*plant.red.names, *(f"force({b.name})" for b in plant.one_sided)]
     compiled = [_compile(plant, s) for s in (default if outputs is None else outputs)]
     out_fn = sp.lambdify(plant.args, [plant.bound(e) for _, e, _ in compiled], "numpy", cse=True)
-    segments, events = _integrate(
+    limit = _MAX_SWITCHES if max_switches is None else int(max_switches)
+    segments, events, stopped = _integrate(
         plant,
         float(t_final),
         _initial(plant, x0),
         {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf},
+        limit,
     )
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n = [], [], [], plant.n
@@ -500,7 +534,7 @@ def simulate(
         *(plant.inputs[iw].func.__name__ for iw, _ in plant.rate_index),
         *(f"engaged({b.name})" for b in plant.one_sided),
     )
-    return Simulation(
+    sim = Simulation(
         t=np.array(ts),
         y=np.array(ys).T.reshape(len(compiled), -1),
         labels=tuple(c[0] for c in compiled),
@@ -510,6 +544,27 @@ def simulate(
         x=np.array(xs).T,
         state_labels=state_labels,
         values=tuple(sorted((str(k), float(v)) for k, v in plant.vals.items())),
+    )
+    if stopped:
+        raise SimulationError(_stopped_message(plant.system.name, events, float(t_final)), sim)
+    return sim
+
+
+def _stopped_message(name: str, events: list[Event], t_final: float) -> str:
+    """One line: where the run stopped, which elements switched and how fast."""
+    switches = [e for e in events if e.kind in {"slack", "taut", "open", "close"}]
+    end = events[-1].time
+    who = ", ".join(sorted({e.element for e in switches})) or "the one-sided elements"
+    last = switches[-100:]
+    pace = (
+        f"; the last {len(last)} switches within {last[-1].time - last[0].time:.3g} s"
+        if len(last) > 1
+        else ""
+    )
+    return (
+        f"simulation of '{name}' stopped at t = {end:.6g} s of {t_final:.6g} s after "
+        f"{len(switches)} switches of {who} (chattering{pace}): the run is not a result; "
+        "check the initial state and the element values, or simulate a shorter time"
     )
 
 
