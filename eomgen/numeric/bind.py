@@ -169,12 +169,14 @@ class BoundTransferFunction:
         """Return H at complex ``points`` (factored form: accurate at any order)."""
         x = np.asarray(points, dtype=complex)
         out = np.full(x.shape, self.gain, dtype=complex)
-        for z in self.zeros:
-            out *= x - z
-        with np.errstate(divide="ignore", invalid="ignore"):
-            for p in self.poles:
-                out /= x - p
-        out[~np.isfinite(out)] = np.inf  # at an undamped pole
+        zeros, poles = list(self.zeros), list(self.poles)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+            while zeros or poles:  # a zero and a pole at a time: no spurious overflow
+                if zeros:
+                    out *= x - zeros.pop()
+                if poles:
+                    out /= x - poles.pop()
+        out[np.isinf(out) | (np.isnan(out) & ~np.isnan(x))] = np.inf  # at an undamped pole
         return out
 
     def state_space(self) -> BoundStateSpace:

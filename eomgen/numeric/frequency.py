@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from eomgen.errors import ModelError
+from eomgen.errors import ModelError, NumericalError
 from eomgen.linear import TransferFunction
 from eomgen.notation import omega as w_symbol
 from eomgen.notation import s
@@ -48,6 +48,7 @@ __all__ = [
 ]
 
 _CHUNK = 1 << 16  # entries per block of the vectorized evaluation (stays in cache)
+_SMALLEST = 1e-290  # |H| below this (near underflow) has lost its relative accuracy: refused
 
 
 def _direct(
@@ -66,6 +67,61 @@ def _direct(
             )
             out[:, i : i + step] = C @ X[..., 0].T + d
         return out
+
+    return evaluate
+
+
+def _banded(
+    A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray] | None:
+    """Banded LU solves of (j omega I - A) x = b (LAPACK gbsv, partial pivoting), O(n w^2) each.
+
+    The states are reordered by reverse Cuthill-McKee; ``None`` when the band is
+    not narrow (then the dense solve is as cheap). A chain's interleaved states
+    give a band of a few entries: a solve costs O(n), and elimination on the band
+    perturbs only its entries, so a far output keeps its relative accuracy.
+    """
+    from scipy.linalg.lapack import get_lapack_funcs
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    n = len(A)
+    perm = reverse_cuthill_mckee(csr_matrix((A != 0) | (A.T != 0)), symmetric_mode=True)
+    P = A[np.ix_(perm, perm)]
+    rows, cols = np.nonzero(P)
+    kl, ku = max(0, int((rows - cols).max(initial=0))), max(0, int((cols - rows).max(initial=0)))
+    if n < 32 or (kl + ku + 1) ** 2 > n:
+        return None
+    ab = np.zeros((2 * kl + ku + 1, n), complex)  # kl rows of room for the pivoting's fill
+    ab[kl + ku + rows - cols, cols] = -P[rows, cols]
+    diagonal, bp, Cp = ab[kl + ku].copy(), b[perm].astype(complex), C[:, perm]
+    (gbsv,) = get_lapack_funcs(("gbsv",), (ab,))
+
+    def evaluate(w: np.ndarray) -> np.ndarray:
+        X = np.empty((n, w.size), complex)
+        for i, wi in enumerate(w):
+            ab[kl + ku] = diagonal + 1j * wi
+            X[:, i] = gbsv(kl, ku, ab, bp, overwrite_ab=False, overwrite_b=False)[2]
+        return Cp @ X + d
+
+    return evaluate
+
+
+def _solver(
+    A: np.ndarray, b: np.ndarray, C: np.ndarray, d: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray]:
+    """The direct solve (banded when it can be), with what it cannot represent marked NaN.
+
+    A solve's relative accuracy is lost where :math:`|H|` leaves the normal
+    floating-point range (below :data:`_SMALLEST`); those entries are NaN here and
+    :func:`frequency_response` refuses them.
+    """
+    solve = _banded(A, b, C, d) or _direct(A, b, C, d)
+
+    def evaluate(w: np.ndarray) -> np.ndarray:
+        H = solve(w)
+        H[~np.isfinite(H) | (np.abs(H) < _SMALLEST)] = np.nan
+        return H
 
     return evaluate
 
@@ -92,32 +148,35 @@ def _modal(
     lu, ru = lam[upper][:, None], R[:, upper]
     d0, e = np.abs(lu) ** 2, 2 * lu.real
     a, c0, ru2, rr2 = 2 * ru.real, -2 * (ru * np.conj(lu.T)).real, np.abs(ru) ** 2, rr**2
-    direct = _direct(A, b, C, d)
+    direct = _solver(A, b, C, d)
+    unreached = ~(R != 0).any(axis=1)
 
     def evaluate(w: np.ndarray) -> np.ndarray:
         out = np.empty((C.shape[0], w.size), complex)
         step = max(1, _CHUNK // max(1, lam.size))
         for i in range(0, w.size, step):
             x = w[None, i : i + step]
-            x2 = x * x
-            dr = d0 - x2
-            di = e * x  # minus the imaginary part of the pair's denominator
-            with np.errstate(
-                divide="ignore", invalid="ignore"
-            ):  # an undamped mode at its frequency
+            # division by zero: an undamped mode at its frequency; overflow: w beyond ~1e77
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+                x2 = x * x
+                dr = d0 - x2
+                di = e * x  # minus the imaginary part of the pair's denominator
                 inv = 1 / (dr * dr + di * di)
                 m2 = 1 / (lr * lr + x2)
-            dr *= inv  # real part of 1/denominator
-            di *= inv  # imaginary part of 1/denominator
-            re = c0 @ dr - (a @ di) * x - rr @ (lr * m2) + d
-            im = c0 @ di + (a @ dr) * x - rr @ (x * m2)
-            out[:, i : i + step].real, out[:, i : i + step].imag = re, im
-            out[:, i : i + step][~np.isfinite(out[:, i : i + step])] = np.inf  # at an undamped mode
-            inv *= d0 + x2
-            bound = lam.size * (ru2 @ inv * 2 + rr2 @ m2)
-            risky = i + np.flatnonzero((bound > 1e6 * (re * re + im * im)).any(axis=0))
+                dr *= inv  # real part of 1/denominator
+                di *= inv  # imaginary part of 1/denominator
+                re = c0 @ dr - (a @ di) * x - rr @ (lr * m2) + d
+                im = c0 @ di + (a @ dr) * x - rr @ (x * m2)
+                out[:, i : i + step].real, out[:, i : i + step].imag = re, im
+                out[:, i : i + step][~np.isfinite(out[:, i : i + step])] = np.inf  # undamped mode
+                lost = (inv == 0).any(axis=0) | (m2 == 0).any(axis=0)  # a denominator overflowed
+                inv *= d0 + x2
+                bound = lam.size * (ru2 @ inv * 2 + rr2 @ m2)
+                cancel = (bound > 1e6 * (re * re + im * im)).any(axis=0)
+            risky = i + np.flatnonzero(cancel | lost)
             if risky.size:
                 out[:, risky] = direct(w[risky])
+        out[unreached] = d[unreached]  # outputs the input does not reach: exactly D
         return out
 
     return evaluate
@@ -126,7 +185,14 @@ def _modal(
 def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np.ndarray], Any]:
     """Return ``omega -> H`` (outputs x frequencies) for one input, and the state space (if any)."""
     if isinstance(model, BoundTransferFunction):
-        return (lambda w: model.evaluate(1j * np.asarray(w, float))[None, :]), None
+
+        def factored(w: np.ndarray) -> np.ndarray:
+            H = model.evaluate(1j * np.asarray(w, float))[None, :]
+            if model.gain:  # a nonzero H that underflowed has no relative accuracy: refused
+                H[np.abs(H) < _SMALLEST] = np.nan
+            return H
+
+        return factored, None
     from scipy.linalg import matrix_balance
 
     ss = as_state_space(model)
@@ -136,7 +202,7 @@ def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np
         return (lambda w: np.repeat(d.astype(complex), np.size(w), axis=1)), ss
     A, (scale, _) = matrix_balance(ss.A, permute=False, separate=True)
     b, C = ss.B[:, k] / scale, ss.C * scale[None, :]
-    inner = _modal(A, b, C, d) or _direct(A, b, C, d)
+    inner = _modal(A, b, C, d) or _solver(A, b, C, d)
     return (lambda w: inner(np.asarray(w, float))), ss
 
 
@@ -195,10 +261,13 @@ def frequency_response(
     """
     w = _omega(omega, hz, model)
     evaluate, ss = _evaluator(model, input)
+    H = evaluate(w)
+    if np.isnan(H).any():
+        _refuse(H, w, ss.outputs if ss is not None else (model.output,), ss, model, input)
     if ss is None:
         return FrequencyResponse(
             w,
-            evaluate(w),
+            H,
             model.input,
             (model.output,),
             (model.unit,),
@@ -207,7 +276,29 @@ def frequency_response(
             model,
         )
     name = ss.inputs[ss.input_index(input)]
-    return FrequencyResponse(w, evaluate(w), name, ss.outputs, ss.units, ss.title, ss.values, model)
+    return FrequencyResponse(w, H, name, ss.outputs, ss.units, ss.title, ss.values, model)
+
+
+def _refuse(
+    H: np.ndarray, w: np.ndarray, outputs: tuple[str, ...], ss: Any, model: Any, input: str | None
+) -> None:
+    """Raise :class:`NumericalError` for the first output with entries that cannot be computed."""
+    row = int(np.flatnonzero(np.isnan(H).any(axis=1))[0])
+    bad = np.isnan(H[row])
+    name = ss.inputs[ss.input_index(input)] if ss is not None else model.input
+    good = w[~bad]
+    hint = (
+        f"; it can be computed up to omega = {good[good < w[bad].min()].max():.4g} rad/s"
+        if (good < w[bad].min()).any()
+        else ""
+    )
+    msg = (
+        f"|{outputs[row]}/{name}| cannot be computed accurately in double precision at "
+        f"{int(bad.sum())} of the {w.size} frequencies, from omega = {w[bad].min():.4g} rad/s: "
+        f"it falls below {_SMALLEST:.0e} there (the floating-point range), so no number is "
+        f"returned{hint}"
+    )
+    raise NumericalError(msg)
 
 
 def _parts(p: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
