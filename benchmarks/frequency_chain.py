@@ -77,7 +77,7 @@ def main() -> int:
         try:
             far, refused = frequency_response(ss.select(outputs=["x1"]), w).H, np.inf
         except eg.NumericalError as stop:  # below the floating-point range: refused, not NaN
-            refused = float(str(stop).split("from omega = ")[1].split(" rad/s")[0])
+            refused = stop.where
             far = frequency_response(ss.select(outputs=["x1"]), w[w < refused]).H
             far = np.concatenate([far, np.full((1, n_freq - far.shape[1]), np.nan)], axis=1)
         H_eom = np.vstack([fr_drive.H, far])

@@ -58,7 +58,14 @@ class IdentificationError(EomgenError, RuntimeError):
 
 
 class NumericalError(EomgenError, ArithmeticError):
-    """A numeric result that cannot be computed accurately in floating point (never returned as NaN)."""
+    """A numeric result that cannot be computed accurately in floating point (never returned as NaN).
+
+    ``where`` locates it when known (for a frequency response: the first frequency refused, rad/s).
+    """
+
+    def __init__(self, message: str, where: float | None = None) -> None:
+        super().__init__(message)
+        self.where = where
 
 
 class SimulationError(EomgenError, RuntimeError):

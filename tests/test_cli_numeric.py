@@ -319,3 +319,74 @@ def test_simulate_stopped_by_the_switch_limit_exits_non_zero(capsys, tmp_path, m
     assert err.count("\n") == 1
     assert err.startswith(f"eomgen: {path}: simulation of 'pad' stopped at t = ")
     assert "after 30 switches of pad (chattering" in err
+
+
+PAIR = """
+[system]
+name = "free pair"
+[parameters]
+m1 = { value = "1.3 kg" }
+m2 = { value = "2.7 kg" }
+k = { value = "1234.5 N/m" }
+c = { value = "3.3 N*s/m" }
+[[elements]]
+kind = "mass"
+name = "m1"
+at = "x1"
+[[elements]]
+kind = "mass"
+name = "m2"
+at = "x2"
+[[elements]]
+kind = "spring"
+name = "k"
+between = ["x1", "x2"]
+[[elements]]
+kind = "damper"
+name = "c"
+between = ["x1", "x2"]
+[[elements]]
+kind = "force"
+name = "F"
+at = "x2"
+"""
+
+
+@pytest.mark.parametrize("name", ["4.8_rotor", "4.10_disk_drive", "4.12_nonlinear_rotor"])
+def test_analyze_reports_a_free_angle_as_the_pole_zero(capsys, name):
+    # each rotor's angle is free (no spring to ground): det(M s^2 + C s + K) has the factor s
+    path = str(ROOT / "systems" / f"{name}.toml")
+    extra = ["--about", "tau=8"] if name.startswith("4.12") else []
+    code, out, _ = run(capsys, "analyze", path, *extra, "--json")
+    assert code == 0
+    free = [p for p in json.loads(out)["poles"] if p["free_mode"]]
+    assert free
+    assert all(p["pole"] == 0.0 and p["time_constant"] is None for p in free)
+    code, out, _ = run(capsys, "analyze", path, *extra)
+    assert "∞ (free mode)" in out
+
+
+def test_analyze_free_pair_poles_carry_no_round_off(capsys, tmp_path):
+    # det = s^2 (m1 m2 s^2 + c (m1 + m2) s + k (m1 + m2)): a double pole at 0 (the free translation),
+    # which the raw eigenvalues show as 2.7e-15 +- 1.1e-7 j; then sigma = c mu / 2, mu = (m1+m2)/(m1 m2)
+    path = tmp_path / "pair.toml"
+    path.write_text(PAIR, encoding="utf-8")
+    code, out, _ = run(capsys, "analyze", str(path), "--json")
+    assert code == 0
+    poles = json.loads(out)["poles"]
+    assert [p["pole"] for p in poles if p["free_mode"]] == [0.0, 0.0]
+    mu = (1.3 + 2.7) / (1.3 * 2.7)
+    (pair,) = [p for p in poles if p["conjugate_pair"]]
+    assert pair["pole"]["re"] == pytest.approx(-3.3 * mu / 2, rel=1e-12)
+    assert pair["omega_n"] == pytest.approx(math.sqrt(1234.5 * mu), rel=1e-12)
+    code, out, _ = run(capsys, "analyze", str(path))
+    assert "e-1" not in out.split("Transfer function")[0]
+    assert out.count("∞ (free mode)") == 2
+
+
+def test_simulate_table_prints_round_off_as_zero():
+    from eomgen.cli.numeric import _at_precision
+
+    # 6 significant digits of 0.15 m: anything below 5e-7 * 0.15 m prints as 0
+    assert _at_precision([3.6e-15, 0.15, -7.4e-8, 7.6e-8], 0.15) == [0.0, 0.15, 0.0, 7.6e-8]
+    assert _at_precision([None, 0.0], 0.0) == [None, 0.0]

@@ -61,6 +61,29 @@ def _fmt(x: Any) -> str:
     return f"{x + 0.0:.6g}" if math.isfinite(x) else ("∞" if x > 0 else "-∞")  # + 0.0: no "-0"
 
 
+_DIGITS = 6  # significant digits of the printed tables
+
+
+def _at_precision(values: list[Any], scale: float) -> list[Any]:
+    """Values of one quantity, with those below the table's resolution of ``scale`` as 0.
+
+    A table shows 6 significant digits of the quantity's largest magnitude; a value
+    smaller than half a unit in that 6th digit (3.6e-15 m beside 0.15 m) prints as 0.
+    The JSON keeps the computed numbers.
+
+    Examples
+    --------
+    >>> _at_precision([3.6e-15, 0.15, -2e-7], 0.15)
+    [0.0, 0.15, 0.0]
+    """
+    if not (scale and math.isfinite(scale)):
+        return values
+    floor = 0.5 * 10.0 ** (math.floor(math.log10(abs(scale))) + 1 - _DIGITS)
+    return [
+        0.0 if isinstance(v, float) and math.isfinite(v) and abs(v) < floor else v for v in values
+    ]
+
+
 def _tables(title: str, sections: list[Section], notes: list[str], fmt: str) -> str:
     """Render sections as aligned text, a Markdown or a LaTeX table."""
     from eomgen.present.latex import escape_text
@@ -206,7 +229,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
         wn = abs(p)
         zeta = -p.real / wn if wn else None
         tau = -1 / p.real if p.real < 0 else math.inf if p.real == 0 else None
-        pair = abs(p.imag) > 1e-12 * (1 + wn)
+        pair = p.imag != 0  # the engine's poles carry no round-off (eomgen.numeric.roundoff)
         shown = complex(p.real, abs(p.imag))
         rows.append(
             [
@@ -214,7 +237,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
                 wn if pair else None,
                 zeta if pair else None,
                 abs(p.imag) if pair else None,
-                tau,
+                "∞ (free mode)" if p == 0 else "∞ (undamped)" if tau == math.inf else tau,
             ]
         )
         data.append(
@@ -225,6 +248,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
                 "zeta": _num(zeta) if pair else None,
                 "omega_d": _num(abs(p.imag)) if pair else None,
                 "time_constant": _num(tau),
+                "free_mode": p == 0,
             }
         )
     return rows, data
@@ -279,7 +303,9 @@ def analyze_command(args: argparse.Namespace) -> int:
         )
     title = f"Analysis of {system.name} (order {lin.order})"
     notes = [
-        "τ is the time constant 1/σ of each pole (σ = -Re p); settling times are those of the step response."
+        "τ is the time constant 1/σ of each pole (σ = -Re p; ∞ for a free mode, p = 0); a part "
+        "of a pole within round-off of zero is 0 (docs/numerics.md); settling times are those "
+        "of the step response."
     ]
     data = {
         "system": system.name,
@@ -346,6 +372,8 @@ def step_command(args: argparse.Namespace) -> int:
         [spec, unit, *(getattr(i, k) for k in keys)]
         for spec, unit, i in zip(specs, r.units, infos, strict=True)
     ]
+    for row, y in zip(rows, r.y, strict=True):  # the final value and the peak: the output's scale
+        row[2], row[4] = _at_precision([row[2], row[4]], float(abs(y).max()) if len(y) else 0.0)
     if args.csv:
         _write_csv(args.csv, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
@@ -491,9 +519,10 @@ def simulate_command(args: argparse.Namespace) -> int:
     if args.plot:
         _save_plot(args.plot, lambda: plot(sim))
     rows = [
-        [label, unit, y[-1], y.min(), y.max()]
+        [label, unit, *_at_precision([float(y[-1]), float(y.min()), float(y.max())], abs(y).max())]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
     ]
+    raw = [[float(y[-1]), float(y.min()), float(y.max())] for y in sim.y]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
     shown, hidden = _capped(events)
     sections: list[Section] = [
@@ -520,11 +549,11 @@ def simulate_command(args: argparse.Namespace) -> int:
             {
                 "output": r[0],
                 "unit": r[1],
-                "final": _num(r[2]),
-                "minimum": _num(r[3]),
-                "maximum": _num(r[4]),
+                "final": _num(v[0]),
+                "minimum": _num(v[1]),
+                "maximum": _num(v[2]),
             }
-            for r in rows
+            for r, v in zip(rows, raw, strict=True)
         ],
         "engaged_at_end": ends,
     }

@@ -288,17 +288,17 @@ def _refuse(
     name = ss.inputs[ss.input_index(input)] if ss is not None else model.input
     good = w[~bad]
     hint = (
-        f"; it can be computed up to omega = {good[good < w[bad].min()].max():.4g} rad/s"
+        f"; it can be computed up to omega = {good[good < w[bad].min()].max():.6g} rad/s"
         if (good < w[bad].min()).any()
         else ""
     )
     msg = (
         f"|{outputs[row]}/{name}| cannot be computed accurately in double precision at "
-        f"{int(bad.sum())} of the {w.size} frequencies, from omega = {w[bad].min():.4g} rad/s: "
+        f"{int(bad.sum())} of the {w.size} frequencies, from omega = {w[bad].min():.6g} rad/s: "
         f"it falls below {_SMALLEST:.0e} there (the floating-point range), so no number is "
         f"returned{hint}"
     )
-    raise NumericalError(msg)
+    raise NumericalError(msg, float(w[bad].min()))
 
 
 def _parts(p: sp.Expr) -> tuple[sp.Expr, sp.Expr]:

@@ -274,8 +274,14 @@ class BoundStateSpace:
         return _index(self.outputs, name, "output", self.title)
 
     def poles(self) -> np.ndarray:
-        """Return the eigenvalues of A (rad/s), slowest first."""
-        lam = np.linalg.eigvals(self.A) if self.n_states else np.zeros(0, complex)
+        """Return the eigenvalues of A (rad/s), slowest first; round-off is not a pole.
+
+        Each part within round-off of zero (see :mod:`eomgen.numeric.roundoff`) is
+        exactly 0: a free rigid-body mode is the pole 0, not a pole of 1e-13.
+        """
+        from eomgen.numeric.roundoff import eigenvalues
+
+        lam = eigenvalues(self.A)
         size = max(1.0, np.abs(lam).max(initial=0))
         return lam[np.lexsort((-lam.imag, -np.round(lam.real / size, 12)))]
 

@@ -3,7 +3,8 @@
 :func:`transfer_report` decides which engine functions to call (derive,
 linearize, transfer, and ``TransferFunction.subs`` when every parameter has a
 value); the numeric poles and zeros are the roots of the bound polynomials'
-coefficients (:func:`numpy.roots`). Symbolic poles are given up to degree
+coefficients, as eigenvalues of the companion matrix with the round-off
+removed (:func:`eomgen.numeric.roundoff.roots`: a free mode's root is exactly 0). Symbolic poles are given up to degree
 ``max_degree`` (a quartic's closed form is too long to read).
 
 Examples
@@ -77,8 +78,11 @@ class TransferReport:
 
 
 def _roots(p: sp.Expr) -> tuple[complex, ...]:
-    coeffs = [complex(c) for c in sp.Poly(p, s).all_coeffs()]
-    return tuple(complex(r) for r in np.roots(coeffs)) if len(coeffs) > 1 else ()
+    """The roots of a bound polynomial, round-off removed (a free mode's root is exactly 0)."""
+    from eomgen.numeric.roundoff import roots
+
+    coeffs = [complex(c).real for c in sp.Poly(p, s).all_coeffs()]
+    return tuple(complex(r) for r in roots(np.array(coeffs))) if len(coeffs) > 1 else ()
 
 
 def _one(tf: TransferFunction, values: Mapping[sp.Symbol, float], max_degree: int) -> Transfer:

@@ -75,6 +75,7 @@ def test_a_response_below_the_floating_point_range_is_refused_not_nan():
         frequency_response(ss, [1.0, 1e10, 1e100])
     assert "1 of the 3 frequencies, from omega = 1e+100 rad/s" in str(err.value)
     assert "up to omega = 1e+10 rad/s" in str(err.value)
+    assert err.value.where == 1e100
     H = frequency_response(ss, [1.0, 1e10, 1e60]).H[0]  # representable: returned, no NaN
     assert np.isfinite(H).all()
     m1, m2, m3, c2, c3 = (vals[p] for p in ("m1", "m2", "m3", "c2", "c3"))
