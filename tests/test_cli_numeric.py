@@ -388,5 +388,6 @@ def test_simulate_table_prints_round_off_as_zero():
     from eomgen.cli.numeric import _at_precision
 
     # 6 significant digits of 0.15 m: anything below 5e-7 * 0.15 m prints as 0
-    assert _at_precision([3.6e-15, 0.15, -7.4e-8, 7.6e-8], 0.15) == [0.0, 0.15, 0.0, 7.6e-8]
+    assert _at_precision([3.6e-15, 0.15, -4.9e-7, 5.1e-7], 0.15) == [0.0, 0.15, 0.0, 5.1e-7]
+    assert _at_precision([3.6e-15, 2.5e-12], 1.5e-6) == [0.0, 0.0]  # 1.50000e-06: unit 1e-11
     assert _at_precision([None, 0.0], 0.0) == [None, 0.0]
