@@ -54,16 +54,19 @@ def main() -> int:
             )
         lin = bind(eg.linearize(eg.derive(chain(n)).eom), vals)
         ss = lin.state_space(outputs=[f"x{n}", "x1"])
-        # reference: the second-order form, solved directly (LU keeps the chain's sparsity)
-        Z = (
-            lin.K[None]
-            - (w[sub] ** 2)[:, None, None] * lin.M[None]
-            + 1j * w[sub][:, None, None] * lin.C[None]
-        )
-        X = np.linalg.solve(
-            Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (sub.size, n))[..., None]
-        )[..., 0]
-        ref = X[:, [n - 1, 0]].T
+        # reference: the second-order form, solved directly, 100 frequencies at a time
+        ref = np.empty((2, sub.size), complex)
+        for i in range(0, sub.size, 100):
+            ws = w[sub[i : i + 100]]
+            Z = (
+                lin.K[None]
+                - (ws**2)[:, None, None] * lin.M[None]
+                + 1j * ws[:, None, None] * lin.C[None]
+            )
+            X = np.linalg.solve(
+                Z, np.broadcast_to(lin.B0[:, 0].astype(complex), (ws.size, n))[..., None]
+            )[..., 0]
+            ref[:, i : i + 100] = X[:, [n - 1, 0]].T
 
         def err(H, ref=ref, upto=np.inf):
             H = H[:, sub] if H.shape[1] == n_freq else H
