@@ -62,6 +62,29 @@ def _fmt(x: Any) -> str:
     return f"{x + 0.0:.6g}" if math.isfinite(x) else ("∞" if x > 0 else "-∞")  # + 0.0: no "-0"
 
 
+_DIGITS = 6  # significant digits of the printed tables
+
+
+def _at_precision(values: list[Any], scale: float) -> list[Any]:
+    """Values of one quantity, with those below the table's resolution of ``scale`` as 0.
+
+    A table shows 6 significant digits of the quantity's largest magnitude; a value
+    smaller than half a unit in that 6th digit (3.6e-15 m beside 0.15 m) prints as 0.
+    The JSON keeps the computed numbers.
+
+    Examples
+    --------
+    >>> _at_precision([3.6e-15, 0.15, -2e-7], 0.15)
+    [0.0, 0.15, 0.0]
+    """
+    if not (scale and math.isfinite(scale)):
+        return values
+    floor = 0.5 * 10.0 ** (math.floor(math.log10(abs(scale))) + 1 - _DIGITS)
+    return [
+        0.0 if isinstance(v, float) and math.isfinite(v) and abs(v) < floor else v for v in values
+    ]
+
+
 def _tables(title: str, sections: list[Section], notes: list[str], fmt: str) -> str:
     """Render sections as aligned text, a Markdown or a LaTeX table."""
     from eomgen.present.latex import escape_text
@@ -216,7 +239,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
         wn = abs(p)
         zeta = -p.real / wn if wn else None
         tau = -1 / p.real if p.real < 0 else math.inf if p.real == 0 else None
-        pair = abs(p.imag) > 1e-12 * (1 + wn)
+        pair = p.imag != 0  # the engine's poles carry no round-off (eomgen.numeric.roundoff)
         shown = complex(p.real, abs(p.imag))
         rows.append(
             [
@@ -224,7 +247,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
                 wn if pair else None,
                 zeta if pair else None,
                 abs(p.imag) if pair else None,
-                tau,
+                "∞ (free mode)" if p == 0 else "∞ (undamped)" if tau == math.inf else tau,
             ]
         )
         data.append(
@@ -235,6 +258,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
                 "zeta": _num(zeta) if pair else None,
                 "omega_d": _num(abs(p.imag)) if pair else None,
                 "time_constant": _num(tau),
+                "free_mode": p == 0,
             }
         )
     return rows, data
@@ -289,7 +313,9 @@ def analyze_command(args: argparse.Namespace) -> int:
         )
     title = f"Analysis of {system.name} (order {lin.order})"
     notes = [
-        "τ is the time constant 1/σ of each pole (σ = -Re p); settling times are those of the step response."
+        "τ is the time constant 1/σ of each pole (σ = -Re p; ∞ for a free mode, p = 0); a part "
+        "of a pole within round-off of zero is 0 (docs/numerics.md); settling times are those "
+        "of the step response."
     ]
     data = {
         "system": system.name,
@@ -364,6 +390,8 @@ def step_command(args: argparse.Namespace) -> int:
         [spec, unit, *(getattr(i, k) for k in keys)]
         for spec, unit, i in zip(specs, r.units, infos, strict=True)
     ]
+    for row, y in zip(rows, r.y, strict=True):  # the final value and the peak: the output's scale
+        row[2], row[4] = _at_precision([row[2], row[4]], float(abs(y).max()) if len(y) else 0.0)
     if args.csv:
         _write_csv(args, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
@@ -475,6 +503,17 @@ def _input_spec(system: Any, name: str, text: str) -> Any:
     return piecewise(text, f"--input {name}", lambda value: _si(value, role, f"--input {name}"))
 
 
+_HEAD, _TAIL = 15, 5  # events shown in the printed table; --json has them all
+
+
+def _capped(rows: list[list[Any]]) -> tuple[list[list[Any]], int]:
+    """Return the event rows to print (the first and the last, a "…" row between) and how many are left out."""
+    if len(rows) <= _HEAD + _TAIL + 1:
+        return rows, 0
+    hidden = len(rows) - _HEAD - _TAIL
+    return [*rows[:_HEAD], ["…", f"{hidden} more", "", ""], *rows[-_TAIL:]], hidden
+
+
 def simulate_command(args: argparse.Namespace) -> int:
     """Run ``eomgen simulate``."""
     from eomgen.numeric import engaged_at_end, simulate
@@ -501,18 +540,25 @@ def simulate_command(args: argparse.Namespace) -> int:
     if args.plot:
         _save_plot(args, lambda: plot(sim))
     rows = [
-        [label, unit, y[-1], y.min(), y.max()]
+        [label, unit, *_at_precision([float(y[-1]), float(y.min()), float(y.max())], abs(y).max())]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
     ]
+    raw = [[float(y[-1]), float(y.min()), float(y.max())] for y in sim.y]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
+    shown, hidden = _capped(events)
     sections: list[Section] = [
-        ("Events", ["t [s]", "event", "element", "detail"], events),
+        ("Events", ["t [s]", "event", "element", "detail"], shown),
         ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows),
     ]
     notes = [
         f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"
         for n, on in ends.items()
     ]
+    if hidden:
+        notes.append(
+            f"{len(events)} events: the table shows the first {_HEAD} and the last {_TAIL} "
+            "(every event: --json)"
+        )
     data = {
         "system": system.name,
         "t_final": _num(float(sim.t[-1])),
@@ -524,11 +570,11 @@ def simulate_command(args: argparse.Namespace) -> int:
             {
                 "output": r[0],
                 "unit": r[1],
-                "final": _num(r[2]),
-                "minimum": _num(r[3]),
-                "maximum": _num(r[4]),
+                "final": _num(v[0]),
+                "minimum": _num(v[1]),
+                "maximum": _num(v[2]),
             }
-            for r in rows
+            for r, v in zip(rows, raw, strict=True)
         ],
         "engaged_at_end": ends,
     }
