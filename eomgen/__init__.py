@@ -69,6 +69,7 @@ _EXPORTS: dict[str, str] = {
         "eomgen.model",
     ),
     **dict.fromkeys(["load", "loads", "dump"], "eomgen.model.declare"),
+    **dict.fromkeys(["problem", "problems"], "eomgen.library"),
     **dict.fromkeys(["Reduction", "reduce"], "eomgen.kinematics"),
     **dict.fromkeys(
         ["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derivation"
@@ -164,6 +165,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         UnitError,
     )
     from eomgen.kinematics import Reduction, reduce
+    from eomgen.library import problem, problems
     from eomgen.linear import (
         LinearModel,
         OperatingPoint,

@@ -37,6 +37,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from eomgen.model import System
 
 __all__ = [
+    "FILE_HELP",
     "FORMATS",
     "UsageError",
     "add_common",
@@ -46,8 +47,12 @@ __all__ = [
     "guarded",
     "load_system",
     "render",
+    "resolve_file",
     "values",
 ]
+
+#: The help of every command's FILE argument.
+FILE_HELP = "a system file (TOML), or a problem of the library: 4.4, 4.9_car_suspension"
 
 #: The output formats (``--format``).
 FORMATS = ("latex", "markdown", "text", "json")
@@ -161,8 +166,31 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
     return replace(system, parameters=tuple(params)) if settings else system
 
 
+def resolve_file(name: str) -> str:
+    """Return the path a command's FILE stands for: a file, or a problem of the library.
+
+    An existing file wins; a bare name without a folder (``4.4``,
+    ``4.9_car_suspension``, ``sdof.toml``) is looked up in the library
+    (:mod:`eomgen.library`); anything else is returned as given, so loading it
+    reports the unreadable file.
+
+    Examples
+    --------
+    >>> import os
+    >>> os.path.basename(resolve_file("4.9"))
+    '4.9_car_suspension.toml'
+    >>> resolve_file("no/such.toml")
+    'no/such.toml'
+    """
+    if os.path.exists(name) or os.sep in name or (os.altsep and os.altsep in name):
+        return name
+    from eomgen.library import problem_path
+
+    return str(problem_path(name))
+
+
 def load_system(args: argparse.Namespace) -> System:
-    """Load ``args.file`` and apply ``args.set``.
+    """Load ``args.file`` (a path or a library problem, see :func:`resolve_file`), apply ``args.set``.
 
     Examples
     --------
@@ -170,10 +198,12 @@ def load_system(args: argparse.Namespace) -> System:
     Traceback (most recent call last):
       ...
     eomgen.errors.DeclarationError: no/such.toml: cannot read the file: No such file or directory
+    >>> load_system(argparse.Namespace(file="4.4", set=[])).name
+    'Hoisting mechanism'
     """
     from eomgen.model.declare import load
 
-    system = load(args.file)
+    system = load(resolve_file(args.file))
     return apply_settings(
         system, list(getattr(args, "set", []) or []), context=f"{args.file}: --set"
     )

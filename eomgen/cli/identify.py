@@ -29,7 +29,7 @@ import csv
 import math
 from typing import Any
 
-from eomgen.cli.common import UsageError, add_common, emit, load_system, render
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system, render
 from eomgen.errors import DeclarationError, IdentificationError, ModelError
 
 __all__ = ["read_columns", "register"]
@@ -362,7 +362,7 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
         description="Fit parameters of a system file to recorded samples (--data), or turn classic "
         "observations (--observe) into zeta, omega_n, omega_d, tau and element values.",
     )
-    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
     g = p.add_argument_group("recorded data")
     g.add_argument(
         "--data", metavar="CSV", help="samples, with a header naming the columns (SI units)"

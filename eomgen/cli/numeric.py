@@ -30,7 +30,7 @@ import json
 import math
 from typing import Any
 
-from eomgen.cli.common import UsageError, add_common, emit, load_system, values
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system, values
 
 __all__ = ["register"]
 
@@ -533,7 +533,7 @@ def register(subparsers: Any) -> None:
     }
     for name, (func, text) in specs.items():
         p = subparsers.add_parser(name, help=text, description=text)
-        p.add_argument("file", metavar="FILE", help="the system file (TOML)")
+        p.add_argument("file", metavar="FILE", help=FILE_HELP)
         add_common(p)
         if name == "simulate":
             p.add_argument("--t-final", type=float, default=5.0, help="end time in s (default 5)")

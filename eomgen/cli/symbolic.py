@@ -19,11 +19,19 @@ Examples
 from __future__ import annotations
 
 import argparse
-import glob
 import os
 from typing import Any
 
-from eomgen.cli.common import UsageError, add_common, emit, fail, load_system, render, values
+from eomgen.cli.common import (
+    FILE_HELP,
+    UsageError,
+    add_common,
+    emit,
+    fail,
+    load_system,
+    render,
+    values,
+)
 
 __all__ = ["register"]
 
@@ -72,31 +80,28 @@ def tf_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _first_sentence(text: str, limit: int = 100) -> str:
-    text = " ".join(text.split())
-    end = text.find(". ")
-    sentence = text if end < 0 else text[: end + 1]
-    return sentence if len(sentence) <= limit else sentence[: limit - 1].rstrip() + "…"
+def _list_text(title: str, entries: list[Any], *, by_key: bool) -> str:
+    """The ``list`` text: one system per entry, fitted to an 80-column terminal."""
+    import textwrap
 
-
-def _entry(path: str) -> dict[str, str]:
-    import tomllib
-
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
-    table: Any = data.get("system", {})
-    if not isinstance(table, dict):
-        table = {}
-    return {
-        "file": path,
-        "name": str(table.get("name", os.path.splitext(os.path.basename(path))[0])),
-        "source": str(table.get("source", "")),
-        "description": _first_sentence(str(table.get("description", ""))),
-    }
+    width = 80
+    labels = [e.key if by_key else e.file for e in entries]
+    pad = min(max((len(x) for x in labels), default=0) + 2, 34)
+    lines = [title, ""]
+    for label, e in zip(labels, entries, strict=True):
+        name = e.name + (f" (problem {e.source})" if e.source and by_key else "")
+        head = label.ljust(pad) if len(label) < pad else label + "\n" + " " * pad
+        body = textwrap.wrap(name, width - pad) + textwrap.wrap(e.description, width - pad)
+        first, *rest = body or [""]
+        lines.append(head + first)
+        lines += [" " * pad + x for x in rest]
+    return "\n".join(lines)
 
 
 def list_command(args: argparse.Namespace) -> int:
-    """Run ``eomgen list``: name, source and first sentence of each ``DIR/*.toml``.
+    """Run ``eomgen list``: the library's problems, or the ``*.toml`` files of ``DIR``.
+
+    The text and JSON output import no sympy, so the command is fast.
 
     Examples
     --------
@@ -107,30 +112,57 @@ def list_command(args: argparse.Namespace) -> int:
     """
     import tomllib
 
-    if not os.path.isdir(args.directory):
-        msg = f"{args.directory}: not a directory"
+    from eomgen.library import entries as files
+    from eomgen.library import read_entry
+
+    folder = args.directory
+    if folder is not None and not os.path.isdir(folder):
+        msg = f"{folder}: not a directory"
         raise UsageError(msg)
-    entries, status = [], 0
-    for path in sorted(glob.glob(os.path.join(args.directory, "*.toml"))):
+    found, status = [], 0
+    for path in files(folder):
         try:
-            entries.append(_entry(path))
+            found.append(read_entry(path))
         except tomllib.TOMLDecodeError as err:
             status = fail(f"{path}: malformed TOML: {err}")
         except (OSError, UnicodeDecodeError) as err:
             status = fail(f"{path}: cannot read the file: {err}")
+    title = (
+        'Problems in the eomgen library (eomgen derive 4.4, eg.problem("4.4"))'
+        if folder is None
+        else f"Systems in {folder}"
+    )
     if args.format == "json":
         import json
 
-        emit(json.dumps(entries, indent=2, ensure_ascii=False), args)
+        data = [
+            {
+                "key": e.key,
+                "file": e.file,
+                "name": e.name,
+                "source": e.source,
+                "description": e.description,
+            }
+            for e in found
+        ]
+        emit(json.dumps(data, indent=2, ensure_ascii=False), args)
+        return status
+    if args.format == "text":
+        emit(_list_text(title, found, by_key=folder is None), args)
         return status
     from eomgen.present.blocks import Document, Table, line
 
     rows = tuple(
-        (line(e["file"]), line(e["name"]), line(e["source"]), line(e["description"]))
-        for e in entries
+        (
+            line(e.key if folder is None else e.file),
+            line(e.name),
+            line(e.source),
+            line(e.description),
+        )
+        for e in found
     )
     table = Table(("File", "Name", "Source", "Description"), rows, wrap=(3,))
-    emit(render(Document(f"Systems in {args.directory}", (table,)), args), args)
+    emit(render(Document(title, (table,)), args), args)
     return status
 
 
@@ -141,8 +173,8 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
     --------
     >>> parser = argparse.ArgumentParser(prog="eomgen")
     >>> register(parser.add_subparsers(dest="command"))
-    >>> parser.parse_args(["list"]).directory
-    'systems'
+    >>> parser.parse_args(["list"]).directory is None
+    True
     """
     p = subparsers.add_parser(
         "derive",
@@ -151,7 +183,7 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
         "derivation: the system, kinematics, free-body diagrams and/or Lagrange's "
         "equations, the EOM, linear model, state space and transfer functions.",
     )
-    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
     p.add_argument(
         "--method",
         choices=tuple(METHODS),
@@ -172,7 +204,7 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
         description="Print the transfer function from an input to an output, symbolic and, "
         "when every parameter has a value, numeric, with its poles, zeros and DC gain.",
     )
-    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
     p.add_argument(
         "--input",
         action="append",
@@ -191,16 +223,17 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
 
     p = subparsers.add_parser(
         "list",
-        help="list the system files of a directory",
-        description="List the name, source and first sentence of the description of "
-        "every DIR/*.toml.",
+        help="list the problems of the library (or the system files of a directory)",
+        description="List the problems that ship with eomgen (their keys are what "
+        "'eomgen derive 4.4' and eg.problem('4.4') accept), or, given DIR, every DIR/*.toml, "
+        "with its name, source and the first sentence of its description.",
     )
     p.add_argument(
         "directory",
         metavar="DIR",
         nargs="?",
-        default="systems",
-        help="directory of system files (default: systems)",
+        default=None,
+        help="a directory of system files (default: the library)",
     )
     add_common(p, parameters=False)
     p.set_defaults(func=list_command)
