@@ -7,16 +7,12 @@ of merit of the car suspension, and saves a step-response plot.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import sympy as sp
 
 import eomgen as eg
 
-ROOT = Path(__file__).resolve().parents[1]
-
 # 4.4: derive by free-body diagrams; Lagrange agrees.
-hoist = eg.load(ROOT / "systems" / "4.4_hoist.toml")
+hoist = eg.problem("4.4")  # the library ships the problem files
 newton = eg.derive(hoist, method=eg.newton)
 assert newton.eom.equivalent(eg.derive(hoist, method=eg.lagrange).eom)
 (eq,) = newton.eom.equations
@@ -31,7 +27,7 @@ torque = sp.solve(eq.subs(X.diff(eg.t, 2), sp.Rational(1, 10) * g), tau)[0]
 print(f"4.4(c) torque for 0.1 g: {float(torque.subs(values)):.4g} N*m")
 
 # 4.9: a transfer function, bound to the file's values, and its figures.
-car = eg.load(ROOT / "systems" / "4.9_car_suspension.toml")
+car = eg.problem("4.9")
 H = eg.bind(eg.transfer(eg.linearize(eg.derive(car).eom), "F", "z"), car)
 info = eg.step_info(H)
 print(
