@@ -28,7 +28,7 @@ from eomgen.cli.common import guarded
 __all__ = ["build_parser", "main"]
 
 #: Optional command modules, registered when importable.
-OPTIONAL = ("eomgen.cli.numeric", "eomgen.cli.identify")
+OPTIONAL = ("eomgen.cli.numeric", "eomgen.cli.identify", "eomgen.cli.report")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -84,10 +84,15 @@ Line: TypeAlias = tuple[Inline, ...]
 
 @dataclass(frozen=True, slots=True)
 class Heading:
-    """A section (``level`` 1) or subsection (``level`` 2) title."""
+    """A section (``level`` 1) or subsection (``level`` 2) title.
+
+    ``fold`` marks a subsection a reader opens on demand (a derivation step):
+    HTML shows it as a closed ``<details>``; the other formats ignore it.
+    """
 
     level: int
     content: Line
+    fold: bool = False
 
 
 @dataclass(frozen=True, slots=True)

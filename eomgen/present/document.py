@@ -377,7 +377,7 @@ def step_blocks(
     >>> [type(b).__name__ for b in step_blocks(d.steps[-2], derivation_names(d))]
     ['Heading', 'Paragraph', 'Items', 'Equations']
     """
-    blocks: list[Block] = [Heading(2, prose(step.title, names))]
+    blocks: list[Block] = [Heading(2, prose(step.title, names), fold=True)]
     if step.text:
         blocks.append(Paragraph(prose(step.text, names)))
     if step.forces:
