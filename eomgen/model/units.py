@@ -454,6 +454,54 @@ def _convert(text: str, role: str, prefix: str) -> SIValue:
     return _finite(quantity.to(target).magnitude, ROLES[role], text, prefix)
 
 
+#: When several roles share a dimension, the one a bare unit stands for.
+_ROLE_PREFERENCE = (
+    "mass",
+    "length",
+    "time",
+    "force",
+    "stiffness",
+    "damping",
+    "velocity",
+    "acceleration",
+    "inertia",
+    "torque",
+    "rotational_stiffness",
+    "rotational_damping",
+    "angle",
+    "angular_velocity",
+    "linear_density",
+)
+
+
+def role_of(unit: str) -> str | None:
+    """Return the role whose SI unit has the dimension of ``unit`` (``"kg/s^2"`` is a stiffness).
+
+    A parameter declared without a role (``K = "500 lbf/in"`` used in an
+    expression) is stored in SI base units; this names its quantity so that
+    it is shown as ``N/m``, or ``lbf/in`` in US units.
+
+    Examples
+    --------
+    >>> role_of("kg/s^2"), role_of("kg*m/s^2"), role_of("N*s/m"), role_of("kg*m^2/s^2")
+    ('stiffness', 'force', 'damping', 'torque')
+    >>> role_of("kg*m^2/(rad*s^2)"), role_of("m^3") is None, role_of("") is None
+    ('rotational_stiffness', True, True)
+    """
+    if not unit:
+        return None
+    try:
+        quantity = 1.0 * _unit(unit)
+    except Exception:  # pint raises many kinds; an unreadable unit has no role
+        return None
+    angle = _angle_exponent(quantity)
+    for role in _ROLE_PREFERENCE:
+        target = 1.0 * _unit(ROLES[role])
+        if quantity.dimensionality == target.dimensionality and angle == _angle_exponent(target):
+            return role
+    return None
+
+
 def from_si(value: float, role: str, system: str = "SI") -> tuple[float, str]:
     """Convert an SI value of ``role`` to the display unit of ``system``.
 

@@ -28,7 +28,7 @@ from sympy.core.function import AppliedUndef
 from eomgen.derivation import EOM, Derivation, Step
 from eomgen.derivation import Force as FBDForce
 from eomgen.model import GROUND, System
-from eomgen.model.units import ROLES, from_si
+from eomgen.model.units import ROLES, from_si, role_of
 from eomgen.notation import Partial, TimeDerivative, coordinate, input_function, t
 from eomgen.present.blocks import (
     Block,
@@ -145,7 +145,7 @@ def _role(unit: str) -> str | None:
     for role, si in ROLES.items():
         if si == unit and role != "any" and unit:
             return role
-    return None
+    return role_of(unit)  # a unit in SI base units ("kg/s^2" is a stiffness)
 
 
 def _value_cells(p: object, units: str) -> tuple[Line, Line]:
