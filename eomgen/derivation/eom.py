@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from eomgen import display
 from eomgen.kinematics import Reduction
 from eomgen.notation import equation, latex, t
 
@@ -220,6 +221,14 @@ class EOM:
         body = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in self.equations)
         return rf"$\begin{{aligned}} {body} \end{{aligned}}$"
 
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
+
 
 @dataclass(frozen=True, slots=True)
 class Derivation:
@@ -243,3 +252,11 @@ class Derivation:
                 eqs = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in st.equations)
                 lines.append(rf"   $$\begin{{aligned}} {eqs} \end{{aligned}}$$")
         return "\n".join(lines)
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from eomgen import display
 from eomgen.derivation import EOM
 from eomgen.derivation.linearity import affine_parts
 from eomgen.errors import ModelError, NonlinearError
@@ -153,8 +154,24 @@ class LinearModel:
         q = sp.Matrix(self.q)
         lhs = latex(sp.Matrix(self.M)) + latex(q.diff(t, 2)) + " + " + latex(sp.Matrix(self.C))
         lhs += latex(q.diff(t)) + " + " + latex(sp.Matrix(self.K)) + latex(q)
-        rhs = latex(sp.Matrix(self.B0)) + latex(sp.Matrix(self.inputs))
-        return f"$${lhs} = {rhs} + \\dots$$"
+        u = sp.Matrix(self.inputs)
+        terms = [
+            latex(sp.Matrix(B)) + latex(v)
+            for B, v in ((self.B0, u), (self.B1, u.diff(t)), (self.B2, u.diff(t, 2)))
+            if u.rows and any(x != 0 for x in sp.Matrix(B))
+        ]
+        if any(x != 0 for x in sp.Matrix(self.f0)):
+            terms.append(latex(sp.Matrix(self.f0)))
+        rhs = " + ".join(terms) or "0"
+        return f"$${lhs} = {rhs}$$"
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
 
 
 def _sparse(n: int, m: int, d: dict) -> sp.ImmutableSparseMatrix:  # type: ignore[type-arg]

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
@@ -73,6 +74,14 @@ class StateSpace:
             rf"y &= {latex(self.C)} x + {latex(self.D)} u \end{{aligned}}$$ with $x = {latex(x)}$, "
             rf"$u = {latex(u)}$"
         )
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
 
 
 def _simplify_matrix(X: sp.Matrix) -> sp.ImmutableMatrix:

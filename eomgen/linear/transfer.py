@@ -24,6 +24,7 @@ import sympy as sp
 from sympy.polys.domains import EX, QQ, ZZ
 from sympy.polys.rings import PolyElement
 
+from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
@@ -207,6 +208,14 @@ class TransferFunction:
     def _repr_latex_(self) -> str:
         label = sp.Function("H")(s)
         return f"$${latex(label)} = {latex(self.expr)}$$"
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
 
 
 @dataclass(frozen=True, slots=True)

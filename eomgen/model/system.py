@@ -23,6 +23,7 @@ from typing import Self
 
 import sympy as sp
 
+from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.model.elements import (
     GROUND,
@@ -439,3 +440,11 @@ class System:
     def with_elements(self, elements: Iterable[Element]) -> Self:
         """Return a copy with other elements (validated again)."""
         return replace(self, elements=tuple(elements))
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from eomgen import display
 from eomgen.derivation import EOM
 from eomgen.errors import ModelError, UnboundParameterError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
@@ -196,6 +197,14 @@ class BoundTransferFunction:
             self,
         )
 
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
+
 
 @dataclass(frozen=True, slots=True, eq=False)
 class BoundLinearModel:
@@ -274,6 +283,14 @@ class BoundLinearModel:
             self.title,
             self,
         )
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
 
 
 @dataclass(frozen=True, slots=True)

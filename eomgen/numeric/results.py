@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from eomgen import display
 from eomgen.errors import ModelError
 
 __all__ = [
@@ -308,6 +309,14 @@ class BoundStateSpace:
             outputs=tuple(self.outputs[i] for i in rows),
             units=tuple(self.units[i] for i in rows),
         )
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
+        return display.text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
+        return display.html(self)
 
 
 def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> int:

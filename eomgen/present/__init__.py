@@ -18,6 +18,7 @@ True
 
 from __future__ import annotations
 
+from eomgen.present import numbers as _numbers  # noqa: F401  (registers the bound models' documents)
 from eomgen.present.document import document
 from eomgen.present.json import to_json
 from eomgen.present.latex import escape_text, to_latex

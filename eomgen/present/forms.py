@@ -27,6 +27,8 @@ from eomgen.present.blocks import Block, Document, Equations, Paragraph, Ratio, 
 from eomgen.present.document import document, listed
 
 __all__ = [
+    "FEEDTHROUGH",
+    "OUTPUT_MATRIX",
     "MatrixName",
     "column",
     "descending",
@@ -39,6 +41,11 @@ __all__ = [
 ]
 
 _MATRIX_WIDTH = 70
+
+#: The names the documents give the state-space output and feedthrough matrices:
+#: :math:`\mathbf{C}` is the damping matrix of :math:`M\ddot q + C\dot q + Kq`, so the
+#: output equation reads :math:`y = \mathbf{C}_y x + \mathbf{D}_y u` (docs/engine.md).
+OUTPUT_MATRIX, FEEDTHROUGH = "C_y", "D_y"
 
 
 class MatrixName(sp.Symbol):
@@ -177,9 +184,9 @@ def _(ss: StateSpace, *, units: str = "SI") -> Document:
         ),
         Row(
             y,
-            (operator_symbol("C") * x, operator_symbol("D") * u)
+            (operator_symbol(OUTPUT_MATRIX) * x, operator_symbol(FEEDTHROUGH) * u)
             if driven
-            else operator_symbol("C") * x,
+            else operator_symbol(OUTPUT_MATRIX) * x,
         ),
         Row(sp.Symbol("x"), column(ss.states)),
     ]
@@ -191,7 +198,7 @@ def _(ss: StateSpace, *, units: str = "SI") -> Document:
         Equations(tuple(rows)),
         Paragraph(line("with the outputs ", *outs, ".")),  # type: ignore[arg-type]
     ]
-    blocks += matrix_blocks((("A", ss.A), ("B", ss.B), ("C", ss.C), ("D", ss.D)))
+    blocks += matrix_blocks((("A", ss.A), ("B", ss.B), (OUTPUT_MATRIX, ss.C), (FEEDTHROUGH, ss.D)))
     return Document(ss.system_name, tuple(blocks))
 
 
