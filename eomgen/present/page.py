@@ -55,7 +55,7 @@ from eomgen.present.forms import signal
 from eomgen.present.html import STYLE, render_blocks
 from eomgen.present.report import Report, report
 
-__all__ = ["PAGE_STYLE", "report_page", "svg_figure"]
+__all__ = ["PAGE_STYLE", "default_drawings", "report_page", "svg_figure"]
 
 #: The page's own style on top of :data:`eomgen.present.html.STYLE`.
 PAGE_STYLE = """
@@ -183,10 +183,38 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
     return blocks, figures
 
 
+def default_drawings(rep: Report) -> list[tuple[str, str]]:
+    """The schematic and the free-body diagrams of :mod:`eomgen.present.draw`, when it is installed.
+
+    Returns ``[]`` when that module (or its SVG library) is not there.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> isinstance(default_drawings(report(eg.problem("sdof"))), list)
+    True
+    """
+    import importlib
+
+    try:
+        draw = importlib.import_module("eomgen.present.draw")
+    except ModuleNotFoundError as err:
+        if err.name not in ("eomgen.present.draw", "drawsvg"):
+            raise
+        return []
+    out = [("Schematic of the system", draw.schematic_svg(rep.system))]
+    for d in rep.derivations:
+        if d.method == "Newton":
+            out += [(f"Free-body diagram of {b}", svg) for b, svg in draw.fbd_svgs(d).items()]
+    return out
+
+
 def _drawings(drawings: Sequence[tuple[str, str]]) -> str:
     if not drawings:
         return ""
-    figures = "".join(_figure(svg, caption) for caption, svg in drawings)
+    figures = "".join(
+        _figure(_XML_HEAD.sub("", svg, count=1), caption) for caption, svg in drawings
+    )
     return f'<section class="drawings"><h2>Drawings</h2>{figures}</section>'
 
 
@@ -195,7 +223,7 @@ def report_page(
     methods: Sequence[Callable[..., Any]] | None = None,
     *,
     units: str = "SI",
-    drawings: Sequence[tuple[str, str]] = (),
+    drawings: Sequence[tuple[str, str]] | None = None,
 ) -> str:
     """Return the report page of ``system``: a complete, self-contained HTML document.
 
@@ -207,8 +235,10 @@ def report_page(
         Default: Newton and Lagrange (both, and whether they agree).
     units : {"SI", "US"}
         How parameter values are shown.
-    drawings : sequence of (str, str)
-        ``(caption, svg_text)`` drawings shown after the title.
+    drawings : sequence of (str, str), optional
+        ``(caption, svg_text)`` drawings shown after the title; by default the
+        schematic and free-body diagrams of :func:`default_drawings` (none when
+        :mod:`eomgen.present.draw` is absent); ``()`` for none.
 
     Returns
     -------
@@ -226,6 +256,8 @@ def report_page(
 
     rep = report(system, list(methods) if methods else [newton, lagrange])
     doc: Document = document(rep, units=units)
+    if drawings is None:
+        drawings = default_drawings(rep)
     extra, figures = _numbers(rep, units)
     body = render_blocks([*doc.blocks, *extra])
     for i, fig in enumerate(figures):
