@@ -8,6 +8,8 @@ no script and no network). Displayed equations become one ``<math
 display="block">`` table, aligned at the equals signs, with the long sums
 broken exactly where the LaTeX output breaks them. Units are upright text.
 
+Drawings (a :class:`~eomgen.present.blocks.Figure`: the schematic, a
+free-body diagram) are inline SVG from :mod:`eomgen.present.draw`.
 Sections are ``<section>`` elements; a derivation step (a heading marked
 ``fold``) is a ``<details>`` element, closed, so a student sees the step titles
 first and opens the working one step at a time.
@@ -30,6 +32,7 @@ from collections.abc import Iterable
 from eomgen.present.blocks import (
     Block,
     Equations,
+    Figure,
     Heading,
     Inline,
     Items,
@@ -202,6 +205,19 @@ def _table(t: Table) -> str:
     )
 
 
+_XML_HEAD = re.compile(r"^.*?(?=<svg)", re.S)
+
+
+def _drawing(fig: Figure) -> str:
+    """A schematic or free-body diagram (:mod:`eomgen.present.draw`) as inline SVG."""
+    from eomgen.present.latex import figure_drawing
+
+    svg = _XML_HEAD.sub("", figure_drawing(fig).svg(), count=1)
+    what = f"Free-body diagram of {fig.body}" if fig.body else "Schematic of the system"
+    svg = svg.replace("<svg ", f'<svg role="img" aria-label="{_html.escape(what)}" ', 1)
+    return f'<figure class="drawing">{svg}<figcaption>{_html.escape(what)}</figcaption></figure>'
+
+
 def render_block(block: Block) -> str:
     """Render one block (a heading is rendered by :func:`render_blocks`, which nests sections).
 
@@ -223,6 +239,8 @@ def render_block(block: Block) -> str:
             return "<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in items) + "</ul>"
         case Table():
             return _table(block)
+        case Figure():
+            return _drawing(block)
     msg = f"unknown block {block!r}"
     raise TypeError(msg)
 

@@ -14,10 +14,10 @@ the numbers come from the numeric layer (:func:`~eomgen.numeric.bind`,
 :func:`~eomgen.numeric.step_response`, :func:`~eomgen.numeric.frequency_response`);
 this module only arranges them.
 
-Drawings: ``drawings`` takes ``(caption, svg_text)`` pairs, shown in the
-"Drawings" section right after the title (the schematic and the
-free-body diagrams of :mod:`eomgen.present.draw`, when that module exists,
-are passed here by the caller).
+Drawings: the schematic (under "The system") and each free-body diagram
+(inside its step) are figures of the report itself, drawn by
+:mod:`eomgen.present.draw` as inline SVG; ``drawings`` adds more
+``(caption, svg_text)`` pairs in a "Drawings" section after the title.
 
 Examples
 --------
@@ -55,7 +55,7 @@ from eomgen.present.forms import signal
 from eomgen.present.html import STYLE, render_blocks
 from eomgen.present.report import Report, report
 
-__all__ = ["PAGE_STYLE", "default_drawings", "report_page", "svg_figure"]
+__all__ = ["PAGE_STYLE", "report_page", "svg_figure"]
 
 #: The page's own style on top of :data:`eomgen.present.html.STYLE`.
 PAGE_STYLE = """
@@ -183,32 +183,6 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
     return blocks, figures
 
 
-def default_drawings(rep: Report) -> list[tuple[str, str]]:
-    """The schematic and the free-body diagrams of :mod:`eomgen.present.draw`, when it is installed.
-
-    Returns ``[]`` when that module (or its SVG library) is not there.
-
-    Examples
-    --------
-    >>> import eomgen as eg
-    >>> isinstance(default_drawings(report(eg.problem("sdof"))), list)
-    True
-    """
-    import importlib
-
-    try:
-        draw = importlib.import_module("eomgen.present.draw")
-    except ModuleNotFoundError as err:
-        if err.name not in ("eomgen.present.draw", "drawsvg"):
-            raise
-        return []
-    out = [("Schematic of the system", draw.schematic_svg(rep.system))]
-    for d in rep.derivations:
-        if d.method == "Newton":
-            out += [(f"Free-body diagram of {b}", svg) for b, svg in draw.fbd_svgs(d).items()]
-    return out
-
-
 def _drawings(drawings: Sequence[tuple[str, str]]) -> str:
     if not drawings:
         return ""
@@ -223,7 +197,7 @@ def report_page(
     methods: Sequence[Callable[..., Any]] | None = None,
     *,
     units: str = "SI",
-    drawings: Sequence[tuple[str, str]] | None = None,
+    drawings: Sequence[tuple[str, str]] = (),
 ) -> str:
     """Return the report page of ``system``: a complete, self-contained HTML document.
 
@@ -236,9 +210,8 @@ def report_page(
     units : {"SI", "US"}
         How parameter values are shown.
     drawings : sequence of (str, str), optional
-        ``(caption, svg_text)`` drawings shown after the title; by default the
-        schematic and free-body diagrams of :func:`default_drawings` (none when
-        :mod:`eomgen.present.draw` is absent); ``()`` for none.
+        More ``(caption, svg_text)`` drawings, shown after the title (the
+        schematic and each free-body diagram are already in the report).
 
     Returns
     -------
@@ -256,8 +229,6 @@ def report_page(
 
     rep = report(system, list(methods) if methods else [newton, lagrange])
     doc: Document = document(rep, units=units)
-    if drawings is None:
-        drawings = default_drawings(rep)
     extra, figures = _numbers(rep, units)
     body = render_blocks([*doc.blocks, *extra])
     for i, fig in enumerate(figures):
