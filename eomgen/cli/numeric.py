@@ -127,32 +127,35 @@ def _si(text: str, role: str, name: str) -> float:
     return to_si(text, role, name=name).value
 
 
-def _with_unit(value: float, role: str) -> str:
+def _with_unit(value: float, role: str, system: str = "SI") -> str:
+    """``value`` (SI, of ``role``) with its unit, in the units of ``system``."""
     from eomgen.model.units import ROLES
 
-    return f"{_fmt(value)} {ROLES.get(role, '')}".strip()
+    return _quantity(value, ROLES.get(role, ""), system)
+
+
+def _quantity(value: Any, unit: str, system: str = "SI") -> str:
+    """``value`` in the SI ``unit``, converted to ``system`` and followed by its unit."""
+    from eomgen.model.units import convert
+
+    if value is None:
+        return "—"
+    if isinstance(value, complex) or not math.isfinite(value):
+        return f"{_fmt(value)} {unit}".strip()
+    shown, shown_unit = convert(value, unit, system)
+    return f"{_fmt(shown)} {shown_unit}".strip()
+
+
+def _gain_unit(output_unit: str, input_role: str) -> str:
+    from eomgen.model.roles import gain_unit
+
+    return gain_unit(output_unit, input_role)
 
 
 def _input_role(system: Any, name: str) -> str:
-    from eomgen.model import Force, Motion, Torque
+    from eomgen.model.roles import input_role
 
-    element = next((e for e in system.elements if e.name == name), None)
-    if element is None:  # not an input: the engine says so
-        return "any"
-    rot = (
-        element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"
-    )
-    if isinstance(element, Torque):
-        return "torque"
-    if isinstance(element, Force):
-        return "force"
-    if isinstance(element, Motion):
-        return (
-            ("angular_velocity" if rot else "velocity")
-            if element.kind.value == "velocity"
-            else ("angle" if rot else "length")
-        )
-    return "any"
+    return input_role(system, name)
 
 
 def _state_role(system: Any, key: str) -> str:
@@ -230,7 +233,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
     return rows, data
 
 
-POLE_HEADERS = ["pole [1/s]", "ωn [rad/s]", "ζ", "ωd [rad/s]", "τ [s]"]
+POLE_HEADERS = ["pole [1/s]", "ωn [rad/s]", "ζ (dimensionless)", "ωd [rad/s]", "τ [s]"]
 
 
 def analyze_command(args: argparse.Namespace) -> int:
@@ -247,6 +250,7 @@ def analyze_command(args: argparse.Namespace) -> int:
         H = bind(eg.transfer(lin, u, y), vals)
         info = step_info(H) if all(p.real < 0 for p in H.poles) else None
         gain = H.dc_gain()
+        gain_unit = _gain_unit(H.unit, _input_role(system, u))
         sections.append(
             (
                 f"Transfer function {H.output}/{u}",
@@ -254,7 +258,7 @@ def analyze_command(args: argparse.Namespace) -> int:
                 [
                     [
                         ", ".join(_fmt(complex(z)) for z in H.zeros) or "none",
-                        gain,
+                        _quantity(gain, gain_unit, args.units),
                         info and info.settling_time_2pct,
                         info and info.settling_time_5pct,
                         info and info.overshoot,
@@ -269,6 +273,7 @@ def analyze_command(args: argparse.Namespace) -> int:
                 "unit": H.unit,
                 "order": H.order,
                 "dc_gain": _num(gain),
+                "dc_gain_unit": gain_unit,
                 "zeros": [_num(complex(z)) for z in H.zeros],
                 "poles": [_num(complex(p)) for p in H.poles],
                 "settling_time_2pct": _num(info and info.settling_time_2pct),
@@ -329,7 +334,7 @@ def step_command(args: argparse.Namespace) -> int:
         args.input = driving[0]
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, args.input)
-    title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"
+    title = f"Step of {_with_unit(amplitude, role, args.units)} in {args.input}: {system.name}"
     ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
     keys = [
@@ -342,8 +347,15 @@ def step_command(args: argparse.Namespace) -> int:
         "settling_time_5pct",
     ]
     infos = [step_info(r, output=label) for label in r.labels]
+    shown = {"steady_state", "peak"}  # in the output's unit; the others are times and %
     rows = [
-        [spec, unit, *(getattr(i, k) for k in keys)]
+        [
+            spec,
+            *(
+                _quantity(getattr(i, k), unit, args.units) if k in shown else getattr(i, k)
+                for k in keys
+            ),
+        ]
         for spec, unit, i in zip(specs, r.units, infos, strict=True)
     ]
     if args.csv:
@@ -352,7 +364,6 @@ def step_command(args: argparse.Namespace) -> int:
         _save_plot(args.plot, lambda: plot(r, title=title))
     headers = [
         "output",
-        "unit",
         "final",
         "rise [s]",
         "peak",
@@ -383,6 +394,7 @@ def bode_command(args: argparse.Namespace) -> int:
     lin = _linear(args, system)
     (u, y), *_ = _pairs(args, system, lin)
     H = bind(eg.transfer(lin, u, y), values(system))
+    gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
     breaks = [
@@ -407,8 +419,16 @@ def bode_command(args: argparse.Namespace) -> int:
     if args.plot:
         _save_plot(args.plot, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
     sections: list[Section] = [
-        ("Break frequencies", ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ"], breaks),
-        ("Peaks", ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}|", "dB"], peak_rows),
+        (
+            "Break frequencies",
+            ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ (dimensionless)"],
+            breaks,
+        ),
+        (
+            "Peaks",
+            ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}| [{gain_unit}]", "level [dB]"],
+            peak_rows,
+        ),
         ("Asymptotes", ["from [rad/s]", "to [rad/s]", "slope [dB/decade]"], slopes),
     ]
     data = {
@@ -441,7 +461,7 @@ def bode_command(args: argparse.Namespace) -> int:
         args,
         f"Frequency response {H.output}/{u}: {system.name}",
         sections,
-        [f"DC gain: {_fmt(H.dc_gain())}"],
+        [f"DC gain: {_quantity(H.dc_gain(), gain_unit, args.units)}"],
         data,
     )
 

@@ -502,6 +502,38 @@ def role_of(unit: str) -> str | None:
     return None
 
 
+#: The US customary unit each SI unit token of a compound unit becomes (as :data:`US_UNITS`).
+_US_TOKENS: Mapping[str, str] = MappingProxyType({"m": "in", "N": "lbf", "kg": "lb"})
+_TOKEN = re.compile(r"[A-Za-z]+")
+
+
+def convert(value: float, unit: str, system: str = "SI") -> tuple[float, str]:
+    """Convert a value in an SI unit, simple or compound (``"m/N"``), to the units of ``system``.
+
+    For ``"US"`` each metre becomes an inch, each newton a pound-force and each
+    kilogram a pound-mass, as in :data:`US_UNITS`; seconds and radians stay.
+    A DC gain in m/N becomes in/lbf.
+
+    Examples
+    --------
+    >>> value, unit = convert(2e-5, "m/N", "US")
+    >>> round(value, 9), unit  # 2e-5 m/N * 4.44822 N/lbf / 0.0254 m/in
+    (0.003502537, 'in/lbf')
+    >>> convert(3.0, "rad/s", "US"), convert(1.0, "m", "SI")
+    ((3.0, 'rad/s'), (1.0, 'm'))
+    """
+    if system == "SI" or not unit:
+        return float(value), unit
+    if system != "US":
+        msg = f"unknown unit system {system!r}; expected 'SI' or 'US'"
+        raise UnitError(msg)
+    target = _TOKEN.sub(lambda m: _US_TOKENS.get(m.group(), m.group()), unit)
+    if target == unit:
+        return float(value), unit
+    quantity = _registry().Quantity(float(value), _unit(unit))
+    return float(quantity.to(_unit(target)).magnitude), target
+
+
 def from_si(value: float, role: str, system: str = "SI") -> tuple[float, str]:
     """Convert an SI value of ``role`` to the display unit of ``system``.
 

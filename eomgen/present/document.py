@@ -153,7 +153,7 @@ def _value_cells(p: object, units: str) -> tuple[Line, Line]:
     if p.value is None:  # type: ignore[attr-defined]
         return given, line("—")
     value, unit, role = p.value, p.unit, _role(p.unit)  # type: ignore[attr-defined]
-    if role is not None and units != "SI":
+    if role is not None:  # in SI too: a stiffness kept in kg/s^2 is shown in N/m
         value, unit = from_si(value, role, units)
     return given, (Number(value), Text(" "), Unit(unit)) if unit else (Number(value),)
 

@@ -39,6 +39,8 @@ import numpy as np
 
 from eomgen.errors import EomgenError
 from eomgen.model import System
+from eomgen.model.roles import gain_unit, input_role
+from eomgen.model.units import convert
 from eomgen.present.blocks import (
     Block,
     Document,
@@ -163,7 +165,10 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
         H = bind(e.tf, system)
         blocks.append(Heading(2, line("From ", signal(e.input), " to ", signal(e.output))))
         stable = all(complex(p).real < 0 for p in H.poles)
-        gain = line("DC gain: ", Number(float(np.real(H.dc_gain()))), Unit(" " + H.unit))
+        value, unit = convert(
+            float(np.real(H.dc_gain())), gain_unit(H.unit, input_role(system, e.input)), units
+        )
+        gain = line("DC gain: ", Number(value), Unit(" " + unit))
         blocks.append(
             Paragraph(
                 gain

@@ -22,7 +22,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
@@ -31,7 +31,10 @@ from eomgen.derivation import derive, lagrange
 from eomgen.errors import EomgenError
 from eomgen.linear import TransferFunction, transfer
 from eomgen.model import System
+from eomgen.model.roles import gain_unit, input_role
+from eomgen.model.units import convert
 from eomgen.notation import s
+from eomgen.numeric.results import unit_of_quantity
 from eomgen.present.blocks import (
     Block,
     Document,
@@ -42,6 +45,7 @@ from eomgen.present.blocks import (
     Number,
     Paragraph,
     Text,
+    Unit,
     line,
 )
 from eomgen.present.document import document, listed
@@ -64,6 +68,7 @@ class Transfer:
     numeric_poles: tuple[complex, ...] = ()
     numeric_zeros: tuple[complex, ...] = ()
     numeric_dc_gain: complex | None = None
+    gain_unit: str = ""  # SI unit of the gain, output per input (m/N)
 
 
 @dataclass(frozen=True, slots=True)
@@ -156,7 +161,9 @@ def transfer_report(
     out = []
     for u in inputs or ins:
         for y in outputs or outs:
-            out.append(_one(transfer(lin, u, y), values, max_degree))
+            tf = transfer(lin, u, y)
+            unit = gain_unit(unit_of_quantity(tf.quantity), input_role(system, u))
+            out.append(replace(_one(tf, values, max_degree), gain_unit=unit))
     used = set().union(*((t.tf.num.free_symbols | t.tf.den.free_symbols) for t in out)) - {s}
     missing = tuple(sorted(x.name for x in used if x not in values))
     return TransferReport(system.name, note, tuple(out), missing)
@@ -199,6 +206,15 @@ def _values(items: Sequence[sp.Basic]) -> list[object]:
     return listed(items) if items else ["none"]
 
 
+def _gain(t: Transfer, units: str) -> list[Inline]:
+    """The numeric DC gain followed by its unit, in ``units`` (in/lbf for US)."""
+    g = complex(t.numeric_dc_gain)  # type: ignore[arg-type]
+    if abs(g.imag) > 1e-12 * max(1.0, abs(g)) or not t.gain_unit:
+        return _complex(g)
+    value, unit = convert(g.real, t.gain_unit, units)
+    return [Number(value), Unit(" " + unit)]
+
+
 @document.register
 def _(rep: TransferReport, *, units: str = "SI") -> Document:
     blocks: list[Block] = [Heading(1, line("Transfer functions"))]
@@ -233,14 +249,17 @@ def _(rep: TransferReport, *, units: str = "SI") -> Document:
             Paragraph(line("With the parameter values:")),
             Equations(ratio_rows(tf_label(tf), _rounded(t.numeric.num), _rounded(t.numeric.den))),
         ]
-        dc = [Text("unbounded")] if t.numeric_dc_gain is None else _complex(t.numeric_dc_gain)
+        dc = [Text("unbounded")] if t.numeric_dc_gain is None else _gain(t, units)
+        per_s = [Unit(" 1/s")]
         blocks.append(
             Paragraph(
                 (
                     Text("Poles: "),
                     *_roots_line(t.numeric_poles),
+                    *(per_s if t.numeric_poles else []),
                     Text(". Zeros: "),
                     *_roots_line(t.numeric_zeros),
+                    *(per_s if t.numeric_zeros else []),
                     Text(". DC gain: "),
                     *dc,
                     Text("."),
