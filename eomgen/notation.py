@@ -38,6 +38,7 @@ __all__ = [
     "s",
     "t",
     "text",
+    "textbook_order",
     "virtual",
 ]
 
@@ -91,8 +92,47 @@ def input_function(name: str) -> sp.Expr:
     return sp.Function(name)(t)
 
 
+def _negative(term: sp.Basic) -> bool:
+    return bool(isinstance(term, sp.Expr) and term.as_coeff_Mul()[0].is_extended_negative)
+
+
+def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
+    """Put a positive term first when sympy's order starts with a negative one: x_2 - x_1.
+
+    Examples
+    --------
+    >>> x1, x2 = sp.symbols("x_1 x_2")
+    >>> textbook_order([-x1, x2]), textbook_order([-x1, -x2])
+    ([x_2, -x_1], [-x_1, -x_2])
+    """
+    terms = list(terms)
+    if terms and _negative(terms[0]):
+        first = next((i for i, term in enumerate(terms) if not _negative(term)), None)
+        if first is not None:
+            terms.insert(0, terms.pop(first))
+    return terms
+
+
+def _wordy(sub: str) -> bool:
+    """A subscript that is a word or a label (``mesh``, ``drum1``), printed upright."""
+    return "\\" not in sub and sum(c.isalpha() for c in sub) >= 2
+
+
 class _LatexPrinter(VectorLatexPrinter):
-    """sympy's LaTeX printer with dot notation for time derivatives."""
+    """sympy's LaTeX printer with dot notation for time derivatives, in textbook style.
+
+    Multi-letter subscripts are upright (:math:`F_{\\mathrm{mesh}}`,
+    :math:`T_{\\mathrm{drum1}}`); one letter, a digit or a Greek name stays as it is
+    (:math:`k_2`, :math:`x_p`, :math:`\\omega_n`). A sum that sympy would begin
+    with a negative term begins with a positive one: :math:`k_2 (x_2 - x_1)`.
+    """
+
+    def _split_super_sub(self, name: str) -> tuple[str, list[str], list[str]]:
+        base, supers, subs = super()._split_super_sub(name)
+        return base, supers, [rf"\mathrm{{{x}}}" if _wordy(x) else x for x in subs]
+
+    def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        return textbook_order(super()._as_ordered_terms(expr, order=order))
 
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.
@@ -208,7 +248,10 @@ def latex(expr: Any, **settings: Any) -> str:
 
 
 class _StrPrinter(VectorStrPrinter):
-    pass
+    """sympy's string printer with ``x'`` for derivatives; sums in textbook order (x2 - x1)."""
+
+    def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        return textbook_order(super()._as_ordered_terms(expr, order=order))
 
 
 def text(expr: Any) -> str:

@@ -236,7 +236,11 @@ def latex_math(expr: object) -> str:
     """
     if isinstance(expr, Ratio):
         return rf"\frac{{{join_terms(expr.num, latex_math)}}}{{{join_terms(expr.den, latex_math)}}}"
-    return _print(expr, mat_str="bmatrix", mat_delim="")
+    out = _print(expr, mat_str="bmatrix", mat_delim="")
+    if isinstance(expr, sp.MatrixBase) and r"\frac" in out:
+        # fractions in a matrix at display size, with room between the rows
+        out = out.replace(r"\frac", r"\dfrac").replace("\\\\", "\\\\[0.6ex]")
+    return out
 
 
 def inline_latex(parts: Iterable[Inline], escape: Callable[[str], str] | None = None) -> str:

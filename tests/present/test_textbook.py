@@ -1,0 +1,89 @@
+"""Textbook mathematics, checked structurally (no pasted output).
+
+Problem 4.18: m1 is tied to the ground by k1, b1 and to m2 by k2, b2. On the
+free-body diagram of m1 the spring k2 pulls with k2 (x2 - x1): a textbook writes
+the positive term first. The EOM of m1 lists its terms coordinate by coordinate
+(x1 before x2), and every polynomial in s is in descending powers.
+"""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+
+import eomgen as eg
+from eomgen.notation import latex, text
+from eomgen.present import to_latex, to_text
+
+K2_GROUP = re.compile(r"k_\{2\} \\left\((?P<inner>[^()]*)\\right\)")
+
+
+def _newton():
+    return eg.derive(eg.problem("4.18"), method=eg.newton)
+
+
+def test_parenthesized_differences_start_with_a_positive_term():
+    tex = to_latex(_newton())
+    groups = K2_GROUP.findall(tex)
+    assert groups, "k2 times a difference of coordinates is shown"
+    for inner in groups:
+        assert not inner.lstrip().startswith("-"), inner
+        assert re.fullmatch(r"\s*x_\{[12]\} - x_\{[12]\}\s*", inner), inner
+    plain = to_text(_newton())
+    assert "k2*(-" not in plain
+    assert re.search(r"k2\*\(x\d - x\d\)", plain)
+
+
+def test_eom_terms_in_coordinate_order():
+    eom = _newton().eom
+    tex = to_latex(eom)
+    first = tex.splitlines()[1]  # the equation of m1
+    lhs = first.split("&=")[0]
+    # each coordinate's terms: acceleration, velocity, position; x1 before x2 in each group
+    pos_x1 = lhs.index(r"\right) x_{1}")  # (k1 + k2) x1
+    pos_x2 = lhs.index(r"k_{2} x_{2}")  # - k2 x2
+    assert pos_x1 < pos_x2
+    assert lhs.index(r"\ddot{x}_{1}") < lhs.index(r"\dot{x}_{1}") < pos_x1
+
+
+def _powers(tex: str) -> list[int]:
+    """The powers of s of the terms of a printed polynomial, in print order."""
+    out = []
+    for term in re.split(r" [+-] ", tex.strip().lstrip("- ")):
+        m = re.search(r"s\^\{(\d+)\}", term)
+        out.append(int(m.group(1)) if m else (1 if re.search(r"(?<![a-z\\])s\b", term) else 0))
+    return out
+
+
+def test_polynomials_in_descending_powers_of_s():
+    lin = eg.linearize(_newton().eom)
+    tex = to_latex(eg.transfer(lin, "F", "x1"))
+    for row in re.findall(r"[ND]\(s\) &= (.*)", tex):
+        powers = _powers(row.replace(r"\\", "").replace("&\\quad", ""))
+        assert powers == sorted(powers, reverse=True), (row, powers)
+
+
+def test_multi_letter_subscripts_are_upright():
+    tex = to_latex(eg.derive(eg.problem("4.4"), method=eg.newton))
+    assert r"F_{\mathrm{mesh}}" in tex
+    assert r"T_{\mathrm{drum1}}" in tex
+    assert "F_{mesh}" not in tex
+    assert latex(sp.Symbol("omega_n")) == r"\omega_{n}"  # a Greek or one-letter subscript stays
+    assert latex(sp.Symbol("k_1")) == "k_{1}"
+    assert text(sp.Symbol("T_drum1")) == "T_drum1"
+
+
+def test_fractions_in_matrices_at_display_size():
+    ss = eg.state_space(eg.linearize(_newton().eom))
+    tex = to_latex(ss)
+    a_row = next(x for x in tex.splitlines() if x.startswith(r"\mathbf{A}"))
+    assert r"\dfrac" in a_row
+    assert r"\frac{" not in a_row.replace(r"\dfrac", "")
+    assert r"\\[0.6ex]" in a_row
+
+
+def test_output_matrix_is_not_called_c():
+    tex = to_latex(eg.state_space(eg.linearize(_newton().eom)))
+    assert r"\mathbf{C_{y}}" in tex or r"\mathbf{C}_{y}" in tex
+    assert not re.search(r"\\mathbf\{C\}(?!_)", tex)  # C alone is the damping matrix
