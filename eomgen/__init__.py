@@ -148,7 +148,8 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *__all__])
+    # the public names only (not the helpers of this module: importlib, TYPE_CHECKING, ...)
+    return sorted([*__all__, "__version__"])
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only

@@ -117,3 +117,23 @@ def test_list_json_of_the_library(capsys):
     assert [d["key"] for d in data] == sorted(FILES, key=natural_key)
     assert {"key", "file", "name", "source", "description"} <= set(data[0])
     assert all(Path(d["file"]).is_file() for d in data)
+
+
+def test_dir_lists_public_names_only():
+    names = dir(eg)
+    assert "problem" in names
+    assert "derive" in names
+    assert all(not n.startswith("_") or n == "__version__" for n in names)
+    assert "importlib" not in names
+    assert "TYPE_CHECKING" not in names
+
+
+def test_method_and_output_by_name():
+    car = eg.problem("4.9")
+    by_name = eg.derive(car, method="newton")
+    assert by_name.method == "Newton"
+    assert by_name.eom.equivalent(eg.derive(car, method=eg.newton).eom)
+    lin = eg.linearize(by_name.eom)
+    assert eg.transfer(lin, input="F", output="z").expr == eg.transfer(lin, "F", "z").expr
+    with pytest.raises(eg.ModelError, match="unknown method 'euler'"):
+        eg.derive(car, method="euler")

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from eomgen.derivation.eom import EOM, Derivation, Force, Step
 from eomgen.derivation.lagrange import lagrange
 from eomgen.derivation.newton import newton
+from eomgen.errors import ModelError
 from eomgen.kinematics import Reduction
 from eomgen.model import System
 
@@ -15,15 +16,20 @@ __all__ = ["EOM", "Derivation", "Force", "Step", "derive", "lagrange", "newton"]
 Method = Callable[[System | Reduction], Derivation]
 
 
-def derive(model: System | Reduction, method: Method = lagrange) -> Derivation:
+#: ``method=`` by name.
+METHODS: dict[str, Method] = {"lagrange": lagrange, "newton": newton}
+
+
+def derive(model: System | Reduction, method: Method | str = lagrange) -> Derivation:
     """Derive the equations of motion of ``model`` with ``method`` (Lagrange by default).
 
     Parameters
     ----------
     model : System or Reduction
         What to derive.
-    method : callable
-        :func:`eomgen.lagrange` or :func:`eomgen.newton` (a function, not a string).
+    method : callable or str
+        :func:`eomgen.lagrange` or :func:`eomgen.newton`, or their names
+        ``"lagrange"``, ``"newton"`` (as ``eomgen derive --method``).
 
     Returns
     -------
@@ -33,7 +39,17 @@ def derive(model: System | Reduction, method: Method = lagrange) -> Derivation:
     --------
     >>> import eomgen as eg
     >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
-    >>> derive(s, method=newton).method
-    'Newton'
+    >>> derive(s, method=newton).method, derive(s, method="newton").method
+    ('Newton', 'Newton')
+    >>> derive(s, method="euler")
+    Traceback (most recent call last):
+      ...
+    eomgen.errors.ModelError: unknown method 'euler'; expected 'lagrange' or 'newton' (or eomgen.lagrange, eomgen.newton)
     """
+    if isinstance(method, str):
+        chosen = METHODS.get(method.strip().lower())
+        if chosen is None:
+            msg = f"unknown method {method!r}; expected 'lagrange' or 'newton' (or eomgen.lagrange, eomgen.newton)"
+            raise ModelError(msg)
+        method = chosen
     return method(model)

@@ -27,7 +27,8 @@ from sympy.polys.rings import PolyElement
 from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.linear.mck import LinearModel
-from eomgen.linear.outputs import Output, output
+from eomgen.linear.outputs import Output
+from eomgen.linear.outputs import output as _output
 from eomgen.linear.polyalg import (
     ExprLane,
     PolyLane,
@@ -396,7 +397,24 @@ def _reduced(lanes: list, nums: list[tuple], dens: list[tuple]) -> tuple[PolyEle
     return _normalize(num, den)
 
 
-def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> TransferFunction:
+def _one_output(spec: str | Output | None, keyword: str | Output | None) -> str | Output:
+    if spec is not None and keyword is not None and spec != keyword:
+        msg = "give the output once: as the third argument or as output=..."
+        raise TypeError(msg)
+    chosen = spec if spec is not None else keyword
+    if chosen is None:
+        msg = "transfer() needs an output: transfer(lin, 'F', 'x') or output='x'"
+        raise TypeError(msg)
+    return chosen
+
+
+def transfer(
+    lin: LinearModel,
+    input: str,
+    output_spec: str | Output | None = None,
+    *,
+    output: str | Output | None = None,
+) -> TransferFunction:
     r"""Return the transfer function from ``input`` to an output, as a reduced rational function of s.
 
     Parameters
@@ -407,6 +425,8 @@ def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> Transfe
         The input's name (a force, a torque, a prescribed position or velocity).
     output_spec : str or Output
         See :func:`eomgen.linear.output` (``"x"``, ``"velocity(x)"``, ``"force(k)"``, ...).
+    output : str or Output, optional
+        The same by keyword: ``transfer(lin, input="F", output="z")``.
 
     Returns
     -------
@@ -423,8 +443,11 @@ def transfer(lin: LinearModel, input: str, output_spec: str | Output) -> Transfe
     >>> H = transfer(linearize(eg.derive(disk).eom), "tau", "omega")
     >>> H.expr == 1 / (J * s + b), H.order
     (True, 1)
+    >>> transfer(linearize(eg.derive(disk).eom), input="tau", output="omega").expr == H.expr
+    True
     """
-    y = output(lin, output_spec) if isinstance(output_spec, str) else output_spec
+    output_spec = _one_output(output_spec, output)
+    y = _output(lin, output_spec) if isinstance(output_spec, str) else output_spec
     ring, rows, scale_y = _bordered(lin, input, y)
     n = lin.n
     exact = ring.domain != EX  # else floats or algebraic numbers: expressions and cancel at the end
@@ -490,7 +513,7 @@ def nested_transfer(lin: LinearModel, input: str, output_spec: str | Output) -> 
     >>> Hn.definitions[1]
     (Delta_2, Delta_1*(k2 + m2*s**2) - k2**2)
     """
-    y = output(lin, output_spec) if isinstance(output_spec, str) else output_spec
+    y = _output(lin, output_spec) if isinstance(output_spec, str) else output_spec
     ring, rows, scale_y = _bordered(lin, input, y)
     if ring.domain == EX:
         msg = "nested_transfer needs rational coefficients; bind numbers as Rationals"
