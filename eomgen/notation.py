@@ -96,6 +96,28 @@ def _negative(term: sp.Basic) -> bool:
     return bool(isinstance(term, sp.Expr) and term.as_coeff_Mul()[0].is_extended_negative)
 
 
+_S_LAST = sp.Symbol("s", commutative=False)  # prints like s, after its coefficient
+
+
+def _s_degree(term: sp.Basic) -> int:
+    try:
+        return int(sp.degree(term, s)) if term.is_polynomial(s) else 0
+    except (sp.PolynomialError, TypeError, ValueError):
+        return 0
+
+
+def _s_last(expr: sp.Basic) -> sp.Basic | None:
+    """``c s^n`` written with s after its coefficient (``(b_1 + b_2) s``), or None."""
+    if not isinstance(expr, sp.Mul) or s not in expr.free_symbols:
+        return None
+    coeff, power = expr.as_independent(s, as_Add=False)
+    if coeff == 1 or not (
+        power == s or (power.is_Pow and power.base == s and power.exp.is_Integer and power.exp > 0)
+    ):
+        return None
+    return coeff * power.xreplace({s: _S_LAST})
+
+
 def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
     """Put a positive term first when sympy's order starts with a negative one: x_2 - x_1.
 
@@ -106,6 +128,9 @@ def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
     ([x_2, -x_1], [-x_1, -x_2])
     """
     terms = list(terms)
+    if any(s in getattr(term, "free_symbols", ()) for term in terms):
+        # a polynomial in s: descending powers (stable for the rest)
+        return sorted(terms, key=lambda term: -_s_degree(term))
     if terms and _negative(terms[0]):
         first = next((i for i, term in enumerate(terms) if not _negative(term)), None)
         if first is not None:
@@ -133,6 +158,10 @@ class _LatexPrinter(VectorLatexPrinter):
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
         return textbook_order(super()._as_ordered_terms(expr, order=order))
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
 
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.
@@ -252,6 +281,14 @@ class _StrPrinter(VectorStrPrinter):
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
         return textbook_order(super()._as_ordered_terms(expr, order=order))
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
 
 
 def text(expr: Any) -> str:

@@ -87,3 +87,17 @@ def test_output_matrix_is_not_called_c():
     tex = to_latex(eg.state_space(eg.linearize(_newton().eom)))
     assert r"\mathbf{C_{y}}" in tex or r"\mathbf{C}_{y}" in tex
     assert not re.search(r"\\mathbf\{C\}(?!_)", tex)  # C alone is the damping matrix
+
+
+def test_every_renderer_prints_s_in_descending_powers():
+    from eomgen.present import to_json
+
+    H = eg.transfer(eg.linearize(_newton().eom), "F", "x1")
+    den_latex = H._repr_latex_().split(r"\frac{", 1)[1].split("}{", 1)[1]
+    tex_powers = [int(p) for p in re.findall(r"s\^\{(\d+)\}", den_latex)]
+    assert tex_powers == sorted(tex_powers, reverse=True)
+    data = to_json(H)
+    txt_powers = [int(p) for p in re.findall(r"s\*\*(\d+)", data["den"]["text"])]
+    assert txt_powers == sorted(txt_powers, reverse=True)
+    assert data["den"]["text"].rstrip().endswith("k1*k2")  # the constant term last
+    assert text(H.den).startswith("m1*m2*s**4")
