@@ -321,7 +321,7 @@ def _write_csv(path: str, t: Any, columns: list[tuple[str, Any]]) -> None:
 def step_command(args: argparse.Namespace) -> int:
     """Run ``eomgen step``."""
     from eomgen.numeric import bind, step_info, step_response
-    from eomgen.present.plot import plot
+    from eomgen.present.plot import downward, plot
 
     system = load_system(args)
     lin = _linear(args, system)
@@ -361,7 +361,8 @@ def step_command(args: argparse.Namespace) -> int:
     if args.csv:
         _write_csv(args.csv, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(r, title=title))
+        down = downward(system, r.labels)
+        _save_plot(args.plot, lambda: plot(r, title=title, units=args.units, downward=down))
     headers = [
         "output",
         "final",
@@ -477,7 +478,7 @@ def _input_spec(system: Any, name: str, text: str) -> Any:
 def simulate_command(args: argparse.Namespace) -> int:
     """Run ``eomgen simulate``."""
     from eomgen.numeric import engaged_at_end, simulate
-    from eomgen.present.plot import plot
+    from eomgen.present.plot import downward, plot
 
     system = load_system(args)
     inputs = {n: _input_spec(system, n, v) for n, v in (_pair(i, "--input") for i in args.input)}
@@ -498,7 +499,8 @@ def simulate_command(args: argparse.Namespace) -> int:
     if args.csv:
         _write_csv(args.csv, sim.t, list(zip(sim.labels, sim.y, strict=True)))
     if args.plot:
-        _save_plot(args.plot, lambda: plot(sim))
+        down = downward(system, sim.labels)
+        _save_plot(args.plot, lambda: plot(sim, units=args.units, downward=down))
     rows = [
         [label, unit, y[-1], y.min(), y.max()]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)

@@ -140,7 +140,7 @@ def _pole_table(poles: Sequence[complex]) -> Table:
 def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
     """The numeric section's blocks and its figures (SVG), or why there are none."""
     from eomgen.numeric import bind, frequency_response, step_response
-    from eomgen.present.plot import bode, plot
+    from eomgen.present.plot import bode, downward, plot
 
     system = r.system
     missing = sorted(p.name for p in system.parameters if p.value is None)
@@ -179,7 +179,11 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
             )
         )
         caption = f"Response of {H.output} to a unit step in {e.input}"
-        figures.append(_figure(svg_figure(lambda H=H: plot(step_response(H))), caption))
+        down = downward(system, [H.output])
+        step = step_response(H)
+        figures.append(
+            _figure(svg_figure(lambda r=step, d=down: plot(r, units=units, downward=d)), caption)
+        )
         blocks.append(Paragraph((Text(f"\x00figure{len(figures) - 1}\x00"),)))
         fr = frequency_response(H)
         caption = f"Bode diagram of {H.output}/{e.input}"

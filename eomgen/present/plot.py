@@ -15,6 +15,7 @@ Examples
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -23,7 +24,7 @@ import numpy as np
 from eomgen.errors import ModelError
 from eomgen.numeric.results import FrequencyResponse, Simulation, TimeResponse
 
-__all__ = ["bode", "phase_portrait", "plot", "plot_cases", "pole_zero_map"]
+__all__ = ["bode", "downward", "human", "phase_portrait", "plot", "plot_cases", "pole_zero_map"]
 
 _QUANTITY = {
     "m": "displacement",
@@ -51,8 +52,102 @@ def _unit(unit: str) -> str:
     return unit.replace("^2", "²").replace("^3", "³").replace("*", "·")
 
 
+_CALL = re.compile(
+    r"^(?P<sign>-?)\s*(?P<what>velocity|acceleration|force|reaction)\((?P<of>[^()]*)\)$"
+)
+
+
+def human(label: str) -> str:
+    """An output label as words: ``acceleration(y)`` → ``acceleration of y``.
+
+    Examples
+    --------
+    >>> human("acceleration(y)"), human("force(k1)"), human("-acceleration(x)"), human("x2 - x1")
+    ('acceleration of y', 'force in k1', '−acceleration of x', 'x2 − x1')
+    >>> human("reaction()")
+    'reaction on the ground'
+    """
+    m = _CALL.match(label.strip())
+    if m is None:
+        return label.replace(" - ", " − ")
+    what, of = m["what"], m["of"].strip()
+    words = {
+        "velocity": f"velocity of {of}",
+        "acceleration": f"acceleration of {of}",
+        "force": f"force in {of}",
+        "reaction": f"reaction on {of or 'the ground'}",
+    }[what]
+    return ("−" if m["sign"] else "") + words
+
+
+def downward(system: Any, labels: Sequence[str]) -> list[str]:
+    """The output labels of ``system`` whose coordinate is positive downward (to plot downward).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> downward(eg.problem("4.5_suspension_after"), ["y", "velocity(y)", "force(springs)"])
+    ['y', 'velocity(y)']
+    """
+    down = {c.name for c in system.coordinates if c.positive.strip().lower().startswith("down")}
+    vel = {c.velocity: c.name for c in system.coordinates if c.velocity}
+    out = []
+    for label in labels:
+        m = _CALL.match(label.strip())
+        base = m["of"].strip() if m and m["what"] in ("velocity", "acceleration") else label
+        if not (m and m["sign"]) and vel.get(base, base) in down:
+            out.append(label)
+    return out
+
+
 def _axis_label(name: str, unit: str) -> str:
+    name = human(name)
     return f"{name} [{_unit(unit)}]" if unit else name
+
+
+def _mark_step(ax: Any, info: Any, scale: float, unit: str) -> None:
+    """Mark a step response: the final value and its ±2 % band, the peak, the 2 % settling time."""
+    if info.steady_state is None:
+        return
+    final = info.steady_state * scale
+    change = (info.steady_state - info.initial_value) * scale
+    band = 0.02 * abs(change)
+    u = f" {_unit(unit)}" if unit else ""
+    ax.axhline(final, color="0.35", lw=0.8, ls="--", label=f"final value {final:.4g}{u}")
+    ax.axhspan(final - band, final + band, color="tab:green", alpha=0.12, label="±2 % band")
+    if info.overshoot is not None and info.overshoot > 0.05:
+        ax.plot(
+            [info.peak_time],
+            [info.peak * scale],
+            marker="o",
+            color="tab:red",
+            ms=5,
+            ls="none",
+            label=f"peak {info.peak * scale:.4g}{u} at {info.peak_time:.3g} s",
+        )
+    if info.settling_time_2pct is not None:
+        ax.axvline(
+            info.settling_time_2pct,
+            color="tab:green",
+            lw=0.9,
+            ls=":",
+            label=f"settling (2 %) {info.settling_time_2pct:.3g} s",
+        )
+    if info.rise_time is not None:
+        ax.plot([], [], ls="none", label=f"rise time (10–90 %) {info.rise_time:.3g} s")
+
+
+def _in_units(result: TimeResponse | Simulation, units: str) -> TimeResponse | Simulation:
+    """The result with its outputs converted to ``units`` (``"US"``: in, lbf, in/s, …)."""
+    if units == "SI":
+        return result
+    from dataclasses import replace
+
+    from eomgen.model.units import convert
+
+    pairs = [convert(1.0, u, units) for u in result.units]
+    y = np.asarray(result.y, dtype=float) * np.array([f for f, _ in pairs])[:, None]
+    return replace(result, y=y, units=tuple(u for _, u in pairs))
 
 
 def _finish(ax: Any, xlabel: str, ylabel: str, title: str) -> None:
@@ -118,6 +213,8 @@ def plot(
     outputs: Sequence[str] | None = None,
     ax: Any = None,
     title: str | None = None,
+    units: str = "SI",
+    downward: Sequence[str] = (),
 ) -> tuple[Any, tuple[Any, ...]]:
     """Plot a result: time histories (one axes per unit, events marked) or a Bode diagram.
 
@@ -131,6 +228,11 @@ def plot(
         Draw every output on this axes instead of a new figure.
     title : str, optional
         The figure title (default: the result's title).
+    units : {"SI", "US"}
+        The units of the axes (the values are converted: in, lbf, in/s, …).
+    downward : sequence of str
+        Outputs whose positive direction is down: their axes point down, so the
+        curve moves the way the body does.
 
     Returns
     -------
@@ -143,7 +245,10 @@ def plot(
     ...                  ("m", "N"), events=(Event(1.0, "taut", "c"),), title="jump")
     >>> fig, axes = plot(sim)
     >>> [a.get_ylabel() for a in axes]
-    ['y [m]', 'force(c) [N]']
+    ['y [m]', 'force in c [N]']
+    >>> fig, axes = plot(sim, units="US", downward=["y"])
+    >>> axes[0].get_ylabel(), bool(axes[0].yaxis_inverted())
+    ('y [in] (positive down)', True)
     """
     if isinstance(result, FrequencyResponse):
         return bode(result, title=title, outputs=outputs)
@@ -151,6 +256,15 @@ def plot(
         msg = f"plot() takes a TimeResponse, Simulation or FrequencyResponse, not {type(result).__name__}"
         raise ModelError(msg)
     index = _select(result, outputs)
+    infos = {}
+    if isinstance(result, TimeResponse) and result.kind == "step":
+        from eomgen.numeric import step_info
+
+        infos = {i: step_info(result, output=result.labels[i]) for i in index}
+    from eomgen.model.units import convert
+
+    factors = [convert(1.0, u, units)[0] for u in result.units]
+    result = _in_units(result, units)
     units = list(dict.fromkeys(result.units[i] for i in index)) if ax is None else [None]
     fig, axes = (
         _new(ax, len(units), sharex=True, figsize=(7, 2.2 + 1.8 * len(units)), squeeze=False)
@@ -161,9 +275,15 @@ def plot(
     for a, unit in zip(axes, units, strict=True):
         group = [i for i in index if unit is None or result.units[i] == unit]
         for i in group:
-            a.plot(result.t, result.y[i], lw=1.5, label=result.labels[i])
+            a.plot(result.t, result.y[i], lw=1.5, label=human(result.labels[i]))
+        if len(group) == 1 and group[0] in infos:
+            _mark_step(a, infos[group[0]], factors[group[0]], result.units[group[0]])
+        down = bool(group) and all(result.labels[i] in downward for i in group)
+        if down:
+            a.invert_yaxis()
         if len(group) == 1:
-            a.set_ylabel(_axis_label(result.labels[group[0]], result.units[group[0]]))
+            label = _axis_label(result.labels[group[0]], result.units[group[0]])
+            a.set_ylabel(label + (" (positive down)" if down else ""))
         else:
             u = result.units[group[0]] if len({result.units[i] for i in group}) == 1 else ""
             a.set_ylabel(_axis_label(_QUANTITY.get(u, "value"), u))
@@ -301,7 +421,7 @@ def phase_portrait(
     >>> r = TimeResponse(tt, np.vstack([np.sin(tt), np.cos(tt)]), ("x", "velocity(x)"), ("m", "m/s"))
     >>> fig, ax = phase_portrait(r, "x")
     >>> ax.get_xlabel(), ax.get_ylabel()
-    ('x [m]', 'velocity(x) [m/s]')
+    ('x [m]', 'velocity of x [m/s]')
     """
     x, ux, _ = _series(result, [coordinate])
     v, uv, vlabel = _series(

@@ -49,7 +49,7 @@ def bungee_like() -> Simulation:
 def test_simulation_one_axes_per_unit_with_events(tmp_path):
     fig, axes = plot(bungee_like())
     assert len(axes) == 2
-    assert [a.get_ylabel() for a in axes] == ["y [m]", "force(bungee) [N]"]
+    assert [a.get_ylabel() for a in axes] == ["y [m]", "force in bungee [N]"]
     assert axes[-1].get_xlabel() == "time [s]"
     assert fig._suptitle.get_text() == "jump"
     legend = [t.get_text() for t in axes[0].get_legend().get_texts()]
@@ -90,7 +90,7 @@ def test_units_print_with_superscripts_and_dots():
     tt = np.linspace(0, 1, 5)
     r = TimeResponse(tt, np.vstack([tt, tt]), ("acceleration(x)", "torque in b"), ("m/s^2", "N*m"))
     _, axes = plot(r)
-    assert [a.get_ylabel() for a in axes] == ["acceleration(x) [m/s²]", "torque in b [N·m]"]
+    assert [a.get_ylabel() for a in axes] == ["acceleration of x [m/s²]", "torque in b [N·m]"]
 
 
 def test_plot_cases_and_switch_markers():
@@ -107,7 +107,7 @@ def test_plot_cases_and_switch_markers():
 
 def test_phase_portrait_reads_states():
     _fig, ax = phase_portrait(bungee_like(), "y")
-    assert (ax.get_xlabel(), ax.get_ylabel()) == ("y [m]", "velocity(y) [m/s]")
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("y [m]", "velocity of y [m/s]")
     assert ax.get_title() == "Velocity against displacement of y"
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels == ["start", "end", "taut (bungee)"]

@@ -1,0 +1,61 @@
+"""Plots for a class: human labels, the user's units, downward coordinates drawn downward,
+and the step response marked with its final value, ±2 % band, peak and settling time.
+
+4.5 after the blocks: k = 2K = 1000 lbf/in, so a 1000 lbf step settles at 1 in;
+zeta = 1/sqrt(2) gives a peak of 1 + exp(-pi) = 1.0432 in.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import eomgen as eg
+from eomgen.model.units import to_si
+from eomgen.present.plot import downward, plot
+
+matplotlib = pytest.importorskip("matplotlib")
+matplotlib.use("Agg")
+
+
+@pytest.fixture
+def after():
+    system = eg.problem("4.5_suspension_after")
+    ss = eg.bind(eg.state_space(eg.linearize(eg.derive(system).eom)), system)
+    amp = to_si("1000 lbf", "force").value
+    return system, eg.step_response(ss, amplitude=amp, input="F")
+
+
+def test_step_plot_in_us_units_downward_and_marked(after):
+    import matplotlib.pyplot as plt
+
+    system, r = after
+    fig, (ax,) = plot(r, units="US", downward=downward(system, r.labels))
+    try:
+        assert ax.get_ylabel() == "y [in] (positive down)"
+        assert ax.yaxis_inverted()
+        (curve, *_) = ax.get_lines()
+        assert np.max(curve.get_ydata()) == pytest.approx(1 + math.exp(-math.pi), rel=1e-3)
+        labels = ax.get_legend_handles_labels()[1]
+        assert any(x.startswith("final value 1 in") for x in labels), labels
+        assert "±2 % band" in labels
+        assert any(x.startswith("peak 1.04") for x in labels)
+        assert any(x.startswith("settling (2 %)") for x in labels)
+        assert any(x.startswith("rise time") for x in labels)
+    finally:
+        plt.close(fig)
+
+
+def test_human_labels():
+    import matplotlib.pyplot as plt
+
+    system = eg.problem("4.9")
+    ss = eg.bind(eg.state_space(eg.linearize(eg.derive(system).eom), ["acceleration(z)"]), system)
+    fig, (ax,) = plot(eg.step_response(ss))
+    try:
+        assert ax.get_ylabel() == "acceleration of z [m/s²]"
+        assert not ax.yaxis_inverted()  # z is positive up
+    finally:
+        plt.close(fig)
