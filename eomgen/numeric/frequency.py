@@ -161,9 +161,20 @@ def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
     )
     f = np.abs(roots[np.abs(roots) > 0])
     lo, hi = (f.min() / 10, f.max() * 10) if f.size else (0.1, 10.0)
-    return np.unique(
-        np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0])])
+    # around each lightly damped root, a fine grid over a few half-power bandwidths, so that a
+    # resonance peak or a notch (a close zero-pole pair, 4.18 near 100 rad/s) is resolved
+    local = []
+    for r in roots[np.abs(roots) > 0]:
+        zeta = abs(r.real) / abs(r)
+        if r.imag > 0 and zeta < 0.3:
+            half = max(zeta, 1e-5) * 8
+            local.append(abs(r) * np.linspace(1 - half, 1 + half, 161))
+    w = np.unique(
+        np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0]), *local])
     )
+    # points a rounding error apart would make noise look like a peak: keep one of them
+    keep = np.concatenate([[True], np.diff(w) > 1e-6 * w[1:]])
+    return w[keep]
 
 
 def frequency_response(

@@ -59,3 +59,27 @@ def test_human_labels():
         assert not ax.yaxis_inverted()  # z is positive up
     finally:
         plt.close(fig)
+
+
+def test_bode_grid_resolves_the_close_zero_pole_pair_of_4_18():
+    # 4.18: |X1/F| has the antiresonance of m2 on k2, b2 (the zeros of m2 s^2 + b2 s + k2)
+    # right by a lightly damped resonance near 100 rad/s. The sampled minimum of |H| must be
+    # close to the true minimum, found here by scipy on the same H (an independent search).
+    from scipy.optimize import minimize_scalar
+
+    system = eg.problem("4.18")
+    H = eg.bind(eg.transfer(eg.linearize(eg.derive(system).eom), "F", "x1"), system)
+    fr = eg.frequency_response(H)
+    mag = np.abs(fr.H[0])
+    zeros = [z for z in H.zeros if z.imag > 0]
+    assert zeros
+    wz = abs(zeros[0])
+    near = (fr.omega > 0.9 * wz) & (fr.omega < 1.1 * wz)
+    true = minimize_scalar(
+        lambda w: abs(H.evaluate(1j * w)),
+        bounds=(0.95 * wz, 1.05 * wz),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
+    # the notch is sampled, not skipped (a plain 1000-point log grid misses it by 2.5 %)
+    assert mag[near].min() <= 1.005 * true.fun
