@@ -118,6 +118,15 @@ def _s_last(expr: sp.Basic) -> sp.Basic | None:
     return coeff * power.xreplace({s: _S_LAST})
 
 
+def _has_fraction(term: sp.Basic) -> bool:
+    """A quotient or a root: -b/(2m) + sqrt(...)/(2m) keeps sympy's order, as textbooks do."""
+    return any(
+        not (p.exp.is_Integer and p.exp > 0)
+        for p in sp.preorder_traversal(term)
+        if isinstance(p, sp.Pow)
+    )
+
+
 def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
     """Put a positive term first when sympy's order starts with a negative one: x_2 - x_1.
 
@@ -131,7 +140,7 @@ def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
     if any(s in getattr(term, "free_symbols", ()) for term in terms):
         # a polynomial in s: descending powers (stable for the rest)
         return sorted(terms, key=lambda term: -_s_degree(term))
-    if terms and _negative(terms[0]):
+    if terms and _negative(terms[0]) and not any(map(_has_fraction, terms)):
         first = next((i for i, term in enumerate(terms) if not _negative(term)), None)
         if first is not None:
             terms.insert(0, terms.pop(first))

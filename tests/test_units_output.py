@@ -120,3 +120,18 @@ def test_every_number_of_the_tf_summary_has_a_unit(capsys):
             assert group.split()[-1] == "1/s", group
     for gain in re.findall(r"DC gain: (\S+) (\S+)\.", facts):
         assert gain[1] in ("m/N",), gain
+
+
+def test_tf_gives_the_zeros_of_a_quadratic_numerator(capsys):
+    import json
+
+    # 4.18: X1/F = (m2 s^2 + b2 s + k2)/D(s), D quartic: the zeros are the roots of the
+    # quadratic, -b2/(2 m2) ± sqrt(b2^2 - 4 k2 m2)/(2 m2); the quartic's poles are not given
+    data = json.loads(run(capsys, "tf", "4.18", "--output", "x1", "--json"))
+    (tf,) = data["transfer_functions"]
+    assert tf["poles"] is None
+    assert tf["zeros"] is not None
+    assert len(tf["zeros"]) == 2
+    assert "sqrt(" in tf["zeros"][0]["text"]
+    assert "poles are given up to degree 2" in tf["roots_note"]
+    assert "zeros are given" not in tf["roots_note"]

@@ -88,14 +88,23 @@ def _roots(p: sp.Expr) -> tuple[complex, ...]:
 
 def _one(tf: TransferFunction, values: Mapping[sp.Symbol, float], max_degree: int) -> Transfer:
     poles = zeros = None
-    note = ""
-    if tf.order <= max_degree and sp.Poly(tf.num, s).degree() <= max_degree:
+    notes = []
+    # poles and zeros each when their polynomial is of low enough degree (a quartic
+    # denominator does not hide the zeros of a quadratic numerator)
+    for which, degree in (("poles", tf.order), ("zeros", sp.Poly(tf.num, s).degree())):
+        if degree > max_degree:
+            notes.append(f"Symbolic {which} are given up to degree {max_degree}.")
+            continue
         try:
-            poles, zeros = tuple(tf.poles()), tuple(tf.zeros())
+            found = tuple(tf.poles() if which == "poles" else tf.zeros())
         except EomgenError as err:
-            note = str(err)
-    else:
-        note = f"Symbolic poles and zeros are given up to degree {max_degree}."
+            notes.append(str(err))
+            continue
+        if which == "poles":
+            poles = found
+        else:
+            zeros = found
+    note = " ".join(notes)
     dc = tf.dc_gain()
     free = (tf.num.free_symbols | tf.den.free_symbols) - {s}
     if not free <= set(values):
@@ -227,18 +236,13 @@ def _(rep: TransferReport, *, units: str = "SI") -> Document:
             Equations(tf_rows(tf)),
             Paragraph(line(f"The input–output equation is of order {tf.order}.")),
         ]
+        roots: list[object] = []
         if t.poles is not None:
-            blocks.append(
-                Paragraph(
-                    line(
-                        "Poles: ",
-                        *_values(t.poles),
-                        ". Zeros: ",  # type: ignore[arg-type]
-                        *_values(t.zeros or ()),
-                        ".",
-                    )
-                )
-            )
+            roots += ["Poles: ", *_values(t.poles), ". "]
+        if t.zeros is not None:
+            roots += ["Zeros: ", *_values(t.zeros), "."]
+        if roots:
+            blocks.append(Paragraph(line(*roots)))  # type: ignore[arg-type]
         if t.roots_note:
             blocks.append(Paragraph(line(t.roots_note)))
         gain = line("unbounded (a pole at ", s, " = 0)") if t.dc_gain == sp.zoo else line(t.dc_gain)
