@@ -181,6 +181,12 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
     return _report_fit(args, system, result, what)
 
 
+def _residual_unit(result: Any) -> str:
+    """`` m`` when every fitted output of a time response is in metres (the residuals' unit)."""
+    units = set(getattr(getattr(result, "response", None), "units", ()) or ())
+    return f" {units.pop()}" if len(units) == 1 and "" not in units else ""
+
+
 def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -> int:
     import json
 
@@ -236,7 +242,11 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
         Heading(1, line(f"Parameters of {system.name} fitted to {args.data}")),
         Paragraph(line(result.steps[0].text)),
         Table(("parameter", "estimate", "std. error", "unit"), tuple(rows)),
-        Paragraph(line(f"Data: {what}. RMS residual {rms:.3g}; optimizer: {result.message}")),
+        Paragraph(
+            line(
+                f"Data: {what}. RMS residual {rms:.3g}{_residual_unit(result)}; optimizer: {result.message}"
+            )
+        ),
     ]
     emit(render(Document(f"eomgen identify {args.file}", tuple(blocks)), args), args)
     return 0
