@@ -265,7 +265,10 @@ def prepare(
             msg = f"cannot fit {name!r}: it is not a parameter of this response (parameters: {', '.join(names)})"
             raise ModelError(msg)
         if not guess.get(name, 0) > 0:
-            msg = f"give a positive initial guess for {name!r} (initial={{{name!r}: ...}} or --set)"
+            msg = (
+                f"give a positive initial guess for {name!r}: on the command line "
+                f"--set {name}=VALUE, in Python the initial mapping of fit_response"
+            )
             raise ModelError(msg)
     rest = [n for n in names if n not in fit]
     unbound = [n for n in rest if n not in fixed]
