@@ -94,6 +94,8 @@ def _table_cells(text: str):
         ("step", "4.9", "--input", "F"),
         ("step", AFTER, "--units", "US"),
         ("bode", "4.17"),
+        ("bode", AFTER, "--units", "US"),
+        ("simulate", "4.2_bungee_jump1", "--set", "c=0", "--t-final", "6", "--units", "US"),
     ],
 )
 def test_every_number_in_a_table_has_a_unit(capsys, argv):

@@ -417,6 +417,9 @@ def bode_command(args: argparse.Namespace) -> int:
         for e in group
     ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
+    from eomgen.model.units import convert
+
+    factor, shown_unit = convert(1.0, gain_unit, args.units)  # |H| in the units asked for
     if args.plot:
         _save_plot(args.plot, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
     sections: list[Section] = [
@@ -427,8 +430,11 @@ def bode_command(args: argparse.Namespace) -> int:
         ),
         (
             "Peaks",
-            ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}| [{gain_unit}]", "level [dB]"],
-            peak_rows,
+            ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}| [{shown_unit}]", "level [dB]"],
+            [
+                [k, w, f, m * factor, 20 * math.log10(m * factor) if m > 0 else None]
+                for k, w, f, m, _ in peak_rows
+            ],
         ),
         ("Asymptotes", ["from [rad/s]", "to [rad/s]", "slope [dB/decade]"], slopes),
     ]
@@ -505,10 +511,14 @@ def simulate_command(args: argparse.Namespace) -> int:
         [label, unit, y[-1], y.min(), y.max()]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
     ]
+    shown = [  # the table in the units asked for, each value with its unit
+        [label, *(_quantity(float(v), unit, args.units) for v in (last, low, high))]
+        for label, unit, last, low, high in rows
+    ]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
     sections: list[Section] = [
-        ("Events", ["t [s]", "event", "element", "detail"], events),
-        ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows),
+        ("Events", ["t [s]", "event", "element", "detail (SI)"], events),
+        ("Outputs", ["output", "at the end", "minimum", "maximum"], shown),
     ]
     notes = [
         f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"

@@ -335,7 +335,11 @@ def _integrate(
                 st, rate, _ = plant.stretch(i, args)
                 modes[i], release[i] = not modes[i], (tt, max(st, 0.0))
                 kind = _SWITCH[isinstance(b, Cord)][modes[i]]
-                events.append(Event(tt, kind, b.name, f"stretch {st:.6g}, stretch rate {rate:.6g}"))
+                node = next((n for n in b.between if n in plant.system.node_names), None)
+                domain = plant.system.coordinate(node).kind.value if node else "translational"
+                u, v = _UNITS[domain][:2]
+                detail = f"stretch {st:.6g} {u}, stretch rate {rate:.6g} {v}"
+                events.append(Event(tt, kind, b.name, detail))
     if tt < t_final:
         events.append(Event(tt, "stopped", "", f"more than {_MAX_SWITCHES} switches (chattering)"))
     return segments, sorted(events, key=lambda e: e.time)
