@@ -334,6 +334,48 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
     return tuple(sorted(side.as_ordered_terms(), key=key))
 
 
+def _plain(expr: sp.Basic) -> bool:
+    """A polynomial in parameters only (no coordinate, derivative or special form)."""
+    return (
+        isinstance(expr, sp.Expr)
+        and not expr.atoms(sp.Function, sp.Derivative, AppliedUndef)
+        and all(isinstance(a, sp.Symbol | sp.Number) for a in expr.atoms())
+        and expr.is_polynomial()
+    )
+
+
+def tidy(expr: sp.Basic) -> sp.Basic:
+    r"""The same value written shorter for display: denominators and coefficients factored.
+
+    A displayed step keeps what the engine computed; only how it is written
+    changes (``r_1^2 + 2 r_1 r_2 + r_2^2`` becomes :math:`(r_1 + r_2)^2`), and only
+    where that is shorter.
+
+    Examples
+    --------
+    >>> r, r1, r2, R, tau = sp.symbols("r r1 r2 R tau")
+    >>> tidy(R * tau / (r * r1 / 2 + r * r2 / 2))
+    2*R*tau/(r*(r1 + r2))
+    >>> tidy(2 * r1 / (r1**2 + 2 * r1 * r2 + r2**2))
+    2*r1/(r1 + r2)**2
+    """
+    if isinstance(expr, sp.Add):
+        return sp.Add(*(tidy(a) for a in expr.args))
+    if isinstance(expr, sp.Pow) and not expr.exp.is_negative:
+        return sp.Pow(tidy(expr.base), expr.exp)
+    if not isinstance(expr, sp.Mul):
+        return expr
+    num, den = sp.fraction(expr)
+    if den == 1:
+        return sp.Mul(*(tidy(f) for f in expr.args))
+    if not _plain(den):
+        return expr
+    den_f = sp.factor(den)
+    num_f = sp.factor(num) if _plain(num) else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
+    out = num_f / den_f
+    return out if sp.count_ops(out) < sp.count_ops(expr) else expr
+
+
 def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tuple[Row, ...]:
     """Return rows for ``eqs``; a repeated left side becomes a chain ``= ...``.
 
@@ -349,6 +391,7 @@ def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tupl
     rows: list[Row] = []
     prev: sp.Eq | None = None
     for e in eqs:
+        e = sp.Eq(tidy(e.lhs), tidy(e.rhs), evaluate=False)
         rhs = by_motion(e.rhs, coordinates)
         if prev is not None and e.lhs == prev.lhs:
             if e.rhs != prev.rhs:
@@ -449,6 +492,7 @@ def _(d: Derivation, *, units: str = "SI") -> Document:
 @document.register
 def _(eom: EOM, *, units: str = "SI") -> Document:
     rows = tuple(
-        Row(by_motion(e.lhs, eom.names), by_motion(e.rhs, eom.names)) for e in eom.equations
+        Row(by_motion(tidy(e.lhs), eom.names), by_motion(tidy(e.rhs), eom.names))
+        for e in eom.equations
     )
     return Document(eom.system_name, (Equations(rows),))

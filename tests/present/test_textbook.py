@@ -101,3 +101,19 @@ def test_every_renderer_prints_s_in_descending_powers():
     assert txt_powers == sorted(txt_powers, reverse=True)
     assert data["den"]["text"].rstrip().endswith("k1*k2")  # the constant term last
     assert text(H.den).startswith("m1*m2*s**4")
+
+
+def test_displayed_steps_are_written_short():
+    # 4.4: the drum tensions carry 1/(r1 + r2)^2 and 1/(r (r1 + r2)), not expanded forms
+    d = eg.derive(eg.problem("4.4"), method=eg.newton)
+    plain = to_text(d)
+    assert "r1**2 + 2*r1*r2 + r2**2" not in plain
+    assert "r*r1/2 + r*r2/2" not in plain
+    assert "(r1 + r2)**2" in plain
+    assert "r*(r1 + r2)" in plain
+    # what is written is the same value the engine computed
+    from eomgen.present.document import tidy
+
+    for st in d.steps:
+        for e in st.equations:
+            assert sp.simplify(tidy(e.rhs) - e.rhs) == 0
