@@ -344,6 +344,10 @@ def _plain(expr: sp.Basic) -> bool:
     )
 
 
+#: Denominators longer than this (operations) are not factored for display.
+_TIDY_OPS = 60
+
+
 def tidy(expr: sp.Basic) -> sp.Basic:
     r"""The same value written shorter for display: denominators and coefficients factored.
 
@@ -368,10 +372,14 @@ def tidy(expr: sp.Basic) -> sp.Basic:
     num, den = sp.fraction(expr)
     if den == 1:
         return sp.Mul(*(tidy(f) for f in expr.args))
-    if not _plain(den):
-        return expr
+    if not _plain(den) or sp.count_ops(den) > _TIDY_OPS:
+        return expr  # a long polynomial is left as it is (factoring it costs, rarely helps)
     den_f = sp.factor(den)
-    num_f = sp.factor(num) if _plain(num) else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
+    num_f = (
+        sp.factor(num)
+        if _plain(num) and sp.count_ops(num) <= _TIDY_OPS
+        else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
+    )
     out = num_f / den_f
     return out if sp.count_ops(out) < sp.count_ops(expr) else expr
 
