@@ -31,6 +31,7 @@ from collections.abc import Callable, Iterable, Sequence
 import sympy as sp
 
 from eomgen.notation import latex as _print
+from eomgen.notation import textbook_order
 from eomgen.present.blocks import (
     Block,
     Equations,
@@ -274,7 +275,7 @@ def _terms(side: Side) -> list[sp.Basic]:
     if isinstance(side, tuple):
         return list(side) or [sp.Integer(0)]
     if isinstance(side, sp.Add):
-        return list(side.as_ordered_terms())
+        return textbook_order(list(side.as_ordered_terms()))
     return [side]  # type: ignore[list-item]
 
 

@@ -24,6 +24,7 @@ from collections.abc import Iterable
 import sympy as sp
 
 from eomgen.notation import text as _print
+from eomgen.notation import textbook_order
 from eomgen.present.blocks import (
     Block,
     Equations,
@@ -94,7 +95,7 @@ def _side(side: Side) -> list[str]:
     if isinstance(side, tuple):
         terms = list(side)
     elif isinstance(side, sp.Add):
-        terms = list(side.as_ordered_terms())
+        terms = textbook_order(list(side.as_ordered_terms()))
     else:
         return [text_math(side)]
     first, *rest = terms
