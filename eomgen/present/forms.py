@@ -55,7 +55,9 @@ class MatrixName(sp.Symbol):
     """
 
     def _latex(self, printer: Any) -> str:
-        return rf"\mathbf{{{printer._print(sp.Symbol(self.name))}}}"
+        base, _, sub = self.name.partition("_")
+        bold = rf"\mathbf{{{printer._print(sp.Symbol(base))}}}"
+        return bold + (rf"_{{{printer._print(sp.Symbol(sub))}}}" if sub else "")
 
 
 def operator_symbol(name: str) -> sp.Symbol:

@@ -4,9 +4,10 @@ The document model (:mod:`eomgen.present.document`) is rendered block by
 block, as for LaTeX and Markdown; the mathematics is the LaTeX that
 :mod:`eomgen.present.latex` prints, converted to MathML by ``latex2mathml``
 (a maintained converter; browsers render MathML natively, so the page needs
-no script and no network). Displayed equations become one ``<math
-display="block">`` table, aligned at the equals signs, with the long sums
-broken exactly where the LaTeX output breaks them. Units are upright text.
+no script and no network). Displayed equations become an HTML table of
+``<math>`` elements at display size, aligned at the equals signs (MathML Core
+has no column alignment), with the long sums broken exactly where the LaTeX
+output breaks them. Units are upright text.
 
 Drawings (a :class:`~eomgen.present.blocks.Figure`: the schematic, a
 free-body diagram) are inline SVG from :mod:`eomgen.present.draw`.
@@ -19,8 +20,8 @@ Examples
 >>> import eomgen as eg
 >>> s = eg.System("sdof", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
 >>> html = to_html(eg.derive(s).eom)
->>> html.count("<math"), "<mi>m</mi>" in html
-(1, True)
+>>> html.count("<math"), "<mi>m</mi>" in html  # the two sides of m x'' + k x = 0
+(2, True)
 """
 
 from __future__ import annotations
@@ -66,11 +67,13 @@ STYLE = """
 .eomgen details[open] > summary { margin-bottom: 0.4em; }
 .eomgen math[display="block"] { margin: 0.6em 0; overflow-x: auto; overflow-y: hidden;
   padding: 0.2em 0; }
-.eomgen mtable.eqs > mtr > mtd { padding: 0.45em 0 0.45em 0; }
-.eomgen mtable.eqs > mtr > mtd:first-child { text-align: right; padding-right: 0.28em; }
-.eomgen mtable.eqs > mtr > mtd:last-child { text-align: left; }
+.eomgen .eqs-wrap { overflow-x: auto; }
+.eomgen table.eqs { margin: 0.7em auto; border-collapse: collapse; }
+.eomgen table.eqs td { padding: 0.3em 0; vertical-align: middle; }
+.eomgen table.eqs td.lhs { text-align: right; padding-right: 0.28em; }
+.eomgen table.eqs td.rhs { text-align: left; }
 .eomgen mtable { math-style: normal; }
-.eomgen mtable:not(.eqs) > mtr > mtd { padding: 0.3em 0.45em; }
+.eomgen mtable > mtr > mtd { padding: 0.3em 0.45em; }
 .eomgen table.data { border-collapse: collapse; margin: 0.6em 0; font-size: 0.95em; }
 .eomgen table.data th, .eomgen table.data td { border-bottom: 1px solid #e2e5e9;
   padding: 0.25em 0.8em 0.25em 0; text-align: left; vertical-align: top; }
@@ -176,14 +179,23 @@ def _inline(parts: Iterable[Inline]) -> str:
 
 
 def _equations(block: Equations) -> str:
-    lines = align_lines(block.rows)
+    """Displayed equations as a table aligned at the equals signs, one ``<math>`` per side.
+
+    (MathML Core has no column alignment, so the alignment is the HTML table's.)
+    """
     rows = []
-    for text in lines:
+    for text in align_lines(block.rows):
         left, _, right = text.partition("&")
-        rows.append(f"{left} & {right}")
-    tex = r"\begin{array}{rl}" + r" \\ ".join(rows) + r"\end{array}"
-    out = mathml(tex, display=True)
-    return out.replace("<mtable>", '<mtable class="eqs">', 1)
+        lhs = _display(mathml(left)) if left.strip() else ""
+        rows.append(
+            f'<tr><td class="lhs">{lhs}</td><td class="rhs">{_display(mathml(right))}</td></tr>'
+        )
+    return '<table class="eqs"><tbody>' + "".join(rows) + "</tbody></table>"
+
+
+def _display(math: str) -> str:
+    """A ``<math>`` element set at display size (full-size fractions) but placed inline."""
+    return math.replace("<math ", '<math displaystyle="true" ', 1)
 
 
 def _table(t: Table) -> str:

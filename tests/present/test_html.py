@@ -53,12 +53,14 @@ def test_units_are_upright_text():
 
 def test_eom_of_the_car_as_mathml():
     car = eg.problem("4.9")
-    (math,) = maths(to_html(eg.derive(car).eom))
-    assert math.get("display") == "block"
-    seen = tokens(math)
-    for name in ("m", "c", "k", "F", "="):
-        assert name in seen
-    assert seen.index("=") > seen.index("k")  # the motion on the left, the force on the right
+    html = to_html(eg.derive(car).eom)
+    assert '<table class="eqs">' in html
+    lhs, rhs = maths(html)  # one row: the two sides, aligned at the equals sign
+    assert lhs.get("displaystyle") == rhs.get("displaystyle") == "true"
+    for name in ("m", "c", "k"):
+        assert name in tokens(lhs)
+    assert tokens(rhs)[:1] == ["="]
+    assert "F" in tokens(rhs)
 
 
 def test_derivation_steps_fold():
