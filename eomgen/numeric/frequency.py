@@ -167,7 +167,7 @@ def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
     for r in roots[np.abs(roots) > 0]:
         zeta = abs(r.real) / abs(r)
         if r.imag > 0 and zeta < 0.3:
-            half = max(zeta, 1e-5) * 8
+            half = min(max(zeta, 1e-5) * 8, 0.5)  # never reaching 0 or below
             local.append(abs(r) * np.linspace(1 - half, 1 + half, 161))
     w = np.unique(
         np.concatenate([np.geomspace(lo, hi, n), f, np.abs(roots.imag[roots.imag > 0]), *local])

@@ -83,3 +83,14 @@ def test_bode_grid_resolves_the_close_zero_pole_pair_of_4_18():
     )
     # the notch is sampled, not skipped (a plain 1000-point log grid misses it by 2.5 %)
     assert mag[near].min() <= 1.005 * true.fun
+
+
+def test_default_frequency_grid_stays_positive_and_in_range():
+    # 4.9: zeta = 0.2, wn = 10 rad/s; the grid spans a decade either side of the pole
+    system = eg.problem("4.9")
+    H = eg.bind(eg.transfer(eg.linearize(eg.derive(system).eom), "F", "z"), system)
+    w = eg.frequency_response(H).omega
+    assert w.min() > 0
+    assert w.min() == pytest.approx(1.0, rel=1e-9)  # |p| / 10
+    assert w.max() == pytest.approx(100.0, rel=1e-9)
+    assert np.all(np.diff(w) > 0)
