@@ -40,7 +40,7 @@ import numpy as np
 from eomgen.errors import EomgenError
 from eomgen.model import System
 from eomgen.model.roles import gain_unit, input_role
-from eomgen.model.units import convert
+from eomgen.model.units import ROLES, convert
 from eomgen.present.blocks import (
     Block,
     Document,
@@ -134,7 +134,7 @@ def _pole_table(poles: Sequence[complex]) -> Table:
         tau = line("∞") if p.real == 0 else (Number(-1 / p.real), Unit(" s"))
         cells.append(tau if p.real <= 0 else line("unstable"))
         rows.append(tuple(cells))
-    return Table(("pole", "ωn", "ζ (dimensionless)", "time constant"), tuple(rows))
+    return Table(("pole", "ωₙ", "ζ (dimensionless)", "time constant"), tuple(rows))
 
 
 def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
@@ -178,7 +178,12 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
                 )
             )
         )
-        caption = f"Response of {H.output} to a unit step in {e.input}"
+        in_unit = ROLES.get(input_role(system, e.input), "")
+        _, shown = convert(1.0, in_unit, units)
+        size = f"{convert(1.0, in_unit, 'SI')[0]:g} {in_unit}".strip()
+        caption = f"Response of {H.output} to a step of {size} in {e.input}" + (
+            f" (plotted in {units} units)" if shown != in_unit else ""
+        )
         down = downward(system, [H.output])
         step = step_response(H)
         figures.append(
