@@ -152,3 +152,10 @@ def test_report_command(tmp_path, capsys):
     assert out.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
     assert main(["report", "nowhere/x.toml"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_report_page_in_us_units():
+    # 4.5 after the blocks: K = 500 lbf/in, DC gain 1/(2K) = 0.001 in/lbf
+    page = report_page(eg.problem("4.5_suspension_after"), units="US")
+    assert "lbf/in" in page
+    assert '>0.001</mn></mrow></math>\u2009<span class="unit">in/lbf</span>' in page
