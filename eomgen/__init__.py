@@ -71,6 +71,7 @@ _EXPORTS: dict[str, str] = {
         "eomgen.model",
     ),
     **dict.fromkeys(["load", "loads", "dump"], "eomgen.model.declare"),
+    **dict.fromkeys(["problem", "problems"], "eomgen.library"),
     **dict.fromkeys(["Reduction", "reduce"], "eomgen.kinematics"),
     **dict.fromkeys(
         ["EOM", "Derivation", "Step", "derive", "newton", "lagrange"], "eomgen.derivation"
@@ -151,7 +152,8 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *__all__])
+    # the public names only (not the helpers of this module: importlib, TYPE_CHECKING, ...)
+    return sorted([*__all__, "__version__"])
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
@@ -171,6 +173,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         UnitError,
     )
     from eomgen.kinematics import Reduction, reduce
+    from eomgen.library import problem, problems
     from eomgen.linear import (
         LinearModel,
         OperatingPoint,

@@ -38,6 +38,7 @@ __all__ = [
     "s",
     "t",
     "text",
+    "textbook_order",
     "virtual",
 ]
 
@@ -91,8 +92,85 @@ def input_function(name: str) -> sp.Expr:
     return sp.Function(name)(t)
 
 
+def _negative(term: sp.Basic) -> bool:
+    return bool(isinstance(term, sp.Expr) and term.as_coeff_Mul()[0].is_extended_negative)
+
+
+_S_LAST = sp.Symbol("s", commutative=False)  # prints like s, after its coefficient
+
+
+def _s_degree(term: sp.Basic) -> int:
+    try:
+        return int(sp.degree(term, s)) if term.is_polynomial(s) else 0
+    except (sp.PolynomialError, TypeError, ValueError):
+        return 0
+
+
+def _s_last(expr: sp.Basic) -> sp.Basic | None:
+    """``c s^n`` written with s after its coefficient (``(b_1 + b_2) s``), or None."""
+    if not isinstance(expr, sp.Mul) or s not in expr.free_symbols:
+        return None
+    coeff, power = expr.as_independent(s, as_Add=False)
+    if coeff == 1 or not (
+        power == s or (power.is_Pow and power.base == s and power.exp.is_Integer and power.exp > 0)
+    ):
+        return None
+    return coeff * power.xreplace({s: _S_LAST})
+
+
+def _has_fraction(term: sp.Basic) -> bool:
+    """A quotient or a root: -b/(2m) + sqrt(...)/(2m) keeps sympy's order, as textbooks do."""
+    return any(
+        not (p.exp.is_Integer and p.exp > 0)
+        for p in sp.preorder_traversal(term)
+        if isinstance(p, sp.Pow)
+    )
+
+
+def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
+    """Put a positive term first when sympy's order starts with a negative one: x_2 - x_1.
+
+    Examples
+    --------
+    >>> x1, x2 = sp.symbols("x_1 x_2")
+    >>> textbook_order([-x1, x2]), textbook_order([-x1, -x2])
+    ([x_2, -x_1], [-x_1, -x_2])
+    """
+    terms = list(terms)
+    if any(s in getattr(term, "free_symbols", ()) for term in terms):
+        # a polynomial in s: descending powers (stable for the rest)
+        return sorted(terms, key=lambda term: -_s_degree(term))
+    if terms and _negative(terms[0]) and not any(map(_has_fraction, terms)):
+        first = next((i for i, term in enumerate(terms) if not _negative(term)), None)
+        if first is not None:
+            terms.insert(0, terms.pop(first))
+    return terms
+
+
+def _wordy(sub: str) -> bool:
+    """A subscript that is a word or a label (``mesh``, ``drum1``), printed upright."""
+    return "\\" not in sub and sum(c.isalpha() for c in sub) >= 2
+
+
 class _LatexPrinter(VectorLatexPrinter):
-    """sympy's LaTeX printer with dot notation for time derivatives."""
+    """sympy's LaTeX printer with dot notation for time derivatives, in textbook style.
+
+    Multi-letter subscripts are upright (:math:`F_{\\mathrm{mesh}}`,
+    :math:`T_{\\mathrm{drum1}}`); one letter, a digit or a Greek name stays as it is
+    (:math:`k_2`, :math:`x_p`, :math:`\\omega_n`). A sum that sympy would begin
+    with a negative term begins with a positive one: :math:`k_2 (x_2 - x_1)`.
+    """
+
+    def _split_super_sub(self, name: str) -> tuple[str, list[str], list[str]]:
+        base, supers, subs = super()._split_super_sub(name)
+        return base, supers, [rf"\mathrm{{{x}}}" if _wordy(x) else x for x in subs]
+
+    def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        return textbook_order(super()._as_ordered_terms(expr, order=order))
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
 
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.
@@ -208,7 +286,18 @@ def latex(expr: Any, **settings: Any) -> str:
 
 
 class _StrPrinter(VectorStrPrinter):
-    pass
+    """sympy's string printer with ``x'`` for derivatives; sums in textbook order (x2 - x1)."""
+
+    def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        return textbook_order(super()._as_ordered_terms(expr, order=order))
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
+
+    def _print_Mul(self, expr: Any) -> str:
+        moved = _s_last(expr)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)
 
 
 def text(expr: Any) -> str:

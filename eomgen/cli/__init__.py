@@ -31,7 +31,7 @@ from eomgen.cli.validate import Parser, one_line
 __all__ = ["build_parser", "main"]
 
 #: Optional command modules, registered when importable.
-OPTIONAL = ("eomgen.cli.numeric", "eomgen.cli.identify", "eomgen.cli.draw")
+OPTIONAL = ("eomgen.cli.numeric", "eomgen.cli.identify", "eomgen.cli.draw", "eomgen.cli.report")
 
 
 def build_parser() -> argparse.ArgumentParser:

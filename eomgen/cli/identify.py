@@ -30,7 +30,7 @@ import io
 import math
 from typing import Any
 
-from eomgen.cli.common import UsageError, add_common, emit, load_system, render
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system, render
 from eomgen.errors import DeclarationError, IdentificationError, ModelError
 
 __all__ = ["read_columns", "register"]
@@ -252,6 +252,12 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
     return _report_fit(args, system, result, what)
 
 
+def _residual_unit(result: Any) -> str:
+    """`` m`` when every fitted output of a time response is in metres (the residuals' unit)."""
+    units = set(getattr(getattr(result, "response", None), "units", ()) or ())
+    return f" {units.pop()}" if len(units) == 1 and "" not in units else ""
+
+
 def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -> int:
     import json
 
@@ -307,7 +313,11 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
         Heading(1, line(f"Parameters of {system.name} fitted to {args.data}")),
         Paragraph(line(result.steps[0].text)),
         Table(("parameter", "estimate", "std. error", "unit"), tuple(rows)),
-        Paragraph(line(f"Data: {what}. RMS residual {rms:.3g}; optimizer: {result.message}")),
+        Paragraph(
+            line(
+                f"Data: {what}. RMS residual {rms:.3g}{_residual_unit(result)}; optimizer: {result.message}"
+            )
+        ),
     ]
     emit(render(Document(f"eomgen identify {args.file}", tuple(blocks)), args), args)
     return 0
@@ -433,7 +443,7 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
         description="Fit parameters of a system file to recorded samples (--data), or turn classic "
         "observations (--observe) into zeta, omega_n, omega_d, tau and element values.",
     )
-    p.add_argument("file", metavar="FILE", help="a system file (TOML)")
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
     g = p.add_argument_group("recorded data")
     g.add_argument(
         "--data", metavar="CSV", help="samples, with a header naming the columns (SI units)"

@@ -30,7 +30,7 @@ import json
 import math
 from typing import Any
 
-from eomgen.cli.common import UsageError, add_common, emit, load_system, values
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system, values
 from eomgen.cli.validate import piecewise, time_value
 
 __all__ = ["register"]
@@ -160,32 +160,35 @@ def _si(text: str, role: str, option: str) -> float:
     return value
 
 
-def _with_unit(value: float, role: str) -> str:
+def _with_unit(value: float, role: str, system: str = "SI") -> str:
+    """``value`` (SI, of ``role``) with its unit, in the units of ``system``."""
     from eomgen.model.units import ROLES
 
-    return f"{_fmt(value)} {ROLES.get(role, '')}".strip()
+    return _quantity(value, ROLES.get(role, ""), system)
+
+
+def _quantity(value: Any, unit: str, system: str = "SI") -> str:
+    """``value`` in the SI ``unit``, converted to ``system`` and followed by its unit."""
+    from eomgen.model.units import convert
+
+    if value is None:
+        return "—"
+    if isinstance(value, complex) or not math.isfinite(value):
+        return f"{_fmt(value)} {unit}".strip()
+    shown, shown_unit = convert(value, unit, system)
+    return f"{_fmt(shown)} {shown_unit}".strip()
+
+
+def _gain_unit(output_unit: str, input_role: str) -> str:
+    from eomgen.model.roles import gain_unit
+
+    return gain_unit(output_unit, input_role)
 
 
 def _input_role(system: Any, name: str) -> str:
-    from eomgen.model import Force, Motion, Torque
+    from eomgen.model.roles import input_role
 
-    element = next((e for e in system.elements if e.name == name), None)
-    if element is None:  # not an input: the engine says so
-        return "any"
-    rot = (
-        element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"
-    )
-    if isinstance(element, Torque):
-        return "torque"
-    if isinstance(element, Force):
-        return "force"
-    if isinstance(element, Motion):
-        return (
-            ("angular_velocity" if rot else "velocity")
-            if element.kind.value == "velocity"
-            else ("angle" if rot else "length")
-        )
-    return "any"
+    return input_role(system, name)
 
 
 def _state_role(system: Any, key: str) -> str:
@@ -264,7 +267,7 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
     return rows, data
 
 
-POLE_HEADERS = ["pole [1/s]", "ωn [rad/s]", "ζ", "ωd [rad/s]", "τ [s]"]
+POLE_HEADERS = ["pole [1/s]", "ωn [rad/s]", "ζ (dimensionless)", "ωd [rad/s]", "τ [s]"]
 
 
 def analyze_command(args: argparse.Namespace) -> int:
@@ -281,6 +284,7 @@ def analyze_command(args: argparse.Namespace) -> int:
         H = bind(eg.transfer(lin, u, y), vals)
         info = step_info(H) if all(p.real < 0 for p in H.poles) else None
         gain = H.dc_gain()
+        gain_unit = _gain_unit(H.unit, _input_role(system, u))
         sections.append(
             (
                 f"Transfer function {H.output}/{u}",
@@ -288,7 +292,7 @@ def analyze_command(args: argparse.Namespace) -> int:
                 [
                     [
                         ", ".join(_fmt(complex(z)) for z in H.zeros) or "none",
-                        gain,
+                        _quantity(gain, gain_unit, args.units),
                         info and info.settling_time_2pct,
                         info and info.settling_time_5pct,
                         info and info.overshoot,
@@ -303,6 +307,7 @@ def analyze_command(args: argparse.Namespace) -> int:
                 "unit": H.unit,
                 "order": H.order,
                 "dc_gain": _num(gain),
+                "dc_gain_unit": gain_unit,
                 "zeros": [_num(complex(z)) for z in H.zeros],
                 "poles": [_num(complex(p)) for p in H.poles],
                 "settling_time_2pct": _num(info and info.settling_time_2pct),
@@ -360,7 +365,7 @@ def _write_csv(args: argparse.Namespace, t: Any, columns: list[tuple[str, Any]])
 def step_command(args: argparse.Namespace) -> int:
     """Run ``eomgen step``."""
     from eomgen.numeric import bind, step_info, step_response
-    from eomgen.present.plot import plot
+    from eomgen.present.plot import downward, plot
 
     system = load_system(args)
     lin = _linear(args, system)
@@ -373,7 +378,7 @@ def step_command(args: argparse.Namespace) -> int:
         args.input = driving[0]
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, "--amplitude")
-    title = f"Step of {_with_unit(amplitude, role)} in {args.input}: {system.name}"
+    title = f"Step of {_with_unit(amplitude, role, args.units)} in {args.input}: {system.name}"
     ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
     keys = [
@@ -386,19 +391,27 @@ def step_command(args: argparse.Namespace) -> int:
         "settling_time_5pct",
     ]
     infos = [step_info(r, output=label) for label in r.labels]
-    rows = [
-        [spec, unit, *(getattr(i, k) for k in keys)]
-        for spec, unit, i in zip(specs, r.units, infos, strict=True)
-    ]
-    for row, y in zip(rows, r.y, strict=True):  # the final value and the peak: the output's scale
-        row[2], row[4] = _at_precision([row[2], row[4]], float(abs(y).max()) if len(y) else 0.0)
+    shown = {"steady_state", "peak"}  # in the output's unit; the others are times and %
+    rows = []
+    for spec, unit, i, y in zip(specs, r.units, infos, r.y, strict=True):
+        # the final value and the peak at the table's precision of the output's scale
+        scale = float(abs(y).max()) if len(y) else 0.0
+        at = dict(
+            zip(
+                ("steady_state", "peak"),
+                _at_precision([i.steady_state, i.peak], scale),
+                strict=True,
+            )
+        )
+        cells = (_quantity(at[k], unit, args.units) if k in shown else getattr(i, k) for k in keys)
+        rows.append([spec, *cells])
     if args.csv:
         _write_csv(args, r.t, list(zip(specs, r.y, strict=True)))
     if args.plot:
-        _save_plot(args, lambda: plot(r, title=title))
+        down = downward(system, r.labels)
+        _save_plot(args, lambda: plot(r, title=title, units=args.units, downward=down))
     headers = [
         "output",
-        "unit",
         "final",
         "rise [s]",
         "peak",
@@ -433,6 +446,7 @@ def bode_command(args: argparse.Namespace) -> int:
         raise UsageError(msg)
     (u, y), *_ = pairs
     H = bind(eg.transfer(lin, u, y), values(system))
+    gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
     breaks = [
@@ -454,11 +468,25 @@ def bode_command(args: argparse.Namespace) -> int:
         for e in group
     ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
+    from eomgen.model.units import convert
+
+    factor, shown_unit = convert(1.0, gain_unit, args.units)  # |H| in the units asked for
     if args.plot:
         _save_plot(args, lambda: bode(fr, hz=args.hz, asymptotes=[asym]))
     sections: list[Section] = [
-        ("Break frequencies", ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ"], breaks),
-        ("Peaks", ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}|", "dB"], peak_rows),
+        (
+            "Break frequencies",
+            ["ω [rad/s]", "f [Hz]", "kind", "order", "ζ (dimensionless)"],
+            breaks,
+        ),
+        (
+            "Peaks",
+            ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}| [{shown_unit}]", "level [dB]"],
+            [
+                [k, w, f, m * factor, 20 * math.log10(m * factor) if m > 0 else None]
+                for k, w, f, m, _ in peak_rows
+            ],
+        ),
         ("Asymptotes", ["from [rad/s]", "to [rad/s]", "slope [dB/decade]"], slopes),
     ]
     data = {
@@ -491,7 +519,7 @@ def bode_command(args: argparse.Namespace) -> int:
         args,
         f"Frequency response {H.output}/{u}: {system.name}",
         sections,
-        [f"DC gain: {_fmt(H.dc_gain())}"],
+        [f"DC gain: {_quantity(H.dc_gain(), gain_unit, args.units)}"],
         data,
     )
 
@@ -517,7 +545,7 @@ def _capped(rows: list[list[Any]]) -> tuple[list[list[Any]], int]:
 def simulate_command(args: argparse.Namespace) -> int:
     """Run ``eomgen simulate``."""
     from eomgen.numeric import engaged_at_end, simulate
-    from eomgen.present.plot import plot
+    from eomgen.present.plot import downward, plot
 
     system = load_system(args)
     inputs = {n: _input_spec(system, n, v) for n, v in (_pair(i, "--input") for i in args.input)}
@@ -538,17 +566,22 @@ def simulate_command(args: argparse.Namespace) -> int:
     if args.csv:
         _write_csv(args, sim.t, list(zip(sim.labels, sim.y, strict=True)))
     if args.plot:
-        _save_plot(args, lambda: plot(sim))
+        down = downward(system, sim.labels)
+        _save_plot(args, lambda: plot(sim, units=args.units, downward=down))
     rows = [
         [label, unit, *_at_precision([float(y[-1]), float(y.min()), float(y.max())], abs(y).max())]
         for label, unit, y in zip(sim.labels, sim.units, sim.y, strict=True)
     ]
     raw = [[float(y[-1]), float(y.min()), float(y.max())] for y in sim.y]
+    table = [  # the table in the units asked for, each value with its unit
+        [label, *(_quantity(float(v), unit, args.units) for v in (last, low, high))]
+        for label, unit, last, low, high in rows
+    ]
     events = [[e.time, e.kind, e.element, e.detail] for e in sim.events]
-    shown, hidden = _capped(events)
+    shown_events, hidden = _capped(events)
     sections: list[Section] = [
-        ("Events", ["t [s]", "event", "element", "detail"], shown),
-        ("Outputs", ["output", "unit", "at the end", "minimum", "maximum"], rows),
+        ("Events", ["t [s]", "event", "element", "detail (SI)"], shown_events),
+        ("Outputs", ["output", "at the end", "minimum", "maximum"], table),
     ]
     notes = [
         f"{n}: {'engaged' if on else 'released'} at the end (t = {_fmt(float(sim.t[-1]))} s)"
@@ -600,7 +633,7 @@ def register(subparsers: Any) -> None:
     }
     for name, (func, text) in specs.items():
         p = subparsers.add_parser(name, help=text, description=text)
-        p.add_argument("file", metavar="FILE", help="the system file (TOML)")
+        p.add_argument("file", metavar="FILE", help=FILE_HELP)
         add_common(p)
         if name == "simulate":
             p.add_argument(

@@ -461,6 +461,86 @@ def _convert(text: str, role: str, prefix: str) -> SIValue:
     return _finite(quantity.to(target).magnitude, ROLES[role], text, prefix)
 
 
+#: When several roles share a dimension, the one a bare unit stands for.
+_ROLE_PREFERENCE = (
+    "mass",
+    "length",
+    "time",
+    "force",
+    "stiffness",
+    "damping",
+    "velocity",
+    "acceleration",
+    "inertia",
+    "torque",
+    "rotational_stiffness",
+    "rotational_damping",
+    "angle",
+    "angular_velocity",
+    "linear_density",
+)
+
+
+def role_of(unit: str) -> str | None:
+    """Return the role whose SI unit has the dimension of ``unit`` (``"kg/s^2"`` is a stiffness).
+
+    A parameter declared without a role (``K = "500 lbf/in"`` used in an
+    expression) is stored in SI base units; this names its quantity so that
+    it is shown as ``N/m``, or ``lbf/in`` in US units.
+
+    Examples
+    --------
+    >>> role_of("kg/s^2"), role_of("kg*m/s^2"), role_of("N*s/m"), role_of("kg*m^2/s^2")
+    ('stiffness', 'force', 'damping', 'torque')
+    >>> role_of("kg*m^2/(rad*s^2)"), role_of("m^3") is None, role_of("") is None
+    ('rotational_stiffness', True, True)
+    """
+    if not unit:
+        return None
+    try:
+        quantity = 1.0 * _unit(unit)
+    except Exception:  # pint raises many kinds; an unreadable unit has no role
+        return None
+    angle = _angle_exponent(quantity)
+    for role in _ROLE_PREFERENCE:
+        target = 1.0 * _unit(ROLES[role])
+        if quantity.dimensionality == target.dimensionality and angle == _angle_exponent(target):
+            return role
+    return None
+
+
+#: The US customary unit each SI unit token of a compound unit becomes (as :data:`US_UNITS`).
+_US_TOKENS: Mapping[str, str] = MappingProxyType({"m": "in", "N": "lbf", "kg": "lb"})
+_TOKEN = re.compile(r"[A-Za-z]+")
+
+
+def convert(value: float, unit: str, system: str = "SI") -> tuple[float, str]:
+    """Convert a value in an SI unit, simple or compound (``"m/N"``), to the units of ``system``.
+
+    For ``"US"`` each metre becomes an inch, each newton a pound-force and each
+    kilogram a pound-mass, as in :data:`US_UNITS`; seconds and radians stay.
+    A DC gain in m/N becomes in/lbf.
+
+    Examples
+    --------
+    >>> value, unit = convert(2e-5, "m/N", "US")
+    >>> round(value, 9), unit  # 2e-5 m/N * 4.44822 N/lbf / 0.0254 m/in
+    (0.003502537, 'in/lbf')
+    >>> convert(3.0, "rad/s", "US"), convert(1.0, "m", "SI")
+    ((3.0, 'rad/s'), (1.0, 'm'))
+    """
+    if system == "SI" or not unit:
+        return float(value), unit
+    if system != "US":
+        msg = f"unknown unit system {system!r}; expected 'SI' or 'US'"
+        raise UnitError(msg)
+    target = _TOKEN.sub(lambda m: _US_TOKENS.get(m.group(), m.group()), unit)
+    if target == unit:
+        return float(value), unit
+    quantity = _registry().Quantity(float(value), _unit(unit))
+    return float(quantity.to(_unit(target)).magnitude), target
+
+
 def from_si(value: float, role: str, system: str = "SI") -> tuple[float, str]:
     """Convert an SI value of ``role`` to the display unit of ``system``.
 

@@ -28,7 +28,7 @@ from sympy.core.function import AppliedUndef
 from eomgen.derivation import EOM, Derivation, Step
 from eomgen.derivation import Force as FBDForce
 from eomgen.model import GROUND, System
-from eomgen.model.units import ROLES, from_si
+from eomgen.model.units import ROLES, from_si, role_of
 from eomgen.notation import Partial, TimeDerivative, coordinate, input_function, t
 from eomgen.present.blocks import (
     Block,
@@ -145,7 +145,7 @@ def _role(unit: str) -> str | None:
     for role, si in ROLES.items():
         if si == unit and role != "any" and unit:
             return role
-    return None
+    return role_of(unit)  # a unit in SI base units ("kg/s^2" is a stiffness)
 
 
 def _value_cells(p: object, units: str) -> tuple[Line, Line]:
@@ -153,7 +153,7 @@ def _value_cells(p: object, units: str) -> tuple[Line, Line]:
     if p.value is None:  # type: ignore[attr-defined]
         return given, line("—")
     value, unit, role = p.value, p.unit, _role(p.unit)  # type: ignore[attr-defined]
-    if role is not None and units != "SI":
+    if role is not None:  # in SI too: a stiffness kept in kg/s^2 is shown in N/m
         value, unit = from_si(value, role, units)
     return given, (Number(value), Text(" "), Unit(unit)) if unit else (Number(value),)
 
@@ -334,6 +334,56 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
     return tuple(sorted(side.as_ordered_terms(), key=key))
 
 
+def _plain(expr: sp.Basic) -> bool:
+    """A polynomial in parameters only (no coordinate, derivative or special form)."""
+    return (
+        isinstance(expr, sp.Expr)
+        and not expr.atoms(sp.Function, sp.Derivative, AppliedUndef)
+        and all(isinstance(a, sp.Symbol | sp.Number) for a in expr.atoms())
+        and expr.is_polynomial()
+    )
+
+
+#: Denominators longer than this (operations) are not factored for display.
+_TIDY_OPS = 60
+
+
+def tidy(expr: sp.Basic) -> sp.Basic:
+    r"""The same value written shorter for display: denominators and coefficients factored.
+
+    A displayed step keeps what the engine computed; only how it is written
+    changes (``r_1^2 + 2 r_1 r_2 + r_2^2`` becomes :math:`(r_1 + r_2)^2`), and only
+    where that is shorter.
+
+    Examples
+    --------
+    >>> r, r1, r2, R, tau = sp.symbols("r r1 r2 R tau")
+    >>> tidy(R * tau / (r * r1 / 2 + r * r2 / 2))
+    2*R*tau/(r*(r1 + r2))
+    >>> tidy(2 * r1 / (r1**2 + 2 * r1 * r2 + r2**2))
+    2*r1/(r1 + r2)**2
+    """
+    if isinstance(expr, sp.Add):
+        return sp.Add(*(tidy(a) for a in expr.args))
+    if isinstance(expr, sp.Pow) and not expr.exp.is_negative:
+        return sp.Pow(tidy(expr.base), expr.exp)
+    if not isinstance(expr, sp.Mul):
+        return expr
+    num, den = sp.fraction(expr)
+    if den == 1:
+        return sp.Mul(*(tidy(f) for f in expr.args))
+    if not _plain(den) or sp.count_ops(den) > _TIDY_OPS:
+        return expr  # a long polynomial is left as it is (factoring it costs, rarely helps)
+    den_f = sp.factor(den)
+    num_f = (
+        sp.factor(num)
+        if _plain(num) and sp.count_ops(num) <= _TIDY_OPS
+        else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
+    )
+    out = num_f / den_f
+    return out if sp.count_ops(out) < sp.count_ops(expr) else expr
+
+
 def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tuple[Row, ...]:
     """Return rows for ``eqs``; a repeated left side becomes a chain ``= ...``.
 
@@ -349,6 +399,7 @@ def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tupl
     rows: list[Row] = []
     prev: sp.Eq | None = None
     for e in eqs:
+        e = sp.Eq(tidy(e.lhs), tidy(e.rhs), evaluate=False)
         rhs = by_motion(e.rhs, coordinates)
         if prev is not None and e.lhs == prev.lhs:
             if e.rhs != prev.rhs:
@@ -377,7 +428,7 @@ def step_blocks(
     >>> [type(b).__name__ for b in step_blocks(d.steps[-2], derivation_names(d))]
     ['Heading', 'Paragraph', 'Items', 'Equations']
     """
-    blocks: list[Block] = [Heading(2, prose(step.title, names))]
+    blocks: list[Block] = [Heading(2, prose(step.title, names), fold=True)]
     if step.text:
         blocks.append(Paragraph(prose(step.text, names)))
     if step.forces:
@@ -449,6 +500,7 @@ def _(d: Derivation, *, units: str = "SI") -> Document:
 @document.register
 def _(eom: EOM, *, units: str = "SI") -> Document:
     rows = tuple(
-        Row(by_motion(e.lhs, eom.names), by_motion(e.rhs, eom.names)) for e in eom.equations
+        Row(by_motion(tidy(e.lhs), eom.names), by_motion(tidy(e.rhs), eom.names))
+        for e in eom.equations
     )
     return Document(eom.system_name, (Equations(rows),))

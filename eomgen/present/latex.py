@@ -31,6 +31,7 @@ from collections.abc import Callable, Iterable, Sequence
 import sympy as sp
 
 from eomgen.notation import latex as _print
+from eomgen.notation import textbook_order
 from eomgen.present.blocks import (
     Block,
     Equations,
@@ -236,7 +237,11 @@ def latex_math(expr: object) -> str:
     """
     if isinstance(expr, Ratio):
         return rf"\frac{{{join_terms(expr.num, latex_math)}}}{{{join_terms(expr.den, latex_math)}}}"
-    return _print(expr, mat_str="bmatrix", mat_delim="")
+    out = _print(expr, mat_str="bmatrix", mat_delim="")
+    if isinstance(expr, sp.MatrixBase) and r"\frac" in out:
+        # fractions in a matrix at display size, with room between the rows
+        out = out.replace(r"\frac", r"\dfrac").replace("\\\\", "\\\\[0.6ex]")
+    return out
 
 
 def inline_latex(parts: Iterable[Inline], escape: Callable[[str], str] | None = None) -> str:
@@ -270,7 +275,7 @@ def _terms(side: Side) -> list[sp.Basic]:
     if isinstance(side, tuple):
         return list(side) or [sp.Integer(0)]
     if isinstance(side, sp.Add):
-        return list(side.as_ordered_terms())
+        return textbook_order(list(side.as_ordered_terms()))
     return [side]  # type: ignore[list-item]
 
 
