@@ -59,6 +59,8 @@ _EXPORTS: dict[str, str] = {
             "Lever",
             "Pulley",
             "Cable",
+            "Bar",
+            "rolling_disk",
             "Force",
             "Torque",
             "Motion",
@@ -183,6 +185,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         GROUND,
         OMEGA,
         RATE,
+        Bar,
         Cable,
         Contact,
         Coordinate,
@@ -202,6 +205,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         System,
         Torque,
         TorsionalSpring,
+        rolling_disk,
     )
     from eomgen.model.declare import dump, load, loads
     from eomgen.notation import s, t

@@ -334,8 +334,8 @@ def stamp_gravity(red: Reduction, asm: Assembly) -> None:
         return
     for m in red.system.inertials:
         gamma = red.system.coordinate(m.at).gravity
-        if gamma == 0 or m.at in red.prescribed:
-            continue
+        if gamma == 0 or m.at in red.prescribed or red.system.bar_of_point(m.at) is not None:
+            continue  # a mass on a bar's point: its weight goes through the bar (bodies.py)
         for j, a in red.jacobian_of(m.at):
             asm.add(j, sp.Integer(1), m.inertia * g * gamma * a)
 

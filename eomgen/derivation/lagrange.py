@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from eomgen.derivation.bodies import bar_energies, stamp_bodies_lagrange
 from eomgen.derivation.common import (
     Assembly,
     combine,
@@ -79,6 +80,8 @@ def lagrange(model: System | Reduction) -> Derivation:
     stamp_gravity(red, gravity)
     for b in system.branches:
         stamp_branch(red, potential, b, tension=False, damping=dissipative)
+    if system.bodies:
+        stamp_bodies_lagrange(red, kinetic, gravity)
     stamp_sources(red, generalized)
     M = kinetic.mass_matrix()
     forcing = combine(
@@ -173,8 +176,12 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
         x = display_position(red, m.at)
         T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
         gamma = system.coordinate(m.at).gravity
-        if gamma != 0 and system.gravity is not None:
+        if gamma != 0 and system.gravity is not None and system.bar_of_point(m.at) is None:
             V.append(-m.inertia * system.gravity * gamma * x)
+    if system.bodies:
+        T_bars, V_bars = bar_energies(red, reduced=False)
+        T += T_bars
+        V += V_bars
     for b in system.branches:
         e, edot = extension(red, b, reduced=False)
         if (v := b.potential_energy(e)) != 0:

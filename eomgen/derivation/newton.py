@@ -16,6 +16,7 @@ import random
 import numpy as np
 import sympy as sp
 
+from eomgen.derivation.bodies import _reduce, body_node_terms, stamp_bodies_newton
 from eomgen.derivation.common import (
     Assembly,
     branch_label,
@@ -43,7 +44,7 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     g = system.gravity
     for m in system.inertials:
         gamma = system.coordinate(m.at).gravity
-        if gamma != 0 and g is not None:
+        if gamma != 0 and g is not None and system.bar_of_point(m.at) is None:
             forces[m.at].append(Force(f"weight of {m.name}", m.inertia * g * gamma))
     for b in system.branches:
         e, edot = extension(red, b, reduced=reduced)
@@ -57,13 +58,33 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     for src in system.sources:
         if hasattr(src, "load"):
             forces[src.at].append(Force(f"input {src.name}", src.load))  # type: ignore[union-attr]
+    if system.bodies:
+        for n, (E, weights) in body_node_terms(red).items():
+            own = _own_acceleration(E, n, red)
+            if reduced:
+                forces[n] += [Force(f.label, _reduce(red, f.value)) for f in weights]
+                forces[n].append(Force("bar inertia", -_reduce(red, E)))
+            else:
+                forces[n] += weights
+                if sp.expand(E - own) != 0:
+                    forces[n].append(Force("bar inertia (other coordinates)", -sp.expand(E - own)))
     return forces
 
 
-def _inertia(red: Reduction) -> dict[str, sp.Expr]:
+def _own_acceleration(E: sp.Expr, node: str, red: Reduction) -> sp.Expr:
+    """The part of a bar's inertial term on ``node`` that is its own acceleration."""
+    acc = display_position(red, node).diff(t, 2)
+    return sp.expand(E).coeff(acc) * acc
+
+
+def _inertia(red: Reduction, *, bodies: bool = False) -> dict[str, sp.Expr]:
     out: dict[str, sp.Expr] = {n: sp.Integer(0) for n in red.nodes}
     for m in red.system.inertials:
         out[m.at] += m.inertia
+    if bodies and red.system.bodies:  # the bars' own-acceleration coefficients (for display)
+        for n, (E, _) in body_node_terms(red).items():
+            acc = display_position(red, n).diff(t, 2)
+            out[n] += sp.expand(E).coeff(acc)
     return out
 
 
@@ -82,7 +103,7 @@ def _constraint_forces(red: Reduction) -> dict[str, list[Force]]:
 def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
     forces = _node_forces(red, reduced=False)
     internal = _constraint_forces(red)
-    inertia = _inertia(red)
+    inertia = _inertia(red, bodies=True)
     steps = []
     for n in red.nodes:
         if n in red.prescribed:
@@ -215,6 +236,8 @@ def newton(model: System | Reduction) -> Derivation:
     stamp_sources(red, loads)
     for b in red.system.branches:
         stamp_branch(red, asm, b, tension=True)
+    if red.system.bodies:
+        stamp_bodies_newton(red, asm, loads)
     # forcing = loads - (projected element tensions and input-driven inertia)
     forcing = sp.ImmutableMatrix(combine([(1, loads), (-1, asm)]))
     M = asm.mass_matrix()

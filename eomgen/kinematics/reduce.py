@@ -138,6 +138,11 @@ class Reduction:
 
 def _preference(system: System) -> dict[str, int]:
     massive = {e.at for e in system.inertials}
+    for b in system.bodies:  # a rigid body's angle (and its pivot, if it has mass) carry inertia
+        if b.J != 0 or (b.m != 0 and b.cm != 0):
+            massive.add(b.angle)
+        if b.m != 0:
+            massive.add(b.pivot)
     order = list(system.independent)
     order += [n for n in system.node_names if n in massive and n not in order]
     order += [n for n in system.node_names if n not in order]
@@ -163,6 +168,37 @@ def _check_floating(floating: Echelon, row: dict, name: str) -> None:
             "which would lock the mechanism"
         )
         raise KinematicsError(msg)
+
+
+@dataclass(frozen=True, slots=True)
+class _Row:
+    """One linear constraint row and where it comes from (a transformer, a bar's point)."""
+
+    name: str
+    force_name: str
+    symbol: str
+    nodes: tuple[str, ...]
+    terms: tuple[tuple[str, sp.Expr], ...]
+
+
+def _constraint_sources(system: System, senses: dict) -> list[_Row]:  # type: ignore[type-arg]
+    """Every constraint row: one per transformer, one per point of every rigid bar."""
+    out = [
+        _Row(tr.name, tr.force_name, f"{tr.force_symbol}_{tr.name}", tr.nodes, tr.terms(senses))
+        for tr in system.transformers
+    ]
+    for b in system.bodies:
+        for point, terms in b.rows(senses):
+            out.append(
+                _Row(
+                    f"{b.name} (point {point})",
+                    b.force_name,
+                    f"{b.force_symbol}_{b.name}_{point}",
+                    (point, b.pivot, b.angle),
+                    terms,
+                )
+            )
+    return out
 
 
 def _clean(expr: sp.Expr) -> sp.Expr:
@@ -212,8 +248,8 @@ def reduce(system: System) -> Reduction:
             rates.append((w, m.signal))
     funcs = {n: coordinate(n) for n in system.node_names if n not in known}
     rank = _preference(system)
-    transformers = system.transformers
-    terms_of = [tr.terms(senses) for tr in transformers]
+    transformers = _constraint_sources(system, senses)
+    terms_of = [tr.terms for tr in transformers]
     raw: list[dict[str, sp.Expr]] = []
     for terms in terms_of:
         row: dict[str, sp.Expr] = {}
@@ -225,7 +261,7 @@ def reduce(system: System) -> Reduction:
     floating = Echelon(ring, key=rank.__getitem__)
     constraints: list[Constraint] = []
     for tr, terms, row in zip(transformers, terms_of, rows, strict=True):
-        lam = sp.Symbol(f"{tr.force_symbol}_{tr.name}", real=True)
+        lam = sp.Symbol(tr.symbol, real=True)
         if not any(n == GROUND or n in known for n in tr.nodes):
             _check_floating(floating, row, tr.name)
         rest = main.reduce(row)

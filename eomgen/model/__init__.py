@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from eomgen.model.bodies import Axis, Bar, rolling_disk
 from eomgen.model.elements import (
     DELTA,
     GROUND,
@@ -26,6 +27,8 @@ __all__ = [
     "GROUND",
     "OMEGA",
     "RATE",
+    "Axis",
+    "Bar",
     "Cable",
     "Contact",
     "Coordinate",
@@ -50,4 +53,5 @@ __all__ = [
     "System",
     "Torque",
     "TorsionalSpring",
+    "rolling_disk",
 ]

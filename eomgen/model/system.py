@@ -24,6 +24,7 @@ from typing import Self
 import sympy as sp
 
 from eomgen.errors import ModelError
+from eomgen.model.bodies import Bar
 from eomgen.model.elements import (
     GROUND,
     Contact,
@@ -40,6 +41,7 @@ from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
 
 __all__ = [
+    "Body",
     "Branch",
     "Coordinate",
     "Element",
@@ -54,12 +56,14 @@ Inertial = Mass | Inertia
 Branch = Spring | TorsionalSpring | Damper | RotationalDamper | Cord | Contact
 Transformer = Gear | Drum | Lever | Pulley | Cable
 Source = Force | Torque | Motion
-Element = Inertial | Branch | Transformer | Source
+Body = Bar
+Element = Inertial | Branch | Transformer | Source | Body
 
 _INERTIAL = (Mass, Inertia)
 _BRANCH = (Spring, Damper, Cord, Contact)  # subclasses included by isinstance
 _TRANSFORMER = (Gear, Drum, Lever, Pulley, Cable)
 _SOURCE = (Force, Motion)
+_BODY = (Bar,)
 
 
 # "clockwise" must not silently mean ccw: spelled-out senses are read too
@@ -155,7 +159,7 @@ def _element_nodes(e: Element) -> tuple[str, ...]:
     match e:
         case Mass() | Inertia() | Force() | Motion():
             return (e.at,)
-        case Pulley():
+        case Pulley() | Bar():
             return e.nodes
         case _:
             return tuple(e.between)  # type: ignore[union-attr]
@@ -163,7 +167,7 @@ def _element_nodes(e: Element) -> tuple[str, ...]:
 
 def _element_domains(e: Element) -> tuple[Domain | None, ...]:
     match e:
-        case Gear() | Drum() | Lever() | Pulley() | Cable():
+        case Gear() | Drum() | Lever() | Pulley() | Cable() | Bar():
             return tuple(e.domains)
         case Motion():
             return (None,)
@@ -232,7 +236,7 @@ class System:
     def _validate(self) -> None:
         index: dict[str, Element] = {}
         for e in self.elements:
-            if not isinstance(e, _INERTIAL + _BRANCH + _TRANSFORMER + _SOURCE):
+            if not isinstance(e, _INERTIAL + _BRANCH + _TRANSFORMER + _SOURCE + _BODY):
                 msg = f"system '{self.name}': {e!r} is not an eomgen element"
                 raise ModelError(msg)
             if e.name in index:
@@ -266,7 +270,9 @@ class System:
         self._check_names(index, coords)
         self._check_senses(coords)
         self._check_dangling(coords)
-        if not any(isinstance(e, (*_INERTIAL, Damper, Cord, Contact)) for e in self.elements):
+        if not any(
+            isinstance(e, (*_INERTIAL, Damper, Cord, Contact)) for e in self.elements
+        ) and not any(b.inertia != 0 for b in self.bodies):
             msg = f"system '{self.name}' has no dynamics: no mass, inertia or damper"
             raise ModelError(msg)
         grav = [c.name for c in coords.values() if c.gravity != 0]
@@ -276,6 +282,13 @@ class System:
                 f"'{self.name}' declares no gravity"
             )
             raise ModelError(msg)
+        for b in self.of_type(*_BODY):
+            if (b.along or b.gravity != 0) and self.gravity is None:  # type: ignore[union-attr]
+                msg = (
+                    f"bar '{b.name}' lies in gravity (axis {b.axis.value!r}) but system "  # type: ignore[union-attr]
+                    f"'{self.name}' declares no gravity"
+                )
+                raise ModelError(msg)
         for name in self.independent:
             if name not in coords:
                 msg = f"independent coordinate '{name}' is not a coordinate of '{self.name}'"
@@ -401,6 +414,19 @@ class System:
         return self.of_type(*_TRANSFORMER)  # type: ignore[return-value]
 
     @property
+    def bodies(self) -> tuple[Body, ...]:
+        """Rigid bodies (bars, disks, pulley wheels)."""
+        return self.of_type(*_BODY)  # type: ignore[return-value]
+
+    def bar_of_point(self, node: str) -> tuple[Bar, sp.Expr] | None:
+        """Return the bar that ``node`` is a point of, and the point's position, if any."""
+        for b in self.bodies:
+            for n, s in b.points:
+                if n == node:
+                    return b, s
+        return None
+
+    @property
     def sources(self) -> tuple[Source, ...]:
         """Forces, torques and motions."""
         return self.of_type(*_SOURCE)  # type: ignore[return-value]
@@ -414,9 +440,13 @@ class System:
                 v = getattr(e, f)
                 if isinstance(v, sp.Basic):
                     out |= {x for x in v.free_symbols if x.name not in ("delta", "v", "omega")}
+                elif f == "points":
+                    out |= {x for _, pos in v for x in pos.free_symbols}
         for c in self.coordinates:
             out |= c.gravity.free_symbols
-        if self.gravity is not None and self.coordinates_with_gravity:
+        if self.gravity is not None and (
+            self.coordinates_with_gravity or any(b.along or b.gravity != 0 for b in self.bodies)
+        ):
             out |= self.gravity.free_symbols
         return frozenset(out)  # type: ignore[arg-type]
 
