@@ -305,6 +305,19 @@ class _Reader:
                 return self.expression(value, where, key, field.roles)
             case "law":
                 return self.expression(value, where, key, law=law)
+            case "points":
+                if not isinstance(value, dict):
+                    self.fail(
+                        where, f"{key!r} must be a table of node = position, got {_show(value)}"
+                    )
+                return {
+                    node: self.expression(pos, where, f"{key}.{node}", field.roles)
+                    for node, pos in value.items()
+                }
+            case "flag":
+                if not isinstance(value, bool):
+                    self.fail(where, f"{key!r} must be true or false, got {_show(value)}")
+                return value
             case "sign":
                 if isinstance(value, bool) or value not in (1, -1):
                     self.fail(where, f"{key!r} must be 1 or -1, got {_show(value)}")

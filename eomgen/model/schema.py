@@ -29,8 +29,10 @@ from types import MappingProxyType
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
+from eomgen.model.bodies import Bar, rolling_disk
 from eomgen.model.elements import (
     DELTA,
+    GROUND,
     OMEGA,
     RATE,
     Contact,
@@ -105,8 +107,9 @@ class FieldSpec:
 
     ``what`` is ``"node"`` (a node name), ``"nodes"`` (two node names),
     ``"expr"`` (an expression or number), ``"law"`` (an expression in the
-    kind's law variable), ``"sign"`` (+1 or -1) or ``"choice"`` (one of
-    ``choices``). ``roles`` are the unit roles a parameter written alone as
+    kind's law variable), ``"sign"`` (+1 or -1), ``"choice"`` (one of
+    ``choices``), ``"points"`` (a table of node names to expressions) or
+    ``"flag"`` (true or false). ``roles`` are the unit roles a parameter written alone as
     this key takes, the first being the default. ``attr`` is the model
     attribute when it differs from the key. ``default`` is the model's value
     when the key is omitted (``None``: no default; the writer then always
@@ -239,6 +242,42 @@ KINDS: Mapping[str, ElementSpec] = MappingProxyType(
         )
     }
 )
+#: Rigid bodies (issue 14): a bar (lever, pendulum, pulley wheel, pinion) and a rolling disk.
+#: ``points`` is a table of node names to positions along the bar; ``large_angle`` a flag.
+_BODY_KINDS = (
+    ElementSpec(
+        "bar",
+        Bar,
+        (
+            _NAME,
+            FieldSpec("angle", "node", required=True),
+            FieldSpec("pivot", "node", default=GROUND),
+            _expr("m", "mass", default=NAME_DEFAULT),
+            FieldSpec("J", "expr", ("inertia",)),
+            FieldSpec("J_pivot", "expr", ("inertia",)),
+            _expr("cm", "length", default=_ZERO),
+            FieldSpec("points", "points", ("length",), default=()),
+            _choice("axis", "horizontal", "down", "up"),
+            _expr("gravity", "dimensionless", default=_ZERO),
+            FieldSpec("large_angle", "flag", default=False),
+        ),
+    ),
+    ElementSpec(
+        "disk",
+        rolling_disk,
+        (
+            _NAME,
+            FieldSpec("center", "node", required=True),
+            FieldSpec("angle", "node", required=True),
+            _expr("r", "length"),
+            _expr("m", "mass", default=NAME_DEFAULT),
+            FieldSpec("J", "expr", ("inertia",)),
+            FieldSpec("on", "node", default=GROUND),
+        ),
+    ),
+)
+KINDS = MappingProxyType({**KINDS, **{spec.kind: spec for spec in _BODY_KINDS}})
+
 #: Other names accepted for a kind.
 ALIASES: Mapping[str, str] = MappingProxyType({"rack_pinion": "drum"})
 
@@ -419,6 +458,9 @@ def _used_roles(system: System) -> dict[str, str]:
             value = getattr(e, field.attribute)
             if field.what == "expr" and isinstance(value, sp.Expr):
                 uses += lone_parameters(value, field.roles, names)
+            elif field.what == "points":
+                for _, pos in value:
+                    uses += lone_parameters(pos, field.roles, names)
     return {name: roles[0] for name, roles in reversed(uses)}
 
 
@@ -467,6 +509,10 @@ def _element_entry(e: Element) -> dict[str, object]:
             entry[field.key] = _expression(value)
         elif field.what == "nodes":
             entry[field.key] = list(value)
+        elif field.what == "points":
+            entry[field.key] = {n: _expression(v) for n, v in value}
+        elif field.what == "flag":
+            entry[field.key] = bool(value)
         else:
             entry[field.key] = value if isinstance(value, int) else str(value)
     return entry
