@@ -91,7 +91,7 @@ def test_rotor_with_offset_centre_of_mass_is_a_physical_pendulum():
 def test_pendulum_on_a_cart_linearized_poles():
     system = eg.load(SYSTEMS / "cart_pendulum.toml")
     eom = both(system)
-    x, theta = eom.q
+    _x, theta = eom.q
     lin = eg.linearize(eom, at={theta: 0})
     # textbook (Ogata; Franklin-Powell): inverted pendulum, pivot-to-cm distance ell,
     # inertia I about the cm; besides the double pole at 0 (the cart),
@@ -190,7 +190,7 @@ def test_half_car_pitch_bounce_frequencies_and_nodes():
 def test_rolling_cylinder_on_a_spring():
     system = eg.load(SYSTEMS / "rolling_cylinder.toml")
     lin = eg.linearize(both(system))
-    m, r, k = P("m r k")
+    m, r, _k = P("m r k")
     # effective mass m + J/r^2 with J = m r^2/2: omega = sqrt(2k/(3m))
     assert sp.simplify(lin.M[0, 0] - (m + m * r**2 / 2 / r**2)) == 0
     w = natural_frequencies(lin, values(system))[0]
@@ -233,7 +233,7 @@ def test_movable_massive_pulley():
 
 def test_rack_and_pinion_with_pinion_inertia():
     # pinion inertia J, radius r, driving a rack of mass m: effective mass m + J/r^2
-    m, J, r, k = P("m J r k")
+    m, J, r, _k = P("m J r k")
     system = eg.System(
         "rack and pinion",
         (
@@ -254,7 +254,7 @@ def test_rack_and_pinion_with_pinion_inertia():
 
 
 def test_massless_bar_generalises_the_lever():
-    l1, l2, m, k = P("l1 l2 m k")
+    l1, l2, _m, k = P("l1 l2 m k")
     lever = eg.System(
         "lever",
         (
@@ -297,7 +297,7 @@ def test_massless_bar_generalises_the_lever():
 
 def test_bar_with_mass_on_a_moving_pivot_small_angle_and_point_mass_sag():
     # a massless rod L hanging from ground with a bob at its tip point is the simple pendulum
-    m, L, g = P("m L g")
+    _m, L, g = P("m L g")
     system = eg.System(
         "bob on a point",
         (
