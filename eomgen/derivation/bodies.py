@@ -90,6 +90,19 @@ def _centre(red: Reduction, bar: Bar) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     return x_o + d * theta, sp.Integer(0), theta
 
 
+def _particles(red: Reduction, bar: Bar) -> list[tuple[sp.Expr, sp.Expr, sp.Expr]]:
+    """The bar's own mass and the masses on its points if it swings: (m, X, Y) each."""
+    X, Y, _ = _centre(red, bar)
+    out = [(bar.m, X, Y)] if bar.m != 0 else []
+    if bar.large_angle:
+        x_o, theta = _node(red, bar.pivot), _node(red, bar.angle)
+        for node, s in bar.points:
+            for m in red.system.inertials:
+                if m.at == node:
+                    out.append((m.inertia, x_o + s * sp.sin(theta), s * sp.cos(theta)))
+    return out
+
+
 def _weights(red: Reduction) -> list[tuple[str, sp.Expr, sp.Expr, bool]]:
     """Every weight the bars' geometry carries: (label, weight, height, small angle)."""
     sysm = red.system
@@ -115,7 +128,7 @@ def _weights(red: Reduction) -> list[tuple[str, sp.Expr, sp.Expr, bool]]:
         gamma = sysm.coordinate(m.at).gravity
         h = gamma * _node(red, m.at) + _along_height(red, m.at)
         if h != 0:
-            out.append((f"weight of {m.name}", m.inertia * g, h, True))
+            out.append((f"weight of {m.name}", m.inertia * g, h, not found[0].large_angle))
     return out
 
 
@@ -161,14 +174,21 @@ def body_node_terms(red: Reduction) -> dict[str, tuple[sp.Expr, list[Force]]]:
         return out.setdefault(n, (sp.Integer(0), []))
 
     for bar in red.system.bodies:
-        X, Y, theta = _centre(red, bar)
-        acc_X, acc_Y = sp.diff(X, t, 2), sp.diff(Y, t, 2)
+        _, _, theta = _centre(red, bar)
+        parts = _particles(red, bar)
         for n in _own_nodes(red, bar):
             f = coordinate(n)
-            E = bar.m * (acc_X * sp.diff(X, f) + acc_Y * sp.diff(Y, f))
+            E = sp.Add(
+                *(
+                    m * (sp.diff(X, t, 2) * sp.diff(X, f) + sp.diff(Y, t, 2) * sp.diff(Y, f))
+                    for m, X, Y in parts
+                )
+            )
             if n == bar.angle:
                 E += bar.J * sp.diff(theta, t, 2)
             E = sp.expand(red.rate_subs(E))
+            if bar.large_angle:
+                E = sp.expand(sp.trigsimp(E))
             old, forces = entry(n)
             out[n] = (old + E, forces)
     for label, W, h, small in _weights(red):
@@ -218,9 +238,12 @@ def bar_energies(red: Reduction, *, reduced: bool) -> tuple[list[sp.Expr], list[
     """The bars' kinetic energies and the potential energies of the weights they carry."""
     T, V = [], []
     for bar in red.system.bodies:
-        X, Y, theta = _centre(red, bar)
-        vx, vy, w = (red.rate_subs(velocity(e)) for e in (X, Y, theta))
-        kin = sp.Rational(1, 2) * bar.m * (vx**2 + vy**2) + sp.Rational(1, 2) * bar.J * w**2
+        _, _, theta = _centre(red, bar)
+        w = red.rate_subs(velocity(theta))
+        kin = sp.Rational(1, 2) * bar.J * w**2
+        for m, X, Y in _particles(red, bar):
+            vx, vy = red.rate_subs(velocity(X)), red.rate_subs(velocity(Y))
+            kin += sp.Rational(1, 2) * m * (vx**2 + vy**2)
         if kin != 0:
             T.append(_reduce(red, kin) if reduced else kin)
     for _label, W, h, small in _weights(red):

@@ -271,8 +271,8 @@ def stamp_inertia(red: Reduction, asm: Assembly, coefficient: object) -> None:
     :math:`m\\ddot x` for Newton, from :math:`\\partial^2 T/\\partial v^2` for Lagrange).
     """
     for m in red.system.inertials:
-        if m.at in red.prescribed:
-            continue
+        if m.at in red.prescribed or m.at in red.swinging:
+            continue  # a mass on a large-angle bar's point moves with the bar (bodies.py)
         jac = red.jacobian_of(m.at)
         mass = coefficient(m)  # type: ignore[operator]
         driven = red.driven_of(m.at)
@@ -297,7 +297,7 @@ def stamp_branch(
         return
     dis = damping if damping is not None else asm
     k, c, const = branch_law(b, tension)
-    if k is None:
+    if k is None or any(n in red.swinging for n in b.between):  # nonlinear law or kinematics
         e, edot = extension(red, b, reduced=True)
         if tension:
             parts = [(asm, b.tension(e, edot))]

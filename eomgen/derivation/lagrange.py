@@ -174,7 +174,8 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
     T, V, D, work = [], [], [], []
     for m in system.inertials:
         x = display_position(red, m.at)
-        T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
+        if m.at not in red.swinging:  # else in its large-angle bar's energy
+            T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
         gamma = system.coordinate(m.at).gravity
         if gamma != 0 and system.gravity is not None and system.bar_of_point(m.at) is None:
             V.append(-m.inertia * system.gravity * gamma * x)

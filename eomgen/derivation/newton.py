@@ -58,6 +58,23 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     for src in system.sources:
         if hasattr(src, "load"):
             forces[src.at].append(Force(f"input {src.name}", src.load))  # type: ignore[union-attr]
+    for n in red.swinging:  # a large-angle bar's point: its forces act on the bar
+        found = system.bar_of_point(n)
+        assert found is not None
+        bar, pos = found
+        theta = display_position(red, bar.angle)
+        arms = [(bar.pivot, sp.Integer(1)), (bar.angle, pos * sp.cos(theta))]
+        if reduced:
+            arms = [
+                (bar.pivot, sp.Integer(1)),
+                (bar.angle, pos * sp.cos(red.position_of(bar.angle))),
+            ]
+        for target, arm in arms:
+            if target != GROUND and target not in red.prescribed:
+                forces[target] += [
+                    Force(f"{f.label} at point {n}", arm * f.value) for f in forces[n]
+                ]
+        forces[n] = []
     if system.bodies:
         for n, (E, weights) in body_node_terms(red).items():
             own = _own_acceleration(E, n, red)
@@ -80,7 +97,8 @@ def _own_acceleration(E: sp.Expr, node: str, red: Reduction) -> sp.Expr:
 def _inertia(red: Reduction, *, bodies: bool = False) -> dict[str, sp.Expr]:
     out: dict[str, sp.Expr] = {n: sp.Integer(0) for n in red.nodes}
     for m in red.system.inertials:
-        out[m.at] += m.inertia
+        if m.at not in red.swinging:  # carried by its large-angle bar
+            out[m.at] += m.inertia
     if bodies and red.system.bodies:  # the bars' own-acceleration coefficients (for display)
         for n, (E, _) in body_node_terms(red).items():
             acc = display_position(red, n).diff(t, 2)
@@ -106,7 +124,7 @@ def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
     inertia = _inertia(red, bodies=True)
     steps = []
     for n in red.nodes:
-        if n in red.prescribed:
+        if n in red.prescribed or n in red.swinging:
             continue
         coord = red.system.coordinate(n)
         all_forces = tuple(forces[n] + internal[n])
@@ -146,7 +164,7 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     inertia = _inertia(red)
     pref = {n: i for i, n in enumerate(red.nodes)}
     order = sorted(
-        (n for n in red.nodes if n not in red.prescribed),
+        (n for n in red.nodes if n not in red.prescribed and n not in red.swinging),
         key=lambda n: (inertia[n] != 0, n in red.names, pref[n]),
     )
     coeff = {n: [sp.diff(body_eqs[n], lk) for lk in lam] for n in order}
@@ -246,7 +264,7 @@ def newton(model: System | Reduction) -> Derivation:
         inertia = _inertia(red)
         forces = _node_forces(red, reduced=True)
         for i, node in enumerate(red.nodes):
-            if node in red.prescribed:
+            if node in red.prescribed or node in red.swinging:
                 continue
             acc = red.rate_subs(sp.diff(red.position[i], t, 2))
             total = sp.Add(*(f.value for f in forces[node]))

@@ -75,7 +75,8 @@ class Reduction:
     coordinates ``q`` and the inputs; ``jacobian[i]`` holds the nonzero
     :math:`\partial x_i/\partial q_j` as ``((j, coefficient), ...)``.
     ``rates`` pairs the position function of a velocity-driven node with its
-    velocity input: :math:`\dot w = v(t)`.
+    velocity input: :math:`\dot w = v(t)`. ``swinging`` lists the points of
+    large-angle bars, whose positions (and Jacobian rows) are nonlinear in ``q``.
     """
 
     system: System
@@ -89,6 +90,7 @@ class Reduction:
     inputs: tuple[sp.Expr, ...]
     rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
     driven: tuple[sp.Expr, ...] = ()
+    swinging: tuple[str, ...] = ()
 
     def driven_of(self, node: str) -> sp.Expr:
         """Return the part of a node's displacement set by the inputs alone (0 for most)."""
@@ -246,7 +248,11 @@ def reduce(system: System) -> Reduction:
             w = coordinate(node)
             known[node] = w
             rates.append((w, m.signal))
-    funcs = {n: coordinate(n) for n in system.node_names if n not in known}
+    # the points of large-angle bars follow x_O + s sin(theta): solved after the linear rows
+    swinging = {
+        n: (b, pos) for b in system.bodies if b.large_angle for n, pos in b.points if n != GROUND
+    }
+    funcs = {n: coordinate(n) for n in system.node_names if n not in known and n not in swinging}
     rank = _preference(system)
     transformers = _constraint_sources(system, senses)
     terms_of = [tr.terms for tr in transformers]
@@ -287,7 +293,9 @@ def reduce(system: System) -> Reduction:
     nodes = system.node_names
     position, jacobian, driven = [], [], []
     for n in nodes:
-        if n in qindex:
+        if n in swinging:
+            x, row, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
+        elif n in qindex:
             x, row, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
         elif n in known:
             x, row, d = known[n], (), known[n]
@@ -296,6 +304,18 @@ def reduce(system: System) -> Reduction:
         position.append(x)
         jacobian.append(row)
         driven.append(d)
+    for n, (bar, pos) in swinging.items():
+        i = nodes.index(n)
+        x_o = position[nodes.index(bar.pivot)] if bar.pivot != GROUND else sp.Integer(0)
+        theta = position[nodes.index(bar.angle)]
+        position[i] = bar.point_position(pos, x_o, theta)
+        driven[i] = driven[nodes.index(bar.pivot)] if bar.pivot != GROUND else sp.Integer(0)
+        jac: dict[int, sp.Expr] = {}
+        for j, qj in enumerate(q):
+            a = sp.diff(position[i], qj)
+            if a != 0:
+                jac[j] = a
+        jacobian[i] = tuple(sorted(jac.items()))
     # The position w of every velocity-driven node is carried as an input tied to
     # its velocity input by ``rates`` (w' = v), whether or not an element feels it:
     # an output may ask for it (docs/engine.md, "Velocity sources").
@@ -317,6 +337,7 @@ def reduce(system: System) -> Reduction:
         inputs=inputs,
         rates=tuple(rates),
         driven=tuple(driven),
+        swinging=tuple(swinging),
     )
 
 

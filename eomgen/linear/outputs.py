@@ -102,6 +102,15 @@ def _zeros(n: int) -> list[sp.Expr]:
     return [sp.Integer(0)] * n
 
 
+def _at_operating_point(lin: object, expr: sp.Expr) -> sp.Expr:
+    """Evaluate a Jacobian entry at the linear model's operating point (coordinates 0 if absent)."""
+    point = {q: sp.Integer(0) for q in lin.q}  # type: ignore[attr-defined]
+    op = lin.operating_point  # type: ignore[attr-defined]
+    if op is not None:
+        point |= {k: v for k, v in op.as_dict().items() if k in point}
+    return expr.xreplace(point)
+
+
 def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> Output:
     """The displacement (order 0), velocity (1) or acceleration (2) of ``node``."""
     red = lin.reduction  # type: ignore[attr-defined]
@@ -110,6 +119,8 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
     d = [_zeros(m), _zeros(m), _zeros(m)]
     if node != GROUND:
         for j, a in red.jacobian_of(node):
+            if node in red.swinging:  # a large-angle bar's point: its Jacobian at the point
+                a = _at_operating_point(lin, a)
             rows[order][j] += a
         driven = red.driven_of(node)
         if driven != 0:

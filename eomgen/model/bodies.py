@@ -26,9 +26,11 @@ gravity stiffness :math:`\pm m g d`.
 
 With ``large_angle`` the bar's own kinetic and potential energies are exact
 (:math:`x_{cm} = x_O + d\sin\theta`, :math:`y_{cm} = d\cos\theta`) and the
-equations of motion nonlinear, as for a pendulum on a cart; such a bar has
-no points (fold masses fixed on it into ``m``, ``J`` and ``cm``) and its
-pivot is the ground or a plain node (docs/limits.md).
+equations of motion nonlinear, as for a pendulum on a cart; its points move
+by :math:`x_O + s\sin\theta` and a mass on one of them is carried exactly
+(both components of its motion). Its pivot is the ground or a plain node,
+and its points are no other element's pivot or transformer node
+(docs/limits.md).
 
 Examples
 --------
@@ -201,12 +203,6 @@ class Bar:
             if node in (self.pivot, self.angle):
                 msg = f"element '{name}': point '{node}' is the bar's own pivot or angle"
                 raise ModelError(msg)
-        if self.large_angle and self.points:
-            msg = (
-                f"element '{name}': a large-angle bar has no points (eomgen's nodes move along "
-                "one line; fold masses on the bar into m, J and cm; docs/limits.md)"
-            )
-            raise ModelError(msg)
         if m == 0 and J == 0 and not self.points:
             msg = f"element '{name}': a massless bar without points does nothing"
             raise ModelError(msg)
@@ -242,12 +238,27 @@ class Bar:
         r"""Return one constraint :math:`x_P - x_O - s\theta = 0` per point, named by the point.
 
         Ground terms are dropped (a point on the ground: rolling without slip).
+        A large-angle bar has no linear rows: its points move by
+        :math:`x_O + s\sin\theta` (:meth:`point_position`).
         """
+        if self.large_angle:
+            return ()
         out = []
         for node, s in self.points:
             terms = ((node, sp.Integer(1)), (self.pivot, sp.Integer(-1)), (self.angle, -s))
             out.append((node, tuple((n, a) for n, a in terms if n != GROUND)))
         return tuple(out)
+
+    def point_position(self, s: sp.Expr, x_o: sp.Expr, theta: sp.Expr) -> sp.Expr:
+        r"""The displacement across the bar of the point at ``s``: :math:`x_O + s\sin\theta` (large angle).
+
+        Examples
+        --------
+        >>> th = sp.Symbol("th")
+        >>> Bar("b", angle="th", m=1, J=0, large_angle=True).point_position(2, 0, th)
+        2*sin(th)
+        """
+        return x_o + s * (sp.sin(theta) if self.large_angle else theta)
 
 
 def rolling_disk(

@@ -282,6 +282,7 @@ class System:
                 f"'{self.name}' declares no gravity"
             )
             raise ModelError(msg)
+        self._check_large_angle(coords)
         for b in self.of_type(*_BODY):
             if (b.along or b.gravity != 0) and self.gravity is None:  # type: ignore[union-attr]
                 msg = (
@@ -340,6 +341,39 @@ class System:
                             f"{c.positive!r}; a geared rotation must be 'cw' or 'ccw'"
                         )
                         raise ModelError(msg)
+
+    def _check_large_angle(self, coords: dict[str, Coordinate]) -> None:
+        """A large-angle bar hangs from a plain node; its points are nobody's pivot or rope."""
+        bars = self.of_type(*_BODY)
+        points = {n: b for b in bars for n, _ in b.points}  # type: ignore[union-attr]
+        swinging = [b for b in bars if b.large_angle]  # type: ignore[union-attr]
+        for b in swinging:
+            if b.pivot in points:  # type: ignore[union-attr]
+                msg = (
+                    f"bar '{b.name}' turns through large angles but hangs from point "  # type: ignore[union-attr]
+                    f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "  # type: ignore[union-attr]
+                    "are beyond eomgen's one-line nodes (docs/limits.md)"
+                )
+                raise ModelError(msg)
+        for b in swinging:
+            for n, _ in b.points:  # type: ignore[union-attr]
+                if n == GROUND:
+                    msg = f"bar '{b.name}': a large-angle bar cannot roll (a point on the ground)"
+                    raise ModelError(msg)
+                others = [
+                    e.name
+                    for e in self.elements
+                    if e is not b
+                    and n in _element_nodes(e)
+                    and isinstance(e, (*_TRANSFORMER, *_BODY, Motion))
+                ]
+                if others or n in self.independent:
+                    what = f"element '{others[0]}'" if others else "the independent list"
+                    msg = (
+                        f"point '{n}' of large-angle bar '{b.name}' moves by x_O + s sin(theta) "
+                        f"and cannot also be held by {what} (docs/limits.md)"
+                    )
+                    raise ModelError(msg)
 
     def _check_dangling(self, coords: dict[str, Coordinate]) -> None:
         touch: dict[str, list[Element]] = {n: [] for n in coords}

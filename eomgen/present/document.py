@@ -178,6 +178,11 @@ def _element_line(e: object, names: Mapping[str, sp.Basic]) -> Line:
             continue
         if f.name in ("at", "center"):
             details.append([f"{'at' if f.name == 'at' else 'centre'} ", _node(v)])
+        elif f.name in ("angle", "pivot"):  # a rigid bar's nodes
+            details.append([f"{f.name} ", _node(v)])
+        elif f.name == "points":  # a rigid bar's points: node at position s
+            for node, pos in v:
+                details.append(["point ", _node(node), " at ", sp.Eq(sp.Symbol("s"), pos)])
         elif f.name in ("between", "ends"):
             details.append([f"{f.name} ", _node(v[0]), " and ", _node(v[1])])
         elif isinstance(v, sp.Expr):

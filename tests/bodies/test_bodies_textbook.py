@@ -331,8 +331,11 @@ def test_system_files_round_trip(name):
 
 def test_refusals():
     m, L = P("m L")
-    with pytest.raises(ModelError, match="large-angle bar has no points"):
-        eg.Bar("b", angle="th", m=m, J=0, cm=L, points={"x": L}, large_angle=True)
+    swing = eg.Bar("b", angle="th", m=m, J=0, cm=L, points={"x": L}, large_angle=True)
+    with pytest.raises(ModelError, match="large-angle chains"):
+        eg.System("c", (swing, eg.Bar("c", angle="ph", pivot="x", m=m, J=m, large_angle=True)))
+    with pytest.raises(ModelError, match="cannot also be held by element 'rope'"):
+        eg.System("c", (swing, eg.Mass("M", at="y"), eg.Cable("rope", between=("x", "y"))))
     with pytest.raises(ModelError, match="declares no gravity"):
         eg.System("p", (eg.Bar("b", angle="th", m=m, J=0, cm=L, axis="down"),))
     with pytest.raises(ModelError, match="axis must be"):
@@ -350,3 +353,48 @@ def test_refusals():
         eg.loads(text.replace('z_r = "-b"', 'z_r = "-c"'))
     with pytest.raises(DeclarationError, match="large_angle"):
         eg.loads(text.replace('J = "I"', 'J = "I"\nlarge_angle = "yes"'))
+
+
+def test_large_angle_points_move_by_l_sin_theta():
+    # a rod (mass m, cm at d, inertia J) hanging from a pivot, a horizontal spring k at
+    # s along it, a bob M at its tip L, a horizontal force F on the bob. Worked by hand:
+    # T = (J + m d^2 + M L^2) th'^2 / 2, V = -m g d cos th - M g L cos th + k (s sin th)^2 / 2,
+    # Q = F L cos th
+    m, d, J, M, L, s, k, g = P("m d J M L s k g")
+    th = sp.Function("th")(t)
+    F = sp.Function("F")(t)
+    rod = eg.Bar(
+        "rod",
+        angle="th",
+        m=m,
+        J=J,
+        cm=d,
+        axis="down",
+        large_angle=True,
+        points={"xs": s, "xb": L},
+    )
+    system = eg.System(
+        "swing",
+        (
+            rod,
+            eg.Mass("M", at="xb"),
+            eg.Spring("k", between=("xs", eg.GROUND)),
+            eg.Force("F", at="xb"),
+        ),
+        gravity=g,
+    )
+    eom = both(system)
+    assert eom.names == ("th",)
+    Mref = J + m * d**2 + M * L**2
+    fref = (
+        -(m * d + M * L) * g * sp.sin(th) - k * s**2 * sp.sin(th) * sp.cos(th) + F * L * sp.cos(th)
+    )
+    assert sp.simplify(eom.mass_matrix[0, 0] - Mref) == 0
+    assert sp.simplify(eom.forcing[0] - fref) == 0
+    # linearized about hanging: K = (m d + M L) g + k s^2; the bob's output is L theta
+    lin = eg.linearize(eom, at={th: 0})
+    assert sp.simplify(lin.K[0, 0] - ((m * d + M * L) * g + k * s**2)) == 0
+    assert eg.output(lin, "xb").cq == (L,)
+    # about the inverted position the spring still holds, the weight destabilizes
+    up = eg.linearize(eom, at={th: sp.pi})
+    assert sp.simplify(up.K[0, 0] - (k * s**2 - (m * d + M * L) * g)) == 0
