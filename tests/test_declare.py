@@ -398,6 +398,9 @@ def test_registry_covers_every_model_element_class() -> None:
     classes = set(typing.get_args(Element))
     assert {spec.cls for spec in KINDS.values()} == classes
     for kind, spec in KINDS.items():
+        if spec.build is not None:  # a special case of another kind (a disk is a bar)
+            assert kind_of(spec.cls.__new__(spec.cls)) != kind
+            continue
         assert kind_of(spec.cls.__new__(spec.cls)) == kind
     assert set(ALIASES.values()) <= set(KINDS)
 

@@ -280,7 +280,7 @@ class _Reader:
             elif field.default is NAME_DEFAULT and "law" not in entry:
                 self.implicit_parameter(entry["name"], field, where)
         try:
-            return spec.cls(**kwargs)
+            return spec.make(**kwargs)
         except ModelError as err:
             raise self.wrap(err) from None
 

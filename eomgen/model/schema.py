@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
@@ -138,6 +138,14 @@ class ElementSpec:
     cls: type
     fields: tuple[FieldSpec, ...]
     law_variable: sp.Symbol | None = None
+    #: A function that builds the ``cls`` element from the keys (a kind that is a
+    #: special case of another: a rolling disk is a bar); written back as ``cls``'s kind.
+    build: Callable[..., object] | None = None
+
+    @property
+    def make(self) -> Callable[..., object]:
+        """What builds the element from the keys: ``build`` or the class."""
+        return self.build or self.cls
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -264,8 +272,9 @@ _BODY_KINDS = (
     ),
     ElementSpec(
         "disk",
-        rolling_disk,
-        (
+        Bar,
+        build=rolling_disk,
+        fields=(
             _NAME,
             FieldSpec("center", "node", required=True),
             FieldSpec("angle", "node", required=True),
@@ -281,7 +290,7 @@ KINDS = MappingProxyType({**KINDS, **{spec.kind: spec for spec in _BODY_KINDS}})
 #: Other names accepted for a kind.
 ALIASES: Mapping[str, str] = MappingProxyType({"rack_pinion": "drum"})
 
-_KIND_OF_CLASS = {spec.cls: kind for kind, spec in KINDS.items()}
+_KIND_OF_CLASS = {spec.cls: kind for kind, spec in KINDS.items() if spec.build is None}
 
 
 def kind_of(element: object) -> str:
