@@ -179,7 +179,15 @@ def _linear(args: argparse.Namespace, system: Any) -> Any:
     if eom.is_linear and not about:
         return eg.linearize(eom)
     inputs = {k: _si(v, _input_role(system, k), k) for k, v in about.items()}
-    return eg.linearize(eom, eg.equilibrium(eom, inputs))
+    near = dict(_pair(a, "--near") for a in getattr(args, "near", []))
+    return eg.linearize(eom, eg.equilibrium(eom, inputs, near=_near_values(near)))
+
+
+def _near_values(near: dict[str, str]) -> dict[str, Any]:
+    """``--near theta=pi``: coordinate values (numbers, or pi) picking a steady state."""
+    from eomgen.expr import parse_expression
+
+    return {k: parse_expression(v, {}, context=f"--near {k}") for k, v in near.items()}
 
 
 def _pairs(args: argparse.Namespace, system: Any, lin: Any) -> list[tuple[str, str]]:
@@ -573,6 +581,13 @@ def register(subparsers: Any) -> None:
                 default=[],
                 metavar="INPUT=VALUE[unit]",
                 help="constant input for the operating point of a nonlinear system; repeatable",
+            )
+            p.add_argument(
+                "--near",
+                action="append",
+                default=[],
+                metavar="COORDINATE=VALUE",
+                help="pick the steady state nearest this (theta=pi: an inverted pendulum); repeatable",
             )
         if name == "step":
             p.add_argument(

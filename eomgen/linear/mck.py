@@ -286,7 +286,30 @@ def _cyclic(eom: EOM, forward: dict) -> list[int]:  # type: ignore[type-arg]
     return out
 
 
-def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type: ignore[type-arg]
+def _nearest(eom: EOM, forward: dict, sols: list[dict], near: dict) -> dict:  # type: ignore[type-arg]
+    """The steady state whose coordinates are closest to ``near`` (parameters set to 1 to compare)."""
+    wanted = {}
+    for key, value in near.items():
+        q = next((x for x in eom.q if x.func.__name__ == key or x == key), None)
+        if q is None:
+            msg = f"system '{eom.system_name}' has no coordinate '{key}' (near=)"
+            raise ModelError(msg)
+        wanted[forward[q]] = sp.sympify(value) if not isinstance(value, sp.Basic) else value
+
+    def distance(sol: dict) -> float:  # type: ignore[type-arg]
+        total = 0.0
+        for ph, v in wanted.items():
+            d = (sol.get(ph, ph) - v).xreplace(dict.fromkeys(eom.parameters, 1))
+            try:
+                total += abs(complex(sp.N(d)))
+            except TypeError:
+                total += float("inf")
+        return total
+
+    return min(sols, key=distance)
+
+
+def equilibrium(eom: EOM, inputs: dict | None = None, near: dict | None = None) -> OperatingPoint:  # type: ignore[type-arg]
     r"""Return the steady state of ``eom`` for constant inputs (gravity included).
 
     Accelerations vanish; a coordinate whose position appears nowhere in the
@@ -300,6 +323,10 @@ def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type
     inputs : dict, optional
         Constant input values keyed by input name (``{"tau": 8}``) or function;
         inputs not given are zero.
+    near : dict, optional
+        Coordinate values (keyed by name or function) that pick one of several
+        steady states: a pendulum hangs at ``{"theta": 0}`` and is inverted at
+        ``{"theta": sp.pi}``; the state whose coordinates are closest is chosen.
 
     Returns
     -------
@@ -319,6 +346,11 @@ def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type
     ...     coordinates=(eg.Coordinate("x", positive="down", gravity=1),), gravity=g)
     >>> equilibrium(eg.derive(s1).eom)[sp.Function("x")(eg.t)] == m * g / k
     True
+    >>> L = sp.Symbol("L", positive=True)
+    >>> bob = eg.Bar("p", angle="theta", m=m, J=0, cm=L, axis="down", large_angle=True)
+    >>> pendulum = eg.derive(eg.System("pendulum", (bob,), gravity=g)).eom
+    >>> equilibrium(pendulum, near={"theta": 3})[sp.Function("theta")(eg.t)]
+    pi
     """
     forward, _ = _placeholders(eom)
     given = {}
@@ -347,9 +379,18 @@ def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type
     eqs = [e for e in eqs if e != 0]
     sols = sp.solve(eqs, unknowns, dict=True) if eqs else [dict.fromkeys(unknowns, sp.Integer(0))]
     real = [sol for sol in sols if all(v.is_real is not False for v in sol.values())]
+    if near and len(real) > 1:
+        real = [_nearest(eom, forward, real, near)]
     if len(real) != 1:
         what = "no real steady state" if not real else f"{len(real)} steady states"
         msg = f"'{eom.system_name}' has {what} for these inputs"
+        if len(real) > 1:
+            back_ = {v: k for k, v in forward.items()}
+            listed = "; ".join(
+                ", ".join(f"{str(back_[k]).replace('(t)', '')} = {v}" for k, v in sol.items())
+                for sol in real[:4]
+            )
+            msg += f" ({listed}): choose one with near= (the CLI's --near NAME=VALUE)"
         raise NonlinearError(msg)
     sol = real[0]
     values: list[tuple[sp.Expr, sp.Expr]] = []

@@ -398,3 +398,34 @@ def test_large_angle_points_move_by_l_sin_theta():
     # about the inverted position the spring still holds, the weight destabilizes
     up = eg.linearize(eom, at={th: sp.pi})
     assert sp.simplify(up.K[0, 0] - (k * s**2 - (m * d + M * L) * g)) == 0
+
+
+def test_equilibria_hanging_and_inverted_by_near():
+    system = eg.load(SYSTEMS / "pendulum_simple.toml")
+    eom = eg.lagrange(system).eom
+    (theta,) = eom.q
+    with pytest.raises(eg.NonlinearError, match=r"2 steady states.*theta = 0; theta = pi"):
+        eg.equilibrium(eom)
+    down = eg.equilibrium(eom, near={"theta": 0.1})
+    up = eg.equilibrium(eom, near={"theta": 3})
+    assert down[theta] == 0
+    assert up[theta] == sp.pi
+    m, L, g = P("m L g")
+    # stable hanging: K = m g L > 0; inverted: K = -m g L < 0 (a saddle)
+    assert sp.simplify(eg.linearize(eom, down).K[0, 0] - m * g * L) == 0
+    assert sp.simplify(eg.linearize(eom, up).K[0, 0] + m * g * L) == 0
+
+
+def test_cli_analyze_near_picks_the_inverted_cart_pendulum(capsys):
+    from eomgen.cli import main
+
+    path = str(SYSTEMS / "cart_pendulum.toml")
+    assert main(["analyze", path, "--near", "theta=0"]) in (0, None)
+    upright = capsys.readouterr().out
+    # the textbook pole sqrt(s2) of test_pendulum_on_a_cart_linearized_poles
+    M_, m, l, g = 1.0, 0.2, 0.6, 9.81
+    ell, I = l / 2, m * l**2 / 12
+    pole = math.sqrt((M_ + m) * m * g * ell / ((M_ + m) * (I + m * ell**2) - (m * ell) ** 2))
+    assert f"{pole:.5g}" in upright
+    assert main(["analyze", path]) == 2
+    assert "--near" in capsys.readouterr().err
