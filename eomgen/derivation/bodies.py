@@ -234,8 +234,14 @@ def stamp_bodies_newton(red: Reduction, inertia: Assembly, loads: Assembly) -> N
                     loads.add_term(j, a * Q_r)
 
 
-def bar_energies(red: Reduction, *, reduced: bool) -> tuple[list[sp.Expr], list[sp.Expr]]:
-    """The bars' kinetic energies and the potential energies of the weights they carry."""
+def bar_energies(
+    red: Reduction, *, reduced: bool, small_only: bool = False
+) -> tuple[list[sp.Expr], list[sp.Expr]]:
+    """The bars' kinetic energies and the potential energies of the weights they carry.
+
+    Reduced, a small-angle bar's potential energy is expanded to second order;
+    ``small_only`` keeps only those weights.
+    """
     T, V = [], []
     for bar in red.system.bodies:
         _, _, theta = _centre(red, bar)
@@ -247,6 +253,8 @@ def bar_energies(red: Reduction, *, reduced: bool) -> tuple[list[sp.Expr], list[
         if kin != 0:
             T.append(_reduce(red, kin) if reduced else kin)
     for _label, W, h, small in _weights(red):
+        if small_only and not small:
+            continue
         v = -W * h
         if reduced:
             v = _reduce(red, v)

@@ -223,6 +223,18 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
             in_q = red.rate_subs(total.subs(reduce_nodes).doit())
             eqs.append(equation(sym, sp.factor_terms(in_q)))
         steps.append(Step(title, text, tuple(eqs), kind="energy"))
+    if any(not b.large_angle for b in system.bodies):
+        _, small = bar_energies(red, reduced=True, small_only=True)
+        if small:
+            steps.append(
+                Step(
+                    "Small angles",
+                    "The bars turn through small angles: to second order, sin θ ≈ θ and "
+                    "cos θ ≈ 1 − θ²/2, so the gravitational energy of the weights they carry is",
+                    (equation(sp.Symbol("V_g"), sp.factor_terms(sp.Add(*small))),),
+                    kind="energy",
+                )
+            )
     if work:
         steps.append(
             Step(
