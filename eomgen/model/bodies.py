@@ -175,6 +175,12 @@ class Bar:
         if self.J is not None and self.J_pivot is not None:
             msg = f"element '{name}': give J (about the centre of mass) or J_pivot, not both"
             raise ModelError(msg)
+        if self.J is None and self.J_pivot is None:
+            msg = (
+                f"element '{name}': give J (the moment of inertia about the centre of mass; "
+                "0 for a point mass or a massless bar) or J_pivot"
+            )
+            raise ModelError(msg)
         if self.J_pivot is not None:
             Jo = as_expr(self.J_pivot, default="J_O", element=name, what="J_pivot")
             J = sp.expand(Jo - m * d**2)

@@ -280,7 +280,7 @@ _BODY_KINDS = (
             FieldSpec("angle", "node", required=True),
             _expr("r", "length"),
             _expr("m", "mass", default=NAME_DEFAULT),
-            FieldSpec("J", "expr", ("inertia",)),
+            FieldSpec("J", "expr", ("inertia",), required=True),
             FieldSpec("on", "node", default=GROUND),
         ),
     ),

@@ -21,6 +21,13 @@ SYSTEMS = Path(__file__).resolve().parents[2] / "systems"
 t = sp.Symbol("t")
 
 
+def large(name: str) -> str:
+    """A system file's text with its bar turned large-angle (the exact, nonlinear EOM)."""
+    text = (SYSTEMS / f"{name}.toml").read_text()
+    assert "\nlarge_angle" not in text
+    return text.replace('kind = "bar"\n', 'kind = "bar"\nlarge_angle = true\n')
+
+
 def P(names: str):
     return sp.symbols(names, positive=True)
 
@@ -45,7 +52,8 @@ def natural_frequencies(lin, vals) -> np.ndarray:
 
 # -- pendulums ------------------------------------------------------------------
 def test_simple_pendulum_frequency_and_equilibria():
-    system = eg.load(SYSTEMS / "pendulum_simple.toml")
+    small = eg.linearize(both(eg.load(SYSTEMS / "pendulum_simple.toml")))
+    system = eg.loads(large("pendulum_simple"))
     eom = both(system)
     (theta,) = eom.q
     m, L, g = P("m L g")
@@ -57,6 +65,7 @@ def test_simple_pendulum_frequency_and_equilibria():
     # hanging: omega = sqrt(g/L); inverted: K < 0, a real pole +sqrt(g/L): unstable
     assert sp.simplify(sp.sqrt(hanging.K[0, 0] / hanging.M[0, 0]) - sp.sqrt(g / L)) == 0
     assert sp.simplify(inverted.K[0, 0] / inverted.M[0, 0] + g / L) == 0
+    assert sp.simplify(sp.Matrix(small.K) - sp.Matrix(hanging.K)) == sp.zeros(1)
     vals = values(system)
     w = natural_frequencies(hanging, vals)[0]
     assert w == pytest.approx(math.sqrt(9.81 / 1.2), rel=1e-12)
@@ -88,11 +97,13 @@ def test_rotor_with_offset_centre_of_mass_is_a_physical_pendulum():
     assert sp.simplify(eom.mass_matrix[0, 0] - (J + m * d**2)) == 0
 
 
-def test_pendulum_on_a_cart_linearized_poles():
-    system = eg.load(SYSTEMS / "cart_pendulum.toml")
+@pytest.mark.parametrize("exact", [False, True], ids=["small angle", "linearized exact"])
+def test_pendulum_on_a_cart_linearized_poles(exact):
+    path = SYSTEMS / "cart_pendulum.toml"
+    system = eg.loads(large("cart_pendulum")) if exact else eg.load(path)
     eom = both(system)
-    _x, theta = eom.q
-    lin = eg.linearize(eom, at={theta: 0})
+    theta = eom.q[1]
+    lin = eg.linearize(eom, at={theta: 0}) if exact else eg.linearize(eom)
     # textbook (Ogata; Franklin-Powell): inverted pendulum, pivot-to-cm distance ell,
     # inertia I about the cm; besides the double pole at 0 (the cart),
     # s^2 = (M + m) m g ell / ((M + m)(I + m ell^2) - m^2 ell^2)
@@ -331,6 +342,7 @@ def test_system_files_round_trip(name):
 
 def test_refusals():
     m, L = P("m L")
+    text = (SYSTEMS / "half_car.toml").read_text()
     swing = eg.Bar("b", angle="th", m=m, J=0, cm=L, points={"x": L}, large_angle=True)
     with pytest.raises(ModelError, match="large-angle chains"):
         eg.System("c", (swing, eg.Bar("c", angle="ph", pivot="x", m=m, J=m, large_angle=True)))
@@ -340,13 +352,16 @@ def test_refusals():
         eg.System("p", (eg.Bar("b", angle="th", m=m, J=0, cm=L, axis="down"),))
     with pytest.raises(ModelError, match="axis must be"):
         eg.Bar("b", angle="th", m=m, J=0, axis="sideways")
+    with pytest.raises(ModelError, match="give J"):
+        eg.Bar("b", angle="th", m=m)
+    with pytest.raises(DeclarationError, match="J"):
+        eg.loads(text.replace('J = "I"\n', ""))
     with pytest.raises(ModelError, match="not both"):
         eg.Bar("b", angle="th", m=m, J=0, J_pivot=m)
     with pytest.raises(ModelError, match="must not be negative"):
         eg.Bar("b", angle="th", m=-1, J=0)
     with pytest.raises(ModelError, match="rotational"):
         eg.System("p", (eg.Bar("b", angle="x", m=m, J=m), eg.Mass("M", at="x")))
-    text = (SYSTEMS / "half_car.toml").read_text()
     with pytest.raises(DeclarationError, match="points"):
         eg.loads(text.replace('points = { z_f = "a", z_r = "-b" }', 'points = ["z_f"]'))
     with pytest.raises(DeclarationError, match="unknown name"):
@@ -401,7 +416,7 @@ def test_large_angle_points_move_by_l_sin_theta():
 
 
 def test_equilibria_hanging_and_inverted_by_near():
-    system = eg.load(SYSTEMS / "pendulum_simple.toml")
+    system = eg.loads(large("pendulum_simple"))
     eom = eg.lagrange(system).eom
     (theta,) = eom.q
     with pytest.raises(eg.NonlinearError, match=r"2 steady states.*theta = 0; theta = pi"):
@@ -416,10 +431,11 @@ def test_equilibria_hanging_and_inverted_by_near():
     assert sp.simplify(eg.linearize(eom, up).K[0, 0] + m * g * L) == 0
 
 
-def test_cli_analyze_near_picks_the_inverted_cart_pendulum(capsys):
+def test_cli_analyze_near_picks_the_inverted_cart_pendulum(capsys, tmp_path):
     from eomgen.cli import main
 
-    path = str(SYSTEMS / "cart_pendulum.toml")
+    path = str(tmp_path / "cart_pendulum_exact.toml")
+    Path(path).write_text(large("cart_pendulum"))
     assert main(["analyze", path, "--near", "theta=0"]) in (0, None)
     upright = capsys.readouterr().out
     # the textbook pole sqrt(s2) of test_pendulum_on_a_cart_linearized_poles
