@@ -120,3 +120,23 @@ def test_random_bodies_against_first_principles(seed):
     assert sp.simplify(sp.Matrix(lin.M) - M) == sp.zeros(*M.shape)
     assert sp.simplify(sp.Matrix(lin.K) - K) == sp.zeros(*M.shape)
     assert sp.simplify(sp.Matrix(lin.C) - C) == sp.zeros(*M.shape)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_newton_internal_forces_of_bars_are_consistent(seed):
+    # Newton solves the points' constraint forces from the massless points and substitutes
+    # them into the bodies' equations: those must hold whenever the EOM holds
+    system, *_ = network(seed)
+    d = eg.newton(system)
+    eom = d.eom
+    t = eg.t
+    acc = [q.diff(t, 2) for q in eom.q]
+    rows = [
+        sum(eom.mass_matrix[i, j] * acc[j] for j in range(len(acc))) - eom.forcing[i]
+        for i in range(len(acc))
+    ]
+    solved = sp.solve(rows, acc, dict=True)[0]
+    for step in d.steps:
+        if step.title == "Eliminate the internal forces":
+            for e in step.equations:
+                assert sp.simplify((e.lhs - e.rhs).subs(solved)) == 0
