@@ -80,13 +80,29 @@ def _across_gravity(red: Reduction, bar: Bar) -> sp.Expr:
     return red.system.coordinate(bar.pivot).gravity
 
 
+def _sign(bar: Bar) -> int:
+    """The direction of a swinging bar's axis in the common frame (down positive)."""
+    return bar.along or 1
+
+
+def _along_position(red: Reduction, node: str) -> sp.Expr:
+    """How far a large-angle bar's point is along the common axis (for a bar hanging from it)."""
+    found = red.system.bar_of_point(node)
+    if found is None or not found[0].large_angle:
+        return sp.Integer(0)
+    bar, s = found
+    theta = _node(red, bar.angle)
+    return _sign(bar) * s * sp.cos(theta) + _along_position(red, bar.pivot)
+
+
 def _centre(red: Reduction, bar: Bar) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """The centre of mass across (X) and along (Y) the bar's reference axis, and theta."""
     x_o = _node(red, bar.pivot)
     theta = _node(red, bar.angle)
     d = bar.cm
     if bar.large_angle:
-        return x_o + d * sp.sin(theta), d * sp.cos(theta), theta
+        y_o = _along_position(red, bar.pivot)
+        return x_o + d * sp.sin(theta), _sign(bar) * d * sp.cos(theta) + y_o, theta
     return x_o + d * theta, sp.Integer(0), theta
 
 
@@ -96,10 +112,12 @@ def _particles(red: Reduction, bar: Bar) -> list[tuple[sp.Expr, sp.Expr, sp.Expr
     out = [(bar.m, X, Y)] if bar.m != 0 else []
     if bar.large_angle:
         x_o, theta = _node(red, bar.pivot), _node(red, bar.angle)
+        y_o = _along_position(red, bar.pivot)
         for node, s in bar.points:
             for m in red.system.inertials:
                 if m.at == node:
-                    out.append((m.inertia, x_o + s * sp.sin(theta), s * sp.cos(theta)))
+                    X_p = x_o + s * sp.sin(theta)
+                    out.append((m.inertia, X_p, _sign(bar) * s * sp.cos(theta) + y_o))
     return out
 
 
@@ -176,7 +194,8 @@ def body_node_terms(red: Reduction) -> dict[str, tuple[sp.Expr, list[Force]]]:
     for bar in red.system.bodies:
         _, _, theta = _centre(red, bar)
         parts = _particles(red, bar)
-        for n in _own_nodes(red, bar):
+        moving = sp.Add(theta, *(X + Y for _, X, Y in parts))
+        for n in _functions(moving, red):
             f = coordinate(n)
             E = sp.Add(
                 *(
@@ -201,7 +220,11 @@ def body_node_terms(red: Reduction) -> dict[str, tuple[sp.Expr, list[Force]]]:
 
 
 def _stamp_inertial(red: Reduction, asm: Assembly, j: int, E: sp.Expr, linear: bool) -> None:
-    """Stamp an inertial row term: its q'' coefficients into M, the rest into the row."""
+    r"""Stamp an inertial row term: its q'' coefficients into M, the rest into the row.
+
+    A large-angle term is simplified first (the sum of a row's contributions:
+    :math:`\sin^2 + \cos^2 = 1`, :math:`\cos a\cos b + \sin a\sin b = \cos(a - b)`).
+    """
     E = sp.expand(E)
     rest = E
     for l_, ql in enumerate(red.q):
@@ -215,23 +238,29 @@ def _stamp_inertial(red: Reduction, asm: Assembly, j: int, E: sp.Expr, linear: b
         if linear:
             asm.add_linear(j, rest, sp.Integer(1))
         else:
-            asm.add_term(j, rest)
+            asm.add_term(j, sp.trigsimp(rest))
 
 
 def stamp_bodies_newton(red: Reduction, inertia: Assembly, loads: Assembly) -> None:
     """Project the bars' per-node Newton–Euler terms on the generalized coordinates."""
     linear = not any(b.large_angle for b in red.system.bodies)
+    E_rows: dict[int, list[sp.Expr]] = {}
+    Q_rows: dict[int, list[sp.Expr]] = {}
     for n, (E, forces) in body_node_terms(red).items():
         E_r = _reduce(red, E)
         Q_r = _reduce(red, sp.Add(*(f.value for f in forces)))
         for j, a in red.jacobian_of(n):
             if E_r != 0:
-                _stamp_inertial(red, inertia, j, a * E_r, linear)
+                E_rows.setdefault(j, []).append(a * E_r)
             if Q_r != 0:
-                if linear:
-                    loads.add_linear(j, sp.expand(a * Q_r), sp.Integer(1))
-                else:
-                    loads.add_term(j, a * Q_r)
+                Q_rows.setdefault(j, []).append(a * Q_r)
+    for j, parts in E_rows.items():  # one stamp per row: its terms simplify together
+        _stamp_inertial(red, inertia, j, sp.Add(*parts), linear)
+    for j, parts in Q_rows.items():
+        if linear:
+            loads.add_linear(j, sp.expand(sp.Add(*parts)), sp.Integer(1))
+        else:
+            loads.add_term(j, sp.trigsimp(sp.expand(sp.Add(*parts))))
 
 
 def bar_energies(

@@ -87,6 +87,15 @@ def time_variables(q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> list[
     return out
 
 
+def _vanishes(e: sp.Expr) -> bool:
+    """Whether ``e`` is identically zero; trigonometric identities are tried when it has sines."""
+    if sp.expand(sp.cancel(e)) == 0:
+        return True
+    if not e.has(sp.sin, sp.cos):  # a large-angle bar's terms: sin^2 + cos^2, cos(a - b)
+        return False
+    return sp.expand(sp.trigsimp(sp.expand(sp.expand_trig(e)))) == 0
+
+
 def negate(term: sp.Expr) -> sp.Expr:
     """Return ``-term`` with the sign taken into a sum factor: ``(c1 + c2) x``, not ``-(-c1 - c2) x``."""
     factors = list(sp.Mul.make_args(term))
@@ -193,7 +202,7 @@ class EOM:
             return False
         dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
         df = self.forcing - other.forcing
-        return all(sp.expand(sp.cancel(e)) == 0 for e in (*dm, *df))
+        return all(_vanishes(e) for e in (*dm, *df))
 
     @property
     def is_linear(self) -> bool:

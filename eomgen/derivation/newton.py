@@ -58,7 +58,20 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     for src in system.sources:
         if hasattr(src, "load"):
             forces[src.at].append(Force(f"input {src.name}", src.load))  # type: ignore[union-attr]
-    for n in red.swinging:  # a large-angle bar's point: its forces act on the bar
+    if system.bodies:
+        for n, (E, weights) in body_node_terms(red).items():
+            own = _own_acceleration(E, n, red)
+            if reduced:
+                forces[n] += [Force(f.label, _reduce(red, f.value)) for f in weights]
+                forces[n].append(Force("bar inertia", -_reduce(red, E)))
+            else:
+                forces[n] += weights
+                if n in red.swinging:  # no diagram of its own: all of it moves to the bar
+                    forces[n].append(Force("bar inertia", -E))
+                elif sp.expand(E - own) != 0:
+                    forces[n].append(Force("bar inertia (other coordinates)", -sp.expand(E - own)))
+    for n in sorted(red.swinging, key=lambda p: -_depth(system, p)):  # deepest first
+        # a large-angle bar's point: its forces act on the bar
         found = system.bar_of_point(n)
         assert found is not None
         bar, pos = found
@@ -75,17 +88,19 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
                     Force(f"{f.label} at point {n}", arm * f.value) for f in forces[n]
                 ]
         forces[n] = []
-    if system.bodies:
-        for n, (E, weights) in body_node_terms(red).items():
-            own = _own_acceleration(E, n, red)
-            if reduced:
-                forces[n] += [Force(f.label, _reduce(red, f.value)) for f in weights]
-                forces[n].append(Force("bar inertia", -_reduce(red, E)))
-            else:
-                forces[n] += weights
-                if sp.expand(E - own) != 0:
-                    forces[n].append(Force("bar inertia (other coordinates)", -sp.expand(E - own)))
     return forces
+
+
+def _depth(system: System, node: str) -> int:
+    """How many large-angle bars ``node`` hangs below (a point of a bar hanging from a point...)."""
+    depth, seen = 0, set()
+    found = system.bar_of_point(node)
+    while found is not None and node not in seen:
+        seen.add(node)
+        depth += 1
+        node = found[0].pivot
+        found = system.bar_of_point(node)
+    return depth
 
 
 def _own_acceleration(E: sp.Expr, node: str, red: Reduction) -> sp.Expr:

@@ -304,7 +304,14 @@ def reduce(system: System) -> Reduction:
         position.append(x)
         jacobian.append(row)
         driven.append(d)
-    for n, (bar, pos) in swinging.items():
+    # parents first: a large-angle bar may hang from another one's point
+    depth = {}
+    for n in swinging:
+        d, up = 0, swinging[n][0].pivot
+        while up in swinging and d <= len(swinging):
+            d, up = d + 1, swinging[up][0].pivot
+        depth[n] = d
+    for n, (bar, pos) in sorted(swinging.items(), key=lambda item: depth[item[0]]):
         i = nodes.index(n)
         x_o = position[nodes.index(bar.pivot)] if bar.pivot != GROUND else sp.Integer(0)
         theta = position[nodes.index(bar.angle)]

@@ -28,9 +28,9 @@ With ``large_angle`` the bar's own kinetic and potential energies are exact
 (:math:`x_{cm} = x_O + d\sin\theta`, :math:`y_{cm} = d\cos\theta`) and the
 equations of motion nonlinear, as for a pendulum on a cart; its points move
 by :math:`x_O + s\sin\theta` and a mass on one of them is carried exactly
-(both components of its motion). Its pivot is the ground or a plain node,
-and its points are no other element's pivot or transformer node
-(docs/limits.md).
+(both components of its motion). Its pivot is the ground, a plain node or
+the point of another large-angle bar hanging (or standing) like it (a double
+pendulum); its points are no transformer's node (docs/limits.md).
 
 Examples
 --------

@@ -348,6 +348,14 @@ class System:
         points = {n: b for b in bars for n, _ in b.points}  # type: ignore[union-attr]
         swinging = [b for b in bars if b.large_angle]  # type: ignore[union-attr]
         for b in swinging:
+            parent = points.get(b.pivot)  # type: ignore[union-attr]
+            if (
+                parent is not None
+                and parent.large_angle  # type: ignore[union-attr]
+                and parent.along != 0  # type: ignore[union-attr]
+                and b.along != 0  # type: ignore[union-attr]
+            ):
+                continue  # a chain of hanging (or standing) large-angle bars: exact in the plane
             if b.pivot in points:  # type: ignore[union-attr]
                 msg = (
                     f"bar '{b.name}' turns through large angles but hangs from point "  # type: ignore[union-attr]
@@ -366,6 +374,7 @@ class System:
                     if e is not b
                     and n in _element_nodes(e)
                     and isinstance(e, (*_TRANSFORMER, *_BODY, Motion))
+                    and not (isinstance(e, Bar) and e in swinging and e.pivot == n)
                 ]
                 if others or n in self.independent:
                     what = f"element '{others[0]}'" if others else "the independent list"

@@ -102,3 +102,49 @@ def test_double_pendulum_small_motion_against_mechanics():
         lin = eg.linearize(method(system).eom)
         assert all(zero(a) for a in sp.Matrix(lin.M) - Mref)
         assert all(zero(a) for a in sp.Matrix(lin.K) - Kref)
+
+
+def test_double_pendulum_nonlinear_against_mechanics():
+    m1, m2, L1, L2, J1, J2, g = P("m1 m2 L1 L2 J1 J2 g")
+    th1, th2 = me.dynamicsymbols("th1 th2")
+    N = me.ReferenceFrame("N")
+    A = N.orientnew("A", "Axis", [th1, N.z])
+    B = N.orientnew("B", "Axis", [th2, N.z])
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    G1 = O.locatenew("G1", -L1 / 2 * A.y)
+    G1.v2pt_theory(O, N, A)
+    tip = O.locatenew("P", -L1 * A.y)
+    tip.v2pt_theory(O, N, A)
+    G2 = tip.locatenew("G2", -L2 / 2 * B.y)
+    G2.v2pt_theory(tip, N, B)
+    r1 = me.RigidBody("r1", G1, A, m1, (me.inertia(A, 0, 0, J1), G1))
+    r2 = me.RigidBody("r2", G2, B, m2, (me.inertia(B, 0, 0, J2), G2))
+    r1.potential_energy = m1 * g * G1.pos_from(O).dot(N.y)
+    r2.potential_energy = m2 * g * G2.pos_from(O).dot(N.y)
+    lm = me.LagrangesMethod(me.Lagrangian(N, r1, r2), [th1, th2], frame=N)
+    lm.form_lagranges_equations()
+    system = eg.System(
+        "double pendulum",
+        (
+            eg.Bar(
+                "r1",
+                angle="th1",
+                m=m1,
+                J=J1,
+                cm=L1 / 2,
+                axis="down",
+                points={"tip": L1},
+                large_angle=True,
+            ),
+            eg.Bar(
+                "r2", angle="th2", pivot="tip", m=m2, J=J2, cm=L2 / 2, axis="down", large_angle=True
+            ),
+        ),
+        gravity=g,
+    )
+    for method in (eg.newton, eg.lagrange):
+        eom = method(system).eom
+        assert eom.names == ("th1", "th2")
+        assert all(zero(a) for a in sp.Matrix(eom.mass_matrix) - lm.mass_matrix)
+        assert all(zero(a) for a in sp.Matrix(eom.forcing) - lm.forcing)

@@ -445,3 +445,34 @@ def test_cli_analyze_near_picks_the_inverted_cart_pendulum(capsys, tmp_path):
     assert f"{pole:.5g}" in upright
     assert main(["analyze", path]) == 2
     assert "--near" in capsys.readouterr().err
+
+
+def test_double_pendulum_large_angle_point_masses_textbook():
+    # the textbook double pendulum (point masses on massless rods), exact:
+    # M = [[(m1+m2) L1^2, m2 L1 L2 cos(th1-th2)], [., m2 L2^2]],
+    # f1 = -m2 L1 L2 sin(th1-th2) th2'^2 - (m1+m2) g L1 sin th1,
+    # f2 = m2 L1 L2 sin(th1-th2) th1'^2 - m2 g L2 sin th2
+    m1, m2, L1, L2, g = P("m1 m2 L1 L2 g")
+    th1, th2 = sp.Function("th1")(t), sp.Function("th2")(t)
+    rod1 = eg.Bar("r1", angle="th1", m=0, J=0, axis="down", points={"tip": L1}, large_angle=True)
+    rod2 = eg.Bar(
+        "r2", angle="th2", pivot="tip", m=0, J=0, axis="down", points={"bob": L2}, large_angle=True
+    )
+    system = eg.System(
+        "double pendulum", (rod1, eg.Mass("m1", at="tip"), rod2, eg.Mass("m2", at="bob")), gravity=g
+    )
+    eom = both(system)
+    c, s_ = sp.cos(th1 - th2), sp.sin(th1 - th2)
+    M = sp.Matrix([[(m1 + m2) * L1**2, m2 * L1 * L2 * c], [m2 * L1 * L2 * c, m2 * L2**2]])
+    f = sp.Matrix(
+        [
+            -m2 * L1 * L2 * s_ * th2.diff(t) ** 2 - (m1 + m2) * g * L1 * sp.sin(th1),
+            m2 * L1 * L2 * s_ * th1.diff(t) ** 2 - m2 * g * L2 * sp.sin(th2),
+        ]
+    )
+    assert all(sp.simplify(a) == 0 for a in sp.Matrix(eom.mass_matrix) - M)
+    assert all(sp.simplify(a) == 0 for a in sp.Matrix(eom.forcing) - f)
+    # small motion about hanging equals the small-angle chain of test_double_pendulum_small_motion
+    lin = eg.linearize(eom, at={th1: 0, th2: 0})
+    K = sp.diag((m1 + m2) * g * L1, m2 * g * L2)
+    assert sp.simplify(sp.Matrix(lin.K) - K) == sp.zeros(2)
