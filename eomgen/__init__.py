@@ -61,6 +61,8 @@ _EXPORTS: dict[str, str] = {
             "Lever",
             "Pulley",
             "Cable",
+            "Bar",
+            "rolling_disk",
             "Force",
             "Torque",
             "Motion",
@@ -193,6 +195,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         GROUND,
         OMEGA,
         RATE,
+        Bar,
         Cable,
         Contact,
         Coordinate,
@@ -212,6 +215,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         System,
         Torque,
         TorsionalSpring,
+        rolling_disk,
     )
     from eomgen.model.declare import dump, load, loads
     from eomgen.notation import s, t

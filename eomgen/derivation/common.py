@@ -274,8 +274,8 @@ def stamp_inertia(
     With ``only`` just the element of that name is stamped (its contribution alone).
     """
     for m in red.system.inertials:
-        if m.at in red.prescribed or (only is not None and m.name != only):
-            continue
+        if m.at in red.prescribed or m.at in red.swinging or (only is not None and m.name != only):
+            continue  # a mass on a large-angle bar's point moves with the bar (bodies.py)
         jac = red.jacobian_of(m.at)
         mass = coefficient(m)  # type: ignore[operator]
         driven = red.driven_of(m.at)
@@ -300,7 +300,7 @@ def stamp_branch(
         return
     dis = damping if damping is not None else asm
     k, c, const = branch_law(b, tension)
-    if k is None:
+    if k is None or any(n in red.swinging for n in b.between):  # nonlinear law or kinematics
         e, edot = extension(red, b, reduced=True)
         if tension:
             parts = [(asm, b.tension(e, edot))]
@@ -337,7 +337,8 @@ def stamp_gravity(red: Reduction, asm: Assembly, *, only: str | None = None) -> 
         return
     for m in red.system.inertials:
         gamma = red.system.coordinate(m.at).gravity
-        if gamma == 0 or m.at in red.prescribed or (only is not None and m.name != only):
+        on_bar = red.system.bar_of_point(m.at) is not None  # its weight goes through the bar
+        if gamma == 0 or m.at in red.prescribed or on_bar or (only is not None and m.name != only):
             continue
         for j, a in red.jacobian_of(m.at):
             asm.add(j, sp.Integer(1), m.inertia * g * gamma * a)

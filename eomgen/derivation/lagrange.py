@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from eomgen.derivation.bodies import bar_energies, stamp_bodies_lagrange
 from eomgen.derivation.common import (
     Assembly,
     combine,
@@ -79,6 +80,8 @@ def lagrange(model: System | Reduction) -> Derivation:
     stamp_gravity(red, gravity)
     for b in system.branches:
         stamp_branch(red, potential, b, tension=False, damping=dissipative)
+    if system.bodies:
+        stamp_bodies_lagrange(red, kinetic, gravity)
     stamp_sources(red, generalized)
     M = kinetic.mass_matrix()
     forcing = combine(
@@ -171,10 +174,15 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
     T, V, D, work = [], [], [], []
     for m in system.inertials:
         x = display_position(red, m.at)
-        T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
+        if m.at not in red.swinging:  # else in its large-angle bar's energy
+            T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
         gamma = system.coordinate(m.at).gravity
-        if gamma != 0 and system.gravity is not None:
+        if gamma != 0 and system.gravity is not None and system.bar_of_point(m.at) is None:
             V.append(-m.inertia * system.gravity * gamma * x)
+    if system.bodies:
+        T_bars, V_bars = bar_energies(red, reduced=False)
+        T += T_bars
+        V += V_bars
     for b in system.branches:
         e, edot = extension(red, b, reduced=False)
         if (v := b.potential_energy(e)) != 0:
@@ -215,6 +223,18 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
             in_q = red.rate_subs(total.subs(reduce_nodes).doit())
             eqs.append(equation(sym, sp.factor_terms(in_q)))
         steps.append(Step(title, text, tuple(eqs), kind="energy"))
+    if any(not b.large_angle for b in system.bodies):
+        _, small = bar_energies(red, reduced=True, small_only=True)
+        if small:
+            steps.append(
+                Step(
+                    "Small angles",
+                    "The bars turn through small angles: to second order, sin θ ≈ θ and "
+                    "cos θ ≈ 1 − θ²/2, so the gravitational energy of the weights they carry is",
+                    (equation(sp.Symbol("V_g"), sp.factor_terms(sp.Add(*small))),),
+                    kind="energy",
+                )
+            )
     if work:
         steps.append(
             Step(

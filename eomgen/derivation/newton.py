@@ -16,6 +16,7 @@ import random
 import numpy as np
 import sympy as sp
 
+from eomgen.derivation.bodies import _reduce, body_node_terms, stamp_bodies_newton
 from eomgen.derivation.common import (
     Assembly,
     branch_label,
@@ -43,7 +44,7 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     g = system.gravity
     for m in system.inertials:
         gamma = system.coordinate(m.at).gravity
-        if gamma != 0 and g is not None:
+        if gamma != 0 and g is not None and system.bar_of_point(m.at) is None:
             forces[m.at].append(Force(f"weight of {m.name}", m.inertia * g * gamma))
     for b in system.branches:
         e, edot = extension(red, b, reduced=reduced)
@@ -57,13 +58,66 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     for src in system.sources:
         if hasattr(src, "load"):
             forces[src.at].append(Force(f"input {src.name}", src.load))  # type: ignore[union-attr]
+    if system.bodies:
+        for n, (E, weights) in body_node_terms(red).items():
+            own = _own_acceleration(E, n, red)
+            if reduced:
+                forces[n] += [Force(f.label, _reduce(red, f.value)) for f in weights]
+                forces[n].append(Force("bar inertia", -_reduce(red, E)))
+            else:
+                forces[n] += weights
+                if n in red.swinging:  # no diagram of its own: all of it moves to the bar
+                    forces[n].append(Force("bar inertia", -E))
+                elif sp.expand(E - own) != 0:
+                    forces[n].append(Force("bar inertia (other coordinates)", -sp.expand(E - own)))
+    for n in sorted(red.swinging, key=lambda p: -_depth(system, p)):  # deepest first
+        # a large-angle bar's point: its forces act on the bar
+        found = system.bar_of_point(n)
+        assert found is not None
+        bar, pos = found
+        theta = display_position(red, bar.angle)
+        arms = [(bar.pivot, sp.Integer(1)), (bar.angle, pos * sp.cos(theta))]
+        if reduced:
+            arms = [
+                (bar.pivot, sp.Integer(1)),
+                (bar.angle, pos * sp.cos(red.position_of(bar.angle))),
+            ]
+        for target, arm in arms:
+            if target != GROUND and target not in red.prescribed:
+                forces[target] += [
+                    Force(f"{f.label} at point {n}", arm * f.value) for f in forces[n]
+                ]
+        forces[n] = []
     return forces
 
 
-def _inertia(red: Reduction) -> dict[str, sp.Expr]:
+def _depth(system: System, node: str) -> int:
+    """How many large-angle bars ``node`` hangs below (a point of a bar hanging from a point...)."""
+    depth, seen = 0, set()
+    found = system.bar_of_point(node)
+    while found is not None and node not in seen:
+        seen.add(node)
+        depth += 1
+        node = found[0].pivot
+        found = system.bar_of_point(node)
+    return depth
+
+
+def _own_acceleration(E: sp.Expr, node: str, red: Reduction) -> sp.Expr:
+    """The part of a bar's inertial term on ``node`` that is its own acceleration."""
+    acc = display_position(red, node).diff(t, 2)
+    return sp.expand(E).coeff(acc) * acc
+
+
+def _inertia(red: Reduction, *, bodies: bool = False) -> dict[str, sp.Expr]:
     out: dict[str, sp.Expr] = {n: sp.Integer(0) for n in red.nodes}
     for m in red.system.inertials:
-        out[m.at] += m.inertia
+        if m.at not in red.swinging:  # carried by its large-angle bar
+            out[m.at] += m.inertia
+    if bodies and red.system.bodies:  # the bars' own-acceleration coefficients (for display)
+        for n, (E, _) in body_node_terms(red).items():
+            acc = display_position(red, n).diff(t, 2)
+            out[n] += sp.expand(E).coeff(acc)
     return out
 
 
@@ -82,10 +136,10 @@ def _constraint_forces(red: Reduction) -> dict[str, list[Force]]:
 def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
     forces = _node_forces(red, reduced=False)
     internal = _constraint_forces(red)
-    inertia = _inertia(red)
+    inertia = _inertia(red, bodies=True)
     steps = []
     for n in red.nodes:
-        if n in red.prescribed:
+        if n in red.prescribed or n in red.swinging:
             continue
         coord = red.system.coordinate(n)
         all_forces = tuple(forces[n] + internal[n])
@@ -125,7 +179,7 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     inertia = _inertia(red)
     pref = {n: i for i, n in enumerate(red.nodes)}
     order = sorted(
-        (n for n in red.nodes if n not in red.prescribed),
+        (n for n in red.nodes if n not in red.prescribed and n not in red.swinging),
         key=lambda n: (inertia[n] != 0, n in red.names, pref[n]),
     )
     coeff = {n: [sp.diff(body_eqs[n], lk) for lk in lam] for n in order}
@@ -215,6 +269,8 @@ def newton(model: System | Reduction) -> Derivation:
     stamp_sources(red, loads)
     for b in red.system.branches:
         stamp_branch(red, asm, b, tension=True)
+    if red.system.bodies:
+        stamp_bodies_newton(red, asm, loads)
     # forcing = loads - (projected element tensions and input-driven inertia)
     forcing = sp.ImmutableMatrix(combine([(1, loads), (-1, asm)]))
     M = asm.mass_matrix()
@@ -223,7 +279,7 @@ def newton(model: System | Reduction) -> Derivation:
         inertia = _inertia(red)
         forces = _node_forces(red, reduced=True)
         for i, node in enumerate(red.nodes):
-            if node in red.prescribed:
+            if node in red.prescribed or node in red.swinging:
                 continue
             acc = red.rate_subs(sp.diff(red.position[i], t, 2))
             total = sp.Add(*(f.value for f in forces[node]))

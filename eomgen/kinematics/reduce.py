@@ -75,7 +75,8 @@ class Reduction:
     coordinates ``q`` and the inputs; ``jacobian[i]`` holds the nonzero
     :math:`\partial x_i/\partial q_j` as ``((j, coefficient), ...)``.
     ``rates`` pairs the position function of a velocity-driven node with its
-    velocity input: :math:`\dot w = v(t)`.
+    velocity input: :math:`\dot w = v(t)`. ``swinging`` lists the points of
+    large-angle bars, whose positions (and Jacobian rows) are nonlinear in ``q``.
     """
 
     system: System
@@ -89,6 +90,7 @@ class Reduction:
     inputs: tuple[sp.Expr, ...]
     rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
     driven: tuple[sp.Expr, ...] = ()
+    swinging: tuple[str, ...] = ()
 
     def driven_of(self, node: str) -> sp.Expr:
         """Return the part of a node's displacement set by the inputs alone (0 for most)."""
@@ -138,6 +140,11 @@ class Reduction:
 
 def _preference(system: System) -> dict[str, int]:
     massive = {e.at for e in system.inertials}
+    for b in system.bodies:  # a rigid body's angle (and its pivot, if it has mass) carry inertia
+        if b.J != 0 or (b.m != 0 and b.cm != 0):
+            massive.add(b.angle)
+        if b.m != 0:
+            massive.add(b.pivot)
     order = list(system.independent)
     order += [n for n in system.node_names if n in massive and n not in order]
     order += [n for n in system.node_names if n not in order]
@@ -163,6 +170,37 @@ def _check_floating(floating: Echelon, row: dict, name: str) -> None:
             "which would lock the mechanism"
         )
         raise KinematicsError(msg)
+
+
+@dataclass(frozen=True, slots=True)
+class _Row:
+    """One linear constraint row and where it comes from (a transformer, a bar's point)."""
+
+    name: str
+    force_name: str
+    symbol: str
+    nodes: tuple[str, ...]
+    terms: tuple[tuple[str, sp.Expr], ...]
+
+
+def _constraint_sources(system: System, senses: dict) -> list[_Row]:  # type: ignore[type-arg]
+    """Every constraint row: one per transformer, one per point of every rigid bar."""
+    out = [
+        _Row(tr.name, tr.force_name, f"{tr.force_symbol}_{tr.name}", tr.nodes, tr.terms(senses))
+        for tr in system.transformers
+    ]
+    for b in system.bodies:
+        for point, terms in b.rows(senses):
+            out.append(
+                _Row(
+                    f"{b.name} (point {point})",
+                    b.force_name,
+                    f"{b.force_symbol}_{b.name}_{point}",
+                    (point, b.pivot, b.angle),
+                    terms,
+                )
+            )
+    return out
 
 
 def _clean(expr: sp.Expr) -> sp.Expr:
@@ -210,10 +248,14 @@ def reduce(system: System) -> Reduction:
             w = coordinate(node)
             known[node] = w
             rates.append((w, m.signal))
-    funcs = {n: coordinate(n) for n in system.node_names if n not in known}
+    # the points of large-angle bars follow x_O + s sin(theta): solved after the linear rows
+    swinging = {
+        n: (b, pos) for b in system.bodies if b.large_angle for n, pos in b.points if n != GROUND
+    }
+    funcs = {n: coordinate(n) for n in system.node_names if n not in known and n not in swinging}
     rank = _preference(system)
-    transformers = system.transformers
-    terms_of = [tr.terms(senses) for tr in transformers]
+    transformers = _constraint_sources(system, senses)
+    terms_of = [tr.terms for tr in transformers]
     raw: list[dict[str, sp.Expr]] = []
     for terms in terms_of:
         row: dict[str, sp.Expr] = {}
@@ -225,7 +267,7 @@ def reduce(system: System) -> Reduction:
     floating = Echelon(ring, key=rank.__getitem__)
     constraints: list[Constraint] = []
     for tr, terms, row in zip(transformers, terms_of, rows, strict=True):
-        lam = sp.Symbol(f"{tr.force_symbol}_{tr.name}", real=True)
+        lam = sp.Symbol(tr.symbol, real=True)
         if not any(n == GROUND or n in known for n in tr.nodes):
             _check_floating(floating, row, tr.name)
         rest = main.reduce(row)
@@ -251,7 +293,9 @@ def reduce(system: System) -> Reduction:
     nodes = system.node_names
     position, jacobian, driven = [], [], []
     for n in nodes:
-        if n in qindex:
+        if n in swinging:
+            x, row, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
+        elif n in qindex:
             x, row, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
         elif n in known:
             x, row, d = known[n], (), known[n]
@@ -260,6 +304,25 @@ def reduce(system: System) -> Reduction:
         position.append(x)
         jacobian.append(row)
         driven.append(d)
+    # parents first: a large-angle bar may hang from another one's point
+    depth = {}
+    for n in swinging:
+        d, up = 0, swinging[n][0].pivot
+        while up in swinging and d <= len(swinging):
+            d, up = d + 1, swinging[up][0].pivot
+        depth[n] = d
+    for n, (bar, pos) in sorted(swinging.items(), key=lambda item: depth[item[0]]):
+        i = nodes.index(n)
+        x_o = position[nodes.index(bar.pivot)] if bar.pivot != GROUND else sp.Integer(0)
+        theta = position[nodes.index(bar.angle)]
+        position[i] = bar.point_position(pos, x_o, theta)
+        driven[i] = driven[nodes.index(bar.pivot)] if bar.pivot != GROUND else sp.Integer(0)
+        jac: dict[int, sp.Expr] = {}
+        for j, qj in enumerate(q):
+            a = sp.diff(position[i], qj)
+            if a != 0:
+                jac[j] = a
+        jacobian[i] = tuple(sorted(jac.items()))
     # The position w of every velocity-driven node is carried as an input tied to
     # its velocity input by ``rates`` (w' = v), whether or not an element feels it:
     # an output may ask for it (docs/engine.md, "Velocity sources").
@@ -281,6 +344,7 @@ def reduce(system: System) -> Reduction:
         inputs=inputs,
         rates=tuple(rates),
         driven=tuple(driven),
+        swinging=tuple(swinging),
     )
 
 

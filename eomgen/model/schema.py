@@ -22,15 +22,17 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
+from eomgen.model.bodies import Bar, rolling_disk
 from eomgen.model.elements import (
     DELTA,
+    GROUND,
     OMEGA,
     RATE,
     Contact,
@@ -105,8 +107,9 @@ class FieldSpec:
 
     ``what`` is ``"node"`` (a node name), ``"nodes"`` (two node names),
     ``"expr"`` (an expression or number), ``"law"`` (an expression in the
-    kind's law variable), ``"sign"`` (+1 or -1) or ``"choice"`` (one of
-    ``choices``). ``roles`` are the unit roles a parameter written alone as
+    kind's law variable), ``"sign"`` (+1 or -1), ``"choice"`` (one of
+    ``choices``), ``"points"`` (a table of node names to expressions) or
+    ``"flag"`` (true or false). ``roles`` are the unit roles a parameter written alone as
     this key takes, the first being the default. ``attr`` is the model
     attribute when it differs from the key. ``default`` is the model's value
     when the key is omitted (``None``: no default; the writer then always
@@ -135,6 +138,14 @@ class ElementSpec:
     cls: type
     fields: tuple[FieldSpec, ...]
     law_variable: sp.Symbol | None = None
+    #: A function that builds the ``cls`` element from the keys (a kind that is a
+    #: special case of another: a rolling disk is a bar); written back as ``cls``'s kind.
+    build: Callable[..., object] | None = None
+
+    @property
+    def make(self) -> Callable[..., object]:
+        """What builds the element from the keys: ``build`` or the class."""
+        return self.build or self.cls
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -239,10 +250,47 @@ KINDS: Mapping[str, ElementSpec] = MappingProxyType(
         )
     }
 )
+#: Rigid bodies (issue 14): a bar (lever, pendulum, pulley wheel, pinion) and a rolling disk.
+#: ``points`` is a table of node names to positions along the bar; ``large_angle`` a flag.
+_BODY_KINDS = (
+    ElementSpec(
+        "bar",
+        Bar,
+        (
+            _NAME,
+            FieldSpec("angle", "node", required=True),
+            FieldSpec("pivot", "node", default=GROUND),
+            _expr("m", "mass", default=NAME_DEFAULT),
+            FieldSpec("J", "expr", ("inertia",)),
+            FieldSpec("J_pivot", "expr", ("inertia",)),
+            _expr("cm", "length", default=_ZERO),
+            FieldSpec("points", "points", ("length",), default=()),
+            _choice("axis", "horizontal", "down", "up"),
+            _expr("gravity", "dimensionless", default=_ZERO),
+            FieldSpec("large_angle", "flag", default=False),
+        ),
+    ),
+    ElementSpec(
+        "disk",
+        Bar,
+        build=rolling_disk,
+        fields=(
+            _NAME,
+            FieldSpec("center", "node", required=True),
+            FieldSpec("angle", "node", required=True),
+            _expr("r", "length"),
+            _expr("m", "mass", default=NAME_DEFAULT),
+            FieldSpec("J", "expr", ("inertia",), required=True),
+            FieldSpec("on", "node", default=GROUND),
+        ),
+    ),
+)
+KINDS = MappingProxyType({**KINDS, **{spec.kind: spec for spec in _BODY_KINDS}})
+
 #: Other names accepted for a kind.
 ALIASES: Mapping[str, str] = MappingProxyType({"rack_pinion": "drum"})
 
-_KIND_OF_CLASS = {spec.cls: kind for kind, spec in KINDS.items()}
+_KIND_OF_CLASS = {spec.cls: kind for kind, spec in KINDS.items() if spec.build is None}
 
 
 def kind_of(element: object) -> str:
@@ -419,6 +467,9 @@ def _used_roles(system: System) -> dict[str, str]:
             value = getattr(e, field.attribute)
             if field.what == "expr" and isinstance(value, sp.Expr):
                 uses += lone_parameters(value, field.roles, names)
+            elif field.what == "points":
+                for _, pos in value:
+                    uses += lone_parameters(pos, field.roles, names)
     return {name: roles[0] for name, roles in reversed(uses)}
 
 
@@ -467,6 +518,10 @@ def _element_entry(e: Element) -> dict[str, object]:
             entry[field.key] = _expression(value)
         elif field.what == "nodes":
             entry[field.key] = list(value)
+        elif field.what == "points":
+            entry[field.key] = {n: _expression(v) for n, v in value}
+        elif field.what == "flag":
+            entry[field.key] = bool(value)
         else:
             entry[field.key] = value if isinstance(value, int) else str(value)
     return entry
