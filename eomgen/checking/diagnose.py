@@ -124,6 +124,8 @@ def _node_of(c: Contribution, red: Reduction) -> tuple[str, ...]:
     e = red.system.element(c.element)
     if hasattr(e, "between"):
         return tuple(n for n in e.between if n != GROUND)  # type: ignore[attr-defined]
+    if hasattr(e, "nodes"):  # a rigid body: its pivot, angle and points
+        return tuple(n for n in e.nodes if n != GROUND)
     return (e.at,)  # type: ignore[union-attr]
 
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from eomgen.derivation.bodies import stamp_bodies_lagrange
 from eomgen.derivation.common import (
     Assembly,
     branch_label,
@@ -84,6 +85,19 @@ def _inertia_rows(red: Reduction, name: str) -> tuple[sp.Expr, ...]:
     return tuple(a + b for a, b in zip(inertial, asm.rows(), strict=True))
 
 
+def _bodies_rows(red: Reduction) -> tuple[tuple[sp.Expr, ...], tuple[sp.Expr, ...]]:
+    """The rigid bodies' terms together: their inertia, and the weights they carry."""
+    kinetic, gravity = Assembly(red), Assembly(red)
+    stamp_bodies_lagrange(red, kinetic, gravity)
+    M = kinetic.mass_matrix()
+    acc = [qi.diff(t, 2) for qi in red.q]
+    inertial = [sp.Integer(0)] * red.dof
+    for (i, j), v in M.todok().items():
+        inertial[i] += v * acc[j]
+    moving = tuple(a + b for a, b in zip(inertial, kinetic.rows(), strict=True))
+    return moving, tuple(-r for r in gravity.rows())
+
+
 def contributions(model: System | Reduction) -> tuple[Contribution, ...]:
     r"""Return each element's terms in the residual :math:`M\ddot q - f`, in declaration order.
 
@@ -96,7 +110,8 @@ def contributions(model: System | Reduction) -> tuple[Contribution, ...]:
     -------
     tuple of Contribution
         One per mass or rotor, per spring, damper, cord or contact, per weight
-        and per applied force or torque; elements that stamp nothing
+        and per applied force or torque, and one for all the rigid bodies (bars,
+        disks) together with the weights on their points; elements that stamp nothing
         (transformers, prescribed motions) act through the others' terms.
         Their sum is the EOM's residual.
 
@@ -115,9 +130,18 @@ def contributions(model: System | Reduction) -> tuple[Contribution, ...]:
     branches = {b.name for b in system.branches}
     inertials = {m.name: m for m in system.inertials}
     sources = {s.name for s in system.sources if hasattr(s, "load")}
+    bodies = [b.name for b in system.bodies]
     for e in system.elements:
         name = e.name
-        if name in inertials:
+        if bodies and name == bodies[0]:
+            # the bars are stamped together (their kinetic and potential energy, and the
+            # weights of the masses on their points): one contribution for all of them
+            label = ("bar " if len(bodies) == 1 else "bars ") + ", ".join(bodies)
+            moving, weights = _bodies_rows(red)
+            out.append(Contribution(name, "inertia", label, moving))
+            if any(r != 0 for r in weights):
+                out.append(Contribution(name, "gravity", f"weight on {label}", weights))
+        elif name in inertials:
             kind = "rotor" if isinstance(e, Inertia) else "mass"
             out.append(Contribution(name, "inertia", f"{kind} {name}", _inertia_rows(red, name)))
             asm = Assembly(red)
