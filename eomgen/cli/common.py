@@ -191,8 +191,8 @@ def resolve_file(name: str) -> str:
     >>> resolve_file("no/such.toml")
     'no/such.toml'
     """
-    if os.path.exists(name) or os.sep in name or (os.altsep and os.altsep in name):
-        return name
+    if not name or os.path.exists(name) or os.sep in name or (os.altsep and os.altsep in name):
+        return name  # an empty name is reported by the loader ("the file name is empty")
     from eomgen.library import problem_path
 
     return str(problem_path(name))
