@@ -7,6 +7,12 @@ of a POSIX process (as the command line does); elsewhere the code runs
 without a limit. The default budget is :data:`SOLVE_SECONDS`, or the
 environment variable ``EOMGEN_SOLVE_SECONDS``.
 
+The alarm raises in whatever Python code is running when it fires. Where an
+exception cannot propagate (a garbage-collector callback, a ``__del__``) it
+would be lost, so the collector is paused while the budget runs (no
+callback can then be interrupted), and the alarm repeats every 50 ms after
+it first fires until the guarded code has stopped.
+
 Examples
 --------
 >>> with time_limit(5, "solving 'k = 2'"):
@@ -16,6 +22,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import signal
 import threading
@@ -77,7 +84,9 @@ def time_limit(seconds: float, what: str) -> Iterator[None]:
         raise _OutOfTime
 
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    collecting = gc.isenabled()
+    gc.disable()
+    signal.setitimer(signal.ITIMER_REAL, seconds, 0.05)  # then again every 50 ms
     try:
         yield
     except _OutOfTime:
@@ -89,3 +98,5 @@ def time_limit(seconds: float, what: str) -> Iterator[None]:
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+        if collecting:
+            gc.enable()
