@@ -9,14 +9,16 @@ by network feature and by defect class, then the first disagreements of each
 defect class with their networks (a minimal reproduction to start from).
 
 A share of the networks (``--symbolic``, default 0.25) keep every parameter
-symbolic; the others give eomgen exact rational values. Seeds start at
+symbolic, and of those some (``--radicals``, default 0.03) give the radii and
+lever arms as square roots of symbols; the others give eomgen exact rational
+values. Seeds start at
 ``--start`` (default 1,000,000, away from the CI seeds).
 
 Exit status: 1 when a disagreement falls outside the known defect classes
 (``KNOWN``: issue 9's; ``FOUND``: found by the oracle), else 0.
 
 Usage: python benchmarks/oracle_nightly.py [--n 100000] [--start S] [--symbolic F]
-       [--jobs J] [--quick]
+       [--radicals F] [--jobs J] [--quick]
 """
 
 from __future__ import annotations
@@ -30,19 +32,18 @@ from pathlib import Path
 ORACLE = Path(__file__).resolve().parents[1] / "tests" / "oracle"
 
 
-def _chunk(args: tuple[int, int, float]) -> list:
-    start, count, symbolic = args
+def _chunk(args: tuple[int, int, float, float]) -> list:
+    start, count, symbolic, radical = args
     from agreement import safe_run
     from networks import random_network
 
     out = []
     for seed in range(start, start + count):
-        numbers = (seed * 0.6180339887) % 1.0 >= symbolic
-        for c in safe_run(random_network(seed), numbers=numbers):
-            c.features = [
-                *c.features,
-                "symbolic parameters" if not numbers else "rational parameters",
-            ]
+        u = (seed * 0.6180339887) % 1.0
+        numbers, radicals = u >= symbolic, u < radical
+        kind = "radical" if radicals else "rational" if numbers else "symbolic"
+        for c in safe_run(random_network(seed), numbers=numbers, radicals=radicals):
+            c.features = [*c.features, f"{kind} parameters"]
             out.append(c)
     return out
 
@@ -54,6 +55,9 @@ def main() -> int:
     )
     p.add_argument("--start", type=int, default=1_000_000, help="first seed")
     p.add_argument("--symbolic", type=float, default=0.25, help="share of symbolic networks")
+    p.add_argument(
+        "--radicals", type=float, default=0.03, help="share with radii and arms sqrt(a) (slow)"
+    )
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--quick", action="store_true", help="about 300 cases: a smoke check")
     p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1)")
@@ -73,7 +77,10 @@ def main() -> int:
 
         pool = ProcessPoolExecutor(args.jobs)
     while len(cases) < target:
-        batch = [(seed + i * chunk, chunk, args.symbolic) for i in range(max(args.jobs, 1))]
+        batch = [
+            (seed + i * chunk, chunk, args.symbolic, args.radicals)
+            for i in range(max(args.jobs, 1))
+        ]
         seed += chunk * len(batch)
         results = pool.map(_chunk, batch) if pool else map(_chunk, batch)
         for r in results:

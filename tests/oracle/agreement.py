@@ -111,11 +111,14 @@ def _show(v: np.ndarray) -> str:
     return "[" + ", ".join(f"{complex(z):.6g}" for z in np.asarray(v)[:2]) + ", ...]"
 
 
-def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
+def run_network(
+    net: Network, n_s: int = 5, numbers: bool = False, radicals: bool = False
+) -> list[Case]:
     """Run every comparison on ``net`` and return the cases.
 
     ``numbers``: give eomgen the parameter values as exact rationals instead of
-    symbols (faster; the symbolic route is the default).
+    symbols (faster; the symbolic route is the default); ``radicals``: give
+    the transformers' radii and arms as square roots of symbols.
     """
     feats = features(net)
     label = net.label
@@ -130,7 +133,7 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     sol = solve(net, svals)
     locked = bool(an.locked) or an.conflict
     try:
-        eng = Engine(net, numbers)
+        eng = Engine(net, numbers, radicals)
     except eg.EomgenError as exc:
         kind = type(exc).__name__
         if locked or sol.singular:
@@ -317,10 +320,12 @@ def tally(cases: list[Case]) -> dict[str, dict[str, int]]:
     return out
 
 
-def safe_run(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
+def safe_run(
+    net: Network, n_s: int = 5, numbers: bool = False, radicals: bool = False
+) -> list[Case]:
     """Like :func:`run_network`, but an unexpected exception becomes one disagreement."""
     try:
-        return run_network(net, n_s, numbers)
+        return run_network(net, n_s, numbers, radicals)
     except Exception as exc:
         tb = traceback.format_exc(limit=3)
         return [

@@ -34,9 +34,14 @@ def _rational(x: float) -> sp.Rational:
     return sp.Rational(f.numerator, f.denominator)
 
 
-def _element(p: Part, numbers: bool):
+_RATIOS = ("gear", "lever", "drum")
+
+
+def _element(p: Part, numbers: bool, radicals: bool = False):
     n = p.nodes
     par = [_rational(v) if numbers else name for name, v in p.params]
+    if radicals and p.kind in _RATIOS:  # a radius or arm sqrt(a): the value is v, a = v^2
+        par = [sp.sqrt(sp.Symbol(f"{name}_sq", positive=True)) for name, _ in p.params]
     match p.kind:
         case "mass":
             return eg.Mass(p.name, at=n[0], m=par[0])
@@ -75,11 +80,13 @@ def _element(p: Part, numbers: bool):
     raise ValueError(p.kind)  # pragma: no cover
 
 
-def build_system(net: Network, numbers: bool = False) -> eg.System:
+def build_system(net: Network, numbers: bool = False, radicals: bool = False) -> eg.System:
     """The eomgen System of ``net``: every coordinate declared.
 
     The parameters are symbols named as in the network, or with ``numbers``
-    their values as exact rationals (the engine then works in s alone).
+    their values as exact rationals (the engine then works in s alone). With
+    ``radicals`` the transformers' radii and arms are square roots of symbols
+    (the engine's zero tests then meet functions of the parameters).
     """
     coords = []
     for x in net.nodes:
@@ -94,7 +101,7 @@ def build_system(net: Network, numbers: bool = False) -> eg.System:
         gravity = _rational(net.g) if numbers else sp.Symbol("g", positive=True)
     return eg.System(
         net.label or "random network",
-        tuple(_element(p, numbers) for p in net.parts),
+        tuple(_element(p, numbers, radicals) for p in net.parts),
         coordinates=tuple(coords),
         gravity=gravity,
         independent=net.independent,
@@ -103,15 +110,19 @@ def build_system(net: Network, numbers: bool = False) -> eg.System:
 
 def _values(net: Network) -> dict[str, float]:
     out = {name: v for p in net.parts for name, v in p.params}
+    out |= {f"{name}_sq": v * v for p in net.parts if p.kind in _RATIOS for name, v in p.params}
     if net.g is not None:
         out["g"] = net.g
     return out
 
 
-def poly_evaluator(p, values: dict[str, float]):
-    """Return ``f(s_array)`` evaluating a ring polynomial (first generator s) numerically."""
+def poly_evaluator(p, subs: dict):
+    """Return ``f(s_array)`` evaluating a ring polynomial (first generator s) numerically.
+
+    ``subs`` maps the parameter symbols to values; a generator may be any
+    expression in them (``sqrt(a)``).
+    """
     ring = p.ring
-    names = [str(x) for x in ring.symbols]
     terms = list(p.terms())
     if not terms:
         return lambda s: np.zeros(len(s), dtype=complex)
@@ -119,10 +130,9 @@ def poly_evaluator(p, values: dict[str, float]):
     if dom.is_ZZ or dom.is_QQ:
         coeffs = np.array([float(dom.to_sympy(c)) for _, c in terms])
     else:
-        subs = {sp.Symbol(n, positive=True): v for n, v in values.items()}
         coeffs = np.array([complex(dom.to_sympy(c).xreplace(subs)) for _, c in terms])
     E = np.array([m for m, _ in terms], dtype=float)
-    v = np.array([1.0] + [values[n] for n in names[1:]])
+    v = np.array([1.0] + [complex(sp.sympify(x).xreplace(subs)) for x in ring.symbols[1:]])
     weights = coeffs * np.prod(v[None, 1:] ** E[:, 1:], axis=1)
     powers = E[:, 0]
 
@@ -142,12 +152,12 @@ def _numeric(X: sp.Matrix, subs: dict) -> np.ndarray:
 class Engine:
     """eomgen's answers for one network, derived once and evaluated on demand."""
 
-    def __init__(self, net: Network, numbers: bool = False) -> None:
+    def __init__(self, net: Network, numbers: bool = False, radicals: bool = False) -> None:
         self.net = net
         self._outputs: dict[str, object] = {}
         self.values = _values(net)
         self.subs = {sp.Symbol(n, positive=True): sp.Float(v, 17) for n, v in self.values.items()}
-        self.system = build_system(net, numbers)
+        self.system = build_system(net, numbers, radicals)
         method = eg.newton if net.method == "newton" else eg.lagrange
         self.eom = eg.derive(self.system, method=method).eom
         self.lin = eg.linearize(self.eom)
@@ -167,8 +177,8 @@ class Engine:
     def transfer(self, u: str, y: str):
         """``f(s)`` for the transfer function from input ``u`` to output ``y``."""
         H = eg.transfer(self.lin, u, self.output(y))
-        num = poly_evaluator(H.num_poly, self.values)
-        den = poly_evaluator(H.den_poly, self.values)
+        num = poly_evaluator(H.num_poly, self.subs)
+        den = poly_evaluator(H.den_poly, self.subs)
         return lambda s: num(s) / den(s)
 
     def state_space(self, outputs: list[str], inputs: list[str] | None = None):

@@ -66,7 +66,15 @@ def _report(bad: list[Case]) -> str:
 def test_enough_cases_and_every_kind(cases: list[Case]) -> None:
     assert len(cases) >= 1000
     routes = {c.route for c in cases}
-    assert routes >= {"acceptance", "transfer", "state space", "determinant", "order", "static", "states"}
+    assert routes >= {
+        "acceptance",
+        "transfer",
+        "state space",
+        "determinant",
+        "order",
+        "static",
+        "states",
+    }
     outputs = " ".join(c.output for c in cases)
     for kind in ("velocity(", "acceleration(", " - ", "force(", "reaction()", "om", "2*"):
         assert kind in outputs, kind
