@@ -2,7 +2,8 @@
 
 For every file in ``systems/``, every input and every output (the declared
 ones, every node's position and velocity, driven nodes included, every
-coordinate's acceleration, every element force), the numbers
+coordinate's acceleration, every element force, the extension of every element
+between two nodes, the reaction on the ground), the numbers
 eomgen computes by independent routes must agree:
 
 * the transfer function (fraction-free elimination of the bordered nodal
@@ -65,6 +66,11 @@ def _outputs(system: eg.System, lin) -> list[str]:
     outs += [f"velocity({n})" for n in system.node_names]
     outs += [f"acceleration({n})" for n in lin.names]
     outs += [f"force({b})" for b in sorted(branches)]
+    outs += [
+        f"{b} - {a}" for e in system.branches for a, b in [e.between] if eg.GROUND not in e.between
+    ]
+    if any(eg.GROUND in e.between for e in system.branches):
+        outs.append("reaction()")
     return list(dict.fromkeys(outs))
 
 
@@ -244,9 +250,9 @@ def _simulated(eom, point, values, u, inputs, expr, t_final, outs) -> dict[str, 
     if point:  # start from the equilibrium of the steady input
         x0 = {}
         for qi, name in zip(eom.q, eom.names, strict=True):
-            x0[name] = float(sp.sympify(point.as_dict().get(qi, 0)).subs(_symbols(values, eom)))
+            x0[name] = float(sp.Add(point.as_dict().get(qi, 0)).subs(_symbols(values, eom)))
             rate = point.as_dict().get(qi.diff(eg.t), 0)
-            x0[f"velocity({name})"] = float(sp.sympify(rate).subs(_symbols(values, eom)))
+            x0[f"velocity({name})"] = float(sp.Add(rate).subs(_symbols(values, eom)))
     amp = EPS if point else 1.0
     stepped = dict(base)
     stepped[u] = base[u] + amp * expr

@@ -153,6 +153,73 @@ def test_massless_chain_condensed_and_first_order_parts():
         assert same(transfer(lin, "F", spec).expr, value), spec
 
 
+def test_an_output_with_a_position_input_s_second_derivative():
+    # y is tied to the driven node a by a cable (y = w); x hangs from y by k and carries m and F.
+    # acceleration(y) = w'': 0 for F, s^2 for w (improper: refused for w only).
+    # m x'' = F - k (x - w)  =>  x/F = 1/(m s^2 + k): acceleration(x)/F = s^2/(m s^2 + k),
+    # i.e. D = 1/m and C = (-k/m, 0) on (x, x').
+    lin = lin_of(
+        eg.Motion("w", at="a"),
+        eg.Force("F", at="x"),
+        eg.Cable("r", between=("a", "y")),
+        eg.Spring("k", between=("y", "x")),
+        eg.Mass("m", at="x"),
+        eg.Damper("c", between=("y", G)),
+    )
+    assert eg.output(lin, "acceleration(y)").dd == (1, 0)
+    assert transfer(lin, "F", "acceleration(y)").expr == 0
+    assert transfer(lin, "w", "acceleration(y)").expr == s**2
+    ss = state_space(lin, outputs=["acceleration(y)", "acceleration(x)"], inputs=["F"])
+    assert (ss.D - sp.Matrix([[0], [1 / m]])).is_zero_matrix
+    assert (ss.C - sp.Matrix([[0, 0], [-k / m, 0]])).is_zero_matrix
+    with pytest.raises(
+        ModelError, match="acceleration of y depends on the derivative of order 2 of input w"
+    ):
+        state_space(lin, outputs=["acceleration(y)"])
+
+
+def test_singular_mass_matrix_without_zero_rows():
+    # A mass m on the centre of a pulley whose rope ends a and b are the coordinates:
+    # c = (a + b)/2, T = m (a' + b')^2/8, so M = m/4 [[1, 1], [1, 1]] (singular, no zero row).
+    # Springs k1 (a-ground), k2 (b-ground), a damper d between a and b, F on a:
+    #   m/4 (a'' + b'') = F - k1 a + d (b' - a'),   m/4 (a'' + b'') = -k2 b - d (b' - a').
+    # With sigma = a + b, delta = b - a (their sum and difference):
+    #   (m s^2 + k1 + k2) sigma - (k1 - k2) delta = 2F,   (k2 - k1) sigma + (k1 + k2 + 4 d s) delta = -2F.
+    # Order 3 (sigma second order, delta first order): three states.
+    d = sp.Symbol("d", positive=True)
+    system = eg.System(
+        "pulley centre mass",
+        elements=(
+            eg.Pulley("P", center="c", ends=("a", "b")),
+            eg.Mass("m", at="c"),
+            eg.Spring("k1", between=("a", G)),
+            eg.Spring("k2", between=("b", G)),
+            eg.Damper("d", between=("a", "b")),
+            eg.Force("F", at="a"),
+        ),
+        independent=("a", "b"),
+    )
+    lin = linearize(eg.derive(system).eom)
+    assert lin.names == ("a", "b")
+    assert lin.M.rank() == 1
+    assert all(lin.M[i, i] != 0 for i in range(2))
+    sig, dlt = sp.symbols("sigma delta")
+    sol = sp.solve(
+        [
+            (m * s**2 + k1 + k2) * sig - (k1 - k2) * dlt - 2,
+            (k2 - k1) * sig + (k1 + k2 + 4 * d * s) * dlt + 2,
+        ],
+        [sig, dlt],
+    )
+    expected = {"a": (sol[sig] - sol[dlt]) / 2, "b": (sol[sig] + sol[dlt]) / 2, "c": sol[sig] / 2}
+    ss = state_space(lin, outputs=list(expected))
+    assert ss.n_states == 3 == lin.order
+    H = ss_tf(ss)
+    for r, (spec, value) in enumerate(expected.items()):
+        assert same(H[r, 0], value), spec
+        assert same(transfer(lin, "F", spec).expr, value), spec
+
+
 # ---- cross-route: C (sI - A)^-1 B + D against transfer(), over the library -------------
 
 
@@ -165,19 +232,7 @@ def _outputs(system: eg.System, lin: eg.LinearModel) -> list[str]:
         outs.append("reaction()")
     branches = {b.name for b in system.branches}
     outs += [f"force({o})" if o in branches else o for o in system.outputs]
-    outs = list(dict.fromkeys(outs))
-    kept = []
-    for o in outs:
-        try:
-            eg.output(lin, o)
-        except ModelError:  # the second derivative of a position input: both routes refuse
-            with pytest.raises(ModelError, match="second derivative"):
-                transfer(lin, lin.inputs[0].func.__name__, o)
-            with pytest.raises(ModelError, match="second derivative"):
-                state_space(lin, outputs=[o])
-            continue
-        kept.append(o)
-    return kept
+    return list(dict.fromkeys(outs))
 
 
 @functools.cache
@@ -327,3 +382,17 @@ def test_random_networks_state_space_equals_transfer(block):
     seeds = range(block * 5, block * 5 + 5)
     compared = [_check_network(n) for seed in seeds if (n := _random_network(seed))]
     assert sum(1 for c in compared if c > 0) >= 2  # most networks are regular
+
+
+def test_generic_rank_exact_and_floating_point():
+    from eomgen.linear.generic import GenericPoint
+
+    a, b, beta = sp.symbols("a b beta", positive=True)
+    point = GenericPoint([a, b, beta])
+    # exact path: rows (a, b) and (a^2, a b) are proportional; the column (1, 0) is not
+    assert point.independent(sp.Matrix([[a, b, 1], [a**2, a * b, 0]])) == [0, 2]
+    # floating-point path (sin(beta) is not rational at a rational point): rank 1 of 2
+    M = sp.Matrix([[sp.sin(beta), 1], [sp.sin(beta) ** 2, sp.sin(beta)]])
+    assert point.rank(M) == 1
+    assert point.rank(sp.Matrix([[sp.sin(beta), 1], [1, sp.cos(beta)]])) == 2
+    assert point.independent(sp.zeros(2, 2)) == []

@@ -27,9 +27,7 @@ NUMERIC_SEEDS = range(0, 26)
 SYMBOLIC_SEEDS = range(10_000, 10_008)
 
 #: Classes of engine defects not yet fixed on this branch: class -> reason.
-XFAIL: dict[str, str] = {
-    "tf-refused": "an output needing one input's second derivative is refused for every input (i9-linear)",
-}
+XFAIL: dict[str, str] = {}
 CLASSES = [*KNOWN, *FOUND, "unexplained"]
 
 
