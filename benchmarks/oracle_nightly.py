@@ -32,8 +32,8 @@ from pathlib import Path
 ORACLE = Path(__file__).resolve().parents[1] / "tests" / "oracle"
 
 
-def _chunk(args: tuple[int, int, float, float]) -> list:
-    start, count, symbolic, radical = args
+def _chunk(args: tuple[int, int, float, float, int]) -> list:
+    start, count, symbolic, radical, timeout = args
     from agreement import safe_run
     from networks import random_network
 
@@ -42,7 +42,8 @@ def _chunk(args: tuple[int, int, float, float]) -> list:
         u = (seed * 0.6180339887) % 1.0
         numbers, radicals = u >= symbolic, u < radical
         kind = "radical" if radicals else "rational" if numbers else "symbolic"
-        for c in safe_run(random_network(seed), numbers=numbers, radicals=radicals):
+        net = random_network(seed)
+        for c in safe_run(net, numbers=numbers, radicals=radicals, timeout=timeout):
             c.features = [*c.features, f"{kind} parameters"]
             out.append(c)
     return out
@@ -58,6 +59,7 @@ def main() -> int:
     p.add_argument(
         "--radicals", type=float, default=0.03, help="share with radii and arms sqrt(a) (slow)"
     )
+    p.add_argument("--timeout", type=int, default=60, help="seconds per network (default 60)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--quick", action="store_true", help="about 300 cases: a smoke check")
     p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1)")
@@ -87,7 +89,17 @@ def main() -> int:
             cases += r
         if time.perf_counter() - last > 60:
             last = time.perf_counter()
-            print(f"... {len(cases)} cases, seeds < {seed}, {last - t0:.0f} s", file=sys.stderr)
+            bad = {}
+            for c in cases:
+                if c.status == "disagree":
+                    bad[c.defect] = bad.get(c.defect, 0) + 1
+            agree = sum(c.status != "disagree" for c in cases)
+            print(
+                f"... {len(cases)} cases ({agree} agree or both refuse; disagreements {bad}), "
+                f"seeds < {seed}, {last - t0:.0f} s",
+                file=sys.stderr,
+                flush=True,
+            )
     elapsed = time.perf_counter() - t0
     networks = len({c.network for c in cases})
     print(

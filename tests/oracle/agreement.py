@@ -49,6 +49,7 @@ KNOWN = {
 FOUND = {
     "lock-accepted": "a loop that locks (floating transformers hold a node at rest) or conflicting motions are accepted",
     "tf-refused": "an output needing one input's second derivative is refused for every input",
+    "timeout": "more than the time limit on one small network (square-root parameters: the EX-domain cancel in transfer)",
 }
 
 
@@ -320,12 +321,44 @@ def tally(cases: list[Case]) -> dict[str, dict[str, int]]:
     return out
 
 
+class _Timeout(Exception):
+    pass
+
+
+def _alarm(signum, frame):  # pragma: no cover - only when a network hangs
+    raise _Timeout
+
+
 def safe_run(
-    net: Network, n_s: int = 5, numbers: bool = False, radicals: bool = False
+    net: Network,
+    n_s: int = 5,
+    numbers: bool = False,
+    radicals: bool = False,
+    timeout: int = 0,
 ) -> list[Case]:
-    """Like :func:`run_network`, but an unexpected exception becomes one disagreement."""
+    """Like :func:`run_network`, but an unexpected exception becomes one disagreement.
+
+    ``timeout`` (seconds, Unix main thread only; 0: none) bounds the work on one
+    network: a network that takes longer is one disagreement of class "timeout".
+    """
+    import signal
+
+    if timeout:
+        old = signal.signal(signal.SIGALRM, _alarm)
+        signal.alarm(timeout)
     try:
         return run_network(net, n_s, numbers, radicals)
+    except _Timeout:
+        return [
+            Case(
+                net.label,
+                "crash",
+                status="disagree",
+                defect="timeout",
+                detail=f"more than {timeout} s on this network",
+                features=features(net),
+            )
+        ]
     except Exception as exc:
         tb = traceback.format_exc(limit=3)
         return [
@@ -338,3 +371,7 @@ def safe_run(
                 features=features(net),
             )
         ]
+    finally:
+        if timeout:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, old)
