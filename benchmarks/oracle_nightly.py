@@ -80,7 +80,7 @@ def main() -> int:
         pool = ProcessPoolExecutor(args.jobs)
     while len(cases) < target:
         batch = [
-            (seed + i * chunk, chunk, args.symbolic, args.radicals)
+            (seed + i * chunk, chunk, args.symbolic, args.radicals, args.timeout)
             for i in range(max(args.jobs, 1))
         ]
         seed += chunk * len(batch)
