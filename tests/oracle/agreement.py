@@ -49,6 +49,7 @@ KNOWN = {
 FOUND = {
     "lock-accepted": "a loop that locks (floating transformers hold a node at rest) or conflicting motions are accepted",
     "tf-refused": "an output needing one input's second derivative is refused for every input",
+    "timeout": "more than the time limit on one small network (square-root parameters: the EX-domain cancel in transfer)",
 }
 
 
@@ -111,11 +112,14 @@ def _show(v: np.ndarray) -> str:
     return "[" + ", ".join(f"{complex(z):.6g}" for z in np.asarray(v)[:2]) + ", ...]"
 
 
-def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
+def run_network(
+    net: Network, n_s: int = 5, numbers: bool = False, radicals: bool = False
+) -> list[Case]:
     """Run every comparison on ``net`` and return the cases.
 
     ``numbers``: give eomgen the parameter values as exact rationals instead of
-    symbols (faster; the symbolic route is the default).
+    symbols (faster; the symbolic route is the default); ``radicals``: give
+    the transformers' radii and arms as square roots of symbols.
     """
     feats = features(net)
     label = net.label
@@ -130,7 +134,7 @@ def run_network(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]
     sol = solve(net, svals)
     locked = bool(an.locked) or an.conflict
     try:
-        eng = Engine(net, numbers)
+        eng = Engine(net, numbers, radicals)
     except eg.EomgenError as exc:
         kind = type(exc).__name__
         if locked or sol.singular:
@@ -317,10 +321,44 @@ def tally(cases: list[Case]) -> dict[str, dict[str, int]]:
     return out
 
 
-def safe_run(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
-    """Like :func:`run_network`, but an unexpected exception becomes one disagreement."""
+class _Timeout(Exception):
+    pass
+
+
+def _alarm(signum, frame):  # pragma: no cover - only when a network hangs
+    raise _Timeout
+
+
+def safe_run(
+    net: Network,
+    n_s: int = 5,
+    numbers: bool = False,
+    radicals: bool = False,
+    timeout: int = 0,
+) -> list[Case]:
+    """Like :func:`run_network`, but an unexpected exception becomes one disagreement.
+
+    ``timeout`` (seconds, Unix main thread only; 0: none) bounds the work on one
+    network: a network that takes longer is one disagreement of class "timeout".
+    """
+    import signal
+
+    if timeout:
+        old = signal.signal(signal.SIGALRM, _alarm)
+        signal.alarm(timeout)
     try:
-        return run_network(net, n_s, numbers)
+        return run_network(net, n_s, numbers, radicals)
+    except _Timeout:
+        return [
+            Case(
+                net.label,
+                "crash",
+                status="disagree",
+                defect="timeout",
+                detail=f"more than {timeout} s on this network",
+                features=features(net),
+            )
+        ]
     except Exception as exc:
         tb = traceback.format_exc(limit=3)
         return [
@@ -333,3 +371,7 @@ def safe_run(net: Network, n_s: int = 5, numbers: bool = False) -> list[Case]:
                 features=features(net),
             )
         ]
+    finally:
+        if timeout:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, old)
