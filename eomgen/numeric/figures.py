@@ -35,7 +35,7 @@ from eomgen.model import System
 from eomgen.notation import s
 from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction, parameter_values
 from eomgen.numeric.interop import dc_gain, poles, zeros
-from eomgen.numeric.response import _excited, _hold, _modal_weights, as_state_space, step_response
+from eomgen.numeric.response import _excited, _hold, as_state_space, step_response
 from eomgen.numeric.results import BoundStateSpace, Modes, StepInfo, TimeResponse
 
 __all__ = [
@@ -238,8 +238,13 @@ def _extreme(f: Any, t: np.ndarray, y: np.ndarray, j: int, sign: float) -> tuple
     )
 
 
-def _exact(r: TimeResponse, i: int) -> Any:
-    """y_i(t) of a step response evaluated exactly (None when the response has no model)."""
+def _modal(r: TimeResponse, i: int) -> tuple[np.ndarray, np.ndarray, float] | None:
+    r"""The step response's modes :math:`y_i(t) = \sum_k c_k e^{\mu_k t} + d` as ``(c, mu, d)``.
+
+    The step is a state of its own (:math:`\dot u = 0`), so the form holds with a
+    singular :math:`A` too. ``None`` without a model, or where the modes are
+    defective or ill-conditioned.
+    """
     ss = r.model
     if r.kind != "step" or not isinstance(ss, BoundStateSpace):
         return None
@@ -249,11 +254,51 @@ def _exact(r: TimeResponse, i: int) -> Any:
     F = np.zeros((n + 1, n + 1))
     F[:n, :n], F[:n, n] = ss.A, b
     mu, W = np.linalg.eig(F)
-    if np.isfinite(W).all() and np.linalg.cond(W) < 1e6:  # modal: y(t) = sum c_k exp(mu_k t) + d
-        coef = (np.append(ss.C[i], 0.0) @ W) * np.linalg.solve(W, np.eye(n + 1)[n].astype(complex))
+    if not (np.isfinite(W).all() and np.linalg.cond(W) < 1e6):
+        return None
+    coef = (np.append(ss.C[i], 0.0) @ W) * np.linalg.solve(W, np.eye(n + 1)[n].astype(complex))
+    return coef, mu, d
+
+
+def _exact(r: TimeResponse, i: int) -> Any:
+    """y_i(t) of a step response evaluated exactly (None when the response has no model)."""
+    ss = r.model
+    if r.kind != "step" or not isinstance(ss, BoundStateSpace):
+        return None
+    modal = _modal(r, i)
+    if modal is not None:  # y(t) = sum c_k exp(mu_k t) + d
+        coef, mu, d = modal
         return lambda time: float((coef @ np.exp(mu * float(time))).real) + d
-    x0 = np.zeros(n)
-    return lambda time: float(ss.C[i] @ _hold(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d
+    u = np.zeros(len(ss.inputs))
+    u[ss.input_index(r.input)] = r.amplitude
+    b, d0 = ss.B @ u, float(ss.D[i] @ u)
+    x0 = np.zeros(ss.n_states)
+    return lambda time: float(ss.C[i] @ _hold(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d0
+
+
+def _tail(r: TimeResponse, i: int) -> float | None:
+    r"""A bound on :math:`|y_i(t) - y_\infty|` for every t after the window (None if unknown).
+
+    With :math:`A = V \Lambda V^{-1}`, the state at the window's end
+    :math:`x(T) = \sum_k \alpha_k v_k` and the step's :math:`Bu = \sum_k \beta_k v_k`,
+    a decaying mode :math:`\lambda_k` contributes
+    :math:`(C v_k)(\alpha_k + \beta_k/\lambda_k) e^{\lambda_k (t - T)}` to the deviation, so
+    the bound is :math:`\sum_k |C v_k|\,|\alpha_k + \beta_k/\lambda_k|` over them. The
+    modes at :math:`\lambda = 0` (a free rotor's angle, a velocity-driven position) hold
+    their value or ramp unseen by this output (a seen ramp has no steady state at all).
+    """
+    ss = r.model
+    if r.kind != "step" or not isinstance(ss, BoundStateSpace) or r.x is None or not ss.n_states:
+        return None
+    lam, V = np.linalg.eig(ss.A)
+    if not (np.isfinite(V).all() and np.linalg.cond(V) < 1e8):
+        return None
+    u = np.zeros(len(ss.inputs))
+    u[ss.input_index(r.input)] = r.amplitude
+    alpha, beta = np.linalg.solve(V, np.column_stack([r.x[:, -1], ss.B @ u]).astype(complex)).T
+    size = max(1.0, float(np.abs(lam).max(initial=0.0)))
+    k = lam.real < -1e-9 * size
+    return float(np.sum(np.abs(ss.C[i] @ V[:, k]) * np.abs(alpha[k] + beta[k] / lam[k])))
 
 
 def _settling(
@@ -264,16 +309,24 @@ def _settling(
     out = np.flatnonzero(np.abs(dev) > band)
     if out.size and out[-1] == t.size - 1:
         return None, f"not settled within the window (t_final = {t[-1]:.6g} s)"
-    model = r.model if isinstance(r.model, BoundStateSpace) else None
-    if model is not None and r.x is not None and model.n_states and f is not None:
-        A = model.A
-        if np.abs(np.linalg.eigvals(A)).min() > 1e-9 * max(1.0, np.abs(A).max()):
-            u = np.zeros(len(model.inputs))
-            u[model.input_index(r.input)] = r.amplitude
-            rest = r.x[:, -1] + np.linalg.solve(A, model.B @ u)
-            _, weight = _modal_weights(model.select(outputs=[model.outputs[i]]), rest)
-            if weight is not None and weight.sum() > band:
-                return None, "may leave the band after the window: extend t_final"
+    bound = _tail(r, i) if f is not None else None
+    if bound is not None and bound > band:  # the modes left could still leave the band
+        return None, "may leave the band after the window: extend t_final"
+    start = out[-1] if out.size else 0
+    if f is not None:
+        # a lobe after the last sample outside the band may still leave it between samples
+        # (a lightly damped oscillation sampled a few times a period): refine each later
+        # local extreme of the deviation with the exact response
+        mag = np.abs(dev)
+        later = np.arange(start + 1, t.size - 1)
+        tops = later[(mag[later] >= mag[later - 1]) & (mag[later] >= mag[later + 1])]
+        for m in tops[mag[tops] > 0.5 * band][::-1]:
+            tm, ym = _extreme(f, t, y, int(m), float(np.sign(dev[m])))
+            if abs(ym - ss_value) > band:
+                s0 = np.sign(ym - ss_value)
+                g = lambda x, s0=s0: f(x) - ss_value - s0 * band  # noqa: E731
+                hi = float(t[m + 1])
+                return _crossing(g, tm, hi, float(ym - ss_value - s0 * band), g(hi)), ""
     if not out.size:
         return float(t[0]), ""
     j = out[-1]
@@ -371,12 +424,13 @@ def step_info(
     settled = [False, False]
     if yss is not None:
         change = yss - y0
-        scale = (
-            abs(change)
-            if abs(change) > 1e-14 * max(np.abs(y).max(), 1e-300)
-            else np.abs(y - yss).max()
-        )
-        if scale == abs(change):
+        if abs(change) <= _RETURNS * float(np.abs(y - y0).max(initial=0.0)):
+            # the output comes back to where it started (a zero of H at s = 0): no rise
+            # or overshoot is defined, and the settling band is relative to the excursion
+            yss, change = y0, 0.0
+            note = note or "the output returns to its initial value: no rise or overshoot"
+        scale = abs(change) if change != 0 else np.abs(y - yss).max()
+        if change != 0:
             rn = (y - y0) / change
             rise_time = _rise(f, t, rn, y0, change, rise)
             overshoot = 100 * max(0.0, ((ymax if change > 0 else ymin) - y0) / change - 1)
@@ -407,6 +461,12 @@ def step_info(
         float(t[-1]),
         note,
     )
+
+
+#: A final change below this fraction of the response's excursion is a return to the
+#: start: the DC gain of a model with a pole at s = 0 comes from an extrapolation whose
+#: error is of order (1e-5)^2 of the response's scale (docs/numerics.md).
+_RETURNS = 1e-8
 
 
 def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:

@@ -210,3 +210,26 @@ def test_damper_driven_node_simulation_and_state_space_agree():
     for i, o in enumerate(outs):
         assert np.max(np.abs(sim.output(o) - r.y[i])) < 1e-7, o
     assert np.allclose(r.y[0], sim.t)  # b = t for a unit step of v
+
+
+def test_419_step_figures_of_an_output_that_returns_to_zero():
+    # The shaft torque comes back to 0 (T(0) = 0): the final value is 0 exactly, no rise
+    # time or overshoot is defined, and the settling band is 2 % (5 %) of the excursion,
+    # i.e. of |peak|. Settling by hand: the last time |T(t)| exceeds 2 % of |peak| on the
+    # closed form T(t) = -(k/w_d) e^{-sigma t} sin(w_d t), found on a fine grid.
+    from eomgen.numeric import bind, step_info
+
+    _, lin, v = _p419()
+    Jv, kv, cv = v["J"], v["k"], v["c"]
+    sig = cv / (2 * Jv)
+    wd = np.sqrt(kv / Jv - sig**2)
+    t = np.linspace(0.0, 3.0, 3_000_001)
+    hand = -(kv / wd) * np.exp(-sig * t) * np.sin(wd * t)
+    info = step_info(bind(lin, v).state_space(outputs=["force(k)"], inputs=["Omega"]))
+    assert info.steady_state == 0.0
+    assert info.rise_time is None
+    assert info.overshoot is None
+    assert info.peak == pytest.approx(hand.min(), rel=1e-6)
+    for pct, settled in ((0.02, info.settling_time_2pct), (0.05, info.settling_time_5pct)):
+        outside = np.flatnonzero(np.abs(hand) > pct * abs(hand.min()))
+        assert settled == pytest.approx(t[outside[-1]], abs=1e-4)
