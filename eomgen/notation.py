@@ -19,6 +19,7 @@ from functools import lru_cache
 from typing import Any
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 from sympy.physics.vector import dynamicsymbols
 from sympy.physics.vector.printing import VectorLatexPrinter, VectorStrPrinter
 from sympy.printing.latex import LatexPrinter
@@ -30,6 +31,7 @@ __all__ = [
     "TimeDerivative",
     "coordinate",
     "ddt",
+    "dot",
     "equation",
     "input_function",
     "latex",
@@ -89,6 +91,35 @@ def input_function(name: str) -> sp.Expr:
     Derivative(F(t), t)
     """
     return sp.Function(name)(t)
+
+
+@lru_cache(maxsize=16384)
+def dot(x: sp.Expr, n: int = 1) -> sp.Expr:
+    """Return the ``n``-th time derivative of ``x``, built directly for functions of time.
+
+    A coordinate or input :math:`x(t)` (or a time derivative of one) gets its
+    :class:`~sympy.Derivative` without sympy's differentiation machinery: the
+    result is the same expression ``x.diff(t, n)`` returns, at a fraction of
+    the cost. Anything else is differentiated by sympy.
+
+    Examples
+    --------
+    >>> x = coordinate("x")
+    >>> dot(x, 2) == x.diff(t, 2)
+    True
+    >>> dot(dot(x)) == x.diff(t, 2)
+    True
+    """
+    if n == 0:
+        return x
+    base, order = x, 0
+    if isinstance(x, sp.Derivative) and len(x.variable_count) == 1:
+        base, (wrt, order) = x.expr, x.variable_count[0]
+        if wrt != t:
+            return sp.diff(x, t, n)
+    if isinstance(base, AppliedUndef) and base.args == (t,):
+        return sp.Derivative(base, (t, order + n), evaluate=False)
+    return sp.diff(x, t, n)
 
 
 class _LatexPrinter(VectorLatexPrinter):

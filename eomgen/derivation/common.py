@@ -7,6 +7,7 @@ from functools import lru_cache
 import sympy as sp
 
 from eomgen.derivation.eom import Step
+from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
 from eomgen.model.system import Branch
@@ -197,9 +198,7 @@ class Assembly:
         from eomgen.derivation.eom import tidy_coefficient
 
         entries = {k: tidy_coefficient(sp.Add(*v)) for k, v in self.mass.items()}
-        return sp.ImmutableSparseMatrix(
-            self.n, self.n, {k: v for k, v in entries.items() if v != 0}
-        )
+        return sparse_matrix(self.n, self.n, entries)
 
     def rows(self) -> list[sp.Expr]:
         """Return the forcing rows, collected on their variables."""

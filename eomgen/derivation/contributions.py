@@ -36,7 +36,7 @@ from eomgen.derivation.common import (
 )
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import Inertia, System
-from eomgen.notation import t
+from eomgen.notation import dot
 
 __all__ = ["Contribution", "contributions"]
 
@@ -77,7 +77,7 @@ def _inertia_rows(red: Reduction, name: str) -> tuple[sp.Expr, ...]:
     asm = Assembly(red)
     stamp_inertia(red, asm, lambda m: m.inertia, only=name)
     M = asm.mass_matrix()
-    acc = [qi.diff(t, 2) for qi in red.q]
+    acc = [dot(qi, 2) for qi in red.q]
     inertial = [sp.Integer(0)] * red.dof
     for (i, j), v in M.todok().items():
         inertial[i] += v * acc[j]

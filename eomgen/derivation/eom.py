@@ -17,7 +17,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from eomgen.kinematics import Reduction
-from eomgen.notation import equation, latex, t
+from eomgen.notation import dot, equation, latex
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
 
@@ -82,8 +82,8 @@ def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:
 
 def time_variables(q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> list[sp.Expr]:
     """The functions of time an EOM row is collected on: q'', q', q, then inputs and rates."""
-    out = [qi.diff(t, 2) for qi in q] + [qi.diff(t) for qi in q] + list(q)
-    out += [u.diff(t, 2) for u in inputs] + [u.diff(t) for u in inputs] + list(inputs)
+    out = [dot(qi, 2) for qi in q] + [dot(qi) for qi in q] + list(q)
+    out += [dot(u, 2) for u in inputs] + [dot(u) for u in inputs] + list(inputs)
     return out
 
 
@@ -125,6 +125,7 @@ class EOM:
     ...                           eg.Force("F", at="x")))
     >>> eom = eg.derive(sdof).eom
     >>> m, k = sp.symbols("m k", positive=True)
+    >>> from eomgen.notation import t
     >>> x, F = sp.Function("x")(t), sp.Function("F")(t)
     >>> eom.equations[0] == sp.Eq(m * x.diff(t, 2) + k * x, F)
     True
@@ -143,12 +144,12 @@ class EOM:
     @property
     def qdot(self) -> tuple[sp.Expr, ...]:
         """The generalized velocities."""
-        return tuple(qi.diff(t) for qi in self.q)
+        return tuple(dot(qi) for qi in self.q)
 
     @property
     def qddot(self) -> tuple[sp.Expr, ...]:
         """The generalized accelerations."""
-        return tuple(qi.diff(t, 2) for qi in self.q)
+        return tuple(dot(qi, 2) for qi in self.q)
 
     def _inertia_rows(self) -> list[sp.Expr]:
         acc = self.qddot

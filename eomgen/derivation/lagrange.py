@@ -29,7 +29,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
-from eomgen.notation import ddt, equation, partial, t, virtual
+from eomgen.notation import ddt, dot, equation, partial, virtual
 
 __all__ = ["lagrange"]
 
@@ -66,6 +66,7 @@ def lagrange(model: System | Reduction) -> Derivation:
     --------
     >>> import eomgen as eg
     >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> from eomgen.notation import t
     >>> lagrange(s).eom.forcing[0] == -sp.Symbol("k", positive=True) * sp.Function("x")(t)
     True
     """
@@ -171,7 +172,7 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
     T, V, D, work = [], [], [], []
     for m in system.inertials:
         x = display_position(red, m.at)
-        T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
+        T.append(m.kinetic_energy(red.rate_subs(dot(x))))
         gamma = system.coordinate(m.at).gravity
         if gamma != 0 and system.gravity is not None:
             V.append(-m.inertia * system.gravity * gamma * x)

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from eomgen.notation import t
+from eomgen.notation import dot
 
 if TYPE_CHECKING:
     from eomgen.derivation.eom import EOM
@@ -38,11 +38,11 @@ def variables(eom: EOM) -> dict[sp.Expr, tuple[str, int]]:
     out: dict[sp.Expr, tuple[str, int]] = {}
     for j, qj in enumerate(eom.q):
         out[qj] = ("K", j)
-        out[qj.diff(t)] = ("C", j)
+        out[dot(qj)] = ("C", j)
     for k, u in enumerate(eom.inputs):
         out[u] = ("B0", k)
-        out[u.diff(t)] = ("B1", k)
-        out[u.diff(t, 2)] = ("B2", k)
+        out[dot(u)] = ("B1", k)
+        out[dot(u, 2)] = ("B2", k)
     return out
 
 

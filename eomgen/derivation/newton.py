@@ -31,7 +31,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Force, Step, tidy, time_variables
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import GROUND, System
-from eomgen.notation import equation, t
+from eomgen.notation import dot, equation, t
 
 __all__ = ["newton"]
 
@@ -90,7 +90,7 @@ def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
         coord = red.system.coordinate(n)
         all_forces = tuple(forces[n] + internal[n])
         x = display_position(red, n)
-        lhs = inertia[n] * x.diff(t, 2)
+        lhs = inertia[n] * dot(x, 2)
         rhs = sp.Add(*(f.value for f in all_forces))
         where = f" (positive {coord.positive})" if coord.positive else ""
         body = "body" if inertia[n] != 0 else "massless node"
@@ -162,7 +162,7 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     for n in rest:
         e = sp.expand(body_eqs[n].subs(values))
         if e != 0:
-            acc = [qi.diff(t, 2) for qi in red.q]
+            acc = [dot(qi, 2) for qi in red.q]
             lhs, rhs = _split_lhs(e, acc, red.q)
             eqs.append(equation(tidy(lhs, variables), tidy(rhs, variables)))
     if eqs:

@@ -45,7 +45,7 @@ import sympy as sp
 from eomgen.errors import KinematicsError
 from eomgen.kinematics.elimination import Echelon, as_exprs, polynomial_rows
 from eomgen.model import GROUND, Motion, MotionKind, System
-from eomgen.notation import coordinate, t
+from eomgen.notation import coordinate, dot, t
 
 __all__ = ["Constraint", "Reduction", "reduce"]
 
@@ -126,8 +126,8 @@ class Reduction:
             return expr
         reps = {}
         for w, v in self.rates:
-            reps[w.diff(t, 2)] = v.diff(t)
-            reps[w.diff(t)] = v
+            reps[dot(w, 2)] = dot(v)
+            reps[dot(w)] = v
         return expr.subs(reps)
 
     @property

@@ -15,9 +15,10 @@ import sympy as sp
 
 from eomgen.derivation import EOM
 from eomgen.derivation.linearity import affine_parts
+from eomgen.derivation.sparse import sparse_matrix
 from eomgen.errors import ModelError, NonlinearError
 from eomgen.kinematics import Reduction
-from eomgen.notation import s, t
+from eomgen.notation import dot, s, t
 
 __all__ = ["LinearModel", "OperatingPoint", "equilibrium", "linearize"]
 
@@ -158,7 +159,7 @@ class LinearModel:
 
 
 def _sparse(n: int, m: int, d: dict) -> sp.ImmutableSparseMatrix:  # type: ignore[type-arg]
-    return sp.ImmutableSparseMatrix(n, m, {k: v for k, v in d.items() if v != 0})
+    return sparse_matrix(n, m, d)
 
 
 def _placeholders(eom: EOM) -> tuple[dict, dict]:  # type: ignore[type-arg]
@@ -166,11 +167,11 @@ def _placeholders(eom: EOM) -> tuple[dict, dict]:  # type: ignore[type-arg]
     forward: dict[sp.Expr, sp.Symbol] = {}
     for j, qj in enumerate(eom.q):
         for d in (2, 1):
-            forward[qj.diff(t, d)] = sp.Dummy(f"{eom.names[j]}_d{d}")
+            forward[dot(qj, d)] = sp.Dummy(f"{eom.names[j]}_d{d}")
         forward[qj] = sp.Dummy(eom.names[j])
     for u in eom.inputs:
         for d in (2, 1):
-            forward[u.diff(t, d)] = sp.Dummy(f"{u.func.__name__}_d{d}")
+            forward[dot(u, d)] = sp.Dummy(f"{u.func.__name__}_d{d}")
         forward[u] = sp.Dummy(u.func.__name__)
     back = {v: k for k, v in forward.items()}
     return forward, back
@@ -251,11 +252,11 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
         ph = forward[var]
         return [sp.diff(fi, ph).xreplace(values) for fi in f]
 
-    C = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(qj.diff(t)))}
+    C = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(dot(qj)))}
     K = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(qj))}
     B0 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u))}
-    B1 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u.diff(t)))}
-    B2 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u.diff(t, 2)))}
+    B1 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u)))}
+    B2 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u, 2)))}
     M = sp.ImmutableSparseMatrix(_subs_state(sp.Matrix(eom.mass_matrix), forward).xreplace(values))
     residual = sp.ImmutableMatrix([sp.simplify(fi.xreplace(values)) for fi in f])
     return LinearModel(
@@ -332,16 +333,16 @@ def equilibrium(eom: EOM, inputs: dict | None = None) -> OperatingPoint:  # type
     cyclic = _cyclic(eom, forward)
     unknowns, point = [], {}
     for j, qj in enumerate(eom.q):
-        point[forward[qj.diff(t, 2)]] = sp.Integer(0)
+        point[forward[dot(qj, 2)]] = sp.Integer(0)
         if j in cyclic:
             point[forward[qj]] = sp.Integer(0)
-            unknowns.append(forward[qj.diff(t)])
+            unknowns.append(forward[dot(qj)])
         else:
-            point[forward[qj.diff(t)]] = sp.Integer(0)
+            point[forward[dot(qj)]] = sp.Integer(0)
             unknowns.append(forward[qj])
     for u in eom.inputs:
         for d in (1, 2):
-            point[forward[u.diff(t, d)]] = sp.Integer(0)
+            point[forward[dot(u, d)]] = sp.Integer(0)
         point[forward[u]] = given.get(u, sp.Integer(0))
     eqs = [_subs_state(fi, forward).xreplace(point) for fi in eom.forcing]
     eqs = [e for e in eqs if e != 0]
