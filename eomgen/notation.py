@@ -19,6 +19,7 @@ from functools import lru_cache
 from typing import Any
 
 import sympy as sp
+from sympy.core.basic import _args_sortkey
 from sympy.core.function import AppliedUndef
 from sympy.physics.vector import dynamicsymbols
 from sympy.physics.vector.printing import VectorLatexPrinter, VectorStrPrinter
@@ -37,7 +38,9 @@ __all__ = [
     "latex",
     "parameter",
     "partial",
+    "product",
     "s",
+    "square",
     "t",
     "text",
     "virtual",
@@ -120,6 +123,110 @@ def dot(x: sp.Expr, n: int = 1) -> sp.Expr:
     if isinstance(base, AppliedUndef) and base.args == (t,):
         return sp.Derivative(base, (t, order + n), evaluate=False)
     return sp.diff(x, t, n)
+
+
+_TWO = sp.Integer(2)
+
+
+def _cannot_be_infinite(expr: sp.Expr) -> bool:
+    """Whether no leaf of ``expr`` is (or may be declared) infinite: a cheap, sufficient test."""
+    for a in expr.atoms(sp.Number, sp.Symbol, AppliedUndef):
+        if isinstance(a, AppliedUndef):
+            if type(a).default_assumptions.get("infinite") is not None:
+                return False
+        elif a.is_Number:
+            if a.is_finite is not True:
+                return False
+        elif a.is_infinite is not False and a.is_extended_real:
+            return False  # an extended-real symbol may be declared infinite
+    return True
+
+
+def square(x: sp.Expr) -> sp.Expr:
+    """Return ``x**2`` without sympy's evaluation where it would leave the power as it is.
+
+    The square of a sum of functions of time (an extension ``x2 - x1``, a
+    relative velocity) is the commonest expression of a derivation. sympy's
+    ``Pow`` asks whether either term of a two-term sum is infinite before it
+    keeps the power, which costs a millisecond of assumption queries on
+    undefined functions. When no leaf can be infinite the answer is known and
+    the power is built directly: the result is the same expression.
+
+    Examples
+    --------
+    >>> x, y = coordinate("x"), coordinate("y")
+    >>> square(x - y) == (x - y) ** 2
+    True
+    >>> square(sp.Integer(3))
+    9
+    """
+    if not isinstance(x, sp.Basic):
+        return x**2  # a Python number
+    if x.is_Add and not x.is_number and (len(x.args) > 2 or _cannot_be_infinite(x)):
+        return sp.Pow(x, _TWO, evaluate=False)
+    return x**2
+
+
+def _number(x: object) -> sp.Expr:
+    """A Python int or float as a sympy number; sympy objects as they are."""
+    if isinstance(x, bool) or not isinstance(x, int | float):
+        return x  # type: ignore[return-value]
+    return sp.Integer(x) if isinstance(x, int) else sp.Float(x)
+
+
+_FACTORS = (sp.Symbol, AppliedUndef, sp.Derivative, sp.Pow, sp.Add)
+
+
+def product(*factors: sp.Expr) -> sp.Expr:
+    """Return ``sympy.Mul(*factors)``, built directly when the factors are distinct powers.
+
+    sympy's ``Mul`` rebuilds every power it is given (``k/2 * (x2 - x1)**2``
+    builds the square again, with its assumption queries). When the factors
+    are a numeric coefficient and powers of distinct, non-numeric bases, the
+    canonical product is known: the coefficient, then the factors in sympy's
+    canonical order. Anything else is left to ``sympy.Mul``. The factors must
+    be canonical (evaluated) expressions; the result is the same expression.
+
+    Examples
+    --------
+    >>> k = parameter("k")
+    >>> x, y = coordinate("x"), coordinate("y")
+    >>> product(sp.Rational(1, 2), k, square(x - y)) == k * (x - y) ** 2 / 2
+    True
+    >>> product(2, x + y)  # sympy distributes a number over a sum
+    2*x(t) + 2*y(t)
+    """
+    factors = tuple(_number(f) for f in factors)
+    coeff: sp.Expr = sp.S.One
+    parts: list[sp.Expr] = []
+    for f in factors:
+        for g in f.args if f.is_Mul else (f,):
+            if g.is_Number:
+                coeff *= g
+            else:
+                parts.append(g)
+    if not coeff.is_Rational or coeff.is_zero:
+        return sp.Mul(*factors)
+    if len(factors) == 2 and any(f.is_Rational for f in factors):
+        other = factors[1] if factors[0].is_Rational else factors[0]
+        if other.as_coeff_Mul()[1].is_Add:
+            return sp.Mul(*factors)  # sympy's two-argument rule for a number times a sum
+    bases = set()
+    for g in parts:
+        b = g.as_base_exp()[0]
+        if not isinstance(g, _FACTORS) or not g.is_commutative or b.is_number or b in bases:
+            return sp.Mul(*factors)
+        bases.add(b)
+    if coeff is not sp.S.One and len(parts) == 1 and parts[0].is_Add:
+        return sp.Mul(*factors)  # distributed
+    parts.sort(key=_args_sortkey)
+    if not parts:
+        return coeff
+    if coeff is not sp.S.One:
+        parts.insert(0, coeff)
+    if len(parts) == 1:
+        return parts[0]
+    return sp.Mul._from_args(parts, True)  # type: ignore[no-any-return]
 
 
 class _LatexPrinter(VectorLatexPrinter):

@@ -28,7 +28,9 @@ from enum import StrEnum
 import sympy as sp
 
 from eomgen.errors import ModelError
-from eomgen.notation import parameter
+from eomgen.notation import parameter, product, square
+
+_HALF = sp.Rational(1, 2)
 
 __all__ = [
     "DELTA",
@@ -170,7 +172,7 @@ class Mass:
 
     def kinetic_energy(self, velocity: sp.Expr) -> sp.Expr:
         r"""Return :math:`\tfrac12 m v^2`."""
-        return sp.Rational(1, 2) * self.m * velocity**2
+        return product(_HALF, self.m, square(velocity))
 
 
 @dataclass(frozen=True, slots=True)
@@ -203,7 +205,7 @@ class Inertia:
 
     def kinetic_energy(self, velocity: sp.Expr) -> sp.Expr:
         r"""Return :math:`\tfrac12 J \omega^2`."""
-        return sp.Rational(1, 2) * self.J * velocity**2
+        return product(_HALF, self.J, square(velocity))
 
 
 def _law(value: object, name: str, variable: sp.Symbol) -> sp.Expr | None:
@@ -297,9 +299,9 @@ class Spring:
 
     def potential_energy(self, e: sp.Expr) -> sp.Expr:
         r"""Return the stored energy :math:`\int_0^{e-L} T\,d\xi`."""
-        stretch = e - self.free_length
+        stretch = e if self.free_length == 0 else e - self.free_length
         if self.law is None:
-            return sp.Rational(1, 2) * self.k * stretch**2
+            return product(_HALF, self.k, square(stretch))
         return _integral(self.law, self.law_variable, stretch)
 
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
@@ -379,7 +381,7 @@ class Damper:
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
         r"""Return the (generalized) Rayleigh function :math:`\int_0^{\dot e} T\,d\xi`."""
         if self.law is None:
-            return sp.Rational(1, 2) * self.c * edot**2
+            return product(_HALF, self.c, square(edot))
         return _integral(self.law, self.law_variable, edot)
 
 
@@ -424,11 +426,11 @@ class _OneSided:
 
     def potential_energy(self, e: sp.Expr) -> sp.Expr:
         """Return the elastic energy while engaged."""
-        return sp.Rational(1, 2) * self.k * (e - self.free_length) ** 2  # type: ignore[attr-defined,no-any-return]
+        return product(_HALF, self.k, square(e - self.free_length))  # type: ignore[attr-defined,no-any-return]
 
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
         """Return the Rayleigh function while engaged."""
-        return sp.Rational(1, 2) * self.c * edot**2  # type: ignore[attr-defined,no-any-return]
+        return product(_HALF, self.c, square(edot))  # type: ignore[attr-defined,no-any-return]
 
 
 @dataclass(frozen=True, slots=True)
