@@ -6,7 +6,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from eomgen.derivation.eom import Step
+from eomgen.derivation.eom import Step, is_expanded
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
@@ -227,18 +227,33 @@ def branch_law(b: Branch, tension: bool) -> tuple[sp.Expr | None, sp.Expr | None
     """
     if getattr(b, "law", None) is not None:
         return None, None, sp.Integer(0)
-    one = sp.Integer(1)
-    zero = sp.Integer(0)
     if tension:
-        t0 = sp.expand(b.tension(zero, zero))
+        t0 = _expand(b.tension(_ZERO, _ZERO))
         # expanded like the Lagrange branch below: k (1 - L) + k L must read k
-        return sp.expand(b.tension(one, zero) - t0), sp.expand(b.tension(zero, one) - t0), t0
-    V = b.potential_energy
-    D = b.dissipation
-    k = sp.expand(V(one) + V(-one) - 2 * V(zero))
-    c = sp.expand(D(one) + D(-one) - 2 * D(zero))
-    const = sp.expand((V(one) - V(-one)) / 2 + (D(one) - D(-one)) / 2)
-    return k, c, const
+        return _expand(b.tension(_ONE, _ZERO) - t0), _expand(b.tension(_ZERO, _ONE) - t0), t0
+    k, k1 = _differences(b.potential_energy)
+    c, c1 = _differences(b.dissipation)
+    return k, c, _expand(k1 + c1)
+
+
+_ZERO, _ONE, _HALF = sp.Integer(0), sp.Integer(1), sp.Rational(1, 2)
+
+
+def _expand(x: sp.Expr) -> sp.Expr:
+    return x if is_expanded(x) else sp.expand(x)
+
+
+def _differences(f: object) -> tuple[sp.Expr, sp.Expr]:
+    """Return the central second and first differences of ``f`` at 0 with step 1.
+
+    :math:`f(1) + f(-1) - 2 f(0)` and :math:`(f(1) - f(-1))/2` (the second
+    expanded); a function that is zero at the three points gives zeros at once.
+    """
+    p, m, z = f(_ONE), f(-_ONE), f(_ZERO)  # type: ignore[operator]
+    if p == 0 and m == 0 and z == 0:
+        return _ZERO, _ZERO
+    second = _expand(p + m - 2 * z if z != 0 else p + m)
+    return second, (p - m) * _HALF
 
 
 def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:

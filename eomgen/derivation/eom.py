@@ -60,9 +60,29 @@ def tidy_coefficient(c: sp.Expr) -> sp.Expr:
     powers of sums are kept, so a reflected inertia reads
     ``M + 4 J/(r1 + r2)**2`` rather than one expanded fraction.
     """
-    if c.is_Atom:
+    if is_expanded(c):
         return c
     return sp.expand(c, multinomial=False, power_exp=False, power_base=False, log=False)
+
+
+def is_expanded(c: sp.Expr) -> bool:
+    """Whether ``c`` is a sum of products of atoms and integer powers of atoms.
+
+    Such an expression is its own expansion (``sympy.expand`` returns it
+    unchanged), which is the common case of a coefficient (``k1 + k2``,
+    ``-c/2``): the expansion is skipped.
+
+    Examples
+    --------
+    >>> k, c = sp.symbols("k c")
+    >>> is_expanded(k + 2 * c / k**2), is_expanded(k * (k + c))
+    (True, False)
+    """
+    for term in sp.Add.make_args(c):
+        for f in sp.Mul.make_args(term):
+            if not (f.is_Atom or (f.is_Pow and f.base.is_Atom and f.exp.is_Integer)):
+                return False
+    return True
 
 
 def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:
