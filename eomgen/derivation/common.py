@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
 from eomgen.derivation.eom import Step, is_expanded
@@ -11,7 +9,7 @@ from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
 from eomgen.model.system import Branch
-from eomgen.notation import coordinate, equation, t
+from eomgen.notation import coordinate, dot, equation, product, t
 
 __all__ = [
     "branch_label",
@@ -30,10 +28,9 @@ def display_position(red: Reduction, node: str) -> sp.Expr:
     return coordinate(node)
 
 
-@lru_cache(maxsize=4096)
 def velocity(x: sp.Expr) -> sp.Expr:
     """Return the time derivative of a displacement (cached: nodes recur in many elements)."""
-    return sp.diff(x, t)
+    return dot(x)
 
 
 def extension(red: Reduction, b: Branch, *, reduced: bool) -> tuple[sp.Expr, sp.Expr]:
@@ -210,7 +207,7 @@ class Assembly:
             for var, parts in self.coeff[j].items():
                 c = tidy_coefficient(sp.Add(*parts))
                 if c != 0:
-                    terms.append(c * var)
+                    terms.append(product(c, var))
             terms += self.other[j]
             out.append(sp.Add(*terms))
         return out
@@ -267,13 +264,13 @@ def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
         other: list[sp.Expr] = []
         for sign, asm in parts:
             for var, vals in asm.coeff[j].items():
-                coeff.setdefault(var, []).extend(sign * v for v in vals)
-            other.extend(sign * v for v in asm.other[j])
+                coeff.setdefault(var, []).extend(vals if sign == 1 else [-v for v in vals])
+            other.extend(asm.other[j] if sign == 1 else [-v for v in asm.other[j]])
         terms = []
         for var, vals in coeff.items():
             c = tidy_coefficient(sp.Add(*vals))
             if c != 0:
-                terms.append(c * var)
+                terms.append(product(c, var))
         out.append(sp.Add(*terms, *other))
     return out
 

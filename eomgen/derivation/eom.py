@@ -17,7 +17,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from eomgen.kinematics import Reduction
-from eomgen.notation import dot, equation, latex
+from eomgen.notation import dot, equation, latex, product
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
 
@@ -113,7 +113,7 @@ def negate(term: sp.Expr) -> sp.Expr:
     for i, f in enumerate(factors):
         if isinstance(f, sp.Add):
             factors[i] = -f
-            return sp.Mul(*factors)
+            return product(*factors)
     return -term
 
 
@@ -175,7 +175,7 @@ class EOM:
         acc = self.qddot
         rows: list[list[sp.Expr]] = [[] for _ in self.q]
         for (i, j), v in self.mass_matrix.todok().items():
-            rows[i].append(v * acc[j])
+            rows[i].append(product(v, acc[j]))
         return [sp.Add(*r) for r in rows]
 
     def residual(self) -> sp.ImmutableMatrix:
