@@ -2,27 +2,33 @@
 
 The chain is ground -(k1, c1)- m1 -(k2, c2)- m2 ... mN with a force F on mN
 (each mass has a spring and a damper to its neighbour). Columns (seconds;
-medians of the runs in one process, sympy's cache cleared before each run):
+medians of the runs in one process, sympy's cache and eomgen's symbol caches
+cleared before each run):
 
   lagrange, newton   eomgen.derive(system, method=...) (the System is built
                      beforehand, not timed)
-  stamp              the floor: make the symbols and stamp M, C, K (and the
-                     input column) element by element into sympy SparseMatrix
-  stamp+f            the stamp, plus the coordinates q_i(t) and the forcing
-                     f = B F - C q' - K q as sympy expressions (what an EOM holds)
+  user L, user N     what a user waits for: build the System, derive and
+                     linearize, eg.linearize(eg.derive(chain(N), method=...).eom)
+  stamp+f            the floor: make the symbols, stamp M, C, K and the input
+                     column B element by element into sympy SparseMatrix, then
+                     the coordinates q_i(t) and the forcing f = B F - C q' - K q
+                     as sympy expressions (what an EOM holds)
   LagrangesMethod    sympy.physics.mechanics: points, particles, the
                      Lagrangian, the damper and force loads, LagrangesMethod,
                      form_lagranges_equations(), mass_matrix and forcing
   KanesMethod        the same chain with KanesMethod.kanes_equations(),
                      mass_matrix and forcing
-  ratio              lagrange / stamp+f
-  t(N)/t(N/2)        eomgen lagrange's growth when N doubles (2 = linear),
-                     or the local exponent log(t2/t1)/log(N2/N1) vs the
-                     previous row when N/2 is not in the list (1 = linear)
+  L/floor, N/floor   user L / stamp+f and user N / stamp+f (goal: <= 2)
+  LM/user            LagrangesMethod / user L (goal at N = 20: >= 50)
 
-sympy.physics.mechanics runs up to N = 40 (--peer-max).
+After the table: the growth exponent of user L and user N (least-squares slope
+of log t against log N for N >= 80; 1 = linear, goal <= 1.1), the times at
+N = 200 (goal < 1 s) and N = 1000 (goal < 5 s), and the wall time of
+``python -m eomgen derive`` on a library file in a fresh process (goal < 1.5 s).
 
-Usage: python benchmarks/derive_chain.py [--quick] [--runs R] [--peer-max N] [--profile N]
+sympy.physics.mechanics runs up to N = 20 (--peer-max).
+
+Usage: python benchmarks/derive_chain.py [--quick] [--runs R] [--peer-max N] [--max-n N] [--profile N]
 """
 
 from __future__ import annotations
@@ -32,10 +38,12 @@ import math
 import statistics
 import sys
 import time
+from pathlib import Path
 
-from common import chain  # the shared N-mass chain (benchmarks/common.py)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the checkout's eomgen
+from common import chain
 
-SIZES = (1, 2, 5, 10, 20, 40, 80, 120, 200)
+SIZES = (1, 2, 5, 10, 20, 40, 80, 100, 200, 400, 1000)
 
 
 def stamp(n: int):
@@ -155,12 +163,21 @@ def kanes_method(n: int):
     return KM.mass_matrix, KM.forcing
 
 
-def timed(f, runs: int) -> float:
+def clear_caches() -> None:
+    """Clear sympy's cache and eomgen's caches of symbols and derivatives (a cold start)."""
     import sympy as sp
 
+    from eomgen import notation
+
+    sp.core.cache.clear_cache()
+    for f in (notation.coordinate, notation.input_function, notation.dot):
+        f.cache_clear()
+
+
+def timed(f, runs: int) -> float:
     times = []
     for _ in range(runs):
-        sp.core.cache.clear_cache()
+        clear_caches()
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
@@ -205,13 +222,52 @@ def profile(n: int) -> None:
     pstats.Stats(prof).sort_stats("tottime").print_stats(15)
 
 
+def user(n: int, method) -> object:
+    """What a user waits for: build the chain, derive, linearize."""
+    import eomgen as eg
+
+    return eg.linearize(eg.derive(chain(n), method=method).eom)
+
+
+def growth(rows: list[tuple[int, float]]) -> float:
+    """Least-squares slope of log t against log N."""
+    xs = [math.log(n) for n, _ in rows]
+    ys = [math.log(t) for _, t in rows]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum(
+        (x - mx) ** 2 for x in xs
+    )
+
+
+def cli_wall(path: str, runs: int) -> float:
+    """Median wall time of ``python -m eomgen derive path`` in a fresh process."""
+    import os
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "eomgen", "derive", str(root / path)],
+            check=True,
+            capture_output=True,
+            env=env,
+            cwd=root,
+        )
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="N = 1, 2, 5, one run (CI smoke test)")
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument(
-        "--peer-max", type=int, default=40, help="largest N for sympy.physics.mechanics"
+        "--peer-max", type=int, default=20, help="largest N for sympy.physics.mechanics"
     )
+    ap.add_argument("--max-n", type=int, default=1000, help="largest N of the chain")
     ap.add_argument(
         "--profile", type=int, default=0, help="print a cProfile of eomgen.derive at this N"
     )
@@ -224,54 +280,71 @@ def main() -> int:
         profile(args.profile)
         return 0
     sizes, runs = ((1, 2, 5), 1) if args.quick else (SIZES, args.runs)
+    sizes = tuple(n for n in sizes if n <= args.max_n)
     check(3)
     print(
-        f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) in one process, "
-        "sympy cache cleared before each run"
+        f"python {sys.version.split()[0]}, sympy {sp.__version__}; medians of {runs} run(s) "
+        "in one process (1 run above N = 200), caches cleared before each run"
     )
     cols = [
         "N",
         "lagrange",
         "newton",
-        "stamp",
+        "user L",
+        "user N",
         "stamp+f",
         "LagrangesMethod",
         "KanesMethod",
-        "ratio",
-        "t(N)/t(N/2)",
+        "L/floor",
+        "N/floor",
+        "LM/user",
     ]
     print(" | ".join(f"{c:>15}" for c in cols))
-    seen: dict[int, float] = {}
-    prev = None
+    user_l: dict[int, float] = {}
+    user_n: dict[int, float] = {}
+    lm: dict[int, float] = {}
     for n in sizes:
+        r = runs if n <= 200 else 1
         system = chain(n)
-        t_l = timed(lambda system=system: eg.derive(system, method=eg.lagrange), runs)
-        t_n = timed(lambda system=system: eg.derive(system, method=eg.newton), runs)
-        t_s = timed(lambda n=n: stamp(n), runs)
-        t_sf = timed(lambda n=n: stamp_forcing(n), runs)
+        t_l = timed(lambda system=system: eg.derive(system, method=eg.lagrange), r)
+        t_n = timed(lambda system=system: eg.derive(system, method=eg.newton), r)
+        t_ul = timed(lambda n=n: user(n, eg.lagrange), r)
+        t_un = timed(lambda n=n: user(n, eg.newton), r)
+        t_sf = timed(lambda n=n: stamp_forcing(n), r)
         peer = n <= args.peer_max
-        t_lm = timed(lambda n=n: lagranges_method(n), runs if n <= 20 else 1) if peer else None
-        t_km = timed(lambda n=n: kanes_method(n), runs if n <= 20 else 1) if peer else None
-        if n % 2 == 0 and n // 2 in seen:
-            growth = f"{t_l / seen[n // 2]:.2f}"
-        elif prev is not None:
-            growth = f"exp {math.log(t_l / prev[1]) / math.log(n / prev[0]):.2f}"
-        else:
-            growth = "-"
-        seen[n] = t_l
-        prev = (n, t_l)
+        t_lm = timed(lambda n=n: lagranges_method(n), r) if peer else None
+        t_km = timed(lambda n=n: kanes_method(n), r) if peer else None
+        user_l[n], user_n[n] = t_ul, t_un
+        if t_lm is not None:
+            lm[n] = t_lm
         row = [
             str(n),
             fmt(t_l),
             fmt(t_n),
-            fmt(t_s),
+            fmt(t_ul),
+            fmt(t_un),
             fmt(t_sf),
             fmt(t_lm),
             fmt(t_km),
-            f"{t_l / t_sf:.1f}",
-            growth,
+            f"{t_ul / t_sf:.2f}",
+            f"{t_un / t_sf:.2f}",
+            f"{t_lm / t_ul:.1f}" if t_lm is not None else "-",
         ]
         print(" | ".join(f"{c:>15}" for c in row), flush=True)
+    big = [n for n in sizes if n >= 80]
+    if len(big) >= 2:
+        gl = growth([(n, user_l[n]) for n in big])
+        gn = growth([(n, user_n[n]) for n in big])
+        print(f"growth exponent (N = {big[0]}..{big[-1]}): user L {gl:.2f}, user N {gn:.2f}")
+    for n in (200, 1000):
+        if n in user_l:
+            print(f"N = {n}: user L {fmt(user_l[n])}, user N {fmt(user_n[n])}")
+    if 20 in lm:
+        print(f"N = 20: LagrangesMethod / user L = {lm[20] / user_l[20]:.1f}")
+    lib = "systems/4.18_two_mass.toml"
+    print(
+        f"eomgen derive {lib} (fresh process, wall): {fmt(cli_wall(lib, 1 if args.quick else 3))}"
+    )
     return 0
 
 
