@@ -287,3 +287,16 @@ def test_from_si_refusals() -> None:
         from_si(1.0, "any", "US")
     with pytest.raises(UnitError, match="role 'speed'"):
         from_si(1.0, "speed")
+
+
+@pytest.mark.parametrize("role", [r for r, u in ROLES.items() if u])
+def test_value_in_the_si_unit_skips_pint_with_the_same_result(role):
+    from eomgen.model import units
+
+    unit = ROLES[role]
+    for number in ("25", "1e4", "0.1", "-3.5", "1.", ".5", "2E-3"):
+        text = f"{number} {unit}"
+        assert units._number_in_si_unit(text, role) is not None
+        assert to_si(text, role) == units._convert(text, role, "")  # pint's answer
+    for text in (f"5 k{unit}", f"5{unit}", f"{unit}", f"2 {unit}^2", f"x {unit}"):
+        assert units._number_in_si_unit(text, role) is None

@@ -404,8 +404,27 @@ def to_si(
         text = value.strip()
         if len(text) <= _MAX_LENGTH and _BARE_NUMBER.fullmatch(text):
             return _finite(float(text), ROLES[role], value, prefix)
+        number = _number_in_si_unit(text, role)
+        if number is not None:
+            return _finite(number, ROLES[role], text, prefix)
         return _convert(text, role, prefix)
     return _finite(value, ROLES[role], value, prefix)
+
+
+def _number_in_si_unit(text: str, role: str) -> float | None:
+    """The number of ``"<number> <unit>"`` when the unit is the role's SI unit as spelled in ROLES.
+
+    Such a value needs no conversion, so pint (and the cost of building its
+    registry) is not needed: the library files give most values this way.
+    Anything else returns ``None`` and goes through pint.
+    """
+    unit = ROLES[role]
+    if not unit or len(text) > _MAX_LENGTH or not text.endswith(unit):
+        return None
+    number = text[: -len(unit)]
+    if not number[-1:].isspace() or not _BARE_NUMBER.fullmatch(number.rstrip()):
+        return None
+    return float(number)
 
 
 def _finite(number: Any, unit: str, given: object, prefix: str) -> SIValue:
