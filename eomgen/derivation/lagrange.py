@@ -29,7 +29,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
-from eomgen.notation import ddt, dot, equation, partial, virtual
+from eomgen.notation import ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
 
@@ -129,11 +129,13 @@ def _equation_steps(
     spring_rows = combine([(1, potential)])
     damper_rows = combine([(1, dissipative)])
     Q_rows = combine([(1, generalized)])
+    mass_rows: list[list[tuple[int, sp.Expr]]] = [[] for _ in red.names]
+    for (j, l_), v in sorted(M.todok().items()):
+        mass_rows[j].append((l_, v))
     steps = []
     for j, name in enumerate(red.names):
-        row = M.row(j)
-        p_j = sp.Add(*(row[l_] * qd[l_] for l_ in range(len(qd)) if row[l_] != 0))
-        inertia_j = sp.Add(*(row[l_] * qdd[l_] for l_ in range(len(qdd)) if row[l_] != 0))
+        p_j = sp.Add(*(product(v, qd[l_]) for l_, v in mass_rows[j]))
+        inertia_j = sp.Add(*(product(v, qdd[l_]) for l_, v in mass_rows[j]))
         driven = kin_rows[j]
         dV = sp.Add(spring_rows[j], -grav_rows[j])
         dD = damper_rows[j]
