@@ -31,7 +31,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Force, Step, tidy, time_variables
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import GROUND, System
-from eomgen.notation import dot, equation, t
+from eomgen.notation import dot, equation, product, t
 
 __all__ = ["newton"]
 
@@ -90,7 +90,7 @@ def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
         coord = red.system.coordinate(n)
         all_forces = tuple(forces[n] + internal[n])
         x = display_position(red, n)
-        lhs = inertia[n] * dot(x, 2)
+        lhs = product(inertia[n], dot(x, 2))
         rhs = sp.Add(*(f.value for f in all_forces))
         where = f" (positive {coord.positive})" if coord.positive else ""
         body = "body" if inertia[n] != 0 else "massless node"

@@ -291,7 +291,7 @@ class Spring:
         """Return the force pulling the ends together at extension ``e``."""
         if self.law is not None:
             return self.law.xreplace({self.law_variable: e - self.free_length})
-        return self.k * (e - self.free_length)
+        return product(self.k, e if self.free_length == 0 else e - self.free_length)
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the tension at extension ``e`` and extension rate ``edot``."""
@@ -368,7 +368,7 @@ class Damper:
         """Return the damping force at extension rate ``edot``."""
         if self.law is not None:
             return self.law.xreplace({self.law_variable: edot})
-        return self.c * edot
+        return product(self.c, edot)
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the tension at extension ``e`` and extension rate ``edot``."""
