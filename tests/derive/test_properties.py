@@ -260,15 +260,29 @@ def reference_lagrangian(net: Net, names: tuple[str, ...]) -> tuple[sp.Matrix, s
         else:
             D += b.value * e.diff(t) ** 2 / 2
     W = sum(sign * fn(name) * x(node) for name, node, sign in net.forces)
+    # partial derivatives with respect to plain symbols standing for q and q'
+    # (differentiating by a Derivative object is slow in sympy); rates first,
+    # since replacing q(t) inside Derivative(q(t), t) would break it
+    Q = sp.symbols(f"Q0:{len(q)}")
+    U = sp.symbols(f"U0:{len(q)}")
+    to_symbols = [dict(zip([qj.diff(t) for qj in q], U, strict=True)), dict(zip(q, Q, strict=True))]
+    back = {**dict(zip(Q, q, strict=True)), **dict(zip(U, [qj.diff(t) for qj in q], strict=True))}
+
+    def symbolic(expr: sp.Expr) -> sp.Expr:
+        for reps in to_symbols:
+            expr = sp.sympify(expr).xreplace(reps)
+        return expr
+
+    Ts, Vs, Ds, Ws = (symbolic(e) for e in (T, V, D, W))
     rows = []
-    for qj in q:
+    for Qj, Uj in zip(Q, U, strict=True):
         lhs = (
-            sp.diff(T, qj.diff(t)).diff(t)
-            - sp.diff(T, qj)
-            + sp.diff(V, qj)
-            + sp.diff(D, qj.diff(t))
+            sp.diff(Ts, Uj).xreplace(back).diff(t)
+            - sp.diff(Ts, Qj).xreplace(back)
+            + sp.diff(Vs, Qj).xreplace(back)
+            + sp.diff(Ds, Uj).xreplace(back)
         )
-        rows.append(sp.expand(lhs - sp.diff(W, qj)))
+        rows.append(sp.expand(lhs - sp.diff(Ws, Qj).xreplace(back)))
     r = sp.Matrix(rows)
     qdd = [qj.diff(t, 2) for qj in q]
     M = r.jacobian(qdd)
