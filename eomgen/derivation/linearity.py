@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from eomgen.notation import dot
+from eomgen.notation import dot, product
 
 if TYPE_CHECKING:
     from eomgen.derivation.eom import EOM
@@ -59,7 +59,7 @@ def affine_parts(eom: EOM) -> AffineParts | None:
             factors = sp.Mul.make_args(term)
             hits = [f for f in factors if f in table]
             rest = [f for f in factors if f not in table]
-            if len(hits) > 1 or any(f.atoms(AppliedUndef) & funcs for f in rest):
+            if len(hits) > 1 or any(_has_function(f, funcs) for f in rest):
                 if any(f.is_Add for f in rest) and len(hits) <= 1:
                     # a product not yet expanded: expand this term only and retry
                     sub = affine_terms(sp.expand(term), table, funcs)
@@ -68,7 +68,7 @@ def affine_parts(eom: EOM) -> AffineParts | None:
                     _merge(parts, f0, i, sub)
                     continue
                 return None  # a product of variables, a power, a function of a variable
-            coeff = sp.Mul(*rest)
+            coeff = product(*rest)
             if not hits:
                 f0[i] = f0.get(i, 0) + coeff
                 continue
@@ -86,10 +86,15 @@ def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int,
         factors = sp.Mul.make_args(term)
         hits = [f for f in factors if f in table]
         rest = [f for f in factors if f not in table]
-        if len(hits) > 1 or any(f.atoms(AppliedUndef) & funcs for f in rest):
+        if len(hits) > 1 or any(_has_function(f, funcs) for f in rest):
             return None
-        out.append((*table[hits[0]], sp.Mul(*rest)) if hits else ("f0", 0, sp.Mul(*rest)))
+        out.append((*table[hits[0]], product(*rest)) if hits else ("f0", 0, product(*rest)))
     return out
+
+
+def _has_function(f: sp.Expr, funcs: set) -> bool:  # type: ignore[type-arg]
+    """Whether ``f`` contains one of the functions of time ``funcs`` (atoms contain none)."""
+    return not f.is_Atom and bool(f.atoms(AppliedUndef) & funcs)
 
 
 def _merge(parts: dict, f0: dict, i: int, terms: list[tuple[str, int, sp.Expr]]) -> None:  # type: ignore[type-arg]
