@@ -117,6 +117,17 @@ def negate(term: sp.Expr) -> sp.Expr:
     return -term
 
 
+def _has_coordinate(term: sp.Expr, qset: set[sp.Expr], known: set[sp.Expr]) -> bool:
+    """Whether ``term`` contains a coordinate; ``known`` holds q, q' and q'' (found at once)."""
+    rest = []
+    for f in sp.Mul.make_args(term):
+        if f in known:
+            return True
+        if not f.is_Atom:
+            rest.append(f)
+    return any(f.atoms(AppliedUndef) & qset for f in rest)
+
+
 @dataclass(frozen=True, slots=True)
 class EOM:
     r"""Equations of motion :math:`M(q)\ddot q = f(q,\dot q,u,t)`.
@@ -188,12 +199,13 @@ class EOM:
     def equations(self) -> tuple[sp.Eq, ...]:
         """The equations, unknowns on the left and inputs, gravity and constants on the right."""
         qset = set(self.q)
+        known = qset | set(self.qdot) | set(self.qddot)
         out = []
         for inertia, f in zip(self._inertia_rows(), self.forcing, strict=True):
             lhs = [inertia]
             rhs = []
             for term in sp.Add.make_args(f):
-                if term.atoms(AppliedUndef) & qset:
+                if _has_coordinate(term, qset, known):
                     lhs.append(negate(term))
                 else:
                     rhs.append(term)
