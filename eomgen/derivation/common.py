@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
-from eomgen.derivation.eom import Step
+from eomgen.derivation.eom import Step, is_expanded
+from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
 from eomgen.model.system import Branch
-from eomgen.notation import coordinate, equation, t
+from eomgen.notation import coordinate, dot, equation, product, t
 
 __all__ = [
     "branch_label",
@@ -29,10 +28,9 @@ def display_position(red: Reduction, node: str) -> sp.Expr:
     return coordinate(node)
 
 
-@lru_cache(maxsize=4096)
 def velocity(x: sp.Expr) -> sp.Expr:
     """Return the time derivative of a displacement (cached: nodes recur in many elements)."""
-    return sp.diff(x, t)
+    return dot(x)
 
 
 def extension(red: Reduction, b: Branch, *, reduced: bool) -> tuple[sp.Expr, sp.Expr]:
@@ -197,9 +195,7 @@ class Assembly:
         from eomgen.derivation.eom import tidy_coefficient
 
         entries = {k: tidy_coefficient(sp.Add(*v)) for k, v in self.mass.items()}
-        return sp.ImmutableSparseMatrix(
-            self.n, self.n, {k: v for k, v in entries.items() if v != 0}
-        )
+        return sparse_matrix(self.n, self.n, entries)
 
     def rows(self) -> list[sp.Expr]:
         """Return the forcing rows, collected on their variables."""
@@ -211,7 +207,7 @@ class Assembly:
             for var, parts in self.coeff[j].items():
                 c = tidy_coefficient(sp.Add(*parts))
                 if c != 0:
-                    terms.append(c * var)
+                    terms.append(product(c, var))
             terms += self.other[j]
             out.append(sp.Add(*terms))
         return out
@@ -228,18 +224,33 @@ def branch_law(b: Branch, tension: bool) -> tuple[sp.Expr | None, sp.Expr | None
     """
     if getattr(b, "law", None) is not None:
         return None, None, sp.Integer(0)
-    one = sp.Integer(1)
-    zero = sp.Integer(0)
     if tension:
-        t0 = sp.expand(b.tension(zero, zero))
+        t0 = _expand(b.tension(_ZERO, _ZERO))
         # expanded like the Lagrange branch below: k (1 - L) + k L must read k
-        return sp.expand(b.tension(one, zero) - t0), sp.expand(b.tension(zero, one) - t0), t0
-    V = b.potential_energy
-    D = b.dissipation
-    k = sp.expand(V(one) + V(-one) - 2 * V(zero))
-    c = sp.expand(D(one) + D(-one) - 2 * D(zero))
-    const = sp.expand((V(one) - V(-one)) / 2 + (D(one) - D(-one)) / 2)
-    return k, c, const
+        return _expand(b.tension(_ONE, _ZERO) - t0), _expand(b.tension(_ZERO, _ONE) - t0), t0
+    k, k1 = _differences(b.potential_energy)
+    c, c1 = _differences(b.dissipation)
+    return k, c, _expand(k1 + c1)
+
+
+_ZERO, _ONE, _HALF = sp.Integer(0), sp.Integer(1), sp.Rational(1, 2)
+
+
+def _expand(x: sp.Expr) -> sp.Expr:
+    return x if is_expanded(x) else sp.expand(x)
+
+
+def _differences(f: object) -> tuple[sp.Expr, sp.Expr]:
+    """Return the central second and first differences of ``f`` at 0 with step 1.
+
+    :math:`f(1) + f(-1) - 2 f(0)` and :math:`(f(1) - f(-1))/2` (the second
+    expanded); a function that is zero at the three points gives zeros at once.
+    """
+    p, m, z = f(_ONE), f(-_ONE), f(_ZERO)  # type: ignore[operator]
+    if p == 0 and m == 0 and z == 0:
+        return _ZERO, _ZERO
+    second = _expand(p + m - 2 * z if z != 0 else p + m)
+    return second, (p - m) * _HALF
 
 
 def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
@@ -253,13 +264,13 @@ def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
         other: list[sp.Expr] = []
         for sign, asm in parts:
             for var, vals in asm.coeff[j].items():
-                coeff.setdefault(var, []).extend(sign * v for v in vals)
-            other.extend(sign * v for v in asm.other[j])
+                coeff.setdefault(var, []).extend(vals if sign == 1 else [-v for v in vals])
+            other.extend(asm.other[j] if sign == 1 else [-v for v in asm.other[j]])
         terms = []
         for var, vals in coeff.items():
             c = tidy_coefficient(sp.Add(*vals))
             if c != 0:
-                terms.append(c * var)
+                terms.append(product(c, var))
         out.append(sp.Add(*terms, *other))
     return out
 

@@ -37,7 +37,7 @@ from eomgen.derivation.common import (
 )
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import Inertia, System
-from eomgen.notation import t
+from eomgen.notation import dot
 
 __all__ = ["Contribution", "contributions"]
 
@@ -74,14 +74,19 @@ class Contribution:
     rows: tuple[sp.Expr, ...]
 
 
+def _inertial_rows(red: Reduction, asm: Assembly) -> list[sp.Expr]:
+    r"""The rows of :math:`M \ddot q` for the mass matrix an assembly holds."""
+    acc = [dot(qi, 2) for qi in red.q]
+    inertial = [sp.Integer(0)] * red.dof
+    for (i, j), v in asm.mass_matrix().todok().items():
+        inertial[i] += v * acc[j]
+    return inertial
+
+
 def _inertia_rows(red: Reduction, name: str) -> tuple[sp.Expr, ...]:
     asm = Assembly(red)
     stamp_inertia(red, asm, lambda m: m.inertia, only=name)
-    M = asm.mass_matrix()
-    acc = [qi.diff(t, 2) for qi in red.q]
-    inertial = [sp.Integer(0)] * red.dof
-    for (i, j), v in M.todok().items():
-        inertial[i] += v * acc[j]
+    inertial = _inertial_rows(red, asm)
     return tuple(a + b for a, b in zip(inertial, asm.rows(), strict=True))
 
 
@@ -89,11 +94,7 @@ def _bodies_rows(red: Reduction) -> tuple[tuple[sp.Expr, ...], tuple[sp.Expr, ..
     """The rigid bodies' terms together: their inertia, and the weights they carry."""
     kinetic, gravity = Assembly(red), Assembly(red)
     stamp_bodies_lagrange(red, kinetic, gravity)
-    M = kinetic.mass_matrix()
-    acc = [qi.diff(t, 2) for qi in red.q]
-    inertial = [sp.Integer(0)] * red.dof
-    for (i, j), v in M.todok().items():
-        inertial[i] += v * acc[j]
+    inertial = _inertial_rows(red, kinetic)
     moving = tuple(a + b for a, b in zip(inertial, kinetic.rows(), strict=True))
     return moving, tuple(-r for r in gravity.rows())
 

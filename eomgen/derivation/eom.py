@@ -18,7 +18,7 @@ from sympy.core.function import AppliedUndef
 
 from eomgen import display
 from eomgen.kinematics import Reduction
-from eomgen.notation import equation, latex, t
+from eomgen.notation import dot, equation, latex, product
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
 
@@ -61,9 +61,29 @@ def tidy_coefficient(c: sp.Expr) -> sp.Expr:
     powers of sums are kept, so a reflected inertia reads
     ``M + 4 J/(r1 + r2)**2`` rather than one expanded fraction.
     """
-    if c.is_Atom:
+    if is_expanded(c):
         return c
     return sp.expand(c, multinomial=False, power_exp=False, power_base=False, log=False)
+
+
+def is_expanded(c: sp.Expr) -> bool:
+    """Whether ``c`` is a sum of products of atoms and integer powers of atoms.
+
+    Such an expression is its own expansion (``sympy.expand`` returns it
+    unchanged), which is the common case of a coefficient (``k1 + k2``,
+    ``-c/2``): the expansion is skipped.
+
+    Examples
+    --------
+    >>> k, c = sp.symbols("k c")
+    >>> is_expanded(k + 2 * c / k**2), is_expanded(k * (k + c))
+    (True, False)
+    """
+    for term in sp.Add.make_args(c):
+        for f in sp.Mul.make_args(term):
+            if not (f.is_Atom or (f.is_Pow and f.base.is_Atom and f.exp.is_Integer)):
+                return False
+    return True
 
 
 def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:
@@ -83,8 +103,8 @@ def tidy(expr: sp.Expr, variables: list[sp.Expr]) -> sp.Expr:
 
 def time_variables(q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> list[sp.Expr]:
     """The functions of time an EOM row is collected on: q'', q', q, then inputs and rates."""
-    out = [qi.diff(t, 2) for qi in q] + [qi.diff(t) for qi in q] + list(q)
-    out += [u.diff(t, 2) for u in inputs] + [u.diff(t) for u in inputs] + list(inputs)
+    out = [dot(qi, 2) for qi in q] + [dot(qi) for qi in q] + list(q)
+    out += [dot(u, 2) for u in inputs] + [dot(u) for u in inputs] + list(inputs)
     return out
 
 
@@ -103,8 +123,19 @@ def negate(term: sp.Expr) -> sp.Expr:
     for i, f in enumerate(factors):
         if isinstance(f, sp.Add):
             factors[i] = -f
-            return sp.Mul(*factors)
+            return product(*factors)
     return -term
+
+
+def _has_coordinate(term: sp.Expr, qset: set[sp.Expr], known: set[sp.Expr]) -> bool:
+    """Whether ``term`` contains a coordinate; ``known`` holds q, q' and q'' (found at once)."""
+    rest = []
+    for f in sp.Mul.make_args(term):
+        if f in known:
+            return True
+        if not f.is_Atom:
+            rest.append(f)
+    return any(f.atoms(AppliedUndef) & qset for f in rest)
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,6 +166,7 @@ class EOM:
     ...                           eg.Force("F", at="x")))
     >>> eom = eg.derive(sdof).eom
     >>> m, k = sp.symbols("m k", positive=True)
+    >>> from eomgen.notation import t
     >>> x, F = sp.Function("x")(t), sp.Function("F")(t)
     >>> eom.equations[0] == sp.Eq(m * x.diff(t, 2) + k * x, F)
     True
@@ -153,18 +185,18 @@ class EOM:
     @property
     def qdot(self) -> tuple[sp.Expr, ...]:
         """The generalized velocities."""
-        return tuple(qi.diff(t) for qi in self.q)
+        return tuple(dot(qi) for qi in self.q)
 
     @property
     def qddot(self) -> tuple[sp.Expr, ...]:
         """The generalized accelerations."""
-        return tuple(qi.diff(t, 2) for qi in self.q)
+        return tuple(dot(qi, 2) for qi in self.q)
 
     def _inertia_rows(self) -> list[sp.Expr]:
         acc = self.qddot
         rows: list[list[sp.Expr]] = [[] for _ in self.q]
         for (i, j), v in self.mass_matrix.todok().items():
-            rows[i].append(v * acc[j])
+            rows[i].append(product(v, acc[j]))
         return [sp.Add(*r) for r in rows]
 
     def residual(self) -> sp.ImmutableMatrix:
@@ -177,12 +209,13 @@ class EOM:
     def equations(self) -> tuple[sp.Eq, ...]:
         """The equations, unknowns on the left and inputs, gravity and constants on the right."""
         qset = set(self.q)
+        known = qset | set(self.qdot) | set(self.qddot)
         out = []
         for inertia, f in zip(self._inertia_rows(), self.forcing, strict=True):
             lhs = [inertia]
             rhs = []
             for term in sp.Add.make_args(f):
-                if term.atoms(AppliedUndef) & qset:
+                if _has_coordinate(term, qset, known):
                     lhs.append(negate(term))
                 else:
                     rhs.append(term)

@@ -30,7 +30,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
-from eomgen.notation import ddt, equation, partial, t, virtual
+from eomgen.notation import ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
 
@@ -67,6 +67,7 @@ def lagrange(model: System | Reduction) -> Derivation:
     --------
     >>> import eomgen as eg
     >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> from eomgen.notation import t
     >>> lagrange(s).eom.forcing[0] == -sp.Symbol("k", positive=True) * sp.Function("x")(t)
     True
     """
@@ -131,11 +132,13 @@ def _equation_steps(
     spring_rows = combine([(1, potential)])
     damper_rows = combine([(1, dissipative)])
     Q_rows = combine([(1, generalized)])
+    mass_rows: list[list[tuple[int, sp.Expr]]] = [[] for _ in red.names]
+    for (j, l_), v in sorted(M.todok().items()):
+        mass_rows[j].append((l_, v))
     steps = []
     for j, name in enumerate(red.names):
-        row = M.row(j)
-        p_j = sp.Add(*(row[l_] * qd[l_] for l_ in range(len(qd)) if row[l_] != 0))
-        inertia_j = sp.Add(*(row[l_] * qdd[l_] for l_ in range(len(qdd)) if row[l_] != 0))
+        p_j = sp.Add(*(product(v, qd[l_]) for l_, v in mass_rows[j]))
+        inertia_j = sp.Add(*(product(v, qdd[l_]) for l_, v in mass_rows[j]))
         driven = kin_rows[j]
         dV = sp.Add(spring_rows[j], -grav_rows[j])
         dD = damper_rows[j]
@@ -175,7 +178,7 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
     for m in system.inertials:
         x = display_position(red, m.at)
         if m.at not in red.swinging:  # else in its large-angle bar's energy
-            T.append(m.kinetic_energy(red.rate_subs(x.diff(t))))
+            T.append(m.kinetic_energy(red.rate_subs(dot(x))))
         gamma = system.coordinate(m.at).gravity
         if gamma != 0 and system.gravity is not None and system.bar_of_point(m.at) is None:
             V.append(-m.inertia * system.gravity * gamma * x)
