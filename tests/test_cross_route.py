@@ -170,12 +170,6 @@ def test_frequency_response_both_routes(name, randomize):
     assert not bad, "\n".join(bad)
 
 
-#: simulate disagrees here (numeric layer, reported): the acceleration of a
-#: massless coordinate held by a damper is returned as 0
-SIMULATE_KNOWN = {("4.13_translational", "acceleration(y)")}
-
-
-@pytest.mark.xfail(strict=True, reason="simulate returns 0 for a massless node's acceleration")
 def test_simulate_acceleration_of_a_massless_node():
     # F on mass M (spring K1 to ground); K2 from the mass to a massless node y,
     # held by a damper C to the ground. The node obeys C y' = K2 (X - y), so
@@ -235,8 +229,6 @@ def test_step_response_three_routes(name, randomize):
             size = max(np.abs(y_tf).max(), 1e-300)
             e1 = np.abs(y_ss - y_tf).max() / size
             e2 = np.abs(y_sim - y_tf)[1:].max() / size  # t = 0+: the sample just after a jump
-            if (name, o) in SIMULATE_KNOWN:
-                e2 = 0.0  # reported; see test_simulate_acceleration_of_a_massless_node
             tol = 1e-3 if point else 1e-4 if rated else 1e-6
             if not (e1 < 1e-6 and e2 < tol):
                 bad.append(f"{u} -> {o}: tf/ss {e1:.2e}, tf/simulate {e2:.2e}")

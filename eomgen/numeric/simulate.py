@@ -153,8 +153,14 @@ class _Plant:
     def fn(self, expr: sp.Expr) -> Callable[..., Any]:
         return sp.lambdify(self.args, self.bound(expr), "numpy", cse=True)
 
-    def point(self, tt: float, x: np.ndarray, modes: list[bool]) -> list[float]:
-        """Return the argument list at a state, with q'' solved from M q'' = f."""
+    def point(
+        self, tt: float, x: np.ndarray, modes: list[bool], *, accelerations: bool = False
+    ) -> list[float]:
+        """Return the argument list at a state, with q'' solved from M q'' = f.
+
+        With ``accelerations`` the massless coordinates' q'' are solved too (for
+        outputs; the integration needs only the inertial ones).
+        """
         n, ii = self.n, self.inertial
         u, du, ddu = ([s[k](tt) for s in self.signals] for k in range(3))
         for k, (iw, iv) in enumerate(
@@ -172,6 +178,8 @@ class _Plant:
                 ii, np.linalg.solve(Mm[np.ix_(ii, ii)], self.forces(args)[ii]), strict=True
             ):
                 args[1 + 2 * n + c] = a
+        if accelerations and self.massless:
+            self._massless_accelerations(args)
         return args
 
     def forces(self, args: list[float]) -> np.ndarray:
@@ -186,15 +194,51 @@ class _Plant:
             np.asarray(self.f(*args), dtype=float).reshape(-1),
         )
 
+    def _rate_jacobian(self, args: list[float], r: np.ndarray) -> np.ndarray:
+        """Return G = d f_z / d q'_z of the massless rows (forward differences; r = f_z)."""
+        z, base = self.massless, 1 + self.n
+        G = np.empty((len(z), len(z)))
+        for c, j in enumerate(z):
+            trial, h = list(args), 1e-6 * max(1.0, abs(args[base + j]))
+            trial[base + j] += h
+            G[:, c] = (self.forces(trial)[z] - r) / h
+        return G
+
+    def _massless_accelerations(self, args: list[float]) -> None:
+        r"""Solve :math:`\frac{d}{dt} f_z = 0` for the massless coordinates' accelerations.
+
+        The massless rows :math:`f_z` stay zero along the motion, so their time
+        derivative does: the derivative along the known rates (t; q by q'; the
+        inertial q' by q''; each input by its rate), taken by a central difference,
+        plus :math:`G\,\ddot q_z` with :math:`G = \partial f_z/\partial \dot q_z`.
+        """
+        z, n, m = self.massless, self.n, len(self.inputs)
+        v0, a0, u0 = 1 + n, 1 + 2 * n, 1 + 3 * n
+        tau = 1e-6 * max(1.0, abs(args[0]))
+
+        def along(h: float) -> np.ndarray:
+            a = list(args)
+            a[0] += h
+            for j in range(n):
+                a[1 + j] += h * args[v0 + j]
+            for j in self.inertial:
+                a[v0 + j] += h * args[a0 + j]
+            for k in range(m):
+                a[u0 + k] += h * args[u0 + m + k]
+                a[u0 + m + k] += h * args[u0 + 2 * m + k]
+            return self.forces(a)[z]
+
+        rate = (along(tau) - along(-tau)) / (2 * tau)
+        G = self._rate_jacobian(args, self.forces(args)[z])
+        for c, acc in zip(z, np.linalg.solve(G, -rate), strict=True):
+            args[a0 + c] = acc
+
     def _massless_rates(self, args: list[float]) -> None:
         """Solve the rows f_z(q, q') = 0 of massless coordinates for their rates (Newton)."""
         z, base = self.massless, 1 + self.n
         for _ in range(30):
-            r, G = self.forces(args)[z], np.empty((len(z), len(z)))
-            for c, j in enumerate(z):
-                trial, h = list(args), 1e-6 * max(1.0, abs(args[base + j]))
-                trial[base + j] += h
-                G[:, c] = (self.forces(trial)[z] - r) / h
+            r = self.forces(args)[z]
+            G = self._rate_jacobian(args, r)
             try:
                 dv = np.linalg.solve(G, -r)
             except np.linalg.LinAlgError:
@@ -525,7 +569,7 @@ def simulate(
     ts, ys, xs, n = [], [], [], plant.n
     for a, b, dense, mode, extra in segments:
         for s in [a, *sorted([*grid[(grid > a) & (grid < b)], *extra]), *([b] if b > a else [])]:
-            full = plant.point(float(s), state := dense(s), mode)
+            full = plant.point(float(s), state := dense(s), mode, accelerations=True)
             ts.append(s)
             ys.append(np.asarray(out_fn(*full), dtype=float).reshape(-1))
             xs.append(
