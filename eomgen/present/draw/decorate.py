@@ -176,7 +176,7 @@ def _force_arrow(c, B: Body, d: Point, name: str, sides=None) -> Point:
 def _coordinates(b) -> None:
     c = b.lay.canvas
     for n, B in b.lay.bodies.items():
-        if n == GROUND:
+        if n == GROUND or n in b.lay.arrows:
             continue
         runs, tex = symbol_label(n)
         if B.rotational:

@@ -81,7 +81,7 @@ class Body:
     massive: bool = False
     sense: int = 1  # rotations: +1 ccw, -1 cw on screen
     used: set[str] = field(default_factory=set)
-    look: str = "mass"  # mass | plate | dot | disk | carriage
+    look: str = "mass"  # mass | plate | dot | disk | carriage | wheel
     shift: float = 0.0  # how far the centre sits off the chain's axis (across it)
 
     @property
@@ -98,7 +98,7 @@ class Body:
         v = _perp(self.u)
         if abs(v[0] * d[0] + v[1] * d[1]) > 0.5:
             v = self.u
-        if self.rotational:
+        if self.rotational or self.look == "wheel":
             r = self.hu
             w = max(-r + 1, min(r - 1, offset))
             along = math.sqrt(max(r * r - w * w, 0.0))
@@ -118,6 +118,8 @@ class Layout:
     sides: dict[tuple[str, str], Point] = field(default_factory=dict)
     incline: dict[str, float] = field(default_factory=dict)
     pending: list[tuple[tuple, str]] = field(default_factory=list)  # labels placed last
+    #: coordinates whose positive direction is drawn already (a point on a bar)
+    arrows: set[str] = field(default_factory=set)
 
     def shapes_free(self, shapes: list[Shape]) -> bool:
         placed = [s for g in self.canvas.glyphs for s in g.shapes]
@@ -152,6 +154,9 @@ class Builder:
                 self.group_of[n] = i
         self.placed_groups: set[int] = set()
         self.drawn: set[str] = set()
+        from eomgen.present.draw import rigid
+
+        self.wheel = rigid.wheel_radii(self)  # rolling disks' centres, drawn as wheels
 
     # -- sizes ---------------------------------------------------------------
 
@@ -235,6 +240,8 @@ class Builder:
             look = looks[n]
             if rotational:
                 pads[slot[n]] = self.rotor_radius(n)
+            elif n in self.wheel:
+                pads[slot[n]] = self.wheel[n]
             elif look in ("mass", "carriage"):
                 pads[slot[n]] = 20.0 if n in self.lay.incline else 30.0
             else:
@@ -280,6 +287,9 @@ class Builder:
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
                     b = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
                     b.shift = shift
+                    if n in self.wheel:
+                        b.hu = b.hv = self.wheel[n]
+                        b.look = "wheel"
                 bodies[n] = b
             shapes = [self._body_shapes(b) for b in bodies.values()]
             first = _add(
@@ -356,7 +366,7 @@ class Builder:
         return G.ground(p0, p1, outside=side)
 
     def _body_shapes(self, b: Body) -> list[Shape]:
-        if b.rotational:
+        if b.rotational or b.look == "wheel":
             return [G.circle_shape(b.x, b.y, b.hu)]
         u, v = b.u, _perp(b.u)
         pts = [_add(_add(b.center, u, su * b.hu), v, sv * b.hv) for su in (-1, 1) for sv in (-1, 1)]
@@ -400,6 +410,10 @@ class Builder:
                     if abs(r - b.hu) > 2:
                         prims.insert(1, G.Circle(b.x, b.y, r, width=1.2))
             c.glyph("rotor", b.name, prims, sh)
+            return
+        if b.look == "wheel":
+            prims, sh = G.disk(b.x, b.y, b.hu)
+            c.glyph("wheel", b.name, prims, sh)
             return
         if b.look == "dot":
             prims, sh = G.dot(b.x, b.y)
@@ -520,14 +534,23 @@ class Builder:
     # -- transformers -----------------------------------------------------------
 
     def run(self) -> Layout:
+        from eomgen.present.draw import rigid
+
         s = self.s
-        root = root_group(s, self.groups)
-        for n in self.groups[root]:
-            if n in self.inclines:
-                self.lay.incline[n] = math.radians(30)
-        u = self._root_axis(root)
-        self.place_group(root, None, (0.0, 0.0), u, ground_end=False)
-        queue = deque([root])
+        self.placed_groups |= rigid.angle_groups(self)
+        carried = rigid.place(self)  # the bars, their pivots and the chains on their points
+        unplaced = [i for i in range(len(self.groups)) if i not in self.placed_groups]
+        queue = deque(carried)
+        if not carried and unplaced:
+            root = root_group(s, self.groups)
+            if root in self.placed_groups:
+                root = unplaced[0]
+            for n in self.groups[root]:
+                if n in self.inclines:
+                    self.lay.incline[n] = math.radians(30)
+            u = self._root_axis(root)
+            self.place_group(root, None, (0.0, 0.0), u, ground_end=False)
+            queue = deque([root])
         done: set[str] = set()
         while queue:
             gi = queue.popleft()
