@@ -222,7 +222,11 @@ def _networks():
 
 
 @settings(
-    max_examples=12, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=12,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
 )
 @given(_networks()(max_bodies=4))
 def test_random_networks_draw(net):

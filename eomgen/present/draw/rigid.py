@@ -203,7 +203,7 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
         B = b.lay.bodies[bar.pivot]
     if B is None:  # the pivot is a point of the bar itself (a free body's reference point)
         r = 7.0 if bar.cm == 0 and bar.m != 0 else 3.5
-        B = Body(bar.pivot, False, at[0], at[1], n, n, r, r, look="dot")
+        B = Body(bar.pivot, False, at[0], at[1], n, n, r, r, bar.m != 0, look="dot")
         b.lay.bodies[bar.pivot] = B
         b.placed_groups.add(gi)
         if bar.cm == 0 and bar.m != 0:
@@ -213,6 +213,7 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
         b.lay.canvas.glyph("node", bar.pivot, prims, sh)
         _point_arrow(b, B, n)
         return at
+    B.massive = B.massive or bar.m != 0  # the bar's mass moves with its pivot
     if B.look == "wheel":
         return B.center
     if not B.rotational and abs(_dot(B.u, w)) < 0.5:  # a cart: the bar is hinged on its face
