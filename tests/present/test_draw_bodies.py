@@ -62,7 +62,8 @@ def test_cart_pendulum_stands_on_the_cart_on_the_ground():
     hinge = circle(glyphs(sc, "hinge")[0])
     assert hinge.cy == pytest.approx(top)  # hinged on the cart's top face
     wheels = [p for p in glyphs(sc, "wheels")[0].primitives if isinstance(p, Circle)]
-    assert len(wheels) == 2 and all(w.cy > bottom for w in wheels)
+    assert len(wheels) == 2
+    assert all(w.cy > bottom for w in wheels)
     floor = [g for g in glyphs(sc, "ground") if min(y for _, y in points(g)) > bottom]
     assert floor
     assert glyphs(sc, "force", "F")
@@ -102,7 +103,8 @@ def test_rolling_cylinder_touches_the_ground_under_its_centre():
     line = ground.primitives[0].points  # the ground line itself
     assert line[0][1] == pytest.approx(wheel.cy + wheel.r) == pytest.approx(line[1][1])
     assert line[0][0] < wheel.cx < line[1][0]
-    assert glyphs(sc, "coordinate", "phi") and glyphs(sc, "coordinate", "x")
+    assert glyphs(sc, "coordinate", "phi")
+    assert glyphs(sc, "coordinate", "x")
 
 
 def test_atwood_masses_hang_from_the_rim_sides_their_directions_imply():
@@ -126,7 +128,8 @@ def test_atwood_masses_hang_from_the_rim_sides_their_directions_imply():
     assert len(ropes) == 2
     for rope in ropes:
         (x0, y0), (x1, _) = rope.primitives[0].points[:2]
-        assert abs(abs(x0 - wheel.cx) - wheel.r) < 1e-6 and y0 == pytest.approx(wheel.cy)
+        assert abs(abs(x0 - wheel.cx) - wheel.r) < 1e-6
+        assert y0 == pytest.approx(wheel.cy)
         assert x1 == pytest.approx(x0)  # vertical, tangent to the rim
 
 
@@ -145,4 +148,5 @@ def test_large_angle_and_torque_on_a_bar_draw():
     assert glyphs(sc, "torque", "T")
     d = eg.derive(s, method=eg.newton)
     assert overlaps(draw(d, body="theta").scene) == []
-    assert math.isfinite(sc.width) and sc.width < 1400
+    assert math.isfinite(sc.width)
+    assert sc.width < 1400
