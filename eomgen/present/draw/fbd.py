@@ -90,15 +90,26 @@ def _lone(b: Body, n_forces: int) -> Body:
             max(b.hu, 30.0),
             b.massive,
             b.sense,
-            look="disk",
+            look="bar" if b.look == "bar" else "disk",
         )
-    look = "mass" if b.look == "mass" else "plate"
+    look = "mass" if b.look == "mass" or b.massive else "plate"  # a bar's massive pivot too
     hv = max(30.0, 9.0 * n_forces + 10)
     hu = 24.0 if look == "mass" else 4.0
     return Body(b.name, False, 0.0, 0.0, b.u, b.pos, hu, hv, b.massive, look=look)
 
 
 def _body_glyph(c: Canvas, B: Body, name: str, inertia: sp.Expr) -> None:
+    if B.rotational and B.look == "bar":  # a bar's angle: the rod from its pin, moments about it
+        end = (B.u[0] * (B.hu + 46), B.u[1] * (B.hu + 46))
+        v = (-B.u[1] * 3.5, B.u[0] * 3.5)
+        rod = [(v[0], v[1]), (end[0] + v[0], end[1] + v[1])]
+        rod += [(end[0] - v[0], end[1] - v[1]), (-v[0], -v[1])]
+        prims = [
+            G.Line(rod, closed=True, fill="#bbbbbb" if B.massive else "white", width=1.2),
+            G.Circle(0.0, 0.0, 3.5, fill="white", width=1.4),
+        ]
+        c.glyph("bar", name, prims, [G.oriented_box((0.0, 0.0), end, 5.0)])
+        return
     if B.rotational:
         prims, sh = G.disk(0.0, 0.0, B.hu, fill="#eeeeee" if B.massive else "white")
         c.glyph("rotor", name, prims, sh)

@@ -291,7 +291,8 @@ def _bar(builder, bar: Bar) -> None:
     _points(b, bar, O, w, n, pos, pulley=pulley)
     # the angle as a body at the pivot (its arrow is drawn; torques and free-body diagrams use it)
     r = (radius or 30.0) if (disk or pulley) else 16.0
-    A = Body(bar.angle, True, O[0], O[1], w, w, r, r, bar.inertia != 0, sense, look="disk")
+    look = "disk" if (disk or pulley) else "bar"  # a free-body diagram draws the rod
+    A = Body(bar.angle, True, O[0], O[1], w, w, r, r, bar.inertia != 0, sense, look=look)
     b.lay.bodies.setdefault(bar.angle, A)
     b.lay.arrows.add(bar.angle)
 
