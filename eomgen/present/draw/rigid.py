@@ -211,7 +211,8 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
         else:
             prims, sh = G.dot(at[0], at[1])
         b.lay.canvas.glyph("node", bar.pivot, prims, sh)
-        _point_arrow(b, B, n)
+        # a bar across its pivot's motion has its dimensions on the n side: the arrow points up at it
+        _point_arrow(b, B, n, under=abs(_dot(w, n)) < 0.5 and abs(n[1]) > 0.5)
         return at
     B.massive = B.massive or bar.m != 0  # the bar's mass moves with its pivot
     if B.look == "wheel":
@@ -223,12 +224,12 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
     return B.center
 
 
-def _point_arrow(b, B: Body, n: Point) -> None:
-    """A point's coordinate: an arrow standing on it along ``n`` (off the rod), else beside it."""
+def _point_arrow(b, B: Body, n: Point, *, under: bool = False) -> None:
+    """A point's coordinate: an arrow along ``n`` standing on it (``under``: pointing at it from the other side)."""
     from eomgen.present.draw.parts import symbol_label
 
     c = b.lay.canvas
-    for d in (n, _neg(n)):
+    for d in (_neg(n), n) if under else (n, _neg(n)):
         p0, p1 = _add(B.center, d, B.hu + 4), _add(B.center, d, B.hu + 40)
         prims, sh = G.arrow(p0, p1) if d == n else G.arrow(p1, p0)
         if all(c.free(s, 1.5) for s in sh):
