@@ -198,9 +198,18 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
         return at
     B = b.lay.bodies.get(bar.pivot)
     gi = b.group_of[bar.pivot]
-    if B is None and not _trivial(b, bar.pivot):
-        b.place_group(gi, None, at, b._root_axis(gi), ground_end=False)
+    if B is None and not _trivial(b, bar.pivot):  # its chain runs along its motion, n
+        b.place_group(
+            gi, None, at, n if abs(_dot(n, w)) < 0.5 else b._root_axis(gi), ground_end=False
+        )
         B = b.lay.bodies[bar.pivot]
+    if B is None and _is_disk(bar):  # a free wheel: the centre node is the disk
+        R = b.wheel[bar.pivot]
+        B = Body(bar.pivot, False, at[0], at[1], n, n, R, R, bar.m != 0, look="wheel")
+        b.lay.bodies[bar.pivot] = B
+        b.placed_groups.add(gi)
+        b.lay.canvas.glyph("wheel", bar.pivot, *G.disk(at[0], at[1], R))
+        return at
     if B is None:  # the pivot is a point of the bar itself (a free body's reference point)
         r = 7.0 if bar.cm == 0 and bar.m != 0 else 3.5
         B = Body(bar.pivot, False, at[0], at[1], n, n, r, r, bar.m != 0, look="dot")
@@ -217,7 +226,7 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
     B.massive = B.massive or bar.m != 0  # the bar's mass moves with its pivot
     if B.look == "wheel":
         return B.center
-    if not B.rotational and abs(_dot(B.u, w)) < 0.5:  # a cart: the bar is hinged on its face
+    if not B.rotational and abs(w[1]) > 0.5 and abs(B.u[1]) < 0.5:  # a cart: hinged on its face
         B.used.add(f"{round(w[0])},{round(w[1])}")
         _cart_wheels(b, B, w)
         return B.face(w)
@@ -323,8 +332,15 @@ def _rod(b, bar: Bar, O: Point, w: Point, n: Point, pos: dict[str, float], sense
     else:  # a distributed body: as long on both sides of its centre of mass
         half = max(abs(p - cm) for p in stops) + (12.0 if bar.pivot == GROUND else 0.0)
         lo, hi = min(cm - half, min(stops)), max(cm + half, max(stops))
-    if bar.pivot != GROUND and lo == 0.0 and hi > 0:
-        lo = 0.0
+    if bar.pivot == GROUND:  # a rod ends just past its fixed pivot (the support is beyond)
+        lo = max(lo, -12.0)
+    gaps = dict.fromkeys(stops, GAP)
+    if bar.pivot != GROUND:  # the rod stops at the pivot body's outline
+        P = b.lay.bodies[bar.pivot]
+        if P.look != "dot" and _dot(P.face(w), w) - _dot(P.center, w) > 1:
+            gaps[0.0] = (
+                max(GAP, _dot(P.face(w), w) - _dot(P.center, w) + 2) if P.center == O else GAP
+            )
     thick = 2.5 if bob else 8.0
     a, z = _add(O, w, lo), _add(O, w, hi)
     v = _perp(w)
@@ -337,10 +353,9 @@ def _rod(b, bar: Bar, O: Point, w: Point, n: Point, pos: dict[str, float], sense
     prims: list = [Line(outline, closed=True, fill="#bbbbbb" if not bob else "black", width=1.2)]
     shapes = []
     marks = sorted(stops + ([lo] if lo not in stops else []) + ([hi] if hi not in stops else []))
-    holes = set(stops)
     for s0, s1 in itertools.pairwise(marks):
-        t0 = s0 + (GAP if s0 in holes else 0)
-        t1 = s1 - (GAP if s1 in holes else 0)
+        t0 = s0 + gaps.get(s0, 0.0)
+        t1 = s1 - gaps.get(s1, 0.0)
         if t1 - t0 > 4:
             shapes.append(G.oriented_box(_add(O, w, t0), _add(O, w, t1), thick / 2 + 0.5))
     for node, p in pos.items():
@@ -361,7 +376,7 @@ def _rod(b, bar: Bar, O: Point, w: Point, n: Point, pos: dict[str, float], sense
                 [Circle(q[0], q[1], 10.0, fill="#555555")],
                 [G.circle_shape(q[0], q[1], 10.0)],
             )
-        elif not (bar.pivot != GROUND and cm == 0 and b.lay.bodies[bar.pivot].look == "dot"):
+        elif not (bar.pivot != GROUND and cm == 0):  # else the pivot node marks it
             prims, sh = _cm_mark(q)
             c.glyph("cm", bar.name + "_cm", prims, sh)
     if bar.pivot != GROUND:
