@@ -226,6 +226,8 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
     B.massive = B.massive or bar.m != 0  # the bar's mass moves with its pivot
     if B.look == "wheel":
         return B.center
+    if not (abs(w[1]) > 0.5 and abs(B.u[1]) < 0.5) and bar.pivot not in b.lay.arrows:
+        _point_arrow(b, B, n)  # off the rod that passes through it
     if not B.rotational and abs(w[1]) > 0.5 and abs(B.u[1]) < 0.5:  # a cart: hinged on its face
         B.used.add(f"{round(w[0])},{round(w[1])}")
         _cart_wheels(b, B, w)
@@ -238,8 +240,14 @@ def _point_arrow(b, B: Body, n: Point, *, under: bool = False) -> None:
     from eomgen.present.draw.parts import symbol_label
 
     c = b.lay.canvas
-    for d in (_neg(n), n) if under else (n, _neg(n)):
-        p0, p1 = _add(B.center, d, B.hu + 4), _add(B.center, d, B.hu + 40)
+    v = _perp(n)
+    for off, d in [
+        (o, d)
+        for o in (0.0, 16.0, -16.0, 32.0, -32.0)
+        for d in ((_neg(n), n) if under else (n, _neg(n)))
+    ]:
+        base = _add(B.center, v, off)
+        p0, p1 = _add(base, d, B.hu + 4), _add(base, d, B.hu + 40)
         prims, sh = G.arrow(p0, p1) if d == n else G.arrow(p1, p0)
         if all(c.free(s, 1.5) for s in sh):
             c.glyph("coordinate", B.name, prims, sh)
@@ -287,9 +295,9 @@ def _bar(builder, bar: Bar) -> None:
     if pulley:
         r = abs(bar.points[0][1])
         radius = lengths(b.s, {"r": r}, 40.0, 44.0, {"r": 42.0})["r"]
-    elif disk and bar.pivot in b.wheel:
-        radius = b.wheel[bar.pivot]
     O = _pivot_body(b, bar, _free_spot(b), w, n)
+    if disk and bar.pivot in b.wheel:
+        radius = b.wheel[bar.pivot]
     pos = _positions(b, bar, n, radius if pulley else None)
     sense = 1 if _dot(_ccw(w), n) > 0.5 else -1
     if disk:
@@ -414,6 +422,8 @@ def _dimensions(b, bar: Bar, O: Point, w: Point, n: Point, pos: dict[str, float]
             prims, sh = G.dimension(q0, q1, offset=off)
             if all(b.lay.canvas.free(s, 1.0) for s in sh):
                 break
+        else:
+            continue  # no room on that side: the dimension is left out (it only informs)
         name = f"{bar.name}:{key}"
         b.lay.canvas.glyph("dimension", name, prims, sh)
         mid = _add(((q0[0] + q1[0]) / 2, (q0[1] + q1[1]) / 2), v, off + sgn * 10)
@@ -474,15 +484,19 @@ def _disk(b, bar: Bar, O: Point, R: float, w: Point, n: Point, sense: int) -> No
         c.glyph("wheel", bar.name, prims, sh)
     contact = _add(O, w, -R)
     along = _perp(w)
-    x0 = O[0] - R - 40
-    wall = [g for g in c.glyphs if g.kind == "ground"]
-    for g in wall:  # meet a wall already drawn on that side
-        xs = [p[0] for s in g.shapes for p in s]
-        if xs and max(xs) < O[0] - R:
-            x0 = max(x0, max(xs) - 10) if max(xs) > O[0] - R - 140 else x0
-    p0 = (min(x0, O[0] - R - 20), contact[1])
-    p1 = (O[0] + R + 60, contact[1])
-    gp, gs = b._ground(p0, p1, _neg(w))
+    best = None
+    for left in (R + 40, R + 20, 12.0):  # as long as it runs free of walls drawn
+        for right in (R + 60, R + 30, 12.0):
+            p0, p1 = _add(contact, along, -left), _add(contact, along, right)
+            gp, gs = b._ground(p0, p1, _neg(w))
+            if best is None or all(c.free(s_, 0.0) for s_ in gs):
+                best = (gp, gs)
+                if all(c.free(s_, 0.0) for s_ in gs):
+                    break
+        else:
+            continue
+        break
+    gp, gs = best
     gp.append(Circle(contact[0], contact[1], 2.5, fill="black"))
     c.glyph("ground", GROUND, gp, gs)
     _turn(b, bar, O, R, sense)

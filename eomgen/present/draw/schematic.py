@@ -287,7 +287,8 @@ class Builder:
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
                     b = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
                     b.shift = shift
-                    if n in self.wheel:
+                    if n in self.wheel:  # as large as its elements' lanes
+                        self.wheel[n] = max(self.wheel[n], (hi - lo) / 2 * lane_w + 12)
                         b.hu = b.hv = self.wheel[n]
                         b.look = "wheel"
                 bodies[n] = b
