@@ -46,8 +46,9 @@ from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import direction_word, element_label, lengths
 from eomgen.present.draw.scene import Circle, Line, rect
 from eomgen.present.draw.schematic import DOWN, LEFT, RIGHT, UP, Body, _add, _neg, _perp
+from eomgen.present.draw.wheels import draw_disk, draw_pulley, is_disk, is_pulley
 
-__all__ = ["angle_groups", "place", "wheel_radii"]
+__all__ = ["angle_groups", "place"]
 
 Point = tuple[float, float]
 ROPE = 70.0
@@ -72,17 +73,6 @@ def _screen(b, n: str) -> Point | None:
     return {"up": UP, "down": DOWN, "left": LEFT, "right": RIGHT}.get(word)
 
 
-def _is_disk(bar: Bar) -> bool:
-    return any(n == GROUND for n, _ in bar.points)
-
-
-def _is_pulley(bar: Bar) -> bool:
-    if bar.pivot != GROUND or bar.cm != 0 or bar.axis != Axis.HORIZONTAL or not bar.points:
-        return False
-    radii = {sp.simplify(abs(s)) for _, s in bar.points}
-    return len(radii) == 1 and bar.m == 0
-
-
 def _sign(b, ex: sp.Expr) -> int:
     try:
         v = float(sp.sympify(ex).xreplace(b.s.values()))
@@ -91,18 +81,17 @@ def _sign(b, ex: sp.Expr) -> int:
         return -1 if ex.could_extract_minus_sign() else 1
 
 
-def wheel_radii(builder) -> dict[str, float]:
-    """Drawing radius of each translational node that is a rolling disk's centre."""
-    out = {}
-    for bar in builder.s.bodies:
-        if _is_disk(bar) and bar.pivot != GROUND:
-            r = next(abs(s) for n, s in bar.points if n == GROUND)
-            out[bar.pivot] = lengths(builder.s, {"r": r}, 28.0, 34.0, {"r": 30.0})["r"]
-    return out
-
-
 def angle_groups(builder) -> set[int]:
-    """The groups that are only a bar's angle (drawn as its arc arrow, not as a rotor)."""
+    """Return the groups that are only a bar's angle (drawn as its arc arrow, not as a rotor).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.present.draw.schematic import Builder
+    >>> b = Builder(eg.load("systems/pendulum_simple.toml"))
+    >>> [b.groups[i] for i in angle_groups(b)]
+    [['theta']]
+    """
     angles = {bar.angle for bar in builder.s.bodies}
     return {i for i, g in enumerate(builder.groups) if set(g) <= angles}
 
@@ -153,7 +142,7 @@ def _directions(builder, bar: Bar) -> tuple[Point, Point]:
         w = DOWN
     elif bar.axis == Axis.UP:
         w = UP
-    elif _is_disk(bar):
+    elif is_disk(bar):
         r = next(s for n, s in bar.points if n == GROUND)
         w = UP if _sign(builder, r) < 0 else DOWN
     else:
@@ -203,7 +192,7 @@ def _pivot_body(builder, bar: Bar, at: Point, w: Point, n: Point) -> Point:
             gi, None, at, n if abs(_dot(n, w)) < 0.5 else b._root_axis(gi), ground_end=False
         )
         B = b.lay.bodies[bar.pivot]
-    if B is None and _is_disk(bar):  # a free wheel: the centre node is the disk
+    if B is None and is_disk(bar):  # a free wheel: the centre node is the disk
         R = b.wheel[bar.pivot]
         B = Body(bar.pivot, False, at[0], at[1], n, n, R, R, bar.m != 0, look="wheel")
         b.lay.bodies[bar.pivot] = B
@@ -290,7 +279,7 @@ def _cm_mark(c: Point, r: float = 7.0) -> tuple[list, list]:
 def _bar(builder, bar: Bar) -> None:
     b = builder
     w, n = _directions(b, bar)
-    disk, pulley = _is_disk(bar), _is_pulley(bar)
+    disk, pulley = is_disk(bar), is_pulley(bar)
     radius = None
     if pulley:
         r = abs(bar.points[0][1])
@@ -301,9 +290,9 @@ def _bar(builder, bar: Bar) -> None:
     pos = _positions(b, bar, n, radius if pulley else None)
     sense = 1 if _dot(_ccw(w), n) > 0.5 else -1
     if disk:
-        _disk(b, bar, O, radius or 30.0, w, n, sense)
+        draw_disk(b, bar, O, radius or 30.0, w, n, sense)
     elif pulley:
-        _pulley(b, bar, O, radius, sense)
+        draw_pulley(b, bar, O, radius, sense)
     else:
         _rod(b, bar, O, w, n, pos, sense)
     _points(b, bar, O, w, n, pos, pulley=pulley)
@@ -463,62 +452,6 @@ def _angle_arc(b, bar: Bar, O: Point, w: Point, sense: int, length: float) -> No
     head = G.arc_points(O[0], O[1], r, s0, s1, 1)[-1]
     runs, tex = symbol_label(bar.angle)
     b.lay.pending.append(((runs, tex, head, ("right", "above", "left", "below")), bar.angle))
-
-
-def _turn(b, bar: Bar, C: Point, r: float, sense: int) -> None:
-    from eomgen.present.draw.decorate import turn_arrow
-    from eomgen.present.draw.parts import symbol_label
-
-    B = Body(bar.angle, True, C[0], C[1], hu=r, hv=r)
-    head = turn_arrow(b.lay.canvas, B, sense, "coordinate", bar.angle)
-    runs, tex = symbol_label(bar.angle)
-    b.lay.pending.append(((runs, tex, head, ("right", "above", "left", "below")), bar.angle))
-
-
-def _disk(b, bar: Bar, O: Point, R: float, w: Point, n: Point, sense: int) -> None:
-    """A disk rolling on hatched ground at its contact point (``w`` points away from it)."""
-    c = b.lay.canvas
-    B = b.lay.bodies.get(bar.pivot)
-    if B is None or B.look != "wheel":  # the centre is drawn as the disk's own dot
-        prims, sh = G.disk(O[0], O[1], R)
-        c.glyph("wheel", bar.name, prims, sh)
-    contact = _add(O, w, -R)
-    along = _perp(w)
-    best = None
-    for left in (R + 40, R + 20, 12.0):  # as long as it runs free of walls drawn
-        for right in (R + 60, R + 30, 12.0):
-            p0, p1 = _add(contact, along, -left), _add(contact, along, right)
-            gp, gs = b._ground(p0, p1, _neg(w))
-            if best is None or all(c.free(s_, 0.0) for s_ in gs):
-                best = (gp, gs)
-                if all(c.free(s_, 0.0) for s_ in gs):
-                    break
-        else:
-            continue
-        break
-    gp, gs = best
-    gp.append(Circle(contact[0], contact[1], 2.5, fill="black"))
-    c.glyph("ground", GROUND, gp, gs)
-    _turn(b, bar, O, R, sense)
-    runs, tex = element_label(bar)
-    b.lay.pending.append(((runs, tex, _add(O, w, R), ("above", "right", "left")), bar.name))
-    del along, n
-
-
-def _pulley(b, bar: Bar, O: Point, R: float, sense: int) -> None:
-    """A pulley wheel on a bracket from the ceiling."""
-    c = b.lay.canvas
-    prims, sh = G.disk(O[0], O[1], R, fill="#eeeeee")
-    c.glyph("pulley", bar.name, prims, sh)
-    top = (O[0], O[1] - R - 34)
-    c.glyph(
-        "bracket", bar.name, [Line([O, top], width=2.0)], [G.oriented_box(_add(O, UP, R), top, 2.0)]
-    )
-    gp, gs = b._ground((top[0] - 24, top[1]), (top[0] + 24, top[1]), UP)
-    c.glyph("ground", GROUND, gp, gs)
-    _turn(b, bar, O, R, sense)
-    runs, tex = element_label(bar)
-    b.lay.pending.append(((runs, tex, O, ("left", "right", "above")), bar.name))
 
 
 def _points(

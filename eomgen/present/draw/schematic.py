@@ -154,9 +154,9 @@ class Builder:
                 self.group_of[n] = i
         self.placed_groups: set[int] = set()
         self.drawn: set[str] = set()
-        from eomgen.present.draw import rigid
+        from eomgen.present.draw import wheels
 
-        self.wheel = rigid.wheel_radii(self)  # rolling disks' centres, drawn as wheels
+        self.wheel = wheels.wheel_radii(self)  # rolling disks' centres, drawn as wheels
 
     # -- sizes ---------------------------------------------------------------
 
