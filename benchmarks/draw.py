@@ -37,7 +37,10 @@ def main(argv: list[str]) -> int:
     if quick:
         files = files[:2]
     runs = 1 if quick else 3
-    print(f"{'file':28} {'derive':>8} {'schematic':>10} {'FBDs':>8} {'drawings':>9} {'/target':>8}")
+    print(
+        f"{'file':28} | {'derive':>8} | {'schematic':>10} | {'FBDs':>8} | {'drawings':>9} | "
+        f"{'/target':>8}"
+    )
     worst = 0.0
     for f in files:
         system = eg.load(f)
@@ -49,7 +52,8 @@ def main(argv: list[str]) -> int:
         total = t_s + t_f
         worst = max(worst, total)
         print(
-            f"{f.stem:28} {t_derive:8.3f} {t_s:10.4f} {t_f:8.4f} {total:9.4f} {total / TARGET:8.2f}"
+            f"{f.stem:28} | {t_derive:8.3f} | {t_s:10.4f} | {t_f:8.4f} | {total:9.4f} | "
+            f"{total / TARGET:8.2f}"
         )
     print(f"worst file: {worst:.4f} s = {worst / TARGET:.2f} of the 0.2 s target")
     return 0
