@@ -3,8 +3,10 @@
 ``eomgen identify FILE --data samples.csv --input F --output x --fit m,c,k``
 fits the named parameters to a CSV file whose header names its columns (time
 ``t``, the input and the outputs, in SI); the other parameters take the
-values declared in FILE or given with ``--set``, which also serve as initial
-guesses. A column ``--omega`` makes it a frequency response: the output
+values declared in FILE or given with ``--set``. A fitted parameter given
+with ``--set`` starts there; the others start from the record itself (its
+steady state, period and decay, or time constant; :mod:`eomgen.numeric.record`),
+so no guesses are needed. A column ``--omega`` makes it a frequency response: the output
 columns hold magnitudes, and ``<output>_phase`` columns (degrees) the phases
 when measured. ``--plot out.png`` draws the data with the fitted response.
 
@@ -245,7 +247,12 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
             u = _number(args.step, "--step") if args.step is not None else data[args.input]
         x0 = {k: _number(v, f"--x0 {k}") for k, v in _pairs(args.x0, "--x0").items()} or None
         y = np.array([data[o] for o in outputs])
-        result = fit_response(system, t, y, fit=fit, input=args.input, output=outputs, u=u, x0=x0)
+        given = {item.partition("=")[0].strip() for item in getattr(args, "set", None) or []}
+        declared = {p.name: p.value for p in system.parameters if p.value is not None}
+        initial = {n: declared[n] for n in fit if n in given and n in declared}
+        result = fit_response(
+            system, t, y, fit=fit, input=args.input, output=outputs, u=u, x0=x0, initial=initial
+        )
         what = f"{len(t)} samples of {', '.join(outputs)}"
     if args.plot:
         _plot(result, data, outputs, args)
@@ -448,7 +455,11 @@ def register(subparsers: Any) -> None:  # argparse's _SubParsersAction is privat
     g.add_argument(
         "--data", metavar="CSV", help="samples, with a header naming the columns (SI units)"
     )
-    g.add_argument("--fit", metavar="NAMES", help="the parameters to estimate, e.g. m,c,k")
+    g.add_argument(
+        "--fit",
+        metavar="NAMES",
+        help="the parameters to estimate, e.g. m,c,k (they start from the record unless --set gives a guess)",
+    )
     g.add_argument(
         "--input", metavar="NAME", help="the input, and its column unless --step is given"
     )

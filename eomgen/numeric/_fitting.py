@@ -236,8 +236,15 @@ def prepare(
     fit: Sequence[str],
     values: Mapping[str, float | str] | None,
     initial: Mapping[str, float | str] | None,
+    *,
+    from_data: bool = False,
 ) -> tuple:  # type: ignore[type-arg]
-    """Select the state space and split its parameters into fitted (with guesses) and fixed."""
+    """Select the state space and split its parameters into fitted (with guesses) and fixed.
+
+    With ``from_data``, fitted parameters given no guess in ``initial`` get NaN
+    in the starting vector (to be read from the record), and declared values
+    are not used as guesses.
+    """
     if isinstance(fit, str):
         fit = [f.strip() for f in fit.split(",") if f.strip()]
     system = (
@@ -254,7 +261,8 @@ def prepare(
     known_roles = roles(system) if system is not None else {}
     declared = {p.name: p.value for p in system.parameters if p.value is not None} if system else {}
     fixed = declared | si(values, known_roles, "value")
-    guess = fixed | si(initial, known_roles, "initial guess")
+    given = si(initial, known_roles, "initial guess")
+    guess = ({n: v for n, v in fixed.items() if n not in fit} if from_data else fixed) | given
     symbols = sorted(
         ss.A.free_symbols | ss.B.free_symbols | ss.C.free_symbols | ss.D.free_symbols,
         key=lambda x: x.name,
@@ -264,10 +272,10 @@ def prepare(
         if name not in names:
             msg = f"cannot fit {name!r}: it is not a parameter of this response (parameters: {', '.join(names)})"
             raise ModelError(msg)
-        if not guess.get(name, 0) > 0:
+        if (name in guess and not guess[name] > 0) or (name not in guess and not from_data):
             msg = (
                 f"give a positive initial guess for {name!r}: on the command line "
-                f"--set {name}=VALUE, in Python the initial mapping of fit_response"
+                f"--set {name}=VALUE, in Python the initial mapping of the fit"
             )
             raise ModelError(msg)
     rest = [n for n in names if n not in fit]
@@ -276,7 +284,7 @@ def prepare(
         msg = f"no values for {', '.join(unbound)}: give them (values= or --set) or fit them"
         raise UnboundParameterError(msg)
     order = [symbols[names.index(n)] for n in [*fit, *rest]]
-    p0 = np.array([guess[n] for n in fit], dtype=float)
+    p0 = np.array([guess.get(n, np.nan) for n in fit], dtype=float)
     return (
         ss,
         tuple(outputs),
@@ -286,6 +294,7 @@ def prepare(
         np.array([fixed[n] for n in rest]),
         list(fit),
         {n: fixed[n] for n in rest},
+        {n: fixed[n] for n in fit if n in fixed},
     )
 
 

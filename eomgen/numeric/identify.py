@@ -280,7 +280,10 @@ def fit_response(
     values : Mapping, optional
         Values of the other parameters (default: those declared in the system).
     initial : Mapping, optional
-        Initial guesses for the fitted parameters (default: ``values``).
+        Initial guesses for the fitted parameters. A fitted parameter given
+        none starts from the record itself (:mod:`eomgen.numeric.record`: the
+        steady state, period and decay, or the time constant, turned into
+        element values), not from a declared value.
 
     Returns
     -------
@@ -305,8 +308,8 @@ def fit_response(
     >>> [round(v, 6) for _, v in f.values]
     [1.0, 1.0, 4.0]
     """
-    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(
-        model, input, output, fit, values, initial
+    ss, outs, units, matrices, p0, pf, names, fixed, reference = core.prepare(
+        model, input, output, fit, values, initial, from_data=True
     )
     t = np.asarray(t, dtype=float)
     y = np.atleast_2d(np.asarray(y, dtype=float))
@@ -322,6 +325,11 @@ def fit_response(
         else np.broadcast_to(np.asarray(u, dtype=float), t.shape)[:, None]
     )
     x_init = core.initial_state(ss, x0)
+    start: tuple[Step, ...] = ()
+    if np.isnan(p0).any():
+        p0, start = _start_from_record(
+            model, matrices, t, y[0], u, names, p0, fixed, reference, input, outs[0]
+        )
 
     def predict(p: np.ndarray) -> np.ndarray:
         A, B, C, D = matrices(np.concatenate([p, pf]))
@@ -352,7 +360,57 @@ def fit_response(
         amplitude=float(u) if step else 1.0,  # type: ignore[arg-type]
         title="fitted response",
     )
+    kw["steps"] = (*start, *kw["steps"])
     return Fit(residuals=resp.y - y, response=resp, **kw)
+
+
+def _start_from_record(
+    model: System | LinearModel | StateSpace,
+    matrices: object,
+    t: np.ndarray,
+    y: np.ndarray,
+    u: float | Sequence[float] | np.ndarray | None,
+    names: list[str],
+    p0: np.ndarray,
+    fixed: dict[str, float],
+    reference: dict[str, float],
+    input: str | None,
+    output: str,
+) -> tuple[np.ndarray, tuple[Step, ...]]:
+    """Starting values of the fitted parameters given no guess, read from the record."""
+    from eomgen.numeric.record import record_behaviour, starting_values
+
+    behaviour = record_behaviour(t, y, u)
+    free = [n for n, v in zip(names, p0, strict=True) if np.isnan(v)]
+    held = fixed | {n: float(v) for n, v in zip(names, p0, strict=True) if not np.isnan(v)}
+    order = [*names, *fixed]
+
+    def reordered(q: np.ndarray) -> object:  # matrices of [*free, *held] -> of [*names, *fixed]
+        by = dict(zip([*free, *held], q, strict=True))
+        return matrices(np.array([by[n] for n in order]))  # type: ignore[operator]
+
+    values, how = starting_values(
+        None if isinstance(model, StateSpace) else model,
+        reordered,
+        behaviour,
+        free,
+        held,
+        reference,
+        (input, output) if input else None,
+    )
+    p = np.array([values.get(n, v) for n, v in zip(names, p0, strict=True)])
+    text = ", ".join(f"{n} = {values[n]:.4g}" for n in free)
+    way = (
+        "the behaviour matched to the characteristic polynomial (and the dc gain)"
+        if how == "element values"
+        else "the model's slowest pole (and dc gain) matched to the readings"
+    )
+    step = Step(
+        "Starting values",
+        f"No initial guess was given for {', '.join(free)}: from {way}, {text}.",
+        kind="identification",
+    )
+    return p, (*behaviour.steps, step)
 
 
 def fit_frequency_response(
@@ -403,7 +461,7 @@ def fit_frequency_response(
     >>> [round(v, 6) for _, v in f.values]
     [2.0, 0.5, 8.0]
     """
-    ss, outs, units, matrices, p0, pf, names, fixed = core.prepare(
+    ss, outs, units, matrices, p0, pf, names, fixed, _ = core.prepare(
         model, input, output, fit, values, initial
     )
     w = np.asarray(omega, dtype=float)

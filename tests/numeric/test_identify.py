@@ -345,8 +345,20 @@ def test_fit_argument_errors():
     y = np.zeros_like(t)
     with pytest.raises(ModelError, match="cannot fit 'q'"):
         fit_response(sdof(), t, y, fit="q", input="F", output="x", u=1.0)
-    with pytest.raises(ModelError, match="initial guess for 'k'"):
+    with pytest.raises(ModelError, match="no transient to read starting values from"):
         fit_response(sdof(), t, y, fit="k", input="F", output="x", u=1.0, values={"m": 1, "c": 1})
+    with pytest.raises(ModelError, match="positive initial guess for 'k'"):
+        fit_response(
+            sdof(),
+            t,
+            y,
+            fit="k",
+            input="F",
+            output="x",
+            u=1.0,
+            values={"m": 1, "c": 1},
+            initial={"k": -1},
+        )
     with pytest.raises(UnboundParameterError, match="no values for c"):
         fit_response(
             sdof(), t, y, fit="k", input="F", output="x", u=1.0, values={"m": 1}, initial={"k": 1}
