@@ -286,6 +286,7 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
                 for n, v in result.values
             },
             "fixed": dict(result.fixed),
+            "initial": dict(result.initial),
         }
         emit(json.dumps(out, indent=2, ensure_ascii=False), args)
         return 0
@@ -318,7 +319,7 @@ def _report_fit(args: argparse.Namespace, system: Any, result: Any, what: str) -
         )
     blocks: list[Any] = [
         Heading(1, line(f"Parameters of {system.name} fitted to {args.data}")),
-        Paragraph(line(result.steps[0].text)),
+        *(Paragraph(line(st.text)) for st in result.steps if st.kind != "result"),
         Table(("parameter", "estimate", "std. error", "unit"), tuple(rows)),
         Paragraph(
             line(

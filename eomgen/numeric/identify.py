@@ -201,7 +201,8 @@ class Fit:
     squares minimized; ``model`` is the fitted
     :class:`~eomgen.numeric.results.BoundStateSpace` from the input to the
     recorded outputs and ``response`` its response, sampled like the data;
-    ``covariance`` is that of the estimates.
+    ``covariance`` is that of the estimates; ``initial`` holds the starting
+    values of the fitted parameters (given, or read from the record).
 
     Examples
     --------
@@ -230,6 +231,7 @@ class Fit:
     fixed: tuple[tuple[str, float], ...] = ()
     covariance: np.ndarray | None = field(default=None, repr=False)
     steps: tuple[Step, ...] = ()
+    initial: tuple[tuple[str, float], ...] = ()
 
     def value(self, name: str) -> float:
         """Return the estimate of ``name``."""
@@ -361,7 +363,8 @@ def fit_response(
         title="fitted response",
     )
     kw["steps"] = (*start, *kw["steps"])
-    return Fit(residuals=resp.y - y, response=resp, **kw)
+    initial_values = tuple(zip(names, map(float, p0), strict=True))
+    return Fit(residuals=resp.y - y, response=resp, initial=initial_values, **kw)
 
 
 def _start_from_record(
@@ -389,6 +392,12 @@ def _start_from_record(
         by = dict(zip([*free, *held], q, strict=True))
         return matrices(np.array([by[n] for n in order]))  # type: ignore[operator]
 
+    if isinstance(model, System):  # no declared value: the scale of known values of its kind
+        kind = sym.roles(model)
+        for n in free:
+            alike = [v for m, v in held.items() if v > 0 and kind.get(m, "") == kind.get(n, "?")]
+            if n not in reference and alike:
+                reference = reference | {n: float(np.exp(np.mean(np.log(alike))))}
     values, how = starting_values(
         None if isinstance(model, StateSpace) else model,
         reordered,
