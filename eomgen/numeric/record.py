@@ -135,7 +135,7 @@ def record_behaviour(
     n = len(t)
     tail = slice(n - max(int(_TAIL * n), 1), n)
     y_ss = float(np.mean(y[tail]))
-    k0, gain = 0, None
+    k0, y0, du = 0, 0.0, 0.0
     if u is not None:
         uu = np.broadcast_to(np.asarray(u, dtype=float), t.shape)
         moved = np.flatnonzero(np.abs(uu - uu[0]) > 1e-12 * (1 + np.abs(uu).max()))
@@ -146,30 +146,45 @@ def record_behaviour(
             u0 = float(np.mean(uu[: k0 + 1]))
         du = float(np.mean(uu[tail])) - u0
         y0 = float(np.mean(y[: k0 + 1])) if k0 else 0.0
-        if abs(du) > 0:
-            gain = steady_state_gain(y_ss - y0, du)
-    tt, z = t[k0:] - t[k0], y[k0:] - y_ss
-    size = float(np.abs(z).max())
+    tt = t[k0:] - t[k0]
+    size = float(np.abs(y[k0:] - y_ss).max())
     sigma = _noise(y)
     if not size > 3 * sigma or size == 0:
-        msg = "the record does not move beyond its noise: no transient to read starting values from; give initial guesses (--set NAME=VALUE, or initial=)"
+        msg = (
+            "the record does not move beyond its noise: no transient to read starting values "
+            "from; give initial guesses (--set NAME=VALUE, or initial=)"
+        )
         raise ModelError(msg)
+    how = "the mean of the last tenth of the record"
+    for refine in (True, False):
+        z = y[k0:] - y_ss
+        te, ze = _extremes(tt, z, max(3 * sigma, 0.02 * size))
+        keep = np.abs(ze) > 3 * sigma
+        te, ze = te[keep], ze[keep]
+        # successive extremes alternate in sign
+        swinging = len(te) >= 2 and bool(np.all(np.sign(ze[1:]) != np.sign(ze[:-1])))
+        if not swinging:
+            break
+        slope = float(np.polyfit(np.arange(len(ze)), np.log(np.abs(ze)), 1)[0])
+        ratio = -math.exp(min(slope, -1e-9))
+        if refine and len(ze) >= 3:
+            # an oscillation not yet settled: the extremes are y_ss + a r^i, linear in y_ss and a
+            X = np.column_stack([np.ones(len(ze)), ratio ** np.arange(len(ze))])
+            y_ss = float(np.linalg.lstsq(X, ze + y_ss, rcond=None)[0][0])
+            how = "the level the extremes y_ss + a r^i converge to"
+            continue
+        break
+    gain = steady_state_gain(y_ss - y0, du) if abs(du) > 0 else None
     steps = [
         Step(
             "Steady state",
-            f"The mean of the last tenth of the record: y_ss = {y_ss:.4g}"
+            f"From {how}: y_ss = {y_ss:.4g}"
             + (f"; the gain (y_ss - y_0)/(u_ss - u_0) = {gain:.4g}." if gain is not None else "."),
             kind="observation",
         )
     ]
-    te, ze = _extremes(tt, z, max(3 * sigma, 0.02 * size))
-    keep = np.abs(ze) > 3 * sigma
-    te, ze = te[keep], ze[keep]
-    # successive extremes must alternate in sign and shrink
-    if len(te) >= 2 and np.all(np.sign(ze[1:]) != np.sign(ze[:-1])):
+    if swinging:
         half = float(np.mean(np.diff(te)))
-        slope = float(np.polyfit(np.arange(len(ze)), np.log(np.abs(ze)), 1)[0])
-        ratio = -math.exp(min(slope, -1e-9))
         zeta = damping_ratio(ratio, 1)
         omega_d = damped_frequency(half, 1)
         omega_n = natural_frequency(omega_d, zeta)

@@ -190,3 +190,14 @@ def test_cli_fits_with_no_set_guess(capsys, tmp_path):
     out, _ = capsys.readouterr()
     assert code == 0
     assert "No initial guess was given for m, c, k" in out
+
+
+def test_steady_state_of_an_oscillation_not_yet_settled():
+    """m = 2, c = 0.8, k = 50 (zeta = 0.04): after 6 s the tail still swings by 30 %."""
+    t = np.linspace(0, 6, 601)
+    x = underdamped_step(2.0, 0.8, 50.0, 10.0, t) + np.random.default_rng(1).normal(0, 1e-3, 601)
+    tail = x[-60:]
+    assert abs(np.mean(tail) - 0.2) > 0.02  # the mean of the tail alone is off by 10 %
+    b = record_behaviour(t, x, u=10.0)
+    assert b.gain == pytest.approx(1 / 50.0, rel=0.02)
+    assert b.zeta == pytest.approx(0.8 / (2 * math.sqrt(100.0)), rel=0.1)
