@@ -35,6 +35,7 @@ __all__ = [
     "matrix_blocks",
     "operator_symbol",
     "ratio_rows",
+    "shortest_form",
     "signal",
     "tf_label",
     "tf_rows",
@@ -227,6 +228,10 @@ _S_LAST = sp.Symbol("s", commutative=False)  # prints like s, but after its coef
 def descending(p: sp.Expr) -> tuple[sp.Expr, ...]:
     r"""Return the terms of a polynomial in s for display: highest power first, s last.
 
+    The coefficients of a power of s are factored where that shortens them
+    (:func:`shortest_form`): :math:`2R r_1 + 2R r_2` is shown as
+    :math:`2R(r_1 + r_2)`; a sum with no common factor stays as it is.
+
     Examples
     --------
     >>> m, k, c = sp.symbols("m k c")
@@ -234,12 +239,47 @@ def descending(p: sp.Expr) -> tuple[sp.Expr, ...]:
     >>> [latex(x) for x in descending(k + m * s**2 + s * (c + m))]
     ['m s^{2}', '\\left(c + m\\right) s', 'k']
     """
-    terms = sorted(sp.Add.make_args(p), key=lambda term: -sp.degree(term, s))
+    groups: dict[int, list[tuple[sp.Expr, sp.Expr]]] = {}
+    for term in sp.Add.make_args(p):
+        groups.setdefault(sp.degree(term, s), []).append(term.as_independent(s, as_Add=False))
     out = []
-    for term in terms:
-        coeff, power = term.as_independent(s, as_Add=False)
-        out.append(coeff * power.xreplace({s: _S_LAST}) if power != 1 else coeff)
+    for degree in sorted(groups, reverse=True):
+        pairs = groups[degree]
+        if len(pairs) > 1 and len({power for _, power in pairs}) == 1:
+            total = sp.Add(*(c for c, _ in pairs))
+            short = shortest_form(total)
+            if not isinstance(short, sp.Add):  # a common factor: one term, 2 R (r_1 + r_2)
+                pairs = [(short, pairs[0][1])]
+        for coeff, power in pairs:
+            coeff = shortest_form(coeff)
+            out.append(coeff * power.xreplace({s: _S_LAST}) if power != 1 else coeff)
     return tuple(out)
+
+
+_FACTOR_OPS = 60  # sympy's factor on larger coefficients is left out (slow, rarely shorter)
+
+
+def shortest_form(coeff: sp.Expr) -> sp.Expr:
+    r"""Return ``coeff`` factored where that shortens it (:math:`2R(r_1 + r_2)`), else as it is.
+
+    The common factors of a sum are pulled out (:func:`sympy.factor_terms`) and,
+    for a small coefficient, the sum is factored (:func:`sympy.factor`); the
+    shortest of the forms, by printed length, is kept. The value is unchanged.
+
+    Examples
+    --------
+    >>> R, r1, r2, c, k = sp.symbols("R r1 r2 c k", positive=True)
+    >>> shortest_form(2 * R * r1 + 2 * R * r2)
+    2*R*(r1 + r2)
+    >>> shortest_form(c + k), shortest_form(-c - k)
+    (c + k, -c - k)
+    """
+    if not isinstance(coeff, sp.Expr) or not coeff.free_symbols or not coeff.has(sp.Add):
+        return coeff
+    forms = [coeff, sp.factor_terms(coeff)]
+    if sp.count_ops(coeff) <= _FACTOR_OPS:
+        forms.append(sp.factor(coeff))
+    return min(forms, key=lambda f: len(str(f)))  # the first (as given) on a tie
 
 
 def ratio_rows(label: sp.Basic, num: sp.Expr, den: sp.Expr) -> tuple[Row, ...]:

@@ -117,3 +117,56 @@ def test_displayed_steps_are_written_short():
     for st in d.steps:
         for e in st.equations:
             assert sp.simplify(tidy(e.rhs) - e.rhs) == 0
+
+
+# Numerators factored where it shortens them (a display change: the value is the same).
+
+
+def _shown_value(terms):
+    """The value of displayed terms: the stand-in for s (printed last) put back."""
+    from eomgen.notation import s
+
+    return sp.Add(*terms).subs({sp.Symbol("s", commutative=False): s})
+
+
+def _tf(key, u, y):
+    return eg.transfer(eg.linearize(eg.derive(eg.problem(key)).eom), u, y)
+
+
+def test_hoist_numerator_prints_factored():
+    from eomgen.present.forms import descending
+
+    H = _tf("4.4", "tau", "X")
+    (term,) = descending(H.num)  # one term, not the expanded 2 R r1 + 2 R r2
+    assert isinstance(term, sp.Mul)
+    sums = [a for a in term.args if isinstance(a, sp.Add)]
+    assert len(sums) == 1
+    assert {x.name for x in sums[0].free_symbols} == {"r1", "r2"}
+    assert {str(a) for a in term.args if not isinstance(a, sp.Add)} == {"2", "R"}
+    assert re.search(r"2 R \\left\(r_\{1\} \+ r_\{2\}\\right\)", to_latex(H))
+    assert "2*R*(r1 + r2)" in to_text(H)
+
+
+def test_factored_display_has_the_value_of_the_polynomial():
+    from eomgen.present.forms import descending
+
+    for key, u, y in (
+        ("4.4", "tau", "X"),
+        ("4.18", "F", "x1"),
+        ("4.9", "F", "z"),
+        ("4.16", "F", "x"),
+    ):
+        H = _tf(key, u, y)
+        for poly in (H.num, H.den):
+            assert sp.expand(_shown_value(descending(poly)) - poly) == 0, (key, poly)
+
+
+def test_a_sum_with_no_common_factor_stays_expanded():
+    from eomgen.notation import parameter, s
+    from eomgen.present.forms import descending, shortest_form
+
+    c, k, m = (parameter(n) for n in "ckm")
+
+    assert shortest_form(c + k) == c + k
+    assert len(descending(m * s**2 + c * s + k)) == 3
+    assert len(descending(c * s + k * s)) == 2  # (c + k) s is no shorter than c s + k s
