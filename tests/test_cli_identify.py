@@ -2,7 +2,8 @@
 
 ``tests/data/identify/sdof_step.csv`` was made with scipy.signal.lsim from
 m = 2 kg, c = 0.8 N*s/m, k = 50 N/m, a 10 N step at t = 0.5 s and 1 mm of
-Gaussian noise (numpy seed 42); ``sdof.toml`` declares guesses (1, 1, 30).
+Gaussian noise (numpy seed 42); ``sdof.toml`` declares values (1, 1, 30), which
+the fits do not use as starting guesses (they start from the record).
 """
 
 from __future__ import annotations
