@@ -391,3 +391,28 @@ def test_simulate_table_prints_round_off_as_zero():
     assert _at_precision([3.6e-15, 0.15, -4.9e-7, 5.1e-7], 0.15) == [0.0, 0.15, 0.0, 5.1e-7]
     assert _at_precision([3.6e-15, 2.5e-12], 1.5e-6) == [0.0, 0.0]  # 1.50000e-06: unit 1e-11
     assert _at_precision([None, 0.0], 0.0) == [None, 0.0]
+
+
+@pytest.mark.parametrize(
+    "name", ["4.4_hoist", "4.9_car_suspension", "4.18_two_mass", "4.19_propeller_shaft"]
+)
+def test_numeric_commands_bind_before_eliminating_with_the_same_answer(name):
+    # Two routes to the bound transfer function: eliminate symbolically then bind (the
+    # library route), or bind then eliminate over the numbers (what analyze and bode do).
+    import numpy as np
+
+    import eomgen as eg
+    from eomgen.cli.common import values
+    from eomgen.cli.numeric import _bound_transfer
+    from eomgen.numeric import bind
+
+    system = eg.load(f"systems/{name}.toml")
+    lin = eg.linearize(eg.derive(system).eom)
+    vals = values(system)
+    points = np.array([0.3 + 1.7j, -0.2 + 11j, 2.5 + 0.4j])
+    driven = {w for w, _ in lin.rates}  # a velocity-driven position is not an input
+    for u in (i.func.__name__ for i in lin.inputs if i not in driven):
+        for y in [*lin.names, *system.outputs]:
+            first = bind(eg.transfer(lin, u, y), vals).evaluate(points)
+            second = _bound_transfer(lin, u, y, vals).evaluate(points)
+            assert np.allclose(first, second, rtol=1e-9), (u, y)

@@ -278,9 +278,25 @@ def _pole_rows(poles: Any) -> tuple[list[list[Any]], list[dict]]:  # type: ignor
 POLE_HEADERS = ["pole [1/s]", "ωn [rad/s]", "ζ (dimensionless)", "ωd [rad/s]", "τ [s]"]
 
 
+def _bound_transfer(lin: Any, u: str, y: str, vals: dict[Any, float]) -> Any:
+    """The bound transfer function y/u: the values go in before the elimination.
+
+    A numeric command needs the transfer function at the file's values only, so
+    the linear model is bound first (exact rationals) and eliminated over the
+    numbers: the polynomials stay small, where the fully symbolic ratio grows like
+    4^N terms for an N-mass chain.
+    """
+    import sympy as sp
+
+    import eomgen as eg
+    from eomgen.numeric import bind
+
+    exact = {x: sp.Rational(v) for x, v in vals.items()}
+    return bind(eg.transfer(lin.subs(exact), u, y), vals)
+
+
 def analyze_command(args: argparse.Namespace) -> int:
     """Run ``eomgen analyze``."""
-    import eomgen as eg
     from eomgen.numeric import bind, poles, step_info
 
     system = load_system(args)
@@ -289,7 +305,7 @@ def analyze_command(args: argparse.Namespace) -> int:
     sections: list[Section] = [("Poles of the system", POLE_HEADERS, rows)]
     tfs = []
     for u, y in _pairs(args, system, lin):
-        H = bind(eg.transfer(lin, u, y), vals)
+        H = _bound_transfer(lin, u, y, vals)
         info = step_info(H) if all(p.real < 0 for p in H.poles) else None
         gain = H.dc_gain()
         gain_unit = _gain_unit(H.unit, _input_role(system, u))
@@ -442,8 +458,7 @@ def step_command(args: argparse.Namespace) -> int:
 
 def bode_command(args: argparse.Namespace) -> int:
     """Run ``eomgen bode``."""
-    import eomgen as eg
-    from eomgen.numeric import asymptotes, bind, frequency_response, peaks
+    from eomgen.numeric import asymptotes, frequency_response, peaks
     from eomgen.present.plot import bode
 
     system = load_system(args)
@@ -453,7 +468,7 @@ def bode_command(args: argparse.Namespace) -> int:
         msg = f"bode needs an input and an output; system '{system.name}' has no input"
         raise UsageError(msg)
     (u, y), *_ = pairs
-    H = bind(eg.transfer(lin, u, y), values(system))
+    H = _bound_transfer(lin, u, y, values(system))
     gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
