@@ -62,6 +62,8 @@ MEASURE = """() => {
 def browser_context(tmp_path_factory):
     sync_api = pytest.importorskip("playwright.sync_api")
     if not (Path(CHROMIUM).is_file() or shutil.which(CHROMIUM)):
+        if os.environ.get("CI"):  # .ci/run installs Debian's chromium: missing is a failure
+            pytest.fail(f"no Chromium at {CHROMIUM}, but CI must test the report in a browser")
         pytest.skip(f"no Chromium at {CHROMIUM}")
     profile = tmp_path_factory.mktemp("chromium-profile")  # a fresh user-data-dir
     with sync_api.sync_playwright() as p:
