@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from typing import TypeAlias
 
 import sympy as sp
+from sympy.core.alphabets import greeks
 
 __all__ = [
     "Block",
@@ -249,34 +250,7 @@ def prose(text: str, names: Mapping[str, sp.Basic]) -> Line:
     return tuple(out)
 
 
-_GREEK = frozenset(
-    [
-        "alpha",
-        "beta",
-        "gamma",
-        "delta",
-        "epsilon",
-        "zeta",
-        "eta",
-        "theta",
-        "iota",
-        "kappa",
-        "lambda",
-        "mu",
-        "nu",
-        "xi",
-        "omicron",
-        "pi",
-        "rho",
-        "sigma",
-        "tau",
-        "upsilon",
-        "phi",
-        "chi",
-        "psi",
-        "omega",
-    ]
-)
+_GREEK = frozenset(greeks)  # the letters' names, as sympy prints them
 
 
 def _name_width(name: str) -> float:
