@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["html", "text"]
+__all__ = ["Shown", "html", "text"]
 
 #: The presentation modules, loaded on first use (a plug-in point, not an import).
 _TEXT, _HTML = "eomgen.present.text", "eomgen.present.html"
@@ -48,3 +48,27 @@ def html(obj: object) -> str:
     True
     """
     return importlib.import_module(_HTML).to_html(obj)
+
+
+class Shown:
+    """A base for the engine's values: ``print(obj)`` and Jupyter render them as documents.
+
+    ``__str__`` is :func:`text` and ``_repr_html_`` is :func:`html`; it holds no
+    state (``__slots__ = ()``), so frozen, slotted dataclasses keep their layout.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> isinstance(eg.problem("sdof"), Shown), str(eg.problem("sdof")).splitlines()[0]
+    (True, 'Mass-spring-damper (SDOF)')
+    """
+
+    __slots__ = ()
+
+    def __str__(self) -> str:
+        """The plain-text rendering (``eomgen ... --format text``)."""
+        return text(self)
+
+    def _repr_html_(self) -> str:
+        """HTML with MathML for Jupyter."""
+        return html(self)

@@ -139,7 +139,7 @@ def _has_coordinate(term: sp.Expr, qset: set[sp.Expr], known: set[sp.Expr]) -> b
 
 
 @dataclass(frozen=True, slots=True)
-class EOM:
+class EOM(display.Shown):
     r"""Equations of motion :math:`M(q)\ddot q = f(q,\dot q,u,t)`.
 
     Attributes
@@ -263,17 +263,9 @@ class EOM:
         body = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in self.equations)
         return rf"$\begin{{aligned}} {body} \end{{aligned}}$"
 
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
-
 
 @dataclass(frozen=True, slots=True)
-class Derivation:
+class Derivation(display.Shown):
     """The teaching trail of a derivation and the EOM it ends with.
 
     ``method`` is a label only ("Newton" or "Lagrange"); ``steps`` are in order.
@@ -294,11 +286,3 @@ class Derivation:
                 eqs = r" \\ ".join(f"{latex(e.lhs)} &= {latex(e.rhs)}" for e in st.equations)
                 lines.append(rf"   $$\begin{{aligned}} {eqs} \end{{aligned}}$$")
         return "\n".join(lines)
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)

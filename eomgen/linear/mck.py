@@ -43,7 +43,7 @@ class OperatingPoint:
 
 
 @dataclass(frozen=True, slots=True)
-class LinearModel:
+class LinearModel(display.Shown):
     r"""The linear (or linearized) model :math:`M\ddot q + C\dot q + Kq = B_0u + B_1\dot u + B_2\ddot u + f_0`.
 
     Examples
@@ -165,14 +165,6 @@ class LinearModel:
             terms.append(latex(sp.Matrix(self.f0)))
         rhs = " + ".join(terms) or "0"
         return f"$${lhs} = {rhs}$$"
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
 
 
 def _sparse(n: int, m: int, d: dict) -> sp.ImmutableSparseMatrix:  # type: ignore[type-arg]

@@ -32,7 +32,7 @@ __all__ = ["StateSpace", "state_space"]
 
 
 @dataclass(frozen=True, slots=True)
-class StateSpace:
+class StateSpace(display.Shown):
     """A symbolic state-space model with labelled states, inputs and outputs.
 
     Examples
@@ -81,14 +81,6 @@ class StateSpace:
             rf"y &= {latex(self.C)} x + {latex(self.D)} u \end{{aligned}}$$ with $x = {latex(x)}$, "
             rf"$u = {latex(u)}$"
         )
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
 
 
 def _simplify_matrix(X: sp.Matrix) -> sp.ImmutableMatrix:

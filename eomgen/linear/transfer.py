@@ -55,7 +55,7 @@ __all__ = [
 
 
 @dataclass(frozen=True, slots=True, init=False, repr=False)
-class TransferFunction:
+class TransferFunction(display.Shown):
     r"""A single-input single-output transfer function :math:`H(s) = N(s)/D(s)`, reduced.
 
     ``num_poly`` and ``den_poly`` are elements of a sympy polynomial ring whose
@@ -209,14 +209,6 @@ class TransferFunction:
     def _repr_latex_(self) -> str:
         label = sp.Function("H")(s)
         return f"$${latex(label)} = {latex(self.expr)}$$"
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
 
 
 @dataclass(frozen=True, slots=True)

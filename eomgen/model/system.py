@@ -177,7 +177,7 @@ def _element_domains(e: Element) -> tuple[Domain | None, ...]:
 
 
 @dataclass(frozen=True, slots=True)
-class System:
+class System(display.Shown):
     """A lumped mechanical system: coordinates, elements and inputs, validated on construction.
 
     Parameters
@@ -512,11 +512,3 @@ class System:
     def with_elements(self, elements: Iterable[Element]) -> Self:
         """Return a copy with other elements (validated again)."""
         return replace(self, elements=tuple(elements))
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)

@@ -110,7 +110,7 @@ def parameter_values(
 
 
 @dataclass(frozen=True, slots=True, eq=False)
-class BoundTransferFunction:
+class BoundTransferFunction(display.Shown):
     r"""A numeric SISO transfer function :math:`H(s) = k\,\prod(s - z_i)/\prod(s - p_i)`.
 
     ``num`` and ``den`` are coefficients in s, highest power first, with a
@@ -199,17 +199,9 @@ class BoundTransferFunction:
             self,
         )
 
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
-
 
 @dataclass(frozen=True, slots=True, eq=False)
-class BoundLinearModel:
+class BoundLinearModel(display.Shown):
     r"""Numeric :math:`M\ddot q + C\dot q + Kq = B_0u + B_1\dot u + B_2\ddot u + f_0`."""
 
     M: np.ndarray
@@ -285,14 +277,6 @@ class BoundLinearModel:
             self.title,
             self,
         )
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
 
 
 @dataclass(frozen=True, slots=True)

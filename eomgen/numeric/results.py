@@ -222,7 +222,7 @@ def frozen_array(a: Any, ndim: int = 2) -> np.ndarray:
 
 
 @dataclass(frozen=True, slots=True, eq=False)
-class BoundStateSpace:
+class BoundStateSpace(display.Shown):
     r"""A numeric state-space model :math:`\dot x = Ax + Bu,\ y = Cx + Du` with labels and units.
 
     Examples
@@ -315,14 +315,6 @@ class BoundStateSpace:
             outputs=tuple(self.outputs[i] for i in rows),
             units=tuple(self.units[i] for i in rows),
         )
-
-    def __str__(self) -> str:
-        """The plain-text rendering (``eomgen ... --format text``); see :mod:`eomgen.display`."""
-        return display.text(self)
-
-    def _repr_html_(self) -> str:
-        """HTML with MathML for Jupyter; see :mod:`eomgen.display`."""
-        return display.html(self)
 
 
 def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> int:
