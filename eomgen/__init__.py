@@ -131,6 +131,7 @@ _EXPORTS: dict[str, str] = {
         ],
         "eomgen.numeric",
     ),
+    **dict.fromkeys(["sweep", "grid", "span", "metric_kernel", "SweepResult"], "eomgen.study"),
     **dict.fromkeys(["to_latex", "to_markdown", "to_text", "to_json", "report"], "eomgen.present"),
     **dict.fromkeys(
         ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
@@ -252,3 +253,4 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     )
     from eomgen.present import report, to_json, to_latex, to_markdown, to_text
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
+    from eomgen.study import SweepResult, grid, metric_kernel, span, sweep
