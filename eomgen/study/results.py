@@ -161,7 +161,11 @@ class SweepResult:
             np.savetxt(f, table, delimiter=",", fmt="%.17g")
 
     def to_netcdf(self, path: str | Path) -> None:
-        """Write the dataset to netCDF (complex poles as ``_real``/``_imag`` variables)."""
+        """Write the dataset to netCDF (complex poles as ``_real``/``_imag`` variables).
+
+        netCDF-4 through ``netCDF4`` or ``h5netcdf`` (with ``h5py``) when installed,
+        else a netCDF-3 file through scipy.
+        """
         ds = self.dataset
         for k in list(ds.data_vars):
             if np.iscomplexobj(ds[k].values):
@@ -169,7 +173,7 @@ class SweepResult:
                 ds[f"{k}_real"] = ds[k].real.assign_attrs(attrs)
                 ds[f"{k}_imag"] = ds[k].imag.assign_attrs(attrs)
                 ds = ds.drop_vars(k)
-        ds.to_netcdf(path)
+        ds.to_netcdf(path, engine=_netcdf_engine())
 
     def to_parquet(self, path: str | Path) -> None:
         """Write the columns to a Parquet file (needs pandas and pyarrow; units in the metadata)."""
@@ -183,8 +187,21 @@ class SweepResult:
         meta[b"eomgen.units"] = json.dumps(dict(self.units)).encode()
         pq.write_table(table.replace_schema_metadata(meta), path)
 
-    def _unit(self, column: str) -> str:
+    def _unit(self, column: str) -> str:  # the unit of a flat column (zeta_1 -> zeta)
         for k in sorted(self.units, key=len, reverse=True):
             if column == k or column.startswith(f"{k}_"):
                 return self.units[k]
         return ""
+
+
+def _netcdf_engine() -> str:
+    import importlib.util
+
+    if importlib.util.find_spec("netCDF4") is not None:
+        return "netcdf4"
+    if (
+        importlib.util.find_spec("h5netcdf") is not None
+        and importlib.util.find_spec("h5py") is not None
+    ):
+        return "h5netcdf"
+    return "scipy"
