@@ -13,7 +13,8 @@ P = eg.problem("4.9")
 
 def test_grid_is_every_combination_in_order():
     r = eg.sweep(P, eg.grid(k=[2e4, 5e4, 8e4], c=eg.span(1e3, 4e3, 4)), ["zeta", "k/m"])
-    assert r.dims == ("k", "c") and r.shape == (3, 4)
+    assert r.dims == ("k", "c")
+    assert r.shape == (3, 4)
     k, c = np.meshgrid([2e4, 5e4, 8e4], np.linspace(1e3, 4e3, 4), indexing="ij")
     np.testing.assert_allclose(r["zeta"][..., 0], c / (2 * np.sqrt(k * 500)))
     np.testing.assert_allclose(r["k/m"], k / 500)
@@ -22,10 +23,12 @@ def test_grid_is_every_combination_in_order():
 
 def test_equal_length_arrays_are_samples_and_broadcasting_is_numpy():
     r = eg.sweep(P, {"k": [2e4, 5e4], "c": [1e3, 2e3], "m": 400.0}, ["omega_n"])
-    assert r.dims == ("sample",) and r.shape == (2,)
+    assert r.dims == ("sample",)
+    assert r.shape == (2,)
     np.testing.assert_allclose(r["omega_n"][:, 0], np.sqrt(np.array([2e4, 5e4]) / 400))
     r2 = eg.sweep(P, {"k": np.array([[2e4], [5e4]]), "c": np.array([1e3, 2e3, 3e3])}, ["zeta"])
-    assert r2.dims == ("axis_0", "axis_1") and r2["zeta"].shape == (2, 3, 1)
+    assert r2.dims == ("axis_0", "axis_1")
+    assert r2["zeta"].shape == (2, 3, 1)
 
 
 def test_values_and_declared_values_fill_the_rest():
@@ -40,8 +43,10 @@ def test_results_carry_units_and_write_files(tmp_path):
     r = eg.sweep(P, eg.grid(c=[1e3, 2e3], k=[5e4, 6e4]), ["zeta", "poles", "dc_gain"])
     assert r.units == {"c": "N*s/m", "k": "N/m", "zeta": "1", "poles": "1/s", "dc_gain": "m/N"}
     ds = r.dataset
-    assert ds["zeta"].dims == ("c", "k", "mode") and ds["poles"].dims == ("c", "k", "pole")
-    assert ds["dc_gain"].attrs["units"] == "m/N" and ds["c"].attrs["units"] == "N*s/m"
+    assert ds["zeta"].dims == ("c", "k", "mode")
+    assert ds["poles"].dims == ("c", "k", "pole")
+    assert ds["dc_gain"].attrs["units"] == "m/N"
+    assert ds["c"].attrs["units"] == "N*s/m"
     r.to_csv(tmp_path / "s.csv")
     frame = pd.read_csv(tmp_path / "s.csv")
     assert list(frame.columns)[:3] == ["c [N*s/m]", "k [N/m]", "zeta_1 [1]"]
