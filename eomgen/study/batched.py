@@ -172,12 +172,14 @@ def companion(den: np.ndarray) -> np.ndarray:
 
 def _horner(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Polynomials ``(n_sets, k)`` (highest power first) at points ``(n_sets, ...)``."""
-    extra = (slice(None),) + (None,) * (x.ndim - 1)
-    out = np.empty(x.shape, dtype=np.result_type(coeffs, x))
-    out[...] = coeffs[(slice(None), 0, *extra[1:])]
+    tail = (None,) * (x.ndim - 1)
+    out = np.empty(
+        x.shape, dtype=complex if np.iscomplexobj(x) or np.iscomplexobj(coeffs) else float
+    )
+    out[...] = coeffs[(slice(None), 0, *tail)]
     for j in range(1, coeffs.shape[1]):
         out *= x
-        out += coeffs[(slice(None), j, *extra[1:])]
+        out += coeffs[(slice(None), j, *tail)]
     return out
 
 
@@ -201,7 +203,16 @@ def polynomial_magnitude(num: np.ndarray, den: np.ndarray) -> Callable[..., np.n
         w2 = omega * omega
         (en, on), (ed, od) = ((_horner(e[rows], w2), _horner(o[rows], w2)) for e, o in parts)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            return (en * en + w2 * on * on) / (ed * ed + w2 * od * od)
+            en *= en
+            on *= on
+            on *= w2
+            en += on
+            ed *= ed
+            od *= od
+            od *= w2
+            ed += od
+            en /= ed
+        return en
 
     return squared
 
@@ -246,11 +257,16 @@ _ROWS = 8192  # parameter sets evaluated together on the candidate grid (cache-s
 
 
 def peak(
-    squared: Callable[..., np.ndarray], poles: np.ndarray, *, iterations: int = 40
+    squared: Callable[..., np.ndarray],
+    wn: np.ndarray,
+    zeta: np.ndarray,
+    *,
+    iterations: int = 40,
 ) -> tuple[np.ndarray, np.ndarray]:
     r"""Return the peak gain :math:`\max_{\omega \ge 0} |H(j\omega)|` and the frequency of the peak.
 
-    The candidates are :math:`\omega = 0`, a log grid over six decades around
+    ``wn`` and ``zeta`` are the modes (:func:`modes`) of poles that include the
+    poles of :math:`H`. The candidates are :math:`\omega = 0`, a log grid over six decades around
     the modes' natural frequencies and, for each mode, points
     :math:`\omega_d + u\,\zeta\omega_n` across its resonance
     (:math:`\omega_d = \omega_n\sqrt{1 - \zeta^2}`, 0 when overdamped); the best
@@ -259,21 +275,20 @@ def peak(
     A peak at :math:`\omega = 0` (no resonance) gives ``resonance = 0``; an
     undamped mode gives an infinite peak at its frequency.
     """
-    gain = np.empty(poles.shape[0])
-    omega = np.empty(poles.shape[0])
-    for a in range(0, poles.shape[0], _ROWS):
+    gain = np.empty(wn.shape[0])
+    omega = np.empty(wn.shape[0])
+    for a in range(0, wn.shape[0], _ROWS):
         rows = slice(a, a + _ROWS)
         gain[rows], omega[rows] = _peak_rows(
-            lambda w, r=rows: squared(w, r), poles[rows], iterations
+            lambda w, r=rows: squared(w, r), wn[rows], zeta[rows], iterations
         )
     return gain, omega
 
 
 def _peak_rows(
-    squared: Callable[[np.ndarray], np.ndarray], poles: np.ndarray, iterations: int
+    squared: Callable[..., np.ndarray], wn: np.ndarray, zeta: np.ndarray, iterations: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    n_sets = poles.shape[0]
-    wn, zeta = modes(poles)
+    n_sets = wn.shape[0]
     known = np.isfinite(wn) & (wn > 0)
     with np.errstate(invalid="ignore"):
         lo = np.where(known, wn, np.inf).min(axis=1, initial=np.inf)
@@ -303,7 +318,7 @@ def _peak_rows(
     value = np.where(better, v_best, best)
     value[value == -np.inf] = np.inf  # every candidate at a pole: undamped
     gain = np.sqrt(value)
-    gain[np.isnan(poles).any(axis=1)] = np.nan
+    gain[np.isnan(wn).all(axis=1) & (wn.shape[1] > 0)] = np.nan
     return gain, omega
 
 

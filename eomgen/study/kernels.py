@@ -185,12 +185,14 @@ class Batch:
         """Peak gain and resonance of the pair."""
 
         def build() -> tuple[np.ndarray, np.ndarray]:
-            if pair.route == "tf":
+            if pair.route == "tf":  # the system's poles include the pair's
                 num, den = self.coefficients(pair)
-                poles = self.modal(pair)[0]
-                return batched.peak(batched.polynomial_magnitude(num, den), poles)
+                wn, zeta = (
+                    self.modes() if self.context.system else batched.modes(self.modal(pair)[0])
+                )
+                return batched.peak(batched.polynomial_magnitude(num, den), wn, zeta)
             poles, res, d = self.modal(pair)
-            return batched.peak(batched.modal_magnitude(poles, res, d), poles)
+            return batched.peak(batched.modal_magnitude(poles, res, d), *batched.modes(poles))
 
         return self.get(("peak", pair.output), build)
 
@@ -454,6 +456,8 @@ def _quadratic(m: StudyModel) -> tuple[sp.Expr, sp.Expr] | None:
 
 def _pair_metric(m: StudyModel, name: str, pair: Pair) -> _Built:
     unit = _UNITS.get(name, pair.unit)
+    if name in ("peak_gain", "resonance") and pair.route == "tf":
+        m.system_matrix()  # its modes place the peak search
     tf = m.transfer(pair.output)
     if name == "dc_gain" and tf is not None:
         e = tf.dc_gain()
