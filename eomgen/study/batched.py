@@ -484,9 +484,11 @@ def _step_block(
         lr, lj = np.nonzero(lobe)
         if lr.size:
             lj = lj + 1
-            tm, vm = _golden(
-                lambda w, r=lr: deviation(r, w[:, 0])[:, None], t[lr, lj - 1], t[lr, lj + 1], 40
-            )
+
+            def lobe_deviation(w: np.ndarray, r: np.ndarray = lr) -> np.ndarray:
+                return deviation(r, w[:, 0])[:, None]
+
+            tm, vm = _golden(lobe_deviation, t[lr, lj - 1], t[lr, lj + 1], 40)
             hit = vm > band[lr]
             if hit.any():
                 r2, j2 = lr[hit], lj[hit]

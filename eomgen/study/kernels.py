@@ -149,9 +149,11 @@ class Batch:
         """Numerator and denominator coefficients of a ``tf`` pair: ``(size, k)`` each."""
 
         def build() -> tuple[np.ndarray, np.ndarray]:
+            assert pair.num is not None
+            assert pair.den is not None
             num, den = (
                 np.stack(c.values(self.size, *self.args), axis=1) for c in (pair.num, pair.den)
-            )  # type: ignore[union-attr]
+            )
             return num, den
 
         return self.get(("coefficients", pair.output), build)

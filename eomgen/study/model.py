@@ -251,7 +251,7 @@ def prepare(
         if input not in (None, model.input) or output not in (None, model.output):
             msg = f"the transfer function is {model.output}/{model.input}; it has no other pair"
             raise ModelError(msg)
-        syms = model.den_poly.ring.symbols[1:]
+        ring_syms = model.den_poly.ring.symbols[1:]
         return StudyModel(
             f"transfer function {model.output}/{model.input}",
             None,
@@ -259,7 +259,7 @@ def prepare(
             model,
             model.input,
             model.output,
-            {str(x): x for x in sorted(syms, key=str)},
+            {str(x): x for x in sorted(ring_syms, key=str)},
             {},
             {},
         )

@@ -123,7 +123,11 @@ class SweepResult:
             k: xr.Variable(d, v, {"units": self.units.get(k, "")})
             for k, (d, v) in self.metrics.items()
         }
-        attrs = {"system": self.system, "input": self.input, "output": self.output}
+        attrs: dict[str, str | float] = {
+            "system": self.system,
+            "input": self.input,
+            "output": self.output,
+        }
         attrs |= {f"fixed_{k}": v for k, v in self.fixed.items()}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 

@@ -164,8 +164,8 @@ class Spec:
         if isinstance(params, Grid):
             names = tuple(n for n, _ in params.axes)
             axes = tuple(_values(n, v, one_d=True) for n, v in params.axes)
-            coords = {n: ((n,), a) for n, a in zip(names, axes, strict=True)}
-            return cls(names, names, tuple(a.size for a in axes), axes, None, coords)
+            axis_coords = {n: ((n,), a) for n, a in zip(names, axes, strict=True)}
+            return cls(names, names, tuple(a.size for a in axes), axes, None, axis_coords)
         if not hasattr(params, "items"):
             msg = f"params must be a mapping of names to values or eg.grid(...), not {type(params).__name__}"
             raise ModelError(msg)
@@ -194,7 +194,7 @@ class Spec:
         arrays = tuple(
             np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1) for a in raw.values()
         )
-        coords = {
+        coords: dict[str, tuple[tuple[str, ...], np.ndarray]] = {
             k: ((), a) if a.ndim == 0 else (dims, np.broadcast_to(a, shape)) for k, a in raw.items()
         }
         return cls(names, dims, tuple(shape), None, arrays, coords)
