@@ -362,8 +362,9 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
     :math:`c_i = r_i/p_i` and :math:`y_\infty = D - \sum_i c_i` (simple poles). It is
     sampled on :math:`[0, T]`, :math:`T` the time after which the bound
     :math:`\sum_i |c_i| e^{\mathrm{Re}\,p_i t}` stays within 0.5 % of the final value, with
-    at least 24 samples per period of the fastest mode (sets grouped by the number of
-    samples they need, in blocks of bounded size). The last exit from the band is then
+    24 samples per period (or time constant) of each mode as long as it exceeds 1e-3 of
+    that band, and at least 128 samples (sets grouped by the number of samples they
+    need, in powers of 2, and evaluated in blocks of bounded size). The last exit from the band is then
     found by bisection on the exact modal response, and every later lobe whose
     sampled extreme comes within 10 % of the band is refined (golden section), so a
     lobe peaking between samples is not missed; the overshoot's peak is refined the
@@ -399,8 +400,28 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
             active, np.log(np.maximum(n * size / (0.005 * scale[:, None]), 1.0)) / sigma, 0.0
         )
         window = times.max(axis=1, initial=0.0)
-        fastest = np.where(active, np.abs(poles.imag), 0.0).max(axis=1, initial=0.0)
-        need = _PER_PERIOD * window * fastest / (2 * np.pi) + 1
+        window = np.where(window > 0, window, 1.0)  # within the band from the start
+        # sampling density: 24 samples per period (or time constant) of each mode while it
+        # is above 1e-3 of the window's band, and at least 128 over the window
+        rate = np.where(
+            active, np.maximum(np.abs(poles.imag), sigma) * _PER_PERIOD / (2 * np.pi), 0.0
+        )
+        alive = np.where(
+            active, np.log(np.maximum(n * size / (5e-6 * scale[:, None]), 1.0)) / sigma, 0.0
+        )
+        alive = np.minimum(alive, window[:, None])
+        order = np.argsort(alive, axis=1)
+        ends = np.take_along_axis(alive, order, axis=1)
+        dens = np.take_along_axis(rate, order, axis=1)
+        dens = np.maximum.accumulate(dens[:, ::-1], axis=1)[:, ::-1]  # modes alive in segment k
+        base = (_MIN_SAMPLES / window)[:, None]
+        starts = np.concatenate([np.zeros((n_sets, 1)), ends], axis=1)
+        ends = np.concatenate([ends, window[:, None]], axis=1)
+        dens = np.maximum(np.concatenate([dens, np.zeros((n_sets, 1))], axis=1), base)
+        cum = np.concatenate(
+            [np.zeros((n_sets, 1)), np.cumsum(dens * (ends - starts), axis=1)], axis=1
+        )
+        need = cum[:, -1] + 1
     for k in ("settling_time_2pct", "settling_time_5pct"):
         out[k][unstable] = np.inf
     ok = ~bad & ~unstable
@@ -413,18 +434,23 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
         step = max(1, _BLOCK // int(g))
         for start in range(0, idx.size, step):
             rows = idx[start : start + step]
+            times_ = _times(starts[rows], dens[rows], cum[rows], int(g))
             figs = _step_block(
-                poles[rows],
-                c[rows],
-                yss[rows],
-                np.zeros(rows.size),
-                window[rows],
-                int(g),
-                returns[rows],
+                poles[rows], c[rows], yss[rows], np.zeros(rows.size), times_, returns[rows]
             )
             for key, v in figs.items():
                 out[key][rows] = v
     return out
+
+
+def _times(starts: np.ndarray, dens: np.ndarray, cum: np.ndarray, g: int) -> np.ndarray:
+    """``g`` sample times per row, spaced evenly in the cumulative sample count (piecewise density)."""
+    u = cum[:, -1:] * np.linspace(0.0, 1.0, g)[None, :]
+    seg = (u[:, :, None] >= cum[:, None, 1:-1]).sum(axis=2)
+    take = np.take_along_axis
+    t = take(starts, seg, axis=1) + (u - take(cum, seg, axis=1)) / take(dens, seg, axis=1)
+    t[:, 0] = 0.0
+    return t
 
 
 def _response(c: np.ndarray, p: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -440,13 +466,10 @@ def _step_block(
     c: np.ndarray,
     yss: np.ndarray,
     y0: np.ndarray,
-    window: np.ndarray,
-    g: int,
+    t: np.ndarray,
     returns: np.ndarray,
 ) -> dict[str, np.ndarray]:
-    k = p.shape[0]
-    h = window / (g - 1)
-    t = h[:, None] * np.arange(g)[None, :]
+    k, g = t.shape
     with np.errstate(all="ignore"):
         e = _response(c, p, t)
     y = yss[:, None] + e

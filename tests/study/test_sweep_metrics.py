@@ -268,3 +268,13 @@ def test_a_transfer_function_model():
     r = eg.sweep(H, eg.grid(c=[2e3], k=[5e4], m=[500.0]), ["zeta", "dc_gain", "peak_gain"])
     assert r["zeta"].ravel().tolist() == pytest.approx([0.2])
     assert r["dc_gain"].ravel().tolist() == pytest.approx([2e-5])
+
+
+def test_lightly_damped_two_mass_step_agrees_with_step_info():
+    # 4.18 as declared: zeta 0.01 and 0.005, modes 2 and 102 rad/s (piecewise sampling)
+    P = eg.problem("4.18")
+    r = eg.sweep(P, {"k2": [1e4]}, ["settling_time_2pct", "overshoot"])
+    lin = eg.linearize(eg.derive(P).eom)
+    info = eg.step_info(eg.bind(eg.transfer(lin, "F", "x1"), P.values()), t_final=600, n=100_000)
+    assert r["settling_time_2pct"][0] == pytest.approx(info.settling_time_2pct, rel=1e-9)
+    assert r["overshoot"][0] == pytest.approx(info.overshoot, rel=1e-9)
