@@ -270,6 +270,7 @@ def test_a_transfer_function_model():
     assert r["dc_gain"].ravel().tolist() == pytest.approx([2e-5])
 
 
+@pytest.mark.slow
 def test_lightly_damped_two_mass_step_agrees_with_step_info():
     # 4.18 as declared: zeta 0.01 and 0.005, modes 2 and 102 rad/s (piecewise sampling)
     P = eg.problem("4.18")
