@@ -36,6 +36,7 @@ __all__ = [
     "polynomial_magnitude",
     "residues",
     "sort_poles",
+    "split_repeated",
     "step_figures",
 ]
 
@@ -183,12 +184,56 @@ def _horner(coeffs: np.ndarray, x: np.ndarray) -> np.ndarray:
     return out
 
 
+#: Poles closer than twice this (relative) are split to ±this about their mean (see split).
+_SPLIT = 1e-6
+
+
+def split_repeated(poles: np.ndarray) -> np.ndarray:
+    r"""Move poles that (nearly) coincide to :math:`m(1 \pm 10^{-6})` about their mean :math:`m`.
+
+    A double pole (exactly critical damping) has no simple-pole partial fractions;
+    the split poles are those of a denominator within :math:`10^{-12}` (relative, in
+    its coefficients) of the true one, and their modal form then loses about
+    :math:`u/10^{-6} \approx 10^{-10}` to cancellation. Two real poles split along the
+    real axis, a conjugate pair along the imaginary axis (coefficients stay real).
+
+    Examples
+    --------
+    >>> split_repeated(np.array([[-10.0 + 0j, -10.0 + 0j, -1.0 + 0j]])).round(8).tolist()
+    [[(-9.99999+0j), (-10.00001+0j), (-1+0j)]]
+    """
+    p = poles.copy()
+    n = p.shape[1]
+    for i in range(n):
+        for j in range(i + 1, n):
+            m = 0.5 * (p[:, i] + p[:, j])
+            size = np.abs(m)
+            close = (np.abs(p[:, i] - p[:, j]) < 2 * _SPLIT * size) & (size > 0)
+            if not close.any():
+                continue
+            real = (p[:, i].imag == 0) & (p[:, j].imag == 0)
+            step = np.where(real, _SPLIT * size, 1j * _SPLIT * size)
+            m_re = np.where(real, m, m.real)
+            p[:, i] = np.where(close, m_re + step, p[:, i])
+            p[:, j] = np.where(close, m_re - step, p[:, j])
+    return p
+
+
 def residues(poles: np.ndarray, num: np.ndarray, den: np.ndarray) -> np.ndarray:
-    """Return the residues :math:`N(p_i)/D'(p_i)` of ``num/den`` at its (simple) poles."""
-    k = den.shape[1] - 1
-    dden = den[:, :-1] * np.arange(k, 0, -1)[None, :]
+    r"""Return the residues :math:`N(p_i)/(d_0 \prod_{k \ne i}(p_i - p_k))` of ``num/den`` at simple poles.
+
+    ``den``'s leading coefficient :math:`d_0` and the poles give the factored
+    denominator (so poles moved by :func:`split_repeated` give the exact residues
+    of the nearby denominator).
+    """
+    n = poles.shape[1]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return _horner(num.astype(complex), poles) / _horner(dden.astype(complex), poles)
+        out = _horner(num.astype(complex), poles) / den[:, :1]
+        for k in range(n):
+            diff = poles - poles[:, k : k + 1]
+            diff[:, k] = 1.0
+            out = out / diff
+    return out
 
 
 def polynomial_magnitude(num: np.ndarray, den: np.ndarray) -> Callable[..., np.ndarray]:

@@ -166,7 +166,7 @@ class Batch:
         n = pair.n
         if pair.route == "tf":
             num, den = self.coefficients(pair)
-            poles = batched.eigenvalues(batched.companion(den))
+            poles = batched.split_repeated(batched.eigenvalues(batched.companion(den)))
             direct = num[:, 0] / den[:, 0] if num.shape[1] == den.shape[1] else np.zeros(self.size)
             if num.shape[1] == den.shape[1]:
                 num = num - direct[:, None] * den

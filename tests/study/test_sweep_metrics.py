@@ -279,3 +279,14 @@ def test_lightly_damped_two_mass_step_agrees_with_step_info():
     info = eg.step_info(eg.bind(eg.transfer(lin, "F", "x1"), P.values()), t_final=600, n=100_000)
     assert r["settling_time_2pct"][0] == pytest.approx(info.settling_time_2pct, rel=1e-9)
     assert r["overshoot"][0] == pytest.approx(info.overshoot, rel=1e-9)
+
+
+def test_critical_damping_exactly_has_its_settling_time():
+    # c = 2 sqrt(k m) exactly: a double pole; y/y_ss = 1 - (1 + wn t) e^(-wn t)
+    P = eg.problem("4.9")
+    c = np.array([1e4, 1e4 * (1 + 1e-9)])  # k = 5e4, m = 500: critical at c = 1e4
+    r = eg.sweep(P, {"c": c}, ["settling_time_2pct", "settling_time_5pct", "overshoot"])
+    for key, band in (("settling_time_2pct", 0.02), ("settling_time_5pct", 0.05)):
+        ref = optimize.brentq(lambda t, b=band: (1 + 10 * t) * np.exp(-10 * t) - b, 0.01, 5)
+        np.testing.assert_allclose(r[key], ref, rtol=1e-8)
+    np.testing.assert_array_equal(r["overshoot"], 0.0)
