@@ -210,6 +210,12 @@ def _si_values(model: StudyModel, values: Mapping[str, Any]) -> dict[str, float]
     return {str(k): v for k, v in got.items() if str(k) in values}
 
 
+#: The last models prepared, by identity (the model is kept, so its id is not reused):
+#: repeated studies of one system derive it once.
+_RECENT: dict[tuple[int, str | None, str | None], tuple[Any, StudyModel]] = {}
+_RECENT_SIZE = 8
+
+
 def prepare(
     model: System | LinearModel | TransferFunction | StudyModel,
     *,
@@ -244,6 +250,17 @@ def prepare(
         if input in (None, model.input) and output in (None, model.output):
             return model
         model = model.system or model.lin or model.tf  # type: ignore[assignment]
+    key = (id(model), input, output)
+    if key in _RECENT and _RECENT[key][0] is model:
+        return _RECENT[key][1]
+    prepared = _prepare(model, input, output)
+    if len(_RECENT) >= _RECENT_SIZE:
+        del _RECENT[next(iter(_RECENT))]
+    _RECENT[key] = (model, prepared)
+    return prepared
+
+
+def _prepare(model: Any, input: str | None, output: str | None) -> StudyModel:
     system = model if isinstance(model, System) else None
     declared: dict[str, float] = {}
     units: dict[str, str] = {}
