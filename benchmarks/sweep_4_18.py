@@ -148,6 +148,7 @@ def control_loop(p, idx):
 
 def main() -> int:
     args = setup(__doc__, "10^4 sets, a 20-set control loop, Dask on 10^5 sets")
+    import logging
     import tracemalloc
 
     import numpy as np
@@ -212,7 +213,11 @@ def main() -> int:
     t_np = time.perf_counter() - t0
     with (
         distributed.LocalCluster(
-            n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None
+            n_workers=2,
+            processes=True,
+            threads_per_worker=1,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,  # the workers' heartbeat noise at shutdown
         ) as cluster,
         distributed.Client(cluster),
     ):
