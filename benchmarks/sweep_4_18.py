@@ -24,7 +24,11 @@ modes, and the peak |X1/F| with its frequency. Rows:
   of a grid (which travels to the workers as its axes), results compared bit for
   bit.
 
-Usage: python benchmarks/sweep_4_18.py [--quick] [--threads N]
+Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc
+map and unmap every large temporary array (the blocks then run 2-4x slower in
+the workers); the cluster here is started with both malloc thresholds at 128 MiB.
+
+Usage: python benchmarks/sweep_4_18.py [--quick] [--threads N] [--dask-only]
 """
 
 from __future__ import annotations
@@ -146,25 +150,15 @@ def control_loop(p, idx):
     return out
 
 
-def main() -> int:
-    args = setup(__doc__, "10^4 sets, a 20-set control loop, Dask on 10^5 sets")
-    import logging
+def local_part(P, n: int, n_ctrl: int, metrics: list[str], threads: int) -> tuple[list[str], bool]:
+    """eomgen vs the floor and the python-control loop; memory per chunk."""
     import tracemalloc
 
     import numpy as np
 
     import eomgen as eg
-    from eomgen.study import prepare
 
-    quick = args.quick
-    n = 10_000 if quick else 1_000_000
-    n_ctrl = 20 if quick else 200
-    n_dask = 100_000 if quick else 10_000_000
-    metrics = ["zeta", "omega_n", "peak_gain"]
-    P = prepare(eg.problem("4.18"))  # derived once, outside the timings
     p = samples(n)
-    eg.sweep(P, samples(1000, 1), metrics)  # warm-up: compile the kernels
-
     t0 = time.perf_counter()
     r = eg.sweep(P, p, metrics)
     t_eom = time.perf_counter() - t0
@@ -176,7 +170,6 @@ def main() -> int:
         float(np.max(np.abs(r["zeta"] - z_f) / z_f)),
         float(np.max(np.abs(r["peak_gain"] - pk_f) / pk_f)),
     )
-
     idx = np.linspace(0, n - 1, n_ctrl).astype(int)
     t0 = time.perf_counter()
     ctrl = control_loop(p, idx)
@@ -188,7 +181,6 @@ def main() -> int:
     e_pk = max(
         abs(m - r["peak_gain"][i]) / r["peak_gain"][i] for (_, m), i in zip(ctrl, idx, strict=True)
     )
-
     # memory: peak traced allocation beyond the results, at two chunk sizes
     mem = []
     result_bytes = sum(v.nbytes for _, v in r.metrics.values())
@@ -198,9 +190,39 @@ def main() -> int:
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         mem.append((chunk, (peak - result_bytes) / 2**20))
+    lines = [
+        f"Sweep of 4.18 (two masses), {n:.0e} parameter sets, metrics zeta, omega_n (2 modes) "
+        f"and peak |X1/F|; one run; BLAS threads = {threads}; python {sys.version.split()[0]}, "
+        f"numpy {np.__version__}; the machine is shared (loaded by other jobs)",
+        "",
+        "| route | time [s] | per set [µs] | ratio |",
+        "| --- | --- | --- | --- |",
+        f"| eomgen sweep (numpy engine) | {t_eom:.2f} | {t_eom / n * 1e6:.2f} | 1 |",
+        f"| hand-written NumPy floor | {t_floor:.2f} | {t_floor / n * 1e6:.2f} | "
+        f"eomgen/floor = {t_eom / t_floor:.2f} |",
+        f"| python-control loop ({n_ctrl} sets, extrapolated) | {t_ctrl:.0f} | "
+        f"{t_ctrl / n * 1e6:.0f} | control/eomgen = {t_ctrl / t_eom:.0f} |",
+        "",
+        f"eomgen vs floor: largest relative difference {agree:.1e} (omega_n, zeta, peak)",
+        f"python-control vs eomgen on its subsample: omega_n {e_wn:.1e}, peak {e_pk:.1e} "
+        "(its peak is read off a 2000-point grid)",
+        "",
+        "| chunk [sets] | peak memory beyond the results [MiB] |",
+        "| --- | --- |",
+        *(f"| {chunk} | {mib:.0f} |" for chunk, mib in mem),
+    ]
+    return lines, agree < 1e-9
 
-    # Dask on a local cluster vs the NumPy engine, a grid of n_dask sets
+
+def dask_part(P, n_dask: int, metrics: list[str]) -> tuple[list[str], bool]:
+    """Dask on a local cluster of two processes vs the NumPy engine, a grid of n_dask sets."""
+    import logging
+
+    import dask
     import distributed
+    import numpy as np
+
+    import eomgen as eg
 
     counts = (10, 10, 10, 10, 10, n_dask // 10**5)
     axes = {
@@ -211,6 +233,19 @@ def main() -> int:
     t0 = time.perf_counter()
     rn = eg.sweep(P, g, metrics)
     t_np = time.perf_counter() - t0
+    # Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc map
+    # and unmap every large temporary array (blocks 2-4x slower); keep them on the heap
+    dask.config.set(
+        {
+            "distributed.nanny.pre-spawn-environ": {
+                "MALLOC_TRIM_THRESHOLD_": 2**27,
+                "MALLOC_MMAP_THRESHOLD_": 2**27,
+                "OMP_NUM_THREADS": 1,
+                "MKL_NUM_THREADS": 1,
+                "OPENBLAS_NUM_THREADS": 1,
+            }
+        }
+    )
     with (
         distributed.LocalCluster(
             n_workers=2,
@@ -221,43 +256,44 @@ def main() -> int:
         ) as cluster,
         distributed.Client(cluster),
     ):
-        eg.sweep(
-            P, eg.grid(**{k: v[:2] for k, v in axes.items()}), metrics, engine="dask"
-        )  # warm workers
+        warm = eg.grid(**{k: v[:2] for k, v in axes.items()})  # 64 sets in 4 tasks: both workers
+        eg.sweep(P, warm, metrics, engine="dask", chunk=16)
         t0 = time.perf_counter()
         rd = eg.sweep(P, g, metrics, engine="dask")
         t_dask = time.perf_counter() - t0
     same = all(rn[k].tobytes() == rd[k].tobytes() for k in rn.metrics)
+    lines = [
+        "",
+        f"| {n_dask:.0e} sets (grid) | time [s] |",
+        "| --- | --- |",
+        f"| numpy engine | {t_np:.1f} |",
+        f"| dask, LocalCluster 2 processes x 1 thread | {t_dask:.1f} |",
+        "",
+        f"dask/numpy = {t_dask / t_np:.2f}; results equal bit for bit: {same}",
+    ]
+    return lines, same
 
-    print(
-        f"Sweep of 4.18 (two masses), {n:.0e} parameter sets, metrics zeta, omega_n (2 modes) and "
-        f"peak |X1/F|; one run; BLAS threads = {args.threads}; python {sys.version.split()[0]}, "
-        f"numpy {np.__version__}; the machine is shared (loaded by other jobs)"
-    )
-    print("\n| route | time [s] | per set [µs] | ratio |")
-    print("| --- | --- | --- | --- |")
-    print(f"| eomgen sweep (numpy engine) | {t_eom:.2f} | {t_eom / n * 1e6:.2f} | 1 |")
-    print(
-        f"| hand-written NumPy floor | {t_floor:.2f} | {t_floor / n * 1e6:.2f} | eomgen/floor = {t_eom / t_floor:.2f} |"
-    )
-    print(
-        f"| python-control loop ({n_ctrl} sets, extrapolated) | {t_ctrl:.0f} | {t_ctrl / n * 1e6:.0f} | "
-        f"control/eomgen = {t_ctrl / t_eom:.0f} |"
-    )
-    print(f"\neomgen vs floor: largest relative difference {agree:.1e} (omega_n, zeta, peak)")
-    print(
-        f"python-control vs eomgen on its subsample: omega_n {e_wn:.1e}, peak {e_pk:.1e} "
-        "(its peak is read off a 2000-point grid)"
-    )
-    print("\n| chunk [sets] | peak memory beyond the results [MiB] |")
-    print("| --- | --- |")
-    for chunk, mib in mem:
-        print(f"| {chunk} | {mib:.0f} |")
-    print(f"\n| {n_dask:.0e} sets (grid) | time [s] |\n| --- | --- |")
-    print(f"| numpy engine | {t_np:.1f} |")
-    print(f"| dask, LocalCluster 2 processes x 1 thread | {t_dask:.1f} |")
-    print(f"\ndask/numpy = {t_dask / t_np:.2f}; results equal bit for bit: {same}")
-    return 0 if same and agree < 1e-9 else 1
+
+def main() -> int:
+    dask_only = "--dask-only" in sys.argv  # rerun only the Dask comparison
+    if dask_only:
+        sys.argv.remove("--dask-only")
+    args = setup(__doc__, "10^4 sets, a 20-set control loop, Dask on 10^5 sets")
+    import eomgen as eg
+    from eomgen.study import prepare
+
+    quick = args.quick
+    metrics = ["zeta", "omega_n", "peak_gain"]
+    P = prepare(eg.problem("4.18"))  # derived once, outside the timings
+    eg.sweep(P, samples(1000, 1), metrics)  # warm-up: compile the kernels
+    lines, ok = [], True
+    if not dask_only:
+        lines, ok = local_part(
+            P, 10_000 if quick else 1_000_000, 20 if quick else 200, metrics, args.threads
+        )
+    more, same = dask_part(P, 100_000 if quick else 10_000_000, metrics)
+    print("\n".join(lines + more))
+    return 0 if ok and same else 1
 
 
 if __name__ == "__main__":
