@@ -139,13 +139,14 @@ def modes(poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         wn_c = np.where(upper, a, np.nan)
         z_c = np.where(upper, -poles.real / a, np.nan)
         r = np.where(real, poles.real, np.nan)
-        r = np.take_along_axis(r, np.argsort(np.where(real, np.abs(r), np.inf), axis=1), axis=1)
+        # the largest first, so that an odd one out is the smallest (a drift's pole at 0)
+        r = np.take_along_axis(r, np.argsort(np.where(real, -np.abs(r), np.inf), axis=1), axis=1)
         if n % 2:
             r = np.concatenate([r, np.full((n_sets, 1), np.nan)], axis=1)
         r1, r2 = r[:, 0::2], r[:, 1::2]
         pair = ~np.isnan(r2)
         prod = r1 * r2
-        wn_p = np.where(pair, np.sqrt(np.where(prod >= 0, prod, np.nan)), np.abs(r1))
+        wn_p = np.where(pair, np.sqrt(np.where(prod >= 0, np.abs(prod), np.nan)), np.abs(r1))
         z_p = np.where(pair, -(r1 + r2) / (2 * wn_p), -np.sign(r1))
         z_p = np.where(~pair & (r1 == 0), np.nan, z_p)
         valid_p = ~np.isnan(r1)

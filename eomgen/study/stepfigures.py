@@ -59,8 +59,9 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
         yss = (direct - c.sum(axis=1)).real
         size = np.abs(c)
         active = size > 0
-        bad = ~np.isfinite(c).all(axis=1) | ~np.isfinite(yss)
-        unstable = (active & (poles.real >= 0)).any(axis=1) & ~bad
+        # a pole on or right of the axis that the output sees: it never settles
+        unstable = ((res != 0) & (poles.real >= 0)).any(axis=1) & np.isfinite(res).all(axis=1)
+        bad = (~np.isfinite(c).all(axis=1) | ~np.isfinite(yss)) & ~unstable
         total = size.sum(axis=1)
         returns = np.abs(yss) <= _RETURNS * total
         scale = np.where(returns, 0.01 * total, np.abs(yss))

@@ -290,3 +290,26 @@ def test_critical_damping_exactly_has_its_settling_time():
         ref = optimize.brentq(lambda t, b=band: (1 + 10 * t) * np.exp(-10 * t) - b, 0.01, 5)
         np.testing.assert_allclose(r[key], ref, rtol=1e-8)
     np.testing.assert_array_equal(r["overshoot"], 0.0)
+
+
+def test_a_drifting_mass_has_a_zero_mode_and_never_settles():
+    # M on a spring K in series with a damper C to the ground: poles 0 and the roots of
+    # s^2 + (K/C) s + K/M (worked by hand from M x'' = K (y - x) + F, K (x - y) = C y')
+    s2 = eg.System(
+        "series",
+        (
+            eg.Mass("M", at="x"),
+            eg.Force("F", at="x"),
+            eg.Spring("K", between=("x", "y")),
+            eg.Damper("C", between=("y", eg.GROUND)),
+        ),
+        parameters=(eg.Parameter("M", value=2.0), eg.Parameter("K", value=100.0)),
+    )
+    c = np.array([1.0, 5.0, 50.0])
+    r = eg.sweep(s2, {"C": c}, ["omega_n", "zeta", "settling_time_2pct", "dc_gain"])
+    np.testing.assert_array_equal(r["omega_n"][:, 0], 0.0)
+    assert np.isnan(r["zeta"][:, 0]).all()
+    np.testing.assert_allclose(r["omega_n"][:, 1], np.sqrt(100 / 2.0))
+    np.testing.assert_allclose(r["zeta"][:, 1], (100 / c) / (2 * np.sqrt(100 / 2.0)))
+    np.testing.assert_array_equal(r["settling_time_2pct"], np.inf)
+    np.testing.assert_array_equal(r["dc_gain"], np.inf)
