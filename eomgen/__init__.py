@@ -24,7 +24,9 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-# public name -> module that defines it (one registry, checked by a test)
+# public name -> module it is loaded from: the one registry. The `if TYPE_CHECKING:` imports
+# at the end (what type checkers and IDEs see) name the same objects, and __all__ is built
+# from it; tests/test_package.py checks that the three agree.
 _EXPORTS: dict[str, str] = {
     **dict.fromkeys(
         [
@@ -159,8 +161,13 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    # A function named like its package's submodule (lagrange, reduce, transfer, bind, ...) is
+    # imported from the submodule: mypy reads `from eomgen.kinematics import reduce` as a
+    # redefinition.
     from eomgen.checking import CheckResult, check
-    from eomgen.derivation import EOM, Derivation, Step, derive, lagrange, newton
+    from eomgen.derivation import EOM, Derivation, Step, derive
+    from eomgen.derivation.lagrange import lagrange
+    from eomgen.derivation.newton import newton
     from eomgen.errors import (
         DeclarationError,
         EomgenError,
@@ -174,7 +181,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         UnboundParameterError,
         UnitError,
     )
-    from eomgen.kinematics import Reduction, reduce
+    from eomgen.kinematics import Reduction
+    from eomgen.kinematics.reduce import reduce
     from eomgen.library import problem, problems
     from eomgen.linear import (
         LinearModel,
@@ -187,9 +195,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         linearize,
         output,
         state_space,
-        transfer,
     )
     from eomgen.linear.laplace import first_order_response, laplace_solution, step_closed_form
+    from eomgen.linear.transfer import transfer
     from eomgen.model import (
         DELTA,
         GROUND,
@@ -221,7 +229,6 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.notation import s, t
     from eomgen.numeric import (
         asymptotes,
-        bind,
         critical_damping,
         damped_frequency,
         damping_ratio,
@@ -237,11 +244,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         magnitude_phase,
         modes,
         natural_frequency,
-        observe,
         parameter_values,
         peaks,
         poles,
-        simulate,
         steady_state_sinusoid,
         step_info,
         step_response,
@@ -250,5 +255,10 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         to_scipy,
         zeros,
     )
-    from eomgen.present import report, to_json, to_latex, to_markdown, to_text
+    from eomgen.numeric.bind import bind
+    from eomgen.numeric.observe import observe
+    from eomgen.numeric.simulate import simulate
+    from eomgen.present import to_json, to_latex, to_markdown, to_text
+    from eomgen.present.draw import Drawing, draw
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
+    from eomgen.present.report import report

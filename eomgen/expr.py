@@ -40,7 +40,7 @@ import cmath
 import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
-from typing import Any
+from typing import Any, cast
 
 import sympy as sp
 
@@ -214,10 +214,10 @@ def approximate(expr: sp.Basic) -> complex | None:
     >>> approximate(sp.Symbol("k")) is None
     True
     """
-    if expr.is_Rational:
+    if isinstance(expr, sp.Rational):
         return _finite(complex(int(expr.p) / int(expr.q)))
-    if expr.is_Float or expr in (sp.pi, sp.E):
-        return _finite(complex(float(expr)))
+    if isinstance(expr, sp.Float) or expr in (sp.pi, sp.E):
+        return _finite(complex(float(cast(sp.Expr, expr))))
     if expr is sp.I:
         return 1j
     if expr.is_Symbol or not expr.args:

@@ -16,7 +16,7 @@ Examples
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 import sympy as sp
 from sympy.core.basic import _args_sortkey
@@ -50,8 +50,8 @@ __all__ = [
 Expr = sp.Expr
 Matrix = sp.ImmutableMatrix
 
-#: Time.
-t = dynamicsymbols._t  # the same time symbol as sympy.physics.mechanics
+#: Time: the same symbol as sympy.physics.mechanics' (sympy sets ``_t`` on the function).
+t: sp.Symbol = dynamicsymbols._t  # type: ignore[attr-defined]
 #: The Laplace variable.
 s = sp.Symbol("s")
 #: Angular frequency (rad/s) used by frequency-response formulas.
@@ -106,7 +106,7 @@ _S_LAST = sp.Symbol("s", commutative=False)  # prints like s, after its coeffici
 
 def _s_degree(term: sp.Basic) -> int:
     try:
-        return int(sp.degree(term, s)) if term.is_polynomial(s) else 0
+        return int(sp.degree(term, s)) if isinstance(term, sp.Expr) and term.is_polynomial(s) else 0
     except (sp.PolynomialError, TypeError, ValueError):
         return 0
 
@@ -117,7 +117,10 @@ def _s_last(expr: sp.Basic) -> sp.Basic | None:
         return None
     coeff, power = expr.as_independent(s, as_Add=False)
     if coeff == 1 or not (
-        power == s or (power.is_Pow and power.base == s and power.exp.is_Integer and power.exp > 0)
+        power == s
+        or (
+            isinstance(power, sp.Pow) and power.base == s and power.exp.is_Integer and power.exp > 0
+        )
     ):
         return None
     return coeff * power.xreplace({s: _S_LAST})
@@ -265,7 +268,7 @@ def product(*factors: sp.Expr) -> sp.Expr:
             if g.is_Number:
                 coeff *= g
             else:
-                parts.append(g)
+                parts.append(cast(sp.Expr, g))
     if not coeff.is_Rational or coeff.is_zero:
         return sp.Mul(*factors)
     if len(factors) == 2 and any(f.is_Rational for f in factors):
@@ -287,7 +290,7 @@ def product(*factors: sp.Expr) -> sp.Expr:
         parts.insert(0, coeff)
     if len(parts) == 1:
         return parts[0]
-    return sp.Mul._from_args(parts, True)  # type: ignore[no-any-return]
+    return sp.Mul._from_args(parts, True)
 
 
 class _LatexPrinter(VectorLatexPrinter):
@@ -304,7 +307,7 @@ class _LatexPrinter(VectorLatexPrinter):
         return base, supers, [rf"\mathrm{{{x}}}" if _wordy(x) else x for x in subs]
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
-        return textbook_order(super()._as_ordered_terms(expr, order=order))
+        return textbook_order(super()._as_ordered_terms(expr, order=order))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
     def _print_Mul(self, expr: Any) -> str:
         moved = _s_last(expr)
@@ -313,7 +316,7 @@ class _LatexPrinter(VectorLatexPrinter):
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.
         if expr.args == (t,) and isinstance(type(expr), sp.core.function.UndefinedFunction):
-            return VectorLatexPrinter._print_Function(self, expr, exp)  # type: ignore[no-any-return]
+            return VectorLatexPrinter._print_Function(self, expr, exp)
         return LatexPrinter._print_Function(self, expr, exp)
 
 
@@ -420,22 +423,18 @@ def latex(expr: Any, **settings: Any) -> str:
     >>> latex(coordinate("x").diff(t))
     '\\dot{x}'
     """
-    return _LatexPrinter(settings).doprint(expr)
+    return _LatexPrinter(settings).doprint(expr)  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
 
 class _StrPrinter(VectorStrPrinter):
     """sympy's string printer with ``x'`` for derivatives; sums in textbook order (x2 - x1)."""
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
-        return textbook_order(super()._as_ordered_terms(expr, order=order))
+        return textbook_order(super()._as_ordered_terms(expr, order=order))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
     def _print_Mul(self, expr: Any) -> str:
         moved = _s_last(expr)
-        return super()._print_Mul(expr) if moved is None else self._print(moved)
-
-    def _print_Mul(self, expr: Any) -> str:
-        moved = _s_last(expr)
-        return super()._print_Mul(expr) if moved is None else self._print(moved)
+        return super()._print_Mul(expr) if moved is None else self._print(moved)  # type: ignore[no-untyped-call]
 
 
 def text(expr: Any) -> str:
@@ -447,4 +446,4 @@ def text(expr: Any) -> str:
     >>> text(2 * coordinate("x").diff(t))
     "2*x'"
     """
-    return _StrPrinter().doprint(expr)
+    return _StrPrinter().doprint(expr)  # type: ignore[no-untyped-call]  # sympy's printers are unannotated

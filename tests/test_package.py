@@ -54,3 +54,35 @@ def test_layers_contract():
     )
     out = subprocess.run(["lint-imports"], capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def _type_checking_imports() -> dict[str, str]:
+    """Name -> module of the imports under ``if TYPE_CHECKING:`` in eomgen/__init__.py."""
+    import ast
+    from pathlib import Path
+
+    tree = ast.parse(Path(eomgen.__file__).read_text(encoding="utf-8"))
+    block = next(
+        n
+        for n in tree.body
+        if isinstance(n, ast.If) and isinstance(n.test, ast.Name) and n.test.id == "TYPE_CHECKING"
+    )
+    found: dict[str, str] = {}
+    for node in block.body:
+        assert isinstance(node, ast.ImportFrom), ast.dump(node)
+        for alias in node.names:
+            assert alias.asname is None, alias.name
+            assert alias.name not in found, f"{alias.name} imported twice"
+            found[alias.name] = node.module or ""
+    return found
+
+
+def test_type_checkers_see_the_lazy_registry():
+    # One list of public names: the lazy registry (_EXPORTS), __all__ and what type checkers
+    # and IDEs read (the `if TYPE_CHECKING:` imports) agree, and name the same objects.
+    import importlib
+
+    seen = _type_checking_imports()
+    assert sorted(seen) == sorted(eomgen._EXPORTS) == eomgen.__all__
+    for name, module in seen.items():
+        assert getattr(importlib.import_module(module), name) is getattr(eomgen, name), name
