@@ -45,9 +45,10 @@ L**2*m
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any, cast
 
 import sympy as sp
 
@@ -82,9 +83,10 @@ def _nonnegative(value: sp.Expr, name: str, what: str) -> sp.Expr:
 
 
 def _points(name: str, value: object) -> tuple[tuple[str, sp.Expr], ...]:
-    items = value.items() if isinstance(value, Mapping) else value
+    # anything else is refused below: not iterable, or not of pairs, raises TypeError/ValueError
+    items = value.items() if isinstance(value, Mapping) else cast("Iterable[Any]", value)
     try:
-        pairs = [(n, s) for n, s in items]  # type: ignore[union-attr]
+        pairs = [(n, s) for n, s in items]
     except (TypeError, ValueError):
         msg = f"element '{name}': points must map node names to positions along the bar"
         raise ModelError(msg) from None
@@ -294,7 +296,8 @@ def rolling_disk(
         name,
         angle=angle,
         pivot=center,
-        m=m if m is not None else parameter(name),
-        J=J,
+        # Bar's __post_init__ turns numbers and names into expressions
+        m=cast(sp.Expr, m) if m is not None else parameter(name),
+        J=cast("sp.Expr | None", J),
         points=((on, -radius),),
     )

@@ -124,7 +124,9 @@ class _Reader:
         # parameter -> [(roles its uses allow, where it is used alone)]
         self.uses: dict[str, list[tuple[tuple[str, ...], str]]] = {}
         # (value, law variables, roles) -> (expression, lone parameters), for repeats
-        self.parsed: dict[tuple, tuple[sp.Expr, list[tuple[str, tuple[str, ...]]]]] = {}
+        self.parsed: dict[
+            tuple[object, ...], tuple[sp.Expr, list[tuple[str, tuple[str, ...]]]]
+        ] = {}
 
     # -- errors and plain values ---------------------------------------------
     def fail(self, where: str, problem: str) -> NoReturn:
@@ -139,7 +141,8 @@ class _Reader:
             message = f"{self.path}: {message}"
         return DeclarationError(message)
 
-    def table(self, value: object, where: str, allowed: tuple[str, ...] = ()) -> dict:
+    def table(self, value: object, where: str, allowed: tuple[str, ...] = ()) -> dict[str, Any]:
+        """``value`` as a TOML table (its values are checked where they are read)."""
         if not isinstance(value, dict):
             self.fail(where, f"must be a table, got {_show(value)}")
         for key in value if allowed else ():
@@ -152,7 +155,7 @@ class _Reader:
             self.fail(where, f"{key!r} must be a string, got {_show(value)}")
         return value
 
-    def names(self, value: object, where: str, key: str, count: int = 0) -> tuple:
+    def names(self, value: object, where: str, key: str, count: int = 0) -> tuple[str, ...]:
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
             self.fail(where, f"{key!r} must be an array of names, got {_show(value)}")
         if count and len(value) != count:
@@ -160,7 +163,12 @@ class _Reader:
         return tuple(value)
 
     def expression(
-        self, value: object, where: str, key: str, roles: tuple = (), law: Mapping = _NO_LAW
+        self,
+        value: object,
+        where: str,
+        key: str,
+        roles: tuple[str, ...] = (),
+        law: Mapping[str, sp.Symbol] = _NO_LAW,
     ) -> sp.Expr:
         """Parse an expression; note the parameters whose role it reveals.
 
@@ -185,9 +193,9 @@ class _Reader:
             if "unknown name" in message:
                 message += " (declare every name in [parameters])"
             raise DeclarationError(message) from None
-        problem = expression_problem(expr)
-        if problem:
-            self.fail(f"{where}, key {key!r}", f"{problem}: {_shorten(str(value))!r}")
+        wrong = expression_problem(expr)
+        if wrong:
+            self.fail(f"{where}, key {key!r}", f"{wrong}: {_shorten(str(value))!r}")
         lone = lone_parameters(expr, roles, self.symbols)
         for name, allowed in lone:
             self.uses.setdefault(name, []).append((allowed, f"{where}, key {key!r}"))
@@ -329,7 +337,9 @@ class _Reader:
             self.fail(where, problem)
         self.uses.setdefault(name, []).append((field.roles, f"{where}, key {field.key!r}"))
 
-    def field(self, field: FieldSpec, value: object, where: str, law: Mapping) -> object:
+    def field(
+        self, field: FieldSpec, value: object, where: str, law: Mapping[str, sp.Symbol]
+    ) -> object:
         key = field.key
         match field.what:
             case "name" | "node":

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import TYPE_CHECKING, cast
 
 import sympy as sp
 
@@ -291,7 +292,8 @@ class Spring:
         """Return the force pulling the ends together at extension ``e``."""
         if self.law is not None:
             return self.law.xreplace({self.law_variable: e - self.free_length})
-        return product(self.k, e if self.free_length == 0 else e - self.free_length)
+        k = cast(sp.Expr, self.k)  # linear: __post_init__ made it an expression
+        return product(k, e if self.free_length == 0 else e - self.free_length)
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the tension at extension ``e`` and extension rate ``edot``."""
@@ -301,7 +303,7 @@ class Spring:
         r"""Return the stored energy :math:`\int_0^{e-L} T\,d\xi`."""
         stretch = e if self.free_length == 0 else e - self.free_length
         if self.law is None:
-            return product(_HALF, self.k, square(stretch))
+            return product(_HALF, cast(sp.Expr, self.k), square(stretch))
         return _integral(self.law, self.law_variable, stretch)
 
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
@@ -368,7 +370,7 @@ class Damper:
         """Return the damping force at extension rate ``edot``."""
         if self.law is not None:
             return self.law.xreplace({self.law_variable: edot})
-        return product(self.c, edot)
+        return product(cast(sp.Expr, self.c), edot)  # linear: set by __post_init__
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the tension at extension ``e`` and extension rate ``edot``."""
@@ -381,7 +383,7 @@ class Damper:
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
         r"""Return the (generalized) Rayleigh function :math:`\int_0^{\dot e} T\,d\xi`."""
         if self.law is None:
-            return product(_HALF, self.c, square(edot))
+            return product(_HALF, cast(sp.Expr, self.c), square(edot))
         return _integral(self.law, self.law_variable, edot)
 
 
@@ -409,28 +411,39 @@ class _OneSided:
     which they engage.
     """
 
+    if TYPE_CHECKING:  # the subclasses' fields, for the type checker (not dataclass fields)
+
+        @property
+        def k(self) -> sp.Expr | None: ...  # an expression once __post_init__ has run
+
+        @property
+        def c(self) -> sp.Expr: ...
+
+        @property
+        def free_length(self) -> sp.Expr: ...
+
     @property
     def stiffness(self) -> sp.Expr:
         """The stiffness while engaged."""
-        return self.k  # type: ignore[attr-defined,no-any-return]
+        return cast(sp.Expr, self.k)
 
     @property
     def damping(self) -> sp.Expr | None:
         """The damping while engaged (``None`` when zero)."""
-        c = self.c  # type: ignore[attr-defined]
+        c = self.c
         return None if c == 0 else c
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the tension while engaged."""
-        return self.k * (e - self.free_length) + self.c * edot  # type: ignore[attr-defined,no-any-return]
+        return self.stiffness * (e - self.free_length) + self.c * edot
 
     def potential_energy(self, e: sp.Expr) -> sp.Expr:
         """Return the elastic energy while engaged."""
-        return product(_HALF, self.k, square(e - self.free_length))  # type: ignore[attr-defined,no-any-return]
+        return product(_HALF, self.stiffness, square(e - self.free_length))
 
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
         """Return the Rayleigh function while engaged."""
-        return product(_HALF, self.c, square(edot))  # type: ignore[attr-defined,no-any-return]
+        return product(_HALF, self.c, square(edot))
 
 
 @dataclass(frozen=True, slots=True)

@@ -32,9 +32,11 @@ def input_role(system: System, name: str) -> str:
     >>> import eomgen as eg
     >>> input_role(eg.problem("4.19"), "Omega"), input_role(eg.problem("4.9"), "nothing")
     ('angular_velocity', 'any')
+    >>> input_role(eg.problem("sdof"), "k")  # a spring: not an input
+    'any'
     """
     element = next((e for e in system.elements if e.name == name), None)
-    if element is None:
+    if not isinstance(element, Force | Torque | Motion):  # not an element, or not a source
         return "any"
     rot = (
         element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"

@@ -353,7 +353,7 @@ def expression_text(expr: sp.Expr) -> str:
     >>> expression_text(sp.E)
     'exp(1)'
     """
-    return str(_ExpressionPrinter().doprint(expr))
+    return str(_ExpressionPrinter().doprint(expr))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
-from typing import Self
+from typing import Self, cast
 
 import sympy as sp
 
@@ -163,7 +163,7 @@ def _element_nodes(e: Element) -> tuple[str, ...]:
         case Pulley() | Bar():
             return e.nodes
         case _:
-            return tuple(e.between)  # type: ignore[union-attr]
+            return tuple(e.between)
 
 
 def _element_domains(e: Element) -> tuple[Domain | None, ...]:
@@ -173,7 +173,7 @@ def _element_domains(e: Element) -> tuple[Domain | None, ...]:
         case Motion():
             return (None,)
         case _:
-            return (e.domain,) * len(_element_nodes(e))  # type: ignore[union-attr]
+            return (e.domain,) * len(_element_nodes(e))
 
 
 @dataclass(frozen=True, slots=True)
@@ -217,8 +217,9 @@ class System(display.Shown):
     parameters: tuple[Parameter, ...] = ()
     source: str = ""
     description: str = ""
-    _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
-    _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
+    # built by __post_init__ (None only until then)
+    _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
+    _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "elements", tuple(self.elements))
@@ -358,7 +359,7 @@ class System(display.Shown):
                 continue  # a chain of hanging (or standing) large-angle bars: exact in the plane
             if b.pivot in points:  # type: ignore[union-attr]
                 msg = (
-                    f"bar '{b.name}' turns through large angles but hangs from point "  # type: ignore[union-attr]
+                    f"bar '{b.name}' turns through large angles but hangs from point "
                     f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "  # type: ignore[union-attr]
                     "are beyond eomgen's one-line nodes (docs/limits.md)"
                 )
@@ -477,12 +478,16 @@ class System(display.Shown):
     @property
     def symbols(self) -> frozenset[sp.Symbol]:
         """Every parameter symbol that appears in the system."""
-        out: set[sp.Symbol] = set()
+        out: set[sp.Basic] = set()  # free symbols: sympy types them Basic
         for e in self.elements:
             for f in e.__dataclass_fields__:
                 v = getattr(e, f)
                 if isinstance(v, sp.Basic):
-                    out |= {x for x in v.free_symbols if x.name not in ("delta", "v", "omega")}
+                    out |= {
+                        x
+                        for x in v.free_symbols
+                        if isinstance(x, sp.Symbol) and x.name not in ("delta", "v", "omega")
+                    }
                 elif f == "points":
                     out |= {x for _, pos in v for x in pos.free_symbols}
         for c in self.coordinates:
@@ -491,7 +496,7 @@ class System(display.Shown):
             self.coordinates_with_gravity or any(b.along or b.gravity != 0 for b in self.bodies)
         ):
             out |= self.gravity.free_symbols
-        return frozenset(out)  # type: ignore[arg-type]
+        return frozenset(cast("set[sp.Symbol]", out))
 
     @property
     def coordinates_with_gravity(self) -> tuple[Coordinate, ...]:

@@ -155,15 +155,15 @@ def read_text(
         _check(shown, os.stat(path), what, limit, variable)  # before opening: a pipe would wait
         with open(path, "rb") as f:
             _check(shown, os.fstat(f.fileno()), what, limit, variable)  # the file opened
-            data = f.read(limit + 1)
+            raw = f.read(limit + 1)
     except OSError as err:
         msg = f"{shown}: cannot read the file: {err.strerror or err}"
         raise DeclarationError(msg) from None
-    if len(data) > limit:  # it grew while being read
+    if len(raw) > limit:  # it grew while being read
         msg = f"{shown}: the {what} is too large (over {limit:,} bytes; set {variable})"
         raise DeclarationError(msg)
     try:
-        text = data.decode("utf-8")
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as err:
         msg = f"{shown}: the {what} is not UTF-8 text ({err.reason} at byte {err.start})"
         raise DeclarationError(msg) from None
