@@ -29,6 +29,7 @@ __all__ = [
     "Expr",
     "Matrix",
     "Partial",
+    "Substitution",
     "TimeDerivative",
     "coordinate",
     "ddt",
@@ -49,6 +50,9 @@ __all__ = [
 
 Expr = sp.Expr
 Matrix = sp.ImmutableMatrix
+#: A substitution for ``Expr.subs``, typed as sympy's annotation asks (its key type is
+#: invariant, so a ``dict[Symbol, Expr]`` is refused by the type checker).
+Substitution = dict[sp.Basic | complex, sp.Expr | complex]
 
 #: Time: the same symbol as sympy.physics.mechanics' (sympy sets ``_t`` on the function).
 t: sp.Symbol = dynamicsymbols._t  # type: ignore[attr-defined]

@@ -47,13 +47,17 @@ from __future__ import annotations
 import random
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from functools import reduce as fold
+from typing import Any, Generic, TypeAlias, TypeVar
 
 import sympy as sp
 from sympy.polys.rings import PolyElement, PolyRing, sring
 
+from eomgen.notation import Substitution
+
 __all__ = ["Echelon", "as_exprs", "is_zero", "polynomial_rows"]
 
-Row = dict[Hashable, PolyElement]
+C = TypeVar("C", bound=Hashable)  # a column: a coordinate's name, a (node, kind) pair...
+Row: TypeAlias = dict[C, PolyElement]
 
 _PROBES = 3
 _DIGITS = 30
@@ -117,7 +121,9 @@ def _vanishes_at_probes(expr: sp.Expr) -> bool:
     symbols = sorted(expr.free_symbols, key=str)
     rng = random.Random(20261217)
     for _ in range(_PROBES):
-        point = {s: sp.Rational(rng.randint(101, 997), rng.randint(101, 997)) for s in symbols}
+        point: Substitution = {
+            s: sp.Rational(rng.randint(101, 997), rng.randint(101, 997)) for s in symbols
+        }
         value = sp.N(expr.subs(point), _DIGITS)
         scale = max(1, *(abs(sp.N(a.subs(point), _DIGITS)) for a in sp.Add.make_args(expr)))
         if not value.is_number or abs(value) > scale * sp.Float(10) ** (5 - _DIGITS):
@@ -126,8 +132,8 @@ def _vanishes_at_probes(expr: sp.Expr) -> bool:
 
 
 def polynomial_rows(
-    rows: Sequence[Mapping[Hashable, sp.Expr]],
-) -> tuple[PolyRing, list[Row]]:
+    rows: Sequence[Mapping[C, sp.Expr]],
+) -> tuple[PolyRing, list[Row[C]]]:
     """Clear each row's denominators and write every coefficient in one polynomial ring.
 
     Parameters
@@ -153,7 +159,7 @@ def polynomial_rows(
     >>> as_exprs(row)
     {'a': R, 'b': r}
     """
-    cleared: list[dict[Hashable, sp.Expr]] = []
+    cleared: list[dict[C, sp.Expr]] = []
     for row in rows:
         fractions = {c: sp.fraction(sp.together(_exact(a))) for c, a in row.items()}
         dens = [d for _, d in fractions.values() if d != 1]
@@ -166,11 +172,11 @@ def polynomial_rows(
         )
     flat = [a for row in cleared for a in row.values()] or [sp.Integer(0)]
     ring, elements = sring(flat, domain=sp.ZZ) if _integral(flat) else sring(flat)
-    out: list[Row] = []
+    out: list[Row[C]] = []
     it = iter(elements)
     for row in cleared:
         out.append({c: next(it) for c in row})
-    echelon = Echelon(ring)
+    echelon: Echelon[C] = Echelon(ring)
     return ring, [echelon.primitive(r) for r in out]
 
 
@@ -186,7 +192,7 @@ def _integral(exprs: list[sp.Expr]) -> bool:
     )
 
 
-def as_exprs(row: Mapping[Hashable, PolyElement]) -> dict[Hashable, sp.Expr]:
+def as_exprs(row: Mapping[C, PolyElement]) -> dict[C, sp.Expr]:
     """Return a ring row as sympy expressions.
 
     Examples
@@ -199,7 +205,12 @@ def as_exprs(row: Mapping[Hashable, PolyElement]) -> dict[Hashable, sp.Expr]:
     return {c: a.as_expr() for c, a in row.items()}
 
 
-class Echelon:
+def _itself(c: C) -> C:
+    """The columns' own order (the default key)."""
+    return c
+
+
+class Echelon(Generic[C]):
     """A fully reduced, fraction-free row echelon basis of linear rows.
 
     Parameters
@@ -220,11 +231,11 @@ class Echelon:
     {'a': 1, 'c': 1}
     """
 
-    def __init__(self, ring: PolyRing, key: Callable[[Hashable], object] | None = None) -> None:
+    def __init__(self, ring: PolyRing, key: Callable[[C], Any] | None = None) -> None:
         self.ring = ring
-        self.rows: dict[Hashable, Row] = {}
-        self._occurs: dict[Hashable, set[Hashable]] = {}
-        self._key = key
+        self.rows: dict[C, Row[C]] = {}
+        self._occurs: dict[C, set[C]] = {}
+        self._key: Callable[[C], Any] = key or _itself
         self._exact = all(isinstance(g, sp.Symbol) for g in ring.symbols)
 
     def zero(self, a: PolyElement) -> bool:
@@ -233,7 +244,7 @@ class Echelon:
             return True
         return not self._exact and is_zero(a.as_expr())
 
-    def primitive(self, row: Mapping[Hashable, PolyElement]) -> Row:
+    def primitive(self, row: Mapping[C, PolyElement]) -> Row[C]:
         """Return ``row`` without zero entries and divided by the gcd of its coefficients."""
         r = {c: a for c, a in row.items() if not self.zero(a)}
         if not r:
@@ -246,7 +257,7 @@ class Echelon:
             r = {c: a.exquo(g) for c, a in r.items()}
         return r
 
-    def reduce(self, row: Mapping[Hashable, PolyElement]) -> Row:
+    def reduce(self, row: Mapping[C, PolyElement]) -> Row[C]:
         """Eliminate the pivot columns from ``row`` (a combination of it and the basis).
 
         Returns
@@ -260,7 +271,7 @@ class Echelon:
                 r = self._combine(self.rows[p], r, p)
         return r
 
-    def add(self, row: Mapping[Hashable, PolyElement], pivot: Hashable) -> set[Hashable]:
+    def add(self, row: Mapping[C, PolyElement], pivot: C) -> set[C]:
         """Add a reduced row (from :meth:`reduce`) with ``pivot`` among its columns.
 
         Returns
@@ -280,25 +291,25 @@ class Echelon:
         self._set(pivot, r)
         return touched | {pivot}
 
-    def pivot_of(self, row: Mapping[Hashable, PolyElement], columns: set[Hashable]) -> Hashable:
+    def pivot_of(self, row: Mapping[C, PolyElement], columns: set[C]) -> C:
         """Return the column of ``row`` among ``columns`` with the largest key."""
         return max((c for c in row if c in columns), key=self._key)
 
-    def lone_pivots(self, pivots: set[Hashable] | None = None) -> list[Hashable]:
+    def lone_pivots(self, pivots: set[C] | None = None) -> list[C]:
         """Return the pivots whose basis row has no other column: the rows force them to 0."""
         candidates = list(self.rows) if pivots is None else [p for p in self.rows if p in pivots]
         return [p for p in candidates if len(self.rows[p]) == 1]
 
-    def _set(self, pivot: Hashable, row: Row) -> None:
+    def _set(self, pivot: C, row: Row[C]) -> None:
         self.rows[pivot] = row
         for c in row:
             self._occurs.setdefault(c, set()).add(pivot)
 
-    def _combine(self, basis: Row, row: Row, p: Hashable) -> Row:
+    def _combine(self, basis: Row[C], row: Row[C], p: C) -> Row[C]:
         """Return ``basis[p]*row - row[p]*basis``, primitive (column ``p`` eliminated)."""
         bp, rp = basis[p], row[p]
         zero = self.ring.zero
-        out: Row = {}
+        out: Row[C] = {}
         for c in dict.fromkeys([*row, *basis]):
             if c != p:
                 out[c] = bp * row.get(c, zero) - rp * basis.get(c, zero)

@@ -41,11 +41,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.polys.rings import PolyElement
 
 from eomgen.errors import KinematicsError
 from eomgen.kinematics.elimination import Echelon, as_exprs, polynomial_rows
 from eomgen.model import GROUND, Motion, MotionKind, System
-from eomgen.notation import coordinate, dot, t
+from eomgen.notation import Substitution, coordinate, dot, t
 
 __all__ = ["Constraint", "Reduction", "reduce"]
 
@@ -126,7 +127,7 @@ class Reduction:
         """Replace the derivatives of velocity-driven positions by their velocity inputs."""
         if not self.rates:
             return expr
-        reps = {}
+        reps: Substitution = {}
         for w, v in self.rates:
             reps[dot(w, 2)] = dot(v)
             reps[dot(w)] = v
@@ -151,7 +152,7 @@ def _preference(system: System) -> dict[str, int]:
     return {n: i for i, n in enumerate(order)}
 
 
-def _check_floating(floating: Echelon, row: dict, name: str) -> None:
+def _check_floating(floating: Echelon[str], row: dict[str, PolyElement], name: str) -> None:
     """Add a transformer touching neither the ground nor a driven node; refuse a jam.
 
     Such transformers can carry their nodes with them but never hold one at
@@ -258,13 +259,13 @@ def reduce(system: System) -> Reduction:
     terms_of = [tr.terms for tr in transformers]
     raw: list[dict[str, sp.Expr]] = []
     for terms in terms_of:
-        row: dict[str, sp.Expr] = {}
+        coeffs: dict[str, sp.Expr] = {}
         for n, a in terms:
-            row[n] = row.get(n, sp.Integer(0)) + a
-        raw.append(row)
+            coeffs[n] = coeffs.get(n, sp.Integer(0)) + a
+        raw.append(coeffs)
     ring, rows = polynomial_rows(raw)
-    main = Echelon(ring, key=rank.__getitem__)
-    floating = Echelon(ring, key=rank.__getitem__)
+    main: Echelon[str] = Echelon(ring, key=rank.__getitem__)
+    floating: Echelon[str] = Echelon(ring, key=rank.__getitem__)
     constraints: list[Constraint] = []
     for tr, terms, row in zip(transformers, terms_of, rows, strict=True):
         lam = sp.Symbol(tr.symbol, real=True)
@@ -291,18 +292,21 @@ def reduce(system: System) -> Reduction:
     q = tuple(funcs[n] for n in names)
     qindex = {n: j for j, n in enumerate(names)}
     nodes = system.node_names
-    position, jacobian, driven = [], [], []
+    position: list[sp.Expr] = []
+    jacobian: list[tuple[tuple[int, sp.Expr], ...]] = []
+    driven: list[sp.Expr] = []
     for n in nodes:
+        jrow: tuple[tuple[int, sp.Expr], ...]
         if n in swinging:
-            x, row, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
+            x, jrow, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
         elif n in qindex:
-            x, row, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
+            x, jrow, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
         elif n in known:
-            x, row, d = known[n], (), known[n]
+            x, jrow, d = known[n], (), known[n]
         else:
-            x, row, d = _solve(as_exprs(main.rows[n]), n, qindex, q, known)
+            x, jrow, d = _solve(as_exprs(main.rows[n]), n, qindex, q, known)
         position.append(x)
-        jacobian.append(row)
+        jacobian.append(jrow)
         driven.append(d)
     # parents first: a large-angle bar may hang from another one's point
     depth = {}
@@ -326,12 +330,7 @@ def reduce(system: System) -> Reduction:
     # The position w of every velocity-driven node is carried as an input tied to
     # its velocity input by ``rates`` (w' = v), whether or not an element feels it:
     # an output may ask for it (docs/engine.md, "Velocity sources").
-    inputs = tuple(
-        dict.fromkeys(
-            [s.signal for s in system.sources]  # type: ignore[union-attr]
-            + [w for w, _ in rates]
-        )
-    )
+    inputs = tuple(dict.fromkeys([s.signal for s in system.sources] + [w for w, _ in rates]))
     return Reduction(
         system=system,
         names=names,
