@@ -21,6 +21,8 @@ differentiates it.
 
 from __future__ import annotations
 
+from typing import cast
+
 import sympy as sp
 
 from eomgen.derivation.common import Assembly, display_position, velocity
@@ -156,16 +158,28 @@ def _is_angle(u: sp.Expr) -> bool:
 
 def _small_first(expr: sp.Expr) -> sp.Expr:
     r"""Linearize the trigonometry of the angles: :math:`\sin u \to u`, :math:`\cos u \to 1`."""
-    expr = expr.replace(lambda e: isinstance(e, sp.sin) and e.args[0].has(t), lambda e: e.args[0])
-    return expr.replace(lambda e: isinstance(e, sp.cos) and e.args[0].has(t), lambda e: 1)
+    # (sympy types replace() as returning Basic; on an expression it returns one)
+    expr = cast(
+        sp.Expr,
+        expr.replace(lambda e: isinstance(e, sp.sin) and e.args[0].has(t), lambda e: e.args[0]),
+    )
+    return cast(
+        sp.Expr, expr.replace(lambda e: isinstance(e, sp.cos) and e.args[0].has(t), lambda e: 1)
+    )
 
 
 def _small_second(expr: sp.Expr) -> sp.Expr:
     r"""Expand to second order: :math:`\sin u \to u`, :math:`\cos u \to 1 - u^2/2`."""
-    expr = expr.replace(lambda e: isinstance(e, sp.sin) and e.args[0].has(t), lambda e: e.args[0])
-    return expr.replace(
-        lambda e: isinstance(e, sp.cos) and e.args[0].has(t),
-        lambda e: 1 - e.args[0] ** 2 / 2,
+    expr = cast(
+        sp.Expr,
+        expr.replace(lambda e: isinstance(e, sp.sin) and e.args[0].has(t), lambda e: e.args[0]),
+    )
+    return cast(
+        sp.Expr,
+        expr.replace(
+            lambda e: isinstance(e, sp.cos) and e.args[0].has(t),
+            lambda e: 1 - e.args[0] ** 2 / 2,
+        ),
     )
 
 
@@ -229,7 +243,7 @@ def _stamp_inertial(red: Reduction, asm: Assembly, j: int, E: sp.Expr, linear: b
     rest = E
     for l_, ql in enumerate(red.q):
         acc = ql.diff(t, 2)
-        c = E.coeff(acc) if E.has(acc) else 0
+        c = E.coeff(acc) if E.has(acc) else sp.S.Zero
         if c != 0:
             asm.add_mass(j, l_, c if linear else sp.trigsimp(c))
             rest -= c * acc

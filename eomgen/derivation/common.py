@@ -359,5 +359,5 @@ def stamp_sources(red: Reduction, asm: Assembly, *, only: str | None = None) -> 
     """Stamp the applied forces and torques (their virtual work; ``only``: one source's)."""
     for src in red.system.sources:
         if hasattr(src, "load") and (only is None or src.name == only):
-            for j, a in red.jacobian_of(src.at):  # type: ignore[union-attr]
+            for j, a in red.jacobian_of(src.at):
                 asm.add(j, src.signal, a * src.sign)  # type: ignore[union-attr]

@@ -11,7 +11,9 @@ Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import cast
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
@@ -54,6 +56,11 @@ class Step:
     forces: tuple[Force, ...] = ()
 
 
+def _entries(m: sp.MatrixBase) -> Iterable[sp.Expr]:
+    """A matrix's entries, row by row (sympy's matrices iterate, but do not declare it)."""
+    return cast("Iterable[sp.Expr]", m)
+
+
 def tidy_coefficient(c: sp.Expr) -> sp.Expr:
     """Merge like terms of a coefficient without rewriting its fractions.
 
@@ -81,7 +88,7 @@ def is_expanded(c: sp.Expr) -> bool:
     """
     for term in sp.Add.make_args(c):
         for f in sp.Mul.make_args(term):
-            if not (f.is_Atom or (f.is_Pow and f.base.is_Atom and f.exp.is_Integer)):
+            if not (f.is_Atom or (isinstance(f, sp.Pow) and f.base.is_Atom and f.exp.is_Integer)):
                 return False
     return True
 
@@ -202,7 +209,7 @@ class EOM(display.Shown):
     def residual(self) -> sp.ImmutableMatrix:
         r"""Return :math:`M\ddot q - f` (zero along solutions)."""
         return sp.ImmutableMatrix(
-            [a - f for a, f in zip(self._inertia_rows(), self.forcing, strict=True)]
+            [a - f for a, f in zip(self._inertia_rows(), _entries(self.forcing), strict=True)]
         )
 
     @property
@@ -211,7 +218,7 @@ class EOM(display.Shown):
         qset = set(self.q)
         known = qset | set(self.qdot) | set(self.qddot)
         out = []
-        for inertia, f in zip(self._inertia_rows(), self.forcing, strict=True):
+        for inertia, f in zip(self._inertia_rows(), _entries(self.forcing), strict=True):
             lhs = [inertia]
             rhs = []
             for term in sp.Add.make_args(f):
@@ -236,7 +243,7 @@ class EOM(display.Shown):
             return False
         dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
         df = self.forcing - other.forcing
-        return all(_vanishes(e) for e in (*dm, *df))
+        return all(_vanishes(e) for e in (*_entries(dm), *_entries(df)))
 
     @property
     def is_linear(self) -> bool:

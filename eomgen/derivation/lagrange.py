@@ -30,7 +30,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
-from eomgen.notation import ddt, dot, equation, partial, product, virtual
+from eomgen.notation import Substitution, ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
 
@@ -146,7 +146,7 @@ def _equation_steps(
         qj, qdj = red.q[j], qd[j]
         Qsym = sp.Symbol(f"Q_{name}")
         lhs = ddt(partial(Tsym, qdj)) - partial(Tsym, qj) + partial(Vsym, qj) + partial(Dsym, qdj)
-        eqs = (
+        eqs: tuple[sp.Eq, ...] = (
             equation(
                 partial(Tsym, qdj), p_j + (sp.Integer(0) if driven == 0 else sp.Symbol("p_u"))
             ),
@@ -194,9 +194,9 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
             D.append(d)
     for src in system.sources:
         if hasattr(src, "load"):
-            work.append(src.load * virtual(display_position(red, src.at)))  # type: ignore[union-attr]
+            work.append(src.load * virtual(display_position(red, src.at)))
     Tsym, Vsym, Dsym = sp.symbols("T V D")
-    reduce_nodes = {
+    reduce_nodes: Substitution = {
         display_position(red, n): x
         for n, x in zip(red.nodes, red.position, strict=True)
         if n not in red.prescribed and display_position(red, n) != x

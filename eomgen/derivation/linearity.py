@@ -7,8 +7,9 @@ the whole EOM is formed. Used by :func:`eomgen.linear.linearize` and by
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
@@ -50,9 +51,15 @@ def affine_parts(eom: EOM) -> AffineParts | None:
     """Return the affine coefficients of the forcing, or ``None`` if it is nonlinear."""
     table = variables(eom)
     funcs = set(eom.q) | set(eom.inputs)
-    parts: dict[str, dict] = {"C": {}, "K": {}, "B0": {}, "B1": {}, "B2": {}}  # type: ignore[type-arg]
+    parts: dict[str, dict[tuple[int, int], sp.Expr]] = {
+        "C": {},
+        "K": {},
+        "B0": {},
+        "B1": {},
+        "B2": {},
+    }
     f0: dict[int, sp.Expr] = {}
-    for i, row in enumerate(eom.forcing):
+    for i, row in enumerate(cast("Iterable[sp.Expr]", eom.forcing)):
         for term in sp.Add.make_args(row):
             if term == 0:
                 continue
@@ -97,7 +104,12 @@ def _has_function(f: sp.Expr, funcs: set) -> bool:  # type: ignore[type-arg]
     return not f.is_Atom and bool(f.atoms(AppliedUndef) & funcs)
 
 
-def _merge(parts: dict, f0: dict, i: int, terms: list[tuple[str, int, sp.Expr]]) -> None:  # type: ignore[type-arg]
+def _merge(
+    parts: dict[str, dict[tuple[int, int], sp.Expr]],
+    f0: dict[int, sp.Expr],
+    i: int,
+    terms: list[tuple[str, int, sp.Expr]],
+) -> None:
     for name, col, coeff in terms:
         if name == "f0":
             f0[i] = f0.get(i, 0) + coeff

@@ -32,7 +32,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Force, Step, tidy, time_variables
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import GROUND, System
-from eomgen.notation import dot, equation, product, t
+from eomgen.notation import Substitution, dot, equation, product, t
 
 __all__ = ["newton"]
 
@@ -57,7 +57,7 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
             forces[c].append(Force(label, -tension))
     for src in system.sources:
         if hasattr(src, "load"):
-            forces[src.at].append(Force(f"input {src.name}", src.load))  # type: ignore[union-attr]
+            forces[src.at].append(Force(f"input {src.name}", src.load))
     if system.bodies:
         for n, (E, weights) in body_node_terms(red).items():
             own = _own_acceleration(E, n, red)
@@ -163,10 +163,10 @@ def _fbd_steps(red: Reduction) -> tuple[Step, ...]:
     return tuple(steps)
 
 
-def _rank(rows: list[list[sp.Expr]], subs: dict[sp.Symbol, float]) -> int:
+def _rank(rows: list[list[sp.Expr]], subs: Substitution) -> int:
     if not rows:
         return 0
-    num = np.array([[float(sp.sympify(a).subs(subs)) for a in r] for r in rows], dtype=float)
+    num = np.array([[float(sp.sympify(a).subs(subs)) for a in r] for r in rows], dtype=np.float64)
     return int(np.linalg.matrix_rank(num))
 
 
@@ -185,7 +185,7 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     coeff = {n: [sp.diff(body_eqs[n], lk) for lk in lam] for n in order}
     rng = random.Random(7)
     symbols = set().union(*(sp.Matrix(coeff[n]).free_symbols for n in order))
-    subs = {s_: rng.uniform(0.5, 2.0) for s_ in symbols}
+    subs: Substitution = {s_: rng.uniform(0.5, 2.0) for s_ in symbols}
     chosen: list[str] = []
     for n in order:
         if _rank([coeff[m] for m in [*chosen, n]], subs) > len(chosen):
@@ -200,7 +200,7 @@ def _internal_force_steps(red: Reduction, body_eqs: dict[str, sp.Expr]) -> tuple
     )
     sol = A.LUsolve(b)
     variables = time_variables(red.q, red.inputs)
-    values = {lk: tidy(v, variables) for lk, v in zip(lam, sol, strict=True)}
+    values: Substitution = {lk: tidy(v, variables) for lk, v in zip(lam, sol, strict=True)}
     steps = [
         Step(
             "Internal forces",

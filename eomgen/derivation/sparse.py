@@ -53,9 +53,9 @@ def sparse_matrix(
     items = [item for _, item in keyed]
     d = sp.Basic.__new__(sp.Dict, *items)
     d.elements = frozenset(items)
-    d._dict = dict(items)
+    d._dict = dict(items)  # type: ignore[arg-type]  # sympy's Tuple of two is a pair
     obj = sp.Basic.__new__(cls, sp.Integer(rows), sp.Integer(cols), d)
     obj._rows = rows
     obj._cols = cols
     obj._rep = rep
-    return obj  # type: ignore[no-any-return]
+    return obj
