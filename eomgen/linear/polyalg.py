@@ -24,7 +24,9 @@ from __future__ import annotations
 import heapq
 import operator
 import random
+from collections.abc import Callable
 from functools import cmp_to_key
+from typing import Any, Protocol, TypeAlias
 
 import sympy as sp
 from sympy.polys.constructor import construct_domain
@@ -51,12 +53,32 @@ __all__ = [
 
 PRIME = 2**61 - 1
 
+#: The value of an entry in one lane: a ring element (PolyLane), the coefficient list of its
+#: image in GF(p)[T] (ShadowLane) or an expression (ExprLane). A tuple holds one per lane.
+LaneValue: TypeAlias = Any
+#: A Laurent monomial in the pivots: pivot index -> exponent.
+Laurent: TypeAlias = dict[int, int]
+#: An entry of the lazy elimination: its Laurent part and its lane values.
+Term: TypeAlias = tuple[Laurent, tuple[LaneValue, ...]]
+
+
+class Lane(Protocol):
+    """The arithmetic of one lane (see the module notes)."""
+
+    one: LaneValue
+
+    def mul(self, a: LaneValue, b: LaneValue, /) -> LaneValue: ...
+    def sub(self, a: LaneValue, b: LaneValue, /) -> LaneValue: ...
+    def neg(self, a: LaneValue, /) -> LaneValue: ...
+    def is_zero(self, a: LaneValue, /) -> bool: ...
+    def exquo(self, a: LaneValue, b: LaneValue, /) -> LaneValue | None: ...
+
 
 class Singular(ArithmeticError):
     """The matrix is singular (no nonzero pivot is left)."""
 
 
-def exquo(a, b):
+def exquo(a: PolyElement, b: PolyElement) -> PolyElement | None:
     """Return ``a / b`` if ``b`` divides ``a`` exactly, else ``None`` (heap division).
 
     The monomials are packed into integers, one byte per variable, and the
@@ -92,8 +114,8 @@ def exquo(a, b):
     B = sorted(((int.from_bytes(bytes(m), "big"), c) for m, c in b.items()), reverse=True)
     lm, lc = B[0]
     field = ring.domain.is_Field
-    Q: list = []
-    heap: list = []
+    Q: list[tuple[int, Any]] = []  # (packed monomial, coefficient)
+    heap: list[tuple[int, int, int]] = []
     ai, na, nb = 0, len(A), len(B)
     while ai < na or heap:
         m = A[ai][0] if ai < na else -1
@@ -125,7 +147,7 @@ def exquo(a, b):
     return ring.from_dict({tuple(q.to_bytes(nv, "big")): c for q, c in Q})
 
 
-def _slow(a, b):
+def _slow(a: PolyElement, b: PolyElement) -> PolyElement | None:
     try:
         return a.exquo(b)
     except sp.polys.polyerrors.ExactQuotientFailed:
@@ -135,7 +157,7 @@ def _slow(a, b):
 class PolyLane:
     """Exact lane: sparse polynomials of a sympy ``PolyRing``."""
 
-    def __init__(self, ring) -> None:
+    def __init__(self, ring: PolyRing) -> None:
         self.one = ring.one
 
     mul, sub, neg = (
@@ -160,12 +182,12 @@ class ShadowLane:
         rng = random.Random(seed)
         self.p = PRIME
         self.line = [[rng.randrange(1, PRIME), rng.randrange(1, PRIME)] for _ in range(ngens)]
-        self._pow: dict = {}
+        self._pow: dict[tuple[int, int], list[int]] = {}
         self.one = [1]
 
-    def image(self, f) -> list[int]:
+    def image(self, f: PolyElement) -> list[int]:
         """Return the image of the ring element ``f``."""
-        p, out = self.p, []
+        p, out = self.p, list[int]()
         for mon, c in f.items():
             term = [int(c) % p]
             for i, e in enumerate(mon):
@@ -177,22 +199,30 @@ class ShadowLane:
             out = gf_add(out, term, p, ZZ)
         return out
 
-    def mul(self, a: list, b: list) -> list:
+    def mul(self, a: list[int], b: list[int]) -> list[int]:
         return gf_mul(a, b, self.p, ZZ)
 
-    def sub(self, a: list, b: list) -> list:
+    def sub(self, a: list[int], b: list[int]) -> list[int]:
         return gf_sub(a, b, self.p, ZZ)
 
-    def neg(self, a: list) -> list:
+    def neg(self, a: list[int]) -> list[int]:
         return gf_neg(a, self.p, ZZ)
 
     is_zero = staticmethod(operator.not_)
 
-    def exquo(self, a: list, b: list) -> list | None:
+    def exquo(self, a: list[int], b: list[int]) -> list[int] | None:
         q, r = gf_div(a, b, self.p, ZZ) if b else (None, True)
         return None if r else q
 
-    def gcd_degree(self, a: list, b: list) -> int:
+    def divide(self, a: list[int], b: list[int]) -> list[int]:
+        """``a / b`` where ``b`` is known to divide ``a``."""
+        q = self.exquo(a, b)
+        if q is None:
+            msg = "internal error: an exact division in GF(p)[T] left a remainder"
+            raise ArithmeticError(msg)
+        return q
+
+    def gcd_degree(self, a: list[int], b: list[int]) -> int:
         """Degree of gcd(a, b); 0 when coprime."""
         return len(gf_gcd(a, b, self.p, ZZ)) - 1
 
@@ -222,12 +252,13 @@ def min_degree_order(
     >>> min_degree_order(4, {(0, 1), (1, 2), (2, 3), (3, 4)}, frozenset({4}))
     [0, 1, 2, 3]
     """
-    adj: dict[int, set[int]] = {i: set() for i in range(n)} | {k: set() for k in keep}
+    adj: dict[int, set[int]] = {i: set[int]() for i in range(n)} | {k: set[int]() for k in keep}
     for i, j in pattern:
         if i != j:
             adj.setdefault(i, set()).add(j)
             adj.setdefault(j, set()).add(i)
-    order, left = [], set(range(n))
+    order: list[int] = []
+    left = set(range(n))
     while left:
         v = min(left, key=lambda i: (len(adj[i]), i))
         nbrs = adj.pop(v)
@@ -239,7 +270,7 @@ def min_degree_order(
     return order
 
 
-def _ladd(a: dict, b: dict, sign: int = 1) -> dict:
+def _ladd(a: Laurent, b: Laurent, sign: int = 1) -> Laurent:
     out = dict(a)
     for k, e in b.items():
         v = out.get(k, 0) + sign * e
@@ -253,13 +284,13 @@ def _ladd(a: dict, b: dict, sign: int = 1) -> dict:
 class _Elim:
     """State of one elimination (see :func:`bareiss`)."""
 
-    def __init__(self, lanes: list) -> None:
+    def __init__(self, lanes: list[Lane]) -> None:
         self.lanes = lanes
         self.shadow = next((i for i, ln in enumerate(lanes) if isinstance(ln, ShadowLane)), None)
-        self.factors: list[tuple] = []
-        self.P: list[dict] = [{}]
+        self.factors: list[tuple[LaneValue, ...]] = []
+        self.P: list[Laurent] = [{}]
 
-    def expand(self, vals: tuple, lau: dict) -> tuple:
+    def expand(self, vals: tuple[LaneValue, ...], lau: Laurent) -> tuple[LaneValue, ...]:
         if not lau:
             return vals
         out = list(vals)
@@ -270,7 +301,9 @@ class _Elim:
                 ]
         return tuple(out)
 
-    def reduce(self, vals: tuple, lau: dict) -> tuple[tuple, dict]:
+    def reduce(
+        self, vals: tuple[LaneValue, ...], lau: Laurent
+    ) -> tuple[tuple[LaneValue, ...], Laurent]:
         """Divide out pivots with negative exponents where they divide exactly."""
         for j in [j for j, e in lau.items() if e < 0]:
             fj = self.factors[j]
@@ -291,9 +324,11 @@ class _Elim:
                 lau = _ladd(lau, {j: 1})
         return vals, lau
 
-    def combine(self, t1: tuple | None, t2: tuple | None) -> tuple | None:
+    def combine(self, t1: Term | None, t2: Term | None) -> Term | None:
         """Return ``t1 - t2`` for terms ``(lau, vals)``, with the common Laurent part kept lazy."""
         if t1 is None:
+            if t2 is None:
+                return None
             return t2[0], tuple(ln.neg(v) for ln, v in zip(self.lanes, t2[1], strict=True))
         if t2 is None:
             return t1
@@ -309,12 +344,12 @@ class _Elim:
 
 
 def bareiss(
-    rows: dict[int, dict[int, tuple]],
+    rows: dict[int, dict[int, tuple[LaneValue, ...]]],
     order: list[int],
-    lanes: list,
+    lanes: list[Lane],
     border: int | None = None,
-    on_pivot=None,
-) -> dict:
+    on_pivot: Callable[[int, tuple[LaneValue, ...]], tuple[LaneValue, ...]] | None = None,
+) -> dict[str, Any]:
     r"""Fraction-free elimination of the columns in ``order`` (Bareiss, sparse and lazy).
 
     Parameters
@@ -344,7 +379,7 @@ def bareiss(
         When a column has no nonzero entry left.
     """
     E = _Elim(lanes)
-    R = {
+    R: dict[int, dict[int, Term]] = {
         i: {j: ({}, v) for j, v in row.items() if not lanes[0].is_zero(v[0])}
         for i, row in rows.items()
     }
@@ -360,7 +395,8 @@ def bareiss(
             R[i] = {j: (_ladd(lau, shift), v) for j, (lau, v) in R[i].items()}
         last[i] = k
 
-    prow, pcol = [], []
+    prow: list[int] = []
+    pcol: list[int] = []
     for k, col in enumerate(order, start=1):
         cand = [i for i in colrows.get(col, ()) if i != border]
         if not cand:
@@ -381,7 +417,7 @@ def bareiss(
             bring(i, k - 1)
             row = R[i]
             aic = row.pop(col)
-            new = {}
+            new: dict[int, Term] = {}
             for j in set(row) | set(pivot):
                 t1 = row.get(j)
                 if t1 is not None:
@@ -403,7 +439,7 @@ def bareiss(
             R[i] = new
             last[i] = k
     n = len(order)
-    out = {
+    out: dict[str, Any] = {
         "factors": E.factors,
         "det": E.P[n],
         "sign": _parity(prow) * _parity(pcol),
@@ -421,7 +457,7 @@ def _parity(seq: list[int]) -> int:
     return -1 if sum(a > b for i, a in enumerate(seq) for b in seq[i + 1 :]) % 2 else 1
 
 
-def to_expr(f) -> sp.Expr:
+def to_expr(f: PolyElement) -> sp.Expr:
     """Return the ring element ``f`` as a sympy expression (like ``f.as_expr()``, faster).
 
     Each term is built from cached powers in sympy's canonical order, so the
@@ -436,7 +472,7 @@ def to_expr(f) -> sp.Expr:
     syms = ring.symbols
     dom = ring.domain
     key = cmp_to_key(sp.Basic.compare)
-    pw: dict = {}
+    pw: dict[tuple[int, int], sp.Expr] = {}
     terms = []
     for mon, c in f.items():
         fs = []
@@ -467,7 +503,7 @@ def sdeg(f: PolyElement) -> int:
 
 def collect_s(f: PolyElement) -> sp.Expr:
     """Write a polynomial in s as sum of (factored coefficient) * s**k, highest power first."""
-    by_k: dict[int, dict] = {}
+    by_k: dict[int, dict[tuple[int, ...], Any]] = {}
     for m, c in f.items():
         by_k.setdefault(m[0], {})[(0, *m[1:])] = c
     if set(by_k) <= {0}:

@@ -17,12 +17,14 @@ cancellation). Sympy expressions are built only when asked for
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import reduce
+from typing import Any
 
 import sympy as sp
 from sympy.polys.domains import EX, QQ, ZZ
-from sympy.polys.rings import PolyElement
+from sympy.polys.rings import PolyElement, PolyRing
 
 from eomgen import display
 from eomgen.errors import ModelError
@@ -31,6 +33,8 @@ from eomgen.linear.outputs import Output
 from eomgen.linear.outputs import output as _output
 from eomgen.linear.polyalg import (
     ExprLane,
+    Lane,
+    LaneValue,
     PolyLane,
     ShadowLane,
     Singular,
@@ -83,7 +87,7 @@ class TransferFunction(display.Shown):
     output: str
     system_name: str = ""
     quantity: str = ""
-    _cache: dict = field(init=False, compare=False, hash=False, repr=False)
+    _cache: dict[str, sp.Expr] = field(init=False, compare=False, hash=False, repr=False)
 
     def __init__(
         self,
@@ -189,7 +193,7 @@ class TransferFunction(display.Shown):
             num, den = sp.fraction(sp.cancel(self.num.xreplace(vals) / self.den.xreplace(vals)))
         return TransferFunction(num, den, self.input, self.output, self.system_name, self.quantity)
 
-    def _memo(self, key: str, build):
+    def _memo(self, key: str, build: Callable[[], sp.Expr]) -> sp.Expr:
         if key not in self._cache:
             self._cache[key] = build()
         return self._cache[key]
@@ -277,34 +281,46 @@ def _ring_pair(num: sp.Expr, den: sp.Expr) -> tuple[PolyElement, PolyElement]:
     return n1, n2
 
 
-def _rows(cells: list[tuple[int, int, sp.Expr]], size: int):
+Rows = dict[int, dict[int, PolyElement]]  # i -> {j: entry}, sparse
+
+
+def _divide(a: PolyElement, b: PolyElement) -> PolyElement:
+    """``a / b`` where ``b`` is known to divide ``a``."""
+    q = exquo(a, b)
+    if q is None:
+        msg = "internal error: an exact division left a remainder"
+        raise ArithmeticError(msg)
+    return q
+
+
+def _rows(cells: list[tuple[int, int, sp.Expr]], size: int) -> tuple[PolyRing, Rows]:
     """Ring and cleared rows {i: {j: poly}} of the cells (i, j, expr); each row's scale is at column -1."""
     cells = [(i, j, e) for i, j, e in cells if e != 0]
     ring, pairs = ring_of([e for _, _, e in cells] or [sp.Integer(1)])
     full = [[(ring.zero, ring.one)] * size for _ in range(size)]
     for (i, j, _), pair in zip(cells, pairs, strict=False):
         full[i][j] = pair
-    rows = {}
+    rows: Rows = {}
     for i, row in enumerate(full):  # times the lcm of its denominators: a solution is unchanged
         dens = [d for n_, d in row if n_ and d != ring.one]
         if ring.domain == ZZ:
             scale = reduce(lambda a, b: a.lcm(b), dens, ring.one)
         else:  # any common multiple clears the row
             scale = reduce(lambda a, b: a * b, dict.fromkeys(dens), ring.one)
-        rows[i] = {j: n_ * exquo(scale, d) for j, (n_, d) in enumerate(row) if n_}
+        rows[i] = {j: n_ * _divide(scale, d) for j, (n_, d) in enumerate(row) if n_}
         rows[i][-1] = scale
     return ring, rows
 
 
 def _cells(lin: LinearModel) -> list[tuple[int, int, sp.Expr]]:
-    Z: dict = {}
+    Z: dict[tuple[int, int], sp.Expr] = {}
     for X, w in ((lin.M, s**2), (lin.C, s), (lin.K, sp.Integer(1))):
         for (i, j), v in X.todok().items():
             Z[i, j] = Z.get((i, j), 0) + v * w
     return [(i, j, e) for (i, j), e in Z.items()]
 
 
-def _bordered(lin: LinearModel, input: str, y: Output):
+def _bordered(lin: LinearModel, input: str, y: Output) -> tuple[PolyRing, Rows, PolyElement]:
     """Ring, cleared rows of [[Z, b], [c, -d]] and the output row's scale."""
     k, n = lin.input_index(input), lin.n
     b = lin.input_matrix()[:, k]
@@ -329,10 +345,15 @@ def _bordered(lin: LinearModel, input: str, y: Output):
 
 
 def _eliminate(
-    rows: dict, n: int, lanes: list, border: int | None, system: str, on_pivot=None
-) -> dict:
+    rows: dict[int, dict[int, tuple[LaneValue, ...]]],
+    n: int,
+    lanes: list[Lane],
+    border: int | None,
+    system: str,
+    on_pivot: Callable[[int, tuple[LaneValue, ...]], tuple[LaneValue, ...]] | None = None,
+) -> dict[str, Any]:
     pattern = {(i, j) for i, r in rows.items() for j in r}
-    keep = frozenset() if border is None else frozenset({border})
+    keep = frozenset[int]() if border is None else frozenset({border})
     try:
         return bareiss(rows, min_degree_order(n, pattern, keep), lanes, border, on_pivot=on_pivot)
     except Singular:
@@ -362,7 +383,11 @@ def _normalize(num: PolyElement, den: PolyElement) -> tuple[PolyElement, PolyEle
     return (-num, -den) if negative else (num, den)
 
 
-def _reduced(lanes: list, nums: list[tuple], dens: list[tuple]) -> tuple[PolyElement, PolyElement]:
+def _reduced(
+    lanes: tuple[PolyLane, ShadowLane],
+    nums: list[tuple[PolyElement, list[int]]],
+    dens: list[tuple[PolyElement, list[int]]],
+) -> tuple[PolyElement, PolyElement]:
     """Expand num = prod(nums), den = prod(dens) (pairs of poly and shadow), cancelling common factors.
 
     A trivial gcd of the shadows certifies coprimality; otherwise the gcd is
@@ -383,8 +408,8 @@ def _reduced(lanes: list, nums: list[tuple], dens: list[tuple]) -> tuple[PolyEle
             if g.is_ground:
                 break
             g_g = sh.image(g)
-            num, den, f = exquo(num, g), exquo(den, g), exquo(f, g)
-            snum, sden, g_f = sh.exquo(snum, g_g), sh.exquo(sden, g_g), sh.exquo(g_f, g_g)
+            num, den, f = _divide(num, g), _divide(den, g), _divide(f, g)
+            snum, sden, g_f = sh.divide(snum, g_g), sh.divide(sden, g_g), sh.divide(g_f, g_g)
     if sh.gcd_degree(snum, sden) > 0:  # not expected: a factor shared in another way
         num, den = num.cancel(den)
     return _normalize(num, den)
@@ -445,7 +470,8 @@ def transfer(
     n = lin.n
     exact = ring.domain != EX  # else floats or algebraic numbers: expressions and cancel at the end
     sh = ShadowLane(ring.ngens)
-    lanes = [PolyLane(ring), sh] if exact else [PolyLane(ring)]
+    poly = PolyLane(ring)
+    lanes: list[Lane] = [poly, sh] if exact else [poly]
     res = _eliminate(
         {
             i: {j: (x, sh.image(x)) if exact else (x,) for j, x in r.items()}
@@ -480,7 +506,7 @@ def transfer(
     dens = [(scale_y, sh.image(scale_y))] + [
         fs[j] for j, e in expo.items() for _ in range(max(-e, 0))
     ]
-    num, den = _reduced(lanes, nums, dens)
+    num, den = _reduced((poly, sh), nums, dens)
     return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
 
 
@@ -516,7 +542,7 @@ def nested_transfer(lin: LinearModel, input: str, output_spec: str | Output) -> 
     taken = set(ring.symbols) | {sp.Symbol(str(x)) for x in ring.symbols}
     syms, defs = [], []
 
-    def on_pivot(k: int, vals: tuple) -> tuple:
+    def on_pivot(k: int, vals: tuple[LaneValue, ...]) -> tuple[LaneValue, ...]:
         name = f"Delta_{k}"
         while sp.Symbol(name) in taken:
             name += "'"
@@ -559,14 +585,15 @@ def characteristic_polynomial(lin: LinearModel) -> sp.Expr:
     n = lin.n
     ring, rows = _rows(_cells(lin), n)
     exact = ring.domain == ZZ
-    lanes = [PolyLane(ring)] + ([ShadowLane(ring.ngens)] if exact else [])
-    rows = {
-        i: {j: (x, lanes[1].image(x)) if exact else (x,) for j, x in r.items() if j >= 0}
+    shadow = ShadowLane(ring.ngens) if exact else None
+    lanes: list[Lane] = [PolyLane(ring)] + ([shadow] if shadow else [])
+    entries = {
+        i: {j: (x, shadow.image(x)) if shadow else (x,) for j, x in r.items() if j >= 0}
         for i, r in rows.items()
     }
     try:
         res = bareiss(
-            rows, min_degree_order(n, {(i, j) for i, r in rows.items() for j in r}), lanes
+            entries, min_degree_order(n, {(i, j) for i, r in entries.items() for j in r}), lanes
         )
     except Singular:
         return sp.Integer(0)
@@ -574,6 +601,6 @@ def characteristic_polynomial(lin: LinearModel) -> sp.Expr:
     pos = product([fs[j][0] for j, e in res["det"].items() for _ in range(max(e, 0))], ring.one)
     for j, e in res["det"].items():
         for _ in range(max(-e, 0)):
-            pos = exquo(pos, fs[j][0]) if exact else pos.exquo(fs[j][0])
+            pos = _divide(pos, fs[j][0]) if exact else pos.exquo(fs[j][0])
     det = pos * res["sign"]
     return collect_s(det) if det else sp.Integer(0)
