@@ -15,6 +15,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from typing import Any, cast
 
@@ -30,10 +31,12 @@ __all__ = [
     "Matrix",
     "Partial",
     "Substitution",
+    "Values",
     "TimeDerivative",
     "coordinate",
     "ddt",
     "dot",
+    "entries",
     "equation",
     "input_function",
     "latex",
@@ -50,6 +53,11 @@ __all__ = [
 
 Expr = sp.Expr
 Matrix = sp.ImmutableMatrix
+#: Values a user gives (``{"tau": 8}``, ``{k: 2.5, m: sp.Rational(1, 2)}``): keyed by name or
+#: by sympy symbol or function, a number or an expression each. (The key is ``Any`` because
+#: a mapping's key type is invariant: ``Mapping[str | sp.Basic, ...]`` would refuse a
+#: ``dict[sp.Symbol, float]``.)
+Values = Mapping[Any, "sp.Expr | complex"]
 #: A substitution for ``Expr.subs``, typed as sympy's annotation asks (its key type is
 #: invariant, so a ``dict[Symbol, Expr]`` is refused by the type checker).
 Substitution = dict[sp.Basic | complex, sp.Expr | complex]
@@ -75,6 +83,19 @@ def parameter(name: str, *, positive: bool = True) -> sp.Symbol:
     if positive:
         return sp.Symbol(name, positive=True)
     return sp.Symbol(name, real=True)
+
+
+def entries(m: sp.MatrixBase) -> Iterable[sp.Expr]:
+    """Return the entries of matrix ``m``, row by row (``iter(m)``, typed).
+
+    sympy's matrices iterate over their entries but do not declare it to type checkers.
+
+    Examples
+    --------
+    >>> list(entries(sp.Matrix([[1, 2], [3, 4]])))
+    [1, 2, 3, 4]
+    """
+    return cast("Iterable[sp.Expr]", m)
 
 
 @lru_cache(maxsize=8192)

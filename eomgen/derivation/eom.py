@@ -11,16 +11,14 @@ Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import cast
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from eomgen import display
 from eomgen.kinematics import Reduction
-from eomgen.notation import dot, equation, latex, product
+from eomgen.notation import dot, entries, equation, latex, product
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
 
@@ -54,11 +52,6 @@ class Step:
     kind: str = ""
     body: str = ""
     forces: tuple[Force, ...] = ()
-
-
-def _entries(m: sp.MatrixBase) -> Iterable[sp.Expr]:
-    """A matrix's entries, row by row (sympy's matrices iterate, but do not declare it)."""
-    return cast("Iterable[sp.Expr]", m)
 
 
 def tidy_coefficient(c: sp.Expr) -> sp.Expr:
@@ -209,7 +202,7 @@ class EOM(display.Shown):
     def residual(self) -> sp.ImmutableMatrix:
         r"""Return :math:`M\ddot q - f` (zero along solutions)."""
         return sp.ImmutableMatrix(
-            [a - f for a, f in zip(self._inertia_rows(), _entries(self.forcing), strict=True)]
+            [a - f for a, f in zip(self._inertia_rows(), entries(self.forcing), strict=True)]
         )
 
     @property
@@ -218,7 +211,7 @@ class EOM(display.Shown):
         qset = set(self.q)
         known = qset | set(self.qdot) | set(self.qddot)
         out = []
-        for inertia, f in zip(self._inertia_rows(), _entries(self.forcing), strict=True):
+        for inertia, f in zip(self._inertia_rows(), entries(self.forcing), strict=True):
             lhs = [inertia]
             rhs = []
             for term in sp.Add.make_args(f):
@@ -243,7 +236,7 @@ class EOM(display.Shown):
             return False
         dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
         df = self.forcing - other.forcing
-        return all(_vanishes(e) for e in (*_entries(dm), *_entries(df)))
+        return all(_vanishes(e) for e in (*entries(dm), *entries(df)))
 
     @property
     def is_linear(self) -> bool:

@@ -7,14 +7,13 @@ the whole EOM is formed. Used by :func:`eomgen.linear.linearize` and by
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from eomgen.notation import dot, product
+from eomgen.notation import dot, entries, product
 
 if TYPE_CHECKING:
     from eomgen.derivation.eom import EOM
@@ -59,7 +58,7 @@ def affine_parts(eom: EOM) -> AffineParts | None:
         "B2": {},
     }
     f0: dict[int, sp.Expr] = {}
-    for i, row in enumerate(cast("Iterable[sp.Expr]", eom.forcing)):
+    for i, row in enumerate(entries(eom.forcing)):
         for term in sp.Add.make_args(row):
             if term == 0:
                 continue

@@ -9,7 +9,8 @@ constant inputs; the result is then in deviation variables.
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import cast
 
 import sympy as sp
 
@@ -19,7 +20,7 @@ from eomgen.derivation.linearity import affine_parts
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.errors import ModelError, NonlinearError
 from eomgen.kinematics import Reduction
-from eomgen.notation import dot, s, t
+from eomgen.notation import Values, dot, entries, s, t
 
 __all__ = ["LinearModel", "OperatingPoint", "equilibrium", "linearize"]
 
@@ -128,25 +129,21 @@ class LinearModel(display.Shown):
         det = sp.expand(det)
         return int(sp.Poly(det, s).degree()) if det != 0 else 0
 
-    def subs(self, values: dict) -> LinearModel:  # type: ignore[type-arg]
-        """Return the model with parameters substituted."""
+    def subs(self, values: Values) -> LinearModel:
+        """Return the model with parameters substituted (``values`` keyed by symbol)."""
 
-        def sub(X: sp.Basic) -> sp.Basic:
-            return X.xreplace(values)
+        def sub(X: sp.MatrixBase) -> sp.ImmutableSparseMatrix:
+            return sp.ImmutableSparseMatrix(X.xreplace(values))
 
-        return LinearModel(
-            self.names,
-            self.q,
-            self.inputs,
-            *(
-                sp.ImmutableSparseMatrix(sub(X))
-                for X in (self.M, self.C, self.K, self.B0, self.B1, self.B2)
-            ),
-            sp.ImmutableMatrix(sub(self.f0)),
-            self.rates,
-            self.operating_point,
-            self.system_name,
-            self.reduction,
+        return replace(
+            self,
+            M=sub(self.M),
+            C=sub(self.C),
+            K=sub(self.K),
+            B0=sub(self.B0),
+            B1=sub(self.B1),
+            B2=sub(self.B2),
+            f0=sp.ImmutableMatrix(self.f0.xreplace(values)),
         )
 
     def _repr_latex_(self) -> str:
@@ -159,19 +156,22 @@ class LinearModel(display.Shown):
         terms = [
             latex(sp.Matrix(B)) + latex(v)
             for B, v in ((self.B0, u), (self.B1, u.diff(t)), (self.B2, u.diff(t, 2)))
-            if u.rows and any(x != 0 for x in sp.Matrix(B))
+            if u.rows and any(x != 0 for x in entries(sp.Matrix(B)))
         ]
-        if any(x != 0 for x in sp.Matrix(self.f0)):
+        if any(x != 0 for x in entries(sp.Matrix(self.f0))):
             terms.append(latex(sp.Matrix(self.f0)))
         rhs = " + ".join(terms) or "0"
         return f"$${lhs} = {rhs}$$"
 
 
-def _sparse(n: int, m: int, d: dict) -> sp.ImmutableSparseMatrix:  # type: ignore[type-arg]
+def _sparse(n: int, m: int, d: dict[tuple[int, int], sp.Expr]) -> sp.ImmutableSparseMatrix:
     return sparse_matrix(n, m, d)
 
 
-def _placeholders(eom: EOM) -> tuple[dict, dict]:  # type: ignore[type-arg]
+Placeholders = dict[sp.Expr, sp.Symbol]  # q, q', q'', inputs and rates -> plain symbols
+
+
+def _placeholders(eom: EOM) -> tuple[Placeholders, dict[sp.Symbol, sp.Expr]]:
     """Replace q, q', q'', inputs and their rates by plain symbols (for differentiation)."""
     forward: dict[sp.Expr, sp.Symbol] = {}
     for j, qj in enumerate(eom.q):
@@ -186,12 +186,12 @@ def _placeholders(eom: EOM) -> tuple[dict, dict]:  # type: ignore[type-arg]
     return forward, back
 
 
-def _subs_state(expr: sp.Expr, forward: dict) -> sp.Expr:  # type: ignore[type-arg]
+def _subs_state(expr: sp.Basic, forward: Placeholders) -> sp.Expr:
     # derivatives first: replacing q(t) inside Derivative(q(t), t) would break it
     return expr.xreplace(forward)
 
 
-def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:  # type: ignore[type-arg]
+def linearize(eom: EOM, at: OperatingPoint | Values | None = None) -> LinearModel:
     r"""Return the linear model of ``eom`` (about ``at`` if it is nonlinear).
 
     Parameters
@@ -250,9 +250,12 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
             "point, e.g. linearize(eom, at=equilibrium(eom, inputs))"
         )
         raise NonlinearError(msg)
-    point = at.as_dict() if isinstance(at, OperatingPoint) else dict(at)
+    # (a user's numbers are kept as given: OperatingPoint holds them as they came)
+    point = (
+        at.as_dict() if isinstance(at, OperatingPoint) else cast("dict[sp.Expr, sp.Expr]", dict(at))
+    )
     forward, _ = _placeholders(eom)
-    f = [_subs_state(fi, forward) for fi in eom.forcing]
+    f = [_subs_state(fi, forward) for fi in entries(eom.forcing)]
     values = {forward[k]: v for k, v in point.items() if k in forward}
     for _k, ph in forward.items():
         values.setdefault(ph, sp.Integer(0))
@@ -266,7 +269,7 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
     B0 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u))}
     B1 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u)))}
     B2 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u, 2)))}
-    M = sp.ImmutableSparseMatrix(_subs_state(sp.Matrix(eom.mass_matrix), forward).xreplace(values))
+    M = sp.ImmutableSparseMatrix(sp.Matrix(eom.mass_matrix).xreplace(forward).xreplace(values))
     residual = sp.ImmutableMatrix([sp.simplify(fi.xreplace(values)) for fi in f])
     return LinearModel(
         eom.names,
@@ -286,17 +289,20 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
     )
 
 
-def _cyclic(eom: EOM, forward: dict) -> list[int]:  # type: ignore[type-arg]
+def _cyclic(eom: EOM, forward: Placeholders) -> list[int]:
     """Coordinates whose position appears nowhere (a free rotor): they may turn steadily."""
     out = []
     for j, qj in enumerate(eom.q):
         ph = forward[qj]
-        if not any(_subs_state(fi, forward).has(ph) for fi in eom.forcing):
+        if not any(_subs_state(fi, forward).has(ph) for fi in entries(eom.forcing)):
             out.append(j)
     return out
 
 
-def _nearest(eom: EOM, forward: dict, sols: list[dict], near: dict) -> dict:  # type: ignore[type-arg]
+Solution = dict[sp.Symbol, sp.Expr]  # placeholder -> value (sympy.solve's dict=True form)
+
+
+def _nearest(eom: EOM, forward: Placeholders, sols: list[Solution], near: Values) -> Solution:
     """The steady state whose coordinates are closest to ``near`` (parameters set to 1 to compare)."""
     wanted = {}
     for key, value in near.items():
@@ -306,7 +312,7 @@ def _nearest(eom: EOM, forward: dict, sols: list[dict], near: dict) -> dict:  # 
             raise ModelError(msg)
         wanted[forward[q]] = sp.sympify(value) if not isinstance(value, sp.Basic) else value
 
-    def distance(sol: dict) -> float:  # type: ignore[type-arg]
+    def distance(sol: Solution) -> float:
         total = 0.0
         for ph, v in wanted.items():
             d = (sol.get(ph, ph) - v).xreplace(dict.fromkeys(eom.parameters, 1))
@@ -319,7 +325,9 @@ def _nearest(eom: EOM, forward: dict, sols: list[dict], near: dict) -> dict:  # 
     return min(sols, key=distance)
 
 
-def equilibrium(eom: EOM, inputs: dict | None = None, near: dict | None = None) -> OperatingPoint:  # type: ignore[type-arg]
+def equilibrium(
+    eom: EOM, inputs: Values | None = None, near: Values | None = None
+) -> OperatingPoint:
     r"""Return the steady state of ``eom`` for constant inputs (gravity included).
 
     Accelerations vanish; a coordinate whose position appears nowhere in the
@@ -385,7 +393,7 @@ def equilibrium(eom: EOM, inputs: dict | None = None, near: dict | None = None) 
         for d in (1, 2):
             point[forward[dot(u, d)]] = sp.Integer(0)
         point[forward[u]] = given.get(u, sp.Integer(0))
-    eqs = [_subs_state(fi, forward).xreplace(point) for fi in eom.forcing]
+    eqs = [_subs_state(fi, forward).xreplace(point) for fi in entries(eom.forcing)]
     eqs = [e for e in eqs if e != 0]
     sols = sp.solve(eqs, unknowns, dict=True) if eqs else [dict.fromkeys(unknowns, sp.Integer(0))]
     real = [sol for sol in sols if all(v.is_real is not False for v in sol.values())]

@@ -22,12 +22,17 @@ from __future__ import annotations
 
 import ast
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import sympy as sp
 
 from eomgen.errors import ModelError
-from eomgen.model import GROUND, Contact
+from eomgen.model import GROUND, Contact, Cord, Damper, Spring
 from eomgen.notation import t
+
+if TYPE_CHECKING:
+    from eomgen.kinematics import Reduction
+    from eomgen.linear.mck import LinearModel
 
 __all__ = ["Output", "output"]
 
@@ -57,29 +62,35 @@ class Output:
         return self.d2 or tuple(sp.Integer(0) for _ in self.d0)
 
     def __add__(self, other: Output) -> Output:
+        def add(x: tuple[sp.Expr, ...], y: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
+            return tuple(a + b for a, b in zip(x, y, strict=True))
+
         return Output(
             f"{self.label} + {other.label}",
-            *(
-                tuple(a + b for a, b in zip(x, y, strict=True))
-                for x, y in (
-                    (self.cq, other.cq),
-                    (self.cv, other.cv),
-                    (self.ca, other.ca),
-                    (self.d0, other.d0),
-                    (self.d1, other.d1),
-                )
-            ),
+            add(self.cq, other.cq),
+            add(self.cv, other.cv),
+            add(self.ca, other.ca),
+            add(self.d0, other.d0),
+            add(self.d1, other.d1),
             quantity=self.quantity if self.quantity == other.quantity else "",
-            d2=tuple(a + b for a, b in zip(self.dd, other.dd, strict=True)),
+            d2=add(self.dd, other.dd),
         )
 
-    def scaled(self, k: sp.Expr, label: str) -> Output:
+    def scaled(self, k: sp.Expr | int, label: str) -> Output:
         """Return ``k`` times this output."""
+
+        def times(x: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
+            return tuple(k * a for a in x)
+
         return Output(
             label,
-            *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
+            times(self.cq),
+            times(self.cv),
+            times(self.ca),
+            times(self.d0),
+            times(self.d1),
             quantity=self.quantity,
-            d2=tuple(k * a for a in self.dd),
+            d2=times(self.dd),
         )
 
     def relabel(self, label: str, quantity: str | None = None) -> Output:
@@ -102,19 +113,27 @@ def _zeros(n: int) -> list[sp.Expr]:
     return [sp.Integer(0)] * n
 
 
-def _at_operating_point(lin: object, expr: sp.Expr) -> sp.Expr:
+def _at_operating_point(lin: LinearModel, expr: sp.Expr) -> sp.Expr:
     """Evaluate a Jacobian entry at the linear model's operating point (coordinates 0 if absent)."""
-    point = {q: sp.Integer(0) for q in lin.q}  # type: ignore[attr-defined]
-    op = lin.operating_point  # type: ignore[attr-defined]
+    point = {q: sp.Integer(0) for q in lin.q}
+    op = lin.operating_point
     if op is not None:
         point |= {k: v for k, v in op.as_dict().items() if k in point}
     return expr.xreplace(point)
 
 
-def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> Output:
+def _reduction(lin: LinearModel) -> Reduction:
+    """The reduction ``lin`` came from (``output`` refuses a model without one)."""
+    if lin.reduction is None:
+        msg = "outputs need a model that came from a derivation (it carries its system)"
+        raise ModelError(msg)
+    return lin.reduction
+
+
+def _node_map(lin: LinearModel, node: str, order: int, label: str, quantity: str) -> Output:
     """The displacement (order 0), velocity (1) or acceleration (2) of ``node``."""
-    red = lin.reduction  # type: ignore[attr-defined]
-    n, m = lin.n, len(lin.inputs)  # type: ignore[attr-defined]
+    red = _reduction(lin)
+    n, m = lin.n, len(lin.inputs)
     rows = [_zeros(n), _zeros(n), _zeros(n)]
     d = [_zeros(m), _zeros(m), _zeros(m)]
     if node != GROUND:
@@ -125,7 +144,7 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
         driven = red.driven_of(node)
         if driven != 0:
             expr = red.rate_subs(sp.diff(driven, t, order)) if order else driven
-            for k, u in enumerate(lin.inputs):  # type: ignore[attr-defined]
+            for k, u in enumerate(lin.inputs):
                 marks = [sp.Dummy(f"d{i}") for i in range(3)]
                 e = expr.xreplace({u.diff(t, 2): marks[2]}).xreplace({u.diff(t): marks[1]})
                 e = e.xreplace({u: marks[0]})
@@ -143,11 +162,10 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
     )
 
 
-def _element_force(lin: object, name: str) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
-    system = red.system
+def _element_force(lin: LinearModel, name: str) -> Output:
+    system = _reduction(lin).system
     b = system.element(name)
-    if b not in system.branches:
+    if not isinstance(b, Spring | Damper | Cord | Contact):  # the branches (and subclasses)
         msg = f"force({name}): '{name}' is not a spring, damper, cord or contact"
         raise ModelError(msg)
     a, c = b.between
@@ -157,7 +175,7 @@ def _element_force(lin: object, name: str) -> Output:
     ed = _node_map(lin, c, 1, label, "") + _node_map(lin, a, 1, label, "").scaled(-1, label)
     k = b.stiffness
     cc = b.damping
-    if getattr(b, "law", None) is not None:
+    if isinstance(b, Spring | Damper) and b.law is not None:  # cords and contacts have none
         k, cc = _law_slopes(lin, b)
     out = e.scaled(k or 0, label) + ed.scaled(cc or 0, label)
     if isinstance(b, Contact):  # a contact reports its compression, positive when pushing
@@ -166,26 +184,26 @@ def _element_force(lin: object, name: str) -> Output:
     return out.relabel(label, "torque" if rot else "force")
 
 
-def _law_slopes(lin: object, b: object) -> tuple[sp.Expr, sp.Expr]:
+def _law_slopes(lin: LinearModel, b: Spring | Damper) -> tuple[sp.Expr, sp.Expr]:
     """Slopes of a nonlinear law at the operating point (linearized element force)."""
     from eomgen.model import DELTA
 
-    op = lin.operating_point  # type: ignore[attr-defined]
+    op = lin.operating_point
     if op is None:
-        msg = f"force({b.name}): the element is nonlinear; linearize about an operating point first"  # type: ignore[attr-defined]
+        msg = f"force({b.name}): the element is nonlinear; linearize about an operating point first"
         raise ModelError(msg)
-    red = lin.reduction  # type: ignore[attr-defined]
-    a, c = b.between  # type: ignore[attr-defined]
+    red = _reduction(lin)
+    a, c = b.between
     point = op.as_dict()
     e = (red.position_of(c) - red.position_of(a)).xreplace(point)
     ed = red.rate_subs(sp.diff(red.position_of(c) - red.position_of(a), t)).xreplace(point)
-    var = b.law_variable  # type: ignore[attr-defined]
-    slope = sp.diff(b.law, var).xreplace({var: ed if var != DELTA else e})  # type: ignore[attr-defined]
+    var = b.law_variable
+    slope = sp.diff(b.law, var).xreplace({var: ed if var != DELTA else e})
     return (slope, sp.Integer(0)) if var == DELTA else (sp.Integer(0), slope)
 
 
-def _reaction(lin: object) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
+def _reaction(lin: LinearModel) -> Output:
+    red = _reduction(lin)
     total: Output | None = None
     for b in red.system.branches:
         a, c = b.between
@@ -203,7 +221,7 @@ def _reaction(lin: object) -> Output:
     return total.relabel("force on the ground", "force")
 
 
-def output(lin: object, spec: str) -> Output:
+def output(lin: LinearModel, spec: str) -> Output:
     """Return the output described by ``spec`` for the linear model ``lin``.
 
     Parameters
@@ -245,8 +263,8 @@ def output(lin: object, spec: str) -> Output:
     return _walk(lin, tree.body, spec)
 
 
-def _walk(lin: object, node: ast.AST, spec: str) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
+def _walk(lin: LinearModel, node: ast.AST, spec: str) -> Output:
+    red = _reduction(lin)
     system = red.system
     velocity_names = {c.velocity: c.name for c in system.coordinates if c.velocity}
     match node:
