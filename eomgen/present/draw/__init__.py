@@ -29,7 +29,7 @@ from eomgen.derivation import Derivation
 from eomgen.errors import EomgenError, ModelError
 from eomgen.model import System
 from eomgen.present.draw.fbd import fbd_steps, free_body
-from eomgen.present.draw.scene import Label, Scene, _move_glyph, _move_label
+from eomgen.present.draw.scene import Scene, _move_glyph, _move_label
 from eomgen.present.draw.schematic import layout
 from eomgen.present.draw.svg import to_svg
 from eomgen.present.draw.tikz import to_tikz
@@ -186,6 +186,3 @@ def fbd_svgs(derivation: Derivation) -> dict[str, str]:
     red = derivation.eom.reduction
     lay = layout(red.system) if red is not None else None
     return {st.body: to_svg(free_body(derivation, st.body, lay)) for st in fbd_steps(derivation)}
-
-
-_ = Label

@@ -16,14 +16,12 @@ Examples
 
 from __future__ import annotations
 
-import math
-
 from eomgen.model import GROUND
 from eomgen.model.sources import Motion, MotionKind, Torque
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import element_label, symbol_label
 from eomgen.present.draw.scene import bounds, rect
-from eomgen.present.draw.schematic import DOWN, RIGHT, UP, Body, _add, _neg, _perp
+from eomgen.present.draw.schematic import Body, _add, _neg, _perp
 from eomgen.present.draw.text import Run, text_width
 
 __all__ = ["arrow_beside", "finish", "turn_arrow"]
@@ -118,10 +116,6 @@ def turn_arrow(
     )
     canvas.glyph(kind, name, prims, sh)
     return G.arc_points(body.x, body.y, r, 55, 125, 1)[-1]
-
-
-def _near(p: Point, q: Point) -> Point:
-    return q
 
 
 def _sources(b) -> None:
@@ -249,6 +243,3 @@ def finish(b) -> None:
     for (runs, tex, at, prefer), ref in b.lay.pending:
         c.label(runs, tex, at, prefer=prefer, ref=ref, size=14.0)
     b.lay.pending.clear()
-
-
-_ = (DOWN, RIGHT, UP, math, _near)

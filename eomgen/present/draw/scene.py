@@ -21,7 +21,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from eomgen.present.draw.text import Run, Runs, text_width
+from eomgen.present.draw.text import Runs, text_width
 
 __all__ = [
     "Canvas",
@@ -397,6 +397,3 @@ def _move_label(lab: Label, dx: float, dy: float) -> Label:
     return Label(
         lab.runs, lab.latex, lab.x + dx, lab.y + dy, lab.size, lab.anchor, lab.ref, lab.role
     )
-
-
-_ = Run  # re-exported type used in annotations of callers

@@ -31,7 +31,7 @@ import sympy as sp
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
 from eomgen.model.sources import Motion
-from eomgen.model.transformers import Cable, Drum, Gear, Pivot, Sense
+from eomgen.model.transformers import Drum, Gear, Sense
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.chains import (
     chain_order,
@@ -43,8 +43,8 @@ from eomgen.present.draw.chains import (
     vertical_nodes,
 )
 from eomgen.present.draw.chains import lanes as assign_lanes
-from eomgen.present.draw.parts import direction_word, element_label, lengths, symbol_label
-from eomgen.present.draw.scene import Canvas, Line, Shape, bounds, penetration, rect
+from eomgen.present.draw.parts import direction_word, element_label, lengths
+from eomgen.present.draw.scene import Canvas, Line, Shape, bounds, penetration
 
 __all__ = ["Body", "Layout", "layout"]
 
@@ -647,6 +647,3 @@ def layout(system: System) -> Layout:
     'mass'
     """
     return Builder(system).run()
-
-
-_ = (Cable, Pivot, symbol_label, rect)
