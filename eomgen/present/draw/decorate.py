@@ -17,7 +17,7 @@ Examples
 from __future__ import annotations
 
 from eomgen.model import GROUND
-from eomgen.model.sources import Motion, MotionKind, Torque
+from eomgen.model.sources import Motion, Torque
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import element_label, symbol_label
 from eomgen.present.draw.scene import bounds, rect
@@ -126,7 +126,6 @@ def _sources(b) -> None:
             continue
         runs, tex = symbol_label(src.name)
         if isinstance(src, Motion):
-            dots = 1 if src.kind == MotionKind.VELOCITY else 0
             runs, tex = symbol_label(src.name, dots=0)
             label = (*runs, Run("(t)"))
             tex = tex[:-1] + "(t)$"
@@ -137,7 +136,6 @@ def _sources(b) -> None:
             b.lay.pending.append(
                 ((label, tex, head, ("right", "above", "left", "below")), src.name)
             )
-            del dots
             continue
         sign = getattr(src, "sign", 1)
         if B.rotational or isinstance(src, Torque):

@@ -370,9 +370,8 @@ def dimension(p0: Point, p1: Point, *, offset: float) -> Parts:
             width=0.7,
         ),
     ]
-    for start, end in ((a, b), (b, a)):
+    for end in (b, a):
         mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
         p, _ = arrow(mid, end, width=0.8, head=7.0)
         prims += p
-        del start
     return prims, [oriented_box(a, b, 3.0)]
