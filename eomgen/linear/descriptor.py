@@ -281,7 +281,7 @@ def _explicit(d: Descriptor) -> Descriptor:
     N = d.E.rows
     if d.E.is_Identity:
         return d
-    unit = {}
+    unit: dict[int, int] = {}  # row -> the column of its one unit entry
     for i in range(N):
         nz = [j for j in range(N) if d.E[i, j] != 0]
         if len(nz) == 1 and d.E[i, nz[0]] == 1 and nz[0] not in unit.values():

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Iterable, Sequence
+from typing import cast
 
 import sympy as sp
 
@@ -61,7 +62,7 @@ class GenericPoint:
             )
         return self._values[x]
 
-    def evaluate(self, M: sp.MatrixBase) -> tuple[list[list[int | float]], bool]:
+    def evaluate(self, M: sp.MatrixBase) -> tuple[list[list[int]] | list[list[complex]], bool]:
         """Return the entries of ``M`` at the point, mod p (exact) or as floats, and which."""
         for x in M.free_symbols:
             self._value(x)
@@ -77,7 +78,10 @@ class GenericPoint:
             return []
         vals, exact = self.evaluate(M)
         vectors = [[vals[i][j] for i in range(M.rows)] for j in cols]
-        keep = _greedy_exact(vectors) if exact else _greedy_float(vectors)
+        if exact:  # (evaluate gave ints mod p)
+            keep = _greedy_exact(cast("list[list[int]]", vectors))
+        else:
+            keep = _greedy_float(cast("list[list[complex]]", vectors))
         return [cols[j] for j in keep]
 
     def rank(self, M: sp.MatrixBase) -> int:
@@ -99,11 +103,11 @@ def _greedy_exact(vectors: list[list[int]]) -> list[int]:
             f = v[piv]
             if f:
                 v = [(x - f * y) % PRIME for x, y in zip(v, b, strict=True)]
-        piv = next((i for i, x in enumerate(v) if x), None)
-        if piv is None:
+        first = next((i for i, x in enumerate(v) if x), None)
+        if first is None:
             continue
-        inv = pow(v[piv], -1, PRIME)
-        basis.append((piv, [x * inv % PRIME for x in v]))
+        inv = pow(v[first], -1, PRIME)
+        basis.append((first, [x * inv % PRIME for x in v]))
         keep.append(j)
     return keep
 

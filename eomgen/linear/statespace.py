@@ -17,7 +17,7 @@ an output whose transfer function is improper is refused.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 
@@ -26,7 +26,7 @@ from eomgen.errors import ModelError
 from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
-from eomgen.notation import latex, t
+from eomgen.notation import Values, entries, latex, t
 
 __all__ = ["StateSpace", "state_space"]
 
@@ -62,16 +62,13 @@ class StateSpace(display.Shown):
         """The number of states."""
         return self.A.shape[0]
 
-    def subs(self, values: dict) -> StateSpace:  # type: ignore[type-arg]
-        """Return the model with parameters substituted."""
-        return StateSpace(
-            *(sp.ImmutableMatrix(X.xreplace(values)) for X in (self.A, self.B, self.C, self.D)),
-            self.states,
-            self.inputs,
-            self.outputs,
-            self.system_name,
-            self.state_labels,
-        )
+    def subs(self, values: Values) -> StateSpace:
+        """Return the model with parameters substituted (``values`` keyed by symbol)."""
+
+        def sub(X: sp.ImmutableMatrix) -> sp.ImmutableMatrix:
+            return sp.ImmutableMatrix(X.xreplace(values))
+
+        return replace(self, A=sub(self.A), B=sub(self.B), C=sub(self.C), D=sub(self.D))
 
     def _repr_latex_(self) -> str:
         x = sp.Matrix(self.states)
@@ -103,7 +100,9 @@ def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
     return list(inputs)
 
 
-def _output_rows(lin: LinearModel, y: Output, chosen: list[str], d: Descriptor) -> tuple:
+def _output_rows(
+    lin: LinearModel, y: Output, chosen: list[str], d: Descriptor
+) -> tuple[sp.Matrix, sp.Matrix, list[sp.Matrix]]:
     """Rows over the first-order variables x0 and their rates, and the D_k, of one output."""
     n, m = lin.n, len(chosen)
     col = {name: k for k, name in enumerate(chosen)}
@@ -146,21 +145,25 @@ def _realize_output(
     F, H, P, Q = ode.A, ode.B, ode.P, ode.Q
     m = D[0].cols
     K = max(len(H), len(Q) + 1, len(D))
-    H, Q, D, G = (list(X) + [None] * (K + 1 - len(X)) for X in (H, Q, D, G))
+
+    def padded(X: list[sp.Matrix]) -> list[sp.Matrix | None]:
+        return [*X, *[None] * (K + 1 - len(X))]
+
+    Hk, Qk, Dk, Gk = padded(list(H)), padded(list(Q)), padded(D), padded(G)
     C = cx * P + cxd * P * F
     out = []
     for k in range(K + 1):
         term = sp.zeros(1, m)
-        if Q[k] is not None:
-            term += cx * Q[k]
-        if H[k] is not None:
-            term += cxd * P * H[k]
-        if k and Q[k - 1] is not None:
-            term += cxd * Q[k - 1]
-        if D[k] is not None:
-            term += D[k]
-        if k + 1 < len(G) and G[k + 1] is not None:
-            term += C * G[k + 1]
+        if (q := Qk[k]) is not None:
+            term += cx * q
+        if (h := Hk[k]) is not None:
+            term += cxd * P * h
+        if k and (q := Qk[k - 1]) is not None:
+            term += cxd * q
+        if (dk := Dk[k]) is not None:
+            term += dk
+        if k + 1 < len(Gk) and (g := Gk[k + 1]) is not None:
+            term += C * g
         out.append(term)
     return C, out
 
@@ -172,8 +175,7 @@ def _absorb(ode: Descriptor) -> tuple[sp.Matrix, list[sp.Matrix]]:
     :math:`\tilde x = x - \sum_{k\ge1} G_k u^{(k-1)}`, :math:`\dot{\tilde x} = F\tilde x + G_0 u`.
     """
     F, H = ode.A, list(ode.B)
-    G: list[sp.Matrix] = [None] * len(H)  # type: ignore[list-item]
-    G[-1] = H[-1]
+    G = list(H)  # G_K = H_K; the others are overwritten below
     for k in range(len(H) - 2, -1, -1):
         G[k] = H[k] + F * G[k + 1]
     return G[0], G
@@ -235,7 +237,7 @@ def state_space(
         cx, cxd, D = _output_rows(lin, y, chosen, first)
         C, terms = _realize_output(cx, cxd, D, ode, G)
         for k, term in enumerate(terms[1:], start=1):
-            for j, e in enumerate(term):
+            for j, e in enumerate(entries(term)):
                 if sp.cancel(e) != 0:
                     what = "rate" if k == 1 else f"derivative of order {k}"
                     msg = (
