@@ -114,3 +114,33 @@ def test_a_type_error_in_a_strict_package_fails_the_check(tmp_path):
     policy = mb.read_baseline()  # the checked-in strict packages; no module baselined
     found = mb.problems(counts, mb.Baseline(policy.strict, {}, policy.strict_modules))
     assert found == ["eomgen.model.bad: 2 type error(s) in a strict package (none allowed)"]
+
+
+def test_every_step_and_contribution_kind_in_the_code_is_declared():
+    # mypy checks the strict packages; this also covers the baselined ones (numeric builds
+    # observation and identification steps), by reading every Step(...) call in the package.
+    import ast
+    from typing import get_args
+
+    from eomgen.derivation import StepKind
+    from eomgen.derivation.contributions import ContributionKind
+
+    declared = {"Step": set(get_args(StepKind)), "Contribution": set(get_args(ContributionKind))}
+    position = {"Step": 3, "Contribution": 1}
+    seen: dict[str, set[str]] = {"Step": set(), "Contribution": set()}
+    for path in (ROOT / "eomgen").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not isinstance(node, ast.Call):
+                continue
+            name = getattr(node.func, "id", getattr(node.func, "attr", None))
+            if name not in declared:
+                continue
+            values = [k.value for k in node.keywords if k.arg == "kind"]
+            if len(node.args) > position[name]:
+                values.append(node.args[position[name]])
+            for v in values:
+                assert isinstance(v, ast.Constant), f"{path}: a computed kind {ast.unparse(v)}"
+                assert v.value in declared[name], f"{path}: {name} kind {v.value!r}"
+                seen[name].add(v.value)
+    assert seen["Step"] == declared["Step"] - {""}  # every declared kind is used
+    assert seen["Contribution"] == declared["Contribution"]

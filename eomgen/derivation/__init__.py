@@ -4,14 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from eomgen.derivation.eom import EOM, Derivation, Force, Step
+from eomgen.derivation.eom import EOM, Derivation, Force, Step, StepKind
 from eomgen.derivation.lagrange import lagrange
 from eomgen.derivation.newton import newton
 from eomgen.errors import ModelError
 from eomgen.kinematics import Reduction
 from eomgen.model import System
 
-__all__ = ["EOM", "Derivation", "Force", "Step", "derive", "lagrange", "newton"]
+__all__ = ["EOM", "Derivation", "Force", "Step", "StepKind", "derive", "lagrange", "newton"]
 
 Method = Callable[[System | Reduction], Derivation]
 

@@ -23,6 +23,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, TypeAlias
 
 import sympy as sp
 
@@ -39,7 +40,11 @@ from eomgen.kinematics import Reduction, reduce
 from eomgen.model import Inertia, System
 from eomgen.notation import dot
 
-__all__ = ["Contribution", "contributions"]
+__all__ = ["Contribution", "ContributionKind", "contributions"]
+
+#: What an element contributes: inertia (a mass or rotor), a branch (spring, damper, cord,
+#: contact), gravity (the weight of a mass) or a load (an applied force or torque).
+ContributionKind: TypeAlias = Literal["inertia", "branch", "gravity", "load"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,7 +74,7 @@ class Contribution:
     """
 
     element: str
-    kind: str
+    kind: ContributionKind
     label: str
     rows: tuple[sp.Expr, ...]
 

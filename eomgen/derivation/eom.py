@@ -12,6 +12,7 @@ Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal, TypeAlias
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
@@ -20,7 +21,25 @@ from eomgen import display
 from eomgen.kinematics import Reduction
 from eomgen.notation import dot, entries, equation, latex, product
 
-__all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
+__all__ = ["EOM", "Derivation", "Force", "Step", "StepKind", "tidy", "time_variables"]
+
+#: What a derivation step is, for presentation: a free-body diagram (``"fbd"``), the
+#: energies (``"energy"``), Lagrange's equation for a coordinate (``"lagrange"``), the
+#: constraint forces solved (``"internal"``), the kinematics (``"kinematics"``), a Laplace
+#: transform step (``"laplace"``), an observation or an identification of a response
+#: (``"observation"``, ``"identification"``), the result (``"result"``), or untagged (``""``).
+StepKind: TypeAlias = Literal[
+    "",
+    "energy",
+    "fbd",
+    "identification",
+    "internal",
+    "kinematics",
+    "lagrange",
+    "laplace",
+    "observation",
+    "result",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,14 +61,14 @@ class Step:
     """One step of a derivation: a title, one sentence, and its equations.
 
     ``forces`` lists a free-body diagram when the step is one (``body`` names
-    the body); ``kind`` tags the step for presentation (``"fbd"``,
+    the body); ``kind`` tags the step for presentation (:data:`StepKind`: ``"fbd"``,
     ``"energy"``, ``"kinematics"``, ``"result"``, ...).
     """
 
     title: str
     text: str
     equations: tuple[sp.Eq, ...] = ()
-    kind: str = ""
+    kind: StepKind = ""
     body: str = ""
     forces: tuple[Force, ...] = ()
 
