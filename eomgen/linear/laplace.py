@@ -19,9 +19,10 @@ tau/b - tau*exp(-b*t/J)/b
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Literal, Protocol, TypeAlias, cast
 
 import numpy as np
+import numpy.typing as npt
 import sympy as sp
 
 from eomgen.derivation import Step
@@ -89,13 +90,45 @@ class ClosedForm:
         raise ModelError(msg)
 
 
-def _ratio(tf: object) -> tuple[sp.Expr, sp.Expr, str, str]:
+class BoundRatio(Protocol):
+    """A bound transfer function (:func:`eomgen.numeric.bind`) as read here.
+
+    ``num`` and ``den`` are its coefficients, highest power first.
+    """
+
+    @property
+    def num(self) -> npt.ArrayLike: ...
+    @property
+    def den(self) -> npt.ArrayLike: ...
+    @property
+    def poles(self) -> npt.ArrayLike: ...
+
+
+class BoundZPK(Protocol):
+    """A bound transfer function's zeros, poles and gain (:func:`eomgen.numeric.bind`)."""
+
+    @property
+    def zeros(self) -> npt.ArrayLike: ...
+    @property
+    def poles(self) -> npt.ArrayLike: ...
+    @property
+    def gain(self) -> float: ...
+
+
+#: What the closed forms accept: a symbolic transfer function, a bound one, or H(s) itself.
+TransferLike: TypeAlias = "TransferFunction | BoundRatio | sp.Expr"
+#: A number or a sympy expression (an amplitude, a time, an initial value).
+Quantity: TypeAlias = "sp.Expr | float"
+
+
+def _ratio(tf: TransferLike) -> tuple[sp.Expr, sp.Expr, str, str]:
     """Numerator, denominator (floats made exact), input and output labels of a transfer function."""
     if isinstance(tf, TransferFunction):
         num, den, u, y = tf.num, tf.den, tf.input, tf.output
     elif (
         hasattr(tf, "num") and hasattr(tf, "den") and hasattr(tf, "poles")
     ):  # a bound transfer function
+        tf = cast(BoundRatio, tf)
         num, den = (
             sp.Add(
                 *(
@@ -103,7 +136,7 @@ def _ratio(tf: object) -> tuple[sp.Expr, sp.Expr, str, str]:
                     for k, a in enumerate(reversed(list(p)))
                 )
             )
-            for p in (tf.num, tf.den)
+            for p in (np.asarray(tf.num), np.asarray(tf.den))
         )
         u, y = getattr(tf, "input", "u"), getattr(tf, "output", "y")
     elif isinstance(tf, sp.Expr):
@@ -119,7 +152,7 @@ def _tidy(e: sp.Expr) -> sp.Expr:
     return sp.factor(sp.cancel(e)) if e.free_symbols else sp.radsimp(sp.simplify(e))
 
 
-def step_closed_form(tf: object, amplitude: object = 1) -> ClosedForm:
+def step_closed_form(tf: TransferLike, amplitude: Quantity = 1) -> ClosedForm:
     r"""Return the step response of a first- or second-order transfer function in closed form.
 
     Parameters
@@ -242,7 +275,11 @@ def step_closed_form(tf: object, amplitude: object = 1) -> ClosedForm:
 
 
 def first_order_response(
-    tf: object, amplitude: object = 1, *, t1: object = None, initial: object = 0
+    tf: TransferLike,
+    amplitude: Quantity = 1,
+    *,
+    t1: Quantity | None = None,
+    initial: Quantity = 0,
 ) -> ClosedForm:
     r"""Return the response of :math:`H = b_0/(a_1 s + a_0)` to an input held at ``amplitude``, removed at ``t1``.
 
@@ -315,7 +352,11 @@ class LaplaceSolution:
     output: str = ""
 
 
-def laplace_solution(tf: object, input: object = "step", amplitude: object = 1) -> LaplaceSolution:
+def laplace_solution(
+    tf: TransferLike,
+    input: Literal["step", "impulse"] | sp.Expr = "step",
+    amplitude: Quantity = 1,
+) -> LaplaceSolution:
     r"""Solve for the response by the Laplace transform, step by step.
 
     :math:`Y(s) = H(s)U(s)`; partial fractions (:func:`sympy.apart`, over the complex
@@ -453,7 +494,9 @@ class ModalResponse:
         )
 
 
-def modal_terms(bound_tf: Any, input: str = "step", amplitude: float = 1.0) -> ModalResponse:
+def modal_terms(
+    bound_tf: BoundZPK, input: Literal["step", "impulse"] = "step", amplitude: float = 1.0
+) -> ModalResponse:
     r"""Write the step or impulse response of a bound transfer function as a sum of modal terms.
 
     Residues of :math:`Y = A\,H(s)U(s)` with distinct poles come from the factored form,
@@ -483,13 +526,13 @@ def modal_terms(bound_tf: Any, input: str = "step", amplitude: float = 1.0) -> M
     >>> [round(term.residue.real, 12) for term in r.terms]
     [1.0, -1.333333333333, 0.333333333333]
     """
-    if input not in ("step", "impulse") or len(bound_tf.zeros) > len(bound_tf.poles):
-        msg = f"modal_terms needs a proper transfer function and input 'step' or 'impulse' (got {input!r})"
-        raise ModelError(msg)
     zeros, poles = (
         np.asarray(bound_tf.zeros, dtype=complex),
         np.asarray(bound_tf.poles, dtype=complex),
     )
+    if input not in ("step", "impulse") or len(zeros) > len(poles):
+        msg = f"modal_terms needs a proper transfer function and input 'step' or 'impulse' (got {input!r})"
+        raise ModelError(msg)
     gain = float(bound_tf.gain) * float(amplitude)
     poles = np.concatenate([[0.0], poles]) if input == "step" else poles
     gaps = np.abs(poles[:, None] - poles[None, :])

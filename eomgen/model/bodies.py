@@ -274,9 +274,9 @@ def rolling_disk(
     center: str,
     angle: str,
     *,
-    r: object = None,
-    m: object = None,
-    J: object = None,
+    r: sp.Expr | float | str | None = None,
+    m: sp.Expr | float | str | None = None,
+    J: sp.Expr | float | str | None = None,
     on: str = GROUND,
 ) -> Bar:
     r"""A disk rolling without slip on ``on`` (the ground or a moving surface node).
