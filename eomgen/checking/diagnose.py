@@ -123,10 +123,10 @@ def _transformer_path(red: Reduction, start: str, goal: str) -> list[str]:
 def _node_of(c: Contribution, red: Reduction) -> tuple[str, ...]:
     e = red.system.element(c.element)
     if hasattr(e, "between"):
-        return tuple(n for n in e.between if n != GROUND)  # type: ignore[attr-defined]
+        return tuple(n for n in e.between if n != GROUND)
     if hasattr(e, "nodes"):  # a rigid body: its pivot, angle and points
         return tuple(n for n in e.nodes if n != GROUND)
-    return (e.at,)  # type: ignore[union-attr]
+    return (e.at,)
 
 
 def _names(cs: Sequence[Contribution]) -> str:

@@ -349,14 +349,14 @@ def check_rows(
                 )
     best, extra = direct, cast("tuple[Finding, ...]", ())
     for tr in red.system.of_type(Lever, Gear):
-        alt = _inverted(red, tr)  # type: ignore[arg-type]
+        alt = _inverted(red, tr)
         if alt is None:
             continue
         reading = _read(
             terms(residuals), _restrict(expected(alt), keep), alt, fixed=fixed, kind=kind
         )
         if len(reading.findings) < len(best.findings) and reading.agree > best.agree:
-            finding = Finding("ratio_inverted", _ratio_text(tr), element=tr.name)  # type: ignore[arg-type]
+            finding = Finding("ratio_inverted", _ratio_text(tr), element=tr.name)
             best, extra = reading, (finding,)
     reading = replace(best, findings=(*extra, *best.findings, *unknown))
     return result(Verdict.INCORRECT, reading)

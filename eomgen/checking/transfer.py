@@ -84,7 +84,7 @@ def _variants(red: Reduction, exp: Expected) -> list[tuple[str, str, sp.Expr]]:
                 rows.append(new)
             out.append((c.element, f"{label} {words}", characteristic(rows, exp.q)))
     for tr in red.system.of_type(Lever, Gear):
-        alt = _inverted(red, tr)  # type: ignore[arg-type]
+        alt = _inverted(red, tr)
         if alt is not None:
             kind = "lever" if isinstance(tr, Lever) else "gear"
             out.append(

@@ -129,7 +129,7 @@ def _tables(title: str, sections: list[Section], notes: list[str], fmt: str) -> 
 
 def _emit(
     args: argparse.Namespace, title: str, sections: list[Section], notes: list[str], data: dict
-) -> int:  # type: ignore[type-arg]
+) -> int:
     if args.format == "json":
         emit(json.dumps(data, indent=2, ensure_ascii=False), args)
     else:

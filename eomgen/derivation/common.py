@@ -71,11 +71,11 @@ def kinematics_steps(red: Reduction) -> tuple[Step, ...]:
     if motions:
         eqs = []
         for m in motions:
-            w = coordinate(m.at)  # type: ignore[union-attr]
-            if m.kind == MotionKind.POSITION:  # type: ignore[union-attr]
-                eqs.append(equation(w, m.signal))  # type: ignore[union-attr]
+            w = coordinate(m.at)
+            if m.kind == MotionKind.POSITION:
+                eqs.append(equation(w, m.signal))
             else:
-                eqs.append(equation(w.diff(t), m.signal))  # type: ignore[union-attr]
+                eqs.append(equation(w.diff(t), m.signal))
         steps.append(
             Step(
                 "Prescribed motions",

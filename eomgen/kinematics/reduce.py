@@ -236,10 +236,10 @@ def reduce(system: System) -> Reduction:
     senses = {c.name: c.sense for c in system.coordinates if c.sense is not None}
     motions: dict[str, Motion] = {}
     for m in system.of_type(Motion):
-        if m.at in motions:  # type: ignore[union-attr]
-            msg = f"node '{m.at}' is driven by both '{motions[m.at].name}' and '{m.name}'"  # type: ignore[union-attr]
+        if m.at in motions:
+            msg = f"node '{m.at}' is driven by both '{motions[m.at].name}' and '{m.name}'"
             raise KinematicsError(msg)
-        motions[m.at] = m  # type: ignore[union-attr,assignment]
+        motions[m.at] = m
     known: dict[str, sp.Expr] = {GROUND: sp.Integer(0)}
     rates: list[tuple[sp.Expr, sp.Expr]] = []
     for node, m in motions.items():

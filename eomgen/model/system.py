@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
-from typing import Self, cast
+from typing import Any, Self, TypeVar, cast, overload
 
 import sympy as sp
 
@@ -59,6 +59,13 @@ Transformer = Gear | Drum | Lever | Pulley | Cable
 Source = Force | Torque | Motion
 Body = Bar
 Element = Inertial | Branch | Transformer | Source | Body
+
+# (the element types of_type picks: one type variable per argument)
+_E1 = TypeVar("_E1")
+_E2 = TypeVar("_E2")
+_E3 = TypeVar("_E3")
+_E4 = TypeVar("_E4")
+_E5 = TypeVar("_E5")
 
 _INERTIAL = (Mass, Inertia)
 _BRANCH = (Spring, Damper, Cord, Contact)  # subclasses included by isinstance
@@ -286,9 +293,9 @@ class System(display.Shown):
             raise ModelError(msg)
         self._check_large_angle(coords)
         for b in self.of_type(*_BODY):
-            if (b.along or b.gravity != 0) and self.gravity is None:  # type: ignore[union-attr]
+            if (b.along or b.gravity != 0) and self.gravity is None:
                 msg = (
-                    f"bar '{b.name}' lies in gravity (axis {b.axis.value!r}) but system "  # type: ignore[union-attr]
+                    f"bar '{b.name}' lies in gravity (axis {b.axis.value!r}) but system "
                     f"'{self.name}' declares no gravity"
                 )
                 raise ModelError(msg)
@@ -346,26 +353,21 @@ class System(display.Shown):
     def _check_large_angle(self, coords: dict[str, Coordinate]) -> None:
         """A large-angle bar hangs from a plain node; its points are nobody's pivot or rope."""
         bars = self.of_type(*_BODY)
-        points = {n: b for b in bars for n, _ in b.points}  # type: ignore[union-attr]
-        swinging = [b for b in bars if b.large_angle]  # type: ignore[union-attr]
+        points = {n: b for b in bars for n, _ in b.points}
+        swinging = [b for b in bars if b.large_angle]
         for b in swinging:
-            parent = points.get(b.pivot)  # type: ignore[union-attr]
-            if (
-                parent is not None
-                and parent.large_angle  # type: ignore[union-attr]
-                and parent.along != 0  # type: ignore[union-attr]
-                and b.along != 0  # type: ignore[union-attr]
-            ):
+            parent = points.get(b.pivot)
+            if parent is not None and parent.large_angle and parent.along != 0 and b.along != 0:
                 continue  # a chain of hanging (or standing) large-angle bars: exact in the plane
-            if b.pivot in points:  # type: ignore[union-attr]
+            if b.pivot in points:
                 msg = (
                     f"bar '{b.name}' turns through large angles but hangs from point "
-                    f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "  # type: ignore[union-attr]
+                    f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "
                     "are beyond eomgen's one-line nodes (docs/limits.md)"
                 )
                 raise ModelError(msg)
         for b in swinging:
-            for n, _ in b.points:  # type: ignore[union-attr]
+            for n, _ in b.points:
                 if n == GROUND:
                     msg = f"bar '{b.name}': a large-angle bar cannot roll (a point on the ground)"
                     raise ModelError(msg)
@@ -438,29 +440,45 @@ class System(display.Shown):
             msg = f"system '{self.name}' has no element '{name}'"
             raise ModelError(msg) from None
 
-    def of_type(self, *types: type) -> tuple[Element, ...]:
+    @overload
+    def of_type(self, kind: type[_E1], /) -> tuple[_E1, ...]: ...
+    @overload
+    def of_type(self, k1: type[_E1], k2: type[_E2], /) -> tuple[_E1 | _E2, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], /
+    ) -> tuple[_E1 | _E2 | _E3, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], k4: type[_E4], /
+    ) -> tuple[_E1 | _E2 | _E3 | _E4, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], k4: type[_E4], k5: type[_E5], /
+    ) -> tuple[_E1 | _E2 | _E3 | _E4 | _E5, ...]: ...
+    def of_type(self, *types: type[Any]) -> tuple[Any, ...]:  # (typed by the overloads)
         """Return the elements that are instances of ``types``, in order."""
         return tuple(e for e in self.elements if isinstance(e, types))
 
     @property
     def inertials(self) -> tuple[Inertial, ...]:
         """Masses and inertias."""
-        return self.of_type(*_INERTIAL)  # type: ignore[return-value]
+        return self.of_type(*_INERTIAL)
 
     @property
     def branches(self) -> tuple[Branch, ...]:
         """Springs, dampers, cords and contacts."""
-        return self.of_type(*_BRANCH)  # type: ignore[return-value]
+        return self.of_type(*_BRANCH)
 
     @property
     def transformers(self) -> tuple[Transformer, ...]:
         """Gears, drums, levers, pulleys and cables."""
-        return self.of_type(*_TRANSFORMER)  # type: ignore[return-value]
+        return self.of_type(*_TRANSFORMER)
 
     @property
     def bodies(self) -> tuple[Body, ...]:
         """Rigid bodies (bars, disks, pulley wheels)."""
-        return self.of_type(*_BODY)  # type: ignore[return-value]
+        return self.of_type(*_BODY)
 
     def bar_of_point(self, node: str) -> tuple[Bar, sp.Expr] | None:
         """Return the bar that ``node`` is a point of, and the point's position, if any."""
@@ -473,7 +491,7 @@ class System(display.Shown):
     @property
     def sources(self) -> tuple[Source, ...]:
         """Forces, torques and motions."""
-        return self.of_type(*_SOURCE)  # type: ignore[return-value]
+        return self.of_type(*_SOURCE)
 
     @property
     def symbols(self) -> frozenset[sp.Symbol]:

@@ -45,7 +45,7 @@ def _coefficient(e: object) -> sp.Expr | None:
     value = getattr(e, key, None)
     if value is None and getattr(e, "law", None) is not None:
         return None
-    return value  # type: ignore[return-value]
+    return value
 
 
 def element_text(e: object) -> str:

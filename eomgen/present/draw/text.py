@@ -237,7 +237,7 @@ def runs_of(expr: sp.Basic) -> Runs:
         if e == sp.Rational(1, 2):
             return (Run("√"), *(_group(base) if not _atomic(base) else runs_of(base)))
         if _negative(e):
-            return _mul(expr)  # type: ignore[arg-type]
+            return _mul(expr)
         b = runs_of(base) if _atomic(base) else _group(base)
         return (*b, Run(sp.sstr(e), "sup"))
     if isinstance(expr, sp.Abs):
