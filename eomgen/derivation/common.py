@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import sympy as sp
 
 from eomgen.derivation.eom import Step, is_expanded
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
-from eomgen.model.system import Branch
+from eomgen.model.system import Branch, Inertial
 from eomgen.notation import coordinate, dot, equation, product, t
 
 __all__ = [
@@ -240,13 +242,13 @@ def _expand(x: sp.Expr) -> sp.Expr:
     return x if is_expanded(x) else sp.expand(x)
 
 
-def _differences(f: object) -> tuple[sp.Expr, sp.Expr]:
+def _differences(f: Callable[[sp.Expr], sp.Expr]) -> tuple[sp.Expr, sp.Expr]:
     """Return the central second and first differences of ``f`` at 0 with step 1.
 
     :math:`f(1) + f(-1) - 2 f(0)` and :math:`(f(1) - f(-1))/2` (the second
     expanded); a function that is zero at the three points gives zeros at once.
     """
-    p, m, z = f(_ONE), f(-_ONE), f(_ZERO)  # type: ignore[operator]
+    p, m, z = f(_ONE), f(-_ONE), f(_ZERO)
     if p == 0 and m == 0 and z == 0:
         return _ZERO, _ZERO
     second = _expand(p + m - 2 * z if z != 0 else p + m)
@@ -276,7 +278,11 @@ def combine(parts: list[tuple[int, Assembly]]) -> list[sp.Expr]:
 
 
 def stamp_inertia(
-    red: Reduction, asm: Assembly, coefficient: object, *, only: str | None = None
+    red: Reduction,
+    asm: Assembly,
+    coefficient: Callable[[Inertial], sp.Expr],
+    *,
+    only: str | None = None,
 ) -> None:
     """Stamp every mass and rotor into M; input-driven accelerations into the rows.
 
@@ -288,7 +294,7 @@ def stamp_inertia(
         if m.at in red.prescribed or m.at in red.swinging or (only is not None and m.name != only):
             continue  # a mass on a large-angle bar's point moves with the bar (bodies.py)
         jac = red.jacobian_of(m.at)
-        mass = coefficient(m)  # type: ignore[operator]
+        mass = coefficient(m)
         driven = red.driven_of(m.at)
         acc_u = red.rate_subs(sp.diff(driven, t, 2)) if driven != 0 else driven
         for j, a in jac:

@@ -19,7 +19,7 @@ from sympy.core.function import AppliedUndef
 
 from eomgen import display
 from eomgen.kinematics import Reduction
-from eomgen.notation import dot, entries, equation, latex, product
+from eomgen.notation import Values, dot, entries, equation, latex, product
 
 __all__ = ["EOM", "Derivation", "Force", "Step", "StepKind", "tidy", "time_variables"]
 
@@ -264,8 +264,8 @@ class EOM(display.Shown):
 
         return affine_parts(self) is not None
 
-    def subs(self, values: dict) -> EOM:  # type: ignore[type-arg]
-        """Return the EOM with parameters substituted."""
+    def subs(self, values: Values) -> EOM:
+        """Return the EOM with parameters substituted (``values`` keyed by symbol)."""
         return EOM(
             self.names,
             self.q,

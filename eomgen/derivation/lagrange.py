@@ -30,6 +30,7 @@ from eomgen.derivation.common import (
 from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import System
+from eomgen.model.system import Inertial
 from eomgen.notation import Substitution, ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
@@ -39,12 +40,12 @@ _V = sp.Dummy("v", real=True)
 MAX_SHOWN = 60
 
 
-def _mass_coefficient(m: object) -> sp.Expr:
+def _mass_coefficient(m: Inertial) -> sp.Expr:
     r"""The inertia coefficient read from the element's kinetic energy, a quadratic in v.
 
     :math:`T(1) + T(-1) - 2T(0)` is exactly :math:`\partial^2 T/\partial v^2` for a quadratic.
     """
-    T = m.kinetic_energy  # type: ignore[attr-defined]
+    T = m.kinetic_energy
     one = sp.Integer(1)
     return sp.expand(T(one) + T(-one) - 2 * T(sp.Integer(0)))
 

@@ -7,6 +7,7 @@ the whole EOM is formed. Used by :func:`eomgen.linear.linearize` and by
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -85,7 +86,9 @@ def affine_parts(eom: EOM) -> AffineParts | None:
     return AffineParts(parts["C"], parts["K"], parts["B0"], parts["B1"], parts["B2"], f0)
 
 
-def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int, sp.Expr]] | None:  # type: ignore[type-arg]
+def affine_terms(
+    expr: sp.Expr, table: Mapping[sp.Expr, tuple[str, int]], funcs: set[sp.Expr]
+) -> list[tuple[str, int, sp.Expr]] | None:
     """Return ``(matrix, column, coefficient)`` for each term of an expanded expression."""
     out = []
     for term in sp.Add.make_args(expr):
@@ -98,7 +101,7 @@ def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int,
     return out
 
 
-def _has_function(f: sp.Expr, funcs: set) -> bool:  # type: ignore[type-arg]
+def _has_function(f: sp.Expr, funcs: set[sp.Expr]) -> bool:
     """Whether ``f`` contains one of the functions of time ``funcs`` (atoms contain none)."""
     return not f.is_Atom and bool(f.atoms(AppliedUndef) & funcs)
 

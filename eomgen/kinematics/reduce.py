@@ -38,6 +38,7 @@ True
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sympy as sp
@@ -46,6 +47,7 @@ from sympy.polys.rings import PolyElement
 from eomgen.errors import KinematicsError
 from eomgen.kinematics.elimination import Echelon, as_exprs, polynomial_rows
 from eomgen.model import GROUND, Motion, MotionKind, System
+from eomgen.model.transformers import Sense
 from eomgen.notation import Substitution, coordinate, dot, t
 
 __all__ = ["Constraint", "Reduction", "reduce"]
@@ -184,7 +186,7 @@ class _Row:
     terms: tuple[tuple[str, sp.Expr], ...]
 
 
-def _constraint_sources(system: System, senses: dict) -> list[_Row]:  # type: ignore[type-arg]
+def _constraint_sources(system: System, senses: Mapping[str, Sense]) -> list[_Row]:
     """Every constraint row: one per transformer, one per point of every rigid bar."""
     out = [
         _Row(tr.name, tr.force_name, f"{tr.force_symbol}_{tr.name}", tr.nodes, tr.terms(senses))

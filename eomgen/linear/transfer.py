@@ -47,7 +47,7 @@ from eomgen.linear.polyalg import (
     sdeg,
     to_expr,
 )
-from eomgen.notation import latex, s
+from eomgen.notation import Values, latex, s
 
 __all__ = [
     "NestedTransfer",
@@ -172,15 +172,14 @@ class TransferFunction(display.Shown):
         """Return the denominator (the characteristic polynomial of this input–output pair)."""
         return self.den
 
-    def subs(self, values: dict) -> TransferFunction:  # type: ignore[type-arg]
+    def subs(self, values: Values) -> TransferFunction:
         """Return the transfer function with parameters substituted, reduced again."""
         ring = self.den_poly.ring
-        vals = {sp.sympify(k): sp.sympify(v) for k, v in values.items()}
-        if ring.domain in (ZZ, QQ) and all(
-            k in ring.symbols[1:] and v.is_Rational for k, v in vals.items()
-        ):
+        vals: dict[sp.Basic, sp.Basic] = {sp.sympify(k): sp.sympify(v) for k, v in values.items()}
+        rational = {k: v for k, v in vals.items() if isinstance(v, sp.Rational)}
+        if ring.domain in (ZZ, QQ) and all(k in ring.symbols[1:] and k in rational for k in vals):
             qring = ring.clone(domain=QQ)
-            pts = [(qring.gens[ring.symbols.index(k)], QQ(v.p, v.q)) for k, v in vals.items()]
+            pts = [(qring.gens[ring.symbols.index(k)], QQ(v.p, v.q)) for k, v in rational.items()]
             num, den = (
                 f.set_ring(qring).evaluate(pts) if pts else f.set_ring(qring)
                 for f in (self.num_poly, self.den_poly)
@@ -239,9 +238,9 @@ class NestedTransfer:
             out = out.xreplace({sym: value})
         return out
 
-    def evaluate(self, values: dict) -> sp.Expr:  # type: ignore[type-arg]
+    def evaluate(self, values: Values) -> sp.Expr:
         """Substitute ``values`` (parameters and possibly s) pivot by pivot; cheap for long chains."""
-        env = {sp.sympify(k): sp.sympify(v) for k, v in values.items()}
+        env: dict[sp.Basic, sp.Basic] = {sp.sympify(k): sp.sympify(v) for k, v in values.items()}
         for sym, value in self.definitions:
             v = value.xreplace(env)
             env[sym] = sp.expand(v) if v.is_number else v
