@@ -9,7 +9,17 @@ import sympy as sp
 from eomgen.derivation.eom import Step, is_expanded
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
-from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
+from eomgen.model import (
+    GROUND,
+    Contact,
+    Cord,
+    Damper,
+    Force,
+    Motion,
+    MotionKind,
+    Spring,
+    TorsionalSpring,
+)
 from eomgen.model.system import Branch, Inertial
 from eomgen.notation import coordinate, dot, equation, product, t
 
@@ -364,6 +374,6 @@ def stamp_gravity(red: Reduction, asm: Assembly, *, only: str | None = None) -> 
 def stamp_sources(red: Reduction, asm: Assembly, *, only: str | None = None) -> None:
     """Stamp the applied forces and torques (their virtual work; ``only``: one source's)."""
     for src in red.system.sources:
-        if hasattr(src, "load") and (only is None or src.name == only):
+        if isinstance(src, Force) and (only is None or src.name == only):  # (and Torque)
             for j, a in red.jacobian_of(src.at):
-                asm.add(j, src.signal, a * src.sign)  # type: ignore[union-attr]
+                asm.add(j, src.signal, a * src.sign)

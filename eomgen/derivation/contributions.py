@@ -133,7 +133,7 @@ def contributions(model: System | Reduction) -> tuple[Contribution, ...]:
     red = model if isinstance(model, Reduction) else reduce(model)
     system = red.system
     out: list[Contribution] = []
-    branches = {b.name for b in system.branches}
+    branches = {b.name: b for b in system.branches}
     inertials = {m.name: m for m in system.inertials}
     sources = {s.name for s in system.sources if hasattr(s, "load")}
     bodies = [b.name for b in system.bodies]
@@ -157,8 +157,9 @@ def contributions(model: System | Reduction) -> tuple[Contribution, ...]:
                 out.append(Contribution(name, "gravity", f"weight of {name}", rows))
         elif name in branches:
             asm = Assembly(red)
-            stamp_branch(red, asm, e, tension=True)  # type: ignore[arg-type]
-            out.append(Contribution(name, "branch", branch_label(e), tuple(asm.rows())))  # type: ignore[arg-type]
+            b = branches[name]
+            stamp_branch(red, asm, b, tension=True)
+            out.append(Contribution(name, "branch", branch_label(b), tuple(asm.rows())))
         elif name in sources:
             asm = Assembly(red)
             stamp_sources(red, asm, only=name)

@@ -97,8 +97,8 @@ def as_expr(value: object, *, default: str, element: str, what: str) -> sp.Expr:
         raise ModelError(msg)
     if isinstance(value, int | float):
         return sp.nsimplify(value) if isinstance(value, float) else sp.Integer(value)
-    if isinstance(value, sp.Basic):
-        return value  # type: ignore[return-value]
+    if isinstance(value, sp.Expr):
+        return value
     msg = f"element '{element}': {what} must be a number, a parameter name or an expression, not {type(value).__name__}"
     raise ModelError(msg)
 

@@ -476,7 +476,7 @@ def _used_roles(system: System) -> dict[str, str]:
 def _symbols(system: System) -> set[sp.Symbol]:
     found = set(system.symbols)
     if system.gravity is not None:
-        found |= system.gravity.free_symbols  # type: ignore[arg-type]
+        found |= {x for x in system.gravity.free_symbols if isinstance(x, sp.Symbol)}
     return found
 
 
