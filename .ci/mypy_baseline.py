@@ -136,7 +136,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     baseline = read_baseline()
-    counts = count_errors(run_mypy())
+    report = run_mypy()
+    counts = count_errors(report)
     found = problems(counts, baseline)
     if args.update:
         strict_errors = [p for p in found if "strict package" in p]
@@ -149,6 +150,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"baseline: {sum(kept.values())} errors in {len(kept)} modules")
         return 0
     if found:
+        failing = {p.split(":", 1)[0] for p in found if "lower it with" not in p}
+        for line in report.splitlines():  # mypy's own words for the modules that fail
+            m = _ERROR.match(line) or re.match(r"^(?P<path>[^:\s][^:]*\.pyi?):\d+: note: ", line)
+            if m and module_name(m["path"]) in failing:
+                print(line)
         print("mypy baseline check failed:", *found, sep="\n  ")
         return 1
     total = sum(counts.values())
