@@ -17,12 +17,16 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from eomgen.errors import ModelError
 from eomgen.numeric.results import FrequencyResponse, Simulation, TimeResponse
+
+if TYPE_CHECKING:  # matplotlib is imported when a plot is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import FigureBase
 
 __all__ = ["bode", "downward", "human", "phase_portrait", "plot", "plot_cases", "pole_zero_map"]
 
@@ -211,11 +215,11 @@ def plot(
     result: TimeResponse | Simulation | FrequencyResponse,
     *,
     outputs: Sequence[str] | None = None,
-    ax: Any = None,
+    ax: Axes | None = None,
     title: str | None = None,
     units: str = "SI",
     downward: Sequence[str] = (),
-) -> tuple[Any, tuple[Any, ...]]:
+) -> tuple[FigureBase, tuple[Axes, ...]]:
     """Plot a result: time histories (one axes per unit, events marked) or a Bode diagram.
 
     Parameters
@@ -265,14 +269,17 @@ def plot(
 
     factors = [convert(1.0, u, units)[0] for u in result.units]
     result = _in_units(result, units)
-    units = list(dict.fromkeys(result.units[i] for i in index)) if ax is None else [None]
+    # one axes per unit shown (None: everything on the one axes given)
+    shown: list[str | None] = (
+        list(dict.fromkeys(result.units[i] for i in index)) if ax is None else [None]
+    )
     fig, axes = (
-        _new(ax, len(units), sharex=True, figsize=(7, 2.2 + 1.8 * len(units)), squeeze=False)
+        _new(ax, len(shown), sharex=True, figsize=(7, 2.2 + 1.8 * len(shown)), squeeze=False)
         if ax is None
         else (ax.figure, np.array([[ax]]))
     )
     axes = tuple(axes[:, 0])
-    for a, unit in zip(axes, units, strict=True):
+    for a, unit in zip(axes, shown, strict=True):
         group = [i for i in index if unit is None or result.units[i] == unit]
         for i in group:
             a.plot(result.t, result.y[i], lw=1.5, label=human(result.labels[i]))
@@ -312,9 +319,9 @@ def plot_cases(
     labels: Sequence[str],
     output: str | None = None,
     *,
-    ax: Any = None,
+    ax: Axes | None = None,
     title: str | None = None,
-) -> tuple[Any, Any]:
+) -> tuple[FigureBase, Axes]:
     """Plot one output of several results on the same axes (4.2(i): two jumps; 4.11: four damping ratios).
 
     Parameters
@@ -392,9 +399,9 @@ def phase_portrait(
     coordinate: str,
     *,
     velocity: str | None = None,
-    ax: Any = None,
+    ax: Axes | None = None,
     title: str | None = None,
-) -> tuple[Any, Any]:
+) -> tuple[FigureBase, Axes]:
     """Plot the velocity against the displacement of a coordinate (the MATLAB plots of 4.5 and 4.11).
 
     Parameters
@@ -495,7 +502,7 @@ def bode(
     db: bool = True,
     outputs: Sequence[str] | None = None,
     title: str | None = None,
-) -> tuple[Any, tuple[Any, Any]]:
+) -> tuple[FigureBase, tuple[Axes, Axes]]:
     """Draw a Bode diagram: magnitude (dB, or log-log) over phase (degrees), against frequency.
 
     Parameters
@@ -592,8 +599,13 @@ def bode(
 
 
 def pole_zero_map(
-    poles: Any, zeros: Any = (), *, ax: Any = None, title: str | None = None, annotate: bool = True
-) -> tuple[Any, Any]:
+    poles: object,
+    zeros: object = (),
+    *,
+    ax: Axes | None = None,
+    title: str | None = None,
+    annotate: bool = True,
+) -> tuple[FigureBase, Axes]:
     r"""Plot poles (x) and zeros (o) in the complex s-plane; complex poles are annotated with :math:`\omega_n, \zeta`.
 
     Parameters
@@ -622,7 +634,8 @@ def pole_zero_map(
     if hasattr(
         poles, "poles"
     ):  # a (bound) transfer function: poles and zeros are arrays or methods
-        model, poles = poles, poles.poles() if callable(poles.poles) else poles.poles
+        model: Any = poles  # (duck-typed: a TransferFunction or a bound one)
+        poles = model.poles() if callable(model.poles) else model.poles
         zeros = (
             model.zeros()
             if callable(getattr(model, "zeros", None))
@@ -635,7 +648,7 @@ def pole_zero_map(
         )
     try:
         p, z = (
-            np.asarray([complex(x) for x in np.atleast_1d(v)], dtype=complex)
+            np.asarray([complex(x) for x in np.atleast_1d(cast(Any, v))], dtype=np.complex128)
             for v in (poles, zeros)
         )
     except TypeError:
