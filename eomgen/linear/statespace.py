@@ -181,6 +181,19 @@ def _absorb(ode: Descriptor) -> tuple[sp.Matrix, list[sp.Matrix]]:
     return G[0], G
 
 
+def _refuse_improper(y: Output, terms: list[sp.Matrix], chosen: list[str]) -> None:
+    """Raise when an output needs an input's rate: the coefficients of u', u'', ... are not 0."""
+    for k, term in enumerate(terms[1:], start=1):
+        for j, e in enumerate(entries(term)):
+            if sp.cancel(e) != 0:
+                what = "rate" if k == 1 else f"derivative of order {k}"
+                msg = (
+                    f"output {y.label} depends on the {what} of input {chosen[j]}: its "
+                    "transfer function is improper, so it has no state-space form"
+                )
+                raise ModelError(msg)
+
+
 def state_space(
     lin: LinearModel,
     outputs: list[str | Output] | None = None,
@@ -236,15 +249,7 @@ def state_space(
     for y in ys:
         cx, cxd, D = _output_rows(lin, y, chosen, first)
         C, terms = _realize_output(cx, cxd, D, ode, G)
-        for k, term in enumerate(terms[1:], start=1):
-            for j, e in enumerate(entries(term)):
-                if sp.cancel(e) != 0:
-                    what = "rate" if k == 1 else f"derivative of order {k}"
-                    msg = (
-                        f"output {y.label} depends on the {what} of input {chosen[j]}: its "
-                        "transfer function is improper, so it has no state-space form"
-                    )
-                    raise ModelError(msg)
+        _refuse_improper(y, terms, chosen)
         rows_c.append(C)
         rows_d.append(terms[0])
     nx, m = ode.A.rows, len(chosen)
