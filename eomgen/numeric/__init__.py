@@ -1,5 +1,14 @@
 """The numeric layer: bind parameter values, then responses, frequency responses and figures.
 
+The modules form a one-way chain (an import-linter ``layers`` contract in
+``pyproject.toml``; ``docs/engine.md`` draws it): array kernels (``lti``,
+``hold``, ``polynomials``, ``roundoff``, ``substitute``, ``units``) -> the bound
+models (``bound``) -> the results (``results``) -> binding (``bind``) -> the
+algorithms (``response``, then ``poles_zeros`` and ``asymptotic``, then
+``frequency``, ``figures``, ``simulate``, ``observe``, then identification) ->
+the adapters to python-control and scipy (``interop``). No module imports one
+above it, not even inside a function.
+
 Most names load on first use (PEP 562). The functions named like their
 module (``bind``, ``simulate``, ``observe``) are imported here, so that
 importing the submodule cannot shadow the function.
@@ -29,13 +38,14 @@ from eomgen.numeric.simulate import simulate as simulate
 
 # public name -> module that defines it (one registry)
 _EXPORTS: dict[str, str] = {
+    **dict.fromkeys(["bind", "parameter_values"], "eomgen.numeric.bind"),
     **dict.fromkeys(
-        ["bind", "parameter_values", "BoundTransferFunction", "BoundLinearModel", "BoundEOM"],
-        "eomgen.numeric.bind",
+        ["BoundTransferFunction", "BoundLinearModel", "BoundStateSpace", "BoundEOM"],
+        "eomgen.numeric.bound",
     ),
+    **dict.fromkeys(["UNITS", "unit_of_quantity"], "eomgen.numeric.units"),
     **dict.fromkeys(
         [
-            "BoundStateSpace",
             "TimeResponse",
             "FrequencyResponse",
             "Event",
@@ -44,8 +54,6 @@ _EXPORTS: dict[str, str] = {
             "Sinusoid",
             "Modes",
             "MagnitudePhase",
-            "UNITS",
-            "unit_of_quantity",
         ],
         "eomgen.numeric.results",
     ),
@@ -79,34 +87,16 @@ _EXPORTS: dict[str, str] = {
         ],
         "eomgen.numeric.figures",
     ),
+    **dict.fromkeys(["poles", "zeros", "dc_gain"], "eomgen.numeric.poles_zeros"),
     **dict.fromkeys(
-        [
-            "to_control",
-            "to_scipy",
-            "asymptotes",
-            "Asymptotes",
-            "BreakFrequency",
-            "Segment",
-            "poles",
-            "zeros",
-            "dc_gain",
-        ],
-        "eomgen.numeric.interop",
+        ["asymptotes", "Asymptotes", "BreakFrequency", "Segment"], "eomgen.numeric.asymptotic"
     ),
+    **dict.fromkeys(["to_control", "to_scipy"], "eomgen.numeric.interop"),
     # the other numeric modules' entry points (simulation, observations, identification)
     **dict.fromkeys(["simulate", "engaged_at_end"], "eomgen.numeric.simulate"),
     **dict.fromkeys(["observe", "Behaviour"], "eomgen.numeric.observe"),
-    **dict.fromkeys(
-        [
-            "Fit",
-            "ElementValues",
-            "behaviour_of",
-            "element_values",
-            "fit_frequency_response",
-            "fit_response",
-        ],
-        "eomgen.numeric.identify",
-    ),
+    **dict.fromkeys(["ElementValues", "behaviour_of", "element_values"], "eomgen.numeric.elements"),
+    **dict.fromkeys(["Fit", "fit_frequency_response", "fit_response"], "eomgen.numeric.identify"),
 }
 
 __all__ = sorted(_EXPORTS)

@@ -4,8 +4,9 @@ r"""The numeric core of data fits in :mod:`eomgen.numeric.identify` (private).
   state space of one input and the chosen outputs.
 * :func:`numeric` lambdifies its matrices once, as functions of a parameter vector.
 * :func:`simulate` integrates :math:`\dot x = Ax + Bu`, :math:`y = Cx + Du` exactly
-  for inputs linear between samples (first-order hold, as
-  :func:`scipy.signal.lsim`): one :func:`scipy.linalg.expm` per step size and a
+  for inputs linear between samples (the first-order hold of
+  :mod:`eomgen.numeric.hold`, as :func:`scipy.signal.lsim`): one
+  :func:`~eomgen.numeric.hold.first_order_hold` per step size and a
   modal recursion run by :func:`scipy.signal.lfilter` (a plain loop when the
   modes are nearly defective). It is called hundreds of times per fit, so it
   works on plain arrays; the fitted response itself comes from
@@ -36,7 +37,9 @@ from eomgen.linear import LinearModel, StateSpace, linearize, output, state_spac
 from eomgen.model import System
 from eomgen.notation import equation, parameter
 from eomgen.numeric._behaviour import roles, si
-from eomgen.numeric.results import unit_of_quantity
+from eomgen.numeric.bind import bind
+from eomgen.numeric.hold import first_order_hold
+from eomgen.numeric.units import unit_of_quantity
 
 __all__ = [
     "covariance",
@@ -103,16 +106,6 @@ def numeric(ss: StateSpace, symbols: Sequence[sp.Symbol]) -> Callable[[np.ndarra
     return matrices
 
 
-def _foh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    from scipy.linalg import expm
-
-    n, m = B.shape
-    M = np.zeros((n + 2 * m, n + 2 * m))
-    M[:n, :n], M[:n, n : n + m], M[n : n + m, n + m :] = A * dt, B * dt, np.eye(m)
-    E = expm(M)
-    return E[:n, :n], E[:n, n : n + m] - E[:n, n + m :], E[:n, n + m :]
-
-
 def _recurse(Phi: np.ndarray, drive: np.ndarray, x0: np.ndarray) -> np.ndarray:
     """Return x_k with x_0 = x0 and x_{k+1} = Phi x_k + drive_k."""
     from scipy.signal import lfilter
@@ -145,7 +138,7 @@ def simulate(
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
     dt = np.diff(t)
     if len(dt) and np.allclose(dt, dt[0], rtol=1e-9, atol=0):
-        Phi, G0, G1 = _foh(A, B, float(dt[0]))
+        Phi, G0, G1 = first_order_hold(A, B, float(dt[0]))
         x = _recurse(Phi, u[:-1] @ G0.T + u[1:] @ G1.T, x0)
     else:
         x = np.empty((len(t), n))
@@ -153,7 +146,7 @@ def simulate(
         cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         for k, h in enumerate(dt):
             key = float(np.round(h, 12))
-            Phi, G0, G1 = cache.get(key) or cache.setdefault(key, _foh(A, B, float(h)))
+            Phi, G0, G1 = cache.get(key) or cache.setdefault(key, first_order_hold(A, B, float(h)))
             x[k + 1] = Phi @ x[k] + G0 @ u[k] + G1 @ u[k + 1]
     return C @ x.T + D @ u.T
 
@@ -311,8 +304,6 @@ def finish(
 ) -> dict[str, Any]:
     """Return the fields of a Fit: estimates, standard errors, covariance, fitted model and steps."""
     from dataclasses import replace
-
-    from eomgen.numeric.bind import bind
 
     cov = covariance(J, r, fit)
     values = tuple(zip(fit, map(float, p), strict=True))

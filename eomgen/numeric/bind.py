@@ -27,22 +27,29 @@ eomgen.errors.UnboundParameterError: cannot bind the transfer function z/F of 'c
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import sympy as sp
 
-from eomgen import display
 from eomgen.derivation import EOM
-from eomgen.errors import ModelError, UnboundParameterError
-from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
+from eomgen.errors import UnboundParameterError
+from eomgen.linear import LinearModel, StateSpace, TransferFunction
 from eomgen.model import System
 from eomgen.model.units import ROLES, to_si
-from eomgen.notation import parameter, s, t
-from eomgen.numeric.results import BoundStateSpace, frozen_array, unit_of_label, unit_of_quantity
+from eomgen.notation import parameter
+from eomgen.numeric.bound import (
+    BoundEOM,
+    BoundLinearModel,
+    BoundStateSpace,
+    BoundTransferFunction,
+    Values,
+    bound_state_space,
+)
+from eomgen.numeric.polynomials import coefficients_and_roots
+from eomgen.numeric.substitute import Exact, free_parameters, frozen_array, numeric_matrix
+from eomgen.numeric.units import unit_of_quantity
 
 __all__ = [
     "BoundEOM",
@@ -54,7 +61,6 @@ __all__ = [
 ]
 
 _ROLE_OF_UNIT = {unit: role for role, unit in reversed(list(ROLES.items())) if unit}
-Values = tuple[tuple[str, float], ...]
 
 
 def _si(name: str, value: Any, system: System | None) -> float:
@@ -107,217 +113,6 @@ def parameter_values(
         name = key if isinstance(key, str) else key.name
         out[symbols.get(name, parameter(name))] = _si(name, value, system)
     return out
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class BoundTransferFunction(display.Shown):
-    r"""A numeric SISO transfer function :math:`H(s) = k\,\prod(s - z_i)/\prod(s - p_i)`.
-
-    ``num`` and ``den`` are coefficients in s, highest power first, with a
-    monic denominator (for interoperability: evaluating them is inaccurate
-    beyond about 8 states); ``zeros``, ``poles`` and ``gain`` are computed to
-    full precision and are what :meth:`evaluate` uses.
-
-    Examples
-    --------
-    >>> H = BoundTransferFunction.from_coefficients([1], [500, 2000, 5e4], output="z", input="F")
-    >>> round(float(abs(H.evaluate(10j))) * 2000 * 10, 12)  # at omega_n, |H| = 1/(c omega_n)
-    1.0
-    """
-
-    num: np.ndarray
-    den: np.ndarray
-    zeros: np.ndarray
-    poles: np.ndarray
-    gain: float
-    input: str = "u"
-    output: str = "y"
-    unit: str = ""
-    values: Values = ()
-    title: str = ""
-    source: Any = field(default=None, repr=False)
-
-    @classmethod
-    def from_coefficients(
-        cls, num: Any, den: Any, *, input: str = "u", output: str = "y", unit: str = ""
-    ) -> BoundTransferFunction:
-        """Build from coefficient lists in s (highest power first); common factors are cancelled."""
-        expr = [
-            sp.Add(*(sp.Rational(float(c)) * s**k for k, c in enumerate(reversed(list(p)))))
-            for p in (np.atleast_1d(num), np.atleast_1d(den))
-        ]
-        from eomgen.numeric.interop import coefficients_and_roots
-
-        num_c, den_c, zeros, poles, gain = coefficients_and_roots(expr[0], expr[1])
-        return cls(
-            frozen_array(num_c, 1), frozen_array(den_c, 1), zeros, poles, gain, input, output, unit
-        )
-
-    @property
-    def order(self) -> int:
-        """The degree of the denominator."""
-        return len(self.den) - 1
-
-    def dc_gain(self) -> float:
-        """Return H(0) (``inf`` for an uncancelled pole at s = 0)."""
-        if self.den[-1] != 0:
-            return float(self.num[-1] / self.den[-1])
-        if self.num[-1] == 0:  # only left when the coefficients are not exact
-            return float(np.polyval(self.num[:-1], 0) / np.polyval(self.den[:-1], 0))
-        return math.copysign(math.inf, self.num[-1] * self.den[np.flatnonzero(self.den)[-1]])
-
-    def evaluate(self, points: Any) -> np.ndarray:
-        """Return H at complex ``points`` (factored form: accurate at any order)."""
-        x = np.asarray(points, dtype=complex)
-        out = np.full(x.shape, self.gain, dtype=complex)
-        zeros, poles = list(self.zeros), list(self.poles)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
-            while zeros or poles:  # a zero and a pole at a time: no spurious overflow
-                if zeros:
-                    out *= x - zeros.pop()
-                if poles:
-                    out /= x - poles.pop()
-        out[np.isinf(out) | (np.isnan(out) & ~np.isnan(x))] = np.inf  # at an undamped pole
-        return out
-
-    def state_space(self) -> BoundStateSpace:
-        """Return a balanced companion realization (for time responses)."""
-        from eomgen.numeric.interop import realization
-
-        A, B, C, D = realization(self)
-        return BoundStateSpace(
-            A,
-            B,
-            C,
-            D,
-            tuple(f"x{i}" for i in range(len(A))),
-            (self.input,),
-            (self.output,),
-            (self.unit,),
-            self.values,
-            self.title,
-            self,
-        )
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class BoundLinearModel(display.Shown):
-    r"""Numeric :math:`M\ddot q + C\dot q + Kq = B_0u + B_1\dot u + B_2\ddot u + f_0`."""
-
-    M: np.ndarray
-    C: np.ndarray
-    K: np.ndarray
-    B0: np.ndarray
-    B1: np.ndarray
-    B2: np.ndarray
-    f0: np.ndarray
-    names: tuple[str, ...]
-    inputs: tuple[str, ...]
-    values: Values = ()
-    title: str = ""
-    source: Any = field(default=None, repr=False)
-
-    def state_space(
-        self, outputs: list[str] | None = None, inputs: list[str] | None = None
-    ) -> BoundStateSpace:
-        """Return the numeric state space (numpy directly when every coordinate has mass).
-
-        Outputs are specs as in :func:`eomgen.linear.output`; by default every coordinate.
-        Massless coordinates, velocity inputs and input rates go through the
-        symbolic :func:`eomgen.linear.state_space` with the numbers substituted.
-        """
-        lin: LinearModel = self.source
-        specs = list(outputs) if outputs is not None else list(lin.names)
-        chosen = list(inputs) if inputs is not None else [u.func.__name__ for u in lin.inputs]
-        exact = {x: sp.Rational(v) for x, v in _symbol_values(lin, dict(self.values)).items()}
-        if (
-            lin.rates
-            or self.B1.any()
-            or self.B2.any()
-            or np.linalg.matrix_rank(self.M) < len(self.names)
-        ):
-            return _bind_ss(
-                state_space(lin.subs(exact), outputs=specs, inputs=inputs),
-                exact,
-                self.values,
-                lin.reduction.system if lin.reduction else None,
-            )
-        cols = [lin.input_index(u) for u in chosen]
-        n = len(self.names)
-        sol = np.linalg.solve(self.M, np.hstack([self.K, self.C, self.B0[:, cols]]))
-        Minv_K, Minv_C, Minv_B = sol[:, :n], sol[:, n : 2 * n], sol[:, 2 * n :]
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
-        B = np.vstack([np.zeros((n, len(cols))), Minv_B])
-        rows_c, rows_d, units, labels = [], [], [], []
-        for spec in specs:
-            y = output(lin, spec)
-            cq, cv, ca, d0, d1 = (
-                _numbers(v, exact, y.label) for v in (y.cq, y.cv, y.ca, y.d0, y.d1)
-            )
-            if d1[cols].any() or _numbers(y.dd, exact, y.label)[cols].any():
-                msg = (
-                    f"output {y.label} depends on an input rate; it has no proper state-space form"
-                )
-                raise ModelError(msg)
-            rows_c.append(np.concatenate([cq - ca @ Minv_K, cv - ca @ Minv_C]))
-            rows_d.append(d0[cols] + ca @ Minv_B)
-            units.append(unit_of_quantity(y.quantity))
-            labels.append(y.label)
-        states = (*self.names, *(f"{q}'" for q in self.names))
-        return BoundStateSpace(
-            A,
-            B,
-            np.array(rows_c).reshape(len(specs), 2 * n),
-            np.array(rows_d).reshape(len(specs), len(cols)),
-            states,
-            tuple(chosen),
-            tuple(labels),
-            tuple(units),
-            self.values,
-            self.title,
-            self,
-        )
-
-
-@dataclass(frozen=True, slots=True)
-class BoundEOM:
-    """Equations of motion with every parameter replaced by its SI value."""
-
-    eom: EOM
-    values: Values = ()
-    title: str = ""
-    source: Any = field(default=None, repr=False, compare=False)
-
-
-def _numbers(exprs: tuple[sp.Expr, ...], exact: dict, label: str) -> np.ndarray:  # type: ignore[type-arg]
-    vals = [sp.sympify(e).xreplace(exact) for e in exprs]
-    left = sorted({x.name for v in vals for x in v.free_symbols})
-    if left:
-        msg = f"output {label}: no value for {', '.join(left)}"
-        raise UnboundParameterError(msg)
-    return np.array([float(v) for v in vals], dtype=float)
-
-
-def _free(obj: Any) -> set[sp.Symbol]:
-    match obj:
-        case TransferFunction():
-            return (obj.num.free_symbols | obj.den.free_symbols) - {s}
-        case StateSpace():
-            return set().union(*(X.free_symbols for X in (obj.A, obj.B, obj.C, obj.D)))
-        case LinearModel():
-            return set().union(
-                *(X.free_symbols for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0))
-            )
-        case EOM():
-            return (obj.mass_matrix.free_symbols | obj.forcing.free_symbols) - {t}
-    msg = (
-        f"bind() takes a TransferFunction, StateSpace, LinearModel or EOM, not {type(obj).__name__}"
-    )
-    raise TypeError(msg)
-
-
-def _symbol_values(obj: Any, by_name: dict[str, float]) -> dict[sp.Symbol, float]:
-    return {x: by_name[x.name] for x in _free(obj) if x.name in by_name}
 
 
 def _describe(obj: Any) -> str:
@@ -378,7 +173,7 @@ def bind(
         if isinstance(obj.source, BoundTransferFunction):  # a realization of a transfer function
             return bind(obj.source, merged, partial=partial, **kw).state_space()
         return bind(obj.source, merged, partial=partial, **kw)
-    free = _free(obj)
+    free = free_parameters(obj)
     red = getattr(obj, "reduction", None)
     system = values if isinstance(values, System) else (red.system if red is not None else None)
     by_name = {x.name: v for x, v in parameter_values(system).items()} if system is not None else {}
@@ -400,10 +195,11 @@ def bind(
         case TransferFunction():
             return _bind_tf(obj, exact, used)
         case StateSpace():
-            return _bind_ss(obj, exact, used, system)
+            return bound_state_space(obj, exact, used, system)
         case LinearModel():
             M, C, K, B0, B1, B2, f0 = (
-                _array(X, exact) for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0)
+                numeric_matrix(X, exact)
+                for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0)
             )
             return BoundLinearModel(
                 M,
@@ -426,35 +222,7 @@ def _display(v: float) -> sp.Expr:
     return sp.Integer(int(v)) if float(v).is_integer() else sp.Float(v)
 
 
-def _array(X: sp.MatrixBase, exact: dict) -> np.ndarray:  # type: ignore[type-arg]
-    out = np.zeros(X.shape)
-    for (i, j), v in X.todok().items():
-        out[i, j] = float(v.xreplace(exact))
-    return frozen_array(out)
-
-
-def _bind_ss(ss: StateSpace, exact: dict, used: Values, system: System | None) -> BoundStateSpace:  # type: ignore[type-arg]
-    A, B, C, D = (_array(X, exact) for X in (ss.A, ss.B, ss.C, ss.D))
-    n, m, p = len(ss.states), len(ss.inputs), len(ss.outputs)
-    labels = ss.state_labels or tuple(str(x) for x in ss.states)
-    return BoundStateSpace(
-        A.reshape(n, n),
-        B.reshape(n, m),
-        C.reshape(p, n),
-        D.reshape(p, m),
-        labels,
-        ss.inputs,
-        ss.outputs,
-        tuple(unit_of_label(o, system) for o in ss.outputs),
-        used,
-        ss.system_name,
-        ss,
-    )
-
-
-def _bind_tf(tf: TransferFunction, exact: dict, used: Values) -> BoundTransferFunction:  # type: ignore[type-arg]
-    from eomgen.numeric.interop import coefficients_and_roots
-
+def _bind_tf(tf: TransferFunction, exact: Exact, used: Values) -> BoundTransferFunction:
     num, den, zeros, poles, gain = coefficients_and_roots(
         tf.num.xreplace(exact), tf.den.xreplace(exact)
     )

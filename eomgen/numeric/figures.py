@@ -33,23 +33,22 @@ from eomgen.errors import ModelError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, characteristic_polynomial
 from eomgen.model import System
 from eomgen.notation import s
-from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction, parameter_values
-from eomgen.numeric.interop import dc_gain, poles, zeros
-from eomgen.numeric.response import _excited, _hold, as_state_space, step_response
-from eomgen.numeric.results import BoundStateSpace, Modes, StepInfo, TimeResponse
+from eomgen.numeric.bind import parameter_values
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
+from eomgen.numeric.hold import constant_input
+from eomgen.numeric.lti import default_window, excited
+from eomgen.numeric.response import as_state_space, step_response
+from eomgen.numeric.results import Modes, StepInfo, TimeResponse
 
 __all__ = [
     "critical_damping",
     "damped_frequency",
     "damping_ratio",
-    "dc_gain",
     "decay_rate",
     "modes",
     "natural_frequency",
-    "poles",
     "step_info",
     "time_constant",
-    "zeros",
 ]
 
 
@@ -273,7 +272,9 @@ def _exact(r: TimeResponse, i: int) -> Any:
     u[ss.input_index(r.input)] = r.amplitude
     b, d0 = ss.B @ u, float(ss.D[i] @ u)
     x0 = np.zeros(ss.n_states)
-    return lambda time: float(ss.C[i] @ _hold(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d0
+    return lambda time: (
+        float(ss.C[i] @ constant_input(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d0
+    )
 
 
 def _tail(r: TimeResponse, i: int) -> float | None:
@@ -373,7 +374,7 @@ def step_info(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> info = step_info(BoundTransferFunction.from_coefficients([1], [500, 2000, 5e4]))  # 4.9
     >>> round(info.overshoot, 3), round(info.settling_time_5pct, 4), info.settled_5pct
     (52.662, 1.3744, True)
@@ -470,9 +471,7 @@ _RETURNS = 1e-8
 
 
 def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:
-    from eomgen.numeric.response import _t_final
-
-    return _t_final(_excited(ss, ss.B[:, ss.input_index(input)]), n)
+    return default_window(excited(ss.A, ss.C, ss.B[:, ss.input_index(input)]), n)
 
 
 def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
@@ -484,10 +483,10 @@ def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
             "steady state taken from the last sample (no model)",
         )
     k = ss.input_index(r.input)
-    lam = _excited(ss.select(outputs=[ss.outputs[i]]), ss.B[:, k])
+    lam = excited(ss.A, ss.C[i : i + 1], ss.B[:, k])
     if (lam.real >= -1e-12 * max(1.0, np.abs(lam).max(initial=0))).any():
         return None, "", "no steady state: a pole on or right of the imaginary axis is excited"
-    gain = float(np.asarray(dc_gain(ss))[i, k])
+    gain = float(ss.dc_gain()[i, k])
     if not math.isfinite(gain):
         return None, "", "no steady state: the DC gain is infinite"
     return gain * r.amplitude, "dc gain", ""

@@ -12,7 +12,7 @@ Frequencies are in rad/s (``omega``) unless a name says Hz.
 
 Examples
 --------
->>> from eomgen.numeric.bind import BoundTransferFunction
+>>> from eomgen.numeric.bound import BoundTransferFunction
 >>> H = BoundTransferFunction.from_coefficients([1], [1, 1, 100])  # 4.17: m = 1, b = 1, k = 100
 >>> f = frequency_response(H, [10.0])
 >>> round(float(abs(f.H[0, 0])), 12)  # 1/(b*omega) at omega = sqrt(k/m)
@@ -32,8 +32,9 @@ from eomgen.errors import ModelError, NumericalError
 from eomgen.linear import TransferFunction
 from eomgen.notation import omega as w_symbol
 from eomgen.notation import s
-from eomgen.numeric.bind import BoundTransferFunction
-from eomgen.numeric.response import _excited, as_state_space
+from eomgen.numeric.bound import BoundTransferFunction
+from eomgen.numeric.lti import excited
+from eomgen.numeric.response import as_state_space
 from eomgen.numeric.results import FrequencyResponse, MagnitudePhase, Sinusoid
 
 __all__ = [
@@ -371,7 +372,7 @@ def steady_state_sinusoid(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> rotor = BoundTransferFunction.from_coefficients([1], [0.2, 2.0])  # 1/(I s + 2b), I = 0.2, b = 1
     >>> y = steady_state_sinusoid(rotor, 10.0, 10.0)
     >>> round(y.amplitude, 6), round(float(np.degrees(y.phase)), 6)
@@ -391,7 +392,7 @@ def steady_state_sinusoid(
     i = _output_index(fr, output)
     H = fr.H[i].reshape(w.shape)
     ss = as_state_space(model_or_tf)
-    poles = _excited(ss, ss.B[:, ss.input_index(fr.input)])
+    poles = excited(ss.A, ss.C, ss.B[:, ss.input_index(fr.input)])
     decays = bool((poles.real < -1e-12 * max(1.0, np.abs(poles).max(initial=0))).all())
     out = (float(amplitude) * np.abs(H), np.angle(H))
     if w.ndim == 0:
@@ -436,7 +437,7 @@ def amplitude_ratio(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> round(amplitude_ratio(BoundTransferFunction.from_coefficients([1], [0.2, 2.0]), 10.0), 6)
     0.707107
     """
@@ -534,7 +535,7 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> (top,) = peaks(BoundTransferFunction.from_coefficients([1], [1, 1, 100])).resonances  # 4.17
     >>> round(top.omega, 6), round(top.magnitude, 6)  # sqrt(k/m - b^2/(2m^2)), 1/(b sqrt(k/m - b^2/4m^2))
     (9.974969, 0.100125)

@@ -1,17 +1,16 @@
-r"""Identification: behaviour -> element values, and recorded data -> parameters.
-
-:func:`element_values` matches the declared model's characteristic
-polynomial to the standard forms :math:`s^2 + 2\zeta\omega_n s + \omega_n^2`
-(second order) or :math:`\tau s + 1` (first order), adds the known element
-values and relations, and solves for the unknown elements symbolically, then
-numerically in SI. :func:`behaviour_of` goes the other way.
+r"""Identification: recorded data -> parameters (and, re-exported, behaviour -> element values).
 
 :func:`fit_response` and :func:`fit_frequency_response` fit chosen parameters
 of the symbolic model to recorded samples with
 :func:`scipy.optimize.least_squares` on the parameters' logarithms (which keeps
 them positive). Standard errors come from the Jacobian at the solution; a
 rank-deficient Jacobian raises :class:`~eomgen.errors.IdentificationError`
-naming the parameters that the data cannot tell apart.
+naming the parameters that the data cannot tell apart. Without starting
+values, they are read from the record (:mod:`eomgen.numeric.record`).
+
+:func:`element_values` and :func:`behaviour_of` (the symbolic route from
+observed behaviour to element values and back) live in
+:mod:`eomgen.numeric.elements`, below the fits, and are importable from here too.
 
 Examples
 --------
@@ -31,23 +30,21 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy as sp
 
 from eomgen.derivation import Step
 from eomgen.errors import ModelError
-from eomgen.linear import LinearModel, StateSpace, characteristic_polynomial
+from eomgen.linear import LinearModel, StateSpace
 from eomgen.model import System
-from eomgen.notation import parameter
 from eomgen.numeric import _behaviour as sym
 from eomgen.numeric import _fitting as core
-from eomgen.numeric.observe import Behaviour
+from eomgen.numeric.bound import BoundStateSpace
+from eomgen.numeric.elements import ElementValues, behaviour_of, element_values
+from eomgen.numeric.frequency import frequency_response
+from eomgen.numeric.record import record_behaviour, starting_values
+from eomgen.numeric.response import forced_response, initial_response
 from eomgen.numeric.results import FrequencyResponse, TimeResponse
-
-if TYPE_CHECKING:
-    from eomgen.numeric.results import BoundStateSpace
 
 __all__ = [
     "ElementValues",
@@ -60,138 +57,6 @@ __all__ = [
 
 
 @dataclass(frozen=True, slots=True)
-class ElementValues:
-    r"""Element values solved from behaviour: formulas, SI values and units, with the steps.
-
-    ``values`` holds every unknown solved for (elements, and behaviour the
-    observations did not fix, such as :math:`\omega_n`), ``known`` the given
-    values, both in SI; ``formulas`` the symbolic solution.
-
-    Examples
-    --------
-    >>> b, J, tau = parameter("b"), parameter("J"), parameter("tau")
-    >>> ev = ElementValues((("b", 0.002),), (("b", "N*m*s/rad"),), ((b, J / tau),))
-    >>> ev.value("b"), ev.unit("b")
-    (0.002, 'N*m*s/rad')
-    """
-
-    values: tuple[tuple[str, float], ...]
-    units: tuple[tuple[str, str], ...]
-    formulas: tuple[tuple[sp.Symbol, sp.Expr], ...]
-    known: tuple[tuple[str, float], ...] = ()
-    steps: tuple[Step, ...] = ()
-
-    def value(self, name: str) -> float:
-        """Return the SI value of ``name``."""
-        return dict(self.values)[name]
-
-    def unit(self, name: str) -> str:
-        """Return the SI unit of ``name``."""
-        return dict(self.units).get(name, "")
-
-
-def element_values(
-    model: System | LinearModel,
-    behaviour: Behaviour,
-    known: Mapping[str, float | str] | None = None,
-    relations: Sequence[str | sp.Eq] = (),
-    *,
-    solve_for: Sequence[str] = (),
-    transfer_pair: tuple[str, str] | None = None,
-) -> ElementValues:
-    r"""Solve the model's characteristic polynomial for the unknown element values.
-
-    Parameters
-    ----------
-    model : System or LinearModel
-        The declared model (first or second order, rigid-body roots aside).
-    behaviour : Behaviour
-        From :func:`eomgen.numeric.observe.observe`.
-    known : Mapping, optional
-        Known element values by name; strings may carry units (``"0.5 ozf/ft"``,
-        ``"2500 lbf"`` for a mass), numbers are SI. Values declared in the
-        system are known too, when they appear in the equations.
-    relations : sequence of str or sympy.Eq, optional
-        More equations, such as ``"m*g = k*d1"``; new names in them are
-        further unknowns (or known, when given in ``known``).
-    solve_for : sequence of str, optional
-        Parameters to solve for even though the system declares values for them.
-    transfer_pair : (str, str), optional
-        ``(input, output)`` of the transfer function whose dc gain is
-        ``behaviour.gain``; needed only when a gain was observed.
-
-    Returns
-    -------
-    ElementValues
-
-    Raises
-    ------
-    ModelError
-        When the equations do not determine the unknowns (too few or too
-        many), or the model is not of first or second order.
-    IdentificationError
-        When no positive solution exists.
-
-    Examples
-    --------
-    4.1: the string's weight per length is the balloon's stiffness.
-
-    >>> import eomgen as eg
-    >>> from eomgen.numeric.observe import observe
-    >>> balloon = eg.System("balloon", (eg.Mass("m", at="y"),
-    ...     eg.Damper("b", between=("y", eg.GROUND)), eg.Spring("k", between=("y", eg.GROUND))))
-    >>> ev = element_values(balloon, observe(half_cycle_ratio=-0.2, half_period="1.5 s"),
-    ...                     known={"k": "0.5 ozf/ft"})
-    >>> round(ev.value("m"), 4), round(ev.value("b"), 4), ev.unit("b")
-    (0.0824, 0.1767, 'N*s/m')
-    """
-    lin, system = sym.linear(model)
-    roles = sym.roles(system) if system is not None else {}
-    given = sym.si(known, roles, "known value")
-    bknown = behaviour.known()
-    poly, note, eqs = sym.behaviour_equations(lin, bknown, transfer_pair)
-    rel = [sym.relation(r) for r in relations]
-    values, unknowns = sym.split_unknowns(eqs + rel, bknown, sym.declared(system), given, solve_for)
-    sol, val = sym.solve_positive(eqs + rel, unknowns, values)
-    units = sym.units_of(unknowns, roles)
-    steps = sym.element_steps(poly, note, eqs, rel, values, sol, val, units)
-    return ElementValues(
-        tuple((u.name, val[u]) for u in unknowns),
-        tuple(units.items()),
-        tuple((u, sol[u]) for u in unknowns),
-        tuple((x.name, v) for x, v in values.items()),
-        steps,
-    )
-
-
-def behaviour_of(
-    model: System | LinearModel, values: Mapping[str, float | str] | None = None
-) -> Behaviour:
-    r"""Return :math:`\zeta, \omega_n, \omega_d` (second order) or :math:`\tau` (first order) for element values.
-
-    ``values`` (SI numbers or strings with units) add to, or override, the
-    values declared in the system.
-
-    Examples
-    --------
-    4.5(d): blocking half the coils doubles the stiffness of a critically
-    damped suspension, so :math:`\zeta = 1/\sqrt 2`.
-
-    >>> import eomgen as eg
-    >>> k = parameter("k")
-    >>> car = eg.System("car", (eg.Mass("m", at="z"), eg.Damper("b", between=("z", eg.GROUND)),
-    ...     eg.Spring("springs", between=("z", eg.GROUND), k=2 * k)))
-    >>> round(behaviour_of(car, {"m": 1.0, "k": 1.0, "b": 2.0}).zeta, 4)
-    0.7071
-    """
-    lin, system = sym.linear(model)
-    given = sym.declared(system) | sym.si(values, sym.roles(system) if system else {}, "value")
-    vals = {parameter(n): v for n, v in given.items()}
-    poly, note = sym.standard_form(characteristic_polynomial(lin))
-    return sym.behaviour_from(poly, note, vals)
-
-
-@dataclass(frozen=True, slots=True)
 class Fit:
     r"""Parameters fitted to recorded data, with standard errors and the fitted model.
 
@@ -199,7 +64,7 @@ class Fit:
     standard error (SI); ``fixed`` lists the values held fixed; ``residuals``
     are model minus data, shaped like the data; ``cost`` is half the sum of
     squares minimized; ``model`` is the fitted
-    :class:`~eomgen.numeric.results.BoundStateSpace` from the input to the
+    :class:`~eomgen.numeric.bound.BoundStateSpace` from the input to the
     recorded outputs and ``response`` its response, sampled like the data;
     ``covariance`` is that of the estimates; ``initial`` holds the starting
     values of the fitted parameters (given, or read from the record).
@@ -349,8 +214,6 @@ def fit_response(
         res,
         f"{len(t)} samples of {', '.join(outs)}",
     )
-    from eomgen.numeric.response import forced_response, initial_response
-
     if u is None:
         resp = initial_response(kw["model"], np.zeros(ss.n_states) if x_init is None else x_init, t)
     else:
@@ -381,8 +244,6 @@ def _start_from_record(
     output: str,
 ) -> tuple[np.ndarray, tuple[Step, ...]]:
     """Starting values of the fitted parameters given no guess, read from the record."""
-    from eomgen.numeric.record import record_behaviour, starting_values
-
     behaviour = record_behaviour(t, y, u)
     free = [n for n, v in zip(names, p0, strict=True) if np.isnan(v)]
     held = fixed | {n: float(v) for n, v in zip(names, p0, strict=True) if not np.isnan(v)}
@@ -502,7 +363,5 @@ def fit_frequency_response(
         res,
         f"a frequency response at {len(w)} frequencies",
     )
-    from eomgen.numeric.frequency import frequency_response
-
     resp = replace(frequency_response(kw["model"], w), title="fitted frequency response")
     return Fit(residuals=resp.H - Hd, response=resp, **kw)

@@ -8,7 +8,7 @@ the transient takes to fall to :math:`e^{-1}` of its start (a time constant).
 :func:`record_behaviour` turns those readings into a
 :class:`~eomgen.numeric.observe.Behaviour` with the formulas of
 :mod:`eomgen.numeric.observe`; :func:`starting_values` turns the behaviour into
-values of the fitted parameters, by :func:`~eomgen.numeric.identify.element_values`
+values of the fitted parameters, by :func:`~eomgen.numeric.elements.element_values`
 when the model is of first or second order and the readings determine the
 parameters, otherwise by matching the model's slowest pole (and its dc gain)
 to the readings numerically, the other directions held at reference values.
@@ -38,6 +38,7 @@ import sympy as sp
 from eomgen.derivation import Step
 from eomgen.errors import EomgenError, ModelError
 from eomgen.notation import equation
+from eomgen.numeric.elements import element_values
 from eomgen.numeric.observe import (
     OMEGA_D,
     TAU,
@@ -226,7 +227,7 @@ def starting_values(
 ) -> tuple[dict[str, float], str]:
     r"""Return starting values of the parameters ``fit`` for ``behaviour``, and how they were found.
 
-    First by :func:`~eomgen.numeric.identify.element_values` (the
+    First by :func:`~eomgen.numeric.elements.element_values` (the
     characteristic polynomial of a first- or second-order model matched to
     :math:`s^2 + 2\zeta\omega_n s + \omega_n^2` or :math:`\tau s + 1`, the dc
     gain to its transfer function); when that does not apply (a higher order,
@@ -249,8 +250,6 @@ def starting_values(
     >>> {n: round(x, 6) for n, x in v.items()}, how
     ({'m': 1.0, 'c': 1.0, 'k': 4.0}, 'element values')
     """
-    from eomgen.numeric.identify import element_values
-
     if model is not None and not _is_state_space(model):
         b = Behaviour(behaviour.zeta, behaviour.omega_n, None, behaviour.tau, behaviour.gain)
         try:

@@ -1,17 +1,14 @@
 r"""Linear time responses of bound models: step, impulse, initial condition and forced.
 
-Every response is computed by exact discretization, not by an ODE solver.
-For an input that is constant on an interval the augmented state
-:math:`z = (x, 1)` obeys :math:`\dot z = Fz` with :math:`F = [[A, Bu], [0, 0]]`,
-so on a uniform grid :math:`z_{k} = \Phi^k z_0` with :math:`\Phi = e^{F\,\Delta t}`.
-The powers are applied in blocks (:math:`\Phi^j`, :math:`j < L \approx \sqrt{N/n}`,
-times :math:`\Phi^{Lb} z_0`): exact and vectorized. Piecewise-constant inputs
-(:class:`Piecewise`) switch exactly at their times; sampled and callable inputs
-are linear between samples (first-order hold), as in :func:`scipy.signal.lsim`.
+Every response is computed by exact discretization, not by an ODE solver
+(:mod:`eomgen.numeric.hold`): a constant input exactly, on a uniform grid by
+powers of one matrix exponential. Piecewise-constant inputs (:class:`Piecewise`)
+switch exactly at their times; sampled and callable inputs are linear between
+samples (first-order hold), as in :func:`scipy.signal.lsim`.
 
 Examples
 --------
->>> from eomgen.numeric.bind import BoundTransferFunction
+>>> from eomgen.numeric.bound import BoundTransferFunction
 >>> car = BoundTransferFunction.from_coefficients([1], [500, 2000, 5e4], input="F", output="z")
 >>> r = step_response(car, t_final=5.0, n=501)
 >>> round(float(r.y[0, -1]) * 5e4, 4)  # settles at F/k
@@ -28,8 +25,11 @@ from typing import Any
 import numpy as np
 
 from eomgen.errors import ModelError
-from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction, bind
-from eomgen.numeric.results import BoundStateSpace, TimeResponse
+from eomgen.numeric.bind import bind
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
+from eomgen.numeric.hold import augmented, constant_input, expm, first_order_hold_states
+from eomgen.numeric.lti import default_window, excited
+from eomgen.numeric.results import TimeResponse
 
 __all__ = [
     "Piecewise",
@@ -80,45 +80,6 @@ def as_state_space(model: Any) -> BoundStateSpace:
     return as_state_space(bind(model))
 
 
-def _modal_weights(ss: BoundStateSpace, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-    """Poles and, when A is diagonalizable, each mode's largest contribution to the outputs."""
-    lam, V = np.linalg.eig(ss.A)
-    if not np.isfinite(V).all() or np.linalg.cond(V) > 1e10:
-        return lam, None
-    w = np.linalg.solve(V, x.astype(complex))
-    return lam, np.abs(w) * np.abs(ss.C @ V).max(axis=0, initial=0.0)
-
-
-def _excited(ss: BoundStateSpace, x: np.ndarray) -> np.ndarray:
-    """The poles a state direction ``x`` (an input column, an initial state) excites and the outputs see."""
-    if ss.n_states == 0:
-        return np.zeros(0, complex)
-    lam, weight = _modal_weights(ss, x)
-    if weight is None or not weight.any():
-        return lam
-    return lam[weight > 1e-9 * weight.max()]
-
-
-def _t_final(lam: np.ndarray, n: int) -> float:
-    """A window that shows the slowest excited mode settle, sampled finely enough to see the fastest."""
-    if lam.size == 0:
-        return 1.0
-    size = max(np.abs(lam).max(), 1e-300)
-    rate = -lam.real
-    stable = rate > 1e-9 * size
-    if stable.all():
-        end = 7.0 / rate.min()
-    else:
-        moving = np.abs(lam) > 1e-9 * size
-        end = 10.0 / np.abs(lam[moving]).min() if moving.any() else 1.0
-        if (rate < -1e-9 * size).any():
-            end = min(end, 5.0 / -rate.min())
-    spin = np.abs(lam.imag).max()
-    if spin > 0:
-        end = min(end, max(n / 20, 1) * 2 * np.pi / spin)
-    return float(end)
-
-
 def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]) -> np.ndarray:
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 2 <= n <= 10**7:
         msg = f"n: give a number of samples from 2 to 10^7, got {n!r}"
@@ -129,7 +90,7 @@ def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]
         ):
             msg = f"t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
             raise ModelError(msg)
-        end = float(t_final) if t_final is not None else _t_final(poles(), n)
+        end = float(t_final) if t_final is not None else default_window(poles(), n)
         return np.linspace(0.0, end, int(n))
     times = np.asarray(t, dtype=float).ravel()
     if (
@@ -141,66 +102,6 @@ def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]
         msg = "t: give finite, non-decreasing times from t >= 0"
         raise ModelError(msg)
     return times
-
-
-def _expm(F: np.ndarray) -> np.ndarray:
-    from scipy.linalg import expm
-
-    return expm(F)
-
-
-def _powers(Phi: np.ndarray, z: np.ndarray, count: int) -> np.ndarray:
-    """Return ``[Phi^k z for k < count]`` (rows), by blocks of about sqrt(count/size) powers."""
-    size = len(z)
-    L = max(
-        1, round(np.sqrt(count / size))
-    )  # balances L size^3 (powers) against count/L size^2 (starts)
-    P = np.empty((L, size, size))
-    P[0] = np.eye(size)
-    for j in range(1, L):
-        P[j] = P[j - 1] @ Phi
-    PL = P[-1] @ Phi
-    nb = -(-count // L)
-    S = np.empty((nb, size))
-    S[0] = z
-    for b in range(1, nb):
-        S[b] = PL @ S[b - 1]
-    Z = (P.reshape(L * size, size) @ S.T).reshape(L, size, nb)  # one BLAS product
-    return Z.transpose(2, 0, 1).reshape(-1, size)[:count]
-
-
-def _augmented(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    n = len(A)
-    F = np.zeros((n + 1, n + 1))
-    F[:n, :n], F[:n, n] = A, b
-    return F
-
-
-def _hold(A: np.ndarray, b: np.ndarray, x0: np.ndarray, t0: float, times: np.ndarray) -> np.ndarray:
-    """States at ``times`` (>= t0) from ``x0`` at ``t0`` under the constant forcing ``b = B u``."""
-    n = len(x0)
-    F = _augmented(A, b)
-    z0 = np.append(x0, 1.0)
-    if times.size == 0:
-        return np.zeros((0, n))
-    tau = times - t0
-    first = _expm(F * tau[0]) @ z0 if tau[0] else z0
-    steps = np.diff(tau)
-    if times.size < 3 or np.ptp(steps) <= 1e-9 * abs(steps.mean()):
-        dt = (tau[-1] - tau[0]) / (times.size - 1) if times.size > 1 else 0.0
-        return _powers(_expm(F * dt), first, times.size)[:, :n]
-    mu, W = np.linalg.eig(F)  # a non-uniform grid: modal form when F is diagonalizable
-    if np.isfinite(W).all() and np.linalg.cond(W) < 1e6:
-        w = np.linalg.solve(W, first.astype(complex))
-        return ((W * w[None, :]) @ np.exp(np.outer(mu, tau - tau[0]))).real.T[:, :n]
-    Z = np.empty((times.size, n + 1))
-    Z[0] = first
-    cache: dict[float, np.ndarray] = {}
-    for k, h in enumerate(steps):
-        if h not in cache:
-            cache[h] = _expm(F * h)
-        Z[k + 1] = cache[h] @ Z[k]
-    return Z[:, :n]
 
 
 def _result(
@@ -232,7 +133,7 @@ def _result(
 def _setup(model: Any, input: str | None, t: Any, t_final: float | None, n: int) -> tuple:
     ss = as_state_space(model)
     k = ss.input_index(input)
-    return ss, k, _grid(t, t_final, n, lambda: _excited(ss, ss.B[:, k]))
+    return ss, k, _grid(t, t_final, n, lambda: excited(ss.A, ss.C, ss.B[:, k]))
 
 
 def step_response(
@@ -270,7 +171,7 @@ def step_response(
     ss, k, times = _setup(model, input, t, t_final, n)
     u = np.zeros(len(ss.inputs))
     u[k] = amplitude
-    X = _hold(ss.A, ss.B @ u, np.zeros(ss.n_states), 0.0, times)
+    X = constant_input(ss.A, ss.B @ u, np.zeros(ss.n_states), 0.0, times)
     return _result(ss, times, X, np.repeat(u[:, None], times.size, axis=1), "step", k, amplitude)
 
 
@@ -289,7 +190,7 @@ def impulse_response(
     of the output is not included. Parameters are those of :func:`step_response`.
     """
     ss, k, times = _setup(model, input, t, t_final, n)
-    X = _hold(ss.A, np.zeros(ss.n_states), ss.B[:, k] * amplitude, 0.0, times)
+    X = constant_input(ss.A, np.zeros(ss.n_states), ss.B[:, k] * amplitude, 0.0, times)
     return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "impulse", k, amplitude)
 
 
@@ -339,8 +240,8 @@ def initial_response(
     """
     ss = as_state_space(model)
     x = _initial_state(ss, x0)
-    times = _grid(t, t_final, n, lambda: _excited(ss, x))
-    X = _hold(ss.A, np.zeros(ss.n_states), x, 0.0, times)
+    times = _grid(t, t_final, n, lambda: excited(ss.A, ss.C, x))
+    X = constant_input(ss.A, np.zeros(ss.n_states), x, 0.0, times)
     return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "initial", None)
 
 
@@ -366,31 +267,14 @@ def _piecewise(
     for lo, hi in itertools.pairwise(edges):
         uk = _vector(ss, u.value(lo), k)
         sel = (times >= lo) & (times < hi)
-        X[sel] = _hold(ss.A, ss.B @ uk, x, clock, times[sel])
+        X[sel] = constant_input(ss.A, ss.B @ uk, x, clock, times[sel])
         U[:, sel] = uk[:, None]
         if np.isfinite(hi):
             x, clock = (
-                (_expm(_augmented(ss.A, ss.B @ uk) * (hi - clock)) @ np.append(x, 1.0))[:-1],
+                (expm(augmented(ss.A, ss.B @ uk) * (hi - clock)) @ np.append(x, 1.0))[:-1],
                 hi,
             )
     return X, U
-
-
-def _sampled(ss: BoundStateSpace, U: np.ndarray, times: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """First-order hold: the input is linear between samples."""
-    n, m = ss.n_states, len(ss.inputs)
-    X = np.empty((times.size, n))
-    X[0] = x
-    cache: dict[float, tuple[np.ndarray, ...]] = {}
-    for k, h in enumerate(np.diff(times)):
-        if h not in cache:
-            F = np.zeros((n + 2 * m, n + 2 * m))
-            F[:n, :n], F[:n, n : n + m], F[n : n + m, n + m :] = ss.A * h, ss.B * h, np.eye(m)
-            E = _expm(F)
-            cache[h] = (E[:n, :n], E[:n, n : n + m] - E[:n, n + m :], E[:n, n + m :])
-        Phi, G0, G1 = cache[h]
-        X[k + 1] = Phi @ X[k] + G0 @ U[:, k] + G1 @ U[:, k + 1]
-    return X
 
 
 def forced_response(
@@ -440,15 +324,15 @@ def forced_response(
     if isinstance(u, Piecewise):
         end = t_final
         if t is None and t_final is None:
-            end = max(float(a) for a, _ in u.steps) + _t_final(
-                _excited(ss, ss.B.sum(axis=1) + x), n
+            end = max(float(a) for a, _ in u.steps) + default_window(
+                excited(ss.A, ss.C, ss.B.sum(axis=1) + x), n
             )
         X, U = _piecewise(ss, u, times := _grid(t, end, n, lambda: np.zeros(0)), x, k)
         return _result(ss, times, X, U, "forced", k)
     if t is None and not callable(u):
         msg = "forced_response: give the sample times t of the input samples u"
         raise ModelError(msg)
-    times = _grid(t, t_final, n, lambda: _excited(ss, ss.B.sum(axis=1) + x))
+    times = _grid(t, t_final, n, lambda: excited(ss.A, ss.C, ss.B.sum(axis=1) + x))
     samples = _samples(u, times) if callable(u) else np.asarray(u, dtype=float)
     if samples.ndim == 1 and k is None:
         msg = f"forced_response: say which input u drives (inputs: {', '.join(ss.inputs)})"
@@ -457,7 +341,7 @@ def forced_response(
     if U.shape != (len(ss.inputs), times.size):
         msg = f"u: expected {times.size} samples per input, got shape {samples.shape}"
         raise ModelError(msg)
-    return _result(ss, times, _sampled(ss, U, times, x), U, "forced", k)
+    return _result(ss, times, first_order_hold_states(ss.A, ss.B, U, times, x), U, "forced", k)
 
 
 def _samples(f: Callable[..., Any], times: np.ndarray) -> np.ndarray:

@@ -23,8 +23,7 @@ import numpy as np
 import sympy as sp
 
 from eomgen.notation import s
-from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction
-from eomgen.numeric.results import BoundStateSpace
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
 from eomgen.present.blocks import Block, Document, Equations, Inline, Paragraph, Text, Unit, line
 from eomgen.present.document import document
 from eomgen.present.forms import FEEDTHROUGH, OUTPUT_MATRIX, matrix_blocks, ratio_rows, signal

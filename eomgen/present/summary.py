@@ -35,7 +35,7 @@ from eomgen.model import System
 from eomgen.model.roles import gain_unit, input_role
 from eomgen.model.units import convert
 from eomgen.notation import s
-from eomgen.numeric.results import unit_of_quantity
+from eomgen.numeric.units import unit_of_quantity
 from eomgen.present.blocks import (
     Block,
     Document,

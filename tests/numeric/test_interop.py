@@ -19,7 +19,8 @@ from eomgen.numeric import (
     to_control,
     to_scipy,
 )
-from eomgen.numeric.interop import coefficients_and_roots, realization
+from eomgen.numeric.lti import realization
+from eomgen.numeric.polynomials import coefficients_and_roots
 
 control = pytest.importorskip("control")
 
@@ -80,7 +81,7 @@ def test_realization_reproduces_the_transfer_function():
     H = BoundTransferFunction.from_coefficients(
         [1, 0, 0], [1, 4, 100]
     )  # s^2/(s^2 + 4 s + 100): D = 1
-    A, B, C, D = realization(H)
+    A, B, C, D = realization(H.num, H.den)
     w = np.geomspace(0.1, 1e3, 50)
     ss_H = C @ np.linalg.solve(
         1j * w[:, None, None] * np.eye(2) - A, np.broadcast_to(B, (w.size, 2, 1))
@@ -90,7 +91,7 @@ def test_realization_reproduces_the_transfer_function():
         ss_H[:, 0, 0] + D[0, 0], (1j * w) ** 2 / ((1j * w) ** 2 + 4j * w + 100), rtol=1e-10
     )
     with pytest.raises(ModelError, match="improper"):
-        realization(BoundTransferFunction.from_coefficients([1, 0, 0], [1, 1]))
+        BoundTransferFunction.from_coefficients([1, 0, 0], [1, 1]).state_space()
 
 
 def test_irrational_coefficients_fall_back_to_double_precision():
