@@ -29,8 +29,15 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from eomgen.derivation import derive
 from eomgen.errors import ModelError
-from eomgen.linear import LinearModel, StateSpace, TransferFunction, characteristic_polynomial
+from eomgen.linear import (
+    LinearModel,
+    StateSpace,
+    TransferFunction,
+    characteristic_polynomial,
+    linearize,
+)
 from eomgen.model import System
 from eomgen.notation import s
 from eomgen.numeric.bind import parameter_values
@@ -138,9 +145,6 @@ def critical_damping(obj: Any, damper: str) -> Any:
     """
     values: dict[str, float] | None = None
     if isinstance(obj, System):
-        from eomgen.derivation import derive
-        from eomgen.linear import linearize
-
         values = {x.name: v for x, v in parameter_values(obj).items()}
         if (
             damper in {e.name for e in obj.elements}

@@ -37,6 +37,7 @@ import sympy as sp
 
 from eomgen.derivation import Step
 from eomgen.errors import EomgenError, ModelError
+from eomgen.linear import StateSpace
 from eomgen.notation import equation
 from eomgen.numeric.elements import element_values
 from eomgen.numeric.observe import (
@@ -269,8 +270,6 @@ def starting_values(
 
 
 def _is_state_space(model: object) -> bool:
-    from eomgen.linear import StateSpace
-
     return isinstance(model, StateSpace)
 
 
