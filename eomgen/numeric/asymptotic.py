@@ -17,11 +17,12 @@ from typing import Any, Literal
 import numpy as np
 
 from eomgen.numeric.bound import BoundTransferFunction
+from eomgen.numeric.results import EqualByValue
 
 __all__ = ["Asymptotes", "BreakFrequency", "Segment", "asymptotes"]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class BreakFrequency:
     """A corner of the straight-line Bode magnitude: a real root or a complex pair (rad/s)."""
 
@@ -38,7 +39,7 @@ class BreakFrequency:
         return self.omega / (2 * np.pi)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Segment:
     """One straight piece of the asymptotic magnitude, from ``omega_from`` to ``omega_to`` (rad/s)."""
 
@@ -48,8 +49,8 @@ class Segment:
     magnitude_from: float  # the asymptote's |H| at omega_from (0 or inf at omega = 0 with a slope)
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class Asymptotes:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Asymptotes(EqualByValue):
     r"""The straight-line (asymptotic) Bode magnitude :math:`|k|\prod\max(\omega,|z|)/\prod\max(\omega,|p|)`."""
 
     gain: float
@@ -75,7 +76,7 @@ class Asymptotes:
         return out
 
 
-def asymptotes(tf: Any) -> Asymptotes:
+def asymptotes(tf: BoundTransferFunction) -> Asymptotes:
     """Return the break frequencies and straight-line segments of a bound transfer function's magnitude.
 
     Each nonzero real root breaks the slope by 20 dB/decade at its :math:`|r|`,
@@ -92,15 +93,17 @@ def asymptotes(tf: Any) -> Asymptotes:
     if not isinstance(tf, BoundTransferFunction):
         msg = f"asymptotes() needs a bound transfer function (eomgen.bind(H, ...)), not {type(tf).__name__}"
         raise TypeError(msg)
-    roots = [(z, "zero") for z in tf.zeros] + [(p, "pole") for p in tf.poles]
+    roots: list[tuple[complex, Literal["pole", "zero"]]] = [(z, "zero") for z in tf.zeros] + [
+        (p, "pole") for p in tf.poles
+    ]
     size = max([1.0, *(abs(r) for r, _ in roots)])
     breaks = sorted(
         (
             BreakFrequency(
-                float(abs(r)),
-                kind,
-                2 if abs(r.imag) > 1e-12 * abs(r) else 1,
-                float(-r.real / abs(r)),
+                omega=float(abs(r)),
+                kind=kind,
+                order=2 if abs(r.imag) > 1e-12 * abs(r) else 1,
+                damping_ratio=float(-r.real / abs(r)),
             )
             for r, kind in roots
             if abs(r) > 1e-12 * size and r.imag >= -1e-12 * abs(r)
@@ -108,12 +111,21 @@ def asymptotes(tf: Any) -> Asymptotes:
         key=lambda b: b.omega,
     )
     origin = sum((1 if kind == "zero" else -1) for r, kind in roots if abs(r) <= 1e-12 * size)
-    result = Asymptotes(tf.gain, tf.zeros, tf.poles, tuple(breaks), ())
+    result = Asymptotes(
+        gain=tf.gain, zeros=tf.zeros, poles=tf.poles, breaks=tuple(breaks), segments=()
+    )
     edges = [0.0, *np.unique([b.omega for b in breaks]).tolist(), np.inf]
     slope, segments = 20.0 * origin, []
     for lo, hi in itertools.pairwise(edges):
         slope += 20.0 * sum(
             b.order * (1 if b.kind == "zero" else -1) for b in breaks if b.omega == lo
         )
-        segments.append(Segment(lo, hi, slope, float(result.magnitude(lo))))
+        segments.append(
+            Segment(
+                omega_from=lo,
+                omega_to=hi,
+                slope_db_per_decade=slope,
+                magnitude_from=float(result.magnitude(lo)),
+            )
+        )
     return replace(result, segments=tuple(segments))

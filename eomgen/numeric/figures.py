@@ -45,7 +45,7 @@ from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransfe
 from eomgen.numeric.hold import constant_input
 from eomgen.numeric.lti import default_window, excited
 from eomgen.numeric.response import as_state_space, step_response
-from eomgen.numeric.results import Modes, StepInfo, TimeResponse
+from eomgen.numeric.results import Modes, SteadyStateSource, StepInfo, TimeResponse
 
 __all__ = [
     "critical_damping",
@@ -212,7 +212,9 @@ def modes(model: Any) -> Modes:
     V = np.zeros((n, len(p)))
     V[p], V[r] = Vp, -Krr_inv_Krp @ Vp
     V = V / V[np.abs(V).argmax(axis=0), np.arange(len(p))][None, :]
-    return Modes(np.sqrt(np.clip(w2, 0, None)), V, model.names)
+    return Modes(
+        natural_frequencies=np.sqrt(np.clip(w2, 0, None)), shapes=V, coordinates=model.names
+    )
 
 
 def _crossing(f: Any, a: float, b: float, fa: float, fb: float) -> float:
@@ -445,26 +447,26 @@ def step_info(
             settled[k] = settle[k] is not None
             note = note or why
     return StepInfo(
-        r.labels[i],
-        r.units[i] if i < len(r.units) else "",
-        y0,
-        yss,
-        source,
-        rise_time,
-        peak,
-        peak_t,
-        overshoot,
-        undershoot,
-        settle[0],
-        settle[1],
-        settled[0],
-        settled[1],
-        ymin,
-        tmin,
-        ymax,
-        tmax,
-        float(t[-1]),
-        note,
+        output=r.labels[i],
+        unit=r.units[i] if i < len(r.units) else "",
+        initial_value=y0,
+        steady_state=yss,
+        steady_state_from=source,
+        rise_time=rise_time,
+        peak=peak,
+        peak_time=peak_t,
+        overshoot=overshoot,
+        undershoot=undershoot,
+        settling_time_2pct=settle[0],
+        settling_time_5pct=settle[1],
+        settled_2pct=settled[0],
+        settled_5pct=settled[1],
+        minimum=ymin,
+        minimum_time=tmin,
+        maximum=ymax,
+        maximum_time=tmax,
+        t_final=float(t[-1]),
+        note=note,
     )
 
 
@@ -478,7 +480,7 @@ def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:
     return default_window(excited(ss.A, ss.C, ss.B[:, ss.input_index(input)]), n)
 
 
-def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
+def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, SteadyStateSource, str]:
     ss = r.model
     if r.kind != "step" or not isinstance(ss, BoundStateSpace):
         return (

@@ -278,17 +278,26 @@ def frequency_response(
         _refuse(H, w, ss.outputs if ss is not None else (model.output,), ss, model, input)
     if ss is None:
         return FrequencyResponse(
-            w,
-            H,
-            model.input,
-            (model.output,),
-            (model.unit,),
-            model.title,
-            model.values,
-            model,
+            omega=w,
+            H=H,
+            input=model.input,
+            outputs=(model.output,),
+            units=(model.unit,),
+            title=model.title,
+            values=model.values,
+            model=model,
         )
     name = ss.inputs[ss.input_index(input)]
-    return FrequencyResponse(w, H, name, ss.outputs, ss.units, ss.title, ss.values, model)
+    return FrequencyResponse(
+        omega=w,
+        H=H,
+        input=name,
+        outputs=ss.outputs,
+        units=ss.units,
+        title=ss.title,
+        values=ss.values,
+        model=model,
+    )
 
 
 def _refuse(
@@ -381,11 +390,11 @@ def steady_state_sinusoid(
     if isinstance(model_or_tf, TransferFunction):
         M, phi = magnitude_phase(model_or_tf)
         return Sinusoid(
-            amplitude * M.subs(w_symbol, omega),
-            phi.subs(w_symbol, omega),
-            omega,
-            model_or_tf.output,
-            model_or_tf.input,
+            amplitude=amplitude * M.subs(w_symbol, omega),
+            phase=phi.subs(w_symbol, omega),
+            omega=omega,
+            output=model_or_tf.output,
+            input=model_or_tf.input,
         )
     w = np.asarray(omega, dtype=float)
     fr = frequency_response(model_or_tf, w.ravel(), input=input)
@@ -398,7 +407,13 @@ def steady_state_sinusoid(
     if w.ndim == 0:
         out = (float(out[0]), float(out[1]))
     return Sinusoid(
-        out[0], out[1], float(w) if w.ndim == 0 else w, fr.outputs[i], fr.input, fr.units[i], decays
+        amplitude=out[0],
+        phase=out[1],
+        omega=float(w) if w.ndim == 0 else w,
+        output=fr.outputs[i],
+        input=fr.input,
+        unit=fr.units[i],
+        decays=decays,
     )
 
 

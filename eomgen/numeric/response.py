@@ -29,7 +29,7 @@ from eomgen.numeric.bind import bind
 from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
 from eomgen.numeric.hold import augmented, constant_input, expm, first_order_hold_states
 from eomgen.numeric.lti import default_window, excited
-from eomgen.numeric.results import TimeResponse
+from eomgen.numeric.results import ResponseKind, TimeResponse
 
 __all__ = [
     "Piecewise",
@@ -47,18 +47,26 @@ class Piecewise:
 
     The input is 0 before the first start and takes each value from its start
     (inclusive) until the next. A value is a number (for the chosen input) or
-    one number per input.
+    one number per input. This type is how :func:`forced_response` tells a
+    piecewise input from samples: a list of pairs is samples (two inputs), never
+    guessed to be switching times.
 
     Examples
     --------
-    >>> Piecewise(((0.0, 0.5), (3.0, 0.0))).value(1.0)  # 4.10: torque on, off at t1 = 3 s
+    >>> Piecewise([(0.0, 0.5), (3.0, 0.0)]).value(1.0)  # 4.10: torque on, off at t1 = 3 s
     0.5
     """
 
     steps: tuple[tuple[float, Any], ...]
 
     def __post_init__(self) -> None:
-        starts = [float(a) for a, _ in self.steps]
+        try:
+            steps = tuple((float(a), v) for a, v in self.steps)
+        except (TypeError, ValueError):
+            msg = f"piecewise input: give (t_start, value) pairs in time order, got {self.steps!r}"
+            raise ModelError(msg) from None
+        object.__setattr__(self, "steps", steps)
+        starts = [a for a, _ in steps]
         if not starts or any(b < a for a, b in itertools.pairwise(starts)):
             msg = f"piecewise input: give (t_start, value) pairs in time order, got {self.steps!r}"
             raise ModelError(msg)
@@ -109,24 +117,24 @@ def _result(
     t: np.ndarray,
     X: np.ndarray,
     U: np.ndarray,
-    kind: str,
+    kind: ResponseKind,
     k: int | None,
     amplitude: float = 1.0,
 ) -> TimeResponse:
     Y = ss.C @ X.T + ss.D @ U
     return TimeResponse(
-        t,
-        Y,
-        ss.outputs,
-        ss.units,
-        ss.inputs[k] if k is not None else "",
-        kind,
-        ss.title,
-        ss.values,
-        X.T.copy(),
-        ss.states,
-        ss,
-        amplitude,
+        t=t,
+        y=Y,
+        labels=ss.outputs,
+        units=ss.units,
+        input=ss.inputs[k] if k is not None else "",
+        kind=kind,
+        title=ss.title,
+        values=ss.values,
+        x=X.T.copy(),
+        state_labels=ss.states,
+        model=ss,
+        amplitude=amplitude,
     )
 
 
@@ -293,10 +301,12 @@ def forced_response(
     ----------
     model : BoundStateSpace, BoundTransferFunction or BoundLinearModel
         The bound model.
-    u : array_like, callable, Piecewise, list of (t_start, value) or float
+    u : array_like, callable, Piecewise or float
         Samples at ``t`` (shape ``(len(t),)`` for the chosen input or
-        ``(n_inputs, len(t))``), a function of time, a piecewise-constant
-        input (exact switching), or a constant.
+        ``(n_inputs, len(t))``), a function of time, a :class:`Piecewise`
+        input (exact switching: ``Piecewise([(0.0, 0.5), (3.0, 0.0)])``), or a
+        constant. A list is always samples: switching times are given by the
+        type, never guessed from the shape of a list.
     t : array_like, optional
         Sample times (s); required for sampled ``u``.
     x0 : array_like or dict, optional
@@ -313,12 +323,6 @@ def forced_response(
     ss = as_state_space(model)
     k = ss.input_index(input) if input is not None or len(ss.inputs) == 1 else None
     x = _initial_state(ss, x0)
-    if (
-        isinstance(u, list | tuple)
-        and u
-        and all(isinstance(p, list | tuple) and len(p) == 2 for p in u)
-    ):
-        u = Piecewise(tuple((float(a), v) for a, v in u))
     if isinstance(u, int | float) and not isinstance(u, bool):
         u = Piecewise(((0.0, float(u)),))
     if isinstance(u, Piecewise):
@@ -330,7 +334,10 @@ def forced_response(
         X, U = _piecewise(ss, u, times := _grid(t, end, n, lambda: np.zeros(0)), x, k)
         return _result(ss, times, X, U, "forced", k)
     if t is None and not callable(u):
-        msg = "forced_response: give the sample times t of the input samples u"
+        msg = (
+            "forced_response: give the sample times t of the input samples u "
+            "(for a piecewise-constant input, pass Piecewise([(t_start, value), ...]))"
+        )
         raise ModelError(msg)
     times = _grid(t, t_final, n, lambda: excited(ss.A, ss.C, ss.B.sum(axis=1) + x))
     samples = _samples(u, times) if callable(u) else np.asarray(u, dtype=float)

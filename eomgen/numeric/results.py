@@ -9,28 +9,92 @@ that the algorithms can refine what they read from it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal, TypeAlias
 
 import numpy as np
 import sympy as sp
 
+from eomgen.errors import ModelError
 from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
 
 __all__ = [
+    "EqualByValue",
     "Event",
+    "EventKind",
     "FrequencyResponse",
     "MagnitudePhase",
     "Modes",
+    "ResponseKind",
     "Simulation",
     "Sinusoid",
+    "SteadyStateSource",
     "StepInfo",
     "TimeResponse",
 ]
 
+#: What a :class:`TimeResponse` answers: a step, an impulse, an initial state, an
+#: arbitrary input; ``""`` for one not made by eomgen (recorded, built by hand).
+ResponseKind: TypeAlias = Literal["step", "impulse", "initial", "forced", ""]
+_RESPONSE_KINDS = frozenset(ResponseKind.__args__)  # type: ignore[attr-defined]
 
-@dataclass(frozen=True, slots=True)
-class TimeResponse:
+#: What happened at an :class:`Event` of a simulation: a cord went slack or taut, a
+#: contact opened or closed, a coordinate turned (a velocity crossed zero), the run
+#: stopped (a switch limit).
+EventKind: TypeAlias = Literal["slack", "taut", "open", "close", "turning point", "stopped"]
+
+#: Where :attr:`StepInfo.steady_state` came from (``""`` when there is none).
+SteadyStateSource: TypeAlias = Literal["dc gain", "last sample", ""]
+
+
+def _same(a: object, b: object) -> bool:
+    """Whether two field values are equal: arrays by shape and values (NaN equal to NaN)."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        x, y = np.asarray(a), np.asarray(b)
+        if x.shape != y.shape:
+            return False
+        try:
+            return bool(np.array_equal(x, y, equal_nan=True))
+        except TypeError:  # a dtype without NaN (objects, strings)
+            return bool(np.array_equal(x, y))
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return bool(a == b)
+
+
+class EqualByValue:
+    """Equality of a frozen dataclass field by field, numpy arrays compared by value.
+
+    The generated ``__eq__`` of a dataclass compares tuples of fields, which
+    raises for numpy arrays ("truth value of an array is ambiguous"). Two
+    results are equal when they hold the same numbers, labels and units
+    (fields marked ``compare=False``, such as the model that produced a
+    response, are left out). Such a result is not hashable, as an array is not.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 1, 3)
+    >>> TimeResponse(t=t, y=t[None], labels=("x",), units=("m",)) == TimeResponse(
+    ...     t=t.copy(), y=t[None].copy(), labels=("x",), units=("m",))
+    True
+    """
+
+    __slots__ = ()
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self is other or all(
+            _same(getattr(self, f.name), getattr(other, f.name))
+            for f in fields(self)  # type: ignore[arg-type]
+            if f.compare
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class TimeResponse(EqualByValue):
     """A time history of one or more outputs.
 
     ``y`` has shape ``(len(labels), len(t))``; ``units`` are SI unit strings
@@ -44,7 +108,7 @@ class TimeResponse:
     labels: tuple[str, ...]
     units: tuple[str, ...]
     input: str = ""
-    kind: str = ""
+    kind: ResponseKind = ""
     title: str = ""
     values: tuple[tuple[str, float], ...] = ()
     x: np.ndarray | None = field(default=None, repr=False)
@@ -53,6 +117,11 @@ class TimeResponse:
     model: BoundStateSpace | None = field(default=None, repr=False, compare=False)
     #: The step or impulse amplitude (``kind`` ``"step"`` or ``"impulse"``).
     amplitude: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in _RESPONSE_KINDS:
+            msg = f"TimeResponse kind must be one of {sorted(_RESPONSE_KINDS)}, got {self.kind!r}"
+            raise ModelError(msg)
 
     def output(self, label: str) -> np.ndarray:
         """Return the samples of the output called ``label``."""
@@ -63,8 +132,8 @@ class TimeResponse:
             raise KeyError(msg) from None
 
 
-@dataclass(frozen=True, slots=True)
-class FrequencyResponse:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class FrequencyResponse(EqualByValue):
     """A frequency response: complex ``H`` of shape ``(len(outputs), len(omega))``.
 
     ``omega`` is in rad/s (use :attr:`hz` for cycles per second).
@@ -111,18 +180,18 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self.H), axis=-1))
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Event:
     """Something that happened during a simulation: a cord went slack, a contact opened."""
 
     time: float
-    kind: str
+    kind: EventKind
     element: str = ""
     detail: str = ""
 
 
-@dataclass(frozen=True, slots=True)
-class Simulation:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Simulation(EqualByValue):
     """A nonlinear or piecewise simulation: outputs, states and the events located."""
 
     t: np.ndarray
@@ -144,8 +213,8 @@ class Simulation:
             raise KeyError(msg) from None
 
 
-@dataclass(frozen=True, slots=True)
-class Sinusoid:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Sinusoid(EqualByValue):
     r"""A steady-state sinusoid :math:`y(t) = A \sin(\Omega t + \phi)` per unit ``sin`` input.
 
     ``amplitude`` and ``phase`` (rad) are floats or arrays for a bound model and
@@ -173,7 +242,7 @@ class Sinusoid:
         return self.amplitude * np.sin(self.omega * np.asarray(time) + self.phase)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StepInfo:
     """Figures of merit of one output's step response (see :func:`eomgen.numeric.step_info`).
 
@@ -190,7 +259,7 @@ class StepInfo:
     unit: str
     initial_value: float
     steady_state: float | None
-    steady_state_from: str
+    steady_state_from: SteadyStateSource
     rise_time: float | None
     peak: float
     peak_time: float
@@ -208,8 +277,8 @@ class StepInfo:
     note: str = ""
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class Modes:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Modes(EqualByValue):
     r"""Undamped natural frequencies (rad/s) and mode shapes of :math:`K v = \omega^2 M v`.
 
     ``shapes[:, i]`` is mode ``i`` over ``coordinates``, scaled so that its

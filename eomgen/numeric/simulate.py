@@ -391,7 +391,12 @@ def _integrate(
                 kind = "maximum" if plant.point(te, xe, modes)[1 + 2 * n + coord] < 0 else "minimum"
                 unit = _UNITS[plant.system.coordinate(name).kind.value][0]
                 events.append(
-                    Event(te, "turning point", name, f"{kind} of {name}: {xe[coord]:.6g} {unit}")
+                    Event(
+                        time=te,
+                        kind="turning point",
+                        element=name,
+                        detail=f"{kind} of {name}: {xe[coord]:.6g} {unit}",
+                    )
                 )
                 segments[-1][4].append(te)
         tt, x, args = stop, sol.y[:, -1], plant.point(stop, sol.y[:, -1], modes)
@@ -408,10 +413,12 @@ def _integrate(
                 domain = plant.system.coordinate(node).kind.value if node else "translational"
                 u, v = _UNITS[domain][:2]
                 detail = f"stretch {st:.6g} {u}, stretch rate {rate:.6g} {v}"
-                events.append(Event(tt, kind, b.name, detail))
+                events.append(Event(time=tt, kind=kind, element=b.name, detail=detail))
     stopped = tt < t_final
     if stopped:
-        events.append(Event(tt, "stopped", "", f"more than {limit} switches (chattering)"))
+        events.append(
+            Event(time=tt, kind="stopped", detail=f"more than {limit} switches (chattering)")
+        )
     return segments, sorted(events, key=lambda e: e.time), stopped
 
 

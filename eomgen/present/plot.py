@@ -8,7 +8,8 @@ matplotlib is imported inside the functions; the backend is whatever matplotlib 
 Examples
 --------
 >>> from eomgen.numeric.results import TimeResponse
->>> fig, axes = plot(TimeResponse(np.linspace(0, 1, 11), np.linspace(0, 1, 11)[None, :], ("x",), ("m",)))
+>>> t = np.linspace(0, 1, 11)
+>>> fig, axes = plot(TimeResponse(t=t, y=t[None, :], labels=("x",), units=("m",)))
 >>> axes[0].get_ylabel()
 'x [m]'
 """
@@ -241,8 +242,9 @@ def plot(
     Examples
     --------
     >>> from eomgen.numeric.results import Event, Simulation
-    >>> sim = Simulation(np.linspace(0, 2, 21), np.vstack([np.linspace(0, 2, 21), np.ones(21)]), ("y", "force(c)"),
-    ...                  ("m", "N"), events=(Event(1.0, "taut", "c"),), title="jump")
+    >>> sim = Simulation(t=np.linspace(0, 2, 21), y=np.vstack([np.linspace(0, 2, 21), np.ones(21)]),
+    ...                  labels=("y", "force(c)"), units=("m", "N"),
+    ...                  events=(Event(time=1.0, kind="taut", element="c"),), title="jump")
     >>> fig, axes = plot(sim)
     >>> [a.get_ylabel() for a in axes]
     ['y [m]', 'force in c [N]']
@@ -338,7 +340,8 @@ def plot_cases(
     --------
     >>> from eomgen.numeric.results import TimeResponse
     >>> tt = np.linspace(0, 1, 11)
-    >>> fig, ax = plot_cases([TimeResponse(tt, tt[None], ("x",), ("m",)), TimeResponse(tt, 2 * tt[None], ("x",), ("m",))],
+    >>> fig, ax = plot_cases([TimeResponse(t=tt, y=tt[None], labels=("x",), units=("m",)),
+    ...                       TimeResponse(t=tt, y=2 * tt[None], labels=("x",), units=("m",))],
     ...                      ["slow", "fast"])
     >>> [t.get_text() for t in ax.get_legend().get_texts()]
     ['slow', 'fast']
@@ -418,7 +421,8 @@ def phase_portrait(
     --------
     >>> from eomgen.numeric.results import TimeResponse
     >>> tt = np.linspace(0, 6.3, 64)
-    >>> r = TimeResponse(tt, np.vstack([np.sin(tt), np.cos(tt)]), ("x", "velocity(x)"), ("m", "m/s"))
+    >>> r = TimeResponse(t=tt, y=np.vstack([np.sin(tt), np.cos(tt)]), labels=("x", "velocity(x)"),
+    ...                  units=("m", "m/s"))
     >>> fig, ax = phase_portrait(r, "x")
     >>> ax.get_xlabel(), ax.get_ylabel()
     ('x [m]', 'velocity of x [m/s]')
@@ -523,7 +527,8 @@ def bode(
     Examples
     --------
     >>> w = np.geomspace(0.1, 100, 200)
-    >>> fr = FrequencyResponse(w, (1 / (1j * w + 1))[None, :], "F", ("x",), ("m",), title="lag")
+    >>> fr = FrequencyResponse(omega=w, H=(1 / (1j * w + 1))[None, :], input="F", outputs=("x",),
+    ...                        units=("m",), title="lag")
     >>> fig, (mag, phase) = bode(fr, asymptotes=[([0.1, 1, 100], [1, 1, 0.01])])
     >>> mag.get_ylabel(), phase.get_ylabel(), phase.get_xlabel()
     ('|x/F| [dB]', 'phase [deg]', 'frequency [rad/s]')

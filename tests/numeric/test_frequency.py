@@ -239,7 +239,9 @@ def test_resonance_and_antiresonance_of_m1_and_m2_there_4_18():
 
 def test_peaks_from_samples_only_are_interpolated():
     fr = frequency_response(ss418())
-    bare = type(fr)(fr.omega, fr.H, fr.input, fr.outputs)  # no model: parabolic refinement
+    bare = type(fr)(
+        omega=fr.omega, H=fr.H, input=fr.input, outputs=fr.outputs
+    )  # no model: parabolic refinement
     (low, _), (anti,) = peaks(bare, "x1").resonances, peaks(bare, "x1").antiresonances
     maxima, minima = _grid_extrema(lambda w: h418(w)[0], 0.5, 500.0)
     assert low.omega == pytest.approx(maxima[0], rel=1e-3)

@@ -124,7 +124,7 @@ def test_disk_drive_torque_on_then_off_4_10():
     )
     ss = bind(linearize(eg.derive(disk).eom), J=J, b=b).state_space(outputs=["omega"])
     t = np.linspace(0, 5, 1001)
-    r = forced_response(ss, [(0.0, Tm), (t1, 0.0)], t)
+    r = forced_response(ss, Piecewise([(0.0, Tm), (t1, 0.0)]), t)
     w1 = Tm / b * (1 - np.exp(-t1 / tau))
     exact = np.where(t < t1, Tm / b * (1 - np.exp(-t / tau)), w1 * np.exp(-(t - t1) / tau))
     close(r.y[0], exact, rtol=1e-10)

@@ -30,19 +30,18 @@ def bungee_like() -> Simulation:
     force = np.where(tt < 2, 0.0, 100 * np.sin(tt - 2))
     x = np.vstack([y, np.gradient(y, tt), (tt >= 2).astype(float)])
     events = (
-        Event(2.0, "taut", "bungee", ""),
-        Event(3.57, "turning point", "y", "maximum of y: 39.2 m"),
+        Event(time=2.0, kind="taut", element="bungee"),
+        Event(time=3.57, kind="turning point", element="y", detail="maximum of y: 39.2 m"),
     )
     return Simulation(
-        tt,
-        np.vstack([y, force]),
-        ("y", "force(bungee)"),
-        ("m", "N"),
-        events,
-        "jump",
-        (),
-        x,
-        ("y", "velocity(y)", "engaged(bungee)"),
+        t=tt,
+        y=np.vstack([y, force]),
+        labels=("y", "force(bungee)"),
+        units=("m", "N"),
+        events=events,
+        title="jump",
+        x=x,
+        state_labels=("y", "velocity(y)", "engaged(bungee)"),
     )
 
 
@@ -65,13 +64,13 @@ def test_simulation_one_axes_per_unit_with_events(tmp_path):
 def test_time_response_groups_outputs_by_unit():
     tt = np.linspace(0, 1, 11)
     r = TimeResponse(
-        tt,
-        np.vstack([tt, 2 * tt, tt**2]),
-        ("x1", "x2", "force in k"),
-        ("m", "m", "N"),
-        "F",
-        "step",
-        "car",
+        t=tt,
+        y=np.vstack([tt, 2 * tt, tt**2]),
+        labels=("x1", "x2", "force in k"),
+        units=("m", "m", "N"),
+        input="F",
+        kind="step",
+        title="car",
     )
     fig, axes = plot(r)
     assert [a.get_ylabel() for a in axes] == ["displacement [m]", "force in k [N]"]
@@ -88,7 +87,12 @@ def test_time_response_groups_outputs_by_unit():
 
 def test_units_print_with_superscripts_and_dots():
     tt = np.linspace(0, 1, 5)
-    r = TimeResponse(tt, np.vstack([tt, tt]), ("acceleration(x)", "torque in b"), ("m/s^2", "N*m"))
+    r = TimeResponse(
+        t=tt,
+        y=np.vstack([tt, tt]),
+        labels=("acceleration(x)", "torque in b"),
+        units=("m/s^2", "N*m"),
+    )
     _, axes = plot(r)
     assert [a.get_ylabel() for a in axes] == ["acceleration of x [m/s²]", "torque in b [N·m]"]
 
@@ -118,7 +122,9 @@ def test_phase_portrait_reads_states():
 def test_bode_magnitude_phase_and_asymptotes():
     w = np.geomspace(0.1, 1000, 500)
     H = 1 / (1 - (w / 10) ** 2 + 0.4j * w / 10)  # wn = 10, zeta = 0.2
-    fr = FrequencyResponse(w, H[None, :], "F", ("z",), ("m",), "car")
+    fr = FrequencyResponse(
+        omega=w, H=H[None, :], input="F", outputs=("z",), units=("m",), title="car"
+    )
     fig, (mag, ph) = bode(
         fr, asymptotes={"low": ([0.1, 10], [1, 1]), "high": ([10, 1000], [1, 1e-4])}
     )

@@ -236,7 +236,7 @@ def test_410bd_spin_up_and_down() -> None:
     assert TM * Hn.dc_gain() == pytest.approx(TM / b, rel=REL)  # omega_ss = tau_m / b = 250 rad/s
     t1 = 5 * TAU10
     times = np.linspace(0, 2 * t1, 401)
-    resp = num.forced_response(Hn, [(0.0, TM), (t1, 0.0)], times)
+    resp = num.forced_response(Hn, num.Piecewise([(0.0, TM), (t1, 0.0)]), times)
     # omega = (tau_m/b)(1 - exp(-t/tau)) for t < t1, omega(t1) exp(-(t - t1)/tau) after
     w1 = TM / b * (1 - math.exp(-t1 / TAU10))
     hand = np.where(
