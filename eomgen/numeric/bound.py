@@ -186,7 +186,7 @@ class BoundLinearModel(display.Shown):
             or np.linalg.matrix_rank(self.M) < len(self.names)
         ):
             return bound_state_space(
-                state_space(lin.subs(exact), outputs=specs, inputs=inputs),
+                state_space(lin.subs(exact), outputs=[*specs], inputs=inputs),
                 exact,
                 self.values,
                 lin.reduction.system if lin.reduction else None,

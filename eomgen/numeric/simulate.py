@@ -37,7 +37,7 @@ from eomgen.kinematics import Reduction
 from eomgen.model import GROUND, Contact, Cord, System
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
-from eomgen.numeric.results import Event, Simulation
+from eomgen.numeric.results import Event, EventKind, Simulation
 
 __all__ = ["engaged_at_end", "simulate"]
 
@@ -45,7 +45,10 @@ _UNITS = {
     "translational": ("m", "m/s", "m/s^2", "N"),
     "rotational": ("rad", "rad/s", "rad/s^2", "N*m"),
 }
-_SWITCH = {True: ("slack", "taut"), False: ("open", "close")}  # Cord? -> (release, engage)
+_SWITCH: dict[bool, tuple[EventKind, EventKind]] = {
+    True: ("slack", "taut"),
+    False: ("open", "close"),
+}  # Cord? -> (release, engage)
 _MAX_SWITCHES = 10_000  # segments (switches and input jumps) before a run is stopped
 _TINY = 1e-300  # an event function's exact zero, moved to the side the element is on
 

@@ -62,6 +62,7 @@ def unit_of_label(label: str, system: System | None = None) -> str:
         if match
         else ("position", re.findall(r"[A-Za-z_]\w*", label))
     )
+    found: set[str | None]
     if label in velocities:
         what, found = "velocity", {velocities[label]}
     else:
