@@ -51,14 +51,7 @@ from eomgen.numeric.polynomials import coefficients_and_roots
 from eomgen.numeric.substitute import Exact, free_parameters, frozen_array, numeric_matrix
 from eomgen.numeric.units import unit_of_quantity
 
-__all__ = [
-    "BoundEOM",
-    "BoundLinearModel",
-    "BoundStateSpace",
-    "BoundTransferFunction",
-    "bind",
-    "parameter_values",
-]
+__all__ = ["bind", "parameter_values"]
 
 _ROLE_OF_UNIT = {unit: role for role, unit in reversed(list(ROLES.items())) if unit}
 
