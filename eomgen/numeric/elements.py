@@ -38,7 +38,7 @@ from eomgen.numeric.observe import Behaviour
 __all__ = ["ElementValues", "behaviour_of", "element_values"]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class ElementValues:
     r"""Element values solved from behaviour: formulas, SI values and units, with the steps.
 
@@ -49,7 +49,8 @@ class ElementValues:
     Examples
     --------
     >>> b, J, tau = parameter("b"), parameter("J"), parameter("tau")
-    >>> ev = ElementValues((("b", 0.002),), (("b", "N*m*s/rad"),), ((b, J / tau),))
+    >>> ev = ElementValues(values=(("b", 0.002),), units=(("b", "N*m*s/rad"),),
+    ...                    formulas=((b, J / tau),))
     >>> ev.value("b"), ev.unit("b")
     (0.002, 'N*m*s/rad')
     """
@@ -135,11 +136,11 @@ def element_values(
     units = sym.units_of(unknowns, roles)
     steps = sym.element_steps(poly, note, eqs, rel, values, sol, val, units)
     return ElementValues(
-        tuple((u.name, val[u]) for u in unknowns),
-        tuple(units.items()),
-        tuple((u, sol[u]) for u in unknowns),
-        tuple((x.name, v) for x, v in values.items()),
-        steps,
+        values=tuple((u.name, val[u]) for u in unknowns),
+        units=tuple(units.items()),
+        formulas=tuple((u, sol[u]) for u in unknowns),
+        known=tuple((x.name, v) for x, v in values.items()),
+        steps=steps,
     )
 
 

@@ -469,7 +469,7 @@ def amplitude_ratio(
     return float(ratio[0]) if shape == () else ratio.reshape(shape)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Extremum:
     """A local extremum of one output's :math:`|H|`, with every output's :math:`|H|` there."""
 
@@ -491,7 +491,7 @@ class Extremum:
         return self.magnitudes[self.outputs.index(label)]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Peaks:
     """Resonances (local maxima) and antiresonances (local minima) of one output's :math:`|H|`."""
 
@@ -579,6 +579,13 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
         else:
             here = np.array([np.interp(wj, w, np.abs(h)) for h in H])
         found[highest].append(
-            Extremum(wj, float(here[i]), fr.outputs, tuple(float(x) for x in here))
+            Extremum(
+                omega=wj,
+                magnitude=float(here[i]),
+                outputs=fr.outputs,
+                magnitudes=tuple(float(x) for x in here),
+            )
         )
-    return Peaks(fr.outputs[i], tuple(found[True]), tuple(found[False]))
+    return Peaks(
+        output=fr.outputs[i], resonances=tuple(found[True]), antiresonances=tuple(found[False])
+    )

@@ -44,7 +44,7 @@ from eomgen.numeric.elements import ElementValues, behaviour_of, element_values
 from eomgen.numeric.frequency import frequency_response
 from eomgen.numeric.record import record_behaviour, starting_values
 from eomgen.numeric.response import forced_response, initial_response
-from eomgen.numeric.results import FrequencyResponse, TimeResponse
+from eomgen.numeric.results import EqualByValue, FrequencyResponse, TimeResponse
 
 __all__ = [
     "ElementValues",
@@ -56,8 +56,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, slots=True)
-class Fit:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Fit(EqualByValue):
     r"""Parameters fitted to recorded data, with standard errors and the fitted model.
 
     ``values`` and ``stderr`` pair each fitted parameter with its estimate and
@@ -88,7 +88,7 @@ class Fit:
     values: tuple[tuple[str, float], ...]
     stderr: tuple[tuple[str, float], ...]
     residuals: np.ndarray = field(repr=False)
-    model: BoundStateSpace = field(repr=False)
+    model: BoundStateSpace = field(repr=False, compare=False)
     cost: float
     success: bool
     message: str

@@ -180,3 +180,22 @@ def test_every_numeric_module_is_in_the_chain():
     assert placed - modules == set(), "the contract names modules that do not exist"
     assert chain["layers"][0] == "interop"  # the adapters on top
     assert "roundoff" in chain["layers"][-1]  # the kernels at the bottom
+
+
+def test_two_fits_of_one_record_are_equal():
+    import eomgen as eg
+
+    disk = eg.System(
+        "disk",
+        (eg.Inertia("J", at="theta"), eg.RotationalDamper("b", between=("theta", eg.GROUND))),
+        coordinates=(eg.Coordinate("theta", "rotational", velocity="omega"),),
+    )
+    t = np.linspace(0, 2, 51)
+    kw = {"fit": "b", "output": "omega", "x0": {"theta'": 100.0}, "values": {"J": 1e-3}}
+    f1, f2 = (
+        num.fit_response(disk, t, 100 * np.exp(-t / 0.5), initial={"b": 0.01}, **kw)
+        for _ in range(2)
+    )
+    assert f1.value("b") == pytest.approx(1e-3 / 0.5, rel=1e-9)  # tau = J/b
+    assert f1 == f2
+    assert f1 != replace(f1, residuals=f1.residuals + 1.0)
