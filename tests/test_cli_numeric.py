@@ -402,13 +402,12 @@ def test_numeric_commands_bind_before_eliminating_with_the_same_answer(name):
     import numpy as np
 
     import eomgen as eg
-    from eomgen.cli.common import values
     from eomgen.cli.numeric import _bound_transfer
     from eomgen.numeric import bind
 
     system = eg.load(f"systems/{name}.toml")
     lin = eg.linearize(eg.derive(system).eom)
-    vals = values(system)
+    vals = system.values()
     points = np.array([0.3 + 1.7j, -0.2 + 11j, 2.5 + 0.4j])
     driven = {w for w, _ in lin.rates}  # a velocity-driven position is not an input
     for u in (i.func.__name__ for i in lin.inputs if i not in driven):

@@ -31,8 +31,6 @@ from typing import TYPE_CHECKING
 from eomgen.errors import EomgenError
 
 if TYPE_CHECKING:  # pragma: no cover
-    import sympy as sp
-
     from eomgen.model import System
 
 __all__ = [
@@ -47,7 +45,6 @@ __all__ = [
     "load_system",
     "render",
     "resolve_file",
-    "values",
 ]
 
 #: The help of every command's FILE argument.
@@ -114,15 +111,6 @@ def add_common(
     )
 
 
-def _role(unit: str) -> str:
-    from eomgen.model.units import ROLES
-
-    for role, si in ROLES.items():
-        if unit and si == unit and role != "any":
-            return role
-    return "any"
-
-
 def apply_settings(system: System, settings: list[str], *, context: str = "--set") -> System:
     """Return ``system`` with the ``NAME=VALUE[unit]`` settings applied to its parameters.
 
@@ -143,7 +131,7 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
     """
     from eomgen.model import Parameter
     from eomgen.model.ranges import value_problem
-    from eomgen.model.units import to_si
+    from eomgen.model.units import role_of, to_si
 
     params = list(system.parameters)
     known = {x.name for x in system.symbols} | {p.name for p in params}
@@ -161,7 +149,7 @@ def apply_settings(system: System, settings: list[str], *, context: str = "--set
             raise UsageError(msg)
         index = next((i for i, p in enumerate(params) if p.name == name), None)
         old = params[index] if index is not None else Parameter(name)
-        role = _role(old.unit)
+        role = role_of(old.unit) or "any"
         si = to_si(given, role, name=name, context=context)
         problem = value_problem(role, si.value, given, neglect=True)
         if problem:
@@ -219,23 +207,6 @@ def load_system(args: argparse.Namespace) -> System:
     return apply_settings(
         system, list(getattr(args, "set", []) or []), context=f"{args.file}: --set"
     )
-
-
-def values(system: System) -> dict[sp.Symbol, float]:
-    """Return the known parameter values (SI), keyed by the symbols the system uses.
-
-    Examples
-    --------
-    >>> import eomgen as eg
-    >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))),
-    ...               parameters=(eg.Parameter("m", value=2.0),))
-    >>> values(s)
-    {m: 2.0}
-    """
-    by_name = {x.name: x for x in system.symbols}
-    return {
-        by_name.get(p.name, p.symbol): p.value for p in system.parameters if p.value is not None
-    }
 
 
 def render(obj: object, args: argparse.Namespace, *, standalone: bool = False) -> str:

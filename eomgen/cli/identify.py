@@ -200,9 +200,9 @@ def _names(items: list[str] | None) -> list[str]:
 
 
 def _shown(value: float, unit: str, units: str) -> tuple[float, str]:
-    from eomgen.model.units import ROLES, from_si
+    from eomgen.model.units import from_si, role_of
 
-    role = next((r for r, u in ROLES.items() if u == unit and unit and r != "any"), None)
+    role = role_of(unit)
     return from_si(value, role, units) if role and units != "SI" else (value, unit)
 
 

@@ -30,7 +30,7 @@ import json
 import math
 from typing import Any
 
-from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system, values
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, emit, load_system
 from eomgen.cli.validate import piecewise, time_value
 
 __all__ = ["register"]
@@ -300,7 +300,7 @@ def analyze_command(args: argparse.Namespace) -> int:
     from eomgen.numeric import bind, poles, step_info
 
     system = load_system(args)
-    lin, vals = _linear(args, system), values(system)
+    lin, vals = _linear(args, system), system.values()
     rows, pole_data = _pole_rows(poles(bind(lin, vals)))
     sections: list[Section] = [("Poles of the system", POLE_HEADERS, rows)]
     tfs = []
@@ -403,7 +403,7 @@ def step_command(args: argparse.Namespace) -> int:
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, "--amplitude")
     title = f"Step of {_with_unit(amplitude, role, args.units)} in {args.input}: {system.name}"
-    ss = bind(lin, values(system)).state_space(outputs=specs, inputs=[args.input])
+    ss = bind(lin, system.values()).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
     keys = [
         "steady_state",
@@ -468,7 +468,7 @@ def bode_command(args: argparse.Namespace) -> int:
         msg = f"bode needs an input and an output; system '{system.name}' has no input"
         raise UsageError(msg)
     (u, y), *_ = pairs
-    H = _bound_transfer(lin, u, y, values(system))
+    H = _bound_transfer(lin, u, y, system.values())
     gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
     found = peaks(fr)
@@ -579,7 +579,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     sim = simulate(
         system,
         args.t_final,
-        values=values(system),
+        values=system.values(),
         inputs=inputs,
         x0=x0,
         outputs=args.output or None,

@@ -30,7 +30,6 @@ from eomgen.cli.common import (
     fail,
     load_system,
     render,
-    values,
 )
 from eomgen.errors import EomgenError
 
@@ -76,7 +75,7 @@ def tf_command(args: argparse.Namespace) -> int:
     from eomgen.present import transfer_report
 
     system = load_system(args)
-    rep = transfer_report(system, args.input or None, args.output or None, values=values(system))
+    rep = transfer_report(system, args.input or None, args.output or None, values=system.values())
     emit(render(rep, args), args)
     return 0
 

@@ -17,7 +17,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Self
 
@@ -40,6 +40,8 @@ from eomgen.model.elements import (
 )
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
+from eomgen.model.units import parameter_si
+from eomgen.notation import parameter
 
 __all__ = [
     "Body",
@@ -505,9 +507,57 @@ class System(display.Shown):
                 return p
         return None
 
-    def values(self) -> dict[sp.Symbol, float]:
-        """Return the SI values declared for the parameters, keyed by symbol."""
-        return {p.symbol: p.value for p in self.parameters if p.value is not None}
+    def values(
+        self, overrides: Mapping[str | sp.Symbol, object] | None = None
+    ) -> dict[sp.Symbol, float]:
+        """Return the SI values of the parameters: those declared, updated by ``overrides``.
+
+        This is the one map from parameters to numbers: the CLI, :func:`eomgen.bind`,
+        :func:`eomgen.simulate` and the figures all use it. Each value is keyed by the
+        symbol the system *uses* (a symbol declared in Python as ``sp.Symbol("k")``,
+        without assumptions, is the key, not the positive ``k`` of the declaration), so
+        that substituting the map into the system's expressions replaces every
+        parameter that has a value.
+
+        Parameters
+        ----------
+        overrides : Mapping, optional
+            Values keyed by name or symbol: numbers (SI), pint quantities or strings
+            with a unit (``"5e4 N/m"``, ``"2500 lbf"`` for a mass), converted with
+            :func:`eomgen.model.units.parameter_si` for the role of the declared unit.
+
+        Returns
+        -------
+        dict
+            Symbol (as it appears in the system) -> float.
+
+        Raises
+        ------
+        UnitError
+            An override that cannot be read or whose unit does not fit the parameter.
+
+        Examples
+        --------
+        >>> k = sp.Symbol("k")  # no assumptions: not the declared positive k
+        >>> s = System("s", (Mass("m", at="x"), Spring("k", between=("x", GROUND), k=k)),
+        ...            parameters=(Parameter("m", unit="kg", value=2.0), Parameter("k", value=5.0)))
+        >>> s.values()[k]
+        5.0
+        >>> sorted((str(x), v) for x, v in s.values({"m": "3 kg"}).items())
+        [('k', 5.0), ('m', 3.0)]
+        """
+        used = {x.name: x for x in self.symbols}
+        out = {
+            used.get(p.name, p.symbol): float(p.value)
+            for p in self.parameters
+            if p.value is not None
+        }
+        for key, value in (overrides or {}).items():
+            name = key if isinstance(key, str) else key.name
+            declared = self.parameter(name)
+            unit = declared.unit if declared is not None else ""
+            out[used.get(name, parameter(name))] = parameter_si(name, value, unit)
+        return out
 
     def with_elements(self, elements: Iterable[Element]) -> Self:
         """Return a copy with other elements (validated again)."""

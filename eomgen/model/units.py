@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import functools
 import math
+import numbers
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -53,7 +54,7 @@ from typing import Any
 
 from eomgen.errors import UnitError
 
-__all__ = ["G0", "ROLES", "US_UNITS", "SIValue", "from_si", "to_si"]
+__all__ = ["G0", "ROLES", "US_UNITS", "SIValue", "from_si", "parameter_si", "role_of", "to_si"]
 
 #: Standard gravity in m/s^2, used to read a weight as a mass.
 G0 = 9.80665
@@ -418,6 +419,40 @@ def to_si(
     return _finite(value, ROLES[role], value, prefix)
 
 
+def parameter_si(name: str, value: object, unit: str = "") -> float:
+    """Return the SI value of parameter ``name`` declared in ``unit``, given as the user wrote it.
+
+    ``value`` is a number (taken as SI), a numpy or sympy number, a pint quantity
+    or a string with a unit (``"5e4 N/m"``, ``"2500 lbf"`` for a mass); it is read
+    by :func:`to_si` for the role of ``unit`` (:func:`role_of`; any unit when it
+    has none). This is how :meth:`eomgen.System.values` and :func:`eomgen.bind`
+    read the values given over the declared ones.
+
+    Raises
+    ------
+    UnitError
+        A value that cannot be read or whose unit does not fit ``unit``.
+
+    Examples
+    --------
+    >>> parameter_si("k", "3 lbf/in", "N/m") == to_si("3 lbf/in", "stiffness").value
+    True
+    >>> parameter_si("m", 2), parameter_si("x", "1 km")
+    (2.0, 1000.0)
+    >>> parameter_si("k", "3 kg", "N/m")
+    Traceback (most recent call last):
+      ...
+    eomgen.errors.UnitError: parameter 'k': unit 'kg' (a mass) does not fit a stiffness; expected N/m
+    """
+    if hasattr(value, "magnitude") and hasattr(value, "units"):  # a pint quantity
+        value = f"{float(value.magnitude)!r} {value.units}"
+    elif getattr(value, "is_number", False) and getattr(value, "is_real", False):
+        value = float(value)  # type: ignore[arg-type]  # a real sympy number
+    elif isinstance(value, numbers.Real) and not isinstance(value, bool | int | float):
+        value = float(value)  # a numpy scalar, a fraction
+    return to_si(value, role_of(unit) or "any", name=name).value  # type: ignore[arg-type]
+
+
 def _number_in_si_unit(text: str, role: str) -> float | None:
     """The number of ``"<number> <unit>"`` when the unit is the role's SI unit as spelled in ROLES.
 
@@ -480,6 +515,11 @@ def _convert(text: str, role: str, prefix: str) -> SIValue:
     return _finite(quantity.to(target).magnitude, ROLES[role], text, prefix)
 
 
+#: The role of each unit spelled as in :data:`ROLES` (the first role, where two share one).
+_ROLE_OF_UNIT: Mapping[str, str] = MappingProxyType(
+    {unit: role for role, unit in reversed(ROLES.items()) if unit}
+)
+
 #: When several roles share a dimension, the one a bare unit stands for.
 _ROLE_PREFERENCE = (
     "mass",
@@ -501,14 +541,19 @@ _ROLE_PREFERENCE = (
 
 
 def role_of(unit: str) -> str | None:
-    """Return the role whose SI unit has the dimension of ``unit`` (``"kg/s^2"`` is a stiffness).
+    """Return the role of an SI unit: the one lookup from a unit to what it measures.
 
-    A parameter declared without a role (``K = "500 lbf/in"`` used in an
-    expression) is stored in SI base units; this names its quantity so that
-    it is shown as ``N/m``, or ``lbf/in`` in US units.
+    A unit spelled as in :data:`ROLES` names its role directly (where two roles share
+    a unit, the first of :data:`ROLES`: ``N/m`` is a stiffness, ``rad/s`` an angular
+    velocity). Another unit names the role whose SI unit has its dimension: a
+    parameter declared without a role (``K = "500 lbf/in"`` used in an expression)
+    is stored in SI base units (``kg/s^2``), and this says it is a stiffness, shown
+    as ``N/m``, or ``lbf/in`` in US units. ``None`` for no unit or an unknown one.
 
     Examples
     --------
+    >>> role_of("N/m"), role_of("rad/s"), role_of("kg"), role_of("N*m")
+    ('stiffness', 'angular_velocity', 'mass', 'torque')
     >>> role_of("kg/s^2"), role_of("kg*m/s^2"), role_of("N*s/m"), role_of("kg*m^2/s^2")
     ('stiffness', 'force', 'damping', 'torque')
     >>> role_of("kg*m^2/(rad*s^2)"), role_of("m^3") is None, role_of("") is None
@@ -516,6 +561,8 @@ def role_of(unit: str) -> str | None:
     """
     if not unit:
         return None
+    if unit in _ROLE_OF_UNIT:
+        return _ROLE_OF_UNIT[unit]
     try:
         quantity = 1.0 * _unit(unit)
     except Exception:  # pint raises many kinds; an unreadable unit has no role

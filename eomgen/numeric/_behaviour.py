@@ -26,7 +26,7 @@ from eomgen.expr import parse_expression
 from eomgen.linear import LinearModel, characteristic_polynomial, linearize, transfer
 from eomgen.model import System
 from eomgen.model.schema import KINDS, kind_of, lone_parameters
-from eomgen.model.units import ROLES, to_si
+from eomgen.model.units import ROLES, role_of, to_si
 from eomgen.notation import equation, parameter, s
 from eomgen.numeric._budget import solve_seconds, time_limit
 from eomgen.numeric.observe import GAIN, OMEGA_D, OMEGA_N, TAU, ZETA, Behaviour
@@ -58,10 +58,9 @@ def roles(system: System) -> dict[str, str]:
             if f.what == "expr" and isinstance(v, sp.Expr):
                 for name, roles in lone_parameters(v, f.roles, names):
                     out.setdefault(name, roles[0])
-    by_unit = {unit: role for role, unit in reversed(list(ROLES.items())) if unit}
     for p in system.parameters:
-        if p.name not in out and p.unit in by_unit:
-            out[p.name] = by_unit[p.unit]
+        if p.name not in out and (role := role_of(p.unit)) is not None:
+            out[p.name] = role
     return out
 
 

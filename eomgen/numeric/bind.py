@@ -40,8 +40,8 @@ from eomgen.derivation import EOM
 from eomgen.errors import ModelError, UnboundParameterError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
 from eomgen.model import System
-from eomgen.model.units import ROLES, to_si
-from eomgen.notation import parameter, s, t
+from eomgen.model.units import parameter_si
+from eomgen.notation import s, t
 from eomgen.numeric.results import BoundStateSpace, frozen_array, unit_of_label, unit_of_quantity
 
 __all__ = [
@@ -53,27 +53,15 @@ __all__ = [
     "parameter_values",
 ]
 
-_ROLE_OF_UNIT = {unit: role for role, unit in reversed(list(ROLES.items())) if unit}
 Values = tuple[tuple[str, float], ...]
-
-
-def _si(name: str, value: Any, system: System | None) -> float:
-    """One value in SI: a number, a pint quantity or a string with a unit."""
-    declared = system.parameter(name) if system is not None else None
-    role = _ROLE_OF_UNIT.get(declared.unit, "any") if declared is not None else "any"
-    if hasattr(value, "magnitude") and hasattr(value, "units"):  # a pint quantity
-        value = f"{float(value.magnitude)!r} {value.units}"
-    if isinstance(value, sp.Basic) and value.is_number:
-        value = float(value)
-    if isinstance(value, np.generic):
-        value = value.item()
-    return to_si(value, role, name=name).value
 
 
 def parameter_values(
     system: System, overrides: Mapping[Any, Any] | None = None
 ) -> dict[sp.Symbol, float]:
     """Return the SI values of ``system``'s parameters: those declared, updated by ``overrides``.
+
+    The same map as :meth:`eomgen.System.values` (this is that method as a function).
 
     Parameters
     ----------
@@ -97,16 +85,7 @@ def parameter_values(
     >>> sorted((str(k), v) for k, v in parameter_values(s1, {"k": "3 N/m"}).items())
     [('k', 3.0), ('m', 2.0)]
     """
-    symbols = {x.name: x for x in system.symbols}
-    out = {
-        symbols.get(p.name, p.symbol): float(p.value)
-        for p in system.parameters
-        if p.value is not None
-    }
-    for key, value in (overrides or {}).items():
-        name = key if isinstance(key, str) else key.name
-        out[symbols.get(name, parameter(name))] = _si(name, value, system)
-    return out
+    return system.values(overrides)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -381,11 +360,14 @@ def bind(
     free = _free(obj)
     red = getattr(obj, "reduction", None)
     system = values if isinstance(values, System) else (red.system if red is not None else None)
-    by_name = {x.name: v for x, v in parameter_values(system).items()} if system is not None else {}
     given = {**(dict(values) if isinstance(values, Mapping) else {}), **kw}
-    for key, value in given.items():
-        name = key if isinstance(key, str) else key.name
-        by_name[name] = _si(name, value, system)
+    if system is not None:
+        by_name = {x.name: v for x, v in system.values(given).items()}
+    else:
+        by_name = {
+            (key if isinstance(key, str) else key.name): parameter_si(str(key), value)
+            for key, value in given.items()
+        }
     missing = sorted(x.name for x in free if x.name not in by_name)
     if missing and partial:
         return obj.subs({x: _display(by_name[x.name]) for x in free if x.name in by_name})

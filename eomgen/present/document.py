@@ -28,7 +28,7 @@ from sympy.core.function import AppliedUndef
 from eomgen.derivation import EOM, Derivation, Step
 from eomgen.derivation import Force as FBDForce
 from eomgen.model import GROUND, System
-from eomgen.model.units import ROLES, from_si, role_of
+from eomgen.model.units import from_si, role_of
 from eomgen.notation import Partial, TimeDerivative, coordinate, input_function, t
 from eomgen.present.blocks import (
     Block,
@@ -141,18 +141,11 @@ def system_names(system: System) -> dict[str, sp.Basic]:
 
 
 # -- System --------------------------------------------------------------------
-def _role(unit: str) -> str | None:
-    for role, si in ROLES.items():
-        if si == unit and role != "any" and unit:
-            return role
-    return role_of(unit)  # a unit in SI base units ("kg/s^2" is a stiffness)
-
-
 def _value_cells(p: object, units: str) -> tuple[Line, Line]:
     given = _given(p.given) if p.given else line("—")  # type: ignore[attr-defined]
     if p.value is None:  # type: ignore[attr-defined]
         return given, line("—")
-    value, unit, role = p.value, p.unit, _role(p.unit)  # type: ignore[attr-defined]
+    value, unit, role = p.value, p.unit, role_of(p.unit)  # type: ignore[attr-defined]
     if role is not None:  # in SI too: a stiffness kept in kg/s^2 is shown in N/m
         value, unit = from_si(value, role, units)
     return given, (Number(value), Text(" "), Unit(unit)) if unit else (Number(value),)
