@@ -2,10 +2,10 @@ r"""Outputs: linear maps :math:`y = c_q q + c_v \dot q + c_a \ddot q + d_0 u + d
 
 An output is a coordinate, its velocity or acceleration, a relative motion,
 an element's force, or the force the elements transmit to the ground.
-:func:`output` reads a small output language: ``"x"``, ``"omega"`` (a
-declared velocity name), ``"velocity(x)"``, ``"acceleration(x)"``,
-``"x2 - x1"``, ``"force(k1)"``, ``"force(k) + force(b)"``, ``"reaction()"``.
-It is parsed with :mod:`ast` under a whitelist, never evaluated.
+:func:`output` gives the linear map of a spec of the output language
+(``"x"``, ``"omega"``, ``"velocity(x)"``, ``"x2 - x1"``, ``"force(k1)"``,
+``"force(k) + force(b)"``, ``"reaction()"``), read by
+:func:`eomgen.linear.language.parse_output`.
 
 Examples
 --------
@@ -20,18 +20,16 @@ Examples
 
 from __future__ import annotations
 
-import ast
 from dataclasses import dataclass
 
 import sympy as sp
 
 from eomgen.errors import ModelError
+from eomgen.linear.language import ElementForce, Motion, OutputSpec, Reaction, Term, parse_output
 from eomgen.model import GROUND, Contact
 from eomgen.notation import t
 
 __all__ = ["Output", "output"]
-
-_KINDS = ("position", "velocity", "acceleration", "force", "reaction")
 
 
 @dataclass(frozen=True, slots=True)
@@ -146,10 +144,7 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
 def _element_force(lin: object, name: str) -> Output:
     red = lin.reduction  # type: ignore[attr-defined]
     system = red.system
-    b = system.element(name)
-    if b not in system.branches:
-        msg = f"force({name}): '{name}' is not a spring, damper, cord or contact"
-        raise ModelError(msg)
+    b = system.element(name)  # a branch: parse_output checked it
     a, c = b.between
     rot = b.domain.value == "rotational"
     label = f"{'torque' if rot else 'force'} in {name}"
@@ -197,10 +192,8 @@ def _reaction(lin: object) -> Output:
         # an element pulls the ground toward its other end with its tension
         f = f.scaled(-1 if a != GROUND else 1, "reaction")
         total = f if total is None else total + f
-    if total is None:
-        msg = "reaction(): no spring or damper is attached to the ground"
-        raise ModelError(msg)
-    return total.relabel("force on the ground", "force")
+    assert total is not None  # parse_output checked that an element is tied to the ground
+    return total
 
 
 def output(lin: object, spec: str) -> Output:
@@ -211,8 +204,10 @@ def output(lin: object, spec: str) -> Output:
     lin : LinearModel
         The model (it must come from a derivation, so that it knows its system).
     spec : str
-        ``"x"``, ``"omega"``, ``"velocity(x)"``, ``"acceleration(x)"``, ``"x2 - x1"``,
-        ``"force(k1)"``, ``"reaction()"``, or a sum or difference of these with numeric factors.
+        A spec of the output language (:mod:`eomgen.linear.language`): ``"x"``,
+        ``"omega"``, ``"velocity(x)"``, ``"acceleration(x)"``, ``"x2 - x1"``,
+        ``"force(k1)"``, ``"reaction()"``, or a sum or difference of these with numeric
+        factors.
 
     Returns
     -------
@@ -221,7 +216,8 @@ def output(lin: object, spec: str) -> Output:
     Raises
     ------
     ModelError
-        For an unknown node or element, or anything outside the output language.
+        For an unknown node or element, anything outside the output language, or
+        ``engaged(...)`` (a simulation's switch, not a linear output).
 
     Examples
     --------
@@ -231,62 +227,28 @@ def output(lin: object, spec: str) -> Output:
     >>> output(linearize(eg.derive(s1).eom), "force(k)").cq
     (-k,)
     """
-    if getattr(lin, "reduction", None) is None:
+    red = getattr(lin, "reduction", None)
+    if red is None:
         msg = "outputs need a model that came from a derivation (it carries its system)"
         raise ModelError(msg)
-    if not isinstance(spec, str) or len(spec) > 200:
-        msg = f"output {spec!r}: expected a short string such as 'x' or 'force(k1)'"
-        raise ModelError(msg)
-    try:
-        tree = ast.parse(spec.strip(), mode="eval")
-    except SyntaxError:
-        msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1))"
-        raise ModelError(msg) from None
-    return _walk(lin, tree.body, spec)
+    parsed = parse_output(red.system, spec)
+    total: Output | None = None
+    for factor, term in parsed.terms:
+        part = _term(lin, term, parsed)
+        part = part if factor == 1 else part.scaled(factor, part.label)
+        total = part if total is None else total + part
+    assert total is not None  # a spec has at least one term
+    return total.relabel(parsed.label, parsed.quantity)
 
 
-def _walk(lin: object, node: ast.AST, spec: str) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
-    system = red.system
-    velocity_names = {c.velocity: c.name for c in system.coordinates if c.velocity}
-    match node:
-        case ast.Name(id=name) if name in system.node_names:
-            kind = system.coordinate(name).kind.value
-            return _node_map(lin, name, 0, name, "angle" if kind == "rotational" else "length")
-        case ast.Name(id=name) if name in velocity_names:
-            return _node_map(lin, velocity_names[name], 1, name, "angular_velocity")
-        case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if (
-            fn in _KINDS[:3]
-        ):
-            if arg not in system.node_names:
-                msg = f"output {spec!r}: '{arg}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
-                raise ModelError(msg)
-            rot = system.coordinate(arg).kind.value == "rotational"
-            quantity = {
-                "position": "angle" if rot else "length",
-                "velocity": "angular_velocity" if rot else "velocity",
-                "acceleration": "angular_acceleration" if rot else "acceleration",
-            }[fn]
-            return _node_map(lin, arg, _KINDS.index(fn), f"{fn} of {arg}", quantity)
-        case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
-            return _element_force(lin, arg)
-        case ast.Call(func=ast.Name(id="reaction"), args=[], keywords=[]):
+def _term(lin: object, term: Term, parsed: OutputSpec) -> Output:
+    """The linear map of one term of the output language."""
+    match term:
+        case Motion(node=node, order=order):
+            return _node_map(lin, node, order, "", "")
+        case ElementForce(element=name):
+            return _element_force(lin, name)
+        case Reaction():
             return _reaction(lin)
-        case ast.BinOp(left=left, op=ast.Add() | ast.Sub() as op, right=right):
-            a, b = _walk(lin, left, spec), _walk(lin, right, spec)
-            if isinstance(op, ast.Sub):
-                b = b.scaled(-1, b.label)
-            return (a + b).relabel(ast.unparse(node))
-        case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(
-            k, int | float
-        ):
-            inner = _walk(lin, right, spec)
-            return inner.scaled(sp.nsimplify(k), ast.unparse(node))
-        case ast.UnaryOp(op=ast.USub(), operand=operand):
-            inner = _walk(lin, operand, spec)
-            return inner.scaled(-1, ast.unparse(node))
-        case ast.Name(id=name):
-            msg = f"output {spec!r}: '{name}' is neither a coordinate nor a velocity name"
-            raise ModelError(msg)
-    msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1), reaction())"
+    msg = f"output {parsed.text!r}: engaged() is the state of a one-sided element in a simulation, not a linear output"
     raise ModelError(msg)

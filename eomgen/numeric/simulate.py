@@ -24,7 +24,6 @@ Examples
 
 from __future__ import annotations
 
-import ast
 from collections.abc import Callable, Mapping
 from typing import Any, cast
 
@@ -34,10 +33,11 @@ import sympy as sp
 from eomgen.derivation import EOM, derive
 from eomgen.errors import ModelError, SimulationError, UnboundParameterError
 from eomgen.kinematics import Reduction
+from eomgen.linear.language import ElementForce, Engaged, Motion, Term, parse_output
 from eomgen.model import GROUND, Contact, Cord, System
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
-from eomgen.numeric.results import Event, Simulation
+from eomgen.numeric.results import Event, Simulation, unit_of_quantity
 
 __all__ = ["engaged_at_end", "simulate"]
 
@@ -416,64 +416,28 @@ def _integrate(
 
 
 def _compile(plant: _Plant, spec: str) -> tuple[str, sp.Expr, str]:
-    """Parse an output spec into (label, expression in the arguments, SI unit)."""
+    """Read an output spec (the output language) into (label, expression in the arguments, SI unit)."""
     red, system = plant.red, plant.system
-    vel = {c.velocity: c.name for c in system.coordinates if c.velocity}
     flags = dict(zip((b.name for b in plant.one_sided), plant.S, strict=True))
-
-    def node(name: str, order: int) -> tuple[sp.Expr, str]:
-        if name not in system.node_names:
-            msg = f"output {spec!r}: '{name}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
-            raise ModelError(msg)
-        return red.rate_subs(red.position_of(name).diff(t, order)), _UNITS[
-            system.coordinate(name).kind.value
-        ][order]
+    parsed = parse_output(system, str(spec))
 
     def tension(b: Any) -> sp.Expr:  # zero while a one-sided element is released
         return b.tension(*plant.extension(b)) * flags.get(b.name, 1)
 
-    def walk(tree: ast.AST | None) -> tuple[sp.Expr, str]:
-        match tree:
-            case ast.Name(id=name) if name in vel:
-                return node(vel[name], 1)
-            case ast.Name(id=name):
-                return node(name, 0)
-            case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if fn in (
-                "position",
-                "velocity",
-                "acceleration",
-            ):
-                return node(arg, ("position", "velocity", "acceleration").index(fn))
-            case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
-                b = system.element(arg)
-                if b not in system.branches:
-                    msg = f"output {spec!r}: '{arg}' is not a spring, damper, cord or contact"
-                    raise ModelError(msg)
-                return (-1 if isinstance(b, Contact) else 1) * tension(b), _UNITS[b.domain.value][3]
-            case ast.Call(func=ast.Name(id="engaged"), args=[ast.Name(id=arg)], keywords=[]) if (
-                arg in flags
-            ):
-                return flags[arg], ""
-            case ast.Call(func=ast.Name(id="reaction"), args=[], keywords=[]):
-                tied = [b for b in system.branches if GROUND in b.between]
-                total = sp.Add(*(tension(b) * (1 if b.between[0] == GROUND else -1) for b in tied))
-                return total, _UNITS[tied[0].domain.value][3] if tied else "N"
-            case ast.BinOp(left=left, op=ast.Add() | ast.Sub() as op, right=right):
-                (a, ua), (b, ub) = walk(left), walk(right)
-                return a + (b if isinstance(op, ast.Add) else -b), ua if ua == ub else ""
-            case ast.BinOp(
-                left=ast.Constant(value=int() | float() as k), op=ast.Mult(), right=right
-            ):
-                return k * walk(right)[0], walk(right)[1]
-            case ast.UnaryOp(op=ast.USub(), operand=operand):
-                return -walk(operand)[0], walk(operand)[1]
-        msg = f"output {spec!r}: not understood (examples: x, omega, velocity(x), acceleration(x), x2 - x1, force(k), engaged(cord), reaction())"
-        raise ModelError(msg)
+    def term(x: Term) -> sp.Expr:
+        match x:
+            case Motion(node=node, order=order):
+                return red.rate_subs(red.position_of(node).diff(t, order))
+            case ElementForce(element=name):
+                b = system.element(name)
+                return (-1 if isinstance(b, Contact) else 1) * tension(b)
+            case Engaged(element=name):
+                return flags[name]
+        tied = [b for b in system.branches if GROUND in b.between]  # reaction()
+        return sp.Add(*(tension(b) * (1 if b.between[0] == GROUND else -1) for b in tied))
 
-    try:
-        return (str(spec).strip(), *walk(ast.parse(str(spec).strip(), mode="eval").body))
-    except SyntaxError:
-        return (str(spec).strip(), *walk(None))
+    expr = sp.Add(*(factor * term(x) for factor, x in parsed.terms))
+    return parsed.text, expr, unit_of_quantity(parsed.quantity)
 
 
 def simulate(
