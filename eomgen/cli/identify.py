@@ -355,10 +355,10 @@ def _plot(result: Any, data: dict[str, Any], outputs: list[str], args: argparse.
 
 
 def _unit_of(name: str, system: Any) -> str:
+    from eomgen.model.roles import parameter_roles
     from eomgen.model.units import ROLES
-    from eomgen.numeric._behaviour import roles
 
-    return ROLES.get(roles(system).get(name, "any"), "")
+    return ROLES.get(parameter_roles(system).get(name, "any"), "")
 
 
 def _observe(args: argparse.Namespace, system: Any) -> int:

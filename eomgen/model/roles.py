@@ -1,9 +1,11 @@
-"""What an input is (a force, a torque, a prescribed position or speed), and a gain's unit.
+"""What a parameter or an input is (a stiffness, a force, a prescribed speed), and a gain's unit.
 
-:func:`input_role` names the quantity of a system's input, a key of
-:data:`eomgen.model.units.ROLES`; :func:`gain_unit` writes the unit of a
-transfer function's gain, output per input (``m/N``; ``(m/s)/N`` for a
-velocity output). The CLI and the report page print every DC gain with it.
+:func:`parameter_roles` names the role of each parameter (from its use, else its
+declared unit) and :func:`input_role` the quantity of a system's input, keys of
+:data:`eomgen.model.units.ROLES` (the role of a unit is
+:func:`eomgen.model.units.role_of`); :func:`gain_unit` writes the unit of a
+transfer function's gain, output per input (``m/N``; ``(m/s)/N`` for a velocity
+output). The CLI and the report page print every DC gain with it.
 
 Examples
 --------
@@ -15,11 +17,35 @@ Examples
 
 from __future__ import annotations
 
+from eomgen.model.schema import used_roles
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.system import System
-from eomgen.model.units import ROLES
+from eomgen.model.units import ROLES, role_of
 
-__all__ = ["gain_unit", "input_role"]
+__all__ = ["gain_unit", "input_role", "parameter_roles"]
+
+
+def parameter_roles(system: System) -> dict[str, str]:
+    """Return the role of each parameter: where it is used alone, else from its declared unit.
+
+    Parameters without either (a factor inside a product, no unit) are left out:
+    their role is ``"any"``.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> import sympy as sp
+    >>> a = sp.Symbol("a", positive=True)
+    >>> s = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND), k=a**2)),
+    ...               parameters=(eg.Parameter("a", unit="m"),))
+    >>> parameter_roles(s)
+    {'m': 'mass', 'a': 'length'}
+    """
+    out = used_roles(system)
+    for p in system.parameters:
+        if p.name not in out and (role := role_of(p.unit)) is not None:
+            out[p.name] = role
+    return out
 
 
 def input_role(system: System, name: str) -> str:

@@ -454,8 +454,21 @@ def _expression(expr: sp.Expr) -> int | str:
     return int(expr) if isinstance(expr, sp.Integer) else expression_text(expr)
 
 
-def _used_roles(system: System) -> dict[str, str]:
-    """Return the role each parameter takes where it is used alone (as when read)."""
+def used_roles(system: System) -> dict[str, str]:
+    """Return the role each parameter takes where it is used alone (as when read).
+
+    The first use counts: the gravity (an acceleration), a coordinate's gravity
+    factor (dimensionless), an element's field (``k = "k1"``: a stiffness), a
+    point's position (a length), the argument of ``sin``/``cos``/``tan`` (an angle).
+    :func:`eomgen.model.roles.parameter_roles` adds the role of a declared unit.
+
+    Examples
+    --------
+    >>> from eomgen.model import GROUND, Mass, Spring, System
+    >>> k1 = sp.Symbol("k1", positive=True)
+    >>> used_roles(System("s", (Mass("m", at="x"), Spring("k", between=("x", GROUND), k=2 * k1))))
+    {'m': 'mass'}
+    """
     names = {sym.name: sym for sym in _symbols(system)}
     uses: list[tuple[str, tuple[str, ...]]] = []
     if system.gravity is not None:
@@ -547,7 +560,7 @@ def write(system: System) -> str:
     declared = {p.name: p for p in system.parameters}
     for name in sorted(s.name for s in _symbols(system)):
         declared.setdefault(name, Parameter(name))
-    roles = _used_roles(system)
+    roles = used_roles(system)
     if declared:
         lines += ["", "[parameters]"]
         for name, p in declared.items():

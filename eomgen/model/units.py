@@ -76,6 +76,7 @@ ROLES: Mapping[str, str] = MappingProxyType(
         "velocity": "m/s",
         "angular_velocity": "rad/s",
         "acceleration": "m/s^2",
+        "angular_acceleration": "rad/s^2",
         "frequency": "rad/s",
         "linear_density": "kg/m",
         "force_per_length": "N/m",
@@ -103,6 +104,7 @@ US_UNITS: Mapping[str, str] = MappingProxyType(
         "velocity": "in/s",
         "angular_velocity": "rad/s",
         "acceleration": "in/s^2",
+        "angular_acceleration": "rad/s^2",
         "frequency": "rad/s",
         "linear_density": "lb/in",
         "force_per_length": "lbf/in",
@@ -127,6 +129,7 @@ _ROLE_NOUNS: Mapping[str, str] = MappingProxyType(
         "velocity": "a velocity",
         "angular_velocity": "an angular velocity",
         "acceleration": "an acceleration",
+        "angular_acceleration": "an angular acceleration",
         "frequency": "a frequency",
         "linear_density": "a linear density",
         "force_per_length": "a force per length",
@@ -536,6 +539,7 @@ _ROLE_PREFERENCE = (
     "rotational_damping",
     "angle",
     "angular_velocity",
+    "angular_acceleration",
     "linear_density",
 )
 

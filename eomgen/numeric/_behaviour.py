@@ -25,8 +25,8 @@ from eomgen.errors import IdentificationError, ModelError, UnboundParameterError
 from eomgen.expr import parse_expression
 from eomgen.linear import LinearModel, characteristic_polynomial, linearize, transfer
 from eomgen.model import System
-from eomgen.model.schema import KINDS, kind_of, lone_parameters
-from eomgen.model.units import ROLES, role_of, to_si
+from eomgen.model.roles import parameter_roles
+from eomgen.model.units import ROLES, to_si
 from eomgen.notation import equation, parameter, s
 from eomgen.numeric._budget import solve_seconds, time_limit
 from eomgen.numeric.observe import GAIN, OMEGA_D, OMEGA_N, TAU, ZETA, Behaviour
@@ -49,19 +49,8 @@ __all__ = [
 
 
 def roles(system: System) -> dict[str, str]:
-    """Return the unit role of each parameter, from where it is used alone or its unit."""
-    names = {x.name: x for x in system.symbols}
-    out: dict[str, str] = {}
-    for e in system.elements:
-        for f in KINDS[kind_of(e)].fields:
-            v = getattr(e, f.attribute, None)
-            if f.what == "expr" and isinstance(v, sp.Expr):
-                for name, roles in lone_parameters(v, f.roles, names):
-                    out.setdefault(name, roles[0])
-    for p in system.parameters:
-        if p.name not in out and (role := role_of(p.unit)) is not None:
-            out[p.name] = role
-    return out
+    """Return the unit role of each parameter (:func:`eomgen.model.roles.parameter_roles`)."""
+    return parameter_roles(system)
 
 
 def si(

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -15,6 +16,7 @@ import sympy as sp
 
 from eomgen import display
 from eomgen.errors import ModelError
+from eomgen.model.units import ROLES
 
 __all__ = [
     "UNITS",
@@ -32,17 +34,23 @@ __all__ = [
     "unit_of_quantity",
 ]
 
-#: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`).
-UNITS = {
-    "length": "m",
-    "angle": "rad",
-    "velocity": "m/s",
-    "angular_velocity": "rad/s",
-    "acceleration": "m/s^2",
-    "angular_acceleration": "rad/s^2",
-    "force": "N",
-    "torque": "N*m",
-}
+#: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`): a view
+#: of :data:`eomgen.model.units.ROLES`, the one table of units.
+UNITS = MappingProxyType(
+    {
+        q: ROLES[q]
+        for q in (
+            "length",
+            "angle",
+            "velocity",
+            "angular_velocity",
+            "acceleration",
+            "angular_acceleration",
+            "force",
+            "torque",
+        )
+    }
+)
 
 
 def unit_of_quantity(quantity: str) -> str:
@@ -53,7 +61,7 @@ def unit_of_quantity(quantity: str) -> str:
     >>> unit_of_quantity("angular_velocity"), unit_of_quantity("torque")
     ('rad/s', 'N*m')
     """
-    return UNITS.get(quantity, "")
+    return ROLES.get(quantity, "")
 
 
 def unit_of_label(label: str, system: Any = None) -> str:
