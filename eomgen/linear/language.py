@@ -40,7 +40,7 @@ import ast
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import NoReturn
+from typing import NoReturn, cast
 
 import sympy as sp
 
@@ -180,7 +180,7 @@ class _Reader:
                 sign = -1 if isinstance(op, ast.Sub) else 1
                 return [*self.walk(left, factor), *self.walk(right, sign * factor)]
             case ast.BinOp(left=number, op=ast.Mult(), right=right) if _number(number) is not None:
-                return self.walk(right, factor * _number(number))  # type: ignore[operator]
+                return self.walk(right, factor * cast(sp.Rational, _number(number)))
             case ast.UnaryOp(op=ast.USub(), operand=operand):
                 return self.walk(operand, -factor)
         return [(factor, self.term(node))]
@@ -253,7 +253,8 @@ def _number(node: ast.AST) -> sp.Rational | None:
         sign, node = -1, node.operand
     if not isinstance(node, ast.Constant) or type(node.value) not in (int, float):
         return None  # bool, complex, str: not a factor
-    if not math.isfinite(node.value):
+    value = cast(int | float, node.value)
+    if not math.isfinite(value):
         return None
-    exact = Fraction(repr(node.value))  # the decimal as written: 0.1 is 1/10
+    exact = Fraction(repr(value))  # the decimal as written: 0.1 is 1/10
     return sign * sp.Rational(exact.numerator, exact.denominator)

@@ -58,22 +58,21 @@ def input_role(system: System, name: str) -> str:
     >>> import eomgen as eg
     >>> input_role(eg.problem("4.19"), "Omega"), input_role(eg.problem("4.9"), "nothing")
     ('angular_velocity', 'any')
+    >>> input_role(eg.problem("4.9"), "F"), input_role(eg.problem("4.9"), "k")  # k: a spring
+    ('force', 'any')
     """
-    element = next((e for e in system.elements if e.name == name), None)
-    if element is None:
-        return "any"
-    rot = (
-        element.at in system.node_names and system.coordinate(element.at).kind.value == "rotational"
-    )
-    if isinstance(element, Torque):
-        return "torque"
-    if isinstance(element, Force):
-        return "force"
-    if isinstance(element, Motion):
-        if element.kind.value == "velocity":
-            return "angular_velocity" if rot else "velocity"
-        return "angle" if rot else "length"
-    return "any"
+    element = next((e for e in system.sources if e.name == name), None)
+    match element:
+        case Torque():
+            return "torque"
+        case Force():
+            return "force"
+        case Motion(at=at, kind=kind):
+            rot = at in system.node_names and system.coordinate(at).kind.value == "rotational"
+            if kind.value == "velocity":
+                return "angular_velocity" if rot else "velocity"
+            return "angle" if rot else "length"
+    return "any"  # not an input (an element that is not a source, or no such name)
 
 
 def gain_unit(output_unit: str, role: str) -> str:

@@ -520,7 +520,7 @@ def _convert(text: str, role: str, prefix: str) -> SIValue:
 
 #: The role of each unit spelled as in :data:`ROLES` (the first role, where two share one).
 _ROLE_OF_UNIT: Mapping[str, str] = MappingProxyType(
-    {unit: role for role, unit in reversed(ROLES.items()) if unit}
+    {unit: role for role, unit in reversed(list(ROLES.items())) if unit}
 )
 
 #: When several roles share a dimension, the one a bare unit stands for.
