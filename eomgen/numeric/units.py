@@ -7,24 +7,33 @@ presentation layer prints them.
 from __future__ import annotations
 
 import re
+from types import MappingProxyType
 from typing import TYPE_CHECKING
+
+from eomgen.model.units import ROLES
 
 if TYPE_CHECKING:
     from eomgen.model import System
 
 __all__ = ["UNITS", "unit_of_label", "unit_of_quantity"]
 
-#: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`).
-UNITS = {
-    "length": "m",
-    "angle": "rad",
-    "velocity": "m/s",
-    "angular_velocity": "rad/s",
-    "acceleration": "m/s^2",
-    "angular_acceleration": "rad/s^2",
-    "force": "N",
-    "torque": "N*m",
-}
+#: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`): a view
+#: of :data:`eomgen.model.units.ROLES`, the one table of units.
+UNITS = MappingProxyType(
+    {
+        q: ROLES[q]
+        for q in (
+            "length",
+            "angle",
+            "velocity",
+            "angular_velocity",
+            "acceleration",
+            "angular_acceleration",
+            "force",
+            "torque",
+        )
+    }
+)
 
 
 def unit_of_quantity(quantity: str) -> str:
@@ -35,7 +44,7 @@ def unit_of_quantity(quantity: str) -> str:
     >>> unit_of_quantity("angular_velocity"), unit_of_quantity("torque")
     ('rad/s', 'N*m')
     """
-    return UNITS.get(quantity, "")
+    return ROLES.get(quantity, "")
 
 
 def unit_of_label(label: str, system: System | None = None) -> str:
