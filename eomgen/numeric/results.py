@@ -10,7 +10,7 @@ that the algorithms can refine what they read from it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from typing import Any, Literal, TypeAlias
+from typing import Any, Literal, TypeAlias, get_args
 
 import numpy as np
 import sympy as sp
@@ -36,7 +36,7 @@ __all__ = [
 #: What a :class:`TimeResponse` answers: a step, an impulse, an initial state, an
 #: arbitrary input; ``""`` for one not made by eomgen (recorded, built by hand).
 ResponseKind: TypeAlias = Literal["step", "impulse", "initial", "forced", ""]
-_RESPONSE_KINDS = frozenset(ResponseKind.__args__)  # type: ignore[attr-defined]
+_RESPONSE_KINDS = frozenset(get_args(ResponseKind))
 
 #: What happened at an :class:`Event` of a simulation: a cord went slack or taut, a
 #: contact opened or closed, a coordinate turned (a velocity crossed zero), the run
