@@ -200,9 +200,9 @@ def _names(items: list[str] | None) -> list[str]:
 
 
 def _shown(value: float, unit: str, units: str) -> tuple[float, str]:
-    from eomgen.model.units import ROLES, from_si
+    from eomgen.model.units import from_si, role_of
 
-    role = next((r for r, u in ROLES.items() if u == unit and unit and r != "any"), None)
+    role = role_of(unit)
     return from_si(value, role, units) if role and units != "SI" else (value, unit)
 
 
@@ -355,10 +355,10 @@ def _plot(result: Any, data: dict[str, Any], outputs: list[str], args: argparse.
 
 
 def _unit_of(name: str, system: Any) -> str:
+    from eomgen.model.roles import parameter_roles
     from eomgen.model.units import ROLES
-    from eomgen.numeric._behaviour import roles
 
-    return ROLES.get(roles(system).get(name, "any"), "")
+    return ROLES.get(parameter_roles(system).get(name, "any"), "")
 
 
 def _observe(args: argparse.Namespace, system: Any) -> int:
