@@ -12,15 +12,34 @@ Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal, TypeAlias
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from eomgen import display
 from eomgen.kinematics import Reduction
-from eomgen.notation import dot, equation, latex, product
+from eomgen.notation import Values, dot, entries, equation, latex, product
 
-__all__ = ["EOM", "Derivation", "Force", "Step", "tidy", "time_variables"]
+__all__ = ["EOM", "Derivation", "Force", "Step", "StepKind", "tidy", "time_variables"]
+
+#: What a derivation step is, for presentation: a free-body diagram (``"fbd"``), the
+#: energies (``"energy"``), Lagrange's equation for a coordinate (``"lagrange"``), the
+#: constraint forces solved (``"internal"``), the kinematics (``"kinematics"``), a Laplace
+#: transform step (``"laplace"``), an observation or an identification of a response
+#: (``"observation"``, ``"identification"``), the result (``"result"``), or untagged (``""``).
+StepKind: TypeAlias = Literal[
+    "",
+    "energy",
+    "fbd",
+    "identification",
+    "internal",
+    "kinematics",
+    "lagrange",
+    "laplace",
+    "observation",
+    "result",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,14 +61,14 @@ class Step:
     """One step of a derivation: a title, one sentence, and its equations.
 
     ``forces`` lists a free-body diagram when the step is one (``body`` names
-    the body); ``kind`` tags the step for presentation (``"fbd"``,
+    the body); ``kind`` tags the step for presentation (:data:`StepKind`: ``"fbd"``,
     ``"energy"``, ``"kinematics"``, ``"result"``, ...).
     """
 
     title: str
     text: str
     equations: tuple[sp.Eq, ...] = ()
-    kind: str = ""
+    kind: StepKind = ""
     body: str = ""
     forces: tuple[Force, ...] = ()
 
@@ -81,7 +100,7 @@ def is_expanded(c: sp.Expr) -> bool:
     """
     for term in sp.Add.make_args(c):
         for f in sp.Mul.make_args(term):
-            if not (f.is_Atom or (f.is_Pow and f.base.is_Atom and f.exp.is_Integer)):
+            if not (f.is_Atom or (isinstance(f, sp.Pow) and f.base.is_Atom and f.exp.is_Integer)):
                 return False
     return True
 
@@ -202,7 +221,7 @@ class EOM(display.Shown):
     def residual(self) -> sp.ImmutableMatrix:
         r"""Return :math:`M\ddot q - f` (zero along solutions)."""
         return sp.ImmutableMatrix(
-            [a - f for a, f in zip(self._inertia_rows(), self.forcing, strict=True)]
+            [a - f for a, f in zip(self._inertia_rows(), entries(self.forcing), strict=True)]
         )
 
     @property
@@ -211,7 +230,7 @@ class EOM(display.Shown):
         qset = set(self.q)
         known = qset | set(self.qdot) | set(self.qddot)
         out = []
-        for inertia, f in zip(self._inertia_rows(), self.forcing, strict=True):
+        for inertia, f in zip(self._inertia_rows(), entries(self.forcing), strict=True):
             lhs = [inertia]
             rhs = []
             for term in sp.Add.make_args(f):
@@ -236,7 +255,7 @@ class EOM(display.Shown):
             return False
         dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
         df = self.forcing - other.forcing
-        return all(_vanishes(e) for e in (*dm, *df))
+        return all(_vanishes(e) for e in (*entries(dm), *entries(df)))
 
     @property
     def is_linear(self) -> bool:
@@ -245,8 +264,8 @@ class EOM(display.Shown):
 
         return affine_parts(self) is not None
 
-    def subs(self, values: dict) -> EOM:  # type: ignore[type-arg]
-        """Return the EOM with parameters substituted."""
+    def subs(self, values: Values) -> EOM:
+        """Return the EOM with parameters substituted (``values`` keyed by symbol)."""
         return EOM(
             self.names,
             self.q,

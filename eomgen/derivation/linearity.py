@@ -7,13 +7,14 @@ the whole EOM is formed. Used by :func:`eomgen.linear.linearize` and by
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from eomgen.notation import dot, product
+from eomgen.notation import dot, entries, product
 
 if TYPE_CHECKING:
     from eomgen.derivation.eom import EOM
@@ -50,9 +51,15 @@ def affine_parts(eom: EOM) -> AffineParts | None:
     """Return the affine coefficients of the forcing, or ``None`` if it is nonlinear."""
     table = variables(eom)
     funcs = set(eom.q) | set(eom.inputs)
-    parts: dict[str, dict] = {"C": {}, "K": {}, "B0": {}, "B1": {}, "B2": {}}  # type: ignore[type-arg]
+    parts: dict[str, dict[tuple[int, int], sp.Expr]] = {
+        "C": {},
+        "K": {},
+        "B0": {},
+        "B1": {},
+        "B2": {},
+    }
     f0: dict[int, sp.Expr] = {}
-    for i, row in enumerate(eom.forcing):
+    for i, row in enumerate(entries(eom.forcing)):
         for term in sp.Add.make_args(row):
             if term == 0:
                 continue
@@ -79,7 +86,9 @@ def affine_parts(eom: EOM) -> AffineParts | None:
     return AffineParts(parts["C"], parts["K"], parts["B0"], parts["B1"], parts["B2"], f0)
 
 
-def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int, sp.Expr]] | None:  # type: ignore[type-arg]
+def affine_terms(
+    expr: sp.Expr, table: Mapping[sp.Expr, tuple[str, int]], funcs: set[sp.Expr]
+) -> list[tuple[str, int, sp.Expr]] | None:
     """Return ``(matrix, column, coefficient)`` for each term of an expanded expression."""
     out = []
     for term in sp.Add.make_args(expr):
@@ -92,12 +101,17 @@ def affine_terms(expr: sp.Expr, table: dict, funcs: set) -> list[tuple[str, int,
     return out
 
 
-def _has_function(f: sp.Expr, funcs: set) -> bool:  # type: ignore[type-arg]
+def _has_function(f: sp.Expr, funcs: set[sp.Expr]) -> bool:
     """Whether ``f`` contains one of the functions of time ``funcs`` (atoms contain none)."""
     return not f.is_Atom and bool(f.atoms(AppliedUndef) & funcs)
 
 
-def _merge(parts: dict, f0: dict, i: int, terms: list[tuple[str, int, sp.Expr]]) -> None:  # type: ignore[type-arg]
+def _merge(
+    parts: dict[str, dict[tuple[int, int], sp.Expr]],
+    f0: dict[int, sp.Expr],
+    i: int,
+    terms: list[tuple[str, int, sp.Expr]],
+) -> None:
     for name, col, coeff in terms:
         if name == "f0":
             f0[i] = f0.get(i, 0) + coeff

@@ -38,14 +38,17 @@ True
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.polys.rings import PolyElement
 
 from eomgen.errors import KinematicsError
 from eomgen.kinematics.elimination import Echelon, as_exprs, polynomial_rows
 from eomgen.model import GROUND, Motion, MotionKind, System
-from eomgen.notation import coordinate, dot, t
+from eomgen.model.transformers import Sense
+from eomgen.notation import Substitution, coordinate, dot, t
 
 __all__ = ["Constraint", "Reduction", "reduce"]
 
@@ -126,7 +129,7 @@ class Reduction:
         """Replace the derivatives of velocity-driven positions by their velocity inputs."""
         if not self.rates:
             return expr
-        reps = {}
+        reps: Substitution = {}
         for w, v in self.rates:
             reps[dot(w, 2)] = dot(v)
             reps[dot(w)] = v
@@ -151,7 +154,7 @@ def _preference(system: System) -> dict[str, int]:
     return {n: i for i, n in enumerate(order)}
 
 
-def _check_floating(floating: Echelon, row: dict, name: str) -> None:
+def _check_floating(floating: Echelon[str], row: dict[str, PolyElement], name: str) -> None:
     """Add a transformer touching neither the ground nor a driven node; refuse a jam.
 
     Such transformers can carry their nodes with them but never hold one at
@@ -183,7 +186,7 @@ class _Row:
     terms: tuple[tuple[str, sp.Expr], ...]
 
 
-def _constraint_sources(system: System, senses: dict) -> list[_Row]:  # type: ignore[type-arg]
+def _constraint_sources(system: System, senses: Mapping[str, Sense]) -> list[_Row]:
     """Every constraint row: one per transformer, one per point of every rigid bar."""
     out = [
         _Row(tr.name, tr.force_name, f"{tr.force_symbol}_{tr.name}", tr.nodes, tr.terms(senses))
@@ -235,10 +238,10 @@ def reduce(system: System) -> Reduction:
     senses = {c.name: c.sense for c in system.coordinates if c.sense is not None}
     motions: dict[str, Motion] = {}
     for m in system.of_type(Motion):
-        if m.at in motions:  # type: ignore[union-attr]
-            msg = f"node '{m.at}' is driven by both '{motions[m.at].name}' and '{m.name}'"  # type: ignore[union-attr]
+        if m.at in motions:
+            msg = f"node '{m.at}' is driven by both '{motions[m.at].name}' and '{m.name}'"
             raise KinematicsError(msg)
-        motions[m.at] = m  # type: ignore[union-attr,assignment]
+        motions[m.at] = m
     known: dict[str, sp.Expr] = {GROUND: sp.Integer(0)}
     rates: list[tuple[sp.Expr, sp.Expr]] = []
     for node, m in motions.items():
@@ -258,13 +261,13 @@ def reduce(system: System) -> Reduction:
     terms_of = [tr.terms for tr in transformers]
     raw: list[dict[str, sp.Expr]] = []
     for terms in terms_of:
-        row: dict[str, sp.Expr] = {}
+        coeffs: dict[str, sp.Expr] = {}
         for n, a in terms:
-            row[n] = row.get(n, sp.Integer(0)) + a
-        raw.append(row)
+            coeffs[n] = coeffs.get(n, sp.Integer(0)) + a
+        raw.append(coeffs)
     ring, rows = polynomial_rows(raw)
-    main = Echelon(ring, key=rank.__getitem__)
-    floating = Echelon(ring, key=rank.__getitem__)
+    main: Echelon[str] = Echelon(ring, key=rank.__getitem__)
+    floating: Echelon[str] = Echelon(ring, key=rank.__getitem__)
     constraints: list[Constraint] = []
     for tr, terms, row in zip(transformers, terms_of, rows, strict=True):
         lam = sp.Symbol(tr.symbol, real=True)
@@ -291,18 +294,21 @@ def reduce(system: System) -> Reduction:
     q = tuple(funcs[n] for n in names)
     qindex = {n: j for j, n in enumerate(names)}
     nodes = system.node_names
-    position, jacobian, driven = [], [], []
+    position: list[sp.Expr] = []
+    jacobian: list[tuple[tuple[int, sp.Expr], ...]] = []
+    driven: list[sp.Expr] = []
     for n in nodes:
+        jrow: tuple[tuple[int, sp.Expr], ...]
         if n in swinging:
-            x, row, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
+            x, jrow, d = sp.Integer(0), (), sp.Integer(0)  # filled in below
         elif n in qindex:
-            x, row, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
+            x, jrow, d = funcs[n], ((qindex[n], sp.Integer(1)),), sp.Integer(0)
         elif n in known:
-            x, row, d = known[n], (), known[n]
+            x, jrow, d = known[n], (), known[n]
         else:
-            x, row, d = _solve(as_exprs(main.rows[n]), n, qindex, q, known)
+            x, jrow, d = _solve(as_exprs(main.rows[n]), n, qindex, q, known)
         position.append(x)
-        jacobian.append(row)
+        jacobian.append(jrow)
         driven.append(d)
     # parents first: a large-angle bar may hang from another one's point
     depth = {}
@@ -326,12 +332,7 @@ def reduce(system: System) -> Reduction:
     # The position w of every velocity-driven node is carried as an input tied to
     # its velocity input by ``rates`` (w' = v), whether or not an element feels it:
     # an output may ask for it (docs/engine.md, "Velocity sources").
-    inputs = tuple(
-        dict.fromkeys(
-            [s.signal for s in system.sources]  # type: ignore[union-attr]
-            + [w for w, _ in rates]
-        )
-    )
+    inputs = tuple(dict.fromkeys([s.signal for s in system.sources] + [w for w, _ in rates]))
     return Reduction(
         system=system,
         names=names,

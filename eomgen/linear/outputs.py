@@ -2,10 +2,10 @@ r"""Outputs: linear maps :math:`y = c_q q + c_v \dot q + c_a \ddot q + d_0 u + d
 
 An output is a coordinate, its velocity or acceleration, a relative motion,
 an element's force, or the force the elements transmit to the ground.
-:func:`output` reads a small output language: ``"x"``, ``"omega"`` (a
-declared velocity name), ``"velocity(x)"``, ``"acceleration(x)"``,
-``"x2 - x1"``, ``"force(k1)"``, ``"force(k) + force(b)"``, ``"reaction()"``.
-It is parsed with :mod:`ast` under a whitelist, never evaluated.
+:func:`output` gives the linear map of a spec of the output language
+(``"x"``, ``"omega"``, ``"velocity(x)"``, ``"x2 - x1"``, ``"force(k1)"``,
+``"force(k) + force(b)"``, ``"reaction()"``), read by
+:func:`eomgen.linear.language.parse_output`.
 
 Examples
 --------
@@ -20,18 +20,21 @@ Examples
 
 from __future__ import annotations
 
-import ast
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import sympy as sp
 
 from eomgen.errors import ModelError
-from eomgen.model import GROUND, Contact
+from eomgen.linear.language import ElementForce, Motion, OutputSpec, Reaction, Term, parse_output
+from eomgen.model import GROUND, Contact, Cord, Damper, Spring
 from eomgen.notation import t
 
-__all__ = ["Output", "output"]
+if TYPE_CHECKING:
+    from eomgen.kinematics import Reduction
+    from eomgen.linear.mck import LinearModel
 
-_KINDS = ("position", "velocity", "acceleration", "force", "reaction")
+__all__ = ["Output", "output"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -57,29 +60,35 @@ class Output:
         return self.d2 or tuple(sp.Integer(0) for _ in self.d0)
 
     def __add__(self, other: Output) -> Output:
+        def add(x: tuple[sp.Expr, ...], y: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
+            return tuple(a + b for a, b in zip(x, y, strict=True))
+
         return Output(
             f"{self.label} + {other.label}",
-            *(
-                tuple(a + b for a, b in zip(x, y, strict=True))
-                for x, y in (
-                    (self.cq, other.cq),
-                    (self.cv, other.cv),
-                    (self.ca, other.ca),
-                    (self.d0, other.d0),
-                    (self.d1, other.d1),
-                )
-            ),
+            add(self.cq, other.cq),
+            add(self.cv, other.cv),
+            add(self.ca, other.ca),
+            add(self.d0, other.d0),
+            add(self.d1, other.d1),
             quantity=self.quantity if self.quantity == other.quantity else "",
-            d2=tuple(a + b for a, b in zip(self.dd, other.dd, strict=True)),
+            d2=add(self.dd, other.dd),
         )
 
-    def scaled(self, k: sp.Expr, label: str) -> Output:
+    def scaled(self, k: sp.Expr | int, label: str) -> Output:
         """Return ``k`` times this output."""
+
+        def times(x: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
+            return tuple(k * a for a in x)
+
         return Output(
             label,
-            *(tuple(k * a for a in x) for x in (self.cq, self.cv, self.ca, self.d0, self.d1)),
+            times(self.cq),
+            times(self.cv),
+            times(self.ca),
+            times(self.d0),
+            times(self.d1),
             quantity=self.quantity,
-            d2=tuple(k * a for a in self.dd),
+            d2=times(self.dd),
         )
 
     def relabel(self, label: str, quantity: str | None = None) -> Output:
@@ -102,19 +111,27 @@ def _zeros(n: int) -> list[sp.Expr]:
     return [sp.Integer(0)] * n
 
 
-def _at_operating_point(lin: object, expr: sp.Expr) -> sp.Expr:
+def _at_operating_point(lin: LinearModel, expr: sp.Expr) -> sp.Expr:
     """Evaluate a Jacobian entry at the linear model's operating point (coordinates 0 if absent)."""
-    point = {q: sp.Integer(0) for q in lin.q}  # type: ignore[attr-defined]
-    op = lin.operating_point  # type: ignore[attr-defined]
+    point = {q: sp.Integer(0) for q in lin.q}
+    op = lin.operating_point
     if op is not None:
         point |= {k: v for k, v in op.as_dict().items() if k in point}
     return expr.xreplace(point)
 
 
-def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> Output:
+def _reduction(lin: LinearModel) -> Reduction:
+    """The reduction ``lin`` came from (``output`` refuses a model without one)."""
+    if lin.reduction is None:
+        msg = "outputs need a model that came from a derivation (it carries its system)"
+        raise ModelError(msg)
+    return lin.reduction
+
+
+def _node_map(lin: LinearModel, node: str, order: int, label: str, quantity: str) -> Output:
     """The displacement (order 0), velocity (1) or acceleration (2) of ``node``."""
-    red = lin.reduction  # type: ignore[attr-defined]
-    n, m = lin.n, len(lin.inputs)  # type: ignore[attr-defined]
+    red = _reduction(lin)
+    n, m = lin.n, len(lin.inputs)
     rows = [_zeros(n), _zeros(n), _zeros(n)]
     d = [_zeros(m), _zeros(m), _zeros(m)]
     if node != GROUND:
@@ -125,7 +142,7 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
         driven = red.driven_of(node)
         if driven != 0:
             expr = red.rate_subs(sp.diff(driven, t, order)) if order else driven
-            for k, u in enumerate(lin.inputs):  # type: ignore[attr-defined]
+            for k, u in enumerate(lin.inputs):
                 marks = [sp.Dummy(f"d{i}") for i in range(3)]
                 e = expr.xreplace({u.diff(t, 2): marks[2]}).xreplace({u.diff(t): marks[1]})
                 e = e.xreplace({u: marks[0]})
@@ -143,11 +160,10 @@ def _node_map(lin: object, node: str, order: int, label: str, quantity: str) -> 
     )
 
 
-def _element_force(lin: object, name: str) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
-    system = red.system
+def _element_force(lin: LinearModel, name: str) -> Output:
+    system = _reduction(lin).system
     b = system.element(name)
-    if b not in system.branches:
+    if not isinstance(b, Spring | Damper | Cord | Contact):  # parse_output checked it
         msg = f"force({name}): '{name}' is not a spring, damper, cord or contact"
         raise ModelError(msg)
     a, c = b.between
@@ -157,7 +173,7 @@ def _element_force(lin: object, name: str) -> Output:
     ed = _node_map(lin, c, 1, label, "") + _node_map(lin, a, 1, label, "").scaled(-1, label)
     k = b.stiffness
     cc = b.damping
-    if getattr(b, "law", None) is not None:
+    if isinstance(b, Spring | Damper) and b.law is not None:  # cords and contacts have none
         k, cc = _law_slopes(lin, b)
     out = e.scaled(k or 0, label) + ed.scaled(cc or 0, label)
     if isinstance(b, Contact):  # a contact reports its compression, positive when pushing
@@ -166,26 +182,26 @@ def _element_force(lin: object, name: str) -> Output:
     return out.relabel(label, "torque" if rot else "force")
 
 
-def _law_slopes(lin: object, b: object) -> tuple[sp.Expr, sp.Expr]:
+def _law_slopes(lin: LinearModel, b: Spring | Damper) -> tuple[sp.Expr, sp.Expr]:
     """Slopes of a nonlinear law at the operating point (linearized element force)."""
     from eomgen.model import DELTA
 
-    op = lin.operating_point  # type: ignore[attr-defined]
+    op = lin.operating_point
     if op is None:
-        msg = f"force({b.name}): the element is nonlinear; linearize about an operating point first"  # type: ignore[attr-defined]
+        msg = f"force({b.name}): the element is nonlinear; linearize about an operating point first"
         raise ModelError(msg)
-    red = lin.reduction  # type: ignore[attr-defined]
-    a, c = b.between  # type: ignore[attr-defined]
+    red = _reduction(lin)
+    a, c = b.between
     point = op.as_dict()
     e = (red.position_of(c) - red.position_of(a)).xreplace(point)
     ed = red.rate_subs(sp.diff(red.position_of(c) - red.position_of(a), t)).xreplace(point)
-    var = b.law_variable  # type: ignore[attr-defined]
-    slope = sp.diff(b.law, var).xreplace({var: ed if var != DELTA else e})  # type: ignore[attr-defined]
+    var = b.law_variable
+    slope = sp.diff(b.law, var).xreplace({var: ed if var != DELTA else e})
     return (slope, sp.Integer(0)) if var == DELTA else (sp.Integer(0), slope)
 
 
-def _reaction(lin: object) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
+def _reaction(lin: LinearModel) -> Output:
+    red = _reduction(lin)
     total: Output | None = None
     for b in red.system.branches:
         a, c = b.between
@@ -197,13 +213,11 @@ def _reaction(lin: object) -> Output:
         # an element pulls the ground toward its other end with its tension
         f = f.scaled(-1 if a != GROUND else 1, "reaction")
         total = f if total is None else total + f
-    if total is None:
-        msg = "reaction(): no spring or damper is attached to the ground"
-        raise ModelError(msg)
-    return total.relabel("force on the ground", "force")
+    assert total is not None  # parse_output checked that an element is tied to the ground
+    return total
 
 
-def output(lin: object, spec: str) -> Output:
+def output(lin: LinearModel, spec: str) -> Output:
     """Return the output described by ``spec`` for the linear model ``lin``.
 
     Parameters
@@ -211,8 +225,10 @@ def output(lin: object, spec: str) -> Output:
     lin : LinearModel
         The model (it must come from a derivation, so that it knows its system).
     spec : str
-        ``"x"``, ``"omega"``, ``"velocity(x)"``, ``"acceleration(x)"``, ``"x2 - x1"``,
-        ``"force(k1)"``, ``"reaction()"``, or a sum or difference of these with numeric factors.
+        A spec of the output language (:mod:`eomgen.linear.language`): ``"x"``,
+        ``"omega"``, ``"velocity(x)"``, ``"acceleration(x)"``, ``"x2 - x1"``,
+        ``"force(k1)"``, ``"reaction()"``, or a sum or difference of these with numeric
+        factors.
 
     Returns
     -------
@@ -221,7 +237,8 @@ def output(lin: object, spec: str) -> Output:
     Raises
     ------
     ModelError
-        For an unknown node or element, or anything outside the output language.
+        For an unknown node or element, anything outside the output language, or
+        ``engaged(...)`` (a simulation's switch, not a linear output).
 
     Examples
     --------
@@ -231,62 +248,28 @@ def output(lin: object, spec: str) -> Output:
     >>> output(linearize(eg.derive(s1).eom), "force(k)").cq
     (-k,)
     """
-    if getattr(lin, "reduction", None) is None:
+    red = getattr(lin, "reduction", None)
+    if red is None:
         msg = "outputs need a model that came from a derivation (it carries its system)"
         raise ModelError(msg)
-    if not isinstance(spec, str) or len(spec) > 200:
-        msg = f"output {spec!r}: expected a short string such as 'x' or 'force(k1)'"
-        raise ModelError(msg)
-    try:
-        tree = ast.parse(spec.strip(), mode="eval")
-    except SyntaxError:
-        msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1))"
-        raise ModelError(msg) from None
-    return _walk(lin, tree.body, spec)
+    parsed = parse_output(red.system, spec)
+    total: Output | None = None
+    for factor, term in parsed.terms:
+        part = _term(lin, term, parsed)
+        part = part if factor == 1 else part.scaled(factor, part.label)
+        total = part if total is None else total + part
+    assert total is not None  # a spec has at least one term
+    return total.relabel(parsed.label, parsed.quantity)
 
 
-def _walk(lin: object, node: ast.AST, spec: str) -> Output:
-    red = lin.reduction  # type: ignore[attr-defined]
-    system = red.system
-    velocity_names = {c.velocity: c.name for c in system.coordinates if c.velocity}
-    match node:
-        case ast.Name(id=name) if name in system.node_names:
-            kind = system.coordinate(name).kind.value
-            return _node_map(lin, name, 0, name, "angle" if kind == "rotational" else "length")
-        case ast.Name(id=name) if name in velocity_names:
-            return _node_map(lin, velocity_names[name], 1, name, "angular_velocity")
-        case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if (
-            fn in _KINDS[:3]
-        ):
-            if arg not in system.node_names:
-                msg = f"output {spec!r}: '{arg}' is not a coordinate (coordinates: {', '.join(system.node_names)})"
-                raise ModelError(msg)
-            rot = system.coordinate(arg).kind.value == "rotational"
-            quantity = {
-                "position": "angle" if rot else "length",
-                "velocity": "angular_velocity" if rot else "velocity",
-                "acceleration": "angular_acceleration" if rot else "acceleration",
-            }[fn]
-            return _node_map(lin, arg, _KINDS.index(fn), f"{fn} of {arg}", quantity)
-        case ast.Call(func=ast.Name(id="force"), args=[ast.Name(id=arg)], keywords=[]):
-            return _element_force(lin, arg)
-        case ast.Call(func=ast.Name(id="reaction"), args=[], keywords=[]):
+def _term(lin: LinearModel, term: Term, parsed: OutputSpec) -> Output:
+    """The linear map of one term of the output language."""
+    match term:
+        case Motion(node=node, order=order):
+            return _node_map(lin, node, order, "", "")
+        case ElementForce(element=name):
+            return _element_force(lin, name)
+        case Reaction():
             return _reaction(lin)
-        case ast.BinOp(left=left, op=ast.Add() | ast.Sub() as op, right=right):
-            a, b = _walk(lin, left, spec), _walk(lin, right, spec)
-            if isinstance(op, ast.Sub):
-                b = b.scaled(-1, b.label)
-            return (a + b).relabel(ast.unparse(node))
-        case ast.BinOp(left=ast.Constant(value=k), op=ast.Mult(), right=right) if isinstance(
-            k, int | float
-        ):
-            inner = _walk(lin, right, spec)
-            return inner.scaled(sp.nsimplify(k), ast.unparse(node))
-        case ast.UnaryOp(op=ast.USub(), operand=operand):
-            inner = _walk(lin, operand, spec)
-            return inner.scaled(-1, ast.unparse(node))
-        case ast.Name(id=name):
-            msg = f"output {spec!r}: '{name}' is neither a coordinate nor a velocity name"
-            raise ModelError(msg)
-    msg = f"output {spec!r}: not understood (examples: x, velocity(x), x2 - x1, force(k1), reaction())"
+    msg = f"output {parsed.text!r}: engaged() is the state of a one-sided element in a simulation, not a linear output"
     raise ModelError(msg)

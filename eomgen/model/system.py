@@ -17,9 +17,9 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
-from typing import Self
+from typing import Any, Self, TypeVar, cast, overload
 
 import sympy as sp
 
@@ -40,6 +40,8 @@ from eomgen.model.elements import (
 )
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
+from eomgen.model.units import parameter_si
+from eomgen.notation import parameter
 
 __all__ = [
     "Body",
@@ -59,6 +61,13 @@ Transformer = Gear | Drum | Lever | Pulley | Cable
 Source = Force | Torque | Motion
 Body = Bar
 Element = Inertial | Branch | Transformer | Source | Body
+
+# (the element types of_type picks: one type variable per argument)
+_E1 = TypeVar("_E1")
+_E2 = TypeVar("_E2")
+_E3 = TypeVar("_E3")
+_E4 = TypeVar("_E4")
+_E5 = TypeVar("_E5")
 
 _INERTIAL = (Mass, Inertia)
 _BRANCH = (Spring, Damper, Cord, Contact)  # subclasses included by isinstance
@@ -163,7 +172,7 @@ def _element_nodes(e: Element) -> tuple[str, ...]:
         case Pulley() | Bar():
             return e.nodes
         case _:
-            return tuple(e.between)  # type: ignore[union-attr]
+            return tuple(e.between)
 
 
 def _element_domains(e: Element) -> tuple[Domain | None, ...]:
@@ -173,7 +182,7 @@ def _element_domains(e: Element) -> tuple[Domain | None, ...]:
         case Motion():
             return (None,)
         case _:
-            return (e.domain,) * len(_element_nodes(e))  # type: ignore[union-attr]
+            return (e.domain,) * len(_element_nodes(e))
 
 
 @dataclass(frozen=True, slots=True)
@@ -217,8 +226,9 @@ class System(display.Shown):
     parameters: tuple[Parameter, ...] = ()
     source: str = ""
     description: str = ""
-    _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
-    _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[assignment]
+    # built by __post_init__ (None only until then)
+    _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
+    _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "elements", tuple(self.elements))
@@ -285,9 +295,9 @@ class System(display.Shown):
             raise ModelError(msg)
         self._check_large_angle(coords)
         for b in self.of_type(*_BODY):
-            if (b.along or b.gravity != 0) and self.gravity is None:  # type: ignore[union-attr]
+            if (b.along or b.gravity != 0) and self.gravity is None:
                 msg = (
-                    f"bar '{b.name}' lies in gravity (axis {b.axis.value!r}) but system "  # type: ignore[union-attr]
+                    f"bar '{b.name}' lies in gravity (axis {b.axis.value!r}) but system "
                     f"'{self.name}' declares no gravity"
                 )
                 raise ModelError(msg)
@@ -345,26 +355,21 @@ class System(display.Shown):
     def _check_large_angle(self, coords: dict[str, Coordinate]) -> None:
         """A large-angle bar hangs from a plain node; its points are nobody's pivot or rope."""
         bars = self.of_type(*_BODY)
-        points = {n: b for b in bars for n, _ in b.points}  # type: ignore[union-attr]
-        swinging = [b for b in bars if b.large_angle]  # type: ignore[union-attr]
+        points = {n: b for b in bars for n, _ in b.points}
+        swinging = [b for b in bars if b.large_angle]
         for b in swinging:
-            parent = points.get(b.pivot)  # type: ignore[union-attr]
-            if (
-                parent is not None
-                and parent.large_angle  # type: ignore[union-attr]
-                and parent.along != 0  # type: ignore[union-attr]
-                and b.along != 0  # type: ignore[union-attr]
-            ):
+            parent = points.get(b.pivot)
+            if parent is not None and parent.large_angle and parent.along != 0 and b.along != 0:
                 continue  # a chain of hanging (or standing) large-angle bars: exact in the plane
-            if b.pivot in points:  # type: ignore[union-attr]
+            if b.pivot in points:
                 msg = (
-                    f"bar '{b.name}' turns through large angles but hangs from point "  # type: ignore[union-attr]
-                    f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "  # type: ignore[union-attr]
+                    f"bar '{b.name}' turns through large angles but hangs from point "
+                    f"'{b.pivot}' of bar '{points[b.pivot].name}': large-angle chains of bars "
                     "are beyond eomgen's one-line nodes (docs/limits.md)"
                 )
                 raise ModelError(msg)
         for b in swinging:
-            for n, _ in b.points:  # type: ignore[union-attr]
+            for n, _ in b.points:
                 if n == GROUND:
                     msg = f"bar '{b.name}': a large-angle bar cannot roll (a point on the ground)"
                     raise ModelError(msg)
@@ -437,29 +442,45 @@ class System(display.Shown):
             msg = f"system '{self.name}' has no element '{name}'"
             raise ModelError(msg) from None
 
-    def of_type(self, *types: type) -> tuple[Element, ...]:
+    @overload
+    def of_type(self, kind: type[_E1], /) -> tuple[_E1, ...]: ...
+    @overload
+    def of_type(self, k1: type[_E1], k2: type[_E2], /) -> tuple[_E1 | _E2, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], /
+    ) -> tuple[_E1 | _E2 | _E3, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], k4: type[_E4], /
+    ) -> tuple[_E1 | _E2 | _E3 | _E4, ...]: ...
+    @overload
+    def of_type(
+        self, k1: type[_E1], k2: type[_E2], k3: type[_E3], k4: type[_E4], k5: type[_E5], /
+    ) -> tuple[_E1 | _E2 | _E3 | _E4 | _E5, ...]: ...
+    def of_type(self, *types: type[Any]) -> tuple[Any, ...]:  # (typed by the overloads)
         """Return the elements that are instances of ``types``, in order."""
         return tuple(e for e in self.elements if isinstance(e, types))
 
     @property
     def inertials(self) -> tuple[Inertial, ...]:
         """Masses and inertias."""
-        return self.of_type(*_INERTIAL)  # type: ignore[return-value]
+        return self.of_type(*_INERTIAL)
 
     @property
     def branches(self) -> tuple[Branch, ...]:
         """Springs, dampers, cords and contacts."""
-        return self.of_type(*_BRANCH)  # type: ignore[return-value]
+        return self.of_type(*_BRANCH)
 
     @property
     def transformers(self) -> tuple[Transformer, ...]:
         """Gears, drums, levers, pulleys and cables."""
-        return self.of_type(*_TRANSFORMER)  # type: ignore[return-value]
+        return self.of_type(*_TRANSFORMER)
 
     @property
     def bodies(self) -> tuple[Body, ...]:
         """Rigid bodies (bars, disks, pulley wheels)."""
-        return self.of_type(*_BODY)  # type: ignore[return-value]
+        return self.of_type(*_BODY)
 
     def bar_of_point(self, node: str) -> tuple[Bar, sp.Expr] | None:
         """Return the bar that ``node`` is a point of, and the point's position, if any."""
@@ -472,17 +493,21 @@ class System(display.Shown):
     @property
     def sources(self) -> tuple[Source, ...]:
         """Forces, torques and motions."""
-        return self.of_type(*_SOURCE)  # type: ignore[return-value]
+        return self.of_type(*_SOURCE)
 
     @property
     def symbols(self) -> frozenset[sp.Symbol]:
         """Every parameter symbol that appears in the system."""
-        out: set[sp.Symbol] = set()
+        out: set[sp.Basic] = set()  # free symbols: sympy types them Basic
         for e in self.elements:
             for f in e.__dataclass_fields__:
                 v = getattr(e, f)
                 if isinstance(v, sp.Basic):
-                    out |= {x for x in v.free_symbols if x.name not in ("delta", "v", "omega")}
+                    out |= {
+                        x
+                        for x in v.free_symbols
+                        if isinstance(x, sp.Symbol) and x.name not in ("delta", "v", "omega")
+                    }
                 elif f == "points":
                     out |= {x for _, pos in v for x in pos.free_symbols}
         for c in self.coordinates:
@@ -491,7 +516,7 @@ class System(display.Shown):
             self.coordinates_with_gravity or any(b.along or b.gravity != 0 for b in self.bodies)
         ):
             out |= self.gravity.free_symbols
-        return frozenset(out)  # type: ignore[arg-type]
+        return frozenset(cast("set[sp.Symbol]", out))
 
     @property
     def coordinates_with_gravity(self) -> tuple[Coordinate, ...]:
@@ -505,9 +530,57 @@ class System(display.Shown):
                 return p
         return None
 
-    def values(self) -> dict[sp.Symbol, float]:
-        """Return the SI values declared for the parameters, keyed by symbol."""
-        return {p.symbol: p.value for p in self.parameters if p.value is not None}
+    def values(
+        self, overrides: Mapping[str | sp.Symbol, object] | None = None
+    ) -> dict[sp.Symbol, float]:
+        """Return the SI values of the parameters: those declared, updated by ``overrides``.
+
+        This is the one map from parameters to numbers: the CLI, :func:`eomgen.bind`,
+        :func:`eomgen.simulate` and the figures all use it. Each value is keyed by the
+        symbol the system *uses* (a symbol declared in Python as ``sp.Symbol("k")``,
+        without assumptions, is the key, not the positive ``k`` of the declaration), so
+        that substituting the map into the system's expressions replaces every
+        parameter that has a value.
+
+        Parameters
+        ----------
+        overrides : Mapping, optional
+            Values keyed by name or symbol: numbers (SI), pint quantities or strings
+            with a unit (``"5e4 N/m"``, ``"2500 lbf"`` for a mass), converted with
+            :func:`eomgen.model.units.parameter_si` for the role of the declared unit.
+
+        Returns
+        -------
+        dict
+            Symbol (as it appears in the system) -> float.
+
+        Raises
+        ------
+        UnitError
+            An override that cannot be read or whose unit does not fit the parameter.
+
+        Examples
+        --------
+        >>> k = sp.Symbol("k")  # no assumptions: not the declared positive k
+        >>> s = System("s", (Mass("m", at="x"), Spring("k", between=("x", GROUND), k=k)),
+        ...            parameters=(Parameter("m", unit="kg", value=2.0), Parameter("k", value=5.0)))
+        >>> s.values()[k]
+        5.0
+        >>> sorted((str(x), v) for x, v in s.values({"m": "3 kg"}).items())
+        [('k', 5.0), ('m', 3.0)]
+        """
+        used = {x.name: x for x in self.symbols}
+        out = {
+            used.get(p.name, p.symbol): float(p.value)
+            for p in self.parameters
+            if p.value is not None
+        }
+        for key, value in (overrides or {}).items():
+            name = key if isinstance(key, str) else key.name
+            declared = self.parameter(name)
+            unit = declared.unit if declared is not None else ""
+            out[used.get(name, parameter(name))] = parameter_si(name, value, unit)
+        return out
 
     def with_elements(self, elements: Iterable[Element]) -> Self:
         """Return a copy with other elements (validated again)."""

@@ -197,7 +197,7 @@ class Kernel:
     compute: Any = field(repr=False)
 
     @property
-    def dtype(self) -> np.dtype:  # type: ignore[type-arg]
+    def dtype(self) -> np.dtype[Any]:
         """``complex128`` for poles, else ``float64``."""
         return np.dtype(complex if self.dim == "pole" else float)
 
@@ -306,8 +306,8 @@ def _build(m: StudyModel, metric: str) -> _Built:
             raise ModelError(msg)
         closed = _quadratic(m)
         if closed is not None:
-            e = closed[which]
-            return (), None, _MODE_UNITS[which], e, _Closed(Compiled([e], m.args), 0)
+            one = closed[which]
+            return (), None, _MODE_UNITS[which], one, _Closed(Compiled([one], m.args), 0)
         return (), None, _MODE_UNITS[which], None, _Modes(which, k - 1)
     if metric == "poles":
         return (m.system_matrix()[1],), "pole", "1/s", None, _Poles()

@@ -121,7 +121,7 @@ class StudyModel:
                     A[0, j] = -den[j + 1] / den[0]
                 for i in range(1, n):
                     A[i, i - 1] = 1
-            return Compiled(list(A), self.args), A.shape[0]
+            return Compiled(_entries(A), self.args), A.shape[0]
 
         return self.piece("A", build)
 
@@ -160,7 +160,7 @@ class StudyModel:
             ss.outputs[0],
             unit,
             "ss",
-            A=Compiled(list(ss.A), self.args),
+            A=Compiled(_entries(ss.A), self.args),
             BCD=Compiled(bcd, self.args),
             n=ss.n_states,
         )
@@ -193,6 +193,11 @@ class StudyModel:
     @staticmethod
     def _coeffs(p: sp.Expr) -> list[sp.Expr]:
         return sp.Poly(sp.expand(p), s).all_coeffs()
+
+
+def _entries(X: sp.MatrixBase) -> list[sp.Expr]:
+    """The entries of a matrix, row by row."""
+    return [X[i, j] for i in range(X.rows) for j in range(X.cols)]
 
 
 def _quantity_of(lin: LinearModel, y: str) -> str:

@@ -16,14 +16,12 @@ Examples
 
 from __future__ import annotations
 
-import math
-
 from eomgen.model import GROUND
-from eomgen.model.sources import Motion, MotionKind, Torque
+from eomgen.model.sources import Motion, Torque
 from eomgen.present.draw import glyphs as G
 from eomgen.present.draw.parts import element_label, symbol_label
 from eomgen.present.draw.scene import bounds, rect
-from eomgen.present.draw.schematic import DOWN, RIGHT, UP, Body, _add, _neg, _perp
+from eomgen.present.draw.schematic import Body, _add, _neg, _perp
 from eomgen.present.draw.text import Run, text_width
 
 __all__ = ["arrow_beside", "finish", "turn_arrow"]
@@ -120,10 +118,6 @@ def turn_arrow(
     return G.arc_points(body.x, body.y, r, 55, 125, 1)[-1]
 
 
-def _near(p: Point, q: Point) -> Point:
-    return q
-
-
 def _sources(b) -> None:
     c = b.lay.canvas
     for src in b.s.sources:
@@ -132,7 +126,6 @@ def _sources(b) -> None:
             continue
         runs, tex = symbol_label(src.name)
         if isinstance(src, Motion):
-            dots = 1 if src.kind == MotionKind.VELOCITY else 0
             runs, tex = symbol_label(src.name, dots=0)
             label = (*runs, Run("(t)"))
             tex = tex[:-1] + "(t)$"
@@ -143,7 +136,6 @@ def _sources(b) -> None:
             b.lay.pending.append(
                 ((label, tex, head, ("right", "above", "left", "below")), src.name)
             )
-            del dots
             continue
         sign = getattr(src, "sign", 1)
         if B.rotational or isinstance(src, Torque):
@@ -249,6 +241,3 @@ def finish(b) -> None:
     for (runs, tex, at, prefer), ref in b.lay.pending:
         c.label(runs, tex, at, prefer=prefer, ref=ref, size=14.0)
     b.lay.pending.clear()
-
-
-_ = (DOWN, RIGHT, UP, math, _near)
