@@ -16,6 +16,7 @@ __all__ = [
     "NonlinearError",
     "NumericalError",
     "SimulationError",
+    "StudyError",
     "UnboundParameterError",
     "UnitError",
 ]
@@ -77,3 +78,7 @@ class SimulationError(EomgenError, RuntimeError):
     def __init__(self, message: str, simulation: object = None) -> None:
         super().__init__(message)
         self.simulation = simulation
+
+
+class StudyError(EomgenError, ValueError):
+    """A bad sweep, sensitivity or Monte Carlo request: a distribution, a spec, a metric."""
