@@ -1,0 +1,433 @@
+"""Exact sensitivities of a metric to the parameters: ∂metric/∂p and ∂ln metric/∂ln p.
+
+:func:`sensitivity` differentiates, never differences:
+
+* where the metric has a **closed form** in the parameters (the kernel's
+  ``expr`` of :func:`eomgen.study.kernels.metric_kernel`: ζ = c/(2√(km)),
+  the DC gain, |H(jω)|, ...), by sympy's ``diff`` of that expression,
+  lambdified (NumPy, common subexpressions eliminated) and evaluated on
+  the arrays of ``at``;
+* where it has none (the poles of three or more masses, and ωn and ζ taken
+  from them), by the **eigenvalue derivative**: for a simple eigenvalue λ of
+  the state matrix A with right eigenvector v and left eigenvector w,
+  :math:`\\partial\\lambda/\\partial p = w^H (\\partial A/\\partial p) v / (w^H v)`,
+  with :math:`\\partial A/\\partial p` symbolic. The rows of :math:`V^{-1}` are
+  the left eigenvectors normalised so that :math:`w_i^H v_i = 1`; a batch of
+  points is one stacked ``eig`` and ``inv``. Then for a pole λ = σ + jω_d,
+  :math:`\\omega_n = |\\lambda|` and :math:`\\zeta = -\\sigma/|\\lambda|` give
+  :math:`\\partial\\omega_n = \\mathrm{Re}(\\bar\\lambda\\,\\partial\\lambda)/|\\lambda|`
+  and :math:`\\partial\\zeta = -\\partial\\sigma/|\\lambda| - \\zeta\\,\\partial\\omega_n/|\\lambda|`.
+
+The normalised sensitivity :math:`S = (p/m)\\,\\partial m/\\partial p` is the
+per-cent change of the metric for one per cent of the parameter: its sign
+says the direction, and multiplied by a tolerance in per cent it is the
+first-order change of the metric. Where the metric is 0 it is not defined
+(NaN).
+
+Examples
+--------
+>>> import eomgen as eg
+>>> s = eg.sensitivity(eg.problem("4.9"), "zeta")
+>>> {p: round(float(v), 3) for p, v in s.normalised.items()}
+{'c': 1.0, 'k': -0.5, 'm': -0.5}
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from eomgen.errors import StudyError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import sympy as sp
+    from numpy.typing import NDArray
+
+__all__ = ["EIGEN_METRICS", "Sensitivity", "pole_derivatives", "sensitivity"]
+
+#: The metrics differentiated through the eigenvalues when they have no closed form.
+EIGEN_METRICS = ("poles", "omega_n", "zeta")
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """The sensitivities of one metric at one point or over a sweep.
+
+    Attributes
+    ----------
+    metric : str
+        The metric.
+    at : dict of str to ndarray
+        The parameter values, broadcast to the points' shape.
+    value : ndarray
+        The metric at the points (a trailing axis for a metric with one value per pole or mode).
+    partial : dict of str to ndarray
+        ∂metric/∂p, in the metric's unit per the parameter's SI unit.
+    normalised : dict of str to ndarray
+        ∂ln metric/∂ln p (dimensionless).
+    method : str
+        ``"closed form"`` or ``"eigenvalue derivative"``.
+    expr : sympy.Expr or None
+        The closed form differentiated, when there is one.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> s = eg.sensitivity(eg.problem("4.9"), "omega_n")
+    >>> s.method, [p for p, _ in s.ranking]
+    ('closed form', ['k', 'm', 'c'])
+    """
+
+    metric: str
+    at: dict[str, NDArray[np.float64]]
+    value: NDArray[Any]
+    partial: dict[str, NDArray[Any]]
+    normalised: dict[str, NDArray[Any]]
+    method: str
+    expr: sp.Expr | None = field(default=None, repr=False)
+
+    @property
+    def ranking(self) -> tuple[tuple[str, float], ...]:
+        """The parameters by decreasing largest |∂ln metric/∂ln p| over the points.
+
+        Examples
+        --------
+        >>> import eomgen as eg
+        >>> eg.sensitivity(eg.problem("4.9"), "zeta").ranking[0]
+        ('c', 1.0)
+        """
+        scores = {}
+        for name, s in self.normalised.items():
+            a = np.abs(np.asarray(s))
+            scores[name] = float(np.nanmax(a)) if np.isfinite(a).any() else float("nan")
+        order = sorted(scores, key=lambda p: (-np.nan_to_num(scores[p], nan=-1.0), p))
+        return tuple((p, round(scores[p], 12)) for p in order)
+
+    def table(self) -> Any:
+        """A pandas DataFrame: one row per parameter, ∂m/∂p and ∂ln m/∂ln p (for a single point).
+
+        Examples
+        --------
+        >>> import eomgen as eg
+        >>> eg.sensitivity(eg.problem("4.9"), "zeta").table().loc["c", "normalised"]
+        1.0
+        """
+        import pandas as pd
+
+        rows = {
+            p: {
+                "partial": _scalar(self.partial[p]),
+                "normalised": _scalar(self.normalised[p]),
+            }
+            for p, _ in self.ranking
+        }
+        return pd.DataFrame.from_dict(rows, orient="index")
+
+
+def _scalar(x: Any) -> Any:
+    a = np.asarray(x)
+    if a.size != 1:
+        msg = "Sensitivity.table: the result holds several points; read .partial and .normalised"
+        raise StudyError(msg)
+    value = a.reshape(()).item()
+    return round(value, 12) if isinstance(value, float) else value
+
+
+def _numeric_lambdify(symbols: Sequence[sp.Symbol], exprs: Sequence[sp.Expr]) -> Callable:  # type: ignore[type-arg]
+    import sympy as sp
+
+    return sp.lambdify(list(symbols), list(exprs), modules="numpy", cse=True)
+
+
+def _broadcast(
+    f: Callable,  # type: ignore[type-arg]
+    args: Sequence[NDArray[np.float64]],
+    shape: tuple[int, ...],
+    dtype: Any = float,
+) -> list[NDArray[Any]]:
+    with np.errstate(all="ignore"):
+        out = f(*args)
+    return [np.broadcast_to(np.asarray(v, dtype=dtype), shape) for v in out]
+
+
+def pole_derivatives(
+    A: sp.Matrix,
+    symbols: Sequence[sp.Symbol],
+    points: Sequence[NDArray[np.float64]],
+    wrt: Sequence[sp.Symbol],
+) -> tuple[NDArray[np.complex128], dict[sp.Symbol, NDArray[np.complex128]]]:
+    """The eigenvalues of ``A`` at the points and their exact derivatives (left/right eigenvectors).
+
+    Parameters
+    ----------
+    A : sympy.Matrix
+        The state matrix, symbolic in ``symbols``.
+    symbols : sequence of sympy.Symbol
+        Every free symbol of ``A``, in the order of ``points``.
+    points : sequence of ndarray
+        The values of each symbol, broadcast together to the points' shape.
+    wrt : sequence of sympy.Symbol
+        The parameters to differentiate by.
+
+    Returns
+    -------
+    poles : ndarray
+        Shape ``points + (n,)``, sorted at each point by ``(|λ|, Im λ)``.
+    derivatives : dict
+        Symbol -> ∂λ/∂p, in the same order.
+
+    Raises
+    ------
+    NumericalError
+        Where the eigenvectors are not independent (a repeated pole, as at
+        critical damping): the derivative of a repeated pole is infinite.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> a = sp.Symbol("a")
+    >>> lam, d = pole_derivatives(sp.Matrix([[-a, 0], [0, -2 * a]]), [a], [np.array(1.0)], [a])
+    >>> lam.real.tolist(), d[a].real.tolist()
+    [-1.0, -2.0], [-1.0, -2.0]
+    """
+    from eomgen.errors import NumericalError
+
+    n = A.shape[0]
+    shape = np.broadcast_shapes(*(np.shape(p) for p in points))
+    args = [np.asarray(p, dtype=float) for p in points]
+    entries = _broadcast(_numeric_lambdify(symbols, list(A)), args, shape)
+    Aval = np.stack(entries, axis=-1).reshape((*shape, n, n))
+    lam, V = np.linalg.eig(Aval)
+    cond = np.linalg.cond(V)
+    if not np.all(np.isfinite(cond)) or np.any(cond > 1e12):
+        msg = (
+            "the state matrix has a repeated pole at some of the points (eigenvectors not "
+            "independent, as at critical damping): its derivative is infinite there"
+        )
+        raise NumericalError(msg)
+    W = np.linalg.inv(V)  # rows: left eigenvectors with w_i^H v_i = 1
+    order = np.lexsort((lam.imag, np.abs(lam)), axis=-1)
+    lam = np.take_along_axis(lam, order, axis=-1)
+    out: dict[sp.Symbol, NDArray[np.complex128]] = {}
+    for p in wrt:
+        dA = A.diff(p)
+        parts = _broadcast(_numeric_lambdify(symbols, list(dA)), args, shape)
+        dAval = np.stack(parts, axis=-1).reshape((*shape, n, n))
+        dlam = np.einsum("...ij,...jk,...ki->...i", W, dAval, V)
+        out[p] = np.take_along_axis(dlam, order, axis=-1)
+    return lam, out
+
+
+def _from_poles(
+    metric: str, lam: NDArray[np.complex128], dlam: NDArray[np.complex128]
+) -> tuple[NDArray[Any], NDArray[Any]]:
+    """A pole metric and its derivative from the poles and theirs (one value per pole, Im λ ≥ 0)."""
+    if metric == "poles":
+        return lam, dlam
+    upper = lam.imag >= -1e-12 * (1 + np.abs(lam))
+    keep = upper.sum(axis=-1)
+    if np.any(keep != keep.flat[0]):
+        msg = (
+            f"{metric}: the number of poles in the upper half-plane changes over the points "
+            "(some are over-damped): sweep a range on one side of critical damping"
+        )
+        raise StudyError(msg)
+    width = int(keep.flat[0])
+    idx = np.argsort(~upper, axis=-1, kind="stable")[..., :width]
+    lam = np.take_along_axis(lam, idx, axis=-1)
+    dlam = np.take_along_axis(dlam, idx, axis=-1)
+    wn = np.abs(lam)
+    with np.errstate(all="ignore"):
+        dwn = (lam.real * dlam.real + lam.imag * dlam.imag) / wn
+        if metric == "omega_n":
+            return wn, dwn
+        zeta = -lam.real / wn
+        dzeta = -dlam.real / wn - zeta * dwn / wn
+    return zeta, dzeta
+
+
+def _model_symbols(lin: Any) -> dict[str, sp.Symbol]:
+    import sympy as sp
+
+    found: set[sp.Symbol] = set()
+    for X in (lin.M, lin.C, lin.K, lin.B0, lin.B1, lin.B2):
+        found |= {x for x in X.free_symbols if isinstance(x, sp.Symbol)}
+    from eomgen.notation import s as laplace_s
+    from eomgen.notation import t as time_t
+
+    found -= {laplace_s, time_t}
+    return {x.name: x for x in sorted(found, key=str)}
+
+
+def _resolve(model: Any) -> tuple[Any, Any]:
+    """The linear model and the system (or None) behind ``model``."""
+    import eomgen as eg
+    from eomgen.linear import LinearModel
+    from eomgen.model import System
+
+    if isinstance(model, str):
+        import os
+
+        model = eg.load(model) if os.path.exists(model) else eg.problem(model)
+    if isinstance(model, System):
+        return eg.linearize(eg.derive(model).eom), model
+    if isinstance(model, LinearModel):
+        system = model.reduction.system if model.reduction is not None else None
+        return model, system
+    msg = f"sensitivity: expected a System, a LinearModel, a file or a problem name, got {type(model).__name__}"
+    raise StudyError(msg)
+
+
+def _points(
+    names: Mapping[str, sp.Symbol],
+    system: Any,
+    at: Mapping[str, Any] | None,
+    values: Mapping[str, Any] | None,
+) -> dict[str, NDArray[np.float64]]:
+    from eomgen.numeric import parameter_values
+
+    nominal = {str(k): v for k, v in parameter_values(system).items()} if system is not None else {}
+    given = {**nominal, **{str(k): v for k, v in (values or {}).items()}}
+    for name in (*(at or {}), *(values or {})):
+        if name not in names:
+            known = ", ".join(names) or "none"
+            msg = f"sensitivity: the model has no parameter '{name}' (parameters: {known})"
+            raise StudyError(msg)
+    raw = {**given, **dict(at or {})}
+    missing = [n for n in names if n not in raw]
+    if missing:
+        from eomgen.errors import UnboundParameterError
+
+        msg = f"sensitivity: no value for {', '.join(missing)} (give them in at= or values=)"
+        raise UnboundParameterError(msg)
+    arrays = {n: np.asarray(raw[n], dtype=float) for n in names}
+    shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    return {n: np.broadcast_to(a, shape) for n, a in arrays.items()}
+
+
+def _closed_form(model: Any, metric: str, names: list[str], kw: dict[str, Any]) -> Any:
+    """The kernel's closed form of ``metric``, or None where it has none."""
+    from eomgen.study.kernels import metric_kernel
+
+    kernel = metric_kernel(model, metric, names, **kw)
+    return getattr(kernel, "expr", None)
+
+
+def sensitivity(
+    model: Any,
+    metric: str,
+    at: Mapping[str, Any] | None = None,
+    *,
+    params: Sequence[str] | None = None,
+    values: Mapping[str, Any] | None = None,
+    input: str | None = None,
+    output: str | None = None,
+) -> Sensitivity:
+    """Exact partial derivatives and normalised sensitivities of a metric, at a point or over a sweep.
+
+    Parameters
+    ----------
+    model : System, LinearModel or str
+        The model (a system file or a problem of the library by name).
+    metric : str
+        A metric of :func:`eomgen.sweep` (``"zeta"``, ``"omega_n"``,
+        ``"dc_gain"``, ``"magnitude@10"``, a user expression, ...).
+    at : mapping of str to float or array, optional
+        Parameter values (SI) where to differentiate; arrays broadcast
+        together to a sweep. Parameters not given keep their nominal values.
+    params : sequence of str, optional
+        The parameters to differentiate by (default: every parameter of the model).
+    values : mapping of str to float, optional
+        Nominal values replacing the system's.
+    input, output : str, optional
+        The input and output of transfer-function metrics.
+
+    Returns
+    -------
+    Sensitivity
+        The metric, ∂metric/∂p and ∂ln metric/∂ln p at every point.
+
+    Raises
+    ------
+    StudyError
+        For an unknown parameter or metric, or a metric that has neither a
+        closed form nor an eigenvalue derivative (the settling time and
+        overshoot from a simulation-free modal form jump where a ripple
+        crosses the band: they are not differentiable).
+    NumericalError
+        At a repeated pole, where the eigenvalue derivative is infinite.
+
+    Examples
+    --------
+    ζ = c / (2√(km)): ∂ζ/∂c = 1/(2√(km)) = 1e-4 m/(N·s) at the 4.9 values
+    (m = 500 kg, k = 5e4 N/m), and over a sweep of c the normalised
+    sensitivity to c stays 1.
+
+    >>> import numpy as np
+    >>> import eomgen as eg
+    >>> s = eg.sensitivity(eg.problem("4.9"), "zeta", at={"c": np.array([1e3, 2e3])})
+    >>> s.partial["c"].tolist(), s.normalised["c"].tolist()
+    ([0.0001, 0.0001], [1.0, 1.0])
+    """
+    lin, system = _resolve(model)
+    names = _model_symbols(lin)
+    wrt = list(params) if params is not None else list(names)
+    for p in wrt:
+        if p not in names:
+            known = ", ".join(names) or "none"
+            msg = f"sensitivity: the model has no parameter '{p}' (parameters: {known})"
+            raise StudyError(msg)
+    points = _points(names, system, at, values)
+    kw = {"input": input, "output": output}
+    expr = _closed_form(model if system is None else system, metric, list(names), kw)
+    order = list(names.values())
+    args = [points[n] for n in names]
+    shape = np.broadcast_shapes(*(a.shape for a in args))
+    if expr is not None:
+        import sympy as sp
+
+        method = "closed form"
+        exprs = [expr, *(sp.diff(expr, names[p]) for p in wrt)]
+        values_ = _broadcast(_numeric_lambdify(order, exprs), args, shape, dtype=complex)
+        value, derivs = _real(values_[0]), [_real(d) for d in values_[1:]]
+        partial = dict(zip(wrt, derivs, strict=True))
+    elif metric in EIGEN_METRICS:
+        from eomgen.linear import state_space
+
+        method = "eigenvalue derivative"
+        A = state_space(lin, outputs=[], inputs=[]).A
+        lam, dl = pole_derivatives(A, order, args, [names[p] for p in wrt])
+        value, partial = None, {}
+        for p in wrt:
+            value, partial[p] = _from_poles(metric, lam, dl[names[p]])
+    else:
+        msg = (
+            f"sensitivity: the metric '{metric}' has no closed form and no eigenvalue derivative "
+            f"(differentiable without one: {', '.join(EIGEN_METRICS)})"
+        )
+        raise StudyError(msg)
+    normalised = {}
+    for p, d in partial.items():
+        scale = points[p].reshape(shape + (1,) * (np.ndim(d) - len(shape)))
+        with np.errstate(all="ignore"):
+            normalised[p] = np.where(value != 0, d * scale / np.where(value != 0, value, 1), np.nan)
+    return Sensitivity(
+        metric=metric,
+        at=dict(points),
+        value=np.asarray(value),
+        partial=partial,
+        normalised=normalised,
+        method=method,
+        expr=expr,
+    )
+
+
+def _real(x: NDArray[Any]) -> NDArray[Any]:
+    """Real values as float, complex ones (a pole) kept."""
+    a = np.asarray(x)
+    if np.iscomplexobj(a) and np.all(a.imag == 0):
+        return np.ascontiguousarray(a.real)
+    return np.ascontiguousarray(a)
