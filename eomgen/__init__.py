@@ -138,6 +138,12 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(["draw", "Drawing"], "eomgen.present.draw"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
     **dict.fromkeys(["check", "CheckResult"], "eomgen.checking"),
+    **dict.fromkeys(["sensitivity", "Sensitivity"], "eomgen.study.sensitivity"),
+    **dict.fromkeys(["monte_carlo", "MonteCarloResult"], "eomgen.study.montecarlo"),
+    **dict.fromkeys(
+        ["Distribution", "normal", "uniform", "lognormal", "triangular", "tol"],
+        "eomgen.study.distributions",
+    ),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -252,3 +258,13 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     )
     from eomgen.present import report, to_json, to_latex, to_markdown, to_text
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
+    from eomgen.study.distributions import (
+        Distribution,
+        lognormal,
+        normal,
+        tol,
+        triangular,
+        uniform,
+    )
+    from eomgen.study.montecarlo import MonteCarloResult, monte_carlo
+    from eomgen.study.sensitivity import Sensitivity, sensitivity

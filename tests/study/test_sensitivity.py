@@ -1,0 +1,113 @@
+"""Sensitivities against central finite differences worked here with NumPy (no eomgen code).
+
+The two-mass system of 4.18 (m1, m2, k1, k2, b1, b2; k1 and b1 to the ground, k2 and
+b2 between the masses) has no closed form for its poles: its sensitivities come from
+the eigenvalue derivative. The 1-DOF suspension of 4.9 has ζ = c/(2√(km)) and
+ωn = √(k/m): normalised sensitivities 1, -1/2, -1/2 and 1/2, -1/2, 0 by hand.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import eomgen as eg
+from eomgen.errors import StudyError
+from eomgen.study import sensitivity as sens_module
+
+# values where every derivative is large against the noise of a central difference (at the
+# file's values, k2 = 1e4 N/m locks the masses and some derivatives are 1e-11)
+TWO_MASS = {"m1": 2.0, "m2": 1.0, "k1": 100.0, "k2": 200.0, "b1": 3.0, "b2": 2.0}
+
+
+def two_mass_poles(m1, m2, k1, k2, b1, b2):
+    """The poles of M q'' + C q' + K q = 0 for the chain, from the matrices written here."""
+    M = np.diag([m1, m2])
+    C = np.array([[b1 + b2, -b2], [-b2, b2]])
+    K = np.array([[k1 + k2, -k2], [-k2, k2]])
+    Mi = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Mi @ K, -Mi @ C]])
+    lam = np.linalg.eigvals(A)
+    return lam[lam.imag > 0][np.argsort(np.abs(lam[lam.imag > 0]))]
+
+
+def modal(values, what):
+    lam = two_mass_poles(**values)
+    return np.abs(lam) if what == "omega_n" else -lam.real / np.abs(lam)
+
+
+def central(f, values, name, rel=1e-6):
+    h = rel * values[name]
+    up, down = dict(values), dict(values)
+    up[name] += h
+    down[name] -= h
+    return (f(up) - f(down)) / (2 * h)
+
+
+@pytest.mark.parametrize("metric", ["omega_n", "zeta"])
+def test_two_mass_modes_against_finite_differences(metric):
+    s = eg.sensitivity(eg.problem("4.18"), metric, at=TWO_MASS)
+    assert s.method == "eigenvalue derivative"
+    np.testing.assert_allclose(s.value, modal(TWO_MASS, metric), rtol=1e-10)
+    for name in TWO_MASS:
+        fd = central(lambda v: modal(v, metric), TWO_MASS, name)
+        # a central difference keeps ~7 digits of the metric: its noise floor is 1e-7 m/p
+        floor = 1e-7 * np.abs(modal(TWO_MASS, metric)).max() / TWO_MASS[name]
+        np.testing.assert_allclose(s.partial[name], fd, rtol=1e-5, atol=floor)
+        np.testing.assert_allclose(
+            s.normalised[name], fd * TWO_MASS[name] / modal(TWO_MASS, metric), rtol=1e-5, atol=1e-6
+        )
+
+
+def test_two_mass_poles_against_finite_differences():
+    s = eg.sensitivity(eg.problem("4.18"), "poles", at=TWO_MASS, params=["k2"])
+    lam = s.value
+    assert lam.shape == (4,)
+    # the upper-half-plane poles, by |λ|, as two_mass_poles orders them
+    upper = lam[lam.imag > 0]
+    fd = central(lambda v: two_mass_poles(**v), TWO_MASS, "k2")
+    np.testing.assert_allclose(s.partial["k2"][lam.imag > 0], fd, rtol=1e-5)
+    np.testing.assert_allclose(upper, two_mass_poles(**TWO_MASS), rtol=1e-12)
+
+
+def test_vectorised_over_a_sweep_equals_point_by_point():
+    k2 = np.array([50.0, 200.0, 800.0])
+    b1 = np.array([[0.5], [2.0]])
+    s = eg.sensitivity(eg.problem("4.18"), "zeta", at={**TWO_MASS, "k2": k2, "b1": b1})
+    assert s.value.shape == (2, 3, 2)  # b1 x k2 x modes
+    for i, bi in enumerate(b1[:, 0]):
+        for j, kj in enumerate(k2):
+            point = {**TWO_MASS, "k2": kj, "b1": bi}
+            for name in ("k2", "b1", "m1"):
+                fd = central(lambda v: modal(v, "zeta"), point, name)
+                floor = 1e-7 * np.abs(modal(point, "zeta")).max() / point[name]
+                np.testing.assert_allclose(s.partial[name][i, j], fd, rtol=1e-5, atol=floor)
+
+
+def test_one_dof_eigenvalue_route_gives_the_textbook_values(monkeypatch):
+    # force the eigenvalue route on a system that has a closed form: ζ = c/(2√(km))
+    monkeypatch.setattr(sens_module, "_closed_form", lambda *a, **k: None)
+    s = eg.sensitivity(eg.problem("4.9"), "zeta", at={"c": np.array([1e3, 3e3])})
+    assert s.method == "eigenvalue derivative"
+    m, k, c = 500.0, 5e4, np.array([1e3, 3e3])
+    np.testing.assert_allclose(s.partial["c"][..., 0], 1 / (2 * np.sqrt(k * m)), rtol=1e-12)
+    np.testing.assert_allclose(s.partial["k"][..., 0], -c / (4 * np.sqrt(m) * k**1.5), rtol=1e-10)
+    np.testing.assert_allclose(s.normalised["c"][..., 0], 1.0, rtol=1e-12)
+    np.testing.assert_allclose(s.normalised["m"][..., 0], -0.5, rtol=1e-10)
+    w = eg.sensitivity(eg.problem("4.9"), "omega_n")
+    np.testing.assert_allclose(w.normalised["k"], 0.5, rtol=1e-12)
+    np.testing.assert_allclose(w.normalised["c"], 0.0, atol=1e-12)
+
+
+def test_repeated_pole_is_refused(monkeypatch):
+    monkeypatch.setattr(sens_module, "_closed_form", lambda *a, **k: None)
+    # critical damping: c = 2√(km) = 10,000 N·s/m; the double pole has no derivative
+    with pytest.raises(eg.NumericalError, match="repeated pole"):
+        eg.sensitivity(eg.problem("4.9"), "zeta", at={"c": 1e4})
+
+
+def test_unknown_parameter_is_named():
+    with pytest.raises(StudyError, match=r"no parameter 'q'.*parameters: c, k, m"):
+        eg.sensitivity(eg.problem("4.9"), "zeta", at={"q": 1.0})
+    with pytest.raises(StudyError, match="no parameter 'q'"):
+        eg.sensitivity(eg.problem("4.9"), "zeta", params=["q"])
