@@ -221,32 +221,71 @@ def pole_derivatives(
     return lam, out
 
 
-def _from_poles(
-    metric: str, lam: NDArray[np.complex128], dlam: NDArray[np.complex128]
-) -> tuple[NDArray[Any], NDArray[Any]]:
-    """A pole metric and its derivative from the poles and theirs (one value per pole, Im λ ≥ 0)."""
-    if metric == "poles":
-        return lam, dlam
-    upper = lam.imag >= -1e-12 * (1 + np.abs(lam))
-    keep = upper.sum(axis=-1)
-    if np.any(keep != keep.flat[0]):
-        msg = (
-            f"{metric}: the number of poles in the upper half-plane changes over the points "
-            "(some are over-damped): sweep a range on one side of critical damping"
-        )
-        raise StudyError(msg)
-    width = int(keep.flat[0])
-    idx = np.argsort(~upper, axis=-1, kind="stable")[..., :width]
-    lam = np.take_along_axis(lam, idx, axis=-1)
-    dlam = np.take_along_axis(dlam, idx, axis=-1)
-    wn = np.abs(lam)
+def _modes(
+    lam: NDArray[np.complex128], dlam: NDArray[np.complex128]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """ωn and ζ of the modes, and their derivatives, from poles ``(sets, n)`` and theirs ``(k, sets, n)``.
+
+    The modes as :func:`eomgen.study.batched.modes` groups them: a conjugate
+    pair is one mode (ωn = |p|, ζ = -Re p/|p|); the real poles, by magnitude,
+    pair into overdamped modes (ωn = √(p₁p₂), ζ = -(p₁ + p₂)/(2ωn)); an odd
+    one out is first order (ωn = |p|, ζ = -sign p); sorted by ωn.
+    """
+    n_sets, n = lam.shape
+    m = (n + 1) // 2
+    upper = lam.imag > 0
+    real = lam.imag == 0
     with np.errstate(all="ignore"):
-        dwn = (lam.real * dlam.real + lam.imag * dlam.imag) / wn
-        if metric == "omega_n":
-            return wn, dwn
-        zeta = -lam.real / wn
-        dzeta = -dlam.real / wn - zeta * dwn / wn
-    return zeta, dzeta
+        a = np.abs(lam)
+        wn_c = np.where(upper, a, np.nan)
+        z_c = np.where(upper, -lam.real / a, np.nan)
+        dwn_c = (lam.real * dlam.real + lam.imag * dlam.imag) / a
+        dz_c = -dlam.real / a - z_c * dwn_c / a
+        order = np.argsort(np.where(real, a, np.inf), axis=1)
+        r = np.take_along_axis(np.where(real, lam.real, np.nan), order, axis=1)
+        dr = np.take_along_axis(np.where(real, dlam.real, np.nan), order[None], axis=2)
+        if n % 2:
+            r = np.concatenate([r, np.full((n_sets, 1), np.nan)], axis=1)
+            dr = np.concatenate([dr, np.full((*dr.shape[:2], 1), np.nan)], axis=2)
+        r1, r2, d1, d2 = r[:, 0::2], r[:, 1::2], dr[..., 0::2], dr[..., 1::2]
+        pair = ~np.isnan(r2)
+        prod = r1 * r2
+        wn_p = np.where(pair, np.sqrt(np.where(prod >= 0, prod, np.nan)), np.abs(r1))
+        z_p = np.where(pair, -(r1 + r2) / (2 * wn_p), -np.sign(r1))
+        z_p = np.where(~pair & (r1 == 0), np.nan, z_p)
+        dwn_p = np.where(pair, (d1 * r2 + r1 * d2) / (2 * wn_p), np.sign(r1) * d1)
+        dz_p = np.where(pair, -(d1 + d2) / (2 * wn_p) - z_p * dwn_p / wn_p, 0.0)
+        valid_p = ~np.isnan(r1)
+    wn = np.concatenate([np.where(valid_p, wn_p, np.inf), np.where(upper, wn_c, np.inf)], axis=1)
+    valid = np.concatenate([valid_p, upper], axis=1)
+    key = np.where(valid, np.nan_to_num(wn, nan=np.inf, posinf=np.inf), np.inf)
+    pick = np.lexsort((key, ~valid), axis=1)[:, :m]
+
+    def take(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        idx = pick if x.ndim == 2 else np.broadcast_to(pick, x.shape[:-1] + (m,))
+        return np.take_along_axis(np.where(valid, x, np.nan), idx, axis=-1)
+
+    return (
+        take(wn),
+        take(np.concatenate([z_p, z_c], axis=1)),
+        take(np.concatenate([dwn_p, dwn_c], axis=-1)),
+        take(np.concatenate([dz_p, dz_c], axis=-1)),
+    )
+
+
+def _from_poles(
+    metric: str, lam: NDArray[np.complex128], dl: list[NDArray[np.complex128]]
+) -> tuple[NDArray[Any], list[NDArray[Any]]]:
+    """A pole metric and its derivatives from the poles ``(..., n)`` and theirs."""
+    if metric == "poles":
+        return lam, dl
+    shape = lam.shape[:-1]
+    flat = lam.reshape(-1, lam.shape[-1])
+    dflat = np.stack([d.reshape(flat.shape) for d in dl])
+    wn, zeta, dwn, dzeta = _modes(flat, dflat)
+    value, deriv = (wn, dwn) if metric == "omega_n" else (zeta, dzeta)
+    m = value.shape[-1]
+    return value.reshape((*shape, m)), [d.reshape((*shape, m)) for d in deriv]
 
 
 def _model_symbols(lin: Any) -> dict[str, sp.Symbol]:
@@ -400,9 +439,8 @@ def sensitivity(
         method = "eigenvalue derivative"
         A = state_space(lin, outputs=[], inputs=[]).A
         lam, dl = pole_derivatives(A, order, args, [names[p] for p in wrt])
-        value, partial = None, {}
-        for p in wrt:
-            value, partial[p] = _from_poles(metric, lam, dl[names[p]])
+        value, derivs = _from_poles(metric, lam, [dl[names[p]] for p in wrt])
+        partial = dict(zip(wrt, derivs, strict=True))
     else:
         msg = (
             f"sensitivity: the metric '{metric}' has no closed form and no eigenvalue derivative "

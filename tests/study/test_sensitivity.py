@@ -111,3 +111,15 @@ def test_unknown_parameter_is_named():
         eg.sensitivity(eg.problem("4.9"), "zeta", at={"q": 1.0})
     with pytest.raises(StudyError, match="no parameter 'q'"):
         eg.sensitivity(eg.problem("4.9"), "zeta", params=["q"])
+
+
+def test_overdamped_mode_from_its_two_real_poles(monkeypatch):
+    # c = 3e4 N·s/m > 2√(km) = 1e4: two real poles, one overdamped mode, ζ = c/(2√(km)) = 3
+    monkeypatch.setattr(sens_module, "_closed_form", lambda *a, **k: None)
+    s = eg.sensitivity(eg.problem("4.9"), "zeta", at={"c": 3e4})
+    np.testing.assert_allclose(s.value, [3.0], rtol=1e-12)
+    np.testing.assert_allclose(s.normalised["c"], [1.0], rtol=1e-10)
+    np.testing.assert_allclose(s.normalised["k"], [-0.5], rtol=1e-10)
+    w = eg.sensitivity(eg.problem("4.9"), "omega_n", at={"c": 3e4})
+    np.testing.assert_allclose(w.value, [10.0], rtol=1e-12)  # √(p1 p2) = √(k/m)
+    np.testing.assert_allclose(w.normalised["m"], [-0.5], rtol=1e-10)
