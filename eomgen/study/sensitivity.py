@@ -27,13 +27,14 @@ first-order change of the metric. Where the metric is 0 it is not defined
 Examples
 --------
 >>> import eomgen as eg
->>> s = eg.sensitivity(eg.problem("4.9"), "zeta")
+>>> s = eg.sensitivity(eg.problem("4.9"), "zeta_1")
 >>> {p: round(float(v), 3) for p, v in s.normalised.items()}
 {'c': 1.0, 'k': -0.5, 'm': -0.5}
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -76,7 +77,7 @@ class Sensitivity:
     Examples
     --------
     >>> import eomgen as eg
-    >>> s = eg.sensitivity(eg.problem("4.9"), "omega_n")
+    >>> s = eg.sensitivity(eg.problem("4.9"), "omega_n_1")
     >>> s.method, [p for p, _ in s.ranking]
     ('closed form', ['k', 'm', 'c'])
     """
@@ -96,7 +97,7 @@ class Sensitivity:
         Examples
         --------
         >>> import eomgen as eg
-        >>> eg.sensitivity(eg.problem("4.9"), "zeta").ranking[0]
+        >>> eg.sensitivity(eg.problem("4.9"), "zeta_1").ranking[0]
         ('c', 1.0)
         """
         scores = {}
@@ -112,7 +113,7 @@ class Sensitivity:
         Examples
         --------
         >>> import eomgen as eg
-        >>> eg.sensitivity(eg.problem("4.9"), "zeta").table().loc["c", "normalised"]
+        >>> float(eg.sensitivity(eg.problem("4.9"), "zeta").table().loc["c", "normalised"])
         1.0
         """
         import pandas as pd
@@ -191,7 +192,7 @@ def pole_derivatives(
     >>> a = sp.Symbol("a")
     >>> lam, d = pole_derivatives(sp.Matrix([[-a, 0], [0, -2 * a]]), [a], [np.array(1.0)], [a])
     >>> lam.real.tolist(), d[a].real.tolist()
-    [-1.0, -2.0], [-1.0, -2.0]
+    ([-1.0, -2.0], [-1.0, -2.0])
     """
     from eomgen.errors import NumericalError
 
@@ -262,7 +263,7 @@ def _modes(
     pick = np.lexsort((key, ~valid), axis=1)[:, :m]
 
     def take(x: NDArray[np.float64]) -> NDArray[np.float64]:
-        idx = pick if x.ndim == 2 else np.broadcast_to(pick, x.shape[:-1] + (m,))
+        idx = pick if x.ndim == 2 else np.broadcast_to(pick, (*x.shape[:-1], m))
         return np.take_along_axis(np.where(valid, x, np.nan), idx, axis=-1)
 
     return (
@@ -288,71 +289,62 @@ def _from_poles(
     return value.reshape((*shape, m)), [d.reshape((*shape, m)) for d in deriv]
 
 
-def _model_symbols(lin: Any) -> dict[str, sp.Symbol]:
-    import sympy as sp
-
-    found: set[sp.Symbol] = set()
-    for X in (lin.M, lin.C, lin.K, lin.B0, lin.B1, lin.B2):
-        found |= {x for x in X.free_symbols if isinstance(x, sp.Symbol)}
-    from eomgen.notation import s as laplace_s
-    from eomgen.notation import t as time_t
-
-    found -= {laplace_s, time_t}
-    return {x.name: x for x in sorted(found, key=str)}
+_MODE = re.compile(r"^(omega_n|zeta)_([0-9]+)$")
 
 
-def _resolve(model: Any) -> tuple[Any, Any]:
-    """The linear model and the system (or None) behind ``model``."""
-    import eomgen as eg
-    from eomgen.linear import LinearModel
-    from eomgen.model import System
+def _prepared(model: Any, input: str | None, output: str | None) -> Any:
+    """The study model of ``model`` (a system file or a problem of the library by name too)."""
+    from eomgen.study.model import prepare
 
     if isinstance(model, str):
         import os
 
+        import eomgen as eg
+
         model = eg.load(model) if os.path.exists(model) else eg.problem(model)
-    if isinstance(model, System):
-        return eg.linearize(eg.derive(model).eom), model
-    if isinstance(model, LinearModel):
-        system = model.reduction.system if model.reduction is not None else None
-        return model, system
-    msg = f"sensitivity: expected a System, a LinearModel, a file or a problem name, got {type(model).__name__}"
-    raise StudyError(msg)
+    return prepare(model, input=input, output=output)
 
 
 def _points(
-    names: Mapping[str, sp.Symbol],
-    system: Any,
-    at: Mapping[str, Any] | None,
-    values: Mapping[str, Any] | None,
+    m: Any, at: Mapping[str, Any] | None, values: Mapping[str, Any] | None
 ) -> dict[str, NDArray[np.float64]]:
-    from eomgen.numeric import parameter_values
-
-    nominal = {str(k): v for k, v in parameter_values(system).items()} if system is not None else {}
-    given = {**nominal, **{str(k): v for k, v in (values or {}).items()}}
-    for name in (*(at or {}), *(values or {})):
-        if name not in names:
-            known = ", ".join(names) or "none"
-            msg = f"sensitivity: the model has no parameter '{name}' (parameters: {known})"
-            raise StudyError(msg)
-    raw = {**given, **dict(at or {})}
-    missing = [n for n in names if n not in raw]
-    if missing:
-        from eomgen.errors import UnboundParameterError
-
-        msg = f"sensitivity: no value for {', '.join(missing)} (give them in at= or values=)"
-        raise UnboundParameterError(msg)
-    arrays = {n: np.asarray(raw[n], dtype=float) for n in names}
-    shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    """Every parameter's values at the points: ``at``, else ``values``, else declared; broadcast."""
+    given = dict(at or {})
+    raw: dict[str, Any] = {**m.fixed(tuple(given), values), **given}
+    arrays = {n: np.asarray(raw[n], dtype=float) for n in m.symbols}
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shown = ", ".join(f"{n} {a.shape}" for n, a in arrays.items() if a.ndim)
+        msg = f"sensitivity: the arrays of at= do not broadcast together ({shown})"
+        raise StudyError(msg) from None
     return {n: np.broadcast_to(a, shape) for n, a in arrays.items()}
 
 
-def _closed_form(model: Any, metric: str, names: list[str], kw: dict[str, Any]) -> Any:
-    """The kernel's closed form of ``metric``, or None where it has none."""
-    from eomgen.study.kernels import metric_kernel
+def _eigen_route(
+    m: Any, metric: str, points: Mapping[str, NDArray[np.float64]], wrt: Sequence[str]
+) -> tuple[NDArray[Any], list[NDArray[Any]]]:
+    import sympy as sp
 
-    kernel = metric_kernel(model, metric, names, **kw)
-    return getattr(kernel, "expr", None)
+    compiled, n = m.system_matrix()
+    A = sp.Matrix(n, n, list(compiled.exprs))
+    args = [points[str(x)] for x in compiled.args]
+    lam, dl = pole_derivatives(A, compiled.args, args, [m.symbols[p] for p in wrt])
+    found = _MODE.match(metric)
+    base = found.group(1) if found else metric
+    value, derivs = _from_poles(base, lam, [dl[m.symbols[p]] for p in wrt])
+    if found:
+        k = int(found.group(2))
+        if not 1 <= k <= value.shape[-1]:
+            msg = f"sensitivity: the model has {value.shape[-1]} modes; there is no '{metric}'"
+            raise StudyError(msg)
+        value, derivs = value[..., k - 1], [d[..., k - 1] for d in derivs]
+    return value, derivs
+
+
+def _closed_form(kernel: Any) -> Any:
+    """The kernel's closed form, or None where it runs numerics (a seam for the two-route tests)."""
+    return kernel.expr
 
 
 def sensitivity(
@@ -407,44 +399,49 @@ def sensitivity(
 
     >>> import numpy as np
     >>> import eomgen as eg
-    >>> s = eg.sensitivity(eg.problem("4.9"), "zeta", at={"c": np.array([1e3, 2e3])})
+    >>> s = eg.sensitivity(eg.problem("4.9"), "zeta_1", at={"c": np.array([1e3, 2e3])})
     >>> s.partial["c"].tolist(), s.normalised["c"].tolist()
     ([0.0001, 0.0001], [1.0, 1.0])
     """
-    lin, system = _resolve(model)
-    names = _model_symbols(lin)
-    wrt = list(params) if params is not None else list(names)
-    for p in wrt:
-        if p not in names:
-            known = ", ".join(names) or "none"
+    from eomgen.study.kernels import metric_kernel
+
+    m = _prepared(model, input, output)
+    wrt = list(params) if params is not None else list(m.symbols)
+    for p in [*wrt, *(at or {})]:
+        if p not in m.symbols:
+            known = ", ".join(m.symbols) or "none"
             msg = f"sensitivity: the model has no parameter '{p}' (parameters: {known})"
             raise StudyError(msg)
-    points = _points(names, system, at, values)
-    kw = {"input": input, "output": output}
-    expr = _closed_form(model if system is None else system, metric, list(names), kw)
-    order = list(names.values())
-    args = [points[n] for n in names]
-    shape = np.broadcast_shapes(*(a.shape for a in args))
+    points = _points(m, at, values)
+    shape = np.broadcast_shapes(*(a.shape for a in points.values()))
+    kernel = metric_kernel(m, metric, tuple(m.symbols), values=values)
+    expr = _closed_form(kernel)
     if expr is not None:
         import sympy as sp
 
         method = "closed form"
-        exprs = [expr, *(sp.diff(expr, names[p]) for p in wrt)]
-        values_ = _broadcast(_numeric_lambdify(order, exprs), args, shape, dtype=complex)
-        value, derivs = _real(values_[0]), [_real(d) for d in values_[1:]]
-        partial = dict(zip(wrt, derivs, strict=True))
-    elif metric in EIGEN_METRICS:
-        from eomgen.linear import state_space
+        flat = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
+        order = [kernel.symbols[n] for n in kernel.symbols]
+        args = [points[n] for n in kernel.symbols]
+        exprs = flat + [sp.diff(e, kernel.symbols[p]) for p in wrt for e in flat]
+        got = _broadcast(_numeric_lambdify(order, exprs), args, shape, dtype=complex)
+        k = len(flat)
+        tail = tuple(kernel.shape)
 
+        def block(i: int) -> NDArray[Any]:
+            part = np.stack(got[i * k : (i + 1) * k], axis=-1) if k else np.zeros((*shape, 0))
+            return _real(part.reshape(shape + tail))
+
+        value = block(0)
+        partial = {p: block(i + 1) for i, p in enumerate(wrt)}
+    elif metric in EIGEN_METRICS or _MODE.match(metric):
         method = "eigenvalue derivative"
-        A = state_space(lin, outputs=[], inputs=[]).A
-        lam, dl = pole_derivatives(A, order, args, [names[p] for p in wrt])
-        value, derivs = _from_poles(metric, lam, [dl[names[p]] for p in wrt])
+        value, derivs = _eigen_route(m, metric, points, wrt)
         partial = dict(zip(wrt, derivs, strict=True))
     else:
         msg = (
-            f"sensitivity: the metric '{metric}' has no closed form and no eigenvalue derivative "
-            f"(differentiable without one: {', '.join(EIGEN_METRICS)})"
+            f"sensitivity: the metric '{metric}' has no closed form here and no eigenvalue "
+            f"derivative (differentiable without one: {', '.join(EIGEN_METRICS)}, omega_n_K, zeta_K)"
         )
         raise StudyError(msg)
     normalised = {}
@@ -467,5 +464,5 @@ def _real(x: NDArray[Any]) -> NDArray[Any]:
     """Real values as float, complex ones (a pole) kept."""
     a = np.asarray(x)
     if np.iscomplexobj(a) and np.all(a.imag == 0):
-        return np.ascontiguousarray(a.real)
-    return np.ascontiguousarray(a)
+        return np.array(a.real)
+    return np.array(a)
