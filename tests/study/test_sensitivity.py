@@ -123,3 +123,57 @@ def test_overdamped_mode_from_its_two_real_poles(monkeypatch):
     w = eg.sensitivity(eg.problem("4.9"), "omega_n", at={"c": 3e4})
     np.testing.assert_allclose(w.value, [10.0], rtol=1e-12)  # √(p1 p2) = √(k/m)
     np.testing.assert_allclose(w.normalised["m"], [-0.5], rtol=1e-10)
+
+
+def receptance(omega, m1, m2, k1, k2, b1, b2, out=0):
+    """|X/F|(jω) of the chain, F on m1, from the dynamic stiffness written here."""
+    M = np.diag([m1, m2])
+    C = np.array([[b1 + b2, -b2], [-b2, b2]])
+    K = np.array([[k1 + k2, -k2], [-k2, k2]])
+    Z = -(omega**2) * M + 1j * omega * C + K
+    return abs(np.linalg.solve(Z, np.array([1.0, 0.0]))[out])
+
+
+@pytest.mark.parametrize(("metric", "out"), [("magnitude@12", 0), ("magnitude@12[x2]", 1)])
+def test_closed_form_magnitude_against_finite_differences(metric, out):
+    s = eg.sensitivity(eg.problem("4.18"), metric, at=TWO_MASS)
+    assert s.method == "closed form"
+    f = lambda v: receptance(12.0, **v, out=out)  # noqa: E731
+    np.testing.assert_allclose(s.value, f(TWO_MASS), rtol=1e-10)
+    for name in TWO_MASS:
+        fd = central(f, TWO_MASS, name)
+        floor = 1e-7 * f(TWO_MASS) / TWO_MASS[name]
+        np.testing.assert_allclose(s.partial[name], fd, rtol=1e-5, atol=floor)
+
+
+def test_closed_form_and_eigenvalue_routes_agree(monkeypatch):
+    at = {"c": np.array([500.0, 2e3, 6e3]), "k": np.array([[3e4], [8e4]])}
+    closed = {m: eg.sensitivity(eg.problem("4.9"), m, at=at) for m in ("zeta", "omega_n")}
+    monkeypatch.setattr(sens_module, "_closed_form", lambda kernel: None)
+    for metric, c in closed.items():
+        e = eg.sensitivity(eg.problem("4.9"), metric, at=at)
+        assert (c.method, e.method) == ("closed form", "eigenvalue derivative")
+        np.testing.assert_allclose(e.value, c.value, rtol=1e-12)
+        for p in ("m", "k", "c"):
+            np.testing.assert_allclose(e.partial[p], c.partial[p], rtol=1e-9, atol=1e-15)
+
+
+def test_a_user_expression_and_the_ranking():
+    # ζ ωn = c/(2m): normalised sensitivities 1 (c), -1 (m), 0 (k)
+    s = eg.sensitivity(eg.problem("4.9"), "zeta_1*omega_n_1")
+    assert [p for p, _ in s.ranking] == ["c", "m", "k"]
+    assert s.normalised["c"] == pytest.approx(1.0)
+    assert s.normalised["m"] == pytest.approx(-1.0)
+    assert s.normalised["k"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_second_mode_of_two_masses():
+    s = eg.sensitivity(eg.problem("4.18"), "omega_n_2", at=TWO_MASS, params=["k2"])
+    fd = central(lambda v: modal(v, "omega_n")[1], TWO_MASS, "k2")
+    assert s.value.shape == ()
+    assert s.partial["k2"] == pytest.approx(fd, rel=1e-6)
+
+
+def test_a_metric_without_a_derivative_is_refused():
+    with pytest.raises(StudyError, match="'settling_time_2pct' has no closed form"):
+        eg.sensitivity(eg.problem("4.9"), "settling_time_2pct")
