@@ -31,7 +31,13 @@ from eomgen.cli.validate import Parser, one_line
 __all__ = ["build_parser", "main"]
 
 #: Optional command modules, registered when importable.
-OPTIONAL = ("eomgen.cli.numeric", "eomgen.cli.identify", "eomgen.cli.draw", "eomgen.cli.report")
+OPTIONAL = (
+    "eomgen.cli.numeric",
+    "eomgen.cli.identify",
+    "eomgen.cli.draw",
+    "eomgen.cli.report",
+    "eomgen.cli.study",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

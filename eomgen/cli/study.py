@@ -35,7 +35,7 @@ import math
 import re
 from typing import Any
 
-from eomgen.cli.common import UsageError
+from eomgen.cli.common import FILE_HELP, UsageError, add_common, load_system
 
 __all__ = ["conditions", "count", "register", "spec_range", "tolerance", "vary"]
 
@@ -258,55 +258,370 @@ def _axes(args: argparse.Namespace, system: Any) -> dict[str, Any]:
     return axes
 
 
-def _progress() -> Any:
-    """A tqdm progress bar on standard error when progress is shown (see eomgen.cli.progress)."""
+def _progress() -> bool:
+    """Whether the sweep shows its tqdm bar: when progress is shown (see eomgen.cli.progress)."""
     from eomgen.cli import progress
 
-    if not progress.enabled():
-        return None
-    return "tqdm"
+    return progress.enabled()
 
 
-def _where_mask(columns: Any, where: list[tuple[str, str, float]], option: str = "--where") -> Any:
+#: The data files ``sweep -o`` writes, by extension.
+DATA_FORMATS = (".csv", ".nc", ".parquet")
+
+
+def _data_format(path: str) -> str:
+    import os
+
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in DATA_FORMATS:
+        msg = (
+            f"-o {path}: sweep writes {', '.join(DATA_FORMATS)} files "
+            f"(CSV, netCDF, Parquet by the extension), not {ext or 'a file without extension'!r}"
+        )
+        raise UsageError(msg)
+    return ext
+
+
+def _values_of(result: Any, name: str, option: str) -> Any:
+    """A metric or parameter over the points, ``(points, values per point)``; named when unknown."""
     import numpy as np
 
-    mask = None
+    if name in result:
+        return np.asarray(result[name]).reshape(result.size, -1)
+    columns = result.columns()
+    if name in columns:
+        return np.asarray(columns[name]).reshape(result.size, 1)
+    known = ", ".join([*result.metrics, *result.coords])
+    msg = f"{option}: '{name}' is neither a metric nor a varied parameter of the sweep (known: {known})"
+    raise UsageError(msg)
+
+
+def _where_mask(result: Any, where: list[tuple[str, str, float]]) -> Any:
+    """Where every condition holds, over the grid (a per-mode metric: in every mode)."""
+    import numpy as np
+
+    mask = np.ones(result.size, dtype=bool)
     for name, op, value in where:
-        if name not in columns:
-            known = ", ".join(str(c) for c in columns)
-            msg = f"{option}: '{name}' is neither a metric nor a varied parameter (known: {known})"
+        v = _values_of(result, name, "--where")
+        if np.iscomplexobj(v):
+            msg = f"--where: '{name}' is complex; compare a real metric"
             raise UsageError(msg)
-        v = np.asarray(columns[name], dtype=float)
         with np.errstate(invalid="ignore"):
             hit = {"<": v < value, "<=": v <= value, ">": v > value, ">=": v >= value}[op]
-        mask = hit if mask is None else mask & hit
-    return mask
+        mask &= hit.all(axis=1)
+    return mask.reshape(result.shape)
 
 
-def _data_file(args: argparse.Namespace, result: Any, mask: Any) -> None:
-    """Stage ``-o`` as CSV, NetCDF or Parquet by its extension."""
-    import io
+def _kept(result: Any, mask: Any) -> Any:
+    """The points where ``mask`` holds, as samples (one dimension ``point``)."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    flat = np.ravel(mask)
+    n = int(flat.sum())
+    coords = {k: (("point",), np.ravel(np.asarray(result[k]))[flat]) for k in result.coords}
+    metrics = {}
+    for k, (dims, v) in result.metrics.items():
+        extra = dims[len(result.dims) :]
+        rest = v.shape[len(result.dims) :]
+        metrics[k] = (("point", *extra), v.reshape(result.size, *rest)[flat])
+    return replace(result, dims=("point",), shape=(n,), coords=coords, metrics=metrics)
+
+
+def _data_file(args: argparse.Namespace, result: Any, mask: Any, ext: str) -> None:
+    """Stage ``-o`` (CSV, netCDF or Parquet): written with the other outputs at the end."""
     import os
+    import tempfile
+    from dataclasses import replace
 
     from eomgen.cli import files
 
-    path = args.output_file
-    ext = os.path.splitext(path)[1].lower()
-    frame = result.to_dataframe().reset_index() if hasattr(result, "to_dataframe") else result
-    if mask is not None:
-        frame = frame[np.ravel(mask)] if False else frame[_flat(mask)]
-    if ext == ".csv":
-        files.stage(args, "output_file", frame.to_csv(index=False))
-    elif ext == ".parquet":
-        buffer = io.BytesIO()
-        frame.to_parquet(buffer, index=False)
-        files.stage(args, "output_file", buffer.getvalue())
+    if mask is not None and ext == ".nc":
+        data = replace(result, metrics={**result.metrics, "where": (result.dims, mask)})
+    elif mask is not None:
+        data = _kept(result, mask)
     else:
-        data = result if mask is None else result.assign(where=(tuple(result.dims), mask))
-        files.stage(args, "output_file", bytes(data.to_netcdf()))
+        data = result
+    writer = {".csv": data.to_csv, ".nc": data.to_netcdf, ".parquet": data.to_parquet}[ext]
+    with tempfile.TemporaryDirectory(prefix="eomgen-sweep-") as folder:
+        path = os.path.join(folder, f"sweep{ext}")
+        writer(path)
+        with open(path, "rb") as f:
+            files.stage(args, "output_file", f.read())
 
 
-def _flat(mask: Any) -> Any:
+def _fmt(x: float) -> str:
+    import math
+
+    return f"{x:.6g}" if math.isfinite(x) else ("∞" if x > 0 else "-∞" if x < 0 else "—")
+
+
+def sweep_command(args: argparse.Namespace) -> int:
+    """Run ``eomgen sweep``."""
     import numpy as np
 
-    return np.ravel(np.asarray(mask))
+    import eomgen as eg
+    from eomgen.cli.numeric import _emit, _quantity
+    from eomgen.cli.progress import stage
+
+    ext = _data_format(args.output_file) if args.output_file else None
+    where = [c for item in args.where for c in conditions(item)]
+    system = load_system(args)
+    axes = _axes(args, system)
+    if not args.metric:
+        msg = "sweep needs at least one --metric (zeta, omega_n, settling_time_2pct, ...)"
+        raise UsageError(msg)
+    extra = [n for n, _, _ in where if n not in axes and n not in args.metric]
+    metrics = list(dict.fromkeys([*args.metric, *extra]))
+    size = int(np.prod([a.size for a in axes.values()]))
+    stage(f"sweeping {size} points")
+    result = eg.sweep(
+        system,
+        eg.grid(**axes),
+        metrics,
+        input=args.input,
+        output=args.output,
+        progress=_progress(),
+    )
+    mask = _where_mask(result, where) if where else None
+    units = dict(result.units)
+    rows = []
+    data_metrics = {}
+    for name in metrics:
+        v = np.asarray(result[name])
+        if np.iscomplexobj(v):
+            v = v.real
+        finite = v[np.isfinite(v)]
+        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (np.nan, np.nan)
+        unit = "" if units.get(name, "") == "1" else units.get(name, "")
+        rows.append([name, unit or "—", _fmt(lo), _fmt(hi), int(v.size - finite.size)])
+        data_metrics[name] = {"unit": units.get(name, ""), "min": lo, "max": hi}
+    varied = [
+        f"{n} ({a.size} values, {_quantity(float(a[0]), units.get(n, ''))} to "
+        f"{_quantity(float(a[-1]), units.get(n, ''))})"
+        for n, a in axes.items()
+    ]
+    title = f"Sweep of {system.name}: {size} points"
+    notes = ["varied: " + "; ".join(varied)]
+    kept = None
+    if mask is not None:
+        kept = int(mask.sum())
+        shown = " and ".join(args.where)
+        notes.append(f"where {shown}: {kept} of {size} points ({100 * kept / size:.3g} %)")
+    if args.plot:
+        from eomgen.cli.numeric import _save_plot
+        from eomgen.present.maps import design_map
+
+        nominal = {str(k): v for k, v in eg.parameter_values(system).items()}
+        label = " and ".join(args.where) if args.where else "spec met"
+        _save_plot(
+            args,
+            lambda: design_map(
+                result, metrics[0], region=mask, region_label=label, nominal=nominal
+            ),
+        )
+    if ext is not None:
+        _data_file(args, result, mask, ext)
+        rows_out = size if mask is None or ext == ".nc" else kept
+        notes.append(f"-o {args.output_file}: {rows_out} points")
+        args.output_file = None  # the data file is staged; the summary goes to standard output
+    data = {
+        "system": system.name,
+        "points": size,
+        "varied": {
+            n: {"count": a.size, "from": float(a[0]), "to": float(a[-1]), "unit": units.get(n, "")}
+            for n, a in axes.items()
+        },
+        "metrics": data_metrics,
+        "where": {"conditions": args.where, "points": kept} if mask is not None else None,
+    }
+    headers = ["metric", "unit", "min", "max", "not computed"]
+    return _emit(args, title, [("Metrics over the grid", headers, rows)], notes, data)
+
+
+def montecarlo_command(args: argparse.Namespace) -> int:
+    """Run ``eomgen montecarlo``."""
+    import eomgen as eg
+    from eomgen.cli.numeric import _emit, _quantity
+    from eomgen.cli.progress import stage
+
+    tols = [tolerance(t) for t in args.tol]
+    specs = [spec_range(s) for s in args.spec]
+    n = count(args.n, "-n")
+    seed = None if args.seed is None else count(args.seed, "--seed", least=0, most=2**63 - 1)
+    system = load_system(args)
+    if not tols:
+        msg = "montecarlo needs at least one --tol NAME=PCT% (e.g. --tol k=5%)"
+        raise UsageError(msg)
+    if not specs:
+        msg = "montecarlo needs at least one --spec METRIC=LO..HI (e.g. --spec zeta=0.3..0.7)"
+        raise UsageError(msg)
+    nominal = {str(k): v for k, v in eg.parameter_values(system).items()}
+    laws = {}
+    for name, pct in tols:
+        _parameter(system, name, f"--tol {name}")
+        if name in laws:
+            msg = f"--tol {name}: the parameter is given twice"
+            raise UsageError(msg)
+        if name not in nominal or not nominal[name]:
+            msg = f"--tol {name}: the parameter has no nominal value other than 0 (give it with --set)"
+            raise UsageError(msg)
+        laws[name] = eg.tol(nominal[name], pct, law=args.law)
+    spec = {}
+    for metric, lo, hi in specs:
+        if metric in spec:
+            msg = f"--spec {metric}: the metric is given twice"
+            raise UsageError(msg)
+        spec[metric] = (lo, hi)
+    stage(f"evaluating {n} parameter sets")
+    r = eg.monte_carlo(
+        system,
+        laws,
+        n,
+        spec=spec,
+        seed=seed,
+        method=args.method,
+        input=args.input,
+        output=args.output,
+        progress=_progress(),
+    )
+    if args.csv:
+        from eomgen.cli import files
+
+        files.stage(args, "csv", r.samples.to_csv(index=False))
+    units = {p.name: p.unit for p in system.parameters}
+    lo, hi = r.ci
+    rows = [[f"{100 * r.rate:.4g} %", f"{100 * lo:.4g} % to {100 * hi:.4g} %", r.passed, r.n]]
+    law_rows = [
+        [
+            name,
+            _quantity(nominal[name], units.get(name, "")),
+            f"± {pct:g} %",
+            "uniform over the band" if args.law == "uniform" else "normal, 3σ = the band",
+        ]
+        for name, pct in tols
+    ]
+    spec_rows = [
+        [m, "—" if a is None else _fmt(a), "—" if b is None else _fmt(b)]
+        for m, (a, b) in r.spec.items()
+    ]
+    fail_rows = [
+        [mode, count_, f"{100 * count_ / r.n:.3g} %"]
+        for mode, count_ in r.failures.items()
+        if count_
+    ]
+    modes = [m for m, c in r.failures.items() if c]
+    rank_rows = [
+        [p, _fmt(score), *(_fmt(float(r.influence.loc[p, m])) for m in modes)]
+        for p, score in r.ranking
+    ]
+    sections = [
+        ("Tolerances", ["parameter", "nominal", "band", "law"], law_rows),
+        ("Spec", ["metric", "low", "high"], spec_rows),
+        (
+            "Yield",
+            ["yield", f"{100 * r.confidence:g} % Wilson interval", "passed", "sets"],
+            rows,
+        ),
+    ]
+    if fail_rows:
+        sections.append(("Failures", ["mode", "sets", "share"], fail_rows))
+    if rank_rows:
+        sections.append(
+            (
+                "Influence on failures",
+                ["parameter", "score", *(f"d: {m}" for m in modes)],
+                rank_rows,
+            )
+        )
+    notes = [
+        f"{r.n} sets, {r.method} samples, seed {r.seed} (--seed {r.seed} repeats this run). "
+        "d is the difference of the parameter's mean between the sets failing that way and the "
+        "passing sets, in standard deviations of the parameter; the score weighs |d| by the "
+        "share of the failures (docs/sweeps.md)."
+    ]
+    data = {
+        "system": system.name,
+        "n": r.n,
+        "seed": r.seed,
+        "method": r.method,
+        "law": args.law,
+        "tolerances": dict(tols),
+        "spec": {m: {"low": a, "high": b} for m, (a, b) in r.spec.items()},
+        "yield": r.rate,
+        "passed": r.passed,
+        "confidence": r.confidence,
+        "interval": [lo, hi],
+        "failures": r.failures,
+        "ranking": [{"parameter": p, "score": s_} for p, s_ in r.ranking],
+    }
+    return _emit(args, f"Tolerance study of {system.name}", sections, notes, data)
+
+
+def register(subparsers: Any) -> None:
+    """Add ``sweep`` and ``montecarlo`` to the ``eomgen`` parser."""
+    from eomgen.study.montecarlo import METHODS
+
+    text = "metrics over a grid of parameter values: a design map (CSV, netCDF, Parquet, plot)"
+    p = subparsers.add_parser("sweep", help=text, description=text)
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
+    add_common(p)
+    p.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="NAME=LO:HI:COUNT[:log]",
+        help="a parameter's range: COUNT values from LO to HI (units allowed); repeatable",
+    )
+    p.add_argument(
+        "--metric",
+        action="append",
+        default=[],
+        metavar="METRIC",
+        help="zeta, omega_n, poles, dc_gain, peak_gain, resonance, settling_time_2pct, "
+        "overshoot, magnitude@W, or an expression (k/m); repeatable",
+    )
+    p.add_argument(
+        "--where",
+        action="append",
+        default=[],
+        metavar="CONDITION",
+        help="keep the points where it holds: 'zeta>0.3', '0.3<=zeta<=0.7'; repeatable (and)",
+    )
+    p.add_argument("--input", metavar="NAME", help="the input of the transfer-function metrics")
+    p.add_argument("--output", metavar="SPEC", help="the output of the transfer-function metrics")
+    p.add_argument("--plot", metavar="OUT.png", help="save the design map (PNG, PDF or SVG)")
+    p.set_defaults(func=sweep_command)
+
+    text = "tolerance study: the yield against a spec and the parts that matter (Monte Carlo)"
+    p = subparsers.add_parser("montecarlo", help=text, description=text)
+    p.add_argument("file", metavar="FILE", help=FILE_HELP)
+    add_common(p)
+    p.add_argument(
+        "--tol",
+        action="append",
+        default=[],
+        metavar="NAME=PCT%",
+        help="a tolerance band, nominal ± PCT %% (uniform; see --law); repeatable",
+    )
+    p.add_argument(
+        "--spec",
+        action="append",
+        default=[],
+        metavar="METRIC=LO..HI",
+        help="a metric's range: zeta=0.3..0.7, settling_time_2pct=..1; repeatable",
+    )
+    p.add_argument("-n", default="100000", help="parameter sets (default 100000; 1e6 is fine)")
+    p.add_argument("--seed", help="the seed, to repeat a run (default: a new one, printed)")
+    p.add_argument("--method", choices=METHODS, default="random", help="how the samples are drawn")
+    p.add_argument(
+        "--law",
+        choices=("uniform", "normal"),
+        default="uniform",
+        help="a --tol band as a uniform law (default) or a normal law with 3σ = the band",
+    )
+    p.add_argument("--input", metavar="NAME", help="the input of the transfer-function metrics")
+    p.add_argument("--output", metavar="SPEC", help="the output of the transfer-function metrics")
+    p.add_argument("--csv", metavar="OUT.csv", help="write every sample and its metrics")
+    p.set_defaults(func=montecarlo_command)

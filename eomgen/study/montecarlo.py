@@ -308,22 +308,51 @@ class MonteCarloResult:
 
 
 def _modes(
-    table: pd.DataFrame, bounds: Mapping[str, Bounds]
+    computed: Mapping[str, NDArray[Any]], bounds: Mapping[str, Bounds]
 ) -> tuple[NDArray[np.bool_], dict[str, NDArray[np.bool_]]]:
-    """Whether each set passes, and the sets failing in each mode."""
-    ok = np.ones(len(table), dtype=bool)
+    """Whether each set passes, and the sets failing in each mode.
+
+    A metric with one value per mode or pole (``zeta`` of two masses) fails
+    when any of its values does.
+    """
+    n = len(next(iter(computed.values())))
+    ok = np.ones(n, dtype=bool)
     modes: dict[str, NDArray[np.bool_]] = {}
     for metric, (lo, hi) in bounds.items():
-        v = np.asarray(table[metric], dtype=float)
+        v = np.asarray(computed[metric])
+        if np.iscomplexobj(v):
+            msg = f"monte_carlo: spec '{metric}': the metric is complex; give a real one (a pole's real part: a user expression)"
+            raise StudyError(msg)
+        v = v.reshape(n, -1).astype(float)
         with np.errstate(invalid="ignore"):
             if lo is not None:
-                modes[f"{metric} < {lo:g}"] = v < lo
+                modes[f"{metric} < {lo:g}"] = (v < lo).any(axis=1)
             if hi is not None:
-                modes[f"{metric} > {hi:g}"] = v > hi
-        modes[f"{metric} not computed"] = np.isnan(v)
+                modes[f"{metric} > {hi:g}"] = (v > hi).any(axis=1)
+        modes[f"{metric} not computed"] = np.isnan(v).any(axis=1)
     for mask in modes.values():
         ok &= ~mask
     return ok, modes
+
+
+def _frame(
+    draws: Mapping[str, NDArray[np.float64]],
+    computed: Mapping[str, NDArray[Any]],
+    ok: NDArray[np.bool_],
+) -> pd.DataFrame:
+    """The samples as a table: the parameters, each metric (``zeta_1``, ``zeta_2`` per mode), ``passed``."""
+    import pandas as pd
+
+    columns: dict[str, Any] = dict(draws)
+    for name, v in computed.items():
+        flat = v.reshape(len(ok), -1)
+        if v.ndim == 1:
+            columns[name] = v
+        else:
+            for i in range(flat.shape[1]):
+                columns[f"{name}_{i + 1}"] = flat[:, i]
+    columns["passed"] = ok
+    return pd.DataFrame(columns)
 
 
 def _influence(
@@ -437,7 +466,7 @@ def monte_carlo(
     _, used_seed = _generator(seed)
     draws = sample(params, count, seed=used_seed, method=method)
     wanted = list(dict.fromkeys([*bounds, *metrics]))
-    table = sweep(
+    result = sweep(
         model,
         draws,
         wanted,
@@ -448,15 +477,11 @@ def monte_carlo(
         chunk=chunk,
         progress=progress,
     )
-    missing = [m for m in bounds if m not in table.columns]
-    if missing:
-        shown = ", ".join(str(c) for c in table.columns if c not in draws)
-        msg = f"monte_carlo: spec '{missing[0]}' is not a scalar metric of the sweep (columns: {shown})"
-        raise StudyError(msg)
-    ok, modes = _modes(table, bounds)
+    computed = {name: np.asarray(result[name]) for name in wanted}
+    ok, modes = _modes(computed, bounds)
     passed = int(ok.sum())
     influence, ranking = _influence(draws, ok, modes)
-    table = table.assign(passed=ok)
+    table = _frame(draws, computed, ok)
     return MonteCarloResult(
         n=count,
         passed=passed,
