@@ -376,9 +376,11 @@ def sweep_command(args: argparse.Namespace) -> int:
     metrics = list(dict.fromkeys([*args.metric, *extra]))
     size = int(np.prod([a.size for a in axes.values()]))
     stage(f"sweeping {size} points")
-    result = eg.sweep(
+    from eomgen.study.sweep import grid, sweep
+
+    result = sweep(
         system,
-        eg.grid(**axes),
+        grid(**axes),
         metrics,
         input=args.input,
         output=args.output,

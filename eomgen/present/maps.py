@@ -41,8 +41,9 @@ def _metric_values(result: Any, metric: str) -> tuple[np.ndarray, str]:
     """The metric over the grid, and its label (a per-mode metric: the first mode)."""
     values = np.asarray(result[metric])
     if values.ndim > len(result.dims):
+        several = values.size > result.size
         values = values.reshape(*result.shape, -1)[..., 0]
-        metric = f"{metric} (mode 1)"
+        metric = f"{metric} (mode 1)" if several else metric
     if np.iscomplexobj(values):
         msg = f"design_map: the metric {metric!r} is complex; map a real metric"
         raise ModelError(msg)
