@@ -397,7 +397,7 @@ def sweep_command(args: argparse.Namespace) -> int:
         finite = v[np.isfinite(v)]
         lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (np.nan, np.nan)
         unit = "" if units.get(name, "") == "1" else units.get(name, "")
-        rows.append([name, unit or "—", _fmt(lo), _fmt(hi), int(v.size - finite.size)])
+        rows.append([name, unit or "—", _fmt(lo), _fmt(hi), str(int(v.size - finite.size))])
         data_metrics[name] = {"unit": units.get(name, ""), "min": lo, "max": hi}
     varied = [
         f"{n} ({a.size} values, {_quantity(float(a[0]), units.get(n, ''))} to "
@@ -494,7 +494,9 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         files.stage(args, "csv", r.samples.to_csv(index=False))
     units = {p.name: p.unit for p in system.parameters}
     lo, hi = r.ci
-    rows = [[f"{100 * r.rate:.4g} %", f"{100 * lo:.4g} % to {100 * hi:.4g} %", r.passed, r.n]]
+    rows = [
+        [f"{100 * r.rate:.4g} %", f"{100 * lo:.4g} % to {100 * hi:.4g} %", str(r.passed), str(r.n)]
+    ]
     law_rows = [
         [
             name,
@@ -540,7 +542,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
     notes = [
         f"{r.n} sets, {r.method} samples, seed {r.seed} (--seed {r.seed} repeats this run). "
         "d is the difference of the parameter's mean between the sets failing that way and the "
-        "passing sets, in standard deviations of the parameter; the score weighs |d| by the "
+        "other sets, in standard deviations of the parameter; the score weighs |d| by the "
         "share of the failures (docs/sweeps.md)."
     ]
     data = {

@@ -13,9 +13,10 @@ over parameter sets), and returns a :class:`MonteCarloResult`:
 * the parameters **ranked by their influence on failures**: for each
   failure mode (a metric below its lower limit, above its upper limit, or
   not computed), the standardised difference of means
-  :math:`d = (\\bar x_{fail} - \\bar x_{pass}) / s_x` of each parameter
-  between the sets failing that way and the passing sets, in units of the
-  parameter's spread :math:`s_x` over all sets; a parameter's score is
+  :math:`d = (\\bar x_{fail} - \\bar x_{rest}) / s_x` of each parameter
+  between the sets failing that way and all the others, in units of the
+  parameter's spread :math:`s_x` over all sets (a mode that every set fails
+  gets d = 0: no parameter within its law explains it); a parameter's score is
   :math:`\\sum_{mode} (n_{mode}/n_{fail})\\,|d_{mode}|`. Modes are kept apart
   because a two-sided spec fails on both sides: ζ too low (c small) and ζ
   too high (c large) would cancel in one difference of means.
@@ -98,7 +99,9 @@ def wilson(passed: int, n: int, confidence: float = 0.95) -> tuple[float, float]
     denom = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / denom
     half = z / denom * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
+    lo = 0.0 if passed == 0 else max(0.0, centre - half)  # exactly 0 and 1 at the ends
+    hi = 1.0 if passed == n else min(1.0, centre + half)
+    return lo, hi
 
 
 def _generator(seed: int | None) -> tuple[np.random.Generator, int]:
@@ -364,7 +367,6 @@ def _influence(
 
     failing = int((~ok).sum())
     rows: dict[str, dict[str, float]] = {}
-    reference = ok if ok.any() else np.ones_like(ok)
     for name, x in draws.items():
         spread = float(np.std(x))
         row: dict[str, float] = {}
@@ -373,9 +375,12 @@ def _influence(
             count = int(mask.sum())
             if not count:
                 continue
+            rest = ~mask
             d = (
-                (float(x[mask].mean()) - float(x[reference].mean())) / spread if spread else 0.0
-            )  # mask and reference may overlap only when nothing passes
+                (float(x[mask].mean()) - float(x[rest].mean())) / spread
+                if spread and rest.any()
+                else 0.0  # a mode every set fails: no parameter within its law explains it
+            )
             row[mode] = d
             score += count / failing * abs(d)
         row["score"] = score
