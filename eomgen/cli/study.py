@@ -511,7 +511,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         for m, (a, b) in r.spec.items()
     ]
     fail_rows = [
-        [mode, count_, f"{100 * count_ / r.n:.3g} %"]
+        [mode, str(count_), f"{100 * count_ / r.n:.3g} %"]
         for mode, count_ in r.failures.items()
         if count_
     ]
