@@ -461,6 +461,7 @@ def monte_carlo(
     >>> r.ci[0] < 0.5 < r.ci[1], round(r.rate, 2)
     (True, 0.5)
     """
+    from eomgen.study.sensitivity import loaded
     from eomgen.study.sweep import sweep
 
     if not 0 < confidence < 1:
@@ -472,7 +473,7 @@ def monte_carlo(
     draws = sample(params, count, seed=used_seed, method=method)
     wanted = list(dict.fromkeys([*bounds, *metrics]))
     result = sweep(
-        model,
+        loaded(model),
         draws,
         wanted,
         input=input,

@@ -292,17 +292,29 @@ def _from_poles(
 _MODE = re.compile(r"^(omega_n|zeta)_([0-9]+)$")
 
 
+def loaded(model: Any) -> Any:
+    """``model``, or the system a file name or a problem name of the library stands for.
+
+    Examples
+    --------
+    >>> loaded("4.9").name
+    'Car suspension'
+    """
+    if isinstance(model, str):
+        import os
+
+        from eomgen.library import problem
+        from eomgen.model.declare import load
+
+        return load(model) if os.path.exists(model) else problem(model)
+    return model
+
+
 def _prepared(model: Any, input: str | None, output: str | None) -> Any:
     """The study model of ``model`` (a system file or a problem of the library by name too)."""
     from eomgen.study.model import prepare
 
-    if isinstance(model, str):
-        import os
-
-        import eomgen as eg
-
-        model = eg.load(model) if os.path.exists(model) else eg.problem(model)
-    return prepare(model, input=input, output=output)
+    return prepare(loaded(model), input=input, output=output)
 
 
 def _points(

@@ -8,12 +8,16 @@ the eigenvalue derivative. The 1-DOF suspension of 4.9 has ζ = c/(2√(km)) and
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 
 import eomgen as eg
 from eomgen.errors import StudyError
-from eomgen.study import sensitivity as sens_module
+
+# the module (eomgen.study.sensitivity is also the name of the function in the package)
+sens_module = importlib.import_module("eomgen.study.sensitivity")
 
 # values where every derivative is large against the noise of a central difference (at the
 # file's values, k2 = 1e4 N/m locks the masses and some derivatives are 1e-11)
