@@ -270,8 +270,16 @@ DATA_FORMATS = (".csv", ".nc", ".parquet")
 
 
 def _data_format(path: str) -> str:
+    """The data format of ``-o`` by its extension; a device or pipe (``/dev/stdout``) gets CSV."""
     import os
+    import stat
 
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        mode = 0
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode) or path.startswith("/dev/"):
+        return ".csv"
     ext = os.path.splitext(path)[1].lower()
     if ext not in DATA_FORMATS:
         msg = (

@@ -42,6 +42,11 @@ COMMANDS = {
     "identify": (["identify", SDOF, *FIT], ["-o", "--plot"]),
     "list": (["list", "{ws}/systems"], ["-o"]),
     "check": (["check", CAR, "--eom", "m*z'' + c*z' + k*z = F"], ["-o"]),
+    "sweep": (["sweep", CAR, "--vary", "k=1e4:1e5:5", "--metric", "zeta"], ["-o", "--plot"]),
+    "montecarlo": (
+        ["montecarlo", CAR, "--tol", "k=5%", "--spec", "zeta=0.1..0.5", "-n", "100"],
+        ["-o", "--csv"],
+    ),
 }
 EXT = {"-o": "tex", "--csv": "csv", "--plot": "png"}
 TARGETS = {  # a target for an option (EXT is its extension) and what the message says
