@@ -354,9 +354,26 @@ def _data_file(args: argparse.Namespace, result: Any, mask: Any, ext: str) -> No
     writer = {".csv": data.to_csv, ".nc": data.to_netcdf, ".parquet": data.to_parquet}[ext]
     with tempfile.TemporaryDirectory(prefix="eomgen-sweep-") as folder:
         path = os.path.join(folder, f"sweep{ext}")
-        writer(path)
+        try:
+            writer(path)
+        except ImportError as err:
+            need = {".nc": "xarray, h5netcdf and h5py", ".parquet": "pandas and pyarrow"}
+            msg = (
+                f"-o {args.output_file}: writing {ext} files needs {need.get(ext, 'pandas')} "
+                f"(pip install 'eomgen[sweep]'): {err}"
+            )
+            raise UsageError(msg) from None
         with open(path, "rb") as f:
             files.stage(args, "output_file", f.read())
+
+
+def _is_stdout(path: str) -> bool:
+    import os
+
+    try:
+        return path in ("/dev/stdout", "/dev/fd/1") or os.path.samefile(path, "/dev/stdout")
+    except (OSError, ValueError):
+        return False
 
 
 def _fmt(x: float) -> str:
@@ -400,12 +417,13 @@ def sweep_command(args: argparse.Namespace) -> int:
     data_metrics = {}
     for name in metrics:
         v = np.asarray(result[name])
+        shown_name = name
         if np.iscomplexobj(v):
-            v = v.real
+            v, shown_name = v.real, f"{name} (real part)"
         finite = v[np.isfinite(v)]
         lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (np.nan, np.nan)
         unit = "" if units.get(name, "") == "1" else units.get(name, "")
-        rows.append([name, unit or "—", _fmt(lo), _fmt(hi), str(int(v.size - finite.size))])
+        rows.append([shown_name, unit or "—", _fmt(lo), _fmt(hi), str(int(v.size - finite.size))])
         data_metrics[name] = {"unit": units.get(name, ""), "min": lo, "max": hi}
     varied = [
         f"{n} ({a.size} values, {_quantity(float(a[0]), units.get(n, ''))} to "
@@ -435,6 +453,11 @@ def sweep_command(args: argparse.Namespace) -> int:
         _data_file(args, result, mask, ext)
         rows_out = size if mask is None or ext == ".nc" else kept
         notes.append(f"-o {args.output_file}: {rows_out} points")
+        if _is_stdout(args.output_file):
+            from eomgen.cli import files
+
+            files.commit(args)  # the data is the output: no summary after it
+            return 0
         args.output_file = None  # the data file is staged; the summary goes to standard output
     data = {
         "system": system.name,
