@@ -473,6 +473,21 @@ def sweep_command(args: argparse.Namespace) -> int:
     return _emit(args, title, [("Metrics over the grid", headers, rows)], notes, data)
 
 
+def _samples_csv(frame: Any) -> str:
+    """The samples as CSV: units in the header (``k [N/m]``, as ``sweep -o`` writes), passed as 1/0."""
+    units = frame.attrs.get("units", {})
+
+    def unit(column: str) -> str:
+        for name in sorted(units, key=len, reverse=True):
+            if column == name or column.startswith(f"{name}_"):
+                return units[name]
+        return ""
+
+    shown = frame.assign(passed=frame["passed"].astype(int))
+    shown.columns = [f"{c} [{unit(c)}]" if unit(c) else c for c in shown.columns]
+    return shown.to_csv(index=False, float_format="%.17g")
+
+
 def montecarlo_command(args: argparse.Namespace) -> int:
     """Run ``eomgen montecarlo``."""
     import eomgen as eg
@@ -522,7 +537,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
     if args.csv:
         from eomgen.cli import files
 
-        files.stage(args, "csv", r.samples.to_csv(index=False))
+        files.stage(args, "csv", _samples_csv(r.samples))
     units = {p.name: p.unit for p in system.parameters}
     lo, hi = r.ci
     rows = [

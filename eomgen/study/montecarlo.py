@@ -267,7 +267,8 @@ class MonteCarloResult:
         One row per parameter: the standardised difference of means of each
         failure mode, and the score.
     samples : pandas.DataFrame
-        The parameter sets, the metrics and ``passed``.
+        The parameter sets, the metrics (``zeta_1``, ``zeta_2`` for a metric
+        per mode) and ``passed``; ``samples.attrs["units"]`` holds the SI units.
     distributions : dict
         Parameter -> its distribution.
     """
@@ -488,6 +489,7 @@ def monte_carlo(
     passed = int(ok.sum())
     influence, ranking = _influence(draws, ok, modes)
     table = _frame(draws, computed, ok)
+    table.attrs["units"] = dict(result.units)
     return MonteCarloResult(
         n=count,
         passed=passed,
