@@ -137,6 +137,7 @@ _EXPORTS: dict[str, str] = {
         ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
     ),
     **dict.fromkeys(["draw", "Drawing"], "eomgen.present.draw"),
+    **dict.fromkeys(["design_map"], "eomgen.present.maps"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
     **dict.fromkeys(["check", "CheckResult"], "eomgen.checking"),
     **dict.fromkeys(["sensitivity", "Sensitivity"], "eomgen.study.sensitivity"),
@@ -258,6 +259,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         zeros,
     )
     from eomgen.present import report, to_json, to_latex, to_markdown, to_text
+    from eomgen.present.maps import design_map
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
     from eomgen.study import SweepResult, grid, metric_kernel, span, sweep
     from eomgen.study.distributions import (
