@@ -237,3 +237,54 @@ def test_montecarlo_in_a_subprocess_one_line_error():
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert proc.stderr.strip() == "eomgen: --tol 'k=5': expected NAME=PCT% (e.g. k=5%)"
+
+
+def test_sweep_progress_bar_and_the_dask_engine_give_the_same_file(capsys, tmp_path, monkeypatch):
+    pytest.importorskip("dask")
+    pytest.importorskip("tqdm")
+    files = {}
+    for engine in ("numpy", "dask"):
+        out = tmp_path / f"{engine}.csv"
+        monkeypatch.setenv("EOMGEN_PROGRESS", "1")
+        code, _, err = run(
+            capsys,
+            "sweep",
+            CAR,
+            "--vary",
+            "k=1e4:1e5:20",
+            "--vary",
+            "c=500:5000:20",
+            "--metric",
+            "zeta",
+            "--metric",
+            "settling_time_2pct",
+            "--engine",
+            engine,
+            "--chunk",
+            "50",
+            "-o",
+            str(out),
+        )
+        assert code == 0, err
+        assert "400/400" in err  # the tqdm bar reached the end
+        files[engine] = out.read_bytes()
+    assert files["numpy"] == files["dask"]
+
+
+def test_montecarlo_chunks_do_not_change_the_answer(capsys):
+    argv = [
+        "montecarlo",
+        CAR,
+        "--tol",
+        "c=20%",
+        "--spec",
+        "zeta=0.18..0.22",
+        "-n",
+        "3000",
+        "--seed",
+        "4",
+        "--json",
+    ]
+    _, whole, _ = run(capsys, *argv)
+    _, chunked, _ = run(capsys, *argv, "--chunk", "700")
+    assert json.loads(whole) == json.loads(chunked)

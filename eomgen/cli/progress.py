@@ -35,6 +35,9 @@ _current = {"stage": "working"}
 def stage(text: str) -> None:
     """Name the step the command is now doing (shown in the next progress line).
 
+    An empty text keeps the heartbeat quiet while a progress bar of the step
+    (``eomgen sweep``'s tqdm bar) has the line.
+
     Examples
     --------
     >>> stage("simulating")
@@ -92,6 +95,9 @@ class Heartbeat:
     def _run(self) -> None:
         wait = FIRST
         while not self._done.wait(wait):
+            if not _current["stage"]:  # a progress bar has the line
+                wait = EVERY
+                continue
             seconds = time.monotonic() - self._start
             text = f"eomgen: {self.what}: {_current['stage']} ({seconds:.0f} s)"
             end = "\r" if self._tty else "\n"

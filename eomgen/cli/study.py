@@ -367,6 +367,27 @@ def _data_file(args: argparse.Namespace, result: Any, mask: Any, ext: str) -> No
             files.stage(args, "output_file", f.read())
 
 
+def _chunk(args: argparse.Namespace) -> int | None:
+    """``--chunk``: parameter sets evaluated together (and one Dask task's share)."""
+    if args.chunk is None:
+        return None
+    return count(args.chunk, "--chunk", most=10**8)
+
+
+def _engine_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--engine",
+        choices=("numpy", "dask"),
+        default="numpy",
+        help="numpy (default), or dask: chunks as tasks on the active scheduler (pip install 'eomgen[dask]')",
+    )
+    p.add_argument(
+        "--chunk",
+        metavar="N",
+        help="parameter sets evaluated together (default 262144): bounds the memory",
+    )
+
+
 def _is_stdout(path: str) -> bool:
     import os
 
@@ -400,17 +421,21 @@ def sweep_command(args: argparse.Namespace) -> int:
     extra = [n for n, _, _ in where if n not in axes and n not in args.metric]
     metrics = list(dict.fromkeys([*args.metric, *extra]))
     size = int(np.prod([a.size for a in axes.values()]))
-    stage(f"sweeping {size} points")
     from eomgen.study.sweep import grid, sweep
 
+    bar = _progress()
+    stage("" if bar else f"sweeping {size} points")
     result = sweep(
         system,
         grid(**axes),
         metrics,
         input=args.input,
         output=args.output,
-        progress=_progress(),
+        engine=args.engine,
+        chunk=_chunk(args),
+        progress=bar,
     )
+    stage("writing")
     mask = _where_mask(result, where) if where else None
     units = dict(result.units)
     rows = []
@@ -522,7 +547,8 @@ def montecarlo_command(args: argparse.Namespace) -> int:
             msg = f"--spec {metric}: the metric is given twice"
             raise UsageError(msg)
         spec[metric] = (lo, hi)
-    stage(f"evaluating {n} parameter sets")
+    bar = _progress()
+    stage("" if bar else f"evaluating {n} parameter sets")
     r = eg.monte_carlo(
         system,
         laws,
@@ -532,8 +558,11 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         method=args.method,
         input=args.input,
         output=args.output,
-        progress=_progress(),
+        engine=args.engine,
+        chunk=_chunk(args),
+        progress=bar,
     )
+    stage("writing")
     if args.csv:
         from eomgen.cli import files
 
@@ -642,6 +671,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--input", metavar="NAME", help="the input of the transfer-function metrics")
     p.add_argument("--output", metavar="SPEC", help="the output of the transfer-function metrics")
     p.add_argument("--plot", metavar="OUT.png", help="save the design map (PNG, PDF or SVG)")
+    _engine_options(p)
     p.set_defaults(func=sweep_command)
 
     text = "tolerance study: the yield against a spec and the parts that matter (Monte Carlo)"
@@ -674,4 +704,5 @@ def register(subparsers: Any) -> None:
     p.add_argument("--input", metavar="NAME", help="the input of the transfer-function metrics")
     p.add_argument("--output", metavar="SPEC", help="the output of the transfer-function metrics")
     p.add_argument("--csv", metavar="OUT.csv", help="write every sample and its metrics")
+    _engine_options(p)
     p.set_defaults(func=montecarlo_command)
