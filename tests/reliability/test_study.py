@@ -182,3 +182,16 @@ def test_montecarlo_repeated_and_missing(refused):
     refused([*MC, *GOOD_SPEC], "at least one --tol")
     refused([*MC, *GOOD_TOL], "at least one --spec")
     refused([*MC, *GOOD_TOL, *GOOD_SPEC, "--method", "lhs"], "--method", "invalid choice")
+
+
+@pytest.mark.parametrize("chunk", ["0", "-1", "abc", "2.5", "1e12"])
+@pytest.mark.parametrize("command", ["sweep", "montecarlo"])
+def test_chunk(refused, command, chunk):
+    argv = [*SWEEP, *GOOD_VARY] if command == "sweep" else [*MC, *GOOD_TOL, *GOOD_SPEC]
+    refused([*argv, "--chunk", chunk], "--chunk")
+
+
+@pytest.mark.parametrize("command", ["sweep", "montecarlo"])
+def test_engine(refused, command):
+    argv = [*SWEEP, *GOOD_VARY] if command == "sweep" else [*MC, *GOOD_TOL, *GOOD_SPEC]
+    refused([*argv, "--engine", "spark"], "--engine", "invalid choice")
