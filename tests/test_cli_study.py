@@ -288,3 +288,10 @@ def test_montecarlo_chunks_do_not_change_the_answer(capsys):
     _, whole, _ = run(capsys, *argv)
     _, chunked, _ = run(capsys, *argv, "--chunk", "700")
     assert json.loads(whole) == json.loads(chunked)
+
+
+def test_the_parser_names_the_engine_methods():
+    from eomgen.cli import study
+    from eomgen.study import montecarlo
+
+    assert study.METHODS == montecarlo.METHODS

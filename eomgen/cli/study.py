@@ -46,6 +46,9 @@ LARGEST_SAMPLES = 10**8
 _NAME = r"[A-Za-z_][A-Za-z_0-9]*"
 _METRIC = r"[A-Za-z_][A-Za-z_0-9@.+\-]*"
 _OPS = ("<=", ">=", "<", ">")
+#: The sampling methods of ``--method`` (those of :data:`eomgen.study.montecarlo.METHODS`;
+#: named here so that building the parser imports no engine).
+METHODS = ("random", "sobol", "halton")
 
 
 def count(text: str, option: str, *, least: int = 1, most: int = LARGEST_SAMPLES) -> int:
@@ -640,8 +643,6 @@ def montecarlo_command(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``sweep`` and ``montecarlo`` to the ``eomgen`` parser."""
-    from eomgen.study.montecarlo import METHODS
-
     text = "metrics over a grid of parameter values: a design map (CSV, netCDF, Parquet, plot)"
     p = subparsers.add_parser("sweep", help=text, description=text)
     p.add_argument("file", metavar="FILE", help=FILE_HELP)
