@@ -410,7 +410,6 @@ def sweep_command(args: argparse.Namespace) -> int:
     """Run ``eomgen sweep``."""
     import numpy as np
 
-    import eomgen as eg
     from eomgen.cli.numeric import _emit, _quantity
     from eomgen.cli.progress import stage
 
@@ -467,9 +466,10 @@ def sweep_command(args: argparse.Namespace) -> int:
         notes.append(f"where {shown}: {kept} of {size} points ({100 * kept / size:.3g} %)")
     if args.plot:
         from eomgen.cli.numeric import _save_plot
+        from eomgen.numeric import parameter_values
         from eomgen.present.maps import design_map
 
-        nominal = {str(k): v for k, v in eg.parameter_values(system).items()}
+        nominal = {str(k): v for k, v in parameter_values(system).items()}
         label = " and ".join(args.where) if args.where else "spec met"
         _save_plot(
             args,
@@ -518,7 +518,6 @@ def _samples_csv(frame: Any) -> str:
 
 def montecarlo_command(args: argparse.Namespace) -> int:
     """Run ``eomgen montecarlo``."""
-    import eomgen as eg
     from eomgen.cli.numeric import _emit, _quantity
     from eomgen.cli.progress import stage
 
@@ -533,7 +532,11 @@ def montecarlo_command(args: argparse.Namespace) -> int:
     if not specs:
         msg = "montecarlo needs at least one --spec METRIC=LO..HI (e.g. --spec zeta=0.3..0.7)"
         raise UsageError(msg)
-    nominal = {str(k): v for k, v in eg.parameter_values(system).items()}
+    from eomgen.numeric import parameter_values
+    from eomgen.study.distributions import tol
+    from eomgen.study.montecarlo import monte_carlo
+
+    nominal = {str(k): v for k, v in parameter_values(system).items()}
     laws = {}
     for name, pct in tols:
         _parameter(system, name, f"--tol {name}")
@@ -543,7 +546,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         if name not in nominal or not nominal[name]:
             msg = f"--tol {name}: the parameter has no nominal value other than 0 (give it with --set)"
             raise UsageError(msg)
-        laws[name] = eg.tol(nominal[name], pct, law=args.law)
+        laws[name] = tol(nominal[name], pct, law=args.law)
     spec = {}
     for metric, lo, hi in specs:
         if metric in spec:
@@ -552,7 +555,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         spec[metric] = (lo, hi)
     bar = _progress()
     stage("" if bar else f"evaluating {n} parameter sets")
-    r = eg.monte_carlo(
+    r = monte_carlo(
         system,
         laws,
         n,

@@ -216,7 +216,7 @@ def _bounds(spec: Mapping[str, Any]) -> dict[str, Bounds]:
         except (TypeError, ValueError):
             msg = f"monte_carlo: spec '{metric}': expected (low, high), got {limits!r}"
             raise StudyError(msg) from None
-        vals = []
+        vals: list[float | None] = []
         for v in (lo, hi):
             if v is None:
                 vals.append(None)
@@ -330,9 +330,9 @@ def _modes(
         v = v.reshape(n, -1).astype(float)
         with np.errstate(invalid="ignore"):
             if lo is not None:
-                modes[f"{metric} < {lo:g}"] = (v < lo).any(axis=1)
+                modes[f"{metric} < {lo:g}"] = np.asarray((v < lo).any(axis=1))
             if hi is not None:
-                modes[f"{metric} > {hi:g}"] = (v > hi).any(axis=1)
+                modes[f"{metric} > {hi:g}"] = np.asarray((v > hi).any(axis=1))
         modes[f"{metric} not computed"] = np.isnan(v).any(axis=1)
     for mask in modes.values():
         ok &= ~mask
