@@ -16,7 +16,12 @@
   points is one stacked ``eig`` and ``inv``. Then for a pole λ = σ + jω_d,
   :math:`\\omega_n = |\\lambda|` and :math:`\\zeta = -\\sigma/|\\lambda|` give
   :math:`\\partial\\omega_n = \\mathrm{Re}(\\bar\\lambda\\,\\partial\\lambda)/|\\lambda|`
-  and :math:`\\partial\\zeta = -\\partial\\sigma/|\\lambda| - \\zeta\\,\\partial\\omega_n/|\\lambda|`.
+  and :math:`\\partial\\zeta = -\\partial\\sigma/|\\lambda| - \\zeta\\,\\partial\\omega_n/|\\lambda|`
+  (:mod:`eomgen.study.eigen_derivatives`);
+* for gains without a closed form (``dc_gain`` and ``magnitude@W`` above order
+  4, ``peak_gain``), by the derivative of :math:`H(j\\omega)` from the state
+  space or the coefficients, the peak by the envelope theorem
+  (:mod:`eomgen.study.gain_derivatives`).
 
 The normalised sensitivity :math:`S = (p/m)\\,\\partial m/\\partial p` is the
 per-cent change of the metric for one per cent of the parameter: its sign
@@ -48,6 +53,7 @@ from eomgen.study.eigen_derivatives import (
     eigen_route,
     numeric_lambdify,
 )
+from eomgen.study.gain_derivatives import GAIN, gain_route
 
 if TYPE_CHECKING:  # pragma: no cover
     import sympy as sp
@@ -277,10 +283,15 @@ def sensitivity(
         method = "eigenvalue derivative"
         value, derivs = eigen_route(m, metric, points, wrt)
         partial = dict(zip(wrt, derivs, strict=True))
+    elif GAIN.match(metric):
+        value, derivs, method = gain_route(m, metric, points, wrt)
+        partial = dict(zip(wrt, derivs, strict=True))
     else:
         msg = (
-            f"sensitivity: the metric '{metric}' has no closed form here and no eigenvalue "
-            f"derivative (differentiable without one: {', '.join(EIGEN_METRICS)}, omega_n_K, zeta_K)"
+            f"sensitivity: the metric '{metric}' has no closed form here and no exact derivative "
+            f"(without a closed form: {', '.join(EIGEN_METRICS)}, omega_n_K, zeta_K, dc_gain, "
+            "magnitude@W, peak_gain; the settling times and the overshoot jump where a lobe of "
+            "the step response crosses the band)"
         )
         raise StudyError(msg)
     normalised = {}

@@ -181,3 +181,121 @@ def test_second_mode_of_two_masses():
 def test_a_metric_without_a_derivative_is_refused():
     with pytest.raises(StudyError, match="'settling_time_2pct' has no closed form"):
         eg.sensitivity(eg.problem("4.9"), "settling_time_2pct")
+
+
+def peak(values, out=0):
+    """max over ω of the receptance, by a fine grid and a bounded scalar search (scipy)."""
+    from scipy.optimize import minimize_scalar
+
+    grid = np.linspace(0.01, 60.0, 6000)
+    mags = np.array([receptance(w, **values, out=out) for w in grid])
+    i = int(np.argmax(mags))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    found = minimize_scalar(
+        lambda w: -receptance(w, **values, out=out),
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
+    return -found.fun
+
+
+def test_peak_gain_by_the_envelope_theorem_against_finite_differences():
+    s = eg.sensitivity(eg.problem("4.18"), "peak_gain", at=TWO_MASS)
+    assert s.method == "envelope of |H(jω)|"
+    np.testing.assert_allclose(s.value, peak(TWO_MASS), rtol=1e-8)
+    for name in ("k1", "k2", "b1", "m2"):
+        fd = central(peak, TWO_MASS, name, rel=1e-4)
+        np.testing.assert_allclose(s.partial[name], fd, rtol=2e-4)
+
+
+def chain(n=3):
+    """n masses in a chain to the ground, springs and dampers between, a force on the first."""
+    nodes = [f"x{i + 1}" for i in range(n)]
+    elements = [eg.Force("F", at="x1")]
+    for i, x in enumerate(nodes):
+        elements.append(eg.Mass(f"m{i + 1}", at=x))
+        other = eg.GROUND if i == 0 else nodes[i - 1]
+        elements += [
+            eg.Spring(f"k{i + 1}", between=(x, other)),
+            eg.Damper(f"c{i + 1}", between=(x, other)),
+        ]
+    return eg.System("chain", tuple(elements))
+
+
+CHAIN = {
+    "m1": 1.0,
+    "m2": 2.0,
+    "m3": 1.5,
+    "k1": 400.0,
+    "k2": 300.0,
+    "k3": 200.0,
+    "c1": 2.0,
+    "c2": 1.5,
+    "c3": 1.0,
+}
+
+
+def chain_response(omega, out, **v):
+    """X_out/F at jω of the three-mass chain, from its dynamic stiffness written here."""
+    M = np.diag([v["m1"], v["m2"], v["m3"]])
+
+    def tri(a, b, c):
+        return np.array([[a + b, -b, 0.0], [-b, b + c, -c], [0.0, -c, c]])
+
+    K, C = tri(v["k1"], v["k2"], v["k3"]), tri(v["c1"], v["c2"], v["c3"])
+    x = np.linalg.solve(-(omega**2) * M + 1j * omega * C + K, np.array([1.0, 0.0, 0.0]))
+    return x[out]
+
+
+@pytest.mark.parametrize(
+    ("metric", "f"),
+    [
+        ("dc_gain[x3]", lambda v: chain_response(0.0, 2, **v).real),
+        ("magnitude@7[x2]", lambda v: abs(chain_response(7.0, 1, **v))),
+        ("magnitude@30", lambda v: abs(chain_response(30.0, 0, **v))),
+    ],
+)
+def test_state_space_gains_of_three_masses_against_finite_differences(metric, f):
+    s = eg.sensitivity(chain(), metric, at=CHAIN)
+    assert s.expr is None  # order 6: no closed form, the state-space route
+    np.testing.assert_allclose(s.value, f(CHAIN), rtol=1e-10)
+    for name in CHAIN:
+        fd = central(f, CHAIN, name)
+        floor = 1e-7 * abs(f(CHAIN)) / CHAIN[name]
+        np.testing.assert_allclose(s.partial[name], fd, rtol=1e-5, atol=floor)
+
+
+def test_gain_routes_agree_with_the_closed_form(monkeypatch):
+    at = {**TWO_MASS, "k2": np.array([100.0, 200.0, 400.0])}
+    closed = eg.sensitivity(eg.problem("4.18"), "magnitude@12[x2]", at=at)
+    assert closed.method == "closed form"
+    monkeypatch.setattr(sens_module, "_closed_form", lambda kernel: None)
+    derived = eg.sensitivity(eg.problem("4.18"), "magnitude@12[x2]", at=at)
+    assert derived.method == "derivative of H(jω)"
+    np.testing.assert_allclose(derived.value, closed.value, rtol=1e-12)
+    for p in TWO_MASS:
+        np.testing.assert_allclose(derived.partial[p], closed.partial[p], rtol=1e-9, atol=1e-18)
+
+
+def test_peak_gain_of_three_masses_from_the_state_space():
+    from scipy.optimize import minimize_scalar
+
+    def chain_peak(v):
+        grid = np.linspace(0.05, 40.0, 8000)
+        mags = np.abs([chain_response(w, 2, **v) for w in grid])
+        i = int(np.argmax(mags))
+        found = minimize_scalar(
+            lambda w: -abs(chain_response(w, 2, **v)),
+            bounds=(grid[i - 1], grid[i + 1]),
+            method="bounded",
+            options={"xatol": 1e-12},
+        )
+        return -found.fun
+
+    s = eg.sensitivity(chain(), "peak_gain[x3]", at=CHAIN, params=["k2", "c3", "m1"])
+    assert s.method == "envelope of |H(jω)|"
+    np.testing.assert_allclose(s.value, chain_peak(CHAIN), rtol=1e-8)
+    for name in ("k2", "c3", "m1"):
+        fd = central(chain_peak, CHAIN, name, rel=1e-4)
+        np.testing.assert_allclose(s.partial[name], fd, rtol=2e-4)
