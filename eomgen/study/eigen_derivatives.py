@@ -103,32 +103,71 @@ def pole_derivatives(
     >>> lam.real.tolist(), d[a].real.tolist()
     ([-1.0, -2.0], [-1.0, -2.0])
     """
-    from eomgen.errors import NumericalError
-
     n = A.shape[0]
     shape = np.broadcast_shapes(*(np.shape(p) for p in points))
-    args = [np.asarray(p, dtype=float) for p in points]
-    entries = broadcast(numeric_lambdify(symbols, list(A)), args, shape)
-    Aval = np.stack(entries, axis=-1).reshape((*shape, n, n))
-    lam, V = np.linalg.eig(Aval)
-    cond = np.linalg.cond(V)
-    if not np.all(np.isfinite(cond)) or np.any(cond > 1e12):
+    size = int(np.prod(shape, dtype=np.int64))
+    flat = [
+        np.ascontiguousarray(np.broadcast_to(np.asarray(p, float), shape)).reshape(size)
+        for p in points
+    ]
+    f_A = numeric_lambdify(symbols, list(A))
+    # ∂A/∂p is sparse (a parameter enters a few entries): only its nonzero entries are used
+    nonzero = {p: [(i, e) for i, e in enumerate(A.diff(p)) if e != 0] for p in wrt}
+    f_d = {p: numeric_lambdify(symbols, [e for _, e in nz]) for p, nz in nonzero.items()}
+    lam_all = np.empty((size, n), complex)
+    d_all = {p: np.empty((size, n), complex) for p in wrt}
+    for start in range(0, size, CHUNK):  # chunks bound the memory (not a loop over sets)
+        stop = min(start + CHUNK, size)
+        part = [a[start:stop] for a in flat]
+        lam, V, W = _eigenvectors(_matrices(f_A, part, stop - start, n))
+        order = np.lexsort((lam.imag, np.abs(lam)), axis=-1)
+        lam_all[start:stop] = np.take_along_axis(lam, order, axis=-1)
+        for p in wrt:
+            # ∂λ_i = Σ_jk W_ij ∂A_jk V_ki over the nonzero entries (j, k) of ∂A/∂p
+            dlam = np.zeros((stop - start, n), complex)
+            values = broadcast(f_d[p], part, (stop - start,)) if nonzero[p] else []
+            for (index, _), value in zip(nonzero[p], values, strict=True):
+                j, k = divmod(index, n)
+                dlam += W[:, :, j] * V[:, k, :] * value[:, None]
+            d_all[p][start:stop] = np.take_along_axis(dlam, order, axis=-1)
+    out = {p: d.reshape((*shape, n)) for p, d in d_all.items()}
+    return lam_all.reshape((*shape, n)), out
+
+
+#: Points whose eigenvectors are computed together (bounds the memory: ~10 matrices of n² each).
+CHUNK = 2**16
+#: The largest eigenvalue condition number accepted: beyond it the pole is (within
+#: round-off) repeated and its derivative is lost (its error grows like κ² u).
+LARGEST_KAPPA = 1e6
+
+
+def _matrices(
+    f: Callable, part: Sequence[NDArray[np.float64]], size: int, n: int
+) -> NDArray[np.float64]:  # type: ignore[type-arg]
+    entries = broadcast(f, part, (size,))
+    return np.stack(entries, axis=-1).reshape(size, n, n)
+
+
+def _eigenvectors(
+    A: NDArray[np.float64],
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128]]:
+    """Eigenvalues, right eigenvectors (columns) and left ones (rows, w_i^H v_i = 1)."""
+    from eomgen.errors import NumericalError
+
+    lam, V = np.linalg.eig(A)
+    with np.errstate(all="ignore"):
+        try:
+            W = np.linalg.inv(V)
+        except np.linalg.LinAlgError:
+            W = np.full_like(V, np.nan)
+        kappa = np.linalg.norm(W, axis=-1) * np.linalg.norm(V, axis=-2)  # |w_i| |v_i|
+    if not np.all(np.isfinite(kappa)) or np.any(kappa > LARGEST_KAPPA):
         msg = (
             "the state matrix has a repeated pole at some of the points (eigenvectors not "
             "independent, as at critical damping): its derivative is infinite there"
         )
         raise NumericalError(msg)
-    W = np.linalg.inv(V)  # rows: left eigenvectors with w_i^H v_i = 1
-    order = np.lexsort((lam.imag, np.abs(lam)), axis=-1)
-    lam = np.take_along_axis(lam, order, axis=-1)
-    out: dict[sp.Symbol, NDArray[np.complex128]] = {}
-    for p in wrt:
-        dA = A.diff(p)
-        parts = broadcast(numeric_lambdify(symbols, list(dA)), args, shape)
-        dAval = np.stack(parts, axis=-1).reshape((*shape, n, n))
-        dlam = np.einsum("...ij,...jk,...ki->...i", W, dAval, V)
-        out[p] = np.take_along_axis(dlam, order, axis=-1)
-    return lam, out
+    return lam, V, W
 
 
 def _modes(
