@@ -179,3 +179,21 @@ def test_unknown_parameter_and_metric_are_named():
 def test_bad_distributions_are_named(make, needle):
     with pytest.raises(StudyError, match=needle.replace("(", r"\(")):
         make()
+
+
+def test_a_per_mode_spec_must_hold_in_every_mode():
+    # 4.18 with k2 and b2 uncertain: a set passes when ζ of both modes is in the range;
+    # the flags against ζ of the poles of the matrices written here
+    laws = {"k2": eg.uniform(5e3, 2e4), "b2": eg.uniform(0.5, 40.0)}
+    r = eg.monte_carlo(eg.problem("4.18"), laws, 200, spec={"zeta": (0.0, 0.05)}, seed=8)
+    values = {"m1": 25.0, "m2": 1.0, "k1": 100.0, "b1": 1.0}
+    for row in r.samples.itertuples():
+        k2, b2 = row.k2, row.b2
+        M = np.diag([values["m1"], values["m2"]])
+        C = np.array([[values["b1"] + b2, -b2], [-b2, b2]])
+        K = np.array([[values["k1"] + k2, -k2], [-k2, k2]])
+        Mi = np.linalg.inv(M)
+        lam = np.linalg.eigvals(np.block([[np.zeros((2, 2)), np.eye(2)], [-Mi @ K, -Mi @ C]]))
+        z = -lam.real / np.abs(lam)
+        assert row.passed == bool(((z >= 0) & (z <= 0.05)).all())
+    assert 0 < r.passed < r.n
