@@ -453,8 +453,8 @@ def sweep_command(args: argparse.Namespace) -> int:
         rows.append([shown_name, unit or "—", _fmt(lo), _fmt(hi), str(int(v.size - finite.size))])
         data_metrics[name] = {"unit": units.get(name, ""), "min": lo, "max": hi}
     varied = [
-        f"{n} ({a.size} values, {_quantity(float(a[0]), units.get(n, ''))} to "
-        f"{_quantity(float(a[-1]), units.get(n, ''))})"
+        f"{n} ({a.size} values, {_quantity(float(a[0]), units.get(n, ''), args.units)} to "
+        f"{_quantity(float(a[-1]), units.get(n, ''), args.units)})"
         for n, a in axes.items()
     ]
     title = f"Sweep of {system.name}: {size} points"
@@ -581,7 +581,7 @@ def montecarlo_command(args: argparse.Namespace) -> int:
     law_rows = [
         [
             name,
-            _quantity(nominal[name], units.get(name, "")),
+            _quantity(nominal[name], units.get(name, ""), args.units),
             f"± {pct:g} %",
             "uniform over the band" if args.law == "uniform" else "normal, 3σ = the band",
         ]
