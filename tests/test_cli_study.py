@@ -295,3 +295,21 @@ def test_the_parser_names_the_engine_methods():
     from eomgen.study import montecarlo
 
     assert study.METHODS == montecarlo.METHODS
+
+
+def test_the_heartbeat_keeps_quiet_while_a_bar_has_the_line(monkeypatch, capsys):
+    import time
+
+    from eomgen.cli import progress
+
+    monkeypatch.setattr(progress, "FIRST", 0.01)
+    monkeypatch.setattr(progress, "EVERY", 0.01)
+    with progress.Heartbeat("sweep x", enabled=True) as beat:
+        progress.stage("")
+        time.sleep(0.2)
+        quiet = beat.lines
+        progress.stage("writing")
+        time.sleep(0.2)
+    assert quiet == 0
+    assert beat.lines > 0
+    assert "writing" in capsys.readouterr().err
