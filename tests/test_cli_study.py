@@ -313,3 +313,36 @@ def test_the_heartbeat_keeps_quiet_while_a_bar_has_the_line(monkeypatch, capsys)
     assert quiet == 0
     assert beat.lines > 0
     assert "writing" in capsys.readouterr().err
+
+
+def test_where_and_spec_take_a_metric_of_another_output(capsys):
+    code, text, err = run(
+        capsys,
+        "sweep",
+        str(ROOT / "systems" / "4.18_two_mass.toml"),
+        "--vary",
+        "b2=0.5:20:5",
+        "--metric",
+        "peak_gain[x2]",
+        "--where",
+        "peak_gain[x2 - x1] < 1e3",
+        "--json",
+    )
+    assert code == 0, err
+    assert json.loads(text)["where"]["points"] == 5
+    code, text, err = run(
+        capsys,
+        "montecarlo",
+        CAR,
+        "--tol",
+        "c=10%",
+        "--spec",
+        "dc_gain[force(k)]=0.99..1.01",
+        "-n",
+        "100",
+        "--seed",
+        "1",
+        "--json",
+    )
+    assert code == 0, err
+    assert json.loads(text)["yield"] == 1.0  # the spring carries the whole static force

@@ -44,7 +44,7 @@ LARGEST_GRID = 10**8
 #: The most samples of one Monte Carlo run on the command line.
 LARGEST_SAMPLES = 10**8
 _NAME = r"[A-Za-z_][A-Za-z_0-9]*"
-_METRIC = r"[A-Za-z_][A-Za-z_0-9@.+\-]*"
+_METRIC = r"[A-Za-z_][A-Za-z_0-9@.+\-]*(\[[^\[\]]+\])?"  # zeta, magnitude@10, peak_gain[x2 - x1]
 _OPS = ("<=", ">=", "<", ">")
 #: The sampling methods of ``--method`` (those of :data:`eomgen.study.montecarlo.METHODS`;
 #: named here so that building the parser imports no engine).

@@ -123,6 +123,7 @@ def design_map(
             handles.append(Patch(facecolor="tab:green", alpha=0.2, label=region_label))
         ax.set_xlabel(_label(dims[0], result.units.get(dims[0], "")))
         ax.set_ylabel(_label(label, unit))
+        ax.ticklabel_format(axis="y", useOffset=False)
     else:
         x = np.asarray(result.coords[dims[0]][1], dtype=float)
         y = np.asarray(result.coords[dims[1]][1], dtype=float)
