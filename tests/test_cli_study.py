@@ -330,14 +330,15 @@ def test_where_and_spec_take_a_metric_of_another_output(capsys):
     )
     assert code == 0, err
     assert json.loads(text)["where"]["points"] == 5
+    four18 = str(ROOT / "systems" / "4.18_two_mass.toml")
     code, text, err = run(
         capsys,
         "montecarlo",
-        CAR,
+        four18,
         "--tol",
-        "c=10%",
+        "b2=50%",
         "--spec",
-        "dc_gain[force(k)]=0.99..1.01",
+        "peak_gain[x2 - x1]=..1e3",
         "-n",
         "100",
         "--seed",
@@ -345,4 +346,4 @@ def test_where_and_spec_take_a_metric_of_another_output(capsys):
         "--json",
     )
     assert code == 0, err
-    assert json.loads(text)["yield"] == 1.0  # the spring carries the whole static force
+    assert json.loads(text)["yield"] == 1.0
