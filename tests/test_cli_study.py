@@ -137,7 +137,6 @@ def test_sweep_plot_is_a_png(capsys, tmp_path):
 
 
 def test_sweep_netcdf_keeps_the_grid_and_marks_the_where(capsys, tmp_path):
-    pytest.importorskip("h5py")
     xr = pytest.importorskip("xarray")
     out = tmp_path / "sweep.nc"
     code, _, err = run(
