@@ -360,7 +360,10 @@ def _data_file(args: argparse.Namespace, result: Any, mask: Any, ext: str) -> No
         try:
             writer(path)
         except ImportError as err:
-            need = {".nc": "xarray, h5netcdf and h5py", ".parquet": "pandas and pyarrow"}
+            need = {
+                ".nc": "xarray (and netCDF4 or h5netcdf, or scipy)",
+                ".parquet": "pandas and pyarrow",
+            }
             msg = (
                 f"-o {args.output_file}: writing {ext} files needs {need.get(ext, 'pandas')} "
                 f"(pip install 'eomgen[sweep]'): {err}"
