@@ -139,8 +139,15 @@ _EXPORTS: dict[str, str] = {
         ["plot", "plot_cases", "phase_portrait", "bode", "pole_zero_map"], "eomgen.present.plot"
     ),
     **dict.fromkeys(["draw", "Drawing"], "eomgen.present.draw"),
+    **dict.fromkeys(["design_map"], "eomgen.present.maps"),
     **dict.fromkeys(["t", "s"], "eomgen.notation"),
     **dict.fromkeys(["check", "CheckResult"], "eomgen.checking"),
+    **dict.fromkeys(["sensitivity", "Sensitivity"], "eomgen.study.sensitivity"),
+    **dict.fromkeys(["monte_carlo", "MonteCarloResult"], "eomgen.study.montecarlo"),
+    **dict.fromkeys(
+        ["Distribution", "normal", "uniform", "lognormal", "triangular", "tol"],
+        "eomgen.study.distributions",
+    ),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -261,8 +268,19 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.numeric.simulate import simulate
     from eomgen.present import to_json, to_latex, to_markdown, to_text
     from eomgen.present.draw import Drawing, draw
+    from eomgen.present.maps import design_map
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
     from eomgen.present.report import report
+    from eomgen.study.distributions import (
+        Distribution,
+        lognormal,
+        normal,
+        tol,
+        triangular,
+        uniform,
+    )
     from eomgen.study.kernels import metric_kernel
+    from eomgen.study.montecarlo import MonteCarloResult, monte_carlo
     from eomgen.study.results import SweepResult
+    from eomgen.study.sensitivity import Sensitivity, sensitivity
     from eomgen.study.sweep import grid, span, sweep

@@ -1,4 +1,4 @@
-"""Studies over populations of parameter sets: sweeps, metric kernels (and, beside them, tolerances).
+"""Studies over populations of parameter sets: sweeps, metric kernels, sensitivities and tolerances.
 
 A layer of its own between :mod:`eomgen.present` and :mod:`eomgen.numeric`:
 studies are over populations of parameter sets, have their own optional
@@ -28,6 +28,12 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(["metric_kernel", "Kernel", "METRICS"], "eomgen.study.kernels"),
     **dict.fromkeys(["SweepResult"], "eomgen.study.results"),
     **dict.fromkeys(["prepare", "StudyModel"], "eomgen.study.model"),
+    **dict.fromkeys(["sensitivity", "Sensitivity"], "eomgen.study.sensitivity"),
+    **dict.fromkeys(["monte_carlo", "MonteCarloResult"], "eomgen.study.montecarlo"),
+    **dict.fromkeys(
+        ["Distribution", "normal", "uniform", "lognormal", "triangular", "tol"],
+        "eomgen.study.distributions",
+    ),
 }
 
 __all__ = sorted(_EXPORTS)
