@@ -219,11 +219,10 @@ def _parameter(system: Any, name: str, option: str) -> Any:
 
 def _bound(system: Any, name: str, text: str, option: str) -> float:
     """A limit of ``--vary`` in SI for the parameter's role, checked as ``--set`` checks a value."""
-    from eomgen.cli.common import _role
     from eomgen.model.ranges import value_problem
-    from eomgen.model.units import to_si
+    from eomgen.model.units import role_of, to_si
 
-    role = _role(_parameter(system, name, option).unit)
+    role = role_of(_parameter(system, name, option).unit) or "any"
     value = to_si(text, role, name=name, context=option).value
     problem = value_problem(role, value, text, neglect=True)
     if problem:

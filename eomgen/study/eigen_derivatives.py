@@ -110,7 +110,9 @@ def pole_derivatives(
         np.ascontiguousarray(np.broadcast_to(np.asarray(p, float), shape)).reshape(size)
         for p in points
     ]
-    f_A = numeric_lambdify(symbols, list(A))
+    from eomgen.notation import entries
+
+    f_A = numeric_lambdify(symbols, list(entries(A)))
     # ∂A/∂p is sparse (a parameter enters a few entries): only its nonzero entries are used
     nonzero = {p: [(i, e) for i, e in enumerate(A.diff(p)) if e != 0] for p in wrt}
     f_d = {p: numeric_lambdify(symbols, [e for _, e in nz]) for p, nz in nonzero.items()}
@@ -142,8 +144,8 @@ LARGEST_KAPPA = 1e6
 
 
 def _matrices(
-    f: Callable, part: Sequence[NDArray[np.float64]], size: int, n: int
-) -> NDArray[np.float64]:  # type: ignore[type-arg]
+    f: Callable[..., Any], part: Sequence[NDArray[np.float64]], size: int, n: int
+) -> NDArray[np.float64]:
     entries = broadcast(f, part, (size,))
     return np.stack(entries, axis=-1).reshape(size, n, n)
 

@@ -184,7 +184,7 @@ def gain_route(
         k: np.ascontiguousarray(np.broadcast_to(v, shape)).reshape(size) for k, v in points.items()
     }
     omega = _omega(m, kind, found.group(2), suffix, flat, size)
-    s = 1j * omega
+    s: NDArray[np.complex128] = (1j * omega).astype(np.complex128)
     symbols = [m.symbols[p] for p in wrt]
     route = _coefficient_route if pair.route == "tf" else _state_space_route
     with np.errstate(all="ignore"):

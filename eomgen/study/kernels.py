@@ -354,7 +354,7 @@ def _pair_metric(m: StudyModel, name: str, pair: Pair) -> _Built:
     unit = _UNITS.get(name, pair.unit)
     if name in ("peak_gain", "resonance") and pair.route == "tf":
         m.system_matrix()  # its modes place the peak search
-    tf = m.transfer(pair.output)
+    tf = m.transfer(pair)
     if name == "dc_gain" and tf is not None:
         e = tf.dc_gain()
         if e.has(sp.zoo):

@@ -165,9 +165,12 @@ class StudyModel:
             n=ss.n_states,
         )
 
-    def transfer(self, output: str | None = None) -> TransferFunction | None:
-        """The symbolic transfer function of the pair, when it is evaluated from coefficients."""
-        pair = self.pair(output)
+    def transfer(self, pair: Pair) -> TransferFunction | None:
+        """The symbolic transfer function of ``pair``, when it is evaluated from coefficients.
+
+        ``pair`` is one this model made (:meth:`pair`): its ``output`` is the output's
+        label, which is not re-read as an output specification.
+        """
         return self._cache.get(("tf", pair.output)) if pair.route == "tf" else None
 
     def _tf_pair(self, H: TransferFunction) -> Pair:

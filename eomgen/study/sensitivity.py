@@ -264,8 +264,10 @@ def sensitivity(
     if expr is not None:
         import sympy as sp
 
+        from eomgen.notation import entries
+
         method = "closed form"
-        flat = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
+        flat = list(entries(expr)) if isinstance(expr, sp.MatrixBase) else [expr]
         order = [kernel.symbols[n] for n in kernel.symbols]
         args = [points[n] for n in kernel.symbols]
         exprs = flat + [sp.diff(e, kernel.symbols[p]) for p in wrt for e in flat]

@@ -313,3 +313,16 @@ def test_a_drifting_mass_has_a_zero_mode_and_never_settles():
     np.testing.assert_allclose(r["zeta"][:, 1], (100 / c) / (2 * np.sqrt(100 / 2.0)))
     np.testing.assert_array_equal(r["settling_time_2pct"], np.inf)
     np.testing.assert_array_equal(r["dc_gain"], np.inf)
+
+
+def test_a_pair_metric_of_an_element_force_on_a_closed_form_model():
+    # 4.9's spring carries the whole static load: at DC, k z = F, so the force in k is
+    # F in magnitude (sign: the engine's force(k) on the ground route), for every k
+    car = eg.problem("4.9")
+    k = np.array([1.0e4, 2.0e4, 5.0e4])
+    r = eg.sweep(car, {"k": k}, ["dc_gain[force(k)]", "dc_gain"])
+    np.testing.assert_allclose(np.abs(r["dc_gain[force(k)]"]), 1.0, rtol=1e-12)
+    np.testing.assert_allclose(r["dc_gain"], 1.0 / k, rtol=1e-12)
+    # the sign by the single-model route
+    H = eg.bind(eg.transfer(eg.linearize(eg.derive(car).eom), "F", "force(k)"), car, k=1.0e4)
+    assert np.sign(r["dc_gain[force(k)]"][0]) == np.sign(float(np.real(eg.dc_gain(H))))
