@@ -7,7 +7,19 @@ import sympy as sp
 from eomgen.derivation.eom import Step, is_expanded
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
-from eomgen.model import GROUND, Contact, Cord, Damper, Motion, MotionKind, Spring, TorsionalSpring
+from eomgen.model import (
+    GROUND,
+    Backlash,
+    Contact,
+    Cord,
+    Damper,
+    Friction,
+    Motion,
+    MotionKind,
+    Spring,
+    Stop,
+    TorsionalSpring,
+)
 from eomgen.model.system import Branch
 from eomgen.notation import coordinate, dot, equation, product, t
 
@@ -56,6 +68,12 @@ def branch_label(b: Branch) -> str:
             kind = "cord"
         case Contact():
             kind = "contact"
+        case Friction():
+            kind = "friction"
+        case Stop():
+            kind = "stop"
+        case Backlash():
+            kind = "backlash"
         case Damper() if b.domain.value == "rotational":
             kind = "rotational damper"
         case _:

@@ -28,8 +28,9 @@ from eomgen.derivation.common import (
     stamp_sources,
 )
 from eomgen.derivation.eom import EOM, Derivation, Step
+from eomgen.derivation.modes import mode_steps
 from eomgen.kinematics import Reduction, reduce
-from eomgen.model import System
+from eomgen.model import Friction, System
 from eomgen.notation import ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
@@ -79,14 +80,21 @@ def lagrange(model: System | Reduction) -> Derivation:
     # V = springs + gravity (V_g = -m g gamma x, so dV/dq = -m g gamma dx/dq)
     gravity = Assembly(red)
     stamp_gravity(red, gravity)
+    friction = Assembly(red)  # Coulomb friction: a generalized non-conservative force
     for b in system.branches:
-        stamp_branch(red, potential, b, tension=False, damping=dissipative)
+        if isinstance(b, Friction):
+            stamp_branch(red, friction, b, tension=True)
+        else:
+            stamp_branch(red, potential, b, tension=False, damping=dissipative)
     if system.bodies:
         stamp_bodies_lagrange(red, kinetic, gravity)
     stamp_sources(red, generalized)
     M = kinetic.mass_matrix()
     forcing = combine(
-        [(1, generalized), (1, gravity), (-1, potential), (-1, dissipative), (-1, kinetic)]
+        [
+            *((1, generalized), (1, gravity), (-1, potential), (-1, dissipative)),
+            *((-1, friction), (-1, kinetic)),
+        ]
     )
     eom = EOM(
         names=red.names,
@@ -101,7 +109,10 @@ def lagrange(model: System | Reduction) -> Derivation:
     )
     steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
     if n <= MAX_SHOWN:
-        steps += _equation_steps(red, eom, kinetic, gravity, potential, dissipative, generalized)
+        steps += _equation_steps(
+            red, eom, kinetic, gravity, potential, dissipative, generalized, friction
+        )
+    steps += mode_steps(red, eom)
     steps.append(
         Step(
             "Equations of motion",
@@ -121,6 +132,7 @@ def _equation_steps(
     potential: Assembly,
     dissipative: Assembly,
     generalized: Assembly,
+    friction: Assembly | None = None,
 ) -> list[Step]:
     """Write out each Lagrange equation: the partial derivatives, then the equation."""
     Tsym, Vsym, Dsym = sp.symbols("T V D")
@@ -131,7 +143,7 @@ def _equation_steps(
     grav_rows = combine([(1, gravity)])
     spring_rows = combine([(1, potential)])
     damper_rows = combine([(1, dissipative)])
-    Q_rows = combine([(1, generalized)])
+    Q_rows = combine([(1, generalized), *([(-1, friction)] if friction is not None else [])])
     mass_rows: list[list[tuple[int, sp.Expr]]] = [[] for _ in red.names]
     for (j, l_), v in sorted(M.todok().items()):
         mass_rows[j].append((l_, v))

@@ -30,6 +30,7 @@ from eomgen.derivation.common import (
     stamp_sources,
 )
 from eomgen.derivation.eom import EOM, Derivation, Force, Step, tidy, time_variables
+from eomgen.derivation.modes import mode_steps
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import GROUND, System
 from eomgen.notation import dot, equation, product, t
@@ -49,6 +50,8 @@ def _node_forces(red: Reduction, *, reduced: bool) -> dict[str, list[Force]]:
     for b in system.branches:
         e, edot = extension(red, b, reduced=reduced)
         tension = b.tension(e, edot)
+        if tension == 0:  # a rigid stop acts only through impacts and while resting
+            continue
         a, c = b.between
         label = branch_label(b)
         if a != GROUND:
@@ -312,6 +315,7 @@ def newton(model: System | Reduction) -> Derivation:
                 kind="result",
             )
         )
+    steps += mode_steps(red, eom)
     steps.append(
         Step(
             "Equations of motion",

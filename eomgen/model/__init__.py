@@ -18,6 +18,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
+from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop
 from eomgen.model.sources import Force, Motion, MotionKind, Torque
 from eomgen.model.system import Coordinate, Parameter, System
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Mesh, Pivot, Pulley, Sense
@@ -28,6 +29,7 @@ __all__ = [
     "OMEGA",
     "RATE",
     "Axis",
+    "Backlash",
     "Bar",
     "Cable",
     "Contact",
@@ -37,6 +39,7 @@ __all__ = [
     "Domain",
     "Drum",
     "Force",
+    "Friction",
     "Gear",
     "Inertia",
     "Lever",
@@ -48,8 +51,10 @@ __all__ = [
     "Pivot",
     "Pulley",
     "RotationalDamper",
+    "RotationalStop",
     "Sense",
     "Spring",
+    "Stop",
     "System",
     "Torque",
     "TorsionalSpring",

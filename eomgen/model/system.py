@@ -38,6 +38,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
+from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop, resolve_normal
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
 
@@ -54,14 +55,25 @@ __all__ = [
 ]
 
 Inertial = Mass | Inertia
-Branch = Spring | TorsionalSpring | Damper | RotationalDamper | Cord | Contact
+Branch = (
+    Spring
+    | TorsionalSpring
+    | Damper
+    | RotationalDamper
+    | Cord
+    | Contact
+    | Friction
+    | Stop
+    | RotationalStop
+    | Backlash
+)
 Transformer = Gear | Drum | Lever | Pulley | Cable
 Source = Force | Torque | Motion
 Body = Bar
 Element = Inertial | Branch | Transformer | Source | Body
 
 _INERTIAL = (Mass, Inertia)
-_BRANCH = (Spring, Damper, Cord, Contact)  # subclasses included by isinstance
+_BRANCH = (Spring, Damper, Cord, Contact, Friction, Stop, Backlash)  # subclasses included
 _TRANSFORMER = (Gear, Drum, Lever, Pulley, Cable)
 _SOURCE = (Force, Motion)
 _BODY = (Bar,)
@@ -235,6 +247,7 @@ class System(display.Shown):
 
     # -- validation -------------------------------------------------------
     def _validate(self) -> None:
+        self._resolve_normals()
         index: dict[str, Element] = {}
         for e in self.elements:
             if not isinstance(e, _INERTIAL + _BRANCH + _TRANSFORMER + _SOURCE + _BODY):
@@ -298,6 +311,23 @@ class System(display.Shown):
         object.__setattr__(self, "coordinates", tuple(coords.values()))
         object.__setattr__(self, "_index", index)
         object.__setattr__(self, "_coords", coords)
+
+    def _resolve_normals(self) -> None:
+        """Give each friction element without a normal force the weight on its massive node."""
+        if not any(isinstance(e, Friction) and e.normal is None for e in self.elements):
+            return
+        masses: dict[str, sp.Expr] = {}
+        for m in self.elements:
+            if isinstance(m, Mass):
+                masses[m.at] = masses.get(m.at, sp.Integer(0)) + m.m
+        object.__setattr__(
+            self,
+            "elements",
+            tuple(
+                resolve_normal(e, masses, self.gravity) if isinstance(e, Friction) else e
+                for e in self.elements
+            ),
+        )
 
     def _infer_coordinates(self) -> dict[str, Coordinate]:
         kinds: dict[str, tuple[Domain, str]] = {}

@@ -1,0 +1,221 @@
+r"""The modes of non-smooth elements as derivation steps: slip, stick, breakaway, impact, dead band.
+
+The canonical EOM holds friction in its **slip** mode,
+:math:`T = \mu_k N \operatorname{sgn}\dot e`. The **stick** mode replaces the sign by
+the unknown constraint force: :math:`T = F` with the constraint :math:`\dot e = 0`,
+so :math:`\ddot e = 0`; solving :math:`M\ddot q = f(F)` and :math:`\ddot e(\ddot q) = 0`
+together gives :math:`F` as a formula in the state and the inputs
+(:func:`stick_force`). Both methods derive the same :math:`f`, so both give the same
+mode equations (a test checks it).
+
+Examples
+--------
+>>> import eomgen as eg
+>>> m, k = sp.symbols("m k", positive=True)
+>>> s = eg.System("belt", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)),
+...     eg.Friction("f", between=("x", "b"), mu_k="mu_k", mu_s="mu_s", normal="N"),
+...     eg.Motion("v_b", at="b", kind="velocity")))
+>>> F = stick_force(eg.derive(s).eom, s.element("f"))
+>>> F
+k*x(t) + m*Derivative(v_b(t), t)
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from eomgen.derivation.common import extension
+from eomgen.derivation.eom import EOM, Step
+from eomgen.errors import ModelError
+from eomgen.kinematics import Reduction
+from eomgen.model import Backlash, Friction, Stop
+from eomgen.notation import dot, equation, t
+
+__all__ = ["friction_signs", "mode_steps", "stick_force"]
+
+
+def friction_signs(expr: sp.Expr, edot: sp.Expr, replacement: sp.Expr) -> sp.Expr:
+    r"""Replace every :math:`\operatorname{sgn}(\pm\dot e)` in ``expr`` by :math:`\pm` ``replacement``.
+
+    Examples
+    --------
+    >>> v, w, s = sp.symbols("v w s", real=True)
+    >>> friction_signs(3 * sp.sign(w - v) + sp.sign(v), v - w, s)
+    -3*s + sign(v)
+    """
+
+    def swap(arg: sp.Expr) -> sp.Expr:
+        if sp.expand(arg - edot) == 0:
+            return replacement
+        if sp.expand(arg + edot) == 0:
+            return -replacement
+        return sp.sign(arg)
+
+    return expr.replace(sp.sign, swap)  # type: ignore[no-any-return]
+
+
+def _accelerations(eom: EOM) -> tuple[sp.Symbol, ...]:
+    return tuple(sp.Dummy(f"a_{n}") for n in eom.names)
+
+
+def stick_force(eom: EOM, f: Friction) -> sp.Expr:
+    r"""Return the force :math:`F` that keeps ``f`` stuck (:math:`\dot e = 0`), as a formula.
+
+    The other friction elements stay in their slip law. :math:`F` is the tension
+    (positive when it pulls the two ends together, like the slip law
+    :math:`\mu_k N \operatorname{sgn}\dot e`); the element breaks away when
+    :math:`|F| > \mu_s N` and then slips with :math:`\operatorname{sgn}\dot e = \operatorname{sgn} F`.
+
+    Parameters
+    ----------
+    eom : EOM
+        Equations of motion from a derivation (they carry their reduction).
+    f : Friction
+        One of the system's friction elements.
+
+    Returns
+    -------
+    sympy.Expr
+        :math:`F` in the coordinates, their rates and the inputs.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> s = eg.System("floor", (eg.Mass("m", at="x"), eg.Force("P", at="x"),
+    ...     eg.Friction("f", between=("x", eg.GROUND), mu_k="mu", normal="N")))
+    >>> stick_force(eg.derive(s).eom, s.element("f"))
+    -P(t)
+    """
+    red = eom.reduction
+    if red is None:
+        msg = "stick_force needs an EOM from a derivation (it carries its system)"
+        raise ModelError(msg)
+    _e, edot = extension(red, f, reduced=True)
+    F = sp.Symbol(f"F_{f.name}", real=True)
+    forcing = [friction_signs(r, edot, F / f.slip_force) for r in eom.forcing]
+    acc = _accelerations(eom)
+    rule = {q.diff(t, 2): a for q, a in zip(eom.q, acc, strict=True)}
+    M = sp.Matrix(eom.mass_matrix)
+    rows = [
+        sp.Add(*(M[i, j] * acc[j] for j in range(len(acc)))) - forcing[i] for i in range(len(acc))
+    ]
+    constraint = sp.diff(edot, t).xreplace(rule)
+    solution = sp.solve([*rows, constraint], [*acc, F], dict=True)
+    if len(solution) != 1 or F not in solution[0]:
+        msg = f"friction '{f.name}': the stick mode has no unique constraint force (the bodies it joins carry no mass?)"
+        raise ModelError(msg)
+    return sp.simplify(solution[0][F])
+
+
+def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
+    _e, edot = extension(red, f, reduced=False)
+    v_rel, F, N = sp.Symbol(f"v_{f.name}"), sp.Symbol(f"F_{f.name}"), sp.Symbol(f"N_{f.name}")
+    Fs = sp.Symbol(rf"F_{{{f.name},\max}}")
+    a, b = f.between
+    formula = stick_force(eom, f) if len(eom.q) <= 6 else None
+    v_fn = sp.Function(f"v_{f.name}")(t)
+    stick_rows = [equation(v_fn, 0), equation(dot(v_fn), 0)]
+    if formula is not None:
+        stick_rows.append(equation(F, formula))
+    return [
+        Step(
+            f"Friction {f.name}: slip mode",
+            f"While the surfaces slide, the friction force has the kinetic magnitude μ_k N and "
+            f"opposes the relative velocity of {b} with respect to {a}; it pushes {a} with +F "
+            f"and {b} with −F (this is the law in the equations of motion, a generalized "
+            "non-conservative force in Lagrange's equation).",
+            (
+                equation(v_rel, edot),
+                equation(N, f.normal_force),
+                equation(F, f.mu_k * N * sp.sign(v_rel)),
+            ),
+            kind="mode",
+            body=f.name,
+        ),
+        Step(
+            f"Friction {f.name}: stick mode",
+            "While the surfaces stick, the relative velocity is held at zero: a constraint. "
+            "The friction force is then whatever keeps it there; solving the equations of "
+            "motion with the unknown F and the constraint together gives it as a formula:",
+            tuple(stick_rows),
+            kind="mode",
+            body=f.name,
+        ),
+        Step(
+            f"Friction {f.name}: breakaway",
+            f"The surfaces stay stuck while |F_{f.name}| ≤ μ_s N. They break away when "
+            f"|F_{f.name}| > μ_s N and then slip with sgn v = sgn F. A slip phase ends when "
+            "v returns to zero and the stick force there is within μ_s N (else the slip "
+            "reverses).",
+            (equation(Fs, f.mu_s * N),),
+            kind="mode",
+            body=f.name,
+        ),
+    ]
+
+
+def _stop_steps(red: Reduction, s: Stop) -> list[Step]:
+    e, _edot = extension(red, s, reduced=False)
+    r = sp.Symbol(f"e_{s.name}")
+    v_minus, v_plus = (
+        sp.Symbol(rf"\dot{{e}}^-_{{{s.name}}}"),
+        sp.Symbol(rf"\dot{{e}}^+_{{{s.name}}}"),
+    )
+    return [
+        Step(
+            f"Stop {s.name}: impact",
+            "The stop carries no force while open (e > −g). It closes when e = −g; the "
+            "impact is instantaneous and reverses the relative velocity by the coefficient "
+            "of restitution. A body that comes to rest on it stays while the stop pushes, "
+            "and leaves when the force would pull.",
+            (
+                equation(sp.Symbol("e"), e),
+                equation(sp.Symbol("g"), s.gap),
+                equation(r, s.restitution),
+                equation(v_plus, -r * v_minus),
+            ),
+            kind="mode",
+            body=s.name,
+        )
+    ]
+
+
+def _backlash_steps(red: Reduction, bl: Backlash) -> list[Step]:
+    e, _ = extension(red, bl, reduced=False)
+    d, T = sp.Symbol("e"), sp.Symbol(f"T_{bl.name}")
+    h = bl.half
+    dead = sp.Piecewise((bl.k * (d - h), d > h), (bl.k * (d + h), d < -h), (0, True))
+    return [
+        Step(
+            f"Backlash {bl.name}: dead band",
+            f"The teeth transmit no torque inside the band |e| < b/2 (b = {bl.band}); in "
+            "contact on either side the mesh stiffness acts. The simulation locates the "
+            "edges of the band as events.",
+            (equation(d, e), equation(T, dead)),
+            kind="mode",
+            body=bl.name,
+        )
+    ]
+
+
+def mode_steps(red: Reduction, eom: EOM) -> list[Step]:
+    """Return the mode steps of the system's friction elements, stops and backlash, in order.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> s = eg.System("bounce", (eg.Mass("m", at="y"), eg.Stop("floor", between=(eg.GROUND, "y"),
+    ...     restitution=0.5)))
+    >>> [st.title for st in mode_steps(eg.reduce(s), eg.derive(s).eom)]
+    ['Stop floor: impact']
+    """
+    steps: list[Step] = []
+    for b in red.system.branches:
+        match b:
+            case Friction():
+                steps += _friction_steps(red, eom, b)
+            case Stop():
+                steps += _stop_steps(red, b)
+            case Backlash():
+                steps += _backlash_steps(red, b)
+    return steps

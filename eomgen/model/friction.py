@@ -1,0 +1,343 @@
+r"""Non-smooth elements: Coulomb friction, rigid stops with restitution, gear backlash.
+
+They connect ``between=(a, b)`` like springs and dampers, with the same extension
+:math:`e = x_b - x_a` and the same sign of the tension :math:`T` (positive when it
+pulls the two ends together). What makes them non-smooth is decided by *modes*,
+which the derivation states and the hybrid simulation
+(:mod:`eomgen.numeric.hybrid`) switches with located events:
+
+* :class:`Friction` — **slip**: :math:`T = \mu_k N \operatorname{sgn}\dot e`, against
+  the relative velocity; **stick**: the constraint :math:`\dot e = 0` and a
+  constraint force :math:`F` solved from the other forces; **breakaway** when
+  :math:`|F| > \mu_s N`. Its law in the EOM is the slip law.
+* :class:`Stop` — a rigid stop closing at :math:`e = -g` (``gap``): an impact maps the
+  relative velocity :math:`\dot e^+ = -r\,\dot e^-` (``restitution`` :math:`r`); it carries
+  no force while open, so it adds nothing to the EOM.
+* :class:`Backlash` — a dead band of width :math:`b` between two shafts (a gear
+  mesh's play): no torque while :math:`|e| < b/2`, a stiff mesh :math:`k` beyond.
+
+Examples
+--------
+>>> import sympy as sp
+>>> f = Friction("pad", between=("belt", "x"), mu_k=0.3, mu_s=0.5, normal="N")
+>>> f.tension(DELTA, RATE)
+3*N*sign(v)/10
+>>> Stop("floor", between=(GROUND, "y"), restitution=0.8).tension(DELTA, RATE)
+0
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from eomgen.errors import ModelError
+from eomgen.model.elements import (
+    DELTA,
+    GROUND,
+    RATE,
+    Domain,
+    _check_between,
+    _check_name,
+    _check_positive,
+    _integral,
+    as_expr,
+)
+from eomgen.notation import product
+
+__all__ = ["Backlash", "Friction", "RotationalStop", "Stop"]
+
+_ZERO = sp.Integer(0)
+
+
+def _number_in(value: sp.Expr, lo: float, hi: float | None, name: str, what: str) -> None:
+    """Refuse a numeric ``value`` outside ``[lo, hi]`` (symbols are checked when bound)."""
+    if value.is_number and (
+        not value.is_extended_real or value < lo or (hi is not None and value > hi)
+    ):
+        span = f"in [{lo:g}, {hi:g}]" if hi is not None else f"at least {lo:g}"
+        msg = f"element '{name}': {what} must be {span}, got {value}"
+        raise ModelError(msg)
+
+
+@dataclass(frozen=True, slots=True)
+class Friction:
+    r"""Coulomb friction between two nodes: kinetic ``mu_k``, static ``mu_s``, normal force ``normal``.
+
+    ``normal`` is the normal force :math:`N` (an expression, N); when omitted, the
+    system takes the weight :math:`m g` of the masses on the one node of ``between``
+    that carries mass (a block on a belt or on the floor), and refuses the element
+    when neither or both nodes carry mass. ``mu_s`` defaults to ``mu_k`` and must not
+    be below it.
+
+    In the equations of motion friction is in its slip mode,
+    :math:`T = \mu_k N \operatorname{sgn}\dot e` (a generalized non-conservative force in
+    Lagrange's equation); the stick mode and the breakaway condition are steps of the
+    derivation, and :func:`eomgen.simulate` switches between them.
+
+    Examples
+    --------
+    >>> f = Friction("mu", between=("x", GROUND), mu_k="mu_k", normal=10)
+    >>> f.mu_s, f.slip_force
+    (mu_k, 10*mu_k)
+    """
+
+    name: str
+    between: tuple[str, str]
+    mu_k: sp.Expr | None = None
+    mu_s: sp.Expr | None = None
+    normal: sp.Expr | None = None
+
+    domain = Domain.TRANSLATIONAL
+
+    def __post_init__(self) -> None:
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
+        mu_k = as_expr(self.mu_k, default="mu_k", element=self.name, what="mu_k")
+        mu_s = (
+            mu_k
+            if self.mu_s is None
+            else as_expr(self.mu_s, default="mu_s", element=self.name, what="mu_s")
+        )
+        _number_in(mu_k, 0, None, self.name, "the kinetic coefficient mu_k")
+        _check_positive(mu_k, self.name, "the kinetic coefficient mu_k")
+        _number_in(mu_s, 0, None, self.name, "the static coefficient mu_s")
+        if (mu_s - mu_k).is_number and mu_s < mu_k:
+            msg = f"element '{self.name}': the static coefficient mu_s = {mu_s} is below the kinetic mu_k = {mu_k}"
+            raise ModelError(msg)
+        object.__setattr__(self, "mu_k", mu_k)
+        object.__setattr__(self, "mu_s", mu_s)
+        if self.normal is not None:
+            normal = as_expr(self.normal, default="N", element=self.name, what="normal force")
+            _check_positive(normal, self.name, "normal force")
+            object.__setattr__(self, "normal", normal)
+
+    @property
+    def normal_force(self) -> sp.Expr:
+        """The normal force :math:`N` (the system fills it in from the weight when omitted)."""
+        if self.normal is None:
+            msg = f"friction '{self.name}' has no normal force: give normal = ... (N), or put it in a System with gravity and a mass on one of its nodes"
+            raise ModelError(msg)
+        return self.normal
+
+    @property
+    def slip_force(self) -> sp.Expr:
+        r"""The kinetic friction force :math:`\mu_k N`."""
+        return product(self.mu_k, self.normal_force)
+
+    @property
+    def breakaway_force(self) -> sp.Expr:
+        r"""The largest static friction force :math:`\mu_s N`."""
+        return product(self.mu_s, self.normal_force)
+
+    @property
+    def law(self) -> sp.Expr:
+        r"""The slip law in :data:`RATE`: :math:`\mu_k N \operatorname{sgn} v`."""
+        return self.slip_force * sp.sign(RATE)
+
+    @property
+    def stiffness(self) -> sp.Expr | None:
+        """Friction carries no stiffness."""
+        return None
+
+    @property
+    def damping(self) -> sp.Expr | None:
+        """Friction is not viscous."""
+        return None
+
+    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
+        r"""Return the slip-mode tension :math:`\mu_k N \operatorname{sgn}\dot e`."""
+        return self.slip_force * sp.sign(edot)
+
+    def potential_energy(self, e: sp.Expr) -> sp.Expr:
+        """Friction stores nothing."""
+        return _ZERO
+
+    def dissipation(self, edot: sp.Expr) -> sp.Expr:
+        """Zero: friction enters Lagrange's equation as a generalized force, not through D."""
+        return _ZERO
+
+
+@dataclass(frozen=True, slots=True)
+class Stop:
+    r"""A rigid stop: closes when :math:`e = x_b - x_a` reaches :math:`-g` (``gap``).
+
+    The impact is instantaneous: the relative velocity reverses as
+    :math:`\dot e^+ = -r\,\dot e^-` with the coefficient of restitution
+    :math:`0 \le r \le 1` (``restitution``; 0: the bodies stay together, 1: elastic).
+    Open, it carries no force (nothing in the EOM); resting on it, it pushes with
+    whatever force keeps :math:`\dot e = 0` and lets go when that force would pull.
+    A *compliant* stop (a spring that engages across a gap) is a
+    :class:`~eomgen.model.elements.Contact`.
+
+    Examples
+    --------
+    >>> s = Stop("floor", between=(GROUND, "y"), restitution=0.8)
+    >>> s.gap, s.restitution
+    (0, 4/5)
+    """
+
+    name: str
+    between: tuple[str, str]
+    gap: sp.Expr = _ZERO
+    restitution: sp.Expr = _ZERO
+
+    domain = Domain.TRANSLATIONAL
+
+    def __post_init__(self) -> None:
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
+        gap = as_expr(self.gap, default="g_stop", element=self.name, what="gap")
+        _number_in(gap, 0, None, self.name, "the gap")
+        r = as_expr(self.restitution, default="e", element=self.name, what="restitution")
+        _number_in(r, 0, 1, self.name, "the coefficient of restitution")
+        object.__setattr__(self, "gap", gap)
+        object.__setattr__(self, "restitution", r)
+
+    @property
+    def law(self) -> sp.Expr:
+        """No force while open: the law is zero."""
+        return _ZERO
+
+    @property
+    def stiffness(self) -> sp.Expr | None:
+        """A rigid stop has no stiffness."""
+        return None
+
+    @property
+    def damping(self) -> sp.Expr | None:
+        """A rigid stop has no damping."""
+        return None
+
+    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
+        """Zero: the stop acts only through impacts and while resting."""
+        return _ZERO
+
+    def potential_energy(self, e: sp.Expr) -> sp.Expr:
+        """A rigid stop stores nothing."""
+        return _ZERO
+
+    def dissipation(self, edot: sp.Expr) -> sp.Expr:
+        """A rigid stop dissipates only in impacts."""
+        return _ZERO
+
+
+@dataclass(frozen=True, slots=True)
+class RotationalStop(Stop):
+    """A rigid stop between two rotational nodes (gap in rad).
+
+    Examples
+    --------
+    >>> RotationalStop("limit", between=("theta", GROUND), gap=0.1).domain.value
+    'rotational'
+    """
+
+    domain = Domain.ROTATIONAL
+
+
+@dataclass(frozen=True, slots=True)
+class Backlash:
+    r"""Gear backlash: a dead band of width :math:`b` (``band``, rad) between two shafts.
+
+    Inside the band, :math:`|e| < b/2` with :math:`e = \theta_b - \theta_a`, the mesh
+    transmits no torque; beyond it the teeth are in contact through the mesh
+    stiffness ``k``: :math:`T = k\,(e - \operatorname{clip}(e, -b/2, b/2))`. Put it
+    between the driving shaft and the pinion, the pinion tied to the gear by a
+    :class:`~eomgen.model.transformers.Gear`: a tooth band :math:`\beta` on the
+    pitch circle of radius :math:`r_p` is :math:`b = \beta / r_p` of pinion angle.
+
+    Examples
+    --------
+    >>> bl = Backlash("play", between=("theta_m", "theta_p"), band=0.02, k="k_m")
+    >>> bl.tension(sp.Rational(1, 20), 0)
+    k_m/25
+    >>> bl.tension(sp.Rational(1, 200), 0)
+    0
+    """
+
+    name: str
+    between: tuple[str, str]
+    band: sp.Expr | None = None
+    k: sp.Expr | None = None
+
+    domain = Domain.ROTATIONAL
+
+    def __post_init__(self) -> None:
+        _check_name(self.name)
+        object.__setattr__(self, "between", _check_between(self.name, self.between))
+        band = as_expr(self.band, default="b", element=self.name, what="band")
+        _check_positive(band, self.name, "band")
+        k = as_expr(self.k, default=self.name, element=self.name, what="mesh stiffness")
+        _check_positive(k, self.name, "mesh stiffness")
+        object.__setattr__(self, "band", band)
+        object.__setattr__(self, "k", k)
+        if GROUND in self.between:
+            msg = f"backlash '{self.name}' must sit between two shafts, not on the ground (a play against the frame is a pair of stops)"
+            raise ModelError(msg)
+
+    @property
+    def half(self) -> sp.Expr:
+        """Half the band, where the teeth touch."""
+        return self.band / 2
+
+    @property
+    def law(self) -> sp.Expr:
+        """The dead-band law in :data:`DELTA`."""
+        return self.spring_tension(DELTA)
+
+    @property
+    def stiffness(self) -> sp.Expr | None:
+        """Not linear: ``None``."""
+        return None
+
+    @property
+    def damping(self) -> sp.Expr | None:
+        """The mesh carries no damping."""
+        return None
+
+    def spring_tension(self, e: sp.Expr) -> sp.Expr:
+        """The torque at twist ``e``: zero inside the band."""
+        h = self.half
+        return self.k * (e - sp.Max(-h, sp.Min(h, e)))
+
+    def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
+        """Return the mesh torque at twist ``e``."""
+        return self.spring_tension(e)
+
+    def potential_energy(self, e: sp.Expr) -> sp.Expr:
+        r"""The mesh energy :math:`\int_0^e T\,d\xi` (unevaluated: it differentiates to the law)."""
+        return _integral(self.spring_tension(DELTA), DELTA, e)
+
+    def dissipation(self, edot: sp.Expr) -> sp.Expr:
+        """The mesh dissipates nothing."""
+        return _ZERO
+
+
+def resolve_normal(f: Friction, masses: dict[str, sp.Expr], gravity: sp.Expr | None) -> Friction:
+    """Return ``f`` with its normal force: as given, or the weight on its one massive node.
+
+    ``masses`` maps a node to the total mass on it; ``gravity`` is the system's.
+
+    Examples
+    --------
+    >>> f = Friction("pad", between=("belt", "x"), mu_k=0.2)
+    >>> resolve_normal(f, {"x": sp.Symbol("m")}, sp.Symbol("g")).normal
+    g*m
+    """
+    if f.normal is not None:
+        return f
+    loaded = [n for n in f.between if n != GROUND and n in masses]
+    if gravity is None or len(loaded) != 1:
+        why = (
+            "the system declares no gravity"
+            if gravity is None
+            else "neither of its nodes carries a mass"
+            if not loaded
+            else "both of its nodes carry mass"
+        )
+        msg = f"friction '{f.name}': missing normal force ({why}); give normal = ... (N)"
+        raise ModelError(msg)
+    from dataclasses import replace
+
+    return replace(f, normal=product(masses[loaded[0]], gravity))

@@ -1,0 +1,552 @@
+r"""Hybrid simulation: modes of friction, rigid stops and backlash switched by located events.
+
+The equations of motion hold each friction element in its slip law
+:math:`T = \mu_k N \operatorname{sgn}\dot e`. Here every :math:`\operatorname{sgn}\dot e` is
+replaced by a mode value :math:`\sigma`: the slip direction :math:`\pm 1`, or, while the
+element sticks, :math:`F/(\mu_k N)` with the constraint force :math:`F` solved at every
+step from
+
+.. math:: M\ddot q = f - J^T F, \qquad J\ddot q + h = 0
+
+(:math:`J = \partial e/\partial q`, :math:`\ddot e = J\ddot q + h`), so nothing is smoothed
+and nothing chatters. A rigid stop resting on its seat is the same constraint, one-sided.
+The integration runs piecewise between terminal events of
+:func:`scipy.integrate.solve_ivp`, each located on the dense output:
+
+* **stick**: a slipping element's relative velocity crosses zero and the stick force
+  there is within :math:`\mu_s N` (else the slip reverses); **slip**: a sticking
+  element's :math:`|F|` reaches :math:`\mu_s N`, slipping with :math:`\operatorname{sgn}\dot e
+  = \operatorname{sgn} F`.
+* **impact**: a stop closes (:math:`e = -g`); the impulse along :math:`J` maps
+  :math:`\dot e^+ = -r\,\dot e^-`. When the rebound speed falls below
+  :data:`REST_FRACTION` of the largest impact speed on that stop, the bounces have
+  converged (a Zeno sequence): the body **rests** on the stop, which **releases** it when
+  its force would pull.
+* **close**/**open**: a backlash's twist reaches the edge of its band (the mesh law has a
+  kink there; each piece is integrated on its own).
+
+The dissipation of each friction element :math:`\int T\dot e\,dt` (which is
+:math:`\mu_k N\int|\dot e|\,dt` over the slip phases) is integrated with the state.
+
+Examples
+--------
+>>> import eomgen as eg
+>>> block = eg.System("block", (eg.Mass("m", at="x"), eg.Force("P", at="x"),
+...     eg.Friction("f", between=("x", eg.GROUND), mu_k=0.4, mu_s=0.5, normal=10)))
+>>> sim = eg.simulate(block, 2.0, values={"m": 1}, inputs={"P": [(1.0, 6.0)]})
+>>> [(e.kind, round(e.time, 6)) for e in sim.events]
+[('slip', 1.0)]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from eomgen.derivation import EOM
+from eomgen.derivation.modes import friction_signs
+from eomgen.errors import ModelError, SimulationError
+from eomgen.model import Backlash, Friction, System
+from eomgen.model.friction import Stop
+from eomgen.notation import t
+from eomgen.numeric.bind import parameter_values
+from eomgen.numeric.results import Event, Simulation
+from eomgen.numeric.simulate import _UNITS, _compile, _initial, _Plant
+
+__all__ = ["REST_FRACTION", "has_modes", "simulate_modes"]
+
+#: A stop's bounces have converged when the rebound speed is below this fraction of
+#: the largest impact speed on it: the body is then at rest on the stop.
+REST_FRACTION = 1e-6
+
+
+def has_modes(system: System) -> bool:
+    """Return whether ``system`` has friction, rigid stops or backlash (simulated here).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> has_modes(eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND)))))
+    False
+    """
+    return any(isinstance(b, Friction | Stop | Backlash) for b in system.branches)
+
+
+class _Constraint:
+    """The numeric functions of one friction element or stop: e, e', J, e'' and its limits."""
+
+    def __init__(self, plant: _HybridPlant, b: Friction | Stop) -> None:
+        e, ed = plant.extension(b)
+        q = plant.red.q
+        self.element = b
+        self.e = plant.fn(e)
+        self.ed = plant.fn(ed)
+        self.edd = plant.fn(ed.diff(t))
+        self.J = plant.fn(sp.Matrix([[e.diff(qi) for qi in q]]))
+        self.edot_bound = plant.bound(ed)
+        name = b.name
+        if isinstance(b, Friction):
+            mu_k, mu_s = float(plant.bound(b.mu_k)), float(plant.bound(b.mu_s))
+            normal = float(plant.bound(b.normal_force))
+            if not 0 < mu_k <= mu_s:
+                msg = f"friction '{name}': need 0 < mu_k <= mu_s, got mu_k = {mu_k:g}, mu_s = {mu_s:g}"
+                raise ModelError(msg)
+            if not normal > 0:
+                msg = f"friction '{name}': the normal force must be positive, got {normal:g} N"
+                raise ModelError(msg)
+            self.slip, self.limit = mu_k * normal, mu_s * normal
+        else:
+            gap, r = float(plant.bound(b.gap)), float(plant.bound(b.restitution))
+            if gap < 0:
+                msg = f"stop '{name}': the gap must not be negative, got {gap:g}"
+                raise ModelError(msg)
+            if not 0 <= r <= 1:
+                msg = f"stop '{name}': the coefficient of restitution must be in [0, 1], got {r:g}"
+                raise ModelError(msg)
+            self.gap, self.r = gap, r
+        self.largest_impact = 0.0
+
+    def jacobian(self, args: list[float]) -> np.ndarray:
+        return np.asarray(self.J(*args), dtype=float).reshape(-1)
+
+
+class _HybridPlant(_Plant):
+    """The lambdified EOM with every friction sign a mode value; stops and backlash on the side."""
+
+    def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Mapping | None) -> None:  # type: ignore[type-arg]
+        super().__init__(eom, vals, inputs)
+        if self.one_sided:
+            names = ", ".join(b.name for b in self.one_sided)
+            msg = f"system '{self.system.name}': cords and contacts ({names}) cannot yet be simulated together with friction, rigid stops or backlash; model the contact as a stop with restitution"
+            raise ModelError(msg)
+        if self.massless:
+            names = ", ".join(self.red.names[j] for j in self.massless)
+            msg = f"system '{self.system.name}': friction, stops and backlash need mass on every coordinate; {names} carries none"
+            raise ModelError(msg)
+        branches = self.system.branches
+        self.frictions = [_Constraint(self, b) for b in branches if isinstance(b, Friction)]
+        self.stops = [_Constraint(self, b) for b in branches if isinstance(b, Stop)]
+        self.backlashes = [b for b in branches if isinstance(b, Backlash)]
+        self.sigma = sp.symbols(f"SIGMA0:{len(self.frictions)}", real=True)
+        forcing = self.bound(sp.Matrix(eom.forcing))
+        for c, s in zip(self.frictions, self.sigma, strict=True):
+            forcing = friction_signs(forcing, c.edot_bound, s)
+        if forcing.has(sp.sign):
+            msg = f"system '{self.system.name}': a friction law could not be matched to its element"
+            raise ModelError(msg)
+        self.fs = sp.lambdify((*self.args, *self.sigma), forcing, "numpy", cse=True)
+        self.band = [
+            (self.fn(e), self.fn(ed), float(self.bound(b.half)))
+            for b in self.backlashes
+            for e, ed in [self.extension(b)]
+        ]
+
+    def with_signs(self, expr: sp.Expr) -> Callable[..., Any]:
+        """Lambdify an output expression with the friction signs replaced by the mode values."""
+        out = self.bound(expr)
+        for c, s in zip(self.frictions, self.sigma, strict=True):
+            out = friction_signs(out, c.edot_bound, s)
+        return sp.lambdify((*self.args, *self.sigma), out, "numpy", cse=True)
+
+    def base(self, tt: float, x: np.ndarray) -> list[float]:
+        """The argument list at a state, accelerations zero."""
+        n = self.n
+        u, du, ddu = ([s[k](tt) for s in self.signals] for k in range(3))
+        for k, (iw, iv) in enumerate(self.rate_index):  # a velocity-driven node's position
+            u[iw], du[iw], ddu[iw] = x[2 * n + k], u[iv], du[iv]
+        return [tt, *x[: 2 * n], *np.zeros(n), *u, *du, *ddu]
+
+    def solve(
+        self, tt: float, x: np.ndarray, fmode: list[int], resting: list[bool]
+    ) -> tuple[list[float], list[float], np.ndarray]:
+        """Return the arguments with q'' solved, the friction mode values and the constraint forces.
+
+        ``fmode`` is each friction's slip direction (0: sticking); ``resting`` each stop's.
+        The forces are in the order of the stuck frictions, then the resting stops.
+        """
+        n = self.n
+        args = self.base(tt, x)
+        sigma = [float(d) for d in fmode]
+        M = np.atleast_2d(np.asarray(self.M(*args), dtype=float))
+        f = np.asarray(self.fs(*args, *sigma), dtype=float).reshape(-1)
+        acc = np.linalg.solve(M, f)
+        held = [c for c, d in zip(self.frictions, fmode, strict=True) if d == 0]
+        held += [c for c, r in zip(self.stops, resting, strict=True) if r]
+        forces = np.zeros(0)
+        if held:
+            args[1 + 2 * n : 1 + 3 * n] = acc
+            J = np.array([c.jacobian(args) for c in held])
+            edd = np.array([float(c.edd(*args)) for c in held])
+            MiJ = np.linalg.solve(M, J.T)
+            forces = np.linalg.solve(J @ MiJ, edd)
+            acc = acc - MiJ @ forces
+            stuck = iter(forces)
+            sigma = [
+                s if d != 0 else next(stuck) / c.slip
+                for s, d, c in zip(sigma, fmode, self.frictions, strict=True)
+            ]
+        args[1 + 2 * n : 1 + 3 * n] = acc
+        return args, sigma, forces
+
+    def impulse(self, tt: float, x: np.ndarray, c: _Constraint, target: float) -> np.ndarray:
+        r"""Return the state after an impulse along :math:`J` that sets :math:`\dot e` to ``target``."""
+        n, args = self.n, self.base(tt, x)
+        M = np.atleast_2d(np.asarray(self.M(*args), dtype=float))
+        J = c.jacobian(args)
+        MiJ = np.linalg.solve(M, J)
+        change = (target - float(c.ed(*args))) / float(J @ MiJ)
+        out = np.array(x, dtype=float)
+        out[n : 2 * n] += MiJ * change
+        return out
+
+
+class _Run:
+    """The mode state of one run and the switching rules."""
+
+    def __init__(self, plant: _HybridPlant, tol: float) -> None:
+        self.p, self.tol = plant, tol
+        self.fmode = [0] * len(plant.frictions)
+        self.resting = [False] * len(plant.stops)
+        self.events: list[Event] = []
+
+    def forces(self, tt: float, x: np.ndarray) -> tuple[list[float], list[float], np.ndarray]:
+        return self.p.solve(tt, x, self.fmode, self.resting)
+
+    def decide_frictions(self, tt: float, x: np.ndarray, candidates: list[int]) -> None:
+        """Stick the candidates at rest whose stick force is within the limit; the others slip."""
+        p, todo = self.p, list(candidates)
+        for i in todo:
+            v = float(p.frictions[i].ed(*p.base(tt, x)))
+            if abs(v) > self.tol * (1 + abs(v)):
+                self.fmode[i] = 1 if v > 0 else -1
+                todo.remove(i)
+        for _ in range(len(todo) + 1):
+            for i in todo:
+                self.fmode[i] = 0
+            _, sigma, _ = self.forces(tt, x)
+            over = [i for i in todo if abs(sigma[i]) * p.frictions[i].slip > p.frictions[i].limit]
+            if not over:
+                return
+            worst = max(
+                over, key=lambda i: abs(sigma[i]) * p.frictions[i].slip / p.frictions[i].limit
+            )
+            self.fmode[worst] = 1 if sigma[worst] > 0 else -1
+            todo.remove(worst)
+
+    def seat(self, tt: float, x: np.ndarray, j: int) -> None:
+        """A stop touched at zero relative speed: rest on it if it pushes, else stay open."""
+        self.resting[j] = True
+        _, _, forces = self.forces(tt, x)
+        held = sum(1 for d in self.fmode if d == 0)
+        self.resting[j] = bool(forces[held + sum(self.resting[:j])] <= 0)
+
+    def impact(self, tt: float, x: np.ndarray, j: int) -> np.ndarray:
+        p, c = self.p, self.p.stops[j]
+        before = float(c.ed(*p.base(tt, x)))
+        c.largest_impact = max(c.largest_impact, abs(before))
+        after = -c.r * before
+        rests = abs(after) <= max(REST_FRACTION * c.largest_impact, 1e-12)
+        x = p.impulse(tt, x, c, 0.0 if rests else after)
+        unit = _UNITS[c.element.domain.value][1]
+        detail = f"relative velocity {before:.6g} {unit} -> {0.0 if rests else after:.6g} {unit}"
+        self.events.append(Event(tt, "impact", c.element.name, detail))
+        if rests:
+            self.seat(tt, x, j)
+            if self.resting[j]:
+                self.events.append(Event(tt, "rest", c.element.name, "the bounces have converged"))
+        return x
+
+    def start(self, x: np.ndarray) -> np.ndarray:
+        p = self.p
+        for j, c in enumerate(p.stops):
+            args = p.base(0.0, x)
+            opening, rate = float(c.e(*args)) + c.gap, float(c.ed(*args))
+            if opening < -self.tol * (1 + c.gap):
+                msg = f"stop '{c.element.name}': the initial state is inside the stop (e + g = {opening:.6g})"
+                raise ModelError(msg)
+            if abs(opening) <= self.tol * (1 + c.gap):
+                if rate < -self.tol:
+                    x = self.impact(0.0, x, j)
+                elif abs(rate) <= self.tol:
+                    self.seat(0.0, x, j)
+        self.decide_frictions(0.0, x, list(range(len(p.frictions))))
+        return x
+
+    def event_functions(self, t0: float, guard: float) -> tuple[list[Any], list[tuple[str, int]]]:
+        """Terminal switch events with what each one is, then the turning points."""
+        p, out, what = self.p, [], []
+        fmode, resting = list(self.fmode), list(self.resting)
+
+        def make(fn: Callable[[float, np.ndarray], float], after: float, direction: float) -> Any:
+            def g(tt: float, x: np.ndarray) -> float:
+                return after if tt - t0 < guard else (fn(tt, x) or after * 1e-300)
+
+            g.terminal, g.direction = True, direction  # type: ignore[attr-defined]
+            return g
+
+        for i, c in enumerate(p.frictions):
+            d = fmode[i]
+            if d:
+                out.append(make(lambda tt, x, c=c: float(c.ed(*p.base(tt, x))), d, -d))
+            else:
+
+                def excess(tt: float, x: np.ndarray, i: int = i, c: _Constraint = c) -> float:
+                    sigma = p.solve(tt, x, fmode, resting)[1]
+                    return abs(sigma[i]) * c.slip - c.limit
+
+                out.append(make(excess, -1.0, 1.0))
+            what.append(("friction", i))
+        for j, c in enumerate(p.stops):
+            if resting[j]:
+                held = sum(1 for d in fmode if d == 0) + sum(resting[:j])
+
+                def pull(tt: float, x: np.ndarray, held: int = held) -> float:
+                    return float(p.solve(tt, x, fmode, resting)[2][held])
+
+                out.append(make(pull, -1.0, 1.0))
+            else:
+                out.append(make(lambda tt, x, c=c: float(c.e(*p.base(tt, x))) + c.gap, 1.0, -1.0))
+            what.append(("stop", j))
+        for k, (e, ed, h) in enumerate(p.band):
+            for edge in (h, -h):
+
+                def g(
+                    tt: float, x: np.ndarray, e: Any = e, ed: Any = ed, edge: float = edge
+                ) -> float:
+                    args = p.base(tt, x)
+                    side = float(e(*args)) - edge
+                    if tt - t0 < guard and abs(side) <= self.tol * (1 + abs(edge)):
+                        return float(np.sign(float(ed(*args)))) or 1.0  # the side it moves to
+                    return side or 1e-300
+
+                g.terminal, g.direction = True, 0  # type: ignore[attr-defined]
+                out.append(g)
+                what.append(("backlash", k))
+        turning = [(lambda _tt, x, j=j: float(x[p.n + j]) or 1e-300) for j in range(p.n)]
+        return out + turning, what
+
+    def switch(self, kind: str, k: int, tt: float, x: np.ndarray) -> np.ndarray:
+        """Apply the switch of element ``k`` of ``kind`` located at ``tt``."""
+        p = self.p
+        if kind == "friction":
+            c = p.frictions[k]
+            if self.fmode[k]:  # slipping, came to relative rest
+                x = p.impulse(tt, x, c, 0.0)  # removes the event's round-off
+                was = self.fmode[k]
+                self.decide_frictions(tt, x, [k])
+                kind_ = "stick" if self.fmode[k] == 0 else "slip"
+                detail = (
+                    "relative velocity zero, stick force within mu_s N"
+                    if kind_ == "stick"
+                    else "the slip reverses"
+                )
+                if self.fmode[k] != -was:
+                    self.events.append(Event(tt, kind_, c.element.name, detail))
+                else:
+                    self.events.append(Event(tt, "slip", c.element.name, detail))
+            else:
+                sigma = self.forces(tt, x)[1]
+                self.fmode[k] = 1 if sigma[k] > 0 else -1
+                self.events.append(
+                    Event(
+                        tt, "slip", c.element.name, f"stick force reached mu_s N = {c.limit:.6g} N"
+                    )
+                )
+        elif kind == "stop":
+            if self.resting[k]:
+                self.resting[k] = False
+                self.events.append(
+                    Event(tt, "leave", p.stops[k].element.name, "the stop would pull")
+                )
+            else:
+                x = self.impact(tt, x, k)
+            self.decide_frictions(tt, x, [i for i, d in enumerate(self.fmode) if d == 0])
+        else:
+            b, (e, ed, h) = p.backlashes[k], p.band[k]
+            args = p.base(tt, x)
+            entering = float(e(*args)) * float(ed(*args)) < 0
+            detail = f"twist at the band edge, |e| = {h:.6g} rad"
+            self.events.append(Event(tt, "open" if entering else "close", b.name, detail))
+        return x
+
+
+def _integrate(
+    run: _Run, t_final: float, x: np.ndarray, options: dict, limit: int
+) -> tuple[list, bool]:  # type: ignore[type-arg]
+    """Integrate piecewise between switches and input jumps; return the segments and whether stopped."""
+    from scipy.integrate import solve_ivp
+
+    p = run.p
+    guard, tt = 1e-12 * max(t_final, 1.0), 0.0
+    x = run.start(x)
+    segments: list = []  # type: ignore[type-arg]  # (start, stop, dense, fmode, resting, turning times)
+    while tt < t_final and len(segments) < limit:
+        t_end = min([b for b in p.breaks if b > tt + guard] + [t_final])
+        events, what = run.event_functions(tt, guard)
+        fmode, resting = list(run.fmode), list(run.resting)
+        sol = solve_ivp(
+            _rhs(p, fmode, resting), (tt, t_end), x, events=events, dense_output=True, **options
+        )
+        if sol.status < 0:
+            msg = f"the integration of '{p.system.name}' failed at t = {sol.t[-1]:.6g} s: {sol.message}"
+            raise ModelError(msg)
+        stop = float(sol.t[-1])
+        segments.append((tt, stop, sol.sol, fmode, resting, []))
+        for j, name in enumerate(p.red.names):
+            for te, xe in zip(
+                sol.t_events[len(what) + j], sol.y_events[len(what) + j], strict=True
+            ):
+                if tt + 10 * guard < te < stop:
+                    acc = p.solve(float(te), xe, fmode, resting)[0][1 + 2 * p.n + j]
+                    kind = "maximum" if acc < 0 else "minimum"
+                    unit = _UNITS[p.system.coordinate(name).kind.value][0]
+                    run.events.append(
+                        Event(
+                            float(te),
+                            "turning point",
+                            name,
+                            f"{kind} of {name}: {xe[j]:.6g} {unit}",
+                        )
+                    )
+                    segments[-1][5].append(float(te))
+        tt, x = stop, np.array(sol.y[:, -1])
+        if sol.status == 1:
+            for (kind, k), te in zip(what, sol.t_events[: len(what)], strict=True):
+                if len(te) and abs(te[0] - tt) <= guard:
+                    x = run.switch(kind, k, tt, x)
+                    break
+        elif tt < t_final:  # an input jump: the modes are decided again
+            run.decide_frictions(tt, x, list(range(len(p.frictions))))
+    return segments, tt < t_final
+
+
+def _rhs(
+    p: _HybridPlant, fmode: list[int], resting: list[bool]
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    n = p.n
+
+    def fun(tt: float, x: np.ndarray) -> np.ndarray:
+        args, sigma, _ = p.solve(tt, x, fmode, resting)
+        iu = 1 + 3 * n
+        power = [s * c.slip * float(c.ed(*args)) for s, c in zip(sigma, p.frictions, strict=True)]
+        return np.array(
+            [*args[1 + n : 1 + 3 * n], *(args[iu + iv] for _, iv in p.rate_index), *power],
+            dtype=float,
+        )
+
+    return fun
+
+
+def simulate_modes(
+    eom: EOM,
+    t_final: float,
+    *,
+    values: Mapping | None,  # type: ignore[type-arg]
+    inputs: Mapping | None,  # type: ignore[type-arg]
+    x0: Mapping | None,  # type: ignore[type-arg]
+    outputs: list[str] | tuple[str, ...] | None,
+    options: dict,  # type: ignore[type-arg]
+    limit: int,
+    points: int,
+) -> Simulation:
+    """Simulate a system with friction, rigid stops or backlash (called by :func:`eomgen.simulate`).
+
+    The arguments are :func:`eomgen.simulate`'s. Besides the outputs, the states ``x``
+    hold for each friction element ``mode(name)`` (0 sticking, ±1 the slip direction),
+    ``force(name)`` (its tension: the slip force or the stick force) and
+    ``dissipated(name)`` (the energy it has dissipated), and for each stop
+    ``engaged(name)`` (1 while a body rests on it) and ``force(name)`` (its tension
+    then, negative when it pushes).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> drop = eg.System("drop", (eg.Mass("m", at="y"), eg.Stop("floor", between=(eg.GROUND, "y"),
+    ...     restitution=0.5)), coordinates=(eg.Coordinate("y", positive="up", gravity=-1),),
+    ...     gravity=sp.Integer(10))
+    >>> sim = eg.simulate(drop, 1.0, values={"m": 1}, x0={"y": 0.2})
+    >>> [e.kind for e in sim.events][:3]
+    ['impact', 'turning point', 'impact']
+    """
+    red = eom.reduction
+    assert red is not None  # simulate() checked it
+    plant = _HybridPlant(eom, parameter_values(red.system, values), inputs)
+    system = plant.system
+    default = [
+        *red.names,
+        *(f"force({c.element.name})" for c in plant.frictions),
+    ]
+    specs = list(system.outputs) or default if outputs is None else list(outputs)
+    compiled = [_compile(plant, s) for s in specs]
+    out_fns = [plant.with_signs(expr) for _, expr, _ in compiled]
+    tol = max(float(options.get("atol", 1e-12)), 1e-12) * 1e3
+    run = _Run(plant, tol)
+    x = np.concatenate([_initial(plant, x0), np.zeros(len(plant.frictions))])
+    segments, stopped = _integrate(run, float(t_final), x, options, limit)
+    grid = np.linspace(0.0, float(t_final), max(int(points), 2))
+    ts, ys, xs, n, nr = [], [], [], plant.n, len(plant.rate_index)
+    for a, b, dense, fmode, resting, extra in segments:
+        for s in [a, *sorted([*grid[(grid > a) & (grid < b)], *extra]), *([b] if b > a else [])]:
+            state = dense(s)
+            args, sigma, forces = plant.solve(float(s), state, fmode, resting)
+            ts.append(s)
+            ys.append([float(np.asarray(f(*args, *sigma), dtype=float)) for f in out_fns])
+            held = iter(forces[sum(1 for d in fmode if d == 0) :])
+            stop_rows = [
+                v for r in resting for v in ((1.0, float(next(held))) if r else (0.0, 0.0))
+            ]
+            fr_rows = [
+                v
+                for d, sg, c, dis in zip(
+                    fmode, sigma, plant.frictions, state[2 * n + nr :], strict=True
+                )
+                for v in (float(d), sg * c.slip, float(dis))
+            ]
+            xs.append([*args[1 : 1 + 2 * n], *state[2 * n : 2 * n + nr], *fr_rows, *stop_rows])
+    state_labels = (
+        *red.names,
+        *(f"velocity({q})" for q in red.names),
+        *(plant.inputs[iw].func.__name__ for iw, _ in plant.rate_index),
+        *(
+            f"{what}({c.element.name})"
+            for c in plant.frictions
+            for what in ("mode", "force", "dissipated")
+        ),
+        *(f"{what}({c.element.name})" for c in plant.stops for what in ("engaged", "force")),
+    )
+    sim = Simulation(
+        t=np.array(ts),
+        y=np.array(ys, dtype=float).T.reshape(len(compiled), -1),
+        labels=tuple(c[0] for c in compiled),
+        units=tuple(c[2] for c in compiled),
+        events=tuple(sorted(run.events, key=lambda e: e.time)),
+        title=f"Simulation of {system.name}",
+        x=np.array(xs, dtype=float).T,
+        state_labels=state_labels,
+        values=tuple(sorted((str(k), float(v)) for k, v in plant.vals.items())),
+    )
+    if stopped:
+        raise SimulationError(_stopped(system.name, run.events, float(t_final), limit), sim)
+    return sim
+
+
+def _stopped(name: str, events: list[Event], t_final: float, limit: int) -> str:
+    """One line: where the run stopped, which elements switched and how fast."""
+    switches = [e for e in events if e.kind != "turning point"]
+    end = max((e.time for e in switches), default=0.0)
+    who = ", ".join(sorted({e.element for e in switches})) or "the non-smooth elements"
+    last = switches[-100:]
+    pace = (
+        f"; the last {len(last)} within {last[-1].time - last[0].time:.3g} s"
+        if len(last) > 1
+        else ""
+    )
+    return (
+        f"simulation of '{name}' stopped at t = {end:.6g} s of {t_final:.6g} s: more than "
+        f"{limit} mode switches of {who} (chattering or a Zeno sequence{pace}); the run is "
+        "not a result: check the values and the initial state, raise max_switches, or "
+        "simulate a shorter time"
+    )
