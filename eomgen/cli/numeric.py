@@ -583,6 +583,7 @@ def simulate_command(args: argparse.Namespace) -> int:
         inputs=inputs,
         x0=x0,
         outputs=args.output or None,
+        max_switches=args.max_switches,
     )
     one_sided = [s[len("engaged(") : -1] for s in sim.state_labels if s.startswith("engaged(")]
     ends = {name: engaged_at_end(sim, name) for name in one_sided}
@@ -682,6 +683,14 @@ def register(subparsers: Any) -> None:
                 default=[],
                 metavar="SPEC",
                 help="an output: y, velocity(y), acceleration(y), force(cord), engaged(cord); repeatable",
+            )
+            p.add_argument(
+                "--max-switches",
+                type=int,
+                default=None,
+                metavar="N",
+                help="stop (exit 2) after N mode switches and input jumps (default 10000): "
+                "a chattering or Zeno run is not a result",
             )
         else:
             p.add_argument("--input", metavar="NAME", help="the input (default: every input)")

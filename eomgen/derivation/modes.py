@@ -110,7 +110,7 @@ def stick_force(eom: EOM, f: Friction) -> sp.Expr:
 def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
     _e, edot = extension(red, f, reduced=False)
     v_rel, F, N = sp.Symbol(f"v_{f.name}"), sp.Symbol(f"F_{f.name}"), sp.Symbol(f"N_{f.name}")
-    Fs = sp.Symbol(rf"F_{{{f.name},\max}}")
+    Fs = sp.Symbol(f"Fmax_{f.name}")
     a, b = f.between
     formula = stick_force(eom, f) if len(eom.q) <= 6 else None
     v_fn = sp.Function(f"v_{f.name}")(t)
@@ -182,8 +182,27 @@ def _stop_steps(red: Reduction, s: Stop) -> list[Step]:
 
 def _backlash_steps(red: Reduction, bl: Backlash) -> list[Step]:
     e, _ = extension(red, bl, reduced=False)
-    d, T = sp.Symbol("e"), sp.Symbol(f"T_{bl.name}")
-    h = bl.half
+    d, T, h = sp.Symbol("e"), sp.Symbol(f"T_{bl.name}"), bl.half
+    if bl.rigid:
+        r = sp.Symbol(f"e_{bl.name}")
+        v_minus, v_plus = sp.Symbol(r"\dot{e}^-"), sp.Symbol(r"\dot{e}^+")
+        return [
+            Step(
+                f"Backlash {bl.name}: dead band",
+                f"The teeth transmit no torque inside the band |e| < b/2 (b = {bl.band}). They "
+                "meet rigidly at either edge: an impact reverses the relative velocity by the "
+                "coefficient of restitution; in contact they drive while the tooth force "
+                "pushes, and separate when it would pull (a stop on each flank).",
+                (
+                    equation(d, e),
+                    equation(T, 0),
+                    equation(v_plus, -r * v_minus),
+                    equation(r, bl.restitution),
+                ),
+                kind="mode",
+                body=bl.name,
+            )
+        ]
     dead = sp.Piecewise((bl.k * (d - h), d > h), (bl.k * (d + h), d < -h), (0, True))
     return [
         Step(

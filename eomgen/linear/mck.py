@@ -244,6 +244,12 @@ def linearize(eom: EOM, at: OperatingPoint | dict | None = None) -> LinearModel:
             eom.system_name,
             eom.reduction,
         )
+    if any(fi.has(sp.sign) for fi in eom.forcing):  # Coulomb friction
+        msg = (
+            f"the equations of motion of '{eom.system_name}' hold Coulomb friction "
+            "(the sign of a relative velocity), which has no linearization: simulate them"
+        )
+        raise NonlinearError(msg)
     if at is None:
         msg = (
             f"the equations of motion of '{eom.system_name}' are nonlinear: give an operating "

@@ -241,8 +241,10 @@ class Backlash:
     r"""Gear backlash: a dead band of width :math:`b` (``band``, rad) between two shafts.
 
     Inside the band, :math:`|e| < b/2` with :math:`e = \theta_b - \theta_a`, the mesh
-    transmits no torque; beyond it the teeth are in contact through the mesh
-    stiffness ``k``: :math:`T = k\,(e - \operatorname{clip}(e, -b/2, b/2))`. Put it
+    transmits no torque. At its edges the teeth meet: rigidly by default, an impact with
+    the coefficient of restitution ``restitution`` (0: they stay in contact and drive,
+    like a :class:`Stop` on each side of the band), or, with a mesh stiffness ``k``,
+    through the law :math:`T = k\,(e - \operatorname{clip}(e, -b/2, b/2))`. Put it
     between the driving shaft and the pinion, the pinion tied to the gear by a
     :class:`~eomgen.model.transformers.Gear`: a tooth band :math:`\beta` on the
     pitch circle of radius :math:`r_p` is :math:`b = \beta / r_p` of pinion angle.
@@ -254,12 +256,15 @@ class Backlash:
     k_m/25
     >>> bl.tension(sp.Rational(1, 200), 0)
     0
+    >>> [(s.between, s.gap) for s in Backlash("play", between=("a", "b"), band=0.02).sides()]
+    [(('a', 'b'), 1/100), (('b', 'a'), 1/100)]
     """
 
     name: str
     between: tuple[str, str]
     band: sp.Expr | None = None
     k: sp.Expr | None = None
+    restitution: sp.Expr = _ZERO
 
     domain = Domain.ROTATIONAL
 
@@ -268,10 +273,14 @@ class Backlash:
         object.__setattr__(self, "between", _check_between(self.name, self.between))
         band = as_expr(self.band, default="b", element=self.name, what="band")
         _check_positive(band, self.name, "band")
-        k = as_expr(self.k, default=self.name, element=self.name, what="mesh stiffness")
-        _check_positive(k, self.name, "mesh stiffness")
         object.__setattr__(self, "band", band)
-        object.__setattr__(self, "k", k)
+        if self.k is not None:
+            k = as_expr(self.k, default=self.name, element=self.name, what="mesh stiffness")
+            _check_positive(k, self.name, "mesh stiffness")
+            object.__setattr__(self, "k", k)
+        r = as_expr(self.restitution, default="e", element=self.name, what="restitution")
+        _number_in(r, 0, 1, self.name, "the coefficient of restitution")
+        object.__setattr__(self, "restitution", r)
         if GROUND in self.between:
             msg = f"backlash '{self.name}' must sit between two shafts, not on the ground (a play against the frame is a pair of stops)"
             raise ModelError(msg)
@@ -279,11 +288,24 @@ class Backlash:
     @property
     def half(self) -> sp.Expr:
         """Half the band, where the teeth touch."""
-        return self.band / 2
+        return self.band / 2  # type: ignore[operator,no-any-return]
+
+    @property
+    def rigid(self) -> bool:
+        """Whether the teeth meet rigidly (no mesh stiffness given)."""
+        return self.k is None
+
+    def sides(self) -> tuple[RotationalStop, RotationalStop]:
+        """The two rigid flanks as stops: closing at :math:`e = -b/2` and at :math:`e = b/2`."""
+        a, b = self.between
+        return (
+            RotationalStop(self.name, (a, b), gap=self.half, restitution=self.restitution),
+            RotationalStop(self.name, (b, a), gap=self.half, restitution=self.restitution),
+        )
 
     @property
     def law(self) -> sp.Expr:
-        """The dead-band law in :data:`DELTA`."""
+        """The dead-band law in :data:`DELTA` (zero for rigid teeth: they act by impacts)."""
         return self.spring_tension(DELTA)
 
     @property
@@ -297,9 +319,11 @@ class Backlash:
         return None
 
     def spring_tension(self, e: sp.Expr) -> sp.Expr:
-        """The torque at twist ``e``: zero inside the band."""
+        """The torque at twist ``e``: zero inside the band (and for rigid teeth)."""
+        if self.k is None:
+            return _ZERO
         h = self.half
-        return self.k * (e - sp.Max(-h, sp.Min(h, e)))
+        return self.k * (e - sp.Max(-h, sp.Min(h, e)))  # type: ignore[no-any-return]
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the mesh torque at twist ``e``."""
@@ -307,10 +331,12 @@ class Backlash:
 
     def potential_energy(self, e: sp.Expr) -> sp.Expr:
         r"""The mesh energy :math:`\int_0^e T\,d\xi` (unevaluated: it differentiates to the law)."""
+        if self.k is None:
+            return _ZERO
         return _integral(self.spring_tension(DELTA), DELTA, e)
 
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
-        """The mesh dissipates nothing."""
+        """The mesh dissipates nothing (rigid teeth: only in impacts)."""
         return _ZERO
 
 

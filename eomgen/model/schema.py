@@ -44,6 +44,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
+from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.system import Element, Parameter, System
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley
@@ -250,6 +251,45 @@ KINDS: Mapping[str, ElementSpec] = MappingProxyType(
         )
     }
 )
+#: Non-smooth elements (issue 14): Coulomb friction, rigid stops, gear backlash.
+_NONSMOOTH_KINDS = (
+    ElementSpec(
+        "friction",
+        Friction,
+        (
+            *(_NAME, _BETWEEN, _expr("mu_k", "dimensionless")),
+            FieldSpec("mu_s", "expr", ("dimensionless",)),
+            FieldSpec("normal", "expr", ("force",)),
+        ),
+    ),
+    ElementSpec(
+        "stop",
+        Stop,
+        (
+            *(_NAME, _BETWEEN, _expr("gap", "length", default=_ZERO)),
+            _expr("restitution", "dimensionless", default=_ZERO),
+        ),
+    ),
+    ElementSpec(
+        "rotational_stop",
+        RotationalStop,
+        (
+            *(_NAME, _BETWEEN, _expr("gap", "angle", default=_ZERO)),
+            _expr("restitution", "dimensionless", default=_ZERO),
+        ),
+    ),
+    ElementSpec(
+        "backlash",
+        Backlash,
+        (
+            *(_NAME, _BETWEEN, _expr("band", "angle")),
+            FieldSpec("k", "expr", ("rotational_stiffness",)),
+            _expr("restitution", "dimensionless", default=_ZERO),
+        ),
+    ),
+)
+KINDS = MappingProxyType({**KINDS, **{spec.kind: spec for spec in _NONSMOOTH_KINDS}})
+
 #: Rigid bodies (issue 14): a bar (lever, pendulum, pulley wheel, pinion) and a rolling disk.
 #: ``points`` is a table of node names to positions along the bar; ``large_angle`` a flag.
 _BODY_KINDS = (

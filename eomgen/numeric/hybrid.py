@@ -128,8 +128,13 @@ class _HybridPlant(_Plant):
             raise ModelError(msg)
         branches = self.system.branches
         self.frictions = [_Constraint(self, b) for b in branches if isinstance(b, Friction)]
-        self.stops = [_Constraint(self, b) for b in branches if isinstance(b, Stop)]
-        self.backlashes = [b for b in branches if isinstance(b, Backlash)]
+        self.stops = [
+            _Constraint(self, s)
+            for b in branches
+            if isinstance(b, Stop) or (isinstance(b, Backlash) and b.rigid)
+            for s in (b.sides() if isinstance(b, Backlash) else (b,))
+        ]  # rigid backlash: a stop on each flank
+        self.backlashes = [b for b in branches if isinstance(b, Backlash) and not b.rigid]
         self.sigma = sp.symbols(f"SIGMA0:{len(self.frictions)}", real=True)
         forcing = self.bound(sp.Matrix(eom.forcing))
         for c, s in zip(self.frictions, self.sigma, strict=True):
@@ -243,6 +248,23 @@ class _Run:
         held = sum(1 for d in self.fmode if d == 0)
         self.resting[j] = bool(forces[held + sum(self.resting[:j])] <= 0)
 
+    def decide_stops(self, tt: float, x: np.ndarray) -> np.ndarray:
+        """After an input jump: a seated body leaves or is struck; an open stop may be struck."""
+        p = self.p
+        for j, c in enumerate(p.stops):
+            args = p.base(tt, x)
+            opening, rate = float(c.e(*args)) + c.gap, float(c.ed(*args))
+            if not self.resting[j] and abs(opening) > self.tol * (1 + c.gap):
+                continue
+            if rate > self.tol * (1 + abs(rate)):
+                if self.resting[j]:
+                    self.resting[j] = False
+                    self.events.append(Event(tt, "leave", c.element.name, "the input jumped"))
+            elif rate < -self.tol * (1 + abs(rate)):
+                self.resting[j] = False
+                x = self.impact(tt, x, j)
+        return x
+
     def impact(self, tt: float, x: np.ndarray, j: int) -> np.ndarray:
         p, c = self.p, self.p.stops[j]
         before = float(c.ed(*p.base(tt, x)))
@@ -256,7 +278,8 @@ class _Run:
         if rests:
             self.seat(tt, x, j)
             if self.resting[j]:
-                self.events.append(Event(tt, "rest", c.element.name, "the bounces have converged"))
+                why = "no rebound: they move together" if c.r == 0 else "the bounces have converged"
+                self.events.append(Event(tt, "rest", c.element.name, why))
         return x
 
     def start(self, x: np.ndarray) -> np.ndarray:
@@ -419,6 +442,7 @@ def _integrate(
                     x = run.switch(kind, k, tt, x)
                     break
         elif tt < t_final:  # an input jump: the modes are decided again
+            x = run.decide_stops(tt, x)
             run.decide_frictions(tt, x, list(range(len(p.frictions))))
     return segments, tt < t_final
 
@@ -475,17 +499,17 @@ def simulate_modes(
     assert red is not None  # simulate() checked it
     plant = _HybridPlant(eom, parameter_values(red.system, values), inputs)
     system = plant.system
-    default = [
-        *red.names,
-        *(f"force({c.element.name})" for c in plant.frictions),
-    ]
-    specs = list(system.outputs) or default if outputs is None else list(outputs)
+    names = {b.name for b in system.branches}
+    declared = [f"force({o})" if o in names else o for o in system.outputs]
+    default = declared or [*red.names, *(f"force({c.element.name})" for c in plant.frictions)]
+    specs = default if outputs is None else list(outputs)
     compiled = [_compile(plant, s) for s in specs]
     out_fns = [plant.with_signs(expr) for _, expr, _ in compiled]
     tol = max(float(options.get("atol", 1e-12)), 1e-12) * 1e3
     run = _Run(plant, tol)
     x = np.concatenate([_initial(plant, x0), np.zeros(len(plant.frictions))])
     segments, stopped = _integrate(run, float(t_final), x, options, limit)
+    stop_names = list(dict.fromkeys(c.element.name for c in plant.stops))
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n, nr = [], [], [], plant.n, len(plant.rate_index)
     for a, b, dense, fmode, resting, extra in segments:
@@ -495,9 +519,11 @@ def simulate_modes(
             ts.append(s)
             ys.append([float(np.asarray(f(*args, *sigma), dtype=float)) for f in out_fns])
             held = iter(forces[sum(1 for d in fmode if d == 0) :])
-            stop_rows = [
-                v for r in resting for v in ((1.0, float(next(held))) if r else (0.0, 0.0))
-            ]
+            seats = dict.fromkeys(stop_names, (0.0, 0.0))
+            for r, c in zip(resting, plant.stops, strict=True):
+                if r:  # the flanks of a rigid backlash share its name: one of them is seated
+                    seats[c.element.name] = (1.0, float(next(held)))
+            stop_rows = [v for pair in seats.values() for v in pair]
             fr_rows = [
                 v
                 for d, sg, c, dis in zip(
@@ -515,7 +541,7 @@ def simulate_modes(
             for c in plant.frictions
             for what in ("mode", "force", "dissipated")
         ),
-        *(f"{what}({c.element.name})" for c in plant.stops for what in ("engaged", "force")),
+        *(f"{what}({name})" for name in stop_names for what in ("engaged", "force")),
     )
     sim = Simulation(
         t=np.array(ts),
