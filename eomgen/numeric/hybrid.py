@@ -196,6 +196,20 @@ class _HybridPlant(_Plant):
         args[1 + 2 * n : 1 + 3 * n] = acc
         return args, sigma, forces
 
+    def seated(self, tt: float, x: np.ndarray, c: _Constraint) -> np.ndarray:
+        r"""Return the state moved along :math:`M^{-1}J^T` onto the seat, :math:`e = -g` exactly.
+
+        A resting constraint holds :math:`\ddot e = 0` to the integration's tolerance; this
+        removes the drift of :math:`e` it leaves when the body leaves the seat.
+        """
+        n, args = self.n, self.base(tt, x)
+        M = np.atleast_2d(np.asarray(self.M(*args), dtype=float))
+        J = c.jacobian(args)
+        MiJ = np.linalg.solve(M, J)
+        out = np.array(x, dtype=float)
+        out[:n] -= MiJ * (float(c.e(*args)) + c.gap) / float(J @ MiJ)
+        return out
+
     def impulse(self, tt: float, x: np.ndarray, c: _Constraint, target: float) -> np.ndarray:
         r"""Return the state after an impulse along :math:`J` that sets :math:`\dot e` to ``target``."""
         n, args = self.n, self.base(tt, x)
@@ -259,6 +273,7 @@ class _Run:
             if rate > self.tol * (1 + abs(rate)):
                 if self.resting[j]:
                     self.resting[j] = False
+                    x = p.seated(tt, x, c)
                     self.events.append(Event(tt, "leave", c.element.name, "the input jumped"))
             elif rate < -self.tol * (1 + abs(rate)):
                 self.resting[j] = False
@@ -381,6 +396,7 @@ class _Run:
         elif kind == "stop":
             if self.resting[k]:
                 self.resting[k] = False
+                x = p.seated(tt, x, p.stops[k])
                 self.events.append(
                     Event(tt, "leave", p.stops[k].element.name, "the stop would pull")
                 )

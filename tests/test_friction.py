@@ -1,0 +1,269 @@
+"""Coulomb friction with stick-slip, rigid stops with restitution and gear backlash (issue 14).
+
+Every expected value is worked here by hand (closed forms, a root of a hand-written
+kinematic equation), never taken from eomgen's output.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq
+
+import eomgen as eg
+from eomgen.derivation.modes import stick_force
+from eomgen.errors import DeclarationError, ModelError, SimulationError
+from eomgen.notation import t
+
+ROOT = Path(__file__).resolve().parents[1]
+SYSTEMS = ROOT / "systems"
+
+BELT = {"m": 1.0, "k": 100.0, "mu_s": 0.5, "mu_k": 0.3, "g": 9.81}
+V_B = 0.2
+
+
+def _row(sim: eg.numeric.results.Simulation, label: str) -> np.ndarray:  # type: ignore[name-defined]
+    return np.asarray(sim.x[sim.state_labels.index(label)])
+
+
+@pytest.fixture(scope="module")
+def belt() -> tuple[eg.System, object]:
+    system = eg.load(SYSTEMS / "belt_stick_slip.toml")
+    sim = eg.simulate(system, 4.0, inputs={"v_b": V_B}, points=801)
+    return system, sim
+
+
+def test_stick_slip_period_is_the_hand_worked_one(belt: tuple) -> None:  # type: ignore[type-arg]
+    """Stick while the spring force grows from its lowest value to mu_s N, slip half round."""
+    _, sim = belt
+    m, k, g = BELT["m"], BELT["k"], BELT["g"]
+    w = math.sqrt(k / m)
+    x_s, x_k = BELT["mu_s"] * m * g / k, BELT["mu_k"] * m * g / k
+    a = x_s - x_k  # slip starts at x_s with the belt's speed, about the kinetic equilibrium
+    # x - x_k = a cos(w s) + (v_b/w) sin(w s); the speed returns to v_b at w s = 2 pi - 2 psi
+    psi = math.atan2(a * w, V_B)
+    slip = (2 * math.pi - 2 * psi) / w
+    stick = 2 * a / V_B  # from the mirror point 2 x_k - x_s back up to x_s at the belt's speed
+    sticks = [e.time for e in sim.events if e.kind == "stick"]
+    slips = [e.time for e in sim.events if e.kind == "slip"]
+    assert len(sticks) >= 4
+    periods = np.diff(sticks[1:])  # the first cycle starts from rest at x = 0
+    assert periods == pytest.approx(stick + slip, rel=1e-8)
+    for t_slip, t_stick in zip(slips[1:], sticks[2:], strict=False):
+        assert t_stick - t_slip == pytest.approx(slip, rel=1e-7)
+    x = sim.output("x")
+    peaks = [
+        float(x[np.flatnonzero(sim.t == e.time)[0]]) for e in sim.events if "maximum" in e.detail
+    ]
+    assert peaks[1:] == pytest.approx([x_k + math.hypot(a, V_B / w)] * (len(peaks) - 1), rel=1e-9)
+
+
+def test_stick_phases_stay_within_static_friction(belt: tuple) -> None:  # type: ignore[type-arg]
+    system, sim = belt
+    N = BELT["m"] * BELT["g"]
+    mode, force = _row(sim, "mode(belt_friction)"), _row(sim, "force(belt_friction)")
+    x = _row(sim, "x")
+    stuck = mode == 0
+    assert stuck.sum() > 50 and (~stuck).sum() > 50
+    assert np.all(np.abs(force[stuck]) <= BELT["mu_s"] * N * (1 + 1e-9))
+    # while stuck, the block moves with the belt (constant speed): F = k x, by hand
+    assert force[stuck] == pytest.approx(BELT["k"] * x[stuck], rel=1e-9, abs=1e-9)
+    assert np.all(np.abs(np.abs(force[~stuck]) - BELT["mu_k"] * N) < 1e-12)
+    # the symbolic stick force of the derivation, evaluated, is the numeric one
+    formula = stick_force(eg.derive(system).eom, system.element("belt_friction"))
+    xs, k = sp.Function("x")(t), sp.Symbol("k", positive=True)
+    m, v_b = sp.Symbol("m", positive=True), sp.Function("v_b")(t)
+    assert sp.simplify(formula - (k * xs + m * v_b.diff(t))) == 0
+
+
+def test_slip_dissipates_mu_k_n_times_the_sliding_distance_and_energy_balances(
+    belt: tuple,  # type: ignore[type-arg]
+) -> None:
+    _, sim = belt
+    m, k, N = BELT["m"], BELT["k"], BELT["m"] * BELT["g"]
+    tt, x, v = sim.t, _row(sim, "x"), _row(sim, "velocity(x)")
+    e = _row(sim, "b") - x  # extension x_b - x_a of the friction element
+    mode, force = _row(sim, "mode(belt_friction)"), _row(sim, "force(belt_friction)")
+    dissipated = _row(sim, "dissipated(belt_friction)")
+    # within a slip phase e is monotonic: mu_k N ∫|e'| dt is mu_k N times the distance slid
+    sliding = (mode[:-1] != 0) & (mode[1:] == mode[:-1])
+    by_hand = BELT["mu_k"] * N * np.cumsum(np.r_[0.0, np.where(sliding, np.abs(np.diff(e)), 0.0)])
+    assert dissipated[-1] == pytest.approx(by_hand[-1], rel=1e-6)
+    assert dissipated == pytest.approx(by_hand, rel=1e-6, abs=1e-9)
+    # the belt's work: it pushes the block with F (piecewise linear in t: trapezoids are exact)
+    work = V_B * np.r_[0.0, np.cumsum(np.diff(tt) * (force[1:] + force[:-1]) / 2)]
+    energy = m * v**2 / 2 + k * x**2 / 2 + by_hand
+    assert np.abs(energy - work).max() <= 1e-6 * np.abs(work).max()
+
+
+def test_friction_newton_equals_lagrange_including_the_mode_equations() -> None:
+    for name in ("belt_stick_slip", "bouncing_ball", "backlash_drive"):
+        system = eg.load(SYSTEMS / f"{name}.toml")
+        dl, dn = eg.derive(system), eg.derive(system, method="newton")
+        assert dl.eom.equivalent(dn.eom)
+        modes_l = [s for s in dl.steps if s.kind == "mode"]
+        modes_n = [s for s in dn.steps if s.kind == "mode"]
+        assert [s.title for s in modes_l] == [s.title for s in modes_n] != []
+        for a, b in zip(modes_l, modes_n, strict=True):
+            assert all(
+                sp.simplify(p.rhs - q.rhs) == 0
+                for p, q in zip(a.equations, b.equations, strict=True)
+            )
+
+
+def test_stick_force_of_a_block_on_a_block_and_its_breakaway_time() -> None:
+    """m2 on m1, P on m1, frictionless floor: stuck, both accelerate at P/(m1+m2)."""
+    m1, m2, mu_s, mu_k, g, beta = 2.0, 1.0, 0.4, 0.3, 9.81, 5.0
+    system = eg.System(
+        "two blocks",
+        (
+            eg.Mass("m1", at="x1"),
+            eg.Mass("m2", at="x2"),
+            eg.Force("P", at="x1"),
+            eg.Friction("top", between=("x1", "x2"), mu_k="mu_k", mu_s="mu_s", normal="N"),
+        ),
+    )
+    P = sp.Function("P")(t)
+    s_m1, s_m2 = sp.symbols("m1 m2", positive=True)
+    for method in ("lagrange", "newton"):
+        F = stick_force(eg.derive(system, method=method).eom, system.element("top"))
+        # the top block needs m2 a; it is pushed by -T (node b of the element)
+        assert sp.simplify(F + s_m2 * P / (s_m1 + s_m2)) == 0
+    values = {"m1": m1, "m2": m2, "mu_s": mu_s, "mu_k": mu_k, "N": m2 * g}
+    sim = eg.simulate(system, 3.0, values=values, inputs={"P": beta * t})
+    slips = [e.time for e in sim.events if e.kind == "slip"]
+    assert slips[0] == pytest.approx(mu_s * g * (m1 + m2) / beta, rel=1e-8)
+    # after breakaway the top block accelerates at mu_k g
+    after = sim.t > slips[0] + 0.05
+    v2 = _row(sim, "velocity(x2)")
+    a2 = np.diff(v2[after]) / np.diff(sim.t[after])
+    assert a2[np.isfinite(a2)] == pytest.approx(mu_k * g, rel=1e-6)
+
+
+def test_bouncing_ball_apexes_are_e_to_the_2n_times_h0() -> None:
+    system = eg.load(SYSTEMS / "bouncing_ball.toml")
+    e, g, h0 = 0.8, 9.81, 1.0
+    sim = eg.simulate(system, 5.0, x0={"y": h0})
+    y = sim.output("y")
+    apexes = [  # the turning points are among the samples
+        float(y[np.flatnonzero(sim.t == ev.time)[0]])
+        for ev in sim.events
+        if ev.kind == "turning point" and "maximum" in ev.detail
+    ]
+    assert apexes[:8] == pytest.approx([e ** (2 * n) * h0 for n in range(1, 9)], rel=1e-8)
+    impacts = [ev.time for ev in sim.events if ev.kind == "impact"]
+    t0 = math.sqrt(2 * h0 / g)
+    hand = [t0 + 2 * t0 * sum(e**j for j in range(1, n + 1)) for n in range(6)]
+    assert impacts[:6] == pytest.approx(hand, rel=1e-9)
+    rest = next(ev.time for ev in sim.events if ev.kind == "rest")
+    assert rest == pytest.approx(t0 * (1 + e) / (1 - e), rel=1e-5)  # the Zeno limit
+    assert eg.numeric.engaged_at_end(sim, "floor")
+    assert y.min() >= -1e-9 and abs(y[-1]) < 1e-9
+
+
+def test_backlash_dead_time_after_a_reversal() -> None:
+    system = eg.load(SYSTEMS / "backlash_drive.toml")
+    J, c, b, omega, t_r = 0.02, 0.1, math.radians(2.0), 10.0, 1.0
+    sim = eg.simulate(system, 1.5, inputs={"omega_m": [(0.0, omega), (t_r, -omega)]})
+    kinds = [(ev.kind, ev.time) for ev in sim.events if ev.kind != "turning point"]
+    assert kinds[0] == ("impact", pytest.approx(b / 2 / omega, rel=1e-9))  # from mid-band
+    leave = next(tt for kind, tt in kinds if kind == "leave")
+    closing = next(tt for kind, tt in kinds if kind == "impact" and tt > leave)
+    assert leave == pytest.approx(t_r)
+    # in the band the load coasts: w_p = omega exp(-s/tau), tau = J/c (the ratio cancels),
+    # while the motor runs back at omega; the twist crosses b: omega s + omega tau (1 - e^-s/tau) = b
+    tau = J / c
+    dead = brentq(lambda s: omega * s + omega * tau * (1 - math.exp(-s / tau)) - b, 0, 1)
+    assert closing - leave == pytest.approx(dead, rel=1e-7)
+    assert dead == pytest.approx(b / (2 * omega), rel=1e-2)  # about b / relative speed
+    late = sim.t > closing + 1e-3
+    assert sim.output("theta_p")[late][-1] < sim.output("theta_p")[late][0]  # driven back
+
+
+@pytest.mark.parametrize(
+    ("element", "text"),
+    [
+        (lambda: eg.Friction("f", between=("x", eg.GROUND), mu_k=0.5, mu_s=0.3, normal=1), "'f'"),
+        (lambda: eg.Stop("s", between=("x", eg.GROUND), gap=-0.1), "'s'"),
+        (lambda: eg.Stop("s", between=("x", eg.GROUND), restitution=1.5), "restitution"),
+        (lambda: eg.Backlash("bl", between=("a", "b"), band=0.1, restitution=-1), "'bl'"),
+        (
+            lambda: eg.System(
+                "no g", (eg.Mass("m", at="x"), eg.Friction("f", between=("x", eg.GROUND), mu_k=0.2))
+            ),
+            "friction 'f': missing normal force",
+        ),
+    ],
+)
+def test_bad_values_are_refused_naming_the_element(element: object, text: str) -> None:
+    with pytest.raises(ModelError, match=text):
+        element()  # type: ignore[operator]
+
+
+def test_symbolic_coefficients_are_checked_when_bound() -> None:
+    system = eg.System(
+        "s",
+        (
+            eg.Mass("m", at="x"),
+            eg.Friction("pad", between=("x", eg.GROUND), mu_k="mu_k", mu_s="mu_s", normal="N"),
+        ),
+    )
+    with pytest.raises(ModelError, match="friction 'pad': need 0 < mu_k <= mu_s"):
+        eg.simulate(system, 1.0, values={"m": 1, "mu_k": 0.5, "mu_s": 0.2, "N": 1})
+
+
+_BAD = {
+    "mu": (
+        'kind = "friction"\nname = "pad"\nbetween = ["x", "ground"]\nmu_k = 0.5\nmu_s = 0.2\nnormal = 3',
+        "pad",
+    ),
+    "gap": ('kind = "stop"\nname = "wall"\nbetween = ["x", "ground"]\ngap = -0.1', "wall"),
+    "e": ('kind = "stop"\nname = "wall"\nbetween = ["x", "ground"]\nrestitution = 2', "wall"),
+    "normal": ('kind = "friction"\nname = "pad"\nbetween = ["x", "ground"]\nmu_k = 0.5', "pad"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(_BAD))
+def test_cli_refuses_bad_files_in_one_line(case: str, tmp_path: Path) -> None:
+    element, name = _BAD[case]
+    path = tmp_path / f"{case}.toml"
+    path.write_text(
+        '[system]\nname = "bad"\n\n[[elements]]\nkind = "mass"\nname = "m"\nat = "x"\nm = 1\n\n'
+        f"[[elements]]\n{element}\n"
+    )
+    with pytest.raises((ModelError, DeclarationError), match=name):
+        eg.load(path)
+    run = subprocess.run(
+        [sys.executable, "-m", "eomgen", "derive", str(path)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 2
+    assert len(run.stderr.strip().splitlines()) == 1 and name in run.stderr
+
+
+def test_switch_limit_stops_with_the_reason(tmp_path: Path) -> None:
+    system = eg.load(SYSTEMS / "belt_stick_slip.toml")
+    with pytest.raises(SimulationError, match="chattering or a Zeno sequence") as err:
+        eg.simulate(system, 3.0, inputs={"v_b": V_B}, max_switches=5)
+    assert err.value.simulation is not None
+    run = subprocess.run(
+        [sys.executable, "-m", "eomgen", "simulate", "systems/belt_stick_slip.toml"]
+        + ["--input", "v_b=0.2", "--t-final", "3", "--max-switches", "5"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 2
+    assert len(run.stderr.strip().splitlines()) == 1 and "more than 5 mode switches" in run.stderr
