@@ -70,7 +70,8 @@ def test_stick_phases_stay_within_static_friction(belt: tuple) -> None:  # type:
     mode, force = _row(sim, "mode(belt_friction)"), _row(sim, "force(belt_friction)")
     x = _row(sim, "x")
     stuck = mode == 0
-    assert stuck.sum() > 50 and (~stuck).sum() > 50
+    assert stuck.sum() > 50
+    assert (~stuck).sum() > 50
     assert np.all(np.abs(force[stuck]) <= BELT["mu_s"] * N * (1 + 1e-9))
     # while stuck, the block moves with the belt (constant speed): F = k x, by hand
     assert force[stuck] == pytest.approx(BELT["k"] * x[stuck], rel=1e-9, abs=1e-9)
@@ -164,7 +165,8 @@ def test_bouncing_ball_apexes_are_e_to_the_2n_times_h0() -> None:
     rest = next(ev.time for ev in sim.events if ev.kind == "rest")
     assert rest == pytest.approx(t0 * (1 + e) / (1 - e), rel=1e-5)  # the Zeno limit
     assert eg.numeric.engaged_at_end(sim, "floor")
-    assert y.min() >= -1e-9 and abs(y[-1]) < 1e-9
+    assert y.min() >= -1e-9
+    assert abs(y[-1]) < 1e-9
 
 
 def test_backlash_dead_time_after_a_reversal() -> None:
@@ -248,7 +250,8 @@ def test_cli_refuses_bad_files_in_one_line(case: str, tmp_path: Path) -> None:
         check=False,
     )
     assert run.returncode == 2
-    assert len(run.stderr.strip().splitlines()) == 1 and name in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1
+    assert name in run.stderr
 
 
 def test_switch_limit_stops_with_the_reason(tmp_path: Path) -> None:
@@ -257,8 +260,19 @@ def test_switch_limit_stops_with_the_reason(tmp_path: Path) -> None:
         eg.simulate(system, 3.0, inputs={"v_b": V_B}, max_switches=5)
     assert err.value.simulation is not None
     run = subprocess.run(
-        [sys.executable, "-m", "eomgen", "simulate", "systems/belt_stick_slip.toml"]
-        + ["--input", "v_b=0.2", "--t-final", "3", "--max-switches", "5"],
+        [
+            sys.executable,
+            "-m",
+            "eomgen",
+            "simulate",
+            "systems/belt_stick_slip.toml",
+            "--input",
+            "v_b=0.2",
+            "--t-final",
+            "3",
+            "--max-switches",
+            "5",
+        ],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -266,4 +280,5 @@ def test_switch_limit_stops_with_the_reason(tmp_path: Path) -> None:
         check=False,
     )
     assert run.returncode == 2
-    assert len(run.stderr.strip().splitlines()) == 1 and "more than 5 mode switches" in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1
+    assert "more than 5 mode switches" in run.stderr
