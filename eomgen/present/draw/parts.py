@@ -73,6 +73,10 @@ def element_label(e: object) -> tuple[Runs, str]:
     >>> element_label(eg.Mass("car", at="x", m="M"))[1]
     '$car: M$'
     """
+    from eomgen.present.draw.stops import nonsmooth_label
+
+    if (special := nonsmooth_label(e)) is not None:
+        return special
     name = e.name  # type: ignore[attr-defined]
     runs = list(name_runs(name))
     tex = latex(sp.Symbol(name))

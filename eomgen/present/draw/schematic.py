@@ -30,6 +30,8 @@ import sympy as sp
 
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
+from eomgen.model.friction import Backlash, Friction, Stop
+from eomgen.present.draw import stops
 from eomgen.model.sources import Motion
 from eomgen.model.transformers import Cable, Drum, Gear, Pivot, Sense
 from eomgen.present.draw import glyphs as G
@@ -460,6 +462,12 @@ class Builder:
                 self.lay.sides[(name, n)] = u if other > k else _neg(u)
         if isinstance(b, Contact):
             prims, sh = self._contact(p0, p1, b, i == ground_slot, u, v)
+        elif isinstance(b, Friction):
+            prims, sh = stops.friction_pad(p0, p1)
+        elif isinstance(b, Stop):
+            prims, sh = stops.stop(p0, p1, body_first=j == ground_slot)
+        elif isinstance(b, Backlash):
+            prims, sh = stops.backlash(p0, p1)
         elif isinstance(b, Cord):
             prims, sh = G.spring(p0, p1, amplitude=5.0, coils=8)
             prims = [Line(p.points, width=1.2, dash=False) for p in prims]
@@ -476,7 +484,7 @@ class Builder:
         extra = ""
         if isinstance(b, Cord) and b.slack_length != 0:
             extra = "slack"
-        if isinstance(b, Contact) and b.gap != 0:
+        if isinstance(b, Contact | Stop) and b.gap != 0:
             extra = "gap"
         self.lay.pending.append(
             (
