@@ -98,14 +98,20 @@ def _has_inputs(path: Path) -> bool:
     return any(f'kind = "{k}"' in text for k in ("force", "torque", "motion"))
 
 
-WITH_INPUTS = [p.stem for p in SYSTEMS if _has_inputs(p)]
+def _non_smooth(path: Path) -> bool:
+    """Friction, rigid stops, backlash: no linear route (tests/test_friction.py checks them)."""
+    text = path.read_text()
+    return any(f'kind = "{k}"' in text for k in ("friction", "stop", "rotational_stop", "backlash"))
+
+
+WITH_INPUTS = [p.stem for p in SYSTEMS if _has_inputs(p) and not _non_smooth(p)]
 
 
 def test_the_library_is_covered():
     # the files without a force, torque or motion have no input: free or gravity-driven only
     assert len(WITH_INPUTS) >= 18
     for p in SYSTEMS:
-        if p.stem not in WITH_INPUTS:
+        if p.stem not in WITH_INPUTS and not _non_smooth(p):
             assert not eg.derive(eg.load(p)).eom.inputs, p.stem
 
 
