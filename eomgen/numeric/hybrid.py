@@ -328,7 +328,11 @@ class _Run:
         for i, c in enumerate(p.frictions):
             d = fmode[i]
             if d:
-                out.append(make(lambda tt, x, c=c: float(c.ed(*p.base(tt, x))), d, -d))
+
+                def rate(tt: float, x: np.ndarray, c: _Constraint = c) -> float:
+                    return float(c.ed(*p.base(tt, x)))
+
+                out.append(make(rate, d, -d))
             else:
 
                 def excess(tt: float, x: np.ndarray, i: int = i, c: _Constraint = c) -> float:
@@ -346,7 +350,11 @@ class _Run:
 
                 out.append(make(pull, -1.0, 1.0))
             else:
-                out.append(make(lambda tt, x, c=c: float(c.e(*p.base(tt, x))) + c.gap, 1.0, -1.0))
+
+                def opening(tt: float, x: np.ndarray, c: _Constraint = c) -> float:
+                    return float(c.e(*p.base(tt, x))) + c.gap
+
+                out.append(make(opening, 1.0, -1.0))
             what.append(("stop", j))
         for k, (e, ed, h) in enumerate(p.band):
             for edge in (h, -h):

@@ -31,10 +31,10 @@ import sympy as sp
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
 from eomgen.model.friction import Backlash, Friction, Stop
-from eomgen.present.draw import stops
 from eomgen.model.sources import Motion
 from eomgen.model.transformers import Cable, Drum, Gear, Pivot, Sense
 from eomgen.present.draw import glyphs as G
+from eomgen.present.draw import stops
 from eomgen.present.draw.chains import (
     chain_order,
     groups,

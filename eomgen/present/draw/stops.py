@@ -133,7 +133,7 @@ def nonsmooth_label(e: object) -> tuple[Runs, str] | None:
             values, prefix = [e.restitution], "e = "
         case _:
             return None
-    if not all(x.is_Number for x in values):
+    if not all(getattr(x, "is_Number", False) for x in values):
         prefix = ""  # a parameter's name says what it is
     runs: list[Run] = [*name_runs(e.name), Run(": " + prefix)]
     tex = latex(sp.Symbol(e.name)) + ": " + (rf"\text{{{prefix}}}" if prefix else "")
