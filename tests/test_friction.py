@@ -208,6 +208,19 @@ def test_bad_values_are_refused_naming_the_element(element: object, text: str) -
         element()  # type: ignore[operator]
 
 
+def test_two_frictions_on_the_same_relative_motion_are_refused() -> None:
+    system = eg.System(
+        "twice",
+        (
+            eg.Mass("m", at="x"),
+            eg.Friction("a", between=("x", eg.GROUND), mu_k=0.2, normal=1),
+            eg.Friction("b", between=(eg.GROUND, "x"), mu_k=0.3, normal=1),
+        ),
+    )
+    with pytest.raises(ModelError, match="'a' and 'b' act on the same relative motion"):
+        eg.derive(system)
+
+
 def test_symbolic_coefficients_are_checked_when_bound() -> None:
     system = eg.System(
         "s",
@@ -282,3 +295,57 @@ def test_switch_limit_stops_with_the_reason(tmp_path: Path) -> None:
     assert run.returncode == 2
     assert len(run.stderr.strip().splitlines()) == 1
     assert "more than 5 mode switches" in run.stderr
+
+
+def test_compliant_backlash_crosses_the_band_and_meshes_for_half_a_period() -> None:
+    """A free pinion J in the play of a mesh of stiffness k, the motor held still."""
+    J, k, b, w0 = 0.01, 400.0, 0.04, 2.0
+    system = eg.System(
+        "play",
+        (
+            eg.Motion("omega_m", at="theta_m", kind="velocity"),
+            eg.Backlash("mesh", between=("theta_m", "theta_p"), band="b", k="k"),
+            eg.Inertia("J", at="theta_p"),
+        ),
+    )
+    sim = eg.simulate(system, 0.2, values={"J": J, "k": k, "b": b}, x0={"velocity(theta_p)": w0})
+    switches = [(e.kind, e.time) for e in sim.events if e.kind in ("open", "close")]
+    contact = math.pi * math.sqrt(J / k)  # half a period of J on the mesh spring
+    t1 = b / 2 / w0
+    hand = [("close", t1), ("open", t1 + contact), ("close", t1 + contact + b / w0)]
+    assert [kind for kind, _ in switches[:3]] == [kind for kind, _ in hand]
+    assert [tt for _, tt in switches[:3]] == pytest.approx([tt for _, tt in hand], rel=1e-8)
+    v = _row(sim, "velocity(theta_p)")
+    assert v[(sim.t > t1 + contact + 1e-4) & (sim.t < t1 + contact + b / w0 - 1e-4)] == (
+        pytest.approx(-w0, rel=1e-8)
+    )
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_networks_with_friction_newton_equals_lagrange(seed: int) -> None:
+    import random
+
+    rng = random.Random(seed)
+    nodes = [f"x{i}" for i in range(rng.randint(1, 3))]
+    elements: list[object] = [eg.Mass(f"m{i}", at=n) for i, n in enumerate(nodes)]
+    elements.append(eg.Motion("v_b", at="belt", kind="velocity"))
+    ends = [*nodes, eg.GROUND, "belt"]
+    pairs = {frozenset(rng.sample(ends, 2)) for _ in range(rng.randint(1, 3))}
+    for j, (a, b) in enumerate(sorted(tuple(sorted(p)) for p in pairs)):
+        elements.append(
+            eg.Friction(f"f{j}", between=(a, b), mu_k=f"mu_k{j}", mu_s=f"mu_s{j}", normal=f"N{j}")
+        )
+    for j, n in enumerate(nodes):
+        other = rng.choice([eg.GROUND, *(x for x in ends if x != n)])
+        elements.append(eg.Spring(f"k{j}", between=(n, other)))
+        elements.append(eg.Damper(f"c{j}", between=(n, rng.choice([eg.GROUND, "belt"]))))
+    elements.append(eg.Force("P", at=nodes[0]))
+    elements.append(eg.Damper("c_belt", between=(nodes[-1], "belt")))
+    system = eg.System(f"random {seed}", tuple(elements))  # type: ignore[arg-type]
+    dl, dn = eg.derive(system), eg.derive(system, method="newton")
+    assert dl.eom.equivalent(dn.eom)
+    for f in system.of_type(eg.Friction):
+        if not any(n in nodes for n in f.between):  # type: ignore[attr-defined]
+            continue  # between the belt and the ground: nothing moves
+        a = stick_force(dl.eom, f)  # type: ignore[arg-type]
+        assert sp.simplify(a - stick_force(dn.eom, f)) == 0  # type: ignore[arg-type]

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from eomgen.derivation.common import extension
+from eomgen.derivation.common import branch_jacobian, extension
 from eomgen.derivation.eom import EOM, Step
 from eomgen.errors import ModelError
 from eomgen.kinematics import Reduction
@@ -154,6 +154,23 @@ def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
     ]
 
 
+def _driven_friction_step(red: Reduction, f: Friction) -> Step:
+    _, edot = extension(red, f, reduced=False)
+    v_rel, F, N = sp.Symbol(f"v_{f.name}"), sp.Symbol(f"F_{f.name}"), sp.Symbol(f"N_{f.name}")
+    return Step(
+        f"Friction {f.name}",
+        "Both of its ends move as prescribed: it slips whenever their relative velocity is "
+        "not zero, and its force acts on the sources only (it is not in the equations of motion).",
+        (
+            equation(v_rel, edot),
+            equation(N, f.normal_force),
+            equation(F, f.mu_k * N * sp.sign(v_rel)),
+        ),
+        kind="mode",
+        body=f.name,
+    )
+
+
 def _stop_steps(red: Reduction, s: Stop) -> list[Step]:
     e, _edot = extension(red, s, reduced=False)
     r = sp.Symbol(f"e_{s.name}")
@@ -229,8 +246,19 @@ def mode_steps(red: Reduction, eom: EOM) -> list[Step]:
     ['Stop floor: impact']
     """
     steps: list[Step] = []
+    rates: dict[str, sp.Expr] = {}
+    for b in red.system.branches:
+        if isinstance(b, Friction):
+            edot = extension(red, b, reduced=True)[1]
+            for other, rate in rates.items():
+                if sp.expand(rate - edot) == 0 or sp.expand(rate + edot) == 0:
+                    msg = f"friction elements '{other}' and '{b.name}' act on the same relative motion: combine them into one (their normal forces add)"
+                    raise ModelError(msg)
+            rates[b.name] = edot
     for b in red.system.branches:
         match b:
+            case Friction() if not branch_jacobian(red, b):
+                steps.append(_driven_friction_step(red, b))
             case Friction():
                 steps += _friction_steps(red, eom, b)
             case Stop():

@@ -47,6 +47,7 @@ import numpy as np
 import sympy as sp
 
 from eomgen.derivation import EOM
+from eomgen.derivation.common import branch_jacobian
 from eomgen.derivation.modes import friction_signs
 from eomgen.errors import ModelError, SimulationError
 from eomgen.model import Backlash, Friction, System
@@ -127,7 +128,11 @@ class _HybridPlant(_Plant):
             msg = f"system '{self.system.name}': friction, stops and backlash need mass on every coordinate; {names} carries none"
             raise ModelError(msg)
         branches = self.system.branches
-        self.frictions = [_Constraint(self, b) for b in branches if isinstance(b, Friction)]
+        self.frictions = [  # a friction between two prescribed nodes acts on the sources only
+            _Constraint(self, b)
+            for b in branches
+            if isinstance(b, Friction) and branch_jacobian(self.red, b)
+        ]
         self.stops = [
             _Constraint(self, s)
             for b in branches
