@@ -349,3 +349,26 @@ def test_random_networks_with_friction_newton_equals_lagrange(seed: int) -> None
             continue  # between the belt and the ground: nothing moves
         a = stick_force(dl.eom, f)  # type: ignore[arg-type]
         assert sp.simplify(a - stick_force(dn.eom, f)) == 0  # type: ignore[arg-type]
+
+
+def test_rotational_stop_impact_time_and_rebound_amplitude() -> None:
+    """A door on a torsional spring released at phi0 strikes a stop at -g (restitution r)."""
+    J, k, g, r, phi0 = 4.0, 20.0, 0.3, 0.5, 0.5
+    system = eg.System(
+        "door",
+        (
+            eg.Inertia("J", at="phi"),
+            eg.TorsionalSpring("k", between=("phi", eg.GROUND)),
+            eg.RotationalStop("end_stop", between=(eg.GROUND, "phi"), gap=g, restitution=r),
+        ),
+    )
+    sim = eg.simulate(system, 3.0, values={"J": J, "k": k}, x0={"phi": phi0})
+    w = math.sqrt(k / J)
+    t_hit = math.acos(-g / phi0) / w  # phi0 cos(w t) = -g
+    speed = phi0 * w * math.sin(w * t_hit)
+    impact = next(e for e in sim.events if e.kind == "impact")
+    assert impact.time == pytest.approx(t_hit, rel=1e-9)
+    phi = sim.output("phi")
+    top = next(e.time for e in sim.events if "maximum" in e.detail)
+    amplitude = math.hypot(g, r * speed / w)  # from -g with r*speed, about phi = 0
+    assert phi[np.flatnonzero(sim.t == top)[0]] == pytest.approx(amplitude, rel=1e-9)
