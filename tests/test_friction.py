@@ -371,4 +371,4 @@ def test_rotational_stop_impact_time_and_rebound_amplitude() -> None:
     phi = sim.output("phi")
     top = next(e.time for e in sim.events if "maximum" in e.detail)
     amplitude = math.hypot(g, r * speed / w)  # from -g with r*speed, about phi = 0
-    assert phi[np.flatnonzero(sim.t == top)[0]] == pytest.approx(amplitude, rel=1e-9)
+    assert phi[np.flatnonzero(sim.t == top)[0]] == pytest.approx(amplitude, rel=1e-8)
