@@ -90,8 +90,12 @@ class _Constraint:
         self.edot_bound = plant.bound(ed)
         name = b.name
         if isinstance(b, Friction):
-            mu_k, mu_s = float(plant.bound(b.mu_k)), float(plant.bound(b.mu_s))
-            normal = float(plant.bound(b.normal_force))
+            try:
+                mu_k, mu_s = float(plant.bound(b.mu_k)), float(plant.bound(b.mu_s))
+                normal = float(plant.bound(b.normal_force))
+            except TypeError:
+                msg = f"friction '{name}': mu_k, mu_s and the normal force must be constants (N = {b.normal_force})"
+                raise ModelError(msg) from None
             if not 0 < mu_k <= mu_s:
                 msg = f"friction '{name}': need 0 < mu_k <= mu_s, got mu_k = {mu_k:g}, mu_s = {mu_s:g}"
                 raise ModelError(msg)
