@@ -12,7 +12,7 @@ Frequencies are in rad/s (``omega``) unless a name says Hz.
 
 Examples
 --------
->>> from eomgen.numeric.bind import BoundTransferFunction
+>>> from eomgen.numeric.bound import BoundTransferFunction
 >>> H = BoundTransferFunction.from_coefficients([1], [1, 1, 100])  # 4.17: m = 1, b = 1, k = 100
 >>> f = frequency_response(H, [10.0])
 >>> round(float(abs(f.H[0, 0])), 12)  # 1/(b*omega) at omega = sqrt(k/m)
@@ -32,8 +32,9 @@ from eomgen.errors import ModelError, NumericalError
 from eomgen.linear import TransferFunction
 from eomgen.notation import omega as w_symbol
 from eomgen.notation import s
-from eomgen.numeric.bind import BoundTransferFunction
-from eomgen.numeric.response import _excited, as_state_space
+from eomgen.numeric.bound import BoundTransferFunction
+from eomgen.numeric.lti import excited
+from eomgen.numeric.response import as_state_space
 from eomgen.numeric.results import FrequencyResponse, MagnitudePhase, Sinusoid
 
 __all__ = [
@@ -277,17 +278,26 @@ def frequency_response(
         _refuse(H, w, ss.outputs if ss is not None else (model.output,), ss, model, input)
     if ss is None:
         return FrequencyResponse(
-            w,
-            H,
-            model.input,
-            (model.output,),
-            (model.unit,),
-            model.title,
-            model.values,
-            model,
+            omega=w,
+            H=H,
+            input=model.input,
+            outputs=(model.output,),
+            units=(model.unit,),
+            title=model.title,
+            values=model.values,
+            model=model,
         )
     name = ss.inputs[ss.input_index(input)]
-    return FrequencyResponse(w, H, name, ss.outputs, ss.units, ss.title, ss.values, model)
+    return FrequencyResponse(
+        omega=w,
+        H=H,
+        input=name,
+        outputs=ss.outputs,
+        units=ss.units,
+        title=ss.title,
+        values=ss.values,
+        model=model,
+    )
 
 
 def _refuse(
@@ -371,7 +381,7 @@ def steady_state_sinusoid(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> rotor = BoundTransferFunction.from_coefficients([1], [0.2, 2.0])  # 1/(I s + 2b), I = 0.2, b = 1
     >>> y = steady_state_sinusoid(rotor, 10.0, 10.0)
     >>> round(y.amplitude, 6), round(float(np.degrees(y.phase)), 6)
@@ -380,24 +390,30 @@ def steady_state_sinusoid(
     if isinstance(model_or_tf, TransferFunction):
         M, phi = magnitude_phase(model_or_tf)
         return Sinusoid(
-            amplitude * M.subs(w_symbol, omega),
-            phi.subs(w_symbol, omega),
-            omega,
-            model_or_tf.output,
-            model_or_tf.input,
+            amplitude=amplitude * M.subs(w_symbol, omega),
+            phase=phi.subs(w_symbol, omega),
+            omega=omega,
+            output=model_or_tf.output,
+            input=model_or_tf.input,
         )
     w = np.asarray(omega, dtype=float)
     fr = frequency_response(model_or_tf, w.ravel(), input=input)
     i = _output_index(fr, output)
     H = fr.H[i].reshape(w.shape)
     ss = as_state_space(model_or_tf)
-    poles = _excited(ss, ss.B[:, ss.input_index(fr.input)])
+    poles = excited(ss.A, ss.C, ss.B[:, ss.input_index(fr.input)])
     decays = bool((poles.real < -1e-12 * max(1.0, np.abs(poles).max(initial=0))).all())
     out = (float(amplitude) * np.abs(H), np.angle(H))
     if w.ndim == 0:
         out = (float(out[0]), float(out[1]))
     return Sinusoid(
-        out[0], out[1], float(w) if w.ndim == 0 else w, fr.outputs[i], fr.input, fr.units[i], decays
+        amplitude=out[0],
+        phase=out[1],
+        omega=float(w) if w.ndim == 0 else w,
+        output=fr.outputs[i],
+        input=fr.input,
+        unit=fr.units[i],
+        decays=decays,
     )
 
 
@@ -436,7 +452,7 @@ def amplitude_ratio(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> round(amplitude_ratio(BoundTransferFunction.from_coefficients([1], [0.2, 2.0]), 10.0), 6)
     0.707107
     """
@@ -453,7 +469,7 @@ def amplitude_ratio(
     return float(ratio[0]) if shape == () else ratio.reshape(shape)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Extremum:
     """A local extremum of one output's :math:`|H|`, with every output's :math:`|H|` there."""
 
@@ -475,7 +491,7 @@ class Extremum:
         return self.magnitudes[self.outputs.index(label)]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Peaks:
     """Resonances (local maxima) and antiresonances (local minima) of one output's :math:`|H|`."""
 
@@ -534,7 +550,7 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> (top,) = peaks(BoundTransferFunction.from_coefficients([1], [1, 1, 100])).resonances  # 4.17
     >>> round(top.omega, 6), round(top.magnitude, 6)  # sqrt(k/m - b^2/(2m^2)), 1/(b sqrt(k/m - b^2/4m^2))
     (9.974969, 0.100125)
@@ -563,6 +579,13 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
         else:
             here = np.array([np.interp(wj, w, np.abs(h)) for h in H])
         found[highest].append(
-            Extremum(wj, float(here[i]), fr.outputs, tuple(float(x) for x in here))
+            Extremum(
+                omega=wj,
+                magnitude=float(here[i]),
+                outputs=fr.outputs,
+                magnitudes=tuple(float(x) for x in here),
+            )
         )
-    return Peaks(fr.outputs[i], tuple(found[True]), tuple(found[False]))
+    return Peaks(
+        output=fr.outputs[i], resonances=tuple(found[True]), antiresonances=tuple(found[False])
+    )

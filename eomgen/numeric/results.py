@@ -1,102 +1,100 @@
 """Frozen result types of the numeric layer: arrays with their labels and units.
 
-They hold numbers only; plotting is :func:`eomgen.plot` in the presentation
-layer, which reads these fields.
+They hold data only: no method computes anything beyond reading its own
+fields (the step figures of a response are :func:`eomgen.numeric.step_info`;
+plotting is :func:`eomgen.plot` in the presentation layer, which reads these
+fields). A response keeps the bound model that produced it (``model``), so
+that the algorithms can refine what they read from it.
 """
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, field, replace
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal, TypeAlias, get_args
 
 import numpy as np
 import sympy as sp
 
-from eomgen import display
 from eomgen.errors import ModelError
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
 
 __all__ = [
-    "UNITS",
-    "BoundStateSpace",
+    "EqualByValue",
     "Event",
+    "EventKind",
     "FrequencyResponse",
     "MagnitudePhase",
     "Modes",
+    "ResponseKind",
     "Simulation",
     "Sinusoid",
+    "SteadyStateSource",
     "StepInfo",
     "TimeResponse",
-    "frozen_array",
-    "unit_of_label",
-    "unit_of_quantity",
 ]
 
-#: The SI unit of each output quantity (:attr:`eomgen.linear.Output.quantity`).
-UNITS = {
-    "length": "m",
-    "angle": "rad",
-    "velocity": "m/s",
-    "angular_velocity": "rad/s",
-    "acceleration": "m/s^2",
-    "angular_acceleration": "rad/s^2",
-    "force": "N",
-    "torque": "N*m",
-}
+#: What a :class:`TimeResponse` answers: a step, an impulse, an initial state, an
+#: arbitrary input; ``""`` for one not made by eomgen (recorded, built by hand).
+ResponseKind: TypeAlias = Literal["step", "impulse", "initial", "forced", ""]
+_RESPONSE_KINDS = frozenset(get_args(ResponseKind))
+
+#: What happened at an :class:`Event` of a simulation: a cord went slack or taut, a
+#: contact opened or closed, a coordinate turned (a velocity crossed zero), the run
+#: stopped (a switch limit).
+EventKind: TypeAlias = Literal["slack", "taut", "open", "close", "turning point", "stopped"]
+
+#: Where :attr:`StepInfo.steady_state` came from (``""`` when there is none).
+SteadyStateSource: TypeAlias = Literal["dc gain", "last sample", ""]
 
 
-def unit_of_quantity(quantity: str) -> str:
-    """Return the SI unit string of an output quantity (``""`` when unknown).
+def _same(a: object, b: object) -> bool:
+    """Whether two field values are equal: arrays by shape and values (NaN equal to NaN)."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        x, y = np.asarray(a), np.asarray(b)
+        if x.shape != y.shape:
+            return False
+        try:
+            return bool(np.array_equal(x, y, equal_nan=True))
+        except TypeError:  # a dtype without NaN (objects, strings)
+            return bool(np.array_equal(x, y))
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return bool(a == b)
+
+
+class EqualByValue:
+    """Equality of a frozen dataclass field by field, numpy arrays compared by value.
+
+    The generated ``__eq__`` of a dataclass compares tuples of fields, which
+    raises for numpy arrays ("truth value of an array is ambiguous"). Two
+    results are equal when they hold the same numbers, labels and units
+    (fields marked ``compare=False``, such as the model that produced a
+    response, are left out). Such a result is not hashable, as an array is not.
 
     Examples
     --------
-    >>> unit_of_quantity("angular_velocity"), unit_of_quantity("torque")
-    ('rad/s', 'N*m')
+    >>> t = np.linspace(0, 1, 3)
+    >>> TimeResponse(t=t, y=t[None], labels=("x",), units=("m",)) == TimeResponse(
+    ...     t=t.copy(), y=t[None].copy(), labels=("x",), units=("m",))
+    True
     """
-    return UNITS.get(quantity, "")
+
+    __slots__ = ()
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self is other or all(
+            _same(getattr(self, f.name), getattr(other, f.name))
+            for f in fields(self)  # type: ignore[arg-type]
+            if f.compare
+        )
+
+    __hash__ = None  # type: ignore[assignment]
 
 
-def unit_of_label(label: str, system: Any = None) -> str:
-    """Return the SI unit of an output from its label (``"velocity of x"``, ``"force in k"``).
-
-    Coordinates and velocity names need the ``system`` to tell a length from an angle.
-
-    Examples
-    --------
-    >>> unit_of_label("force in k"), unit_of_label("torque in b"), unit_of_label("x")
-    ('N', 'N*m', '')
-    """
-    if re.match(r"(compression )?force (in|on)\b", label):
-        return "N"
-    if label.startswith("torque in"):
-        return "N*m"
-    if system is None:
-        return ""
-    kinds = {c.name: c.kind.value for c in system.coordinates}
-    velocities = {c.velocity: c.kind.value for c in system.coordinates if c.velocity}
-    match = re.fullmatch(r"(position|velocity|acceleration) of (\w+)", label)
-    what, names = (
-        (match.group(1), [match.group(2)])
-        if match
-        else ("position", re.findall(r"[A-Za-z_]\w*", label))
-    )
-    if label in velocities:
-        what, found = "velocity", {velocities[label]}
-    else:
-        found = {kinds.get(n) for n in names}
-    if len(found) != 1 or None in found:
-        return ""
-    rot = found.pop() == "rotational"
-    quantity = {
-        "position": "angle" if rot else "length",
-        "velocity": "angular_velocity" if rot else "velocity",
-        "acceleration": "angular_acceleration" if rot else "acceleration",
-    }[what]
-    return UNITS[quantity]
-
-
-@dataclass(frozen=True, slots=True)
-class TimeResponse:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class TimeResponse(EqualByValue):
     """A time history of one or more outputs.
 
     ``y`` has shape ``(len(labels), len(t))``; ``units`` are SI unit strings
@@ -110,15 +108,20 @@ class TimeResponse:
     labels: tuple[str, ...]
     units: tuple[str, ...]
     input: str = ""
-    kind: str = ""
+    kind: ResponseKind = ""
     title: str = ""
     values: tuple[tuple[str, float], ...] = ()
     x: np.ndarray | None = field(default=None, repr=False)
     state_labels: tuple[str, ...] = ()
     #: The bound model that produced the response (for exact refinement), if any.
-    model: Any = field(default=None, repr=False, compare=False)
+    model: BoundStateSpace | None = field(default=None, repr=False, compare=False)
     #: The step or impulse amplitude (``kind`` ``"step"`` or ``"impulse"``).
     amplitude: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in _RESPONSE_KINDS:
+            msg = f"TimeResponse kind must be one of {sorted(_RESPONSE_KINDS)}, got {self.kind!r}"
+            raise ModelError(msg)
 
     def output(self, label: str) -> np.ndarray:
         """Return the samples of the output called ``label``."""
@@ -128,15 +131,9 @@ class TimeResponse:
             msg = f"no output '{label}' (outputs: {', '.join(self.labels)})"
             raise KeyError(msg) from None
 
-    def info(self, output: str | None = None) -> Any:
-        """Return the :class:`~eomgen.numeric.figures.StepInfo` of one output of a step response."""
-        from eomgen.numeric.figures import step_info
 
-        return step_info(self, output=output)
-
-
-@dataclass(frozen=True, slots=True)
-class FrequencyResponse:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class FrequencyResponse(EqualByValue):
     """A frequency response: complex ``H`` of shape ``(len(outputs), len(omega))``.
 
     ``omega`` is in rad/s (use :attr:`hz` for cycles per second).
@@ -150,7 +147,9 @@ class FrequencyResponse:
     title: str = ""
     values: tuple[tuple[str, float], ...] = ()
     #: The bound model that produced the response (for refinement of peaks), if any.
-    model: Any = field(default=None, repr=False, compare=False)
+    model: BoundStateSpace | BoundTransferFunction | BoundLinearModel | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def response(self, label: str) -> np.ndarray:
         """Return the complex ``H`` of the output called ``label``."""
@@ -181,18 +180,18 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self.H), axis=-1))
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class Event:
     """Something that happened during a simulation: a cord went slack, a contact opened."""
 
     time: float
-    kind: str
+    kind: EventKind
     element: str = ""
     detail: str = ""
 
 
-@dataclass(frozen=True, slots=True)
-class Simulation:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Simulation(EqualByValue):
     """A nonlinear or piecewise simulation: outputs, states and the events located."""
 
     t: np.ndarray
@@ -214,125 +213,8 @@ class Simulation:
             raise KeyError(msg) from None
 
 
-def frozen_array(a: Any, ndim: int = 2) -> np.ndarray:
-    """Return ``a`` as a read-only float array of at least ``ndim`` dimensions."""
-    out = np.array(a, dtype=float, ndmin=ndim)
-    out.setflags(write=False)
-    return out
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class BoundStateSpace(display.Shown):
-    r"""A numeric state-space model :math:`\dot x = Ax + Bu,\ y = Cx + Du` with labels and units.
-
-    Examples
-    --------
-    >>> ss = BoundStateSpace([[0, 1], [-100, -4]], [[0], [0.002]], [[1, 0]], [[0]])
-    >>> ss.poles().round(6).tolist(), ss.dc_gain().tolist()
-    ([(-2+9.797959j), (-2-9.797959j)], [[2e-05]])
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    states: tuple[str, ...] = ()
-    inputs: tuple[str, ...] = ()
-    outputs: tuple[str, ...] = ()
-    units: tuple[str, ...] = ()
-    values: tuple[tuple[str, float], ...] = ()
-    title: str = ""
-    source: Any = field(default=None, repr=False)
-
-    def __post_init__(self) -> None:
-        A, B, C, D = (frozen_array(X) for X in (self.A, self.B, self.C, self.D))
-        n, m, p = A.shape[0], B.shape[1], C.shape[0]
-        if A.shape != (n, n) or B.shape != (n, m) or C.shape != (p, n) or D.shape != (p, m):
-            msg = (
-                f"state-space shapes do not fit: A {A.shape}, B {B.shape}, C {C.shape}, D {D.shape}"
-            )
-            raise ModelError(msg)
-        for name, X in zip("ABCD", (A, B, C, D), strict=True):
-            object.__setattr__(self, name, X)
-        defaults = {"states": (n, "x"), "inputs": (m, "u"), "outputs": (p, "y")}
-        for attr, (k, stem) in defaults.items():
-            if not getattr(self, attr):
-                object.__setattr__(self, attr, tuple(f"{stem}{i}" for i in range(k)))
-        if not self.units:
-            object.__setattr__(self, "units", ("",) * p)
-
-    @property
-    def n_states(self) -> int:
-        """The number of states."""
-        return self.A.shape[0]
-
-    def input_index(self, name: str | None) -> int:
-        """Return the column of input ``name`` (``None``: the only input)."""
-        return _index(self.inputs, name, "input", self.title)
-
-    def output_index(self, name: str | None) -> int:
-        """Return the row of output ``name`` (``None``: the only output)."""
-        return _index(self.outputs, name, "output", self.title)
-
-    def poles(self) -> np.ndarray:
-        """Return the eigenvalues of A (rad/s), slowest first; round-off is not a pole.
-
-        Each part within round-off of zero (see :mod:`eomgen.numeric.roundoff`) is
-        exactly 0: a free rigid-body mode is the pole 0, not a pole of 1e-13.
-        """
-        from eomgen.numeric.roundoff import eigenvalues
-
-        lam = eigenvalues(self.A)
-        size = max(1.0, np.abs(lam).max(initial=0))
-        return lam[np.lexsort((-lam.imag, -np.round(lam.real / size, 12)))]
-
-    def dc_gain(self) -> np.ndarray:
-        """Return the DC gain matrix (``inf`` where a pole at s = 0 does not cancel)."""
-        from eomgen.numeric.interop import dc_gain
-
-        return dc_gain(self)
-
-    def select(
-        self, outputs: list[str] | None = None, inputs: list[str] | None = None
-    ) -> BoundStateSpace:
-        """Return the model restricted to some outputs and inputs (by label)."""
-        rows = (
-            [self.output_index(o) for o in outputs]
-            if outputs is not None
-            else list(range(len(self.outputs)))
-        )
-        cols = (
-            [self.input_index(i) for i in inputs]
-            if inputs is not None
-            else list(range(len(self.inputs)))
-        )
-        return replace(
-            self,
-            B=self.B[:, cols],
-            C=self.C[rows],
-            D=self.D[np.ix_(rows, cols)],
-            inputs=tuple(self.inputs[i] for i in cols),
-            outputs=tuple(self.outputs[i] for i in rows),
-            units=tuple(self.units[i] for i in rows),
-        )
-
-
-def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> int:
-    if name is None and len(labels) == 1:
-        return 0
-    if name in labels:
-        return labels.index(name)
-    where = f" of '{title}'" if title else ""
-    msg = (
-        f"choose an {what}{where}: one of {', '.join(labels)}"
-        if name is None
-        else f"no {what} '{name}'{where} ({what}s: {', '.join(labels) or 'none'})"
-    )
-    raise ModelError(msg)
-
-
-@dataclass(frozen=True, slots=True)
-class Sinusoid:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Sinusoid(EqualByValue):
     r"""A steady-state sinusoid :math:`y(t) = A \sin(\Omega t + \phi)` per unit ``sin`` input.
 
     ``amplitude`` and ``phase`` (rad) are floats or arrays for a bound model and
@@ -360,7 +242,7 @@ class Sinusoid:
         return self.amplitude * np.sin(self.omega * np.asarray(time) + self.phase)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, kw_only=True)
 class StepInfo:
     """Figures of merit of one output's step response (see :func:`eomgen.numeric.step_info`).
 
@@ -377,7 +259,7 @@ class StepInfo:
     unit: str
     initial_value: float
     steady_state: float | None
-    steady_state_from: str
+    steady_state_from: SteadyStateSource
     rise_time: float | None
     peak: float
     peak_time: float
@@ -395,8 +277,8 @@ class StepInfo:
     note: str = ""
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class Modes:
+@dataclass(frozen=True, slots=True, kw_only=True, eq=False)
+class Modes(EqualByValue):
     r"""Undamped natural frequencies (rad/s) and mode shapes of :math:`K v = \omega^2 M v`.
 
     ``shapes[:, i]`` is mode ``i`` over ``coordinates``, scaled so that its
