@@ -54,7 +54,7 @@ from eomgen.model import Backlash, Friction, System
 from eomgen.model.friction import Stop
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
-from eomgen.numeric.results import Event, Simulation
+from eomgen.numeric.results import Event, EventKind, Simulation
 from eomgen.numeric.simulate import _UNITS, _compile, _initial, _Plant
 
 __all__ = ["REST_FRACTION", "has_modes", "simulate_modes"]
@@ -62,6 +62,10 @@ __all__ = ["REST_FRACTION", "has_modes", "simulate_modes"]
 #: A stop's bounces have converged when the rebound speed is below this fraction of
 #: the largest impact speed on it: the body is then at rest on the stop.
 REST_FRACTION = 1e-6
+
+
+def _event(time: float, kind: EventKind, element: str = "", detail: str = "") -> Event:
+    return Event(time=time, kind=kind, element=element, detail=detail)
 
 
 def has_modes(system: System) -> bool:
@@ -283,7 +287,7 @@ class _Run:
                 if self.resting[j]:
                     self.resting[j] = False
                     x = p.seated(tt, x, c)
-                    self.events.append(Event(tt, "leave", c.element.name, "the input jumped"))
+                    self.events.append(_event(tt, "leave", c.element.name, "the input jumped"))
             elif rate < -self.tol * (1 + abs(rate)):
                 self.resting[j] = False
                 x = self.impact(tt, x, j)
@@ -298,12 +302,12 @@ class _Run:
         x = p.impulse(tt, x, c, 0.0 if rests else after)
         unit = _UNITS[c.element.domain.value][1]
         detail = f"relative velocity {before:.6g} {unit} -> {0.0 if rests else after:.6g} {unit}"
-        self.events.append(Event(tt, "impact", c.element.name, detail))
+        self.events.append(_event(tt, "impact", c.element.name, detail))
         if rests:
             self.seat(tt, x, j)
             if self.resting[j]:
                 why = "no rebound: they move together" if c.r == 0 else "the bounces have converged"
-                self.events.append(Event(tt, "rest", c.element.name, why))
+                self.events.append(_event(tt, "rest", c.element.name, why))
         return x
 
     def start(self, x: np.ndarray) -> np.ndarray:
@@ -390,23 +394,19 @@ class _Run:
             c = p.frictions[k]
             if self.fmode[k]:  # slipping, came to relative rest
                 x = p.impulse(tt, x, c, 0.0)  # removes the event's round-off
-                was = self.fmode[k]
                 self.decide_frictions(tt, x, [k])
-                kind_ = "stick" if self.fmode[k] == 0 else "slip"
+                kind_: EventKind = "stick" if self.fmode[k] == 0 else "slip"
                 detail = (
                     "relative velocity zero, stick force within mu_s N"
                     if kind_ == "stick"
-                    else "the slip reverses"
+                    else "the slip reverses: the stick force would exceed mu_s N"
                 )
-                if self.fmode[k] != -was:
-                    self.events.append(Event(tt, kind_, c.element.name, detail))
-                else:
-                    self.events.append(Event(tt, "slip", c.element.name, detail))
+                self.events.append(_event(tt, kind_, c.element.name, detail))
             else:
                 sigma = self.forces(tt, x)[1]
                 self.fmode[k] = 1 if sigma[k] > 0 else -1
                 self.events.append(
-                    Event(
+                    _event(
                         tt, "slip", c.element.name, f"stick force reached mu_s N = {c.limit:.6g} N"
                     )
                 )
@@ -415,7 +415,7 @@ class _Run:
                 self.resting[k] = False
                 x = p.seated(tt, x, p.stops[k])
                 self.events.append(
-                    Event(tt, "leave", p.stops[k].element.name, "the stop would pull")
+                    _event(tt, "leave", p.stops[k].element.name, "the stop would pull")
                 )
             else:
                 x = self.impact(tt, x, k)
@@ -425,7 +425,7 @@ class _Run:
             args = p.base(tt, x)
             entering = float(e(*args)) * float(ed(*args)) < 0
             detail = f"twist at the band edge, |e| = {h:.6g} rad"
-            self.events.append(Event(tt, "open" if entering else "close", b.name, detail))
+            self.events.append(_event(tt, "open" if entering else "close", b.name, detail))
         return x
 
 
@@ -460,7 +460,7 @@ def _integrate(
                     kind = "maximum" if acc < 0 else "minimum"
                     unit = _UNITS[p.system.coordinate(name).kind.value][0]
                     run.events.append(
-                        Event(
+                        _event(
                             float(te),
                             "turning point",
                             name,

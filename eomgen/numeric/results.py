@@ -41,7 +41,10 @@ _RESPONSE_KINDS = frozenset(get_args(ResponseKind))
 #: What happened at an :class:`Event` of a simulation: a cord went slack or taut, a
 #: contact opened or closed, a coordinate turned (a velocity crossed zero), the run
 #: stopped (a switch limit).
-EventKind: TypeAlias = Literal["slack", "taut", "open", "close", "turning point", "stopped"]
+EventKind: TypeAlias = Literal[
+    "slack", "taut", "open", "close", "turning point", "stopped",
+    "stick", "slip", "impact", "rest", "leave",  # friction, stops and backlash (hybrid.py)
+]  # fmt: skip
 
 #: Where :attr:`StepInfo.steady_state` came from (``""`` when there is none).
 SteadyStateSource: TypeAlias = Literal["dc gain", "last sample", ""]
