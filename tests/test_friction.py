@@ -372,3 +372,40 @@ def test_rotational_stop_impact_time_and_rebound_amplitude() -> None:
     top = next(e.time for e in sim.events if "maximum" in e.detail)
     amplitude = math.hypot(g, r * speed / w)  # from -g with r*speed, about phi = 0
     assert phi[np.flatnonzero(sim.t == top)[0]] == pytest.approx(amplitude, rel=1e-8)
+
+
+def test_energy_balance_with_a_damper_kinetic_potential_damper_friction_equals_source_work() -> (
+    None
+):
+    """Block on a belt with a spring and a damper to the wall; each term worked from samples."""
+    m, k, c, mu_s, mu_k, g, v_b = 1.0, 100.0, 0.8, 0.5, 0.3, 9.81, 0.2
+    system = eg.System(
+        "belt with damper",
+        (
+            eg.Mass("m", at="x"),
+            eg.Spring("k", between=("x", eg.GROUND)),
+            eg.Damper("c", between=("x", eg.GROUND)),
+            eg.Friction("pad", between=("x", "b"), mu_k="mu_k", mu_s="mu_s"),
+            eg.Motion("v_b", at="b", kind="velocity"),
+        ),
+        gravity=sp.Symbol("g"),
+    )
+    values = {"m": m, "k": k, "c": c, "mu_s": mu_s, "mu_k": mu_k, "g": g}
+    sim = eg.simulate(system, 2.0, values=values, inputs={"v_b": v_b}, points=8001)
+    from scipy.integrate import simpson
+
+    tt, x, v = sim.t, _row(sim, "x"), _row(sim, "velocity(x)")
+    force, mode = _row(sim, "force(pad)"), _row(sim, "mode(pad)")
+    assert (mode == 0).any() and (mode != 0).any()
+    cuts = [0, *(np.flatnonzero(np.diff(tt) == 0) + 1), len(tt)]  # switches are sampled twice
+    pieces = [slice(a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True) if b - a > 2]
+
+    def integral(f: np.ndarray) -> float:  # smooth within each piece between switches
+        return sum(float(simpson(f[s], x=tt[s])) for s in pieces)
+
+    damper = integral(c * v**2)
+    friction = integral(np.where(mode != 0, mu_k * m * g * np.abs(v_b - v), 0.0))
+    work = integral(force * v_b)  # the belt pushes the block with F
+    kinetic, potential = m * v[-1] ** 2 / 2, k * x[-1] ** 2 / 2
+    assert friction == pytest.approx(float(_row(sim, "dissipated(pad)")[-1]), rel=1e-6)
+    assert kinetic + potential + damper + friction == pytest.approx(work, rel=1e-6)
