@@ -6,6 +6,7 @@ kinematic equation), never taken from eomgen's output.
 
 from __future__ import annotations
 
+import itertools
 import math
 import subprocess
 import sys
@@ -396,9 +397,10 @@ def test_energy_balance_with_a_damper_kinetic_potential_damper_friction_equals_s
 
     tt, x, v = sim.t, _row(sim, "x"), _row(sim, "velocity(x)")
     force, mode = _row(sim, "force(pad)"), _row(sim, "mode(pad)")
-    assert (mode == 0).any() and (mode != 0).any()
+    assert (mode == 0).any()
+    assert (mode != 0).any()
     cuts = [0, *(np.flatnonzero(np.diff(tt) == 0) + 1), len(tt)]  # switches are sampled twice
-    pieces = [slice(a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True) if b - a > 2]
+    pieces = [slice(a, b) for a, b in itertools.pairwise(cuts) if b - a > 2]
 
     def integral(f: np.ndarray) -> float:  # smooth within each piece between switches
         return sum(float(simpson(f[s], x=tt[s])) for s in pieces)
