@@ -411,3 +411,33 @@ def test_energy_balance_with_a_damper_kinetic_potential_damper_friction_equals_s
     kinetic, potential = m * v[-1] ** 2 / 2, k * x[-1] ** 2 / 2
     assert friction == pytest.approx(float(_row(sim, "dissipated(pad)")[-1]), rel=1e-6)
     assert kinetic + potential + damper + friction == pytest.approx(work, rel=1e-6)
+
+
+def test_friction_with_a_contact_slide_into_a_fender_and_back() -> None:
+    """A block slides on the floor (mu_k m g) into a fender spring k across a gap d."""
+    m, v0, mu_k, g, k, d = 1.0, 3.0, 0.2, 9.81, 1000.0, 0.5
+    system = eg.System(
+        "slide",
+        (
+            eg.Mass("m", at="x"),
+            eg.Friction("floor", between=(eg.GROUND, "x"), mu_k=mu_k, mu_s=0.3),
+            eg.Contact("fender", between=("x", eg.GROUND), gap=d),
+        ),
+        gravity=sp.Float(g),
+    )
+    sim = eg.simulate(
+        system, 1.0, values={"m": m, "fender": k, "c_fender": 0}, x0={"velocity(x)": v0}
+    )
+    F = mu_k * m * g
+    a = F / m
+    v1 = math.sqrt(v0**2 - 2 * a * d)  # at the fender
+    delta = (-F + math.sqrt(F**2 + k * m * v1**2)) / k  # m v1^2/2 = k delta^2/2 + F delta
+    v2 = math.sqrt((k * delta**2 - 2 * F * delta) / m)  # back at the gap
+    close = next(e.time for e in sim.events if e.kind == "close")
+    reverse = next(e.time for e in sim.events if e.kind == "slip")
+    opened = next(e.time for e in sim.events if e.kind == "open")
+    assert close == pytest.approx((v0 - v1) / a, rel=1e-9)
+    x, v = sim.output("x"), _row(sim, "velocity(x)")
+    assert x[np.flatnonzero(sim.t == reverse)[0]] == pytest.approx(d + delta, rel=1e-8)
+    assert v[np.flatnonzero(sim.t == opened)[-1]] == pytest.approx(-v2, rel=1e-7)
+    assert not eg.numeric.engaged_at_end(sim, "fender")

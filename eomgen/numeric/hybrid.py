@@ -24,6 +24,8 @@ The integration runs piecewise between terminal events of
   its force would pull.
 * **close**/**open**: a backlash's twist reaches the edge of its band (the mesh law has a
   kink there; each piece is integrated on its own).
+* cords and contacts switch as in :func:`eomgen.simulate` (**slack**, **taut**, **open**,
+  **close**), their forces entering the same constrained equations.
 
 The dissipation of each friction element :math:`\int T\dot e\,dt` (which is
 :math:`\mu_k N\int|\dot e|\,dt` over the slip phases) is integrated with the state.
@@ -50,12 +52,12 @@ from eomgen.derivation import EOM
 from eomgen.derivation.common import branch_jacobian
 from eomgen.derivation.modes import friction_signs
 from eomgen.errors import ModelError, SimulationError
-from eomgen.model import Backlash, Friction, System
+from eomgen.model import Backlash, Cord, Friction, System
 from eomgen.model.friction import Stop
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
 from eomgen.numeric.results import Event, EventKind, Simulation
-from eomgen.numeric.simulate import _UNITS, _compile, _initial, _Plant
+from eomgen.numeric.simulate import _SWITCH, _UNITS, _compile, _events, _initial, _Plant
 
 __all__ = ["REST_FRACTION", "has_modes", "simulate_modes"]
 
@@ -127,10 +129,6 @@ class _HybridPlant(_Plant):
 
     def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Mapping | None) -> None:  # type: ignore[type-arg]
         super().__init__(eom, vals, inputs)
-        if self.one_sided:
-            names = ", ".join(b.name for b in self.one_sided)
-            msg = f"system '{self.system.name}': cords and contacts ({names}) cannot yet be simulated together with friction, rigid stops or backlash; model the contact as a stop with restitution"
-            raise ModelError(msg)
         if self.massless:
             names = ", ".join(self.red.names[j] for j in self.massless)
             msg = f"system '{self.system.name}': friction, stops and backlash need mass on every coordinate; {names} carries none"
@@ -149,7 +147,12 @@ class _HybridPlant(_Plant):
         ]  # rigid backlash: a stop on each flank
         self.backlashes = [b for b in branches if isinstance(b, Backlash) and not b.rigid]
         self.sigma = sp.symbols(f"SIGMA0:{len(self.frictions)}", real=True)
-        forcing = self.bound(sp.Matrix(eom.forcing))
+        forcing = sp.Matrix(eom.forcing)
+        for b, flag in zip(self.one_sided, self.S, strict=True):  # cords, contacts: when engaged
+            e, ed = self.extension(b)
+            jac = sp.Matrix([e.diff(q) for q in eom.q])
+            forcing += (1 - flag) * b.tension(e, ed) * jac
+        forcing = self.bound(forcing)
         for c, s in zip(self.frictions, self.sigma, strict=True):
             forcing = friction_signs(forcing, c.edot_bound, s)
         if forcing.has(sp.sign):
@@ -169,16 +172,22 @@ class _HybridPlant(_Plant):
             out = friction_signs(out, c.edot_bound, s)
         return sp.lambdify((*self.args, *self.sigma), out, "numpy", cse=True)
 
-    def base(self, tt: float, x: np.ndarray) -> list[float]:
-        """The argument list at a state, accelerations zero."""
+    def base(self, tt: float, x: np.ndarray, flags: list[bool] | None = None) -> list[float]:
+        """The argument list at a state, accelerations zero; ``flags``: the engaged cords, contacts."""
         n = self.n
         u, du, ddu = ([s[k](tt) for s in self.signals] for k in range(3))
         for k, (iw, iv) in enumerate(self.rate_index):  # a velocity-driven node's position
             u[iw], du[iw], ddu[iw] = x[2 * n + k], u[iv], du[iv]
-        return [tt, *x[: 2 * n], *np.zeros(n), *u, *du, *ddu]
+        on = [1.0 if f else 0.0 for f in flags] if flags is not None else [0.0] * len(self.S)
+        return [tt, *x[: 2 * n], *np.zeros(n), *u, *du, *ddu, *on]
 
     def solve(
-        self, tt: float, x: np.ndarray, fmode: list[int], resting: list[bool]
+        self,
+        tt: float,
+        x: np.ndarray,
+        fmode: list[int],
+        resting: list[bool],
+        flags: list[bool] | None = None,
     ) -> tuple[list[float], list[float], np.ndarray]:
         """Return the arguments with q'' solved, the friction mode values and the constraint forces.
 
@@ -186,7 +195,7 @@ class _HybridPlant(_Plant):
         The forces are in the order of the stuck frictions, then the resting stops.
         """
         n = self.n
-        args = self.base(tt, x)
+        args = self.base(tt, x, flags)
         sigma = [float(d) for d in fmode]
         M = np.atleast_2d(np.asarray(self.M(*args), dtype=float))
         f = np.asarray(self.fs(*args, *sigma), dtype=float).reshape(-1)
@@ -242,10 +251,12 @@ class _Run:
         self.p, self.tol = plant, tol
         self.fmode = [0] * len(plant.frictions)
         self.resting = [False] * len(plant.stops)
+        self.engaged = [False] * len(plant.one_sided)  # cords and contacts
+        self.release: list[tuple[float, float]] = []
         self.events: list[Event] = []
 
     def forces(self, tt: float, x: np.ndarray) -> tuple[list[float], list[float], np.ndarray]:
-        return self.p.solve(tt, x, self.fmode, self.resting)
+        return self.p.solve(tt, x, self.fmode, self.resting, self.engaged)
 
     def decide_frictions(self, tt: float, x: np.ndarray, candidates: list[int]) -> None:
         """Stick the candidates at rest whose stick force is within the limit; the others slip."""
@@ -323,13 +334,17 @@ class _Run:
                     x = self.impact(0.0, x, j)
                 elif abs(rate) <= self.tol:
                     self.seat(0.0, x, j)
+        for i in range(len(p.one_sided)):  # at zero stretch the approach decides, as in simulate
+            self.engaged[i] = p.engages(i, 0.0, x, self.engaged, self.tol)
+        args = p.point(0.0, x, self.engaged)
+        self.release = [(0.0, max(p.stretch(i, args)[0], 0.0)) for i in range(len(p.one_sided))]
         self.decide_frictions(0.0, x, list(range(len(p.frictions))))
         return x
 
     def event_functions(self, t0: float, guard: float) -> tuple[list[Any], list[tuple[str, int]]]:
         """Terminal switch events with what each one is, then the turning points."""
         p, out, what = self.p, [], []
-        fmode, resting = list(self.fmode), list(self.resting)
+        fmode, resting, engaged = list(self.fmode), list(self.resting), list(self.engaged)
 
         def make(fn: Callable[[float, np.ndarray], float], after: float, direction: float) -> Any:
             def g(tt: float, x: np.ndarray) -> float:
@@ -349,7 +364,7 @@ class _Run:
             else:
 
                 def excess(tt: float, x: np.ndarray, i: int = i, c: _Constraint = c) -> float:
-                    sigma = p.solve(tt, x, fmode, resting)[1]
+                    sigma = p.solve(tt, x, fmode, resting, engaged)[1]
                     return abs(sigma[i]) * c.slip - c.limit
 
                 out.append(make(excess, -1.0, 1.0))
@@ -359,7 +374,7 @@ class _Run:
                 held = sum(1 for d in fmode if d == 0) + sum(resting[:j])
 
                 def pull(tt: float, x: np.ndarray, held: int = held) -> float:
-                    return float(p.solve(tt, x, fmode, resting)[2][held])
+                    return float(p.solve(tt, x, fmode, resting, engaged)[2][held])
 
                 out.append(make(pull, -1.0, 1.0))
             else:
@@ -384,6 +399,9 @@ class _Run:
                 g.terminal, g.direction = True, 0  # type: ignore[attr-defined]
                 out.append(g)
                 what.append(("backlash", k))
+        one_sided = _events(p, engaged, self.release, t0, guard)[: len(p.one_sided)]
+        out += one_sided  # the cords' and contacts' switches, as simulate locates them
+        what += [("one-sided", i) for i in range(len(one_sided))]
         turning = [(lambda _tt, x, j=j: float(x[p.n + j]) or 1e-300) for j in range(p.n)]
         return out + turning, what
 
@@ -410,6 +428,8 @@ class _Run:
                         tt, "slip", c.element.name, f"stick force reached mu_s N = {c.limit:.6g} N"
                     )
                 )
+        elif kind == "one-sided":
+            self._one_sided(k, tt, x)
         elif kind == "stop":
             if self.resting[k]:
                 self.resting[k] = False
@@ -428,6 +448,21 @@ class _Run:
             self.events.append(_event(tt, "open" if entering else "close", b.name, detail))
         return x
 
+    def _one_sided(self, i: int, tt: float, x: np.ndarray) -> None:
+        """A cord or contact at its switch: engage or release it as :func:`simulate` does."""
+        p, b = self.p, self.p.one_sided[i]
+        st, rate, _ = p.stretch(i, p.point(tt, x, self.engaged))
+        tol = self.tol
+        grazing = abs(st) <= tol * (1 + abs(st)) and abs(rate) <= tol * (1 + abs(rate))
+        now = p.engages(i, tt, x, self.engaged, tol) if grazing else not self.engaged[i]
+        if now == self.engaged[i]:  # a touch without approach: no switch
+            return
+        self.engaged[i], self.release[i] = now, (tt, max(st, 0.0))
+        u, v = _UNITS[b.domain.value][:2]
+        kind: EventKind = _SWITCH[isinstance(b, Cord)][now]
+        detail = f"stretch {st:.6g} {u}, stretch rate {rate:.6g} {v}"
+        self.events.append(_event(tt, kind, b.name, detail))
+
 
 def _integrate(
     run: _Run, t_final: float, x: np.ndarray, options: dict, limit: int
@@ -442,21 +477,26 @@ def _integrate(
     while tt < t_final and len(segments) < limit:
         t_end = min([b for b in p.breaks if b > tt + guard] + [t_final])
         events, what = run.event_functions(tt, guard)
-        fmode, resting = list(run.fmode), list(run.resting)
+        fmode, resting, engaged = list(run.fmode), list(run.resting), list(run.engaged)
         sol = solve_ivp(
-            _rhs(p, fmode, resting), (tt, t_end), x, events=events, dense_output=True, **options
+            _rhs(p, fmode, resting, engaged),
+            (tt, t_end),
+            x,
+            events=events,
+            dense_output=True,
+            **options,
         )
         if sol.status < 0:
             msg = f"the integration of '{p.system.name}' failed at t = {sol.t[-1]:.6g} s: {sol.message}"
             raise ModelError(msg)
         stop = float(sol.t[-1])
-        segments.append((tt, stop, sol.sol, fmode, resting, []))
+        segments.append((tt, stop, sol.sol, fmode, resting, engaged, []))
         for j, name in enumerate(p.red.names):
             for te, xe in zip(
                 sol.t_events[len(what) + j], sol.y_events[len(what) + j], strict=True
             ):
                 if tt + 10 * guard < te < stop:
-                    acc = p.solve(float(te), xe, fmode, resting)[0][1 + 2 * p.n + j]
+                    acc = p.solve(float(te), xe, fmode, resting, engaged)[0][1 + 2 * p.n + j]
                     kind = "maximum" if acc < 0 else "minimum"
                     unit = _UNITS[p.system.coordinate(name).kind.value][0]
                     run.events.append(
@@ -467,7 +507,7 @@ def _integrate(
                             f"{kind} of {name}: {xe[j]:.6g} {unit}",
                         )
                     )
-                    segments[-1][5].append(float(te))
+                    segments[-1][6].append(float(te))
         tt, x = stop, np.array(sol.y[:, -1])
         if sol.status == 1:
             for (kind, k), te in zip(what, sol.t_events[: len(what)], strict=True):
@@ -481,12 +521,12 @@ def _integrate(
 
 
 def _rhs(
-    p: _HybridPlant, fmode: list[int], resting: list[bool]
+    p: _HybridPlant, fmode: list[int], resting: list[bool], engaged: list[bool]
 ) -> Callable[[float, np.ndarray], np.ndarray]:
     n = p.n
 
     def fun(tt: float, x: np.ndarray) -> np.ndarray:
-        args, sigma, _ = p.solve(tt, x, fmode, resting)
+        args, sigma, _ = p.solve(tt, x, fmode, resting, engaged)
         iu = 1 + 3 * n
         power = [s * c.slip * float(c.ed(*args)) for s, c in zip(sigma, p.frictions, strict=True)]
         return np.array(
@@ -534,7 +574,11 @@ def simulate_modes(
     system = plant.system
     names = {b.name for b in system.branches}
     declared = [f"force({o})" if o in names else o for o in system.outputs]
-    default = declared or [*red.names, *(f"force({c.element.name})" for c in plant.frictions)]
+    default = declared or [
+        *red.names,
+        *(f"force({c.element.name})" for c in plant.frictions),
+        *(f"force({b.name})" for b in plant.one_sided),
+    ]
     specs = default if outputs is None else list(outputs)
     compiled = [_compile(plant, s) for s in specs]
     out_fns = [plant.with_signs(expr) for _, expr, _ in compiled]
@@ -545,10 +589,10 @@ def simulate_modes(
     stop_names = list(dict.fromkeys(c.element.name for c in plant.stops))
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n, nr = [], [], [], plant.n, len(plant.rate_index)
-    for a, b, dense, fmode, resting, extra in segments:
+    for a, b, dense, fmode, resting, engaged, extra in segments:
         for s in [a, *sorted([*grid[(grid > a) & (grid < b)], *extra]), *([b] if b > a else [])]:
             state = dense(s)
-            args, sigma, forces = plant.solve(float(s), state, fmode, resting)
+            args, sigma, forces = plant.solve(float(s), state, fmode, resting, engaged)
             ts.append(s)
             ys.append([float(np.asarray(f(*args, *sigma), dtype=float)) for f in out_fns])
             held = iter(forces[sum(1 for d in fmode if d == 0) :])
@@ -564,7 +608,10 @@ def simulate_modes(
                 )
                 for v in (float(d), sg * c.slip, float(dis))
             ]
-            xs.append([*args[1 : 1 + 2 * n], *state[2 * n : 2 * n + nr], *fr_rows, *stop_rows])
+            flags = [1.0 if on else 0.0 for on in engaged]
+            xs.append(
+                [*args[1 : 1 + 2 * n], *state[2 * n : 2 * n + nr], *fr_rows, *stop_rows, *flags]
+            )
     state_labels = (
         *red.names,
         *(f"velocity({q})" for q in red.names),
@@ -575,6 +622,7 @@ def simulate_modes(
             for what in ("mode", "force", "dissipated")
         ),
         *(f"{what}({name})" for name in stop_names for what in ("engaged", "force")),
+        *(f"engaged({b.name})" for b in plant.one_sided),
     )
     sim = Simulation(
         t=np.array(ts),
