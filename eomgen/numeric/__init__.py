@@ -5,7 +5,8 @@ The modules form a one-way chain (an import-linter ``layers`` contract in
 ``hold``, ``polynomials``, ``roundoff``, ``substitute``, ``units``) -> the bound
 models (``bound``) -> the results (``results``) -> binding (``bind``) -> the
 algorithms (``response``, then ``poles_zeros`` and ``asymptotic``, then
-``frequency``, ``figures``, ``simulate``, ``observe``, then identification) ->
+``frequency``, ``figures``, ``simulate``, ``observe``, then ``hybrid`` — the modes of
+friction, stops and backlash over ``simulate`` — then identification) ->
 the adapters to python-control and scipy (``interop``). No module imports one
 above it, not even inside a function.
 
@@ -33,8 +34,8 @@ import importlib
 from typing import Any
 
 from eomgen.numeric.bind import bind as bind
+from eomgen.numeric.hybrid import simulate as simulate
 from eomgen.numeric.observe import observe as observe
-from eomgen.numeric.simulate import simulate as simulate
 
 # public name -> module that defines it (one registry)
 _EXPORTS: dict[str, str] = {
@@ -93,7 +94,8 @@ _EXPORTS: dict[str, str] = {
     ),
     **dict.fromkeys(["to_control", "to_scipy"], "eomgen.numeric.interop"),
     # the other numeric modules' entry points (simulation, observations, identification)
-    **dict.fromkeys(["simulate", "engaged_at_end"], "eomgen.numeric.simulate"),
+    **dict.fromkeys(["simulate"], "eomgen.numeric.hybrid"),  # friction, stops: their modes
+    **dict.fromkeys(["engaged_at_end"], "eomgen.numeric.simulate"),
     **dict.fromkeys(["observe", "Behaviour"], "eomgen.numeric.observe"),
     **dict.fromkeys(["ElementValues", "behaviour_of", "element_values"], "eomgen.numeric.elements"),
     **dict.fromkeys(["Fit", "fit_frequency_response", "fit_response"], "eomgen.numeric.identify"),

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
-from eomgen.derivation import EOM
+from eomgen.derivation import EOM, derive
 from eomgen.derivation.common import branch_jacobian
 from eomgen.derivation.modes import friction_signs
 from eomgen.errors import ModelError, SimulationError
@@ -57,9 +57,18 @@ from eomgen.model.friction import Stop
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
 from eomgen.numeric.results import Event, EventKind, Simulation
-from eomgen.numeric.simulate import _SWITCH, _UNITS, _compile, _events, _initial, _Plant
+from eomgen.numeric.simulate import (
+    _MAX_SWITCHES,
+    _SWITCH,
+    _UNITS,
+    _compile,
+    _events,
+    _initial,
+    _Plant,
+)
+from eomgen.numeric.simulate import simulate as _simulate_smooth
 
-__all__ = ["REST_FRACTION", "has_modes", "simulate_modes"]
+__all__ = ["REST_FRACTION", "has_modes", "simulate", "simulate_modes"]
 
 #: A stop's bounces have converged when the rebound speed is below this fraction of
 #: the largest impact speed on it: the body is then at rest on the stop.
@@ -535,6 +544,58 @@ def _rhs(
         )
 
     return fun
+
+
+def simulate(
+    model: EOM | System,
+    t_final: float,
+    *,
+    values: Mapping | None = None,  # type: ignore[type-arg]
+    inputs: Mapping | None = None,  # type: ignore[type-arg]
+    x0: Mapping | None = None,  # type: ignore[type-arg]
+    outputs: list[str] | tuple[str, ...] | None = None,
+    max_step: float | None = None,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    points: int = 1001,
+    method: str = "DOP853",
+    max_switches: int | None = None,
+) -> Simulation:
+    r"""Integrate the equations of motion, switching friction, stops, backlash, cords and contacts.
+
+    The parameters, the result and the errors are those of
+    :func:`eomgen.numeric.simulate.simulate`, which runs a system without friction,
+    rigid stops or backlash; a system with them runs here (:func:`simulate_modes`),
+    with the states and events described there.
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> block = eg.System("block", (eg.Mass("m", at="x"), eg.Friction("f", between=("x", eg.GROUND),
+    ...     mu_k=0.5, normal=2)))
+    >>> sim = simulate(block, 3.0, values={"m": 1}, x0={"velocity(x)": 2})
+    >>> [(e.kind, round(e.time, 9)) for e in sim.events if e.kind != "turning point"]
+    [('stick', 2.0)]
+
+    (it stops at :math:`t = m v_0/(\mu_k N)` = 2 s.)
+    """
+    system = model if isinstance(model, System) else getattr(model.reduction, "system", None)
+    options = {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf}
+    if system is None or not has_modes(system):
+        return _simulate_smooth(
+            model, t_final, values=values, inputs=inputs, x0=x0, outputs=outputs,
+            max_step=max_step, rtol=rtol, atol=atol, points=points, method=method,
+            max_switches=max_switches,
+        )  # fmt: skip
+    if isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9:
+        msg = f"simulate: t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
+        raise ModelError(msg)
+    eom = derive(model).eom if isinstance(model, System) else model
+    return simulate_modes(
+        eom, float(t_final), values=values, inputs=inputs, x0=x0, outputs=outputs,
+        options=options, limit=_MAX_SWITCHES if max_switches is None else int(max_switches),
+        points=points,
+    )  # fmt: skip
 
 
 def simulate_modes(

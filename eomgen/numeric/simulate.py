@@ -525,15 +525,6 @@ def simulate(
     if eom.reduction is None:
         msg = "simulate needs an EOM that came from a derivation (it carries its system)"
         raise ModelError(msg)
-    limit = _MAX_SWITCHES if max_switches is None else int(max_switches)
-    options = {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf}
-    from eomgen.numeric import hybrid  # friction, stops and backlash: the modes' own loop
-
-    if hybrid.has_modes(eom.reduction.system):
-        return hybrid.simulate_modes(
-            eom, float(t_final), values=values, inputs=inputs, x0=x0, outputs=outputs,
-            options=options, limit=limit, points=points,
-        )  # fmt: skip
     plant = _Plant(eom, parameter_values(eom.reduction.system, values), inputs)
     default = [
         f"force({o})" if o in {b.name for b in plant.system.branches} else o
@@ -541,8 +532,13 @@ def simulate(
     ] or [*plant.red.names, *(f"force({b.name})" for b in plant.one_sided)]
     compiled = [_compile(plant, s) for s in (default if outputs is None else outputs)]
     out_fn = sp.lambdify(plant.args, [plant.bound(e) for _, e, _ in compiled], "numpy", cse=True)
+    limit = _MAX_SWITCHES if max_switches is None else int(max_switches)
     segments, events, stopped = _integrate(
-        plant, float(t_final), _initial(plant, x0), options, limit
+        plant,
+        float(t_final),
+        _initial(plant, x0),
+        {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf},
+        limit,
     )
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n = [], [], [], plant.n
