@@ -269,12 +269,13 @@ class _Run:
 
     def decide_frictions(self, tt: float, x: np.ndarray, candidates: list[int]) -> None:
         """Stick the candidates at rest whose stick force is within the limit; the others slip."""
-        p, todo = self.p, list(candidates)
-        for i in todo:
+        p, todo = self.p, []
+        for i in candidates:  # moving relative to each other: slipping that way
             v = float(p.frictions[i].ed(*p.base(tt, x)))
             if abs(v) > self.tol * (1 + abs(v)):
                 self.fmode[i] = 1 if v > 0 else -1
-                todo.remove(i)
+            else:
+                todo.append(i)
         for _ in range(len(todo) + 1):
             for i in todo:
                 self.fmode[i] = 0
