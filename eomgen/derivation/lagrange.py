@@ -31,7 +31,8 @@ from eomgen.derivation.eom import EOM, Derivation, Step
 from eomgen.derivation.modes import mode_steps
 from eomgen.kinematics import Reduction, reduce
 from eomgen.model import Friction, System
-from eomgen.notation import ddt, dot, equation, partial, product, virtual
+from eomgen.model.system import Inertial
+from eomgen.notation import Substitution, ddt, dot, equation, partial, product, virtual
 
 __all__ = ["lagrange"]
 
@@ -40,12 +41,12 @@ _V = sp.Dummy("v", real=True)
 MAX_SHOWN = 60
 
 
-def _mass_coefficient(m: object) -> sp.Expr:
+def _mass_coefficient(m: Inertial) -> sp.Expr:
     r"""The inertia coefficient read from the element's kinetic energy, a quadratic in v.
 
     :math:`T(1) + T(-1) - 2T(0)` is exactly :math:`\partial^2 T/\partial v^2` for a quadratic.
     """
-    T = m.kinetic_energy  # type: ignore[attr-defined]
+    T = m.kinetic_energy
     one = sp.Integer(1)
     return sp.expand(T(one) + T(-one) - 2 * T(sp.Integer(0)))
 
@@ -158,7 +159,7 @@ def _equation_steps(
         qj, qdj = red.q[j], qd[j]
         Qsym = sp.Symbol(f"Q_{name}")
         lhs = ddt(partial(Tsym, qdj)) - partial(Tsym, qj) + partial(Vsym, qj) + partial(Dsym, qdj)
-        eqs = (
+        eqs: tuple[sp.Eq, ...] = (
             equation(
                 partial(Tsym, qdj), p_j + (sp.Integer(0) if driven == 0 else sp.Symbol("p_u"))
             ),
@@ -206,9 +207,9 @@ def _energy_steps(red: Reduction) -> tuple[Step, ...]:
             D.append(d)
     for src in system.sources:
         if hasattr(src, "load"):
-            work.append(src.load * virtual(display_position(red, src.at)))  # type: ignore[union-attr]
+            work.append(src.load * virtual(display_position(red, src.at)))
     Tsym, Vsym, Dsym = sp.symbols("T V D")
-    reduce_nodes = {
+    reduce_nodes: Substitution = {
         display_position(red, n): x
         for n, x in zip(red.nodes, red.position, strict=True)
         if n not in red.prescribed and display_position(red, n) != x

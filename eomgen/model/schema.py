@@ -393,7 +393,7 @@ def expression_text(expr: sp.Expr) -> str:
     >>> expression_text(sp.E)
     'exp(1)'
     """
-    return str(_ExpressionPrinter().doprint(expr))
+    return str(_ExpressionPrinter().doprint(expr))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
@@ -529,7 +529,7 @@ def used_roles(system: System) -> dict[str, str]:
 def _symbols(system: System) -> set[sp.Symbol]:
     found = set(system.symbols)
     if system.gravity is not None:
-        found |= system.gravity.free_symbols  # type: ignore[arg-type]
+        found |= {x for x in system.gravity.free_symbols if isinstance(x, sp.Symbol)}
     return found
 
 
