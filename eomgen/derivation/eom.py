@@ -27,7 +27,8 @@ __all__ = ["EOM", "Derivation", "Force", "Step", "StepKind", "tidy", "time_varia
 #: energies (``"energy"``), Lagrange's equation for a coordinate (``"lagrange"``), the
 #: constraint forces solved (``"internal"``), the kinematics (``"kinematics"``), a Laplace
 #: transform step (``"laplace"``), an observation or an identification of a response
-#: (``"observation"``, ``"identification"``), the result (``"result"``), or untagged (``""``).
+#: (``"observation"``, ``"identification"``), a mode of friction, a stop or a backlash
+#: (``"mode"``), the result (``"result"``), or untagged (``""``).
 StepKind: TypeAlias = Literal[
     "",
     "energy",
@@ -37,6 +38,7 @@ StepKind: TypeAlias = Literal[
     "kinematics",
     "lagrange",
     "laplace",
+    "mode",
     "observation",
     "result",
 ]

@@ -22,6 +22,8 @@ k*x(t) + m*Derivative(v_b(t), t)
 
 from __future__ import annotations
 
+from typing import cast
+
 import sympy as sp
 
 from eomgen.derivation.common import branch_jacobian, extension
@@ -51,7 +53,7 @@ def friction_signs(expr: sp.Expr, edot: sp.Expr, replacement: sp.Expr) -> sp.Exp
             return -replacement
         return sp.sign(arg)
 
-    return expr.replace(sp.sign, swap)  # type: ignore[no-any-return]
+    return cast(sp.Expr, expr.replace(sp.sign, swap))
 
 
 def _accelerations(eom: EOM) -> tuple[sp.Symbol, ...]:
@@ -92,7 +94,9 @@ def stick_force(eom: EOM, f: Friction) -> sp.Expr:
         raise ModelError(msg)
     _e, edot = extension(red, f, reduced=True)
     F = sp.Symbol(f"F_{f.name}", real=True)
-    forcing = [friction_signs(r, edot, F / f.slip_force) for r in eom.forcing]
+    forcing = [
+        friction_signs(eom.forcing[i], edot, F / f.slip_force) for i in range(eom.forcing.rows)
+    ]
     acc = _accelerations(eom)
     rule = {q.diff(t, 2): a for q, a in zip(eom.q, acc, strict=True)}
     M = sp.Matrix(eom.mass_matrix)

@@ -244,7 +244,7 @@ def linearize(eom: EOM, at: OperatingPoint | Values | None = None) -> LinearMode
             eom.system_name,
             eom.reduction,
         )
-    if any(fi.has(sp.sign) for fi in eom.forcing):  # Coulomb friction
+    if any(eom.forcing[i].has(sp.sign) for i in range(eom.forcing.rows)):  # Coulomb friction
         msg = (
             f"the equations of motion of '{eom.system_name}' hold Coulomb friction "
             "(the sign of a relative velocity), which has no linearization: simulate them"

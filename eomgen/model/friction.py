@@ -29,6 +29,7 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import sympy as sp
 
@@ -124,12 +125,12 @@ class Friction:
     @property
     def slip_force(self) -> sp.Expr:
         r"""The kinetic friction force :math:`\mu_k N`."""
-        return product(self.mu_k, self.normal_force)
+        return product(cast(sp.Expr, self.mu_k), self.normal_force)
 
     @property
     def breakaway_force(self) -> sp.Expr:
         r"""The largest static friction force :math:`\mu_s N`."""
-        return product(self.mu_s, self.normal_force)
+        return product(cast(sp.Expr, self.mu_s), self.normal_force)
 
     @property
     def law(self) -> sp.Expr:
@@ -288,7 +289,7 @@ class Backlash:
     @property
     def half(self) -> sp.Expr:
         """Half the band, where the teeth touch."""
-        return self.band / 2  # type: ignore[operator,no-any-return]
+        return cast(sp.Expr, self.band) / 2
 
     @property
     def rigid(self) -> bool:
@@ -323,7 +324,7 @@ class Backlash:
         if self.k is None:
             return _ZERO
         h = self.half
-        return self.k * (e - sp.Max(-h, sp.Min(h, e)))  # type: ignore[no-any-return]
+        return self.k * (e - sp.Max(-h, sp.Min(h, e)))
 
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         """Return the mesh torque at twist ``e``."""

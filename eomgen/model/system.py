@@ -499,8 +499,8 @@ class System(display.Shown):
 
     @property
     def branches(self) -> tuple[Branch, ...]:
-        """Springs, dampers, cords and contacts."""
-        return self.of_type(*_BRANCH)
+        """Springs, dampers, cords, contacts, friction elements, stops and backlash."""
+        return tuple(e for e in self.elements if isinstance(e, _BRANCH))
 
     @property
     def transformers(self) -> tuple[Transformer, ...]:

@@ -17,7 +17,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import sympy as sp
@@ -65,13 +65,14 @@ class _Constraint:
         self.e = plant.fn(e)
         self.ed = plant.fn(ed)
         self.edd = plant.fn(ed.diff(t))
-        self.J = plant.fn(sp.Matrix([[e.diff(qi) for qi in q]]))
+        self.J = plant.fn(cast(sp.Expr, sp.Matrix([[e.diff(qi) for qi in q]])))
         self.edot_bound = plant.bound(ed)
         name = b.name
         if isinstance(b, Friction):
             try:
-                mu_k, mu_s = float(plant.bound(b.mu_k)), float(plant.bound(b.mu_s))
-                normal = float(plant.bound(b.normal_force))
+                mu_k = float(plant.bound(cast(sp.Expr, b.mu_k)))
+                mu_s = float(plant.bound(cast(sp.Expr, b.mu_s)))
+                normal = float(plant.bound(b.normal_force))  # (constants, or TypeError)
             except TypeError:
                 msg = f"friction '{name}': mu_k, mu_s and the normal force must be constants (N = {b.normal_force})"
                 raise ModelError(msg) from None
@@ -120,7 +121,7 @@ class _HybridPlant(_Plant):
         ]  # rigid backlash: a stop on each flank
         self.backlashes = [b for b in branches if isinstance(b, Backlash) and not b.rigid]
         self.sigma = sp.symbols(f"SIGMA0:{len(self.frictions)}", real=True)
-        forcing = sp.Matrix(eom.forcing)
+        forcing: Any = sp.Matrix(eom.forcing)
         for b, flag in zip(self.one_sided, self.S, strict=True):  # cords, contacts: when engaged
             e, ed = self.extension(b)
             jac = sp.Matrix([e.diff(q) for q in eom.q])

@@ -43,6 +43,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -59,8 +60,8 @@ __all__ = ["REST_FRACTION", "has_modes", "simulate", "simulate_modes"]
 
 
 def _integrate(
-    run: _Run, t_final: float, x: np.ndarray, options: dict, limit: int
-) -> tuple[list, bool]:  # type: ignore[type-arg]
+    run: _Run, t_final: float, x: np.ndarray, options: dict[str, Any], limit: int
+) -> tuple[list[Any], bool]:
     """Integrate piecewise between switches and input jumps; return the segments and whether stopped."""
     from scipy.integrate import solve_ivp
 

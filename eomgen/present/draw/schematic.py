@@ -279,21 +279,23 @@ class Builder:
                 if rotational:
                     c = _add(origin, u, along[k])
                     r = radius[k]
-                    b = Body(n, True, c[0], c[1], u, u, r, r, bool(self.masses.get(n)), look=look)
+                    body = Body(
+                        n, True, c[0], c[1], u, u, r, r, bool(self.masses.get(n)), look=look
+                    )
                     sense = s.coordinate(n).sense
-                    b.sense = -1 if sense == Sense.CW else 1
+                    body.sense = -1 if sense == Sense.CW else 1
                 else:
                     shift = (lo + hi) / 2 * lane_w
                     c = _add(_add(origin, u, along[k]), v, shift)
                     hv = (hi - lo) / 2 * lane_w + pads[k]
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
-                    b = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
-                    b.shift = shift
+                    body = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
+                    body.shift = shift
                     if n in self.wheel:  # as large as its elements' lanes
                         self.wheel[n] = max(self.wheel[n], (hi - lo) / 2 * lane_w + 12)
-                        b.hu = b.hv = self.wheel[n]
-                        b.look = "wheel"
-                bodies[n] = b
+                        body.hu = body.hv = self.wheel[n]
+                        body.look = "wheel"
+                bodies[n] = body
             shapes = [self._body_shapes(b) for b in bodies.values()]
             first = _add(
                 origin, u, along[min(0, ground_slot)] + (PITCH / 2 - 24 if ground_slot < 0 else 0)
@@ -308,12 +310,12 @@ class Builder:
                 shapes.append([G.oriented_box(first, last, max(lanes_px) + 12)])
             if self.lay.shapes_free([x for sh in shapes for x in sh]):
                 break
-        for n, b in bodies.items():
-            b.pos = self._positive(
-                n, b, start, ground_slot >= nslots and start is None, ground_slot, slot
+        for n, body in bodies.items():
+            body.pos = self._positive(
+                n, body, start, ground_slot >= nslots and start is None, ground_slot, slot
             )
-            self.lay.bodies[n] = b
-            self._draw_body(b)
+            self.lay.bodies[n] = body
+            self._draw_body(body)
         self.placed_groups.add(gi)
         # ground wall(s) and elements
         wall = _add(

@@ -12,6 +12,8 @@ Examples
 
 from __future__ import annotations
 
+from typing import cast
+
 import sympy as sp
 
 from eomgen.model import Backlash, Friction, Stop
@@ -141,6 +143,6 @@ def nonsmooth_label(e: object) -> tuple[Runs, str] | None:
         if k:
             runs.append(Run(", "))
             tex += ", "
-        runs += runs_of(value)
+        runs += runs_of(cast(sp.Basic, value))
         tex += latex(value)
     return tuple(runs), f"${tex}$"
