@@ -264,8 +264,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         zeros,
     )
     from eomgen.numeric.bind import bind
+    from eomgen.numeric.hybrid import simulate
     from eomgen.numeric.observe import observe
-    from eomgen.numeric.simulate import simulate
     from eomgen.present import to_json, to_latex, to_markdown, to_text
     from eomgen.present.draw import Drawing, draw
     from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
