@@ -58,6 +58,10 @@ _EXPORTS: dict[str, str] = {
             "RotationalDamper",
             "Cord",
             "Contact",
+            "Friction",
+            "Stop",
+            "RotationalStop",
+            "Backlash",
             "Gear",
             "Drum",
             "Lever",
@@ -211,6 +215,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         GROUND,
         OMEGA,
         RATE,
+        Backlash,
         Bar,
         Cable,
         Contact,
@@ -219,6 +224,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         Damper,
         Drum,
         Force,
+        Friction,
         Gear,
         Inertia,
         Lever,
@@ -227,7 +233,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         Parameter,
         Pulley,
         RotationalDamper,
+        RotationalStop,
         Spring,
+        Stop,
         System,
         Torque,
         TorsionalSpring,
@@ -264,8 +272,8 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
         zeros,
     )
     from eomgen.numeric.bind import bind
+    from eomgen.numeric.hybrid import simulate
     from eomgen.numeric.observe import observe
-    from eomgen.numeric.simulate import simulate
     from eomgen.present import to_json, to_latex, to_markdown, to_text
     from eomgen.present.draw import Drawing, draw
     from eomgen.present.maps import design_map

@@ -11,13 +11,16 @@ from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import (
     GROUND,
+    Backlash,
     Contact,
     Cord,
     Damper,
     Force,
+    Friction,
     Motion,
     MotionKind,
     Spring,
+    Stop,
     TorsionalSpring,
 )
 from eomgen.model.system import Branch, Inertial
@@ -68,6 +71,12 @@ def branch_label(b: Branch) -> str:
             kind = "cord"
         case Contact():
             kind = "contact"
+        case Friction():
+            kind = "friction"
+        case Stop():
+            kind = "stop"
+        case Backlash():
+            kind = "backlash"
         case Damper() if b.domain.value == "rotational":
             kind = "rotational damper"
         case _:

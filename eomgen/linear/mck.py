@@ -244,6 +244,12 @@ def linearize(eom: EOM, at: OperatingPoint | Values | None = None) -> LinearMode
             eom.system_name,
             eom.reduction,
         )
+    if any(eom.forcing[i].has(sp.sign) for i in range(eom.forcing.rows)):  # Coulomb friction
+        msg = (
+            f"the equations of motion of '{eom.system_name}' hold Coulomb friction "
+            "(the sign of a relative velocity), which has no linearization: simulate them"
+        )
+        raise NonlinearError(msg)
     if at is None:
         msg = (
             f"the equations of motion of '{eom.system_name}' are nonlinear: give an operating "

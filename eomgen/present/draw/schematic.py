@@ -30,9 +30,11 @@ import sympy as sp
 
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
+from eomgen.model.friction import Backlash, Friction, Stop
 from eomgen.model.sources import Motion
 from eomgen.model.transformers import Drum, Gear, Sense
 from eomgen.present.draw import glyphs as G
+from eomgen.present.draw import stops
 from eomgen.present.draw.chains import (
     chain_order,
     groups,
@@ -277,21 +279,23 @@ class Builder:
                 if rotational:
                     c = _add(origin, u, along[k])
                     r = radius[k]
-                    b = Body(n, True, c[0], c[1], u, u, r, r, bool(self.masses.get(n)), look=look)
+                    body = Body(
+                        n, True, c[0], c[1], u, u, r, r, bool(self.masses.get(n)), look=look
+                    )
                     sense = s.coordinate(n).sense
-                    b.sense = -1 if sense == Sense.CW else 1
+                    body.sense = -1 if sense == Sense.CW else 1
                 else:
                     shift = (lo + hi) / 2 * lane_w
                     c = _add(_add(origin, u, along[k]), v, shift)
                     hv = (hi - lo) / 2 * lane_w + pads[k]
                     hu = {"mass": 24.0, "carriage": 14.0, "plate": 2.5, "dot": 3.5}[look]
-                    b = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
-                    b.shift = shift
+                    body = Body(n, False, c[0], c[1], u, u, hu, hv, look == "mass", look=look)
+                    body.shift = shift
                     if n in self.wheel:  # as large as its elements' lanes
                         self.wheel[n] = max(self.wheel[n], (hi - lo) / 2 * lane_w + 12)
-                        b.hu = b.hv = self.wheel[n]
-                        b.look = "wheel"
-                bodies[n] = b
+                        body.hu = body.hv = self.wheel[n]
+                        body.look = "wheel"
+                bodies[n] = body
             shapes = [self._body_shapes(b) for b in bodies.values()]
             first = _add(
                 origin, u, along[min(0, ground_slot)] + (PITCH / 2 - 24 if ground_slot < 0 else 0)
@@ -306,12 +310,12 @@ class Builder:
                 shapes.append([G.oriented_box(first, last, max(lanes_px) + 12)])
             if self.lay.shapes_free([x for sh in shapes for x in sh]):
                 break
-        for n, b in bodies.items():
-            b.pos = self._positive(
-                n, b, start, ground_slot >= nslots and start is None, ground_slot, slot
+        for n, body in bodies.items():
+            body.pos = self._positive(
+                n, body, start, ground_slot >= nslots and start is None, ground_slot, slot
             )
-            self.lay.bodies[n] = b
-            self._draw_body(b)
+            self.lay.bodies[n] = body
+            self._draw_body(body)
         self.placed_groups.add(gi)
         # ground wall(s) and elements
         wall = _add(
@@ -460,6 +464,12 @@ class Builder:
                 self.lay.sides[(name, n)] = u if other > k else _neg(u)
         if isinstance(b, Contact):
             prims, sh = self._contact(p0, p1, b, i == ground_slot, u, v)
+        elif isinstance(b, Friction):
+            prims, sh = stops.friction_pad(p0, p1)
+        elif isinstance(b, Stop):
+            prims, sh = stops.stop(p0, p1, body_first=j == ground_slot)
+        elif isinstance(b, Backlash):
+            prims, sh = stops.backlash(p0, p1)
         elif isinstance(b, Cord):
             prims, sh = G.spring(p0, p1, amplitude=5.0, coils=8)
             prims = [Line(p.points, width=1.2, dash=False) for p in prims]
@@ -476,7 +486,7 @@ class Builder:
         extra = ""
         if isinstance(b, Cord) and b.slack_length != 0:
             extra = "slack"
-        if isinstance(b, Contact) and b.gap != 0:
+        if isinstance(b, Contact | Stop) and b.gap != 0:
             extra = "gap"
         self.lay.pending.append(
             (
