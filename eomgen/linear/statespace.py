@@ -35,6 +35,11 @@ __all__ = ["StateSpace", "state_space"]
 class StateSpace(display.Shown):
     """A symbolic state-space model with labelled states, inputs and outputs.
 
+    ``quantities`` says what each output measures (``"length"``, ``"force"``, ...: a key
+    of :data:`eomgen.model.units.ROLES`, ``""`` for a mixed sum), as the output language
+    (:func:`eomgen.linear.language.parse_output`) reports it; a bound state space takes
+    its outputs' units from it. Empty when the model was built by hand.
+
     Examples
     --------
     >>> import eomgen as eg
@@ -56,6 +61,7 @@ class StateSpace(display.Shown):
     outputs: tuple[str, ...]
     system_name: str = ""
     state_labels: tuple[str, ...] = ()
+    quantities: tuple[str, ...] = ()
 
     @property
     def n_states(self) -> int:
@@ -265,4 +271,5 @@ def state_space(
         tuple(y.label for y in ys),
         lin.system_name,
         tuple(v.label for v in ode.variables),
+        tuple(y.quantity for y in ys),
     )

@@ -86,8 +86,9 @@ def select(
         tuple(outputs),
         model.system_name,
         model.state_labels,
+        tuple(model.quantities[r] for r in rows) if model.quantities else (),
     )
-    return ss, ("",) * len(outputs)
+    return ss, tuple(unit_of_quantity(q) for q in ss.quantities) or ("",) * len(outputs)
 
 
 def numeric(ss: StateSpace, symbols: Sequence[sp.Symbol]) -> Callable[[np.ndarray], Matrices]:

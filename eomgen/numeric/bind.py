@@ -167,7 +167,7 @@ def bind(
         case TransferFunction():
             return _bind_tf(obj, exact, used)
         case StateSpace():
-            return bound_state_space(obj, exact, used, system)
+            return bound_state_space(obj, exact, used)
         case LinearModel():
             M, C, K, B0, B1, B2, f0 = (
                 numeric_matrix(X, exact)

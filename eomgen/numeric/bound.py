@@ -29,7 +29,6 @@ from eomgen import display
 from eomgen.derivation import EOM
 from eomgen.errors import ModelError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
-from eomgen.model import System
 from eomgen.notation import s
 from eomgen.numeric.lti import dc_gain_matrix, realization
 from eomgen.numeric.polynomials import coefficients_and_roots
@@ -41,7 +40,7 @@ from eomgen.numeric.substitute import (
     numeric_values,
     symbol_values,
 )
-from eomgen.numeric.units import unit_of_label, unit_of_quantity
+from eomgen.numeric.units import unit_of_quantity
 
 __all__ = [
     "BoundEOM",
@@ -189,7 +188,6 @@ class BoundLinearModel(display.Shown):
                 state_space(lin.subs(exact), outputs=[*specs], inputs=inputs),
                 exact,
                 self.values,
-                lin.reduction.system if lin.reduction else None,
             )
         cols = [lin.input_index(u) for u in chosen]
         n = len(self.names)
@@ -347,10 +345,11 @@ def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> 
     raise ModelError(msg)
 
 
-def bound_state_space(
-    ss: StateSpace, exact: Exact, used: Values, system: System | None
-) -> BoundStateSpace:
-    """Return ``ss`` with the ``exact`` values substituted (``used`` records them; ``system`` names units)."""
+def bound_state_space(ss: StateSpace, exact: Exact, used: Values) -> BoundStateSpace:
+    """Return ``ss`` with the ``exact`` values substituted (``used`` records them).
+
+    The outputs' units are those of the quantities ``ss`` carries (``""`` without one).
+    """
     A, B, C, D = (numeric_matrix(X, exact) for X in (ss.A, ss.B, ss.C, ss.D))
     n, m, p = len(ss.states), len(ss.inputs), len(ss.outputs)
     labels = ss.state_labels or tuple(str(x) for x in ss.states)
@@ -362,7 +361,7 @@ def bound_state_space(
         labels,
         ss.inputs,
         ss.outputs,
-        tuple(unit_of_label(o, system) for o in ss.outputs),
+        tuple(unit_of_quantity(q) for q in ss.quantities) or ("",) * p,
         used,
         ss.system_name,
         ss,
