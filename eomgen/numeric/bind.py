@@ -28,7 +28,7 @@ eomgen.errors.UnboundParameterError: cannot bind the transfer function z/F of 'c
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, Literal, overload
 
 import sympy as sp
 
@@ -42,6 +42,7 @@ from eomgen.numeric.bound import (
     BoundLinearModel,
     BoundStateSpace,
     BoundTransferFunction,
+    ParameterValues,
     Values,
     bound_state_space,
 )
@@ -53,7 +54,7 @@ __all__ = ["bind", "parameter_values"]
 
 
 def parameter_values(
-    system: System, overrides: Mapping[Any, Any] | None = None
+    system: System, overrides: ParameterValues | None = None
 ) -> dict[sp.Symbol, float]:
     """Return the SI values of ``system``'s parameters: those declared, updated by ``overrides``.
 
@@ -97,14 +98,76 @@ def _describe(obj: Any) -> str:
     return f"{what} of '{name}'" if name else what
 
 
+#: What :func:`bind` takes: a symbolic model, or a bound one to bind again.
+Bindable = (
+    TransferFunction
+    | StateSpace
+    | LinearModel
+    | EOM
+    | BoundTransferFunction
+    | BoundStateSpace
+    | BoundLinearModel
+    | BoundEOM
+)
+#: What :func:`bind` returns: a bound model (or, with ``partial``, the symbolic one).
+Bound = BoundTransferFunction | BoundStateSpace | BoundLinearModel | BoundEOM
+
+
+@overload
 def bind(
-    obj: Any,
-    values: Mapping[Any, Any] | System | None = None,
+    obj: TransferFunction | BoundTransferFunction,
+    values: ParameterValues | System | None = ...,
+    /,
+    *,
+    partial: Literal[False] = ...,
+    **kw: object,
+) -> BoundTransferFunction: ...
+@overload
+def bind(
+    obj: StateSpace | BoundStateSpace,
+    values: ParameterValues | System | None = ...,
+    /,
+    *,
+    partial: Literal[False] = ...,
+    **kw: object,
+) -> BoundStateSpace: ...
+@overload
+def bind(
+    obj: LinearModel | BoundLinearModel,
+    values: ParameterValues | System | None = ...,
+    /,
+    *,
+    partial: Literal[False] = ...,
+    **kw: object,
+) -> BoundLinearModel: ...
+@overload
+def bind(
+    obj: EOM | BoundEOM,
+    values: ParameterValues | System | None = ...,
+    /,
+    *,
+    partial: Literal[False] = ...,
+    **kw: object,
+) -> BoundEOM: ...
+@overload
+def bind(
+    obj: Bindable,
+    values: ParameterValues | System | None = ...,
+    /,
+    *,
+    partial: bool = ...,
+    **kw: object,
+) -> Bound | TransferFunction | StateSpace | LinearModel | EOM: ...
+
+
+def bind(
+    obj: Bindable,
+    values: ParameterValues | System | None = None,
     /,
     *,
     partial: bool = False,
-    **kw: Any,
-) -> Any:
+    **kw: object,
+) -> Bound | TransferFunction | StateSpace | LinearModel | EOM:
     """Substitute parameter values into a symbolic model and return its numeric (bound) form.
 
     Parameters
@@ -125,6 +188,8 @@ def bind(
     Returns
     -------
     BoundTransferFunction, BoundStateSpace, BoundLinearModel or BoundEOM
+        Of the kind of ``obj`` (type checkers see which); with ``partial`` and some
+        parameter without a value, the symbolic ``obj`` with the others substituted.
 
     Raises
     ------
@@ -140,12 +205,16 @@ def bind(
             parameter_values(values) if isinstance(values, System) else dict(values or {})
         )
         if isinstance(obj.source, BoundTransferFunction):  # a realization of a transfer function
-            return bind(obj.source, merged, partial=partial, **kw).state_space()
+            tf = bind(obj.source, merged, partial=partial, **kw)
+            return tf.state_space() if isinstance(tf, BoundTransferFunction) else tf
+        if obj.source is None:
+            msg = f"bind() takes a symbolic model; this {type(obj).__name__} was built from numbers"
+            raise TypeError(msg)
         return bind(obj.source, merged, partial=partial, **kw)
     free = free_parameters(obj)
     red = getattr(obj, "reduction", None)
     system = values if isinstance(values, System) else (red.system if red is not None else None)
-    given = {**(dict(values) if isinstance(values, Mapping) else {}), **kw}
+    given: dict[Any, object] = {**(dict(values) if isinstance(values, Mapping) else {}), **kw}
     if system is not None:
         by_name = {x.name: v for x, v in system.values(given).items()}
     else:

@@ -19,6 +19,7 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, TypeAlias
 
@@ -45,9 +46,13 @@ from eomgen.numeric.units import unit_of_quantity
 __all__ = [
     "BoundEOM",
     "BoundLinearModel",
+    "BoundModel",
     "BoundStateSpace",
     "BoundTransferFunction",
+    "Model",
+    "ParameterValues",
     "StateSpaceSource",
+    "SymbolicModel",
     "Values",
     "bound_state_space",
 ]
@@ -370,3 +375,14 @@ def bound_state_space(ss: StateSpace, exact: Exact, used: Values) -> BoundStateS
 
 #: The provenance of a bound state space.
 StateSpaceSource: TypeAlias = StateSpace | BoundTransferFunction | BoundLinearModel | None
+
+#: Parameter values as a user gives them: keyed by name (``str``) or ``sp.Symbol``; numbers
+#: (SI), pint quantities or strings with a unit (``"5e4 N/m"``). The key is ``Any`` because a
+#: ``Mapping`` is invariant in its key: ``dict[str, float]`` is not a ``Mapping[str | Symbol, ...]``.
+ParameterValues: TypeAlias = Mapping[Any, object]
+#: A numeric model the algorithms take as it is.
+BoundModel: TypeAlias = BoundTransferFunction | BoundStateSpace | BoundLinearModel
+#: A symbolic linear model: the algorithms bind it first (every parameter must be a number).
+SymbolicModel: TypeAlias = TransferFunction | StateSpace | LinearModel
+#: What the numeric algorithms (responses, poles, frequency responses, figures) accept.
+Model: TypeAlias = BoundModel | SymbolicModel

@@ -14,17 +14,36 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any
+from typing import overload
 
-from eomgen.linear import TransferFunction
-from eomgen.numeric.bound import BoundTransferFunction
+import numpy as np
+import sympy as sp
+
+from eomgen.linear import LinearModel, StateSpace, TransferFunction
+from eomgen.numeric.bound import (
+    BoundLinearModel,
+    BoundStateSpace,
+    BoundTransferFunction,
+    Model,
+)
 from eomgen.numeric.lti import transmission_zeros
 from eomgen.numeric.response import as_state_space
 
 __all__ = ["dc_gain", "poles", "zeros"]
 
+#: The models answered with numpy arrays (a symbolic one is bound first).
+_Arrays = BoundStateSpace | BoundLinearModel | StateSpace | LinearModel
 
-def dc_gain(model: Any) -> Any:
+
+@overload
+def dc_gain(model: TransferFunction) -> sp.Expr: ...
+@overload
+def dc_gain(model: BoundTransferFunction) -> float: ...
+@overload
+def dc_gain(model: _Arrays) -> np.ndarray: ...
+
+
+def dc_gain(model: Model) -> sp.Expr | float | np.ndarray:
     """Return the DC gain: a matrix for a state space, a number for a transfer function.
 
     For a singular :math:`A` the limit :math:`s \\to 0` is taken (Richardson
@@ -36,7 +55,13 @@ def dc_gain(model: Any) -> Any:
     return as_state_space(model).dc_gain()
 
 
-def poles(model: Any) -> Any:
+@overload
+def poles(model: TransferFunction) -> list[sp.Expr]: ...
+@overload
+def poles(model: BoundTransferFunction | _Arrays) -> np.ndarray: ...
+
+
+def poles(model: Model) -> list[sp.Expr] | np.ndarray:
     """Return the poles (rad/s): a numpy array for a bound model, sympy roots for a symbolic one."""
     if isinstance(model, TransferFunction):
         return model.poles()
@@ -45,7 +70,19 @@ def poles(model: Any) -> Any:
     return as_state_space(model).poles()
 
 
-def zeros(model: Any, *, input: str | None = None, output: str | None = None) -> Any:
+@overload
+def zeros(
+    model: TransferFunction, *, input: str | None = ..., output: str | None = ...
+) -> list[sp.Expr]: ...
+@overload
+def zeros(
+    model: BoundTransferFunction | _Arrays, *, input: str | None = ..., output: str | None = ...
+) -> np.ndarray: ...
+
+
+def zeros(
+    model: Model, *, input: str | None = None, output: str | None = None
+) -> list[sp.Expr] | np.ndarray:
     """Return the zeros of one input-output pair (transmission zeros of a state space)."""
     if isinstance(model, TransferFunction):
         return model.zeros()

@@ -18,21 +18,25 @@ Examples
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 
 from eomgen.errors import ModelError
 from eomgen.numeric.bind import bind
-from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
 from eomgen.numeric.hold import augmented, constant_input, expm, first_order_hold_states
 from eomgen.numeric.lti import default_window, excited
 from eomgen.numeric.results import ResponseKind, TimeResponse
 
 __all__ = [
+    "InitialState",
+    "Input",
     "Piecewise",
+    "Times",
     "as_state_space",
     "forced_response",
     "impulse_response",
@@ -57,7 +61,7 @@ class Piecewise:
     0.5
     """
 
-    steps: tuple[tuple[float, Any], ...]
+    steps: Sequence[tuple[float, npt.ArrayLike]]
 
     def __post_init__(self) -> None:
         try:
@@ -71,12 +75,22 @@ class Piecewise:
             msg = f"piecewise input: give (t_start, value) pairs in time order, got {self.steps!r}"
             raise ModelError(msg)
 
-    def value(self, time: float) -> Any:
+    def value(self, time: float) -> npt.ArrayLike:
         """Return the input's value at ``time`` (right-continuous)."""
         return next((v for start, v in reversed(self.steps) if time >= start), 0.0)
 
 
-def as_state_space(model: Any) -> BoundStateSpace:
+#: Sample times (s): an array or a list of floats; ``None`` for the default grid.
+Times: TypeAlias = npt.ArrayLike | None
+#: An initial state: one value per state, or a map from state labels (``"x"``, ``"x'"``,
+#: ``"velocity(x)"``) or state symbols to values; ``None`` for rest.
+InitialState: TypeAlias = npt.ArrayLike | Mapping[Any, float] | None
+#: An input of :func:`forced_response`: samples at ``t``, a function of time (called with
+#: the array of times, or with one time at a time), a :class:`Piecewise` input or a constant.
+Input: TypeAlias = Piecewise | Callable[[Any], npt.ArrayLike] | npt.ArrayLike
+
+
+def as_state_space(model: Model) -> BoundStateSpace:
     """Return the bound state space behind ``model`` (binding a symbolic model without parameters)."""
     if isinstance(model, BoundStateSpace):
         return model
@@ -88,7 +102,7 @@ def as_state_space(model: Any) -> BoundStateSpace:
     return as_state_space(bind(model))
 
 
-def _grid(t: Any, t_final: float | None, n: int, poles: Callable[[], np.ndarray]) -> np.ndarray:
+def _grid(t: Times, t_final: float | None, n: int, poles: Callable[[], np.ndarray]) -> np.ndarray:
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 2 <= n <= 10**7:
         msg = f"n: give a number of samples from 2 to 10^7, got {n!r}"
         raise ModelError(msg)
@@ -138,15 +152,17 @@ def _result(
     )
 
 
-def _setup(model: Any, input: str | None, t: Any, t_final: float | None, n: int) -> tuple:
+def _setup(
+    model: Model, input: str | None, t: Times, t_final: float | None, n: int
+) -> tuple[BoundStateSpace, int, np.ndarray]:
     ss = as_state_space(model)
     k = ss.input_index(input)
     return ss, k, _grid(t, t_final, n, lambda: excited(ss.A, ss.C, ss.B[:, k]))
 
 
 def step_response(
-    model: Any,
-    t: Any = None,
+    model: Model,
+    t: Times = None,
     *,
     amplitude: float = 1.0,
     input: str | None = None,
@@ -184,8 +200,8 @@ def step_response(
 
 
 def impulse_response(
-    model: Any,
-    t: Any = None,
+    model: Model,
+    t: Times = None,
     *,
     amplitude: float = 1.0,
     input: str | None = None,
@@ -202,7 +218,7 @@ def impulse_response(
     return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "impulse", k, amplitude)
 
 
-def _initial_state(ss: BoundStateSpace, x0: Any) -> np.ndarray:
+def _initial_state(ss: BoundStateSpace, x0: InitialState) -> np.ndarray:
     if x0 is None:
         return np.zeros(ss.n_states)
     if not isinstance(x0, Mapping):
@@ -227,7 +243,12 @@ def _initial_state(ss: BoundStateSpace, x0: Any) -> np.ndarray:
 
 
 def initial_response(
-    model: Any, x0: Any, t: Any = None, *, t_final: float | None = None, n: int = 1000
+    model: Model,
+    x0: InitialState,
+    t: Times = None,
+    *,
+    t_final: float | None = None,
+    n: int = 1000,
 ) -> TimeResponse:
     """Return the free response from an initial state, all inputs zero.
 
@@ -253,7 +274,7 @@ def initial_response(
     return _result(ss, times, X, np.zeros((len(ss.inputs), times.size)), "initial", None)
 
 
-def _vector(ss: BoundStateSpace, value: Any, k: int | None) -> np.ndarray:
+def _vector(ss: BoundStateSpace, value: npt.ArrayLike, k: int | None) -> np.ndarray:
     v = np.atleast_1d(np.asarray(value, dtype=float))
     if v.size == len(ss.inputs) and (v.size > 1 or k is None):
         return v
@@ -267,7 +288,7 @@ def _vector(ss: BoundStateSpace, value: Any, k: int | None) -> np.ndarray:
 
 def _piecewise(
     ss: BoundStateSpace, u: Piecewise, times: np.ndarray, x: np.ndarray, k: int | None
-) -> tuple:
+) -> tuple[np.ndarray, np.ndarray]:
     starts = [float(a) for a, _ in u.steps]
     edges = [0.0, *[a for a in starts if a > 0], np.inf]
     X, U = np.zeros((times.size, ss.n_states)), np.zeros((len(ss.inputs), times.size))
@@ -286,11 +307,11 @@ def _piecewise(
 
 
 def forced_response(
-    model: Any,
-    u: Any,
-    t: Any = None,
+    model: Model,
+    u: Input,
+    t: Times = None,
     *,
-    x0: Any = None,
+    x0: InitialState = None,
     input: str | None = None,
     t_final: float | None = None,
     n: int = 1000,
@@ -341,17 +362,20 @@ def forced_response(
         raise ModelError(msg)
     times = _grid(t, t_final, n, lambda: excited(ss.A, ss.C, ss.B.sum(axis=1) + x))
     samples = _samples(u, times) if callable(u) else np.asarray(u, dtype=float)
-    if samples.ndim == 1 and k is None:
+    if samples.ndim > 1:
+        U = samples
+    elif k is None:
         msg = f"forced_response: say which input u drives (inputs: {', '.join(ss.inputs)})"
         raise ModelError(msg)
-    U = samples if samples.ndim > 1 else np.eye(len(ss.inputs))[:, [k]] * samples[None, :]
+    else:
+        U = np.eye(len(ss.inputs))[:, [k]] * samples[None, :]
     if U.shape != (len(ss.inputs), times.size):
         msg = f"u: expected {times.size} samples per input, got shape {samples.shape}"
         raise ModelError(msg)
     return _result(ss, times, first_order_hold_states(ss.A, ss.B, U, times, x), U, "forced", k)
 
 
-def _samples(f: Callable[..., Any], times: np.ndarray) -> np.ndarray:
+def _samples(f: Callable[[Any], npt.ArrayLike], times: np.ndarray) -> np.ndarray:
     try:
         if (out := np.asarray(f(times), dtype=float)).shape[-1:] == times.shape:
             return out
