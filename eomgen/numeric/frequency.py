@@ -12,7 +12,7 @@ Frequencies are in rad/s (``omega``) unless a name says Hz.
 
 Examples
 --------
->>> from eomgen.numeric.bound import BoundTransferFunction
+>>> from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
 >>> H = BoundTransferFunction.from_coefficients([1], [1, 1, 100])  # 4.17: m = 1, b = 1, k = 100
 >>> f = frequency_response(H, [10.0])
 >>> round(float(abs(f.H[0, 0])), 12)  # 1/(b*omega) at omega = sqrt(k/m)
@@ -23,16 +23,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import cast, overload
 
 import numpy as np
+import numpy.typing as npt
 import sympy as sp
 
 from eomgen.errors import ModelError, NumericalError
 from eomgen.linear import TransferFunction
 from eomgen.notation import omega as w_symbol
 from eomgen.notation import s
-from eomgen.numeric.bound import BoundTransferFunction
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
 from eomgen.numeric.lti import excited
 from eomgen.numeric.response import as_state_space
 from eomgen.numeric.results import FrequencyResponse, MagnitudePhase, Sinusoid
@@ -183,7 +184,9 @@ def _modal(
     return evaluate
 
 
-def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np.ndarray], Any]:
+def _evaluator(
+    model: Model, input: str | None
+) -> tuple[Callable[[np.ndarray], np.ndarray], BoundStateSpace | None]:
     """Return ``omega -> H`` (outputs x frequencies) for one input, and the state space (if any)."""
     if isinstance(model, BoundTransferFunction):
 
@@ -207,7 +210,7 @@ def _evaluator(model: Any, input: str | None) -> tuple[Callable[[np.ndarray], np
     return (lambda w: inner(np.asarray(w, float))), ss
 
 
-def _omega(omega: Any, hz: Any, model: Any) -> np.ndarray:
+def _omega(omega: npt.ArrayLike | None, hz: npt.ArrayLike | None, model: Model) -> np.ndarray:
     if omega is not None and hz is not None:
         msg = "give the frequencies either in rad/s (omega=) or in Hz (hz=), not both"
         raise ModelError(msg)
@@ -220,7 +223,7 @@ def _omega(omega: Any, hz: Any, model: Any) -> np.ndarray:
     return w
 
 
-def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
+def _default_grid(model: Model, n: int = 1000) -> np.ndarray:
     roots = (
         np.concatenate([model.poles, model.zeros])
         if isinstance(model, BoundTransferFunction)
@@ -245,10 +248,10 @@ def _default_grid(model: Any, n: int = 1000) -> np.ndarray:
 
 
 def frequency_response(
-    model: Any,
-    omega: Any = None,
+    model: Model,
+    omega: npt.ArrayLike | None = None,
     *,
-    hz: Any = None,
+    hz: npt.ArrayLike | None = None,
     input: str | None = None,
 ) -> FrequencyResponse:
     """Return :math:`H(j\\omega)` of every output of a bound model for one input.
@@ -274,19 +277,22 @@ def frequency_response(
     w = _omega(omega, hz, model)
     evaluate, ss = _evaluator(model, input)
     H = evaluate(w)
-    if np.isnan(H).any():
-        _refuse(H, w, ss.outputs if ss is not None else (model.output,), ss, model, input)
-    if ss is None:
+    if ss is None:  # a bound transfer function: the one model _evaluator does not realize
+        tf = cast(BoundTransferFunction, model)
+        if np.isnan(H).any():
+            _refuse(H, w, (tf.output,), ss, tf, input)
         return FrequencyResponse(
             omega=w,
             H=H,
-            input=model.input,
-            outputs=(model.output,),
-            units=(model.unit,),
-            title=model.title,
-            values=model.values,
-            model=model,
+            input=tf.input,
+            outputs=(tf.output,),
+            units=(tf.unit,),
+            title=tf.title,
+            values=tf.values,
+            model=tf,
         )
+    if np.isnan(H).any():
+        _refuse(H, w, ss.outputs, ss, model, input)
     name = ss.inputs[ss.input_index(input)]
     return FrequencyResponse(
         omega=w,
@@ -296,17 +302,26 @@ def frequency_response(
         units=ss.units,
         title=ss.title,
         values=ss.values,
-        model=model,
+        model=model if isinstance(model, BoundStateSpace | BoundLinearModel) else ss,
     )
 
 
 def _refuse(
-    H: np.ndarray, w: np.ndarray, outputs: tuple[str, ...], ss: Any, model: Any, input: str | None
+    H: np.ndarray,
+    w: np.ndarray,
+    outputs: tuple[str, ...],
+    ss: BoundStateSpace | None,
+    model: Model,
+    input: str | None,
 ) -> None:
     """Raise :class:`NumericalError` for the first output with entries that cannot be computed."""
     row = int(np.flatnonzero(np.isnan(H).any(axis=1))[0])
     bad = np.isnan(H[row])
-    name = ss.inputs[ss.input_index(input)] if ss is not None else model.input
+    name = (
+        ss.inputs[ss.input_index(input)]
+        if ss is not None
+        else cast(BoundTransferFunction, model).input
+    )
     good = w[~bad]
     hint = (
         f"; it can be computed up to omega = {good[good < w[bad].min()].max():.6g} rad/s"
@@ -355,9 +370,9 @@ def magnitude_phase(tf: TransferFunction | BoundTransferFunction) -> MagnitudePh
 
 
 def steady_state_sinusoid(
-    model_or_tf: Any,
-    amplitude: Any,
-    omega: Any,
+    model_or_tf: Model,
+    amplitude: float | sp.Expr,
+    omega: npt.ArrayLike | sp.Expr,
     *,
     output: str | None = None,
     input: str | None = None,
@@ -381,7 +396,7 @@ def steady_state_sinusoid(
 
     Examples
     --------
-    >>> from eomgen.numeric.bound import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
     >>> rotor = BoundTransferFunction.from_coefficients([1], [0.2, 2.0])  # 1/(I s + 2b), I = 0.2, b = 1
     >>> y = steady_state_sinusoid(rotor, 10.0, 10.0)
     >>> round(y.amplitude, 6), round(float(np.degrees(y.phase)), 6)
@@ -431,7 +446,7 @@ def _output_index(fr: FrequencyResponse, output: str | None) -> int:
 
 
 def low_frequency_limit(
-    model: Any, *, output: str | None = None, input: str | None = None
+    model: Model, *, output: str | None = None, input: str | None = None
 ) -> float:
     r"""Return :math:`\lim_{\omega\to 0}|H(j\omega)|` (``inf`` for an integrator; 4.8(d)'s :math:`A_0/T_a`)."""
     if isinstance(model, BoundTransferFunction):
@@ -440,23 +455,52 @@ def low_frequency_limit(
     return float(abs(ss.dc_gain()[ss.output_index(output), ss.input_index(input)]))
 
 
+@overload
 def amplitude_ratio(
-    model: Any,
-    omega: Any = None,
+    model: Model,
+    omega: float,
     *,
-    hz: Any = None,
+    hz: None = ...,
+    output: str | None = ...,
+    input: str | None = ...,
+) -> float: ...
+@overload
+def amplitude_ratio(
+    model: Model,
+    omega: None = ...,
+    *,
+    hz: float,
+    output: str | None = ...,
+    input: str | None = ...,
+) -> float: ...
+@overload
+def amplitude_ratio(
+    model: Model,
+    omega: npt.ArrayLike | None = ...,
+    *,
+    hz: npt.ArrayLike | None = ...,
+    output: str | None = ...,
+    input: str | None = ...,
+) -> float | np.ndarray: ...
+
+
+def amplitude_ratio(
+    model: Model,
+    omega: npt.ArrayLike | None = None,
+    *,
+    hz: npt.ArrayLike | None = None,
     output: str | None = None,
     input: str | None = None,
-) -> Any:
+) -> float | np.ndarray:
     r"""Return :math:`A(\Omega)/A_0 = |H(j\Omega)|/|H(0)|` (4.8(d)), a float for a scalar frequency.
 
     Examples
     --------
-    >>> from eomgen.numeric.bound import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
     >>> round(amplitude_ratio(BoundTransferFunction.from_coefficients([1], [0.2, 2.0]), 10.0), 6)
     0.707107
     """
-    shape = np.shape(omega if omega is not None else hz)
+    shape = np.shape(np.asarray(omega if omega is not None else hz))
     fr = frequency_response(
         model,
         None if omega is None else np.ravel(omega),
@@ -529,7 +573,9 @@ def _refine(
     return float(np.exp(res.x))
 
 
-def peaks(response: Any, output: str | None = None, *, input: str | None = None) -> Peaks:
+def peaks(
+    response: FrequencyResponse | Model, output: str | None = None, *, input: str | None = None
+) -> Peaks:
     """Return the resonances and antiresonances of one output, refined between samples.
 
     Parameters
@@ -550,7 +596,7 @@ def peaks(response: Any, output: str | None = None, *, input: str | None = None)
 
     Examples
     --------
-    >>> from eomgen.numeric.bound import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction, Model
     >>> (top,) = peaks(BoundTransferFunction.from_coefficients([1], [1, 1, 100])).resonances  # 4.17
     >>> round(top.omega, 6), round(top.magnitude, 6)  # sqrt(k/m - b^2/(2m^2)), 1/(b sqrt(k/m - b^2/4m^2))
     (9.974969, 0.100125)
