@@ -24,7 +24,8 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeAlias, overload
 
 import numpy as np
 import sympy as sp
@@ -41,11 +42,21 @@ from eomgen.linear import (
 from eomgen.model import System
 from eomgen.notation import s
 from eomgen.numeric.bind import parameter_values
-from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
+from eomgen.numeric.bound import (
+    BoundLinearModel,
+    BoundModel,
+    BoundStateSpace,
+    BoundTransferFunction,
+    Model,
+    SymbolicModel,
+)
 from eomgen.numeric.hold import constant_input
 from eomgen.numeric.lti import default_window, excited
 from eomgen.numeric.response import as_state_space, step_response
 from eomgen.numeric.results import Modes, SteadyStateSource, StepInfo, TimeResponse
+
+#: One output of a step response as a function of time (evaluated exactly from the model).
+Curve: TypeAlias = Callable[[float], float]
 
 __all__ = [
     "critical_damping",
@@ -59,7 +70,7 @@ __all__ = [
 ]
 
 
-def _coefficients(obj: Any) -> tuple[list[Any], bool]:
+def _coefficients(obj: Model) -> tuple[list[Any], bool]:
     """The characteristic polynomial's coefficients (highest first) and whether they are symbolic."""
     match obj:
         case TransferFunction():
@@ -75,7 +86,7 @@ def _coefficients(obj: Any) -> tuple[list[Any], bool]:
     return np.real(np.poly(as_state_space(obj).A)).tolist(), False
 
 
-def _second_order(obj: Any, what: str) -> tuple[Any, Any, Any, bool]:
+def _second_order(obj: Model, what: str) -> tuple[Any, Any, Any, bool]:
     c, symbolic = _coefficients(obj)
     if len(c) != 3:
         msg = (
@@ -89,19 +100,37 @@ def _second_order(obj: Any, what: str) -> tuple[Any, Any, Any, bool]:
     return c[0], c[1], c[2], symbolic
 
 
-def natural_frequency(obj: Any) -> Any:
+@overload
+def natural_frequency(obj: SymbolicModel) -> sp.Expr: ...
+@overload
+def natural_frequency(obj: BoundModel) -> float: ...
+
+
+def natural_frequency(obj: Model) -> sp.Expr | float:
     r"""Return :math:`\omega_n = \sqrt{a_0/a_2}` (rad/s) of a second-order system."""
     a2, _, a0, symbolic = _second_order(obj, "natural_frequency")
     return sp.sqrt(a0 / a2) if symbolic else math.sqrt(a0 / a2)
 
 
-def damping_ratio(obj: Any) -> Any:
+@overload
+def damping_ratio(obj: SymbolicModel) -> sp.Expr: ...
+@overload
+def damping_ratio(obj: BoundModel) -> float: ...
+
+
+def damping_ratio(obj: Model) -> sp.Expr | float:
     r"""Return :math:`\zeta = a_1/(2\sqrt{a_0 a_2})` of a second-order system."""
     a2, a1, a0, symbolic = _second_order(obj, "damping_ratio")
     return a1 / (2 * sp.sqrt(a0 * a2)) if symbolic else a1 / (2 * math.sqrt(a0 * a2))
 
 
-def damped_frequency(obj: Any) -> Any:
+@overload
+def damped_frequency(obj: SymbolicModel) -> sp.Expr: ...
+@overload
+def damped_frequency(obj: BoundModel) -> float: ...
+
+
+def damped_frequency(obj: Model) -> sp.Expr | float:
     r"""Return :math:`\omega_d = \omega_n\sqrt{1-\zeta^2}` (rad/s; 0 when not underdamped)."""
     a2, a1, a0, symbolic = _second_order(obj, "damped_frequency")
     if symbolic:
@@ -109,7 +138,13 @@ def damped_frequency(obj: Any) -> Any:
     return math.sqrt(max(4 * a0 * a2 - a1**2, 0.0)) / (2 * a2)
 
 
-def decay_rate(obj: Any) -> Any:
+@overload
+def decay_rate(obj: SymbolicModel) -> sp.Expr: ...
+@overload
+def decay_rate(obj: BoundModel) -> float: ...
+
+
+def decay_rate(obj: Model) -> sp.Expr | float:
     r"""Return :math:`\sigma`, the decay rate (1/s) of the slowest pole (:math:`\zeta\omega_n` if underdamped).
 
     A first-order system :math:`a_1 s + a_0` gives :math:`a_0/a_1`.
@@ -123,12 +158,24 @@ def decay_rate(obj: Any) -> Any:
     return float(-np.roots(c).real.max())
 
 
-def time_constant(obj: Any) -> Any:
+@overload
+def time_constant(obj: SymbolicModel) -> sp.Expr: ...
+@overload
+def time_constant(obj: BoundModel) -> float: ...
+
+
+def time_constant(obj: Model) -> sp.Expr | float:
     r"""Return :math:`\tau = 1/\sigma` (s): 4.10's spin-down time constant :math:`J/b`."""
     return 1 / decay_rate(obj)
 
 
-def critical_damping(obj: Any, damper: str) -> Any:
+@overload
+def critical_damping(obj: SymbolicModel, damper: str) -> sp.Expr: ...
+@overload
+def critical_damping(obj: BoundModel | System, damper: str) -> float: ...
+
+
+def critical_damping(obj: Model | System, damper: str) -> sp.Expr | float:
     r"""Return the value of ``damper`` that makes a second-order system critically damped (:math:`\zeta = 1`).
 
     Parameters
@@ -144,23 +191,28 @@ def critical_damping(obj: Any, damper: str) -> Any:
     sympy.Expr or float
     """
     values: dict[str, float] | None = None
+    model: Model | None  # what the characteristic polynomial is read from: symbolic if it can
     if isinstance(obj, System):
         values = {x.name: v for x, v in parameter_values(obj).items()}
-        if (
-            damper in {e.name for e in obj.elements}
-            and getattr(obj.element(damper), "damping", None) is not None
-        ):
-            names = [x.name for x in sp.sympify(obj.element(damper).damping).free_symbols]
+        known = damper in {e.name for e in obj.elements}
+        damping = getattr(obj.element(damper), "damping", None) if known else None
+        if damping is not None:
+            names = [str(x) for x in sp.sympify(damping).free_symbols]
             damper = names[0] if len(names) == 1 else damper
-        obj = linearize(derive(obj).eom)
+        model = linearize(derive(obj).eom)
     elif isinstance(obj, BoundTransferFunction | BoundStateSpace | BoundLinearModel):
         values = dict(obj.values)
-        obj = (
+        model = (
             obj.source.source
             if isinstance(obj.source, BoundTransferFunction | BoundLinearModel)
             else obj.source
         )
-    c, _ = _coefficients(obj)
+    else:
+        model = obj
+    if model is None:
+        msg = "critical_damping needs a symbolic model: this bound one was built from numbers"
+        raise TypeError(msg)
+    c, _ = _coefficients(model)
     if len(c) != 3:
         msg = f"critical_damping needs a second-order system; this one has order {len(c) - 1}"
         raise ModelError(msg)
@@ -182,7 +234,7 @@ def critical_damping(obj: Any, damper: str) -> Any:
     return float(good[0].xreplace(subs)) if values is not None else good[0]
 
 
-def modes(model: Any) -> Modes:
+def modes(model: BoundLinearModel) -> Modes:
     r"""Return the undamped natural frequencies (rad/s) and mode shapes from :math:`K v = \omega^2 M v`.
 
     Massless coordinates are condensed out statically; their mode-shape
@@ -217,7 +269,7 @@ def modes(model: Any) -> Modes:
     )
 
 
-def _crossing(f: Any, a: float, b: float, fa: float, fb: float) -> float:
+def _crossing(f: Curve | None, a: float, b: float, fa: float, fb: float) -> float:
     """Where f crosses zero in [a, b]: Brent with the exact response, else linear interpolation."""
     if f is not None and fa * fb < 0:
         from scipy.optimize import brentq
@@ -226,7 +278,9 @@ def _crossing(f: Any, a: float, b: float, fa: float, fb: float) -> float:
     return a if fa == fb else a + (b - a) * fa / (fa - fb)
 
 
-def _extreme(f: Any, t: np.ndarray, y: np.ndarray, j: int, sign: float) -> tuple[float, float]:
+def _extreme(
+    f: Curve | None, t: np.ndarray, y: np.ndarray, j: int, sign: float
+) -> tuple[float, float]:
     """The extreme of sign*y near sample j, refined with the exact response when there is one."""
     if f is None or j in (0, t.size - 1):
         return float(t[j]), float(y[j])
@@ -265,7 +319,7 @@ def _modal(r: TimeResponse, i: int) -> tuple[np.ndarray, np.ndarray, float] | No
     return coef, mu, d
 
 
-def _exact(r: TimeResponse, i: int) -> Any:
+def _exact(r: TimeResponse, i: int) -> Curve | None:
     """y_i(t) of a step response evaluated exactly (None when the response has no model)."""
     ss = r.model
     if r.kind != "step" or not isinstance(ss, BoundStateSpace):
@@ -308,8 +362,13 @@ def _tail(r: TimeResponse, i: int) -> float | None:
     return float(np.sum(np.abs(ss.C[i] @ V[:, k]) * np.abs(alpha[k] + beta[k] / lam[k])))
 
 
+def _less(f: Curve, a: float, b: float) -> Curve:
+    """``t -> f(t) - a - b`` (subtracted in that order)."""
+    return lambda x: f(x) - a - b
+
+
 def _settling(
-    r: TimeResponse, i: int, f: Any, ss_value: float, band: float
+    r: TimeResponse, i: int, f: Curve | None, ss_value: float, band: float
 ) -> tuple[float | None, str]:
     t, y = r.t, r.y[i]
     dev = y - ss_value
@@ -331,19 +390,19 @@ def _settling(
             tm, ym = _extreme(f, t, y, int(m), float(np.sign(dev[m])))
             if abs(ym - ss_value) > band:
                 s0 = np.sign(ym - ss_value)
-                g = lambda x, s0=s0: f(x) - ss_value - s0 * band  # noqa: E731
+                g = _less(f, ss_value, s0 * band)
                 hi = float(t[m + 1])
                 return _crossing(g, tm, hi, float(ym - ss_value - s0 * band), g(hi)), ""
     if not out.size:
         return float(t[0]), ""
     j = out[-1]
     s0 = np.sign(dev[j])
-    g = (lambda x: f(x) - ss_value - s0 * band) if f is not None else None
-    return _crossing(g, t[j], t[j + 1], dev[j] - s0 * band, dev[j + 1] - s0 * band), ""
+    last = _less(f, ss_value, s0 * band) if f is not None else None
+    return _crossing(last, t[j], t[j + 1], dev[j] - s0 * band, dev[j + 1] - s0 * band), ""
 
 
 def step_info(
-    response: Any,
+    response: TimeResponse | Model,
     *,
     output: str | None = None,
     input: str | None = None,
@@ -499,7 +558,12 @@ def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, SteadyStateSou
 
 
 def _rise(
-    f: Any, t: np.ndarray, rn: np.ndarray, y0: float, change: float, rise: tuple[float, float]
+    f: Curve | None,
+    t: np.ndarray,
+    rn: np.ndarray,
+    y0: float,
+    change: float,
+    rise: tuple[float, float],
 ) -> float | None:
     times = []
     for level in rise:
