@@ -173,122 +173,135 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    # `name as name`: an explicit re-export (mypy --strict reads no other as public)
     # A function named like its package's submodule (lagrange, reduce, transfer, bind, ...) is
     # imported from the submodule: mypy reads `from eomgen.kinematics import reduce` as a
     # redefinition.
-    from eomgen.checking import CheckResult, check
-    from eomgen.derivation import EOM, Derivation, Step, derive
-    from eomgen.derivation.lagrange import lagrange
-    from eomgen.derivation.newton import newton
-    from eomgen.errors import (
-        DeclarationError,
-        EomgenError,
-        ExpressionError,
-        IdentificationError,
-        KinematicsError,
-        ModelError,
-        NonlinearError,
-        NumericalError,
-        SimulationError,
-        UnboundParameterError,
-        UnitError,
-    )
-    from eomgen.kinematics import Reduction
-    from eomgen.kinematics.reduce import reduce
-    from eomgen.library import problem, problems
-    from eomgen.linear import (
-        LinearModel,
-        OperatingPoint,
-        Output,
-        StateSpace,
-        TransferFunction,
-        characteristic_polynomial,
-        equilibrium,
-        linearize,
-        output,
-        state_space,
-    )
-    from eomgen.linear.laplace import first_order_response, laplace_solution, step_closed_form
-    from eomgen.linear.transfer import transfer
-    from eomgen.model import (
-        DELTA,
-        GROUND,
-        OMEGA,
-        RATE,
-        Backlash,
-        Bar,
-        Cable,
-        Contact,
-        Coordinate,
-        Cord,
-        Damper,
-        Drum,
-        Force,
-        Friction,
-        Gear,
-        Inertia,
-        Lever,
-        Mass,
-        Motion,
-        Parameter,
-        Pulley,
-        RotationalDamper,
-        RotationalStop,
-        Spring,
-        Stop,
-        System,
-        Torque,
-        TorsionalSpring,
-        rolling_disk,
-    )
-    from eomgen.model.declare import dump, load, loads
-    from eomgen.notation import s, t
-    from eomgen.numeric import (
-        asymptotes,
-        critical_damping,
-        damped_frequency,
-        damping_ratio,
-        dc_gain,
-        decay_rate,
-        element_values,
-        fit_frequency_response,
-        fit_response,
-        forced_response,
-        frequency_response,
-        impulse_response,
-        initial_response,
-        magnitude_phase,
-        modes,
-        natural_frequency,
-        parameter_values,
-        peaks,
-        poles,
-        steady_state_sinusoid,
-        step_info,
-        step_response,
-        time_constant,
-        to_control,
-        to_scipy,
-        zeros,
-    )
-    from eomgen.numeric.bind import bind
-    from eomgen.numeric.hybrid import simulate
-    from eomgen.numeric.observe import observe
-    from eomgen.present import to_json, to_latex, to_markdown, to_text
-    from eomgen.present.draw import Drawing, draw
-    from eomgen.present.maps import design_map
-    from eomgen.present.plot import bode, phase_portrait, plot, plot_cases, pole_zero_map
-    from eomgen.present.report import report
-    from eomgen.study.distributions import (
-        Distribution,
-        lognormal,
-        normal,
-        tol,
-        triangular,
-        uniform,
-    )
-    from eomgen.study.kernels import metric_kernel
-    from eomgen.study.montecarlo import MonteCarloResult, monte_carlo
-    from eomgen.study.results import SweepResult
-    from eomgen.study.sensitivity import Sensitivity, sensitivity
-    from eomgen.study.sweep import grid, span, sweep
+    from eomgen.checking import CheckResult as CheckResult
+    from eomgen.checking import check as check
+    from eomgen.derivation import EOM as EOM
+    from eomgen.derivation import Derivation as Derivation
+    from eomgen.derivation import Step as Step
+    from eomgen.derivation import derive as derive
+    from eomgen.derivation.lagrange import lagrange as lagrange
+    from eomgen.derivation.newton import newton as newton
+    from eomgen.errors import DeclarationError as DeclarationError
+    from eomgen.errors import EomgenError as EomgenError
+    from eomgen.errors import ExpressionError as ExpressionError
+    from eomgen.errors import IdentificationError as IdentificationError
+    from eomgen.errors import KinematicsError as KinematicsError
+    from eomgen.errors import ModelError as ModelError
+    from eomgen.errors import NonlinearError as NonlinearError
+    from eomgen.errors import NumericalError as NumericalError
+    from eomgen.errors import SimulationError as SimulationError
+    from eomgen.errors import UnboundParameterError as UnboundParameterError
+    from eomgen.errors import UnitError as UnitError
+    from eomgen.kinematics import Reduction as Reduction
+    from eomgen.kinematics.reduce import reduce as reduce
+    from eomgen.library import problem as problem
+    from eomgen.library import problems as problems
+    from eomgen.linear import LinearModel as LinearModel
+    from eomgen.linear import OperatingPoint as OperatingPoint
+    from eomgen.linear import Output as Output
+    from eomgen.linear import StateSpace as StateSpace
+    from eomgen.linear import TransferFunction as TransferFunction
+    from eomgen.linear import characteristic_polynomial as characteristic_polynomial
+    from eomgen.linear import equilibrium as equilibrium
+    from eomgen.linear import linearize as linearize
+    from eomgen.linear import output as output
+    from eomgen.linear import state_space as state_space
+    from eomgen.linear.laplace import first_order_response as first_order_response
+    from eomgen.linear.laplace import laplace_solution as laplace_solution
+    from eomgen.linear.laplace import step_closed_form as step_closed_form
+    from eomgen.linear.transfer import transfer as transfer
+    from eomgen.model import DELTA as DELTA
+    from eomgen.model import GROUND as GROUND
+    from eomgen.model import OMEGA as OMEGA
+    from eomgen.model import RATE as RATE
+    from eomgen.model import Backlash as Backlash
+    from eomgen.model import Bar as Bar
+    from eomgen.model import Cable as Cable
+    from eomgen.model import Contact as Contact
+    from eomgen.model import Coordinate as Coordinate
+    from eomgen.model import Cord as Cord
+    from eomgen.model import Damper as Damper
+    from eomgen.model import Drum as Drum
+    from eomgen.model import Force as Force
+    from eomgen.model import Friction as Friction
+    from eomgen.model import Gear as Gear
+    from eomgen.model import Inertia as Inertia
+    from eomgen.model import Lever as Lever
+    from eomgen.model import Mass as Mass
+    from eomgen.model import Motion as Motion
+    from eomgen.model import Parameter as Parameter
+    from eomgen.model import Pulley as Pulley
+    from eomgen.model import RotationalDamper as RotationalDamper
+    from eomgen.model import RotationalStop as RotationalStop
+    from eomgen.model import Spring as Spring
+    from eomgen.model import Stop as Stop
+    from eomgen.model import System as System
+    from eomgen.model import Torque as Torque
+    from eomgen.model import TorsionalSpring as TorsionalSpring
+    from eomgen.model import rolling_disk as rolling_disk
+    from eomgen.model.declare import dump as dump
+    from eomgen.model.declare import load as load
+    from eomgen.model.declare import loads as loads
+    from eomgen.notation import s as s
+    from eomgen.notation import t as t
+    from eomgen.numeric import asymptotes as asymptotes
+    from eomgen.numeric import critical_damping as critical_damping
+    from eomgen.numeric import damped_frequency as damped_frequency
+    from eomgen.numeric import damping_ratio as damping_ratio
+    from eomgen.numeric import dc_gain as dc_gain
+    from eomgen.numeric import decay_rate as decay_rate
+    from eomgen.numeric import element_values as element_values
+    from eomgen.numeric import fit_frequency_response as fit_frequency_response
+    from eomgen.numeric import fit_response as fit_response
+    from eomgen.numeric import forced_response as forced_response
+    from eomgen.numeric import frequency_response as frequency_response
+    from eomgen.numeric import impulse_response as impulse_response
+    from eomgen.numeric import initial_response as initial_response
+    from eomgen.numeric import magnitude_phase as magnitude_phase
+    from eomgen.numeric import modes as modes
+    from eomgen.numeric import natural_frequency as natural_frequency
+    from eomgen.numeric import parameter_values as parameter_values
+    from eomgen.numeric import peaks as peaks
+    from eomgen.numeric import poles as poles
+    from eomgen.numeric import steady_state_sinusoid as steady_state_sinusoid
+    from eomgen.numeric import step_info as step_info
+    from eomgen.numeric import step_response as step_response
+    from eomgen.numeric import time_constant as time_constant
+    from eomgen.numeric import to_control as to_control
+    from eomgen.numeric import to_scipy as to_scipy
+    from eomgen.numeric import zeros as zeros
+    from eomgen.numeric.bind import bind as bind
+    from eomgen.numeric.hybrid import simulate as simulate
+    from eomgen.numeric.observe import observe as observe
+    from eomgen.present import to_json as to_json
+    from eomgen.present import to_latex as to_latex
+    from eomgen.present import to_markdown as to_markdown
+    from eomgen.present import to_text as to_text
+    from eomgen.present.draw import Drawing as Drawing
+    from eomgen.present.draw import draw as draw
+    from eomgen.present.maps import design_map as design_map
+    from eomgen.present.plot import bode as bode
+    from eomgen.present.plot import phase_portrait as phase_portrait
+    from eomgen.present.plot import plot as plot
+    from eomgen.present.plot import plot_cases as plot_cases
+    from eomgen.present.plot import pole_zero_map as pole_zero_map
+    from eomgen.present.report import report as report
+    from eomgen.study.distributions import Distribution as Distribution
+    from eomgen.study.distributions import lognormal as lognormal
+    from eomgen.study.distributions import normal as normal
+    from eomgen.study.distributions import tol as tol
+    from eomgen.study.distributions import triangular as triangular
+    from eomgen.study.distributions import uniform as uniform
+    from eomgen.study.kernels import metric_kernel as metric_kernel
+    from eomgen.study.montecarlo import MonteCarloResult as MonteCarloResult
+    from eomgen.study.montecarlo import monte_carlo as monte_carlo
+    from eomgen.study.results import SweepResult as SweepResult
+    from eomgen.study.sensitivity import Sensitivity as Sensitivity
+    from eomgen.study.sensitivity import sensitivity as sensitivity
+    from eomgen.study.sweep import grid as grid
+    from eomgen.study.sweep import span as span
+    from eomgen.study.sweep import sweep as sweep

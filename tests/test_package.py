@@ -56,12 +56,16 @@ def test_layers_contract():
     assert out.returncode == 0, out.stdout + out.stderr
 
 
-def _type_checking_imports() -> dict[str, str]:
-    """Name -> module of the imports under ``if TYPE_CHECKING:`` in eomgen/__init__.py."""
+def _type_checking_imports(package=eomgen) -> dict[str, str]:
+    """Name -> module of the imports under ``if TYPE_CHECKING:`` in a package's __init__.py.
+
+    Each is ``from m import name as name``: an explicit re-export, the only form
+    ``mypy --strict`` reads as public (``__all__`` is built at run time).
+    """
     import ast
     from pathlib import Path
 
-    tree = ast.parse(Path(eomgen.__file__).read_text(encoding="utf-8"))
+    tree = ast.parse(Path(package.__file__).read_text(encoding="utf-8"))
     block = next(
         n
         for n in tree.body
@@ -71,10 +75,25 @@ def _type_checking_imports() -> dict[str, str]:
     for node in block.body:
         assert isinstance(node, ast.ImportFrom), ast.dump(node)
         for alias in node.names:
-            assert alias.asname is None, alias.name
+            assert alias.asname == alias.name, f"{alias.name}: import it `as {alias.name}`"
             assert alias.name not in found, f"{alias.name} imported twice"
             found[alias.name] = node.module or ""
     return found
+
+
+def test_type_checkers_see_the_numeric_registry():
+    # eomgen.numeric's lazy names: each imported for type checkers too (the three functions
+    # named like their modules are imported for real, at the top)
+    import importlib
+
+    import eomgen.numeric as num
+
+    seen = _type_checking_imports(num)
+    eager = {"bind", "simulate", "observe"}
+    assert sorted([*seen, *eager]) == sorted(num._EXPORTS) == num.__all__
+    for name, module in seen.items():
+        assert module == num._EXPORTS[name], name
+        assert getattr(importlib.import_module(module), name) is getattr(num, name), name
 
 
 def test_type_checkers_see_the_lazy_registry():

@@ -476,14 +476,14 @@ def bode_command(args: argparse.Namespace) -> int:
         [b.omega, b.hz, b.kind, b.order, b.damping_ratio if b.order == 2 else None]
         for b in asym.breaks
     ]
-    peak_rows = [
-        [
+    peak_rows: list[tuple[str, float, float, float, float | None]] = [
+        (
             kind,
             e.omega,
             e.hz,
             e.magnitude,
             20 * math.log10(e.magnitude) if e.magnitude > 0 else None,
-        ]
+        )
         for kind, group in (
             ("resonance", found.resonances),
             ("antiresonance", found.antiresonances),

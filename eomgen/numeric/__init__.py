@@ -31,7 +31,7 @@ Examples
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from eomgen.numeric.bind import bind as bind
 from eomgen.numeric.hybrid import simulate as simulate
@@ -116,3 +116,60 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted([*globals(), *__all__])
+
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    # the lazy names, as type checkers see them (`name as name`: an explicit re-export)
+    from eomgen.numeric.asymptotic import Asymptotes as Asymptotes
+    from eomgen.numeric.asymptotic import BreakFrequency as BreakFrequency
+    from eomgen.numeric.asymptotic import Segment as Segment
+    from eomgen.numeric.asymptotic import asymptotes as asymptotes
+    from eomgen.numeric.bind import parameter_values as parameter_values
+    from eomgen.numeric.bound import BoundEOM as BoundEOM
+    from eomgen.numeric.bound import BoundLinearModel as BoundLinearModel
+    from eomgen.numeric.bound import BoundStateSpace as BoundStateSpace
+    from eomgen.numeric.bound import BoundTransferFunction as BoundTransferFunction
+    from eomgen.numeric.elements import ElementValues as ElementValues
+    from eomgen.numeric.elements import behaviour_of as behaviour_of
+    from eomgen.numeric.elements import element_values as element_values
+    from eomgen.numeric.figures import critical_damping as critical_damping
+    from eomgen.numeric.figures import damped_frequency as damped_frequency
+    from eomgen.numeric.figures import damping_ratio as damping_ratio
+    from eomgen.numeric.figures import decay_rate as decay_rate
+    from eomgen.numeric.figures import modes as modes
+    from eomgen.numeric.figures import natural_frequency as natural_frequency
+    from eomgen.numeric.figures import step_info as step_info
+    from eomgen.numeric.figures import time_constant as time_constant
+    from eomgen.numeric.frequency import Extremum as Extremum
+    from eomgen.numeric.frequency import Peaks as Peaks
+    from eomgen.numeric.frequency import amplitude_ratio as amplitude_ratio
+    from eomgen.numeric.frequency import frequency_response as frequency_response
+    from eomgen.numeric.frequency import low_frequency_limit as low_frequency_limit
+    from eomgen.numeric.frequency import magnitude_phase as magnitude_phase
+    from eomgen.numeric.frequency import peaks as peaks
+    from eomgen.numeric.frequency import steady_state_sinusoid as steady_state_sinusoid
+    from eomgen.numeric.identify import Fit as Fit
+    from eomgen.numeric.identify import fit_frequency_response as fit_frequency_response
+    from eomgen.numeric.identify import fit_response as fit_response
+    from eomgen.numeric.interop import to_control as to_control
+    from eomgen.numeric.interop import to_scipy as to_scipy
+    from eomgen.numeric.observe import Behaviour as Behaviour
+    from eomgen.numeric.poles_zeros import dc_gain as dc_gain
+    from eomgen.numeric.poles_zeros import poles as poles
+    from eomgen.numeric.poles_zeros import zeros as zeros
+    from eomgen.numeric.response import Piecewise as Piecewise
+    from eomgen.numeric.response import forced_response as forced_response
+    from eomgen.numeric.response import impulse_response as impulse_response
+    from eomgen.numeric.response import initial_response as initial_response
+    from eomgen.numeric.response import step_response as step_response
+    from eomgen.numeric.results import Event as Event
+    from eomgen.numeric.results import FrequencyResponse as FrequencyResponse
+    from eomgen.numeric.results import MagnitudePhase as MagnitudePhase
+    from eomgen.numeric.results import Modes as Modes
+    from eomgen.numeric.results import Simulation as Simulation
+    from eomgen.numeric.results import Sinusoid as Sinusoid
+    from eomgen.numeric.results import StepInfo as StepInfo
+    from eomgen.numeric.results import TimeResponse as TimeResponse
+    from eomgen.numeric.simulate import engaged_at_end as engaged_at_end
+    from eomgen.numeric.units import UNITS as UNITS
+    from eomgen.numeric.units import unit_of_quantity as unit_of_quantity

@@ -151,9 +151,11 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
         return blocks, []
     if r.linear is None:
         return [*blocks, Paragraph(line("There is no linear model to compute with."))], []
+    if r.state_space is None:  # its section says why
+        return [*blocks, Paragraph(line("There is no state space to compute with."))], []
     figures: list[str] = []
     try:
-        poles = np.linalg.eigvals(np.asarray(bind(r.state_space, system).A, dtype=float))
+        poles = np.linalg.eigvals(bind(r.state_space, system).A)
     except (EomgenError, ValueError, TypeError) as err:
         blocks.append(Paragraph(line(f"The state space cannot be evaluated: {err}")))
         return blocks, []
