@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 import sympy as sp
 
@@ -214,7 +215,7 @@ def split_unknowns(
     solve_for: Sequence[str],
 ) -> tuple[dict[sp.Symbol, float], list[sp.Symbol]]:
     """Return the known values of the equations' symbols and the unknowns, checking that they match in number."""
-    free = set().union(*(e.free_symbols for e in eqs)) - {s}
+    free = cast(set[sp.Symbol], set().union(*(e.free_symbols for e in eqs)) - {s})
     for n in [*given, *solve_for]:
         if parameter(n) not in free:
             msg = f"{n!r} is not a parameter of the model or the relations"

@@ -404,9 +404,10 @@ def steady_state_sinusoid(
     """
     if isinstance(model_or_tf, TransferFunction):
         M, phi = magnitude_phase(model_or_tf)
+        at = cast(sp.Expr | float, omega)  # a formula takes one frequency: a number or symbol
         return Sinusoid(
-            amplitude=amplitude * M.subs(w_symbol, omega),
-            phase=phi.subs(w_symbol, omega),
+            amplitude=amplitude * M.subs(w_symbol, at),
+            phase=phi.subs(w_symbol, at),
             omega=omega,
             output=model_or_tf.output,
             input=model_or_tf.input,

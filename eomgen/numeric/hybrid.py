@@ -42,7 +42,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -52,8 +52,16 @@ from eomgen.errors import ModelError, SimulationError
 from eomgen.model import System
 from eomgen.numeric._modes import REST_FRACTION, _event, _HybridPlant, _Run, has_modes
 from eomgen.numeric.bind import parameter_values
+from eomgen.numeric.bound import ParameterValues
 from eomgen.numeric.results import Event, Simulation
-from eomgen.numeric.simulate import _MAX_SWITCHES, _UNITS, _compile, _initial
+from eomgen.numeric.simulate import (
+    _MAX_SWITCHES,
+    _UNITS,
+    InitialValues,
+    Inputs,
+    _compile,
+    _initial,
+)
 from eomgen.numeric.simulate import simulate as _simulate_smooth
 
 __all__ = ["REST_FRACTION", "has_modes", "simulate", "simulate_modes"]
@@ -136,9 +144,9 @@ def simulate(
     model: EOM | System,
     t_final: float,
     *,
-    values: Mapping | None = None,  # type: ignore[type-arg]
-    inputs: Mapping | None = None,  # type: ignore[type-arg]
-    x0: Mapping | None = None,  # type: ignore[type-arg]
+    values: ParameterValues | None = None,
+    inputs: Inputs | None = None,
+    x0: InitialValues | None = None,
     outputs: list[str] | tuple[str, ...] | None = None,
     max_step: float | None = None,
     rtol: float = 1e-9,
@@ -188,11 +196,11 @@ def simulate_modes(
     eom: EOM,
     t_final: float,
     *,
-    values: Mapping | None,  # type: ignore[type-arg]
-    inputs: Mapping | None,  # type: ignore[type-arg]
-    x0: Mapping | None,  # type: ignore[type-arg]
+    values: ParameterValues | None,
+    inputs: Inputs | None,
+    x0: InitialValues | None,
     outputs: list[str] | tuple[str, ...] | None,
-    options: dict,  # type: ignore[type-arg]
+    options: dict[str, Any],
     limit: int,
     points: int,
 ) -> Simulation:

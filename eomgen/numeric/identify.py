@@ -28,7 +28,7 @@ Problem 4.10: a disk of inertia :math:`J = 10^{-3}` kg m² spins down with
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -232,7 +232,7 @@ def fit_response(
 
 def _start_from_record(
     model: System | LinearModel | StateSpace,
-    matrices: object,
+    matrices: Callable[[np.ndarray], core.Matrices],
     t: np.ndarray,
     y: np.ndarray,
     u: float | Sequence[float] | np.ndarray | None,
@@ -249,9 +249,9 @@ def _start_from_record(
     held = fixed | {n: float(v) for n, v in zip(names, p0, strict=True) if not np.isnan(v)}
     order = [*names, *fixed]
 
-    def reordered(q: np.ndarray) -> object:  # matrices of [*free, *held] -> of [*names, *fixed]
+    def reordered(q: np.ndarray) -> core.Matrices:  # of [*free, *held] -> of [*names, *fixed]
         by = dict(zip([*free, *held], q, strict=True))
-        return matrices(np.array([by[n] for n in order]))  # type: ignore[operator]
+        return matrices(np.array([by[n] for n in order]))
 
     if isinstance(model, System):  # no declared value: the scale of known values of its kind
         kind = sym.roles(model)

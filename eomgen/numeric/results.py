@@ -298,7 +298,7 @@ class Modes(EqualByValue):
         return self.natural_frequencies / (2 * np.pi)
 
 
-class MagnitudePhase(tuple):
+class MagnitudePhase(tuple[sp.Expr, sp.Expr]):
     r"""The pair :math:`(M(\omega), \phi(\omega))` of sympy expressions in :data:`eomgen.notation.omega`."""
 
     __slots__ = ()

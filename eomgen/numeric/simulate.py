@@ -24,8 +24,8 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from typing import Any, cast
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, TypeAlias, cast
 
 import numpy as np
 import sympy as sp
@@ -37,10 +37,21 @@ from eomgen.linear.language import ElementForce, Engaged, Motion, Term, parse_ou
 from eomgen.model import GROUND, Contact, Cord, System
 from eomgen.notation import t
 from eomgen.numeric.bind import parameter_values
+from eomgen.numeric.bound import ParameterValues
 from eomgen.numeric.results import Event, EventKind, Simulation
 from eomgen.numeric.units import unit_of_quantity
 
-__all__ = ["engaged_at_end", "simulate"]
+__all__ = ["InitialValues", "Inputs", "engaged_at_end", "simulate"]
+
+#: A simulation's inputs: name -> a constant, a sympy expression in ``t``, a function of
+#: ``t``, or ``(time, value)`` pairs (piecewise constant).
+Inputs: TypeAlias = Mapping[
+    str, float | sp.Expr | Callable[[float], float] | Sequence[tuple[float, float]]
+]
+#: A simulation's initial values: ``{"y": 0, "velocity(y)": 4.47}`` or a velocity name.
+InitialValues: TypeAlias = Mapping[str, float]
+#: One integration segment: start, stop, dense output, modes, turning times.
+_Segment: TypeAlias = tuple[float, float, Any, list[bool], list[float]]
 
 _UNITS = {
     "translational": ("m", "m/s", "m/s^2", "N"),
@@ -95,7 +106,7 @@ class _Plant:
     They are ``t, q, q', q'', u, u', u'', S`` (``S``: 1 for each engaged one-sided element, else 0).
     """
 
-    def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Mapping | None) -> None:  # type: ignore[type-arg]
+    def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Inputs | None) -> None:
         red = cast(Reduction, eom.reduction)  # simulate() checked it
         self.red, self.system, self.n, self.vals = red, red.system, len(eom.q), vals
         self.inputs = (
@@ -147,14 +158,14 @@ class _Plant:
         (a, c), red = b.between, self.red
         return red.position_of(c) - red.position_of(a), red.velocity_of(c) - red.velocity_of(a)
 
-    def bound(self, expr: sp.Expr) -> sp.Expr:
+    def bound(self, expr: sp.Expr | sp.MatrixBase | None) -> sp.Expr:
         out = sp.sympify(sp.sympify(expr).xreplace(self.rule).xreplace(self._floats))
         if free := sorted(str(x) for x in out.free_symbols - set(self.args)):
             msg = f"system '{self.system.name}': no value for parameter(s) {', '.join(free)} (give values=..., or --set on the command line)"
             raise UnboundParameterError(msg)
         return out
 
-    def fn(self, expr: sp.Expr) -> Callable[..., Any]:
+    def fn(self, expr: sp.Expr | sp.MatrixBase) -> Callable[..., Any]:
         return sp.lambdify(self.args, self.bound(expr), "numpy", cse=True)
 
     def point(
@@ -294,7 +305,7 @@ class _Plant:
         return accel > 0 if abs(accel) > tol * (1 + abs(accel)) else modes[i]
 
 
-def _initial(plant: _Plant, x0: Mapping | None) -> np.ndarray:  # type: ignore[type-arg]
+def _initial(plant: _Plant, x0: InitialValues | None) -> np.ndarray:
     red, n, ii = plant.red, plant.n, plant.inertial
     x = np.zeros(n + len(ii) + len(plant.rate_index))
     keys: dict[object, int] = {
@@ -354,8 +365,8 @@ def _events(
 
 
 def _integrate(
-    plant: _Plant, t_final: float, x: np.ndarray, options: dict, limit: int
-) -> tuple[list, list[Event], bool]:  # type: ignore[type-arg]
+    plant: _Plant, t_final: float, x: np.ndarray, options: dict[str, Any], limit: int
+) -> tuple[list[_Segment], list[Event], bool]:
     """Integrate piecewise between switches and input jumps.
 
     Return the segments, the events and whether the run was stopped by the switch limit.
@@ -369,7 +380,7 @@ def _integrate(
     args = plant.point(0.0, x, modes)
     release = [(0.0, max(plant.stretch(i, args)[0], 0.0)) for i in range(len(modes))]
     guard, n, nm, tt = 1e-12 * max(t_final, 1.0), plant.n, len(modes), 0.0
-    segments: list = []  # type: ignore[type-arg]  # (start, stop, dense output, modes, turning times)
+    segments: list[_Segment] = []
     events: list[Event] = []
     while tt < t_final and len(segments) < limit:
         t_end = min([b for b in plant.breaks if b > tt + guard] + [t_final])
@@ -455,9 +466,9 @@ def simulate(
     model: EOM | System,
     t_final: float,
     *,
-    values: Mapping | None = None,  # type: ignore[type-arg]
-    inputs: Mapping | None = None,
-    x0: Mapping | None = None,  # type: ignore[type-arg]
+    values: ParameterValues | None = None,
+    inputs: Inputs | None = None,
+    x0: InitialValues | None = None,
     outputs: list[str] | tuple[str, ...] | None = None,
     max_step: float | None = None,
     rtol: float = 1e-9,

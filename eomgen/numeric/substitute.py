@@ -13,7 +13,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import sympy as sp
@@ -42,11 +42,12 @@ def frozen_array(a: Any, ndim: int = 2) -> np.ndarray:
     return out
 
 
-def free_parameters(obj: Any) -> set[sp.Symbol]:
+def free_parameters(obj: object) -> set[sp.Symbol]:
     """Return the parameters (free symbols, not s or t) of a TransferFunction, StateSpace, LinearModel or EOM."""
     match obj:
         case TransferFunction():
-            return (obj.num.free_symbols | obj.den.free_symbols) - {s}
+            # every free symbol of a parsed model is a Symbol (sympy types them as Basic)
+            return cast(set[sp.Symbol], (obj.num.free_symbols | obj.den.free_symbols) - {s})
         case StateSpace():
             return set().union(*(X.free_symbols for X in (obj.A, obj.B, obj.C, obj.D)))
         case LinearModel():
