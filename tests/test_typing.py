@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import importlib.util
+import os
+import subprocess
 import sys
 import textwrap
 from pathlib import Path
@@ -144,3 +146,20 @@ def test_every_step_and_contribution_kind_in_the_code_is_declared():
                 seen[name].add(v.value)
     assert seen["Step"] == declared["Step"] - {""}  # every declared kind is used
     assert seen["Contribution"] == declared["Contribution"]
+
+
+@pytest.mark.slow  # mypy over the public API (warm cache: about 1 s; cold: a minute)
+def test_the_public_numeric_api_is_typed():
+    # tests/data/typing/numeric_api.py asserts what a type checker sees of bind, poles,
+    # dc_gain, the figures, the responses and simulate (bind of a TransferFunction is a
+    # BoundTransferFunction, natural_frequency of a bound model a float, of a symbolic one
+    # an Expr); mypy checks every assert_type, and running the script checks each is the
+    # value's real class.
+    snippet = ROOT / "tests" / "data" / "typing" / "numeric_api.py"
+    out = mb.run_mypy(["--follow-imports=silent", str(snippet)])
+    assert "Success: no issues found" in out, out
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}  # this checkout's eomgen, not an installed one
+    done = subprocess.run(
+        [sys.executable, str(snippet)], env=env, capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0, done.stderr

@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, replace
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from eomgen.numeric.bound import BoundTransferFunction
 from eomgen.numeric.results import EqualByValue
@@ -64,7 +65,7 @@ class Asymptotes(EqualByValue):
         """The distinct break frequencies (rad/s), ascending."""
         return np.unique([b.omega for b in self.breaks])
 
-    def magnitude(self, omega: Any) -> np.ndarray:
+    def magnitude(self, omega: npt.ArrayLike) -> np.ndarray:
         """Return the asymptotic :math:`|H|` at ``omega`` (rad/s)."""
         w = np.asarray(omega, dtype=float)
         out = np.full(w.shape, abs(self.gain))

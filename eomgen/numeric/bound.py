@@ -24,6 +24,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 import sympy as sp
 
 from eomgen import display
@@ -92,7 +93,13 @@ class BoundTransferFunction(display.Shown):
 
     @classmethod
     def from_coefficients(
-        cls, num: Any, den: Any, *, input: str = "u", output: str = "y", unit: str = ""
+        cls,
+        num: npt.ArrayLike,
+        den: npt.ArrayLike,
+        *,
+        input: str = "u",
+        output: str = "y",
+        unit: str = "",
     ) -> BoundTransferFunction:
         """Build from coefficient lists in s (highest power first); common factors are cancelled."""
         expr = [
@@ -117,7 +124,7 @@ class BoundTransferFunction(display.Shown):
             return float(np.polyval(self.num[:-1], 0) / np.polyval(self.den[:-1], 0))
         return math.copysign(math.inf, self.num[-1] * self.den[np.flatnonzero(self.den)[-1]])
 
-    def evaluate(self, points: Any) -> np.ndarray:
+    def evaluate(self, points: npt.ArrayLike) -> np.ndarray:
         """Return H at complex ``points`` (factored form: accurate at any order)."""
         x = np.asarray(points, dtype=complex)
         out = np.full(x.shape, self.gain, dtype=complex)
