@@ -37,8 +37,40 @@ def _rational(x: float) -> sp.Rational:
 _RATIOS = ("gear", "lever", "drum")
 
 
+def _signed(name: str, v: float, numbers: bool) -> sp.Expr:
+    """A body's parameter: exact, 0, or (symbolic) a positive symbol with the value's sign."""
+    if numbers or v == 0:
+        return _rational(v)
+    sym = sp.Symbol(name, positive=True)
+    return -sym if v < 0 else sym
+
+
+def _body(p: Part, numbers: bool):
+    n = p.nodes
+    par = [_signed(name, v, numbers) for name, v in p.params]
+    if p.kind == "disk":  # through the public helper: a bar whose point at -r rolls on n[2]
+        m, J, r = par
+        return eg.rolling_disk(p.name, n[0], n[1], r=r, m=m, J=J, on=n[2])
+    m, J, d = par[:3]
+    gamma = _rational(p.value(3))  # a multiple of g, like a coordinate's component
+    points = dict(zip(n[2:], par[4:], strict=True))
+    return eg.Bar(
+        p.name,
+        angle=n[1],
+        pivot=n[0],
+        m=m,
+        J=J,
+        cm=d,
+        points=points,
+        axis=str(p.option),
+        gravity=gamma,
+    )
+
+
 def _element(p: Part, numbers: bool, radicals: bool = False):
     n = p.nodes
+    if p.kind in ("bar", "disk"):
+        return _body(p, numbers)
     par = [_rational(v) if numbers else name for name, v in p.params]
     if radicals and p.kind in _RATIOS:  # a radius or arm sqrt(a): the value is v, a = v^2
         par = [sp.sqrt(sp.Symbol(f"{name}_sq", positive=True)) for name, _ in p.params]
@@ -110,6 +142,8 @@ def build_system(net: Network, numbers: bool = False, radicals: bool = False) ->
 
 def _values(net: Network) -> dict[str, float]:
     out = {name: v for p in net.parts for name, v in p.params}
+    # a body's negative position is minus a positive symbol (see _signed)
+    out |= {name: abs(v) for p in net.parts if p.kind in ("bar", "disk") for name, v in p.params}
     out |= {f"{name}_sq": v * v for p in net.parts if p.kind in _RATIOS for name, v in p.params}
     if net.g is not None:
         out["g"] = net.g

@@ -26,6 +26,7 @@ import random
 from fractions import Fraction
 
 from nodal import (
+    BODIES,
     BRANCHES,
     GROUND,
     SOURCES,
@@ -36,6 +37,8 @@ from nodal import (
     Part,
     Term,
     analyse,
+    body,
+    point_of,
 )
 
 __all__ = ["features", "issue_networks", "random_network"]
@@ -142,7 +145,11 @@ def _acceptable(net: Network) -> bool:
             return False
         if len(els) == 1 and els[0].kind in BRANCHES and GROUND not in els[0].nodes:
             return False
-    if not any(p.kind in ("mass", "inertia", "damper", "rdamper") for p in parts):
+    if not any(
+        p.kind in ("mass", "inertia", "damper", "rdamper")
+        or (p.kind in BODIES and (p.value(0) or p.value(1)))
+        for p in parts
+    ):
         return False
     for p in net.of_kind("pulley"):
         if p.nodes[1] == p.nodes[2]:
@@ -150,17 +157,33 @@ def _acceptable(net: Network) -> bool:
     return analyse(net).dof >= 1
 
 
-def random_network(seed: int) -> Network:
-    """Return the random network of ``seed`` (a well-formed one: see :func:`_acceptable`)."""
-    rng = random.Random(seed)
+def random_network(seed: int, bodies: bool = False) -> Network:
+    """Return the random network of ``seed`` (a well-formed one: see :func:`_acceptable`).
+
+    With ``bodies`` the network also has one to three rigid bodies (see
+    :func:`_add_bodies`) and is labelled ``"bodies <seed>"``.
+    """
+    rng = random.Random(f"bodies {seed}" if bodies else seed)
     while True:
-        net = _draw(rng, seed)
+        net = _draw(rng, seed, bodies)
         if _acceptable(net):
             return net
 
 
-def _draw(rng: random.Random, seed: int) -> Network:
-    n = rng.randint(2, 5)
+def network_of(label: str) -> Network:
+    """The random network of a label ``"seed N"`` or ``"bodies N"``.
+
+    Examples
+    --------
+    >>> network_of("bodies 3") == random_network(3, bodies=True)
+    True
+    """
+    kind, seed = label.split()
+    return random_network(int(seed), bodies=kind == "bodies")
+
+
+def _draw(rng: random.Random, seed: int, bodies: bool = False) -> Network:
+    n = rng.randint(1, 3) if bodies else rng.randint(2, 5)
     nodes = []
     for i in range(1, n + 1):
         if rng.random() < 0.65:
@@ -184,8 +207,18 @@ def _draw(rng: random.Random, seed: int) -> Network:
         if a == GROUND:
             a, c = c, a
         b.link(a, c)
+    fixed: dict[str, float] = {}
+    g_on = False
+    if bodies:
+        g_on = rng.random() < 0.75
+        fixed = _add_bodies(b, g_on)
+        # a pendulum lies in gravity: eomgen asks for g (the oracle would give it no stiffness)
+        g_on = g_on or any(str(p.option) in ("down", "up") for p in b.parts if p.kind == "bar")
+        nodes = list(b.nodes.values())
+        names = [x.name for x in nodes]
+        n = len(names)
     for x in nodes:
-        if rng.random() < 0.6:
+        if rng.random() < (0.45 if bodies else 0.6):
             kind, prefix = ("mass", "m") if x.kind == "T" else ("inertia", "J")
             name = b.name(prefix)
             b.parts.append(Part(kind, name, (x.name,), ((name, b.value()),)))
@@ -209,7 +242,16 @@ def _draw(rng: random.Random, seed: int) -> Network:
             )
         )
     g = None
-    if rng.random() < 0.4 and any(x.kind == "T" for x in nodes):
+    if bodies:
+        if g_on:
+            g = round(rng.uniform(5.0, 12.0), 3)
+            nodes = [
+                Node(x.name, x.kind, x.sense, fixed.get(x.name, rng.choice(_GRAVITY)), x.velocity)
+                if x.kind == "T"
+                else x
+                for x in nodes
+            ]
+    elif rng.random() < 0.4 and any(x.kind == "T" for x in nodes):
         g = round(rng.uniform(5.0, 12.0), 3)
         nodes = [
             Node(x.name, x.kind, x.sense, rng.choice(_GRAVITY), x.velocity) if x.kind == "T" else x
@@ -219,9 +261,174 @@ def _draw(rng: random.Random, seed: int) -> Network:
     rng.shuffle(parts)
     independent = tuple(rng.sample(names, rng.randint(1, n))) if rng.random() < 0.4 else ()
     net = Network(tuple(nodes), tuple(parts), g=g, method=rng.choice(("lagrange", "newton")))
-    return Network(
-        net.nodes, net.parts, _outputs(rng, net), g, net.method, f"seed {seed}", independent
-    )
+    label = f"{'bodies' if bodies else 'seed'} {seed}"
+    return Network(net.nodes, net.parts, _outputs(rng, net), g, net.method, label, independent)
+
+
+_BODY_KINDS = (
+    "bar (pivot)",
+    "bar (free)",
+    "pendulum",
+    "pendulum",
+    "pulley (fixed)",
+    "pulley (movable)",
+    "disk",
+)
+
+
+def _add_bodies(b: _Builder, g_on: bool) -> dict[str, float]:
+    """Add one to three rigid bodies to the network being built; return the gravity they fix.
+
+    The kinds: a bar on a ground pivot and a free bar (one to three points, some
+    on existing nodes or the ground, the centre of mass anywhere along it),
+    a pendulum hanging or standing (from the ground, a cart node or the point
+    of another pendulum: a double pendulum; zero to two points), a massive
+    pulley fixed (rope ends at -r and +r) or movable (its centre a node, one
+    rope end maybe tied to the ground) and a disk rolling on the ground or on a
+    moving surface. Each new node is linked to the rest with the usual parts.
+    A hanging bar's pivot and points move across gravity (their gravity 0) and
+    are nobody else's points; the nodes of a body across gravity share its
+    component. Returns node -> gravity component for the nodes whose component
+    the geometry fixes.
+    """
+    rng = b.rng
+    fixed: dict[str, float] = {}
+    hanging: list[str] = []  # points of pendulums (pivots for a double pendulum)
+    taken: set[str] = set()  # nodes that are a body's point (or a pendulum's pivot)
+
+    def grav() -> float:
+        return rng.choice(_GRAVITY) if g_on else 0.0
+
+    def pos(lo: float = 0.3, hi: float = 2.0, signed: bool = True) -> float:
+        v = round(rng.uniform(lo, hi), 3)
+        return -v if signed and rng.random() < 0.5 else v
+
+    def new(name: str, kind: str = "T", gamma: float | None = None) -> str:
+        if kind == "R":
+            vel = f"om_{name}" if rng.random() < 0.3 else ""
+            b.nodes[name] = Node(name, "R", sense=rng.choice(("cw", "ccw")), velocity=vel)
+        else:
+            b.nodes[name] = Node(name, "T")
+            if gamma is not None:
+                fixed[name] = gamma
+        return name
+
+    def existing(exclude: set[str]) -> str | None:
+        free = [
+            n
+            for n, x in b.nodes.items()
+            if x.kind == "T" and n not in taken and n not in exclude and n not in fixed
+        ]
+        return rng.choice(free) if free else None
+
+    def points(name: str, count: int, gamma: float | None, exclude: set[str]) -> list[str]:
+        out = []
+        for j in range(count):
+            u = rng.random()
+            other = existing(exclude | set(out)) if u < 0.3 else None
+            if other is not None:
+                out.append(other)
+            elif u > 0.92 and GROUND not in out:
+                out.append(GROUND)
+            else:
+                out.append(new(f"{name}p{j + 1}", gamma=gamma))
+        taken.update(x for x in out if x != GROUND)
+        return out
+
+    added: list[str] = []
+    todo = [rng.choice(_BODY_KINDS) for _ in range(rng.choice((1, 1, 2, 2, 3)))]
+    if rng.random() < 0.2:  # a double pendulum: the second hangs from the first one's point
+        todo[:0] = ["pendulum (with a point)", "pendulum (from a point)"]
+    for kind in todo:
+        if len(b.nodes) >= 9:  # keep the networks small enough to derive in about a second
+            break
+        prefix = {"bar": "bar", "pen": "pend", "pul": "pul", "dis": "disk"}[kind[:3]]
+        s: list[float]
+        name = b.name(prefix)
+        angle = new(f"th_{name}", "R")
+        m, J = b.value(), b.value()
+        if kind == "disk":
+            u = rng.random()
+            center = existing(set()) if u < 0.3 else None
+            center = center or new(f"{name}c", gamma=grav())
+            on = GROUND
+            if rng.random() < 0.35:
+                on = existing({center}) or new(f"{name}s", gamma=0.0)
+                taken.add(on)
+            r = pos(signed=False)
+            params = ((f"m_{name}", m), (f"J_{name}", J), (f"r_{name}", r))
+            b.parts.append(Part("disk", name, (center, angle, on), params))
+            added += [center, angle, on]
+            continue
+        axis, gamma, d = "horizontal", 0.0, 0.0
+        if kind.startswith("pendulum"):
+            axis = "down" if rng.random() < 0.75 else "up"
+            u = rng.random()
+            if hanging and (u < 0.35 or kind == "pendulum (from a point)"):
+                pivot = rng.choice(hanging)
+            elif u < 0.7:
+                pivot = GROUND
+            else:
+                pivot = new(f"{name}c", gamma=0.0)  # a cart
+                taken.add(pivot)
+            J = J if rng.random() < 0.7 else 0.0
+            d = pos(signed=False)
+            count = rng.choice((1, 2) if kind.endswith("a point)") else (0, 1, 1, 2))
+            pts = [new(f"{name}p{j + 1}", gamma=0.0) for j in range(count)]
+            taken.update(pts)
+            hanging += pts
+            s = [pos(0.3, 2.5, signed=False) for _ in pts]
+        elif kind.startswith("pulley"):
+            r = pos(signed=False)
+            J = b.value()
+            m = m if rng.random() < 0.7 else 0.0
+            if kind == "pulley (fixed)":
+                pivot = GROUND
+                g_a, g_b = grav(), grav()
+                pts = [new(f"{name}p1", gamma=g_a), new(f"{name}p2", gamma=g_b)]
+                taken.update(pts)
+            else:
+                pivot = new(f"{name}c", gamma=grav())
+                g_c = fixed[pivot]
+                first = GROUND if rng.random() < 0.4 else new(f"{name}p1", gamma=g_c)
+                pts = [first, new(f"{name}p2", gamma=g_c)]
+                taken.update(x for x in pts if x != GROUND)
+            s = [-r, r]
+        else:
+            m = m if rng.random() < 0.85 else 0.0
+            J = J if rng.random() < 0.85 else 0.0
+            d = pos() if rng.random() < 0.7 else 0.0
+            if kind == "bar (pivot)":
+                pivot = GROUND
+                gamma = grav()
+                g_pts: float | None = gamma
+            else:
+                pivot = existing(set()) if rng.random() < 0.3 else None
+                pivot = pivot or new(f"{name}c", gamma=grav())
+                g_pts = fixed.get(pivot)
+            pts = points(name, rng.randint(1, 3), g_pts, {pivot})
+            s = []
+            for _ in pts:
+                v = pos()
+                while any(abs(v - w) < 0.05 for w in s):
+                    v = pos()
+                s.append(v)
+        params = ((f"m_{name}", m), (f"J_{name}", J), (f"d_{name}", d), (f"gamma_{name}", gamma))
+        params += tuple((f"s_{name}_{p}", v) for p, v in zip(pts, s, strict=True))
+        b.parts.append(Part("bar", name, (pivot, angle, *pts), params, axis))
+        added += [pivot, angle, *pts]
+    # tie the bodies' new nodes to the rest (springs, dampers, levers, cables, drums, gears...)
+    everything = list(b.nodes)
+    for node in dict.fromkeys(added):
+        if node == GROUND or node not in b.nodes:
+            continue
+        kind = b.nodes[node].kind
+        if rng.random() < (0.4 if kind == "R" else 0.65):
+            # an angle mostly to another rotation or the ground, sometimes a drum to a line
+            same = [x for x in everything if x != node and b.nodes[x].kind == kind]
+            pool = same if rng.random() < 0.8 else [x for x in everything if x != node]
+            b.link(node, rng.choice([GROUND, GROUND, *pool]))
+    return fixed
 
 
 def _outputs(rng: random.Random, net: Network) -> tuple[Output, ...]:
@@ -279,6 +486,8 @@ def features(net: Network) -> list[str]:
             out.add(f"cable ({'+' if p.option == 1 else '-'})")
         elif p.kind == "gear":
             out.add(f"gear ({p.option})")
+    for p in net.of_kind(*BODIES):
+        out.update(_body_features(net, p))
     massive = {p.nodes[0] for p in net.of_kind("mass", "inertia")}
     if any(x.name not in massive and x.name not in net.prescribed for x in net.nodes):
         out.add("massless node")
@@ -306,6 +515,44 @@ def features(net: Network) -> list[str]:
         ):
             out.add("velocity node held by dampers only")
     return sorted(out)
+
+
+def _body_features(net: Network, p: Part) -> set[str]:
+    b = body(p)
+    out = set()
+    if p.kind == "disk":
+        out.add("rolling disk" if b.points[0][0] == GROUND else "rolling on a moving surface")
+    elif b.along:
+        out.add("pendulum (hanging)" if b.along > 0 else "pendulum (inverted)")
+        parent = point_of(net, b.pivot)
+        if parent is not None and parent[0].along:
+            out.add("double pendulum")
+        elif b.pivot != GROUND:
+            out.add("pendulum on a cart")
+        if b.J == 0:
+            out.add("point-mass pendulum")
+    elif p.name.startswith("pul"):
+        out.add("massive pulley (fixed)" if b.pivot == GROUND else "massive pulley (movable)")
+    else:
+        out.add("bar (pivot)" if b.pivot == GROUND else "bar (free)")
+        if b.m == 0 and b.J == 0:
+            out.add("massless bar")
+        if b.d != 0:
+            out.add("bar centre of mass offset")
+        if len(b.points) >= 2:
+            out.add("bar with 2+ points")
+    points = {n for n, _ in b.points}
+    if p.kind == "bar" and GROUND in points:
+        out.add("body point on the ground")
+    if any(q.nodes[0] in points for q in net.of_kind("mass")):
+        out.add("mass on a body point")
+    if any(q.nodes[0] in points for q in net.of_kind(*SOURCES)):
+        out.add("source on a body point")
+    if net.g is not None and (
+        b.along or b.gamma or (b.pivot != GROUND and net.node(b.pivot).gravity)
+    ):
+        out.add("gravity on a body")
+    return out
 
 
 def as_fraction(x: float) -> Fraction:

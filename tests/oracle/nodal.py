@@ -20,7 +20,25 @@ from ``docs/engine.md`` and the element docstrings, not from the engine's code:
   cable :math:`x_b = \pm x_a`;
 * a force or torque adds :math:`\pm F` to its node's balance; a position source
   prescribes :math:`X = U`, a velocity source :math:`sX = U`;
-* gravity loads a mass on node ``x`` with :math:`m g \gamma_x` along ``+x``.
+* gravity loads a mass on node ``x`` with :math:`m g \gamma_x` along ``+x``;
+* a rigid body (``bar``, ``disk``: a bar, a pendulum, a massive pulley, a
+  rolling disk) is referred to a point :math:`O` on it (its pivot: the ground
+  or a node) and its angle :math:`\theta`; a point at the signed position
+  :math:`s` along it moves across it by :math:`x_P = x_O + s\theta` (one more
+  constraint row, :math:`x_P - x_O - s\theta = 0`; a point on the ground is a
+  contact that does not slip); its kinetic energy
+  :math:`\tfrac12 m(\dot x_O + d\dot\theta)^2 + \tfrac12 J\dot\theta^2`
+  (centre of mass at :math:`s = d`, :math:`J` about it) stamps
+  :math:`s^2 m\,[1, d; d, d^2] + s^2 J` on :math:`(x_O, \theta)`; a weight
+  :math:`W` at the position :math:`s` of a bar hanging (:math:`a = 1`) or
+  standing (:math:`a = -1`) from :math:`O` is at the height
+  :math:`a s\cos\theta` below :math:`O`, so its potential energy
+  :math:`-W a s\cos\theta \approx \text{const} + \tfrac12 W a s\,\theta^2`
+  stamps the gravity stiffness :math:`W a s` on :math:`\theta`, and on the
+  angle of every bar above it when :math:`O` is itself a point of a hanging
+  bar (a double pendulum); gravity across the body (:math:`\gamma`: the
+  pivot node's, or the body's own with a ground pivot) loads
+  :math:`x_O` with :math:`m g \gamma` and :math:`\theta` with :math:`m g \gamma d`.
 
 At a complex frequency :math:`s` the unknowns are every node's transform
 :math:`X`, one multiplier :math:`\lambda` per independent constraint row and one
@@ -54,10 +72,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = [
+    "BODIES",
     "BRANCHES",
     "GROUND",
     "SOURCES",
     "TRANSFORMERS",
+    "Body",
     "Network",
     "Node",
     "Output",
@@ -65,6 +85,7 @@ __all__ = [
     "Solution",
     "Term",
     "analyse",
+    "body",
     "solve",
     "static",
 ]
@@ -76,6 +97,8 @@ BRANCHES = ("spring", "damper", "tspring", "rdamper", "cord", "contact")
 ONE_SIDED = ("cord", "contact")
 TRANSFORMERS = ("gear", "drum", "lever", "pulley", "cable")
 SOURCES = ("force", "torque", "position", "velocity")
+BODIES = ("bar", "disk")
+_ALONG = {"horizontal": 0, "down": 1, "up": -1}
 
 # rank decisions: singular values below this fraction of the largest are zero
 RANK_TOL = 1e-9
@@ -113,6 +136,14 @@ class Part:
     * ``lever``: ``(a, b)``, parameters ``(l1, l2)``, ``option`` "between"/"end";
     * ``pulley``: ``(center, end_a, end_b)``, no parameter;
     * ``cable``: ``(a, b)``, no parameter, ``option`` +1/-1;
+    * ``bar``: ``(pivot, angle, *points)``, parameters ``(m, J, d, gamma, s_1, ...)``
+      (mass, inertia about the centre of mass, centre of mass at ``d`` along the bar,
+      the gravity across it as a multiple of g when the pivot is the ground, and each
+      point's position), ``option`` its axis "horizontal", "down" (hanging) or "up"
+      (standing);
+    * ``disk``: ``(center, angle, on)``, parameters ``(m, J, r)``: a disk rolling
+      without slip on ``on`` (the ground or a moving surface), its contact point at
+      ``-r`` from its centre;
     * sources ``force``/``torque`` (``option`` the sign +1/-1), ``position``,
       ``velocity``: ``nodes=(at,)``; the part's name is the input's name.
     """
@@ -240,6 +271,102 @@ def _constraint(net: Network, p: Part) -> dict[str, float]:
     return row
 
 
+@dataclass(frozen=True)
+class Body:
+    """A rigid body in plane motion, from a ``bar`` or ``disk`` part (see :class:`Part`).
+
+    ``along`` is 1 for a bar hanging from its pivot, -1 standing on it, 0 lying
+    across gravity; ``gamma`` the gravity across it when the pivot is the ground.
+    """
+
+    pivot: str
+    angle: str
+    m: float
+    J: float
+    d: float
+    gamma: float
+    along: int
+    points: tuple[tuple[str, float], ...]
+
+    def row(self, point: str, s: float) -> dict[str, float]:
+        """The constraint ``x_P - x_O - s theta = 0`` of one point (ground dropped)."""
+        row: dict[str, float] = {}
+        for node, a in ((point, 1.0), (self.pivot, -1.0), (self.angle, -s)):
+            row[node] = row.get(node, 0.0) + a
+        row.pop(GROUND, None)
+        return row
+
+
+def body(p: Part) -> Body:
+    """The rigid body of a ``bar`` or ``disk`` part.
+
+    Examples
+    --------
+    >>> b = body(Part("disk", "w", ("x", "phi", GROUND), (("m", 2.0), ("J", 0.5), ("r", 0.4))))
+    >>> b.points, b.row(*b.points[0])
+    ((('ground', -0.4),), {'x': -1.0, 'phi': 0.4})
+    """
+    if p.kind == "disk":
+        center, angle, on = p.nodes
+        return Body(center, angle, p.value(0), p.value(1), 0.0, 0.0, 0, ((on, -p.value(2)),))
+    pivot, angle, *points = p.nodes
+    s = [v for _, v in p.params[4:]]
+    return Body(
+        pivot,
+        angle,
+        p.value(0),
+        p.value(1),
+        p.value(2),
+        p.value(3),
+        _ALONG[str(p.option)],
+        tuple(zip(points, s, strict=True)),
+    )
+
+
+def point_of(net: Network, node: str) -> tuple[Body, float] | None:
+    """The first body (in declaration order) that has ``node`` as a point, and its position."""
+    if node == GROUND:
+        return None
+    for p in net.of_kind(*BODIES):
+        b = body(p)
+        for n, s in b.points:
+            if n == node:
+                return b, s
+    return None
+
+
+def _sag(net: Network) -> dict[str, float]:
+    """The gravity stiffness of every hanging or standing body's angle (see the module text).
+
+    Each weight (a body's own at its centre of mass, a mass on a node) is at
+    the height ``a s cos(theta)`` below the pivot of the body it is on, and so
+    on up the chain of bodies hanging from each other's points.
+    """
+    out: dict[str, float] = {}
+    if net.g is None:
+        return out
+
+    def climb(W: float, node: str) -> None:
+        seen = set()
+        found = point_of(net, node)
+        while found is not None and node not in seen:
+            seen.add(node)
+            b, s = found
+            out[b.angle] = out.get(b.angle, 0.0) + W * b.along * s
+            node = b.pivot
+            found = point_of(net, node)
+
+    for p in net.of_kind(*BODIES):
+        b = body(p)
+        if b.m:
+            W = b.m * net.g
+            out[b.angle] = out.get(b.angle, 0.0) + W * b.along * b.d
+            climb(W, b.pivot)
+    for p in net.of_kind("mass"):
+        climb(p.value() * net.g, p.nodes[0])
+    return out
+
+
 def _row_basis(G: np.ndarray) -> np.ndarray:
     """An orthonormal basis of the row space of ``G`` (rank by SVD)."""
     if G.shape[0] == 0:
@@ -311,6 +438,15 @@ def analyse(net: Network) -> Analysis:
         rows.append(row)
         if GROUND not in p.nodes and not any(n in prescribed for n in p.nodes):
             floating.append(row)
+    for p in net.of_kind(*BODIES):  # one row per point of every body
+        b = body(p)
+        for point, s in b.points:
+            row = np.zeros(len(names))
+            for node, a in b.row(point, s).items():
+                row[index[node]] += a
+            rows.append(row)
+            if not any(n == GROUND or n in prescribed for n in (point, b.pivot, b.angle)):
+                floating.append(row)
     G0 = np.array(rows).reshape(len(rows), len(names))
     G = _row_basis(G0)
     # docs/engine.md: transformers touching neither the ground nor a driven node may
@@ -367,6 +503,19 @@ def _stamp(net: Network, an: Analysis, s: complex, *, statics: bool = False) -> 
                 i, j = ends
                 Z[i, j] -= y
                 Z[j, i] -= y
+    for p in net.of_kind(*BODIES):
+        b = body(p)
+        if statics:
+            continue
+        # T = m/2 (x_O' + d theta')^2 + J/2 theta'^2
+        ends = [(an.index[b.pivot], 1.0)] if b.pivot != GROUND else []
+        ends.append((an.index[b.angle], b.d))
+        for i, u in ends:
+            for j, v in ends:
+                Z[i, j] += b.m * u * v * s * s
+        Z[an.index[b.angle], an.index[b.angle]] += b.J * s * s
+    for angle, k in _sag(net).items():
+        Z[an.index[angle], an.index[angle]] += k
     r = an.A.shape[0]
     big = np.zeros((n + r, n + r), dtype=complex)
     big[:n, :n] = Z
@@ -411,6 +560,13 @@ def _gravity(net: Network, an: Analysis) -> np.ndarray:
     for p in net.of_kind("mass"):
         node = p.nodes[0]
         f[an.index[node]] += p.value() * net.g * net.node(node).gravity
+    for p in net.of_kind(*BODIES):  # a body's weight across it, at its centre of mass
+        b = body(p)
+        gamma = b.gamma if b.pivot == GROUND else net.node(b.pivot).gravity
+        W = b.m * net.g * gamma
+        if b.pivot != GROUND:
+            f[an.index[b.pivot]] += W
+        f[an.index[b.angle]] += W * b.d
     return f
 
 

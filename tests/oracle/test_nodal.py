@@ -372,3 +372,219 @@ def test_acceleration_through_a_pulley_from_a_position_source() -> None:
     growth = relative_growth(net)
     assert growth["F", "acceleration(L)"] == 0
     assert growth["w", "acceleration(L)"] == 2  # improper for w: its refusal is right
+
+
+# ---------------------------------------------------------------------------
+# Rigid bodies: bars, pendulums, massive pulleys, rolling disks
+# ---------------------------------------------------------------------------
+
+d, L = 0.55, 0.9
+
+
+def bar(name, pivot, angle, points=(), *, m=0.0, J=0.0, d=0.0, gamma=0.0, axis="horizontal"):
+    params = ((f"m_{name}", m), (f"J_{name}", J), (f"d_{name}", d), (f"gamma_{name}", gamma))
+    params += tuple((f"s_{name}_{n}", s) for n, s in points)
+    nodes = (pivot, angle, *(n for n, _ in points))
+    return Part("bar", name, nodes, params, axis)
+
+
+def torque(name, at):
+    return Part("torque", name, (at,), (), 1)
+
+
+@pytest.mark.parametrize(("axis", "sign"), [("down", 1), ("up", -1)])
+def test_physical_pendulum_hanging_and_inverted(axis: str, sign: int) -> None:
+    # J_O = J + m d^2; V = -(+-) m g d cos(theta): J_O theta'' + (+-) m g d theta = tau
+    net = Network(
+        (Node("th", "R"),),
+        (bar("rod", GROUND, "th", m=m, J=J, d=d, axis=axis), torque("tau", "th")),
+        (Output.of("th"),),
+        g=g,
+    )
+    H = solve(net, S).response
+    assert close(H["tau", "th"], 1 / ((J + m * d**2) * S**2 + sign * m * g * d))
+
+
+def test_rolling_disk_on_a_spring() -> None:
+    # x = r phi: T = (m + J/r^2) x'^2/2, so ((m + J/r^2) s^2 + k) X = F and phi = x/r
+    disk = Part("disk", "w", ("x", "phi", GROUND), (("m", m), ("J", J), ("r", r)))
+    net = Network(
+        (Node("x"), Node("phi", "R")),
+        (disk, P("spring", "k", ("x", GROUND), k), force("F", "x")),
+        (Output.of("x"), Output.of("phi")),
+    )
+    H = solve(net, S).response
+    Z = (m + J / r**2) * S**2 + k
+    assert close(H["F", "x"], 1 / Z)
+    assert close(H["F", "phi"], 1 / (r * Z))
+
+
+def test_disk_rolling_on_a_moving_surface() -> None:
+    # the contact point moves with the belt b (prescribed): x = b + r phi;
+    # T = m x'^2/2 + J ((x - b)'/r)^2/2, spring k on x: (m + J/r^2) s^2 X + k X = (J/r^2) s^2 B
+    disk = Part("disk", "w", ("x", "phi", "b"), (("m", m), ("J", J), ("r", r)))
+    net = Network(
+        (Node("x"), Node("phi", "R"), Node("b")),
+        (disk, P("spring", "k", ("x", GROUND), k), Part("position", "B", ("b",))),
+        (Output.of("x"),),
+    )
+    H = solve(net, S).response
+    assert close(H["B", "x"], (J / r**2) * S**2 / ((m + J / r**2) * S**2 + k))
+
+
+def test_atwood_machine_with_a_massive_pulley() -> None:
+    # y1 down and y2 up both equal -r phi: (m1 + m2 + J/r^2) a = (m1 - m2) g + F
+    m1, m2 = 1.7, 0.6
+    net = Network(
+        (Node("y1", gravity=1.0), Node("y2", gravity=-1.0), Node("phi", "R")),
+        (
+            bar("pulley", GROUND, "phi", (("y1", -r), ("y2", -r)), m=0.3, J=J),
+            P("mass", "m1", "y1", m1),
+            P("mass", "m2", "y2", m2),
+            force("F", "y1"),
+        ),
+        (out("acceleration(y1)", (1, "acceleration", "y1")),),
+        g=g,
+    )
+    H = solve(net, S).response
+    assert close(H["F", "acceleration(y1)"], np.full(len(S), 1 / (m1 + m2 + J / r**2)))
+
+
+def test_movable_massive_pulley_with_one_rope_end_tied() -> None:
+    # centre c, end a (at -r) on the ceiling, end b (at +r) pulled by F: x_c = r phi, x_b = 2 x_c;
+    # T = (m + J/r^2) x_c'^2/2, virtual work F dx_b = 2 F dx_c: ((m + J/r^2) s^2 + k) X_c = 2 F
+    net = Network(
+        (Node("c"), Node("phi", "R"), Node("b")),
+        (
+            bar("wheel", "c", "phi", ((GROUND, -r), ("b", r)), m=m, J=J),
+            P("spring", "k", ("c", GROUND), k),
+            force("F", "b"),
+        ),
+        (Output.of("b"), Output.of("phi")),
+    )
+    H = solve(net, S).response
+    Z = (m + J / r**2) * S**2 + k
+    assert close(H["F", "b"], 4 / Z)
+    assert close(H["F", "phi"], 2 / (r * Z))
+
+
+def test_half_car_free_bar() -> None:
+    # z at the centre of mass, front point at a, rear at -b on springs to the ground:
+    # [m s^2 + kf + kr, kf a - kr b; kf a - kr b, J s^2 + kf a^2 + kr b^2] [Z; TH] = [F; 0]
+    a, b, kf, kr = 1.2, 0.7, 2.3, 1.6
+    net = Network(
+        (Node("z"), Node("th", "R"), Node("zf"), Node("zr")),
+        (
+            bar("body", "z", "th", (("zf", a), ("zr", -b)), m=m, J=J),
+            P("spring", "kf", ("zf", GROUND), kf),
+            P("spring", "kr", (GROUND, "zr"), kr),
+            force("F", "z"),
+        ),
+        (Output.of("z"), Output.of("th"), Output.of("zf")),
+    )
+    H = solve(net, S).response
+    for i, z in enumerate(S):
+        A = np.array(
+            [
+                [m * z**2 + kf + kr, kf * a - kr * b],
+                [kf * a - kr * b, J * z**2 + kf * a**2 + kr * b**2],
+            ]
+        )
+        Zz, Th = np.linalg.solve(A, [1.0, 0.0])
+        assert close(H["F", "z"][i], Zz)
+        assert close(H["F", "th"][i], Th)
+        assert close(H["F", "zf"][i], Zz + a * Th)
+
+
+def test_free_bar_centre_of_mass_offset() -> None:
+    # reference point O at the bar's end, centre of mass at d: T = m (z' + d th')^2/2 + J th'^2/2;
+    # a spring k at O and a torsional spring kt on th
+    kt = 1.9
+    net = Network(
+        (Node("z"), Node("th", "R")),
+        (
+            bar("rod", "z", "th", m=m, J=J, d=d),
+            P("spring", "k", ("z", GROUND), k),
+            P("tspring", "kt", ("th", GROUND), kt),
+            force("F", "z"),
+        ),
+        (Output.of("z"), Output.of("th")),
+    )
+    H = solve(net, S).response
+    for i, z in enumerate(S):
+        A = np.array([[m * z**2 + k, m * d * z**2], [m * d * z**2, (J + m * d**2) * z**2 + kt]])
+        Zz, Th = np.linalg.solve(A, [1.0, 0.0])
+        assert close(H["F", "z"][i], Zz)
+        assert close(H["F", "th"][i], Th)
+
+
+def test_double_pendulum_textbook_frequencies() -> None:
+    # two equal bobs m on massless rods L: omega^2 = (2 -+ sqrt 2) g / L (any vibration text)
+    net = Network(
+        (Node("th1", "R"), Node("tip"), Node("th2", "R")),
+        (
+            bar("rod1", GROUND, "th1", (("tip", L),), axis="down"),
+            P("mass", "bob1", "tip", m),
+            bar("rod2", "tip", "th2", m=m, d=L, axis="down"),
+        ),
+        g=g,
+    )
+    assert order(net) == 4
+    an = analyse(net)
+    from nodal import _stamp  # the bordered matrix vanishes at the natural frequencies
+
+    for w2 in ((2 - np.sqrt(2)) * g / L, (2 + np.sqrt(2)) * g / L):
+        sv = np.linalg.svd(_stamp(net, an, 1j * np.sqrt(w2)), compute_uv=False)
+        assert sv[-1] < 1e-10 * sv[0]
+    assert np.linalg.svd(_stamp(net, an, 1j * np.sqrt(g / L)), compute_uv=False)[-1] > 1e-3
+
+
+def test_pendulum_on_a_cart_poles() -> None:
+    # point mass m at L below a cart M: (M + m) x'' + m L th'' = F, m L x'' + m L^2 th'' + m g L th = 0
+    # -> poles s^2 = 0 and s^2 = -(M + m) g / (M L)
+    Mc = 2.1
+    net = Network(
+        (Node("x"), Node("th", "R")),
+        (
+            P("mass", "M", "x", Mc),
+            bar("rod", "x", "th", m=m, d=L, axis="down"),
+            force("F", "x"),
+        ),
+        (Output.of("x"), Output.of("th")),
+        g=g,
+    )
+    H = solve(net, S).response
+    Den = S**2 * (Mc * L * S**2 + (Mc + m) * g)
+    assert close(H["F", "th"], -(S**2) / Den)
+    assert close(H["F", "x"], (L * S**2 + g) / Den)
+
+
+def test_bar_statics_weight_across_and_sag() -> None:
+    # a horizontal bar pivoted at O, centre of mass at d, gravity across it gamma = -1; a spring k
+    # at its point s: k s^2 th = m g gamma d -> th = -m g d/(k s^2); the point at s th
+    s_ = 1.4
+    net = Network(
+        (Node("th", "R"), Node("p", gravity=-1.0)),
+        (
+            bar("beam", GROUND, "th", (("p", s_),), m=m, J=J, d=d, gamma=-1.0),
+            P("spring", "k", ("p", GROUND), k),
+        ),
+        (Output.of("th"), Output.of("p")),
+        g=g,
+    )
+    th = -m * g * d / (k * s_**2)
+    assert np.allclose(static(net).real, [th, s_ * th])
+    # a hanging pendulum with a mass on its point: gravity stiffness (m d + m_p s) g, no static load
+    hang = Network(
+        (Node("th", "R"), Node("p")),
+        (
+            bar("rod", GROUND, "th", (("p", s_),), m=m, J=J, d=d, axis="down"),
+            P("mass", "mp", "p", 0.8),
+            torque("tau", "th"),
+        ),
+        (Output.of("th"),),
+        g=g,
+    )
+    H = solve(hang, S).response
+    assert close(H["tau", "th"], 1 / ((J + m * d**2 + 0.8 * s_**2) * S**2 + (m * d + 0.8 * s_) * g))
+    assert np.allclose(static(hang), [0.0])
