@@ -141,7 +141,7 @@ def _weights(red: Reduction) -> list[tuple[str, sp.Expr, sp.Expr, bool]]:
             out.append((f"weight of {bar.name}", bar.m * g, h, not bar.large_angle))
     for m in sysm.inertials:
         found = sysm.bar_of_point(m.at)
-        if found is None or m.at in red.prescribed:
+        if found is None:  # a prescribed point still sags with the bar: its weight acts on theta
             continue
         gamma = sysm.coordinate(m.at).gravity
         h = gamma * _node(red, m.at) + _along_height(red, m.at)

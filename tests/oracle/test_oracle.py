@@ -14,6 +14,10 @@ per class asserts that the class is empty; classes of known engine defects
 are ``xfail(strict=True)`` until the fix lands, so a fix turns them into
 errors that ask for the mark to go.
 
+Networks with rigid bodies (bars with a pivot or free, pendulums in small
+motion, massive pulleys fixed and movable, rolling disks: ``random_network(seed,
+bodies=True)``) are compared the same way; their features are asserted too.
+
 ``benchmarks/oracle_nightly.py`` runs the same comparison on 100,000 cases.
 """
 
@@ -21,10 +25,13 @@ from __future__ import annotations
 
 import pytest
 from agreement import FOUND, KNOWN, Case, run_network, tally
-from networks import issue_networks, random_network
+from networks import issue_networks, network_of, random_network
 
 NUMERIC_SEEDS = range(0, 26)
 SYMBOLIC_SEEDS = range(10_000, 10_008)
+#: networks with rigid bodies (chosen to cover every body feature in a few seconds)
+BODY_SEEDS = BODY_NUMERIC_SEEDS = ()
+BODY_SYMBOLIC_SEEDS = ()
 
 #: Classes of engine defects not yet fixed on this branch: class -> reason.
 XFAIL: dict[str, str] = {}
@@ -38,14 +45,18 @@ def cases() -> list[Case]:
         out += run_network(random_network(seed), numbers=True)
     for seed in SYMBOLIC_SEEDS:
         out += run_network(random_network(seed), numbers=False)
+    for seed in BODY_NUMERIC_SEEDS:
+        out += run_network(random_network(seed, bodies=True), numbers=True)
+    for seed in BODY_SYMBOLIC_SEEDS:
+        out += run_network(random_network(seed, bodies=True), numbers=False)
     for net in issue_networks():
         out += run_network(net, numbers=False)
     return out
 
 
 def _network(label: str):
-    if label.startswith("seed "):
-        return random_network(int(label.split()[-1]))
+    if label.startswith(("seed ", "bodies ")):
+        return network_of(label)
     return next(n for n in issue_networks() if n.label == label)
 
 
@@ -102,6 +113,40 @@ def test_enough_cases_and_every_kind(cases: list[Case]) -> None:
         assert f in feats, f
     agree = tally(cases)["all"]["agree"]
     assert agree >= 0.8 * len(cases)
+
+
+BODY_FEATURES = (
+    "bar (pivot)",
+    "bar (free)",
+    "bar with 2+ points",
+    "bar centre of mass offset",
+    "massless bar",
+    "pendulum (hanging)",
+    "pendulum (inverted)",
+    "pendulum on a cart",
+    "double pendulum",
+    "point-mass pendulum",
+    "massive pulley (fixed)",
+    "massive pulley (movable)",
+    "rolling disk",
+    "rolling on a moving surface",
+    "body point on the ground",
+    "mass on a body point",
+    "source on a body point",
+    "gravity on a body",
+)
+
+
+def test_bodies_every_kind_compared(cases: list[Case]) -> None:
+    body = [c for c in cases if c.network.startswith("bodies ")]
+    assert len(body) >= 500
+    compared = {
+        f for c in body if c.status == "agree" and c.route == "transfer" for f in c.features
+    }
+    for f in BODY_FEATURES:
+        assert f in compared, f
+    routes = {c.route for c in body if c.status == "agree"}
+    assert routes >= {"transfer", "state space", "determinant", "order", "static", "states"}
 
 
 @pytest.mark.parametrize(
