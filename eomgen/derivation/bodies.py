@@ -194,7 +194,9 @@ def body_node_terms(red: Reduction) -> dict[str, tuple[sp.Expr, list[Force]]]:
     for bar in red.system.bodies:
         _, _, theta = _centre(red, bar)
         parts = _particles(red, bar)
-        moving = sp.Add(theta, *(X + Y for _, X, Y in parts))
+        # every coordinate the bar moves, each term on its own: a sum could cancel
+        # (a centre of mass at s = -1 has X = -theta, and theta + X = 0)
+        moving = sp.Tuple(theta, *(e for _, X, Y in parts for e in (X, Y)))
         for n in _functions(moving, red):
             f = coordinate(n)
             E = sp.Add(
@@ -219,24 +221,73 @@ def body_node_terms(red: Reduction) -> dict[str, tuple[sp.Expr, list[Force]]]:
     return out
 
 
+def _distribute(expr: sp.Expr) -> sp.Expr:
+    r"""Distribute products over sums but keep powers of sums (a reflected ratio's :math:`(a + b)^{-2}`).
+
+    The reduced positions carry the transformers' ratios; expanding their
+    powers into one long denominator made a symbolic network with a few levers
+    and drums take minutes in the transfer function (found by the oracle).
+
+    Examples
+    --------
+    >>> a, b, x = sp.symbols("a b x")
+    >>> _distribute(x * (a + 1) / (a + b) ** 2)
+    a*x/(a + b)**2 + x/(a + b)**2
+    """
+    return sp.expand(expr, multinomial=False, power_exp=False, power_base=False, log=False)
+
+
+def _merge_fractions(c: sp.Expr) -> sp.Expr:
+    """Write ``c`` as one fraction when a denominator is a sum (a ratio reflected through levers).
+
+    Such coefficients arrive as many terms over powers of the same sums; as
+    one fraction the transfer function's polynomial ring is built in a
+    fraction of the time (found by the oracle: seconds instead of minutes on a
+    symbolic network of levers, drums and a double pendulum). Coefficients
+    over monomials (``m + J/r**2``) are left as they read.
+
+    Examples
+    --------
+    >>> a, b, J, r = sp.symbols("a b J r")
+    >>> _merge_fractions(J / r**2 + a)
+    J/r**2 + a
+    >>> _merge_fractions(a**2 / (a + b) ** 2 + 2 * a * b / (a + b) ** 2)
+    a*(a + 2*b)/(a + b)**2
+    """
+    if any(sp.fraction(term)[1].has(sp.Add) for term in sp.Add.make_args(c)):
+        return sp.together(c)
+    return c
+
+
+def _add_linear(asm: Assembly, j: int, expr: sp.Expr) -> None:
+    """Stamp an expression linear in the coordinates, rates and inputs, term by term."""
+    for term in sp.Add.make_args(_distribute(expr)):
+        factors = sp.Mul.make_args(term)
+        var = [f for f in factors if isinstance(f, sp.Function | sp.Derivative)]
+        if len(var) == 1:
+            asm.add(j, var[0], sp.Mul(*(f for f in factors if f is not var[0])))
+        else:
+            asm.add_term(j, term)
+
+
 def _stamp_inertial(red: Reduction, asm: Assembly, j: int, E: sp.Expr, linear: bool) -> None:
     r"""Stamp an inertial row term: its q'' coefficients into M, the rest into the row.
 
     A large-angle term is simplified first (the sum of a row's contributions:
     :math:`\sin^2 + \cos^2 = 1`, :math:`\cos a\cos b + \sin a\sin b = \cos(a - b)`).
     """
-    E = sp.expand(E)
+    E = _distribute(E) if linear else sp.expand(E)
     rest = E
     for l_, ql in enumerate(red.q):
         acc = ql.diff(t, 2)
         c = E.coeff(acc) if E.has(acc) else 0
         if c != 0:
-            asm.add_mass(j, l_, c if linear else sp.trigsimp(c))
+            asm.add_mass(j, l_, _merge_fractions(c) if linear else sp.trigsimp(c))
             rest -= c * acc
-    rest = sp.expand(rest)
+    rest = _distribute(rest) if linear else sp.expand(rest)
     if rest != 0:
         if linear:
-            asm.add_linear(j, rest, sp.Integer(1))
+            _add_linear(asm, j, rest)
         else:
             asm.add_term(j, sp.trigsimp(rest))
 
@@ -258,7 +309,7 @@ def stamp_bodies_newton(red: Reduction, inertia: Assembly, loads: Assembly) -> N
         _stamp_inertial(red, inertia, j, sp.Add(*parts), linear)
     for j, parts in Q_rows.items():
         if linear:
-            loads.add_linear(j, sp.expand(sp.Add(*parts)), sp.Integer(1))
+            _add_linear(loads, j, sp.Add(*parts))
         else:
             loads.add_term(j, sp.trigsimp(sp.expand(sp.Add(*parts))))
 
@@ -287,7 +338,7 @@ def bar_energies(
         v = -W * h
         if reduced:
             v = _reduce(red, v)
-            v = sp.expand(_small_second(v)) if small else v
+            v = _distribute(_small_second(v)) if small else v
         V.append(v)
     return T, V
 
@@ -306,6 +357,6 @@ def stamp_bodies_lagrange(red: Reduction, kinetic: Assembly, gravity: Assembly) 
             Q = -sp.diff(Vsum, qj)
             if Q != 0:
                 if linear:
-                    gravity.add_linear(j, sp.expand(Q), sp.Integer(1))
+                    _add_linear(gravity, j, Q)
                 else:
                     gravity.add_term(j, Q)
