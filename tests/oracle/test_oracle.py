@@ -29,9 +29,10 @@ from networks import issue_networks, network_of, random_network
 
 NUMERIC_SEEDS = range(0, 26)
 SYMBOLIC_SEEDS = range(10_000, 10_008)
-#: networks with rigid bodies (chosen to cover every body feature in a few seconds)
-BODY_SEEDS = BODY_NUMERIC_SEEDS = ()
-BODY_SYMBOLIC_SEEDS = ()
+#: networks with rigid bodies, chosen to cover every body feature in a few seconds (9 and
+#: 195 are where the oracle found engine defects: tests/bodies/test_bodies_oracle_found.py)
+BODY_NUMERIC_SEEDS = (9, 72, 80, 81, 113, 142, 195)
+BODY_SYMBOLIC_SEEDS = (7, 113)
 
 #: Classes of engine defects not yet fixed on this branch: class -> reason.
 XFAIL: dict[str, str] = {}
