@@ -11,14 +11,17 @@ defect class with their networks (a minimal reproduction to start from).
 A share of the networks (``--symbolic``, default 0.25) keep every parameter
 symbolic, and of those some (``--radicals``, default 0.03) give the radii and
 lever arms as square roots of symbols; the others give eomgen exact rational
-values. Seeds start at
-``--start`` (default 1,000,000, away from the CI seeds).
+values. A share of the networks (``--bodies``, default 0.3) also have rigid
+bodies: bars with a pivot or free, pendulums hanging, standing and double,
+massive pulleys fixed and movable, rolling disks (``random_network(seed,
+bodies=True)``). Seeds start at ``--start`` (default 1,000,000, away from the
+CI seeds).
 
 Exit status: 1 when a disagreement falls outside the known defect classes
 (``KNOWN``: issue 9's; ``FOUND``: found by the oracle), else 0.
 
 Usage: python benchmarks/oracle_nightly.py [--n 100000] [--start S] [--symbolic F]
-       [--radicals F] [--jobs J] [--quick]
+       [--radicals F] [--bodies F] [--jobs J] [--quick]
 """
 
 from __future__ import annotations
@@ -32,8 +35,8 @@ from pathlib import Path
 ORACLE = Path(__file__).resolve().parents[1] / "tests" / "oracle"
 
 
-def _chunk(args: tuple[int, int, float, float, int]) -> list:
-    start, count, symbolic, radical, timeout = args
+def _chunk(args: tuple[int, int, float, float, int, float]) -> list:
+    start, count, symbolic, radical, timeout, bodies = args
     from agreement import safe_run
     from networks import random_network
 
@@ -42,7 +45,8 @@ def _chunk(args: tuple[int, int, float, float, int]) -> list:
         u = (seed * 0.6180339887) % 1.0
         numbers, radicals = u >= symbolic, u < radical
         kind = "radical" if radicals else "rational" if numbers else "symbolic"
-        net = random_network(seed)
+        with_bodies = (seed * 0.7548776662) % 1.0 < bodies
+        net = random_network(seed, bodies=with_bodies)
         for c in safe_run(net, numbers=numbers, radicals=radicals, timeout=timeout):
             c.features = [*c.features, f"{kind} parameters"]
             out.append(c)
@@ -59,6 +63,7 @@ def main() -> int:
     p.add_argument(
         "--radicals", type=float, default=0.03, help="share with radii and arms sqrt(a) (slow)"
     )
+    p.add_argument("--bodies", type=float, default=0.3, help="share of networks with rigid bodies")
     p.add_argument("--timeout", type=int, default=60, help="seconds per network (default 60)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--quick", action="store_true", help="about 300 cases: a smoke check")
@@ -80,7 +85,7 @@ def main() -> int:
         pool = ProcessPoolExecutor(args.jobs)
     while len(cases) < target:
         batch = [
-            (seed + i * chunk, chunk, args.symbolic, args.radicals, args.timeout)
+            (seed + i * chunk, chunk, args.symbolic, args.radicals, args.timeout, args.bodies)
             for i in range(max(args.jobs, 1))
         ]
         seed += chunk * len(batch)
@@ -121,13 +126,13 @@ def main() -> int:
     shown: dict[str, int] = {}
     if bad:
         print("\nFirst disagreements of each defect class:")
-    from networks import random_network
+    from networks import network_of
 
     for c in bad:
         shown[c.defect] = shown.get(c.defect, 0) + 1
         if shown[c.defect] > 3:
             continue
-        net = random_network(int(c.network.split()[-1]))
+        net = network_of(c.network)
         parts = "; ".join(
             f"{q.kind} {q.name} {q.nodes}" + (f" {q.option}" if q.option != "" else "")
             for q in net.parts
