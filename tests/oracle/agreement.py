@@ -49,7 +49,8 @@ KNOWN = {
 FOUND = {
     "lock-accepted": "a loop that locks (floating transformers hold a node at rest) or conflicting motions are accepted",
     "tf-refused": "an output needing one input's second derivative is refused for every input",
-    "timeout": "more than the time limit on one small network (square-root parameters: the EX-domain cancel in transfer)",
+    "timeout": "more than the time limit on one small network (square-root parameters: the EX-domain cancel in transfer; "
+    "symbolic bars coupling a few coordinates: the cancel after LUsolve in state_space's descriptor reduction)",
 }
 
 

@@ -328,7 +328,7 @@ def _add_bodies(b: _Builder, g_on: bool) -> dict[str, float]:
             other = existing(exclude | set(out)) if u < 0.3 else None
             if other is not None:
                 out.append(other)
-            elif u > 0.92 and GROUND not in out:
+            elif u > 0.92 and GROUND not in out and GROUND not in exclude:
                 out.append(GROUND)
             else:
                 out.append(new(f"{name}p{j + 1}", gamma=gamma))
@@ -406,6 +406,7 @@ def _add_bodies(b: _Builder, g_on: bool) -> dict[str, float]:
                 pivot = existing(set()) if rng.random() < 0.3 else None
                 pivot = pivot or new(f"{name}c", gamma=grav())
                 g_pts = fixed.get(pivot)
+            # a point on the ground is a contact that does not slip; the pivot is not a point
             pts = points(name, rng.randint(1, 3), g_pts, {pivot})
             s = []
             for _ in pts:
