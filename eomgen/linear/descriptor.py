@@ -39,6 +39,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
+from sympy.polys.matrices.exceptions import DMError
 
 from eomgen.errors import ModelError
 from eomgen.linear.generic import GenericPoint
@@ -200,10 +202,20 @@ def _tidy(X: sp.Matrix) -> sp.Matrix:
 
 
 def _solve(Mat: sp.Matrix, rhs: sp.Matrix) -> sp.Matrix:
-    """``Mat^-1 rhs`` for a small nonsingular symbolic matrix (diagonal ones by division)."""
+    """``Mat^-1 rhs`` for a small nonsingular symbolic matrix (diagonal ones by division).
+
+    Solved over the field of the entries (rational functions of the
+    parameters): sympy's ``LUsolve`` on expressions nests fractions that the
+    cancel afterwards took minutes to undo for three coordinates coupled by
+    bars (found by the oracle).
+    """
     if Mat.is_diagonal():
         return sp.Matrix(rhs.rows, rhs.cols, lambda i, j: rhs[i, j] / Mat[i, i])
-    return Mat.LUsolve(rhs)
+    try:
+        dA, dB = DomainMatrix.from_Matrix(Mat).unify(DomainMatrix.from_Matrix(rhs))
+        return dA.to_field().lu_solve(dB.to_field()).to_Matrix()
+    except (DMError, ValueError, ZeroDivisionError):  # pragma: no cover - a domain it cannot place
+        return Mat.LUsolve(rhs)
 
 
 def _pad(Xs: list[sp.Matrix], k: int, rows: int, cols: int) -> list[sp.Matrix]:
