@@ -29,27 +29,33 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from eomgen.derivation import derive
 from eomgen.errors import ModelError
-from eomgen.linear import LinearModel, StateSpace, TransferFunction, characteristic_polynomial
+from eomgen.linear import (
+    LinearModel,
+    StateSpace,
+    TransferFunction,
+    characteristic_polynomial,
+    linearize,
+)
 from eomgen.model import System
 from eomgen.notation import s
-from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction, parameter_values
-from eomgen.numeric.interop import dc_gain, poles, zeros
-from eomgen.numeric.response import _excited, _hold, as_state_space, step_response
-from eomgen.numeric.results import BoundStateSpace, Modes, StepInfo, TimeResponse
+from eomgen.numeric.bind import parameter_values
+from eomgen.numeric.bound import BoundLinearModel, BoundStateSpace, BoundTransferFunction
+from eomgen.numeric.hold import constant_input
+from eomgen.numeric.lti import default_window, excited
+from eomgen.numeric.response import as_state_space, step_response
+from eomgen.numeric.results import Modes, SteadyStateSource, StepInfo, TimeResponse
 
 __all__ = [
     "critical_damping",
     "damped_frequency",
     "damping_ratio",
-    "dc_gain",
     "decay_rate",
     "modes",
     "natural_frequency",
-    "poles",
     "step_info",
     "time_constant",
-    "zeros",
 ]
 
 
@@ -139,9 +145,6 @@ def critical_damping(obj: Any, damper: str) -> Any:
     """
     values: dict[str, float] | None = None
     if isinstance(obj, System):
-        from eomgen.derivation import derive
-        from eomgen.linear import linearize
-
         values = {x.name: v for x, v in parameter_values(obj).items()}
         if (
             damper in {e.name for e in obj.elements}
@@ -209,7 +212,9 @@ def modes(model: Any) -> Modes:
     V = np.zeros((n, len(p)))
     V[p], V[r] = Vp, -Krr_inv_Krp @ Vp
     V = V / V[np.abs(V).argmax(axis=0), np.arange(len(p))][None, :]
-    return Modes(np.sqrt(np.clip(w2, 0, None)), V, model.names)
+    return Modes(
+        natural_frequencies=np.sqrt(np.clip(w2, 0, None)), shapes=V, coordinates=model.names
+    )
 
 
 def _crossing(f: Any, a: float, b: float, fa: float, fb: float) -> float:
@@ -273,7 +278,9 @@ def _exact(r: TimeResponse, i: int) -> Any:
     u[ss.input_index(r.input)] = r.amplitude
     b, d0 = ss.B @ u, float(ss.D[i] @ u)
     x0 = np.zeros(ss.n_states)
-    return lambda time: float(ss.C[i] @ _hold(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d0
+    return lambda time: (
+        float(ss.C[i] @ constant_input(ss.A, b, x0, 0.0, np.array([float(time)]))[0]) + d0
+    )
 
 
 def _tail(r: TimeResponse, i: int) -> float | None:
@@ -373,7 +380,7 @@ def step_info(
 
     Examples
     --------
-    >>> from eomgen.numeric.bind import BoundTransferFunction
+    >>> from eomgen.numeric.bound import BoundTransferFunction
     >>> info = step_info(BoundTransferFunction.from_coefficients([1], [500, 2000, 5e4]))  # 4.9
     >>> round(info.overshoot, 3), round(info.settling_time_5pct, 4), info.settled_5pct
     (52.662, 1.3744, True)
@@ -440,26 +447,26 @@ def step_info(
             settled[k] = settle[k] is not None
             note = note or why
     return StepInfo(
-        r.labels[i],
-        r.units[i] if i < len(r.units) else "",
-        y0,
-        yss,
-        source,
-        rise_time,
-        peak,
-        peak_t,
-        overshoot,
-        undershoot,
-        settle[0],
-        settle[1],
-        settled[0],
-        settled[1],
-        ymin,
-        tmin,
-        ymax,
-        tmax,
-        float(t[-1]),
-        note,
+        output=r.labels[i],
+        unit=r.units[i] if i < len(r.units) else "",
+        initial_value=y0,
+        steady_state=yss,
+        steady_state_from=source,
+        rise_time=rise_time,
+        peak=peak,
+        peak_time=peak_t,
+        overshoot=overshoot,
+        undershoot=undershoot,
+        settling_time_2pct=settle[0],
+        settling_time_5pct=settle[1],
+        settled_2pct=settled[0],
+        settled_5pct=settled[1],
+        minimum=ymin,
+        minimum_time=tmin,
+        maximum=ymax,
+        maximum_time=tmax,
+        t_final=float(t[-1]),
+        note=note,
     )
 
 
@@ -470,12 +477,10 @@ _RETURNS = 1e-8
 
 
 def _window(ss: BoundStateSpace, input: str | None, n: int) -> float:
-    from eomgen.numeric.response import _t_final
-
-    return _t_final(_excited(ss, ss.B[:, ss.input_index(input)]), n)
+    return default_window(excited(ss.A, ss.C, ss.B[:, ss.input_index(input)]), n)
 
 
-def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
+def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, SteadyStateSource, str]:
     ss = r.model
     if r.kind != "step" or not isinstance(ss, BoundStateSpace):
         return (
@@ -484,10 +489,10 @@ def _steady_state(r: TimeResponse, i: int) -> tuple[float | None, str, str]:
             "steady state taken from the last sample (no model)",
         )
     k = ss.input_index(r.input)
-    lam = _excited(ss.select(outputs=[ss.outputs[i]]), ss.B[:, k])
+    lam = excited(ss.A, ss.C[i : i + 1], ss.B[:, k])
     if (lam.real >= -1e-12 * max(1.0, np.abs(lam).max(initial=0))).any():
         return None, "", "no steady state: a pole on or right of the imaginary axis is excited"
-    gain = float(np.asarray(dc_gain(ss))[i, k])
+    gain = float(ss.dc_gain()[i, k])
     if not math.isfinite(gain):
         return None, "", "no steady state: the DC gain is infinite"
     return gain * r.amplitude, "dc gain", ""
