@@ -187,8 +187,8 @@ def _own_nodes(red: Reduction, bar: Bar) -> list[str]:
     return [n for n in (bar.pivot, bar.angle) if n != GROUND and n not in red.prescribed]
 
 
-def _functions(expr: sp.Expr, red: Reduction) -> list[str]:
-    """The (non-prescribed) nodes whose functions appear in ``expr``."""
+def _functions(expr: sp.Basic, red: Reduction) -> list[str]:
+    """The (non-prescribed) nodes whose functions appear in ``expr`` (an expression or a tuple)."""
     return [n for n in red.nodes if n not in red.prescribed and expr.has(coordinate(n))]
 
 
