@@ -1,0 +1,379 @@
+r"""Array kernels for large chains: poles, zeros and DC gain of a path-shaped M, C, K.
+
+A model whose coordinates form a path (each one coupled to at most two others,
+a chain of masses, a train of inertias on shafts) has a tridiagonal dynamic
+stiffness :math:`Z(s) = M s^2 + C s + K` once the coordinates are put in path
+order. Its determinant and the logarithmic derivative
+:math:`f'(s)/f(s) = \sum_k r_k'/r_k` follow from the pivots of the three-term
+recurrence :math:`r_1 = z_{11}`, :math:`r_k = z_{kk} - z_{k,k-1} z_{k-1,k}/r_{k-1}`
+in :math:`O(n)` per point, without forming a polynomial (whose coefficients
+lose every digit beyond a few dozen states). The :math:`2n` roots of
+:math:`\det Z` are found together by the Ehrlich--Aberth iteration (as for the
+tridiagonal quadratic eigenvalue problem, Plestenjak 2006), started from the
+undamped modes with their modal damping, so that a few iterations suffice.
+The work is :math:`O(n^2)` flops, done as :math:`O(n)` vectorized steps, and
+the memory :math:`O(n^2)` bytes at most for the modal start (32 MB at
+:math:`n = 2000`), instead of the :math:`O(n^3)` time and several dense
+:math:`2n \times 2n` complex matrices of a dense eigenvalue solver.
+
+The zeros of a coordinate output :math:`y = q_j` (or its velocity, or
+acceleration) for a force at :math:`q_i` come from the same formula for the
+entries of a tridiagonal inverse: :math:`(Z^{-1})_{ji}` is
+:math:`\pm\prod z_{k,k\pm1}\,\theta_{a-1}\varphi_{b+1}/\det Z` with
+:math:`a = \min(i,j)`, :math:`b = \max(i,j)`, :math:`\theta` the leading and
+:math:`\varphi` the trailing principal minors, so the zeros are the roots of
+two shorter path determinants and of the coupling terms between ``a`` and ``b``.
+
+These functions take and return numpy arrays only (no eomgen types); a
+function returns ``None`` when its structure does not apply (the caller then
+takes the dense route) or when the iteration did not converge.
+
+Examples
+--------
+>>> M, K = np.diag([1.0, 1.0]), np.array([[2.0, -1.0], [-1.0, 1.0]])
+>>> C = 0.1 * K
+>>> order = path_order(M, C, K)
+>>> order.tolist()
+[0, 1]
+>>> p = path_poles(M, C, K, order)
+>>> bool(np.allclose(np.sort_complex(p), np.sort_complex(np.linalg.eigvals(
+...     np.block([[np.zeros((2, 2)), np.eye(2)], [-K, -C]])))))
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["PathTransfer", "path_order", "path_poles", "path_transfer"]
+
+_EPS = float(np.finfo(float).eps)
+#: Points evaluated together in the recurrence and in the Aberth sums (memory per chunk).
+_CHUNK = 512
+_MAX_ITERATIONS = 200
+
+
+def path_order(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray | None:
+    """Return an ordering of the coordinates that makes M, C, K tridiagonal, or None.
+
+    Applies when M is diagonal with positive entries, K is nonsingular on the
+    path (checked by the caller's solve), and the couplings of C and K form one
+    connected path (a chain); a model with a single coordinate is a path.
+
+    Examples
+    --------
+    >>> K = np.array([[1.0, 0, -1], [0, 2, -1], [-1, -1, 2]])  # 0 - 2 - 1
+    >>> path_order(np.eye(3), np.zeros((3, 3)), K).tolist()
+    [0, 2, 1]
+    >>> path_order(np.eye(3), np.zeros((3, 3)), np.ones((3, 3))) is None  # a triangle
+    True
+    """
+    M, C, K = (np.asarray(X, dtype=float) for X in (M, C, K))
+    n = M.shape[0]
+    if n == 0 or not (np.isfinite(M).all() and np.isfinite(C).all() and np.isfinite(K).all()):
+        return None
+    d = np.diag(M)
+    if (d <= 0).any() or np.count_nonzero(M) != n:
+        return None
+    link = (C != 0) | (K != 0) | (C.T != 0) | (K.T != 0)
+    np.fill_diagonal(link, False)
+    rows, cols = np.nonzero(link)
+    degree = np.bincount(rows, minlength=n)
+    if n == 1:
+        return np.zeros(1, dtype=int)
+    if (degree > 2).any() or (degree == 0).any() or rows.size != 2 * (n - 1):
+        return None
+    ends = np.flatnonzero(degree == 1)
+    if ends.size != 2:
+        return None
+    neighbours: list[list[int]] = [[] for _ in range(n)]
+    for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
+        neighbours[i].append(j)
+    order, previous, here = [int(ends[0])], -1, int(ends[0])
+    while len(order) < n:
+        step = [j for j in neighbours[here] if j != previous]
+        if not step:
+            return None
+        previous, here = here, step[0]
+        order.append(here)
+    return np.array(order) if len(set(order)) == n else None
+
+
+def _bands(
+    M: np.ndarray, C: np.ndarray, K: np.ndarray, order: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Coefficients (s^2, s, 1) of the diagonal, upper and lower bands of Z in path order."""
+    P = np.ix_(order, order)
+    Mp, Cp, Kp = M[P], C[P], K[P]
+    n = len(order)
+    idx = np.arange(n)
+    diag = np.stack([Mp[idx, idx], Cp[idx, idx], Kp[idx, idx]], axis=1)
+    up = np.stack([Mp[idx[:-1], idx[1:]], Cp[idx[:-1], idx[1:]], Kp[idx[:-1], idx[1:]]], axis=1)
+    low = np.stack([Mp[idx[1:], idx[:-1]], Cp[idx[1:], idx[:-1]], Kp[idx[1:], idx[:-1]]], axis=1)
+    return diag, up, low
+
+
+def _quad(c: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Values and derivatives of the quadratics c[:, 0] s^2 + c[:, 1] s + c[:, 2] at z: (rows, points)."""
+    a, b, k = (c[:, i : i + 1] for i in range(3))
+    return (a * z + b) * z + k, 2 * a * z + b
+
+
+def _log_derivative(diag: np.ndarray, up: np.ndarray, low: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """f'/f of f = det Z at the points z, by the pivot recurrence (chunks of points)."""
+    out = np.empty(z.shape, dtype=complex)
+    with np.errstate(all="ignore"):
+        for start in range(0, z.size, _CHUNK):
+            x = z[start : start + _CHUNK][None, :]
+            d, dp = _quad(diag, x)
+            u, upd = _quad(up, x)
+            lo, lod = _quad(low, x)
+            e, ep = u * lo, upd * lo + u * lod
+            r, rp = d[0], dp[0]
+            acc = rp / r
+            for k in range(1, diag.shape[0]):
+                r, rp = d[k] - e[k - 1] / r, dp[k] - ep[k - 1] / r + e[k - 1] * rp / (r * r)
+                acc = acc + rp / r
+            out[start : start + _CHUNK] = acc
+    return out
+
+
+def _aberth(logd: Callable[[np.ndarray], np.ndarray], start: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Ehrlich--Aberth iteration for all roots from ``start``; returns (roots, converged)."""
+    z = start.astype(complex).copy()
+    active = np.ones(z.size, dtype=bool)
+    last = np.full(z.size, np.inf)
+    scale = max(1.0, float(np.abs(z).max(initial=0.0)))
+    for _ in range(_MAX_ITERATIONS):
+        idx = np.flatnonzero(active)
+        if not idx.size:
+            return z, True
+        with np.errstate(all="ignore"):
+            newton = 1.0 / logd(z[idx])
+            step = np.empty(idx.size, dtype=complex)
+            for s0 in range(0, idx.size, _CHUNK):
+                part = idx[s0 : s0 + _CHUNK]
+                diff = z[part][:, None] - z[None, :]
+                diff[np.arange(part.size), part] = np.inf
+                repel = (1.0 / diff).sum(axis=1)
+                w = newton[s0 : s0 + _CHUNK]
+                step[s0 : s0 + _CHUNK] = w / (1.0 - w * repel)
+        bad = ~np.isfinite(step)
+        step[bad] = 1e-8 * scale * (1 + 1j)  # a point on a pivot's zero: nudge it
+        z[idx] -= step
+        size = np.abs(step)
+        small = size <= 4 * _EPS * np.abs(z[idx]) + 1e-300
+        # round-off reached: the correction no longer shrinks once it is tiny
+        stalled = (size >= last[idx]) & (size <= 1e-8 * np.abs(z[idx]))
+        done = (small | stalled) & ~bad
+        last[idx] = size
+        active[idx[done]] = False
+    left = np.flatnonzero(active)
+    return z, bool((last[left] <= 1e-9 * np.abs(z[left])).all())
+
+
+def _modal_start(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray:
+    """Starting points: the undamped modes of (K, M) with their modal damping (symmetric case)."""
+    from scipy.linalg import eigh_tridiagonal
+
+    n = diag.shape[0]
+    m, c0, k0 = diag[:, 0], diag[:, 1], diag[:, 2]
+    scale = 1 / np.sqrt(m)
+    symmetric = np.allclose(up, low, rtol=1e-12, atol=0.0)
+    if symmetric:
+        w2, V = eigh_tridiagonal(k0 * scale**2, up[:, 2] * scale[:-1] * scale[1:])
+        cd = c0 * scale**2
+        co = up[:, 1] * scale[:-1] * scale[1:]
+        two_zeta_w = (cd[:, None] * V**2).sum(0) + 2 * (co[:, None] * V[:-1] * V[1:]).sum(0)
+    else:
+        w2 = k0 / m
+        two_zeta_w = c0 / m
+    roots = []
+    for b, q in zip(two_zeta_w.tolist(), w2.tolist(), strict=True):
+        disc = b * b / 4 - q
+        if disc < 0:
+            roots += [complex(-b / 2, np.sqrt(-disc)), complex(-b / 2, -np.sqrt(-disc))]
+        else:
+            r = np.sqrt(disc)
+            roots += [complex(-b / 2 + r * (1 + 1e-6)), complex(-b / 2 - r * (1 + 1e-6))]
+    z = np.array(roots, dtype=complex)
+    size = max(1.0, float(np.abs(z).max(initial=0.0)))
+    jitter = 1e-7 * size * np.exp(1j * np.arange(2 * n))  # no two starting points coincide
+    return z + jitter
+
+
+def _paired(z: np.ndarray) -> np.ndarray | None:
+    """Real roots made real and complex ones exact conjugate pairs; None if they do not pair."""
+    size = np.abs(z)
+    real = np.abs(z.imag) <= 1e-10 * size
+    upper, lower = z[~real & (z.imag > 0)], z[~real & (z.imag < 0)]
+    if upper.size != lower.size:
+        return None
+    upper = upper[np.lexsort((upper.imag, upper.real))]
+    lower = np.conj(lower)
+    lower = lower[np.lexsort((lower.imag, lower.real))]
+    if upper.size and np.abs(upper - lower).max() > 1e-6 * max(1.0, float(size.max())):
+        return None
+    mid = (upper + lower) / 2
+    return np.concatenate([z[real].real.astype(complex), mid, np.conj(mid)])
+
+
+def _det_roots(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray | None:
+    if diag.shape[0] == 0:
+        return np.zeros(0, complex)
+    z, ok = _aberth(lambda x: _log_derivative(diag, up, low, x), _modal_start(diag, up, low))
+    if not ok or not np.isfinite(z).all():
+        return None
+    return _paired(z)
+
+
+def _sorted(z: np.ndarray) -> np.ndarray:
+    return z[np.lexsort((-z.imag, -z.real))]
+
+
+def path_poles(M: np.ndarray, C: np.ndarray, K: np.ndarray, order: np.ndarray) -> np.ndarray | None:
+    """Return the 2n roots of det(M s^2 + C s + K) of a path-ordered model (None: not converged).
+
+    Parameters
+    ----------
+    M, C, K : ndarray
+        The bound mass, damping and stiffness matrices (n x n).
+    order : ndarray
+        A path ordering from :func:`path_order`.
+
+    Returns
+    -------
+    ndarray or None
+        Complex roots, slowest first (as :func:`eomgen.numeric.poles`), conjugate
+        pairs exact conjugates, real roots exactly real.
+
+    Examples
+    --------
+    >>> p = path_poles(np.eye(1), np.eye(1) * 2.0, np.eye(1) * 101.0, np.zeros(1, int))
+    >>> p.tolist()  # s^2 + 2 s + 101
+    [(-1+10j), (-1-10j)]
+    """
+    diag, up, low = _bands(M, C, K, order)
+    z = _det_roots(diag, up, low)
+    return None if z is None else _sorted(z)
+
+
+@dataclass(frozen=True, slots=True)
+class PathTransfer:
+    r"""Zeros, poles, gain and DC gain of one coordinate output for one force on a path model.
+
+    :math:`H(s) = k \prod (s - z_i) / \prod (s - p_i)`, common roots cancelled.
+    """
+
+    zeros: np.ndarray
+    poles: np.ndarray
+    gain: float
+    dc_gain: float
+
+
+def _cancel(zeros: np.ndarray, poles: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Remove the pairs of a zero and a pole closer than ``tol`` times their size."""
+    keep_z = np.ones(zeros.size, dtype=bool)
+    keep_p = np.ones(poles.size, dtype=bool)
+    for i, zi in enumerate(zeros.tolist()):
+        if not poles.size:
+            break
+        dist = np.abs(poles - zi)
+        dist[~keep_p] = np.inf
+        j = int(dist.argmin())
+        if dist[j] <= tol * max(1.0, abs(zi)):
+            keep_z[i], keep_p[j] = False, False
+    return zeros[keep_z], poles[keep_p]
+
+
+def _solve(
+    diag: np.ndarray, up: np.ndarray, low: np.ndarray, s: complex, b: np.ndarray
+) -> np.ndarray:
+    from scipy.linalg import solve_banded
+
+    n = diag.shape[0]
+    poly = lambda c: (c[:, 0] * s + c[:, 1]) * s + c[:, 2]  # noqa: E731
+    ab = np.zeros((3, n), dtype=complex if isinstance(s, complex) else float)
+    ab[1] = poly(diag)
+    if n > 1:
+        ab[0, 1:] = poly(up)
+        ab[2, :-1] = poly(low)
+    return solve_banded((1, 1), ab, b)
+
+
+def path_transfer(
+    M: np.ndarray,
+    C: np.ndarray,
+    K: np.ndarray,
+    order: np.ndarray,
+    force: int,
+    output: int,
+    derivative: int = 0,
+    poles: np.ndarray | None = None,
+) -> PathTransfer | None:
+    """Return the transfer function of coordinate ``output`` (or its derivative) to a force at ``force``.
+
+    Parameters
+    ----------
+    M, C, K : ndarray
+        The bound matrices; K must be nonsingular (the DC gain is a solve with it).
+    order : ndarray
+        A path ordering from :func:`path_order`.
+    force, output : int
+        Coordinate indices (in the model's own order) of the force and of the output.
+    derivative : int, optional
+        0 for the position, 1 for the velocity, 2 for the acceleration.
+    poles : ndarray, optional
+        The roots of det Z when already known (from :func:`path_poles`).
+
+    Returns
+    -------
+    PathTransfer or None
+        None when an iteration did not converge or K is singular.
+
+    Examples
+    --------
+    >>> H = path_transfer(np.eye(1), np.eye(1) * 2.0, np.eye(1) * 101.0, np.zeros(1, int), 0, 0)
+    >>> H.zeros.tolist(), H.gain, round(H.dc_gain * 101, 12)
+    ([], 1.0, 1.0)
+    """
+    diag, up, low = _bands(M, C, K, order)
+    n = diag.shape[0]
+    where = np.empty(n, dtype=int)
+    where[order] = np.arange(n)
+    i, j = int(where[force]), int(where[output])
+    a, b = min(i, j), max(i, j)
+    if poles is None:
+        poles = _det_roots(diag, up, low)
+        if poles is None:
+            return None
+    head = _det_roots(diag[:a], up[: max(a - 1, 0)], low[: max(a - 1, 0)])
+    tail = _det_roots(diag[b + 1 :], up[b + 1 :], low[b + 1 :])
+    if head is None or tail is None:
+        return None
+    links = up[a:b] if j <= i else low[a:b]
+    coupling = [np.roots(np.trim_zeros(c, "f")) for c in links]
+    zeros = np.concatenate(
+        [head, tail, *[r.astype(complex) for r in coupling], np.zeros(derivative, complex)]
+    )
+    zeros, kept = _cancel(zeros, np.asarray(poles, dtype=complex), 1e-9)
+    unit = np.zeros(n)
+    unit[i] = 1.0
+    try:
+        static = _solve(diag, up, low, 0.0, unit)[j] if derivative == 0 else 0.0
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    size = 2.0 * max(
+        1.0, float(np.abs(kept).max(initial=0.0)), float(np.abs(zeros).max(initial=0.0))
+    )
+    s0 = complex(0.3 * size, size)  # far from every root
+    h0 = _solve(diag, up, low, s0, unit.astype(complex))[j] * s0**derivative
+    with np.errstate(all="ignore"):
+        log_ratio = np.log(s0 - kept).sum() - np.log(s0 - zeros).sum()
+    gain = float((h0 * np.exp(log_ratio)).real)
+    if not np.isfinite(static):
+        return None
+    return PathTransfer(_sorted(zeros), _sorted(kept), gain, float(np.real(static)))
