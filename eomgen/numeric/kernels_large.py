@@ -48,12 +48,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PathTransfer", "path_order", "path_poles", "path_transfer"]
+__all__ = ["CANCEL", "PathTransfer", "path_order", "path_poles", "path_transfer"]
 
 _EPS = float(np.finfo(float).eps)
 #: Points evaluated together in the recurrence and in the Aberth sums (memory per chunk).
 _CHUNK = 512
 _MAX_ITERATIONS = 200
+#: A zero and a pole closer than this (relative) cancel: an uncontrollable or unobservable mode.
+CANCEL = 1e-10
 
 
 def path_order(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray | None:
@@ -137,7 +139,7 @@ def _log_derivative(diag: np.ndarray, up: np.ndarray, low: np.ndarray, z: np.nda
             for k in range(1, diag.shape[0]):
                 r, rp = d[k] - e[k - 1] / r, dp[k] - ep[k - 1] / r + e[k - 1] * rp / (r * r)
                 acc = acc + rp / r
-            out[start : start + _CHUNK] = acc
+            out[start : start + _CHUNK] = np.where(r == 0, np.inf, acc)  # f = 0: a root
     return out
 
 
@@ -169,7 +171,7 @@ def _aberth(logd: Callable[[np.ndarray], np.ndarray], start: np.ndarray) -> tupl
         # round-off reached: the correction no longer shrinks once it is tiny
         stalled = (size >= last[idx]) & (size <= 1e-8 * np.abs(z[idx]))
         done = (small | stalled) & ~bad
-        last[idx] = size
+        last[idx] = np.where(bad, np.inf, size)
         active[idx[done]] = False
     left = np.flatnonzero(active)
     return z, bool((last[left] <= 1e-9 * np.abs(z[left])).all())
@@ -359,21 +361,17 @@ def path_transfer(
     zeros = np.concatenate(
         [head, tail, *[r.astype(complex) for r in coupling], np.zeros(derivative, complex)]
     )
-    zeros, kept = _cancel(zeros, np.asarray(poles, dtype=complex), 1e-9)
+    zeros, kept = _cancel(zeros, np.asarray(poles, dtype=complex), CANCEL)
     unit = np.zeros(n)
     unit[i] = 1.0
     try:
         static = _solve(diag, up, low, 0.0, unit)[j] if derivative == 0 else 0.0
     except (np.linalg.LinAlgError, ValueError):
         return None
-    size = 2.0 * max(
-        1.0, float(np.abs(kept).max(initial=0.0)), float(np.abs(zeros).max(initial=0.0))
-    )
-    s0 = complex(0.3 * size, size)  # far from every root
-    h0 = _solve(diag, up, low, s0, unit.astype(complex))[j] * s0**derivative
-    with np.errstate(all="ignore"):
-        log_ratio = np.log(s0 - kept).sum() - np.log(s0 - zeros).sum()
-    gain = float((h0 * np.exp(log_ratio)).real)
+    # the leading coefficient: (-1)^(b-a) times the couplings' over the masses' from a to b
+    lead = [float(np.trim_zeros(c, "f")[0]) for c in links]
+    with np.errstate(over="ignore", under="ignore"):
+        gain = float((-1) ** (b - a) * np.prod(lead) / np.prod(diag[a : b + 1, 0]))
     if not np.isfinite(static):
         return None
     return PathTransfer(_sorted(zeros), _sorted(kept), gain, float(np.real(static)))
