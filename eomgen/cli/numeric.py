@@ -295,19 +295,46 @@ def _bound_transfer(lin: Any, u: str, y: str, vals: dict[Any, float]) -> Any:
     return bind(eg.transfer(lin.subs(exact), u, y), vals)
 
 
+#: Above this many poles analyze skips the step figures of a large chain (a dense simulation).
+STEP_ORDER = 200
+
+
 def analyze_command(args: argparse.Namespace) -> int:
     """Run ``eomgen analyze``."""
+    from eomgen.cli.progress import stage
     from eomgen.numeric import bind, poles, step_info
+    from eomgen.numeric.large import EXACT_ORDER, path_analysis, path_model_poles
 
     system = load_system(args)
+    stage("deriving and linearizing")
     lin, vals = _linear(args, system), values(system)
-    rows, pole_data = _pole_rows(poles(bind(lin, vals)))
+    stage("binding the linear model")
+    bound = bind(lin, vals)
+    stage("finding the poles")
+    fast = path_model_poles(bound, lin) if lin.order > EXACT_ORDER else None
+    rows, pole_data = _pole_rows(fast if fast is not None else poles(bound))
     sections: list[Section] = [("Poles of the system", POLE_HEADERS, rows)]
     tfs = []
+    notes: list[str] = []
     for u, y in _pairs(args, system, lin):
-        H = _bound_transfer(lin, u, y, vals)
-        info = step_info(H) if all(p.real < 0 for p in H.poles) else None
-        gain = H.dc_gain()
+        stage(f"the transfer function {y}/{u}")
+        H: Any = path_analysis(bound, lin, u, y, fast) if fast is not None else None
+        if H is None:
+            H = _bound_transfer(lin, u, y, vals)
+            stable = all(p.real < 0 for p in H.poles)
+            info = step_info(H) if stable else None
+            gain = H.dc_gain()
+        else:  # a large chain: no polynomials; the step figures only while a simulation is cheap
+            stable = all(p.real < 0 for p in H.poles)
+            info = (
+                step_info(bound.state_space([y], [u])) if stable and H.order <= STEP_ORDER else None
+            )
+            gain = H.dc_gain
+            if stable and H.order > STEP_ORDER:
+                notes.append(
+                    f"{H.output}/{u} has {H.order} poles: its settling times are not computed "
+                    f"beyond {STEP_ORDER} (run eomgen step for the response)."
+                )
         gain_unit = _gain_unit(H.unit, _input_role(system, u))
         sections.append(
             (
@@ -342,9 +369,10 @@ def analyze_command(args: argparse.Namespace) -> int:
         )
     title = f"Analysis of {system.name} (order {lin.order})"
     notes = [
+        *notes,
         "τ is the time constant 1/σ of each pole (σ = -Re p; ∞ for a free mode, p = 0); a part "
         "of a pole within round-off of zero is 0 (docs/numerics.md); settling times are those "
-        "of the step response."
+        "of the step response.",
     ]
     data = {
         "system": system.name,

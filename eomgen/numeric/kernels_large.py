@@ -223,9 +223,25 @@ def _paired(z: np.ndarray) -> np.ndarray | None:
     return np.concatenate([z[real].real.astype(complex), mid, np.conj(mid)])
 
 
+def _stiff(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> bool:
+    """Whether K is safely nonsingular: its pivots (the recurrence at s = 0) stay off round-off."""
+    k, e = diag[:, 2], up[:, 2] * low[:, 2]
+    size = float(np.abs(k).max(initial=0.0)) + float(np.sqrt(np.abs(e)).max(initial=0.0))
+    r = k[0] if k.size else 1.0
+    small = abs(r) <= 1e3 * k.size * _EPS * size
+    for kk in range(1, k.size):
+        if r == 0:
+            return False
+        r = k[kk] - e[kk - 1] / r
+        small = small or abs(r) <= 1e3 * k.size * _EPS * size
+    return not small
+
+
 def _det_roots(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray | None:
     if diag.shape[0] == 0:
         return np.zeros(0, complex)
+    if not _stiff(diag, up, low):  # roots at (or within round-off of) s = 0: the dense route
+        return None
     z, ok = _aberth(lambda x: _log_derivative(diag, up, low, x), _modal_start(diag, up, low))
     if not ok or not np.isfinite(z).all():
         return None

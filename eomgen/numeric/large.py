@@ -1,0 +1,152 @@
+"""Poles, zeros and DC gain of a large bound model without its transfer-function polynomials.
+
+For a model beyond :data:`EXACT_ORDER` states the exact route (eliminate over
+the rationals, then find the roots of the reduced polynomials at 40 digits) costs
+minutes: its polynomials have degree 2N and coefficients of thousands of digits.
+When the model is a path (a chain, see :func:`eomgen.numeric.kernels_large.path_order`)
+and the pair is a force on one coordinate and that coordinate's position,
+velocity or acceleration, :func:`path_analysis` gets the same answers from
+:mod:`eomgen.numeric.kernels_large` in O(N^2) flops and O(N) steps; else it
+returns ``None`` and the caller keeps the exact route.
+
+Examples
+--------
+>>> import eomgen as eg
+>>> from eomgen.numeric.bind import bind
+>>> car = eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", eg.GROUND)),
+...                         eg.Damper("c", between=("z", eg.GROUND)), eg.Force("F", at="z")))
+>>> lin = eg.linearize(eg.derive(car).eom)
+>>> a = path_analysis(bind(lin, m=500, k=5e4, c=2e3), lin, "F", "z")
+>>> a.poles.tolist(), a.dc_gain, a.unit
+([(-2+9.797958971132712j), (-2-9.797958971132712j)], 2e-05, 'm')
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from eomgen.linear import LinearModel, output
+from eomgen.numeric.bind import BoundLinearModel
+from eomgen.numeric.kernels_large import path_order, path_poles, path_transfer
+from eomgen.numeric.results import unit_of_quantity
+
+__all__ = ["EXACT_ORDER", "LargeTransfer", "path_analysis", "path_model_poles"]
+
+#: Up to this many states the exact route is used (it is then fast and exact).
+EXACT_ORDER = 16
+
+
+@dataclass(frozen=True, slots=True)
+class LargeTransfer:
+    r"""The transfer function y/u of a large model: :math:`k\prod(s - z_i)/\prod(s - p_i)`."""
+
+    zeros: np.ndarray
+    poles: np.ndarray
+    gain: float
+    dc_gain: float
+    input: str
+    output: str
+    unit: str
+
+    @property
+    def order(self) -> int:
+        """The number of poles (after cancellation)."""
+        return int(self.poles.size)
+
+
+def _order(bound: BoundLinearModel, lin: LinearModel) -> np.ndarray | None:
+    if lin.rates or np.asarray(bound.B1).any() or np.asarray(bound.B2).any():
+        return None
+    return path_order(np.asarray(bound.M), np.asarray(bound.C), np.asarray(bound.K))
+
+
+def path_model_poles(bound: BoundLinearModel, lin: LinearModel) -> np.ndarray | None:
+    """Return the poles of a path model (None when it is not one, or is small).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.numeric.bind import bind
+    >>> s1 = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> lin = eg.linearize(eg.derive(s1).eom)
+    >>> path_model_poles(bind(lin, m=1, k=4), lin).tolist()
+    [2j, -2j]
+    """
+    order = _order(bound, lin)
+    if order is None:
+        return None
+    return path_poles(np.asarray(bound.M), np.asarray(bound.C), np.asarray(bound.K), order)
+
+
+def _single(values: np.ndarray) -> tuple[int, float] | None:
+    nz = np.flatnonzero(values)
+    return (int(nz[0]), float(values[nz[0]])) if nz.size == 1 else None
+
+
+def path_analysis(
+    bound: BoundLinearModel,
+    lin: LinearModel,
+    input: str,
+    spec: str,
+    poles: np.ndarray | None = None,
+) -> LargeTransfer | None:
+    """Return y/u of a path model for a force on one coordinate and one coordinate output.
+
+    Parameters
+    ----------
+    bound : BoundLinearModel
+        The bound linear model.
+    lin : LinearModel
+        Its symbolic source (for the output language).
+    input : str
+        The input's name.
+    spec : str
+        The output (``"x3"``, ``"velocity(x3)"``, ``"acceleration(x3)"``, a scaled one).
+    poles : ndarray, optional
+        The model's poles when already known (:func:`path_model_poles`).
+
+    Returns
+    -------
+    LargeTransfer or None
+        None when the model is not a path, the pair is not of that form, K is
+        singular (a free chain), or an iteration did not converge.
+    """
+    order = _order(bound, lin)
+    if order is None:
+        return None
+    col = _single(np.asarray(bound.B0)[:, lin.input_index(input)])
+    y = output(lin, spec)
+    by_name = dict(bound.values)
+    groups = (y.cq, y.cv, y.ca, y.d0, y.d1, y.dd)
+    free = {x for terms in groups for e in terms for x in sp.sympify(e).free_symbols}
+    exact = {x: sp.Rational(by_name[x.name]) for x in free if x.name in by_name}
+    parts = []
+    for terms in groups:
+        try:
+            parts.append(np.array([float(sp.sympify(e).xreplace(exact)) for e in terms]))
+        except TypeError:  # a parameter without a value
+            return None
+    cq, cv, ca, d0, d1, dd = parts
+    if col is None or d0.any() or d1.any() or dd.any():
+        return None
+    picked = [(k, _single(c)) for k, c in enumerate((cq, cv, ca)) if c.any()]
+    if len(picked) != 1 or picked[0][1] is None:
+        return None
+    derivative, (j, scale) = picked[0][0], picked[0][1]  # type: ignore[misc]
+    i, b = col
+    M, C, K = (np.asarray(X) for X in (bound.M, bound.C, bound.K))
+    found = path_transfer(M, C, K, order, i, j, derivative, poles)
+    if found is None:
+        return None
+    return LargeTransfer(
+        found.zeros,
+        found.poles,
+        found.gain * b * scale,
+        found.dc_gain * b * scale,
+        input,
+        y.label,
+        unit_of_quantity(y.quantity),
+    )
