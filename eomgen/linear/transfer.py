@@ -22,7 +22,7 @@ from functools import reduce
 
 import sympy as sp
 from sympy.polys.domains import EX, QQ, ZZ
-from sympy.polys.rings import PolyElement
+from sympy.polys.rings import PolyElement, PolyRing
 
 from eomgen import display
 from eomgen.errors import ModelError
@@ -441,6 +441,9 @@ def transfer(
     """
     output_spec = _one_output(output_spec, output)
     y = _output(lin, output_spec) if isinstance(output_spec, str) else output_spec
+    radicands = _radicands(lin, y)
+    if radicands:
+        return _through_roots(lin, input, y, radicands)
     ring, rows, scale_y = _bordered(lin, input, y)
     n = lin.n
     exact = ring.domain != EX  # else floats or algebraic numbers: expressions and cancel at the end
@@ -481,6 +484,49 @@ def transfer(
         fs[j] for j, e in expo.items() for _ in range(max(-e, 0))
     ]
     num, den = _reduced(lanes, nums, dens)
+    return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
+
+
+def _radicands(lin: LinearModel, y: Output) -> list[sp.Symbol]:
+    """The positive symbols under a square root in the model or the output (radii sqrt(a))."""
+    exprs = [lin.M, lin.C, lin.K, lin.B0, lin.B1, lin.B2, *y.cq, *y.cv, *y.ca, *y.d0, *y.d1, *y.dd]
+    found: set[sp.Symbol] = set()
+    for e in exprs:
+        for p in sp.sympify(e).atoms(sp.Pow):
+            if p.base.is_Symbol and p.base.is_positive and p.exp.is_Rational and p.exp.q == 2:
+                found.add(p.base)
+    return sorted(found, key=lambda x: x.name)
+
+
+def _through_roots(
+    lin: LinearModel, input: str, y: Output, radicands: list[sp.Symbol]
+) -> TransferFunction:
+    r"""The transfer function with each :math:`\sqrt{a}` a generator of its own.
+
+    :math:`a = r^2` with a fresh positive symbol :math:`r`, so the model is
+    polynomial in r, the elimination and the cancellation are exact in a
+    polynomial ring (where ``cancel`` over algebraic expressions can take
+    minutes), and the answer's ring has :math:`\sqrt{a}` in place of r.
+    """
+    fresh = {a: sp.Dummy(f"sqrt_{a.name}", positive=True) for a in radicands}
+    forward = {a: r**2 for a, r in fresh.items()}
+    y2 = Output(
+        y.label,
+        *(
+            tuple(sp.sympify(e).xreplace(forward) for e in x)
+            for x in (y.cq, y.cv, y.ca, y.d0, y.d1)
+        ),
+        quantity=y.quantity,
+        d2=tuple(sp.sympify(e).xreplace(forward) for e in y.d2),
+    )
+    H = transfer(lin.subs(forward), input, y2)
+    ring = H.num_poly.ring
+    back = {r: sp.sqrt(a) for a, r in fresh.items()}
+    if ring.domain == EX:  # floats too: the expression route
+        num, den = (to_expr(p).xreplace(back) for p in (H.num_poly, H.den_poly))
+        return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
+    named = PolyRing([back.get(x, x) for x in ring.symbols], ring.domain, ring.order)
+    num, den = (named.from_dict(dict(p.items())) for p in (H.num_poly, H.den_poly))
     return TransferFunction(num, den, input, y.label, lin.system_name, y.quantity)
 
 
