@@ -63,6 +63,7 @@ from eomgen.present.document import (
 from eomgen.present.forms import MatrixName, descending, signal, tf_rows
 
 __all__ = [
+    "MAX_COORDINATES",
     "MAX_TERMS",
     "Report",
     "TransferEntry",
@@ -74,6 +75,10 @@ __all__ = [
 
 #: Polynomials with more terms than this are described, not printed.
 MAX_TERMS = 200
+#: Beyond this many coordinates the symbolic determinants are not formed at all: a coupled
+#: model's expand to about 4^N terms (N = 5 is already over MAX_TERMS), so they would not be
+#: printed anyway, and forming them costs minutes and gigabytes (a 100-mass chain: over 10 GB).
+MAX_COORDINATES = 8
 
 Method = Callable[[System | Reduction], Derivation]
 
@@ -244,8 +249,14 @@ def report(
     entries: list[TransferEntry] = []
     if lin is not None:
         order = lin.order
-        char = characteristic_polynomial(lin)
-        n = too_large(char, limit)
+        big = lin.n > MAX_COORDINATES
+        char = None if big else characteristic_polynomial(lin)
+        n = 0 if big else too_large(char, limit)
+        if big:
+            char_note = (
+                f"The characteristic polynomial of these {lin.n} coordinates is not formed "
+                f"(beyond {MAX_COORDINATES} its expansion has thousands of terms)."
+            )
         if n:
             char, char_note = (
                 None,
@@ -256,7 +267,15 @@ def report(
         except EomgenError as err:
             ss_note = f"No state-space form is given: {err}."
         inputs, outputs = io_pairs(system, lin, ss)
-        entries = [_entry(lin, u, y, limit) for u in inputs for y in outputs]
+        entries = [
+            TransferEntry(
+                u, y, None, f"It is not formed for {lin.n} coordinates; too large to print."
+            )
+            if big
+            else _entry(lin, u, y, limit)
+            for u in inputs
+            for y in outputs
+        ]
     return Report(
         system,
         derivations,
