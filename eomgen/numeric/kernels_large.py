@@ -135,10 +135,14 @@ def _log_derivative(diag: np.ndarray, up: np.ndarray, low: np.ndarray, z: np.nda
             lo, lod = _quad(low, x)
             e, ep = u * lo, upd * lo + u * lod
             r, rp = d[0], dp[0]
-            acc = rp / r
-            for k in range(1, diag.shape[0]):
-                r, rp = d[k] - e[k - 1] / r, dp[k] - ep[k - 1] / r + e[k - 1] * rp / (r * r)
-                acc = acc + rp / r
+            inv = 1 / r
+            acc = rp * inv
+            for k in range(1, diag.shape[0]):  # one division a step: r' = d' - (e' - e r'/r)/r
+                t = e[k - 1] * inv
+                r = d[k] - t
+                rp = dp[k] - (ep[k - 1] - t * rp) * inv
+                inv = 1 / r
+                acc += rp * inv
             out[start : start + _CHUNK] = np.where(r == 0, np.inf, acc)  # f = 0: a root
     return out
 
