@@ -303,7 +303,7 @@ def analyze_command(args: argparse.Namespace) -> int:
     """Run ``eomgen analyze``."""
     from eomgen.cli.progress import stage
     from eomgen.numeric import bind, poles, step_info
-    from eomgen.numeric.large import EXACT_ORDER, path_analysis, path_model_poles
+    from eomgen.numeric.large import EXACT_ORDER, dense_analysis, path_analysis, path_model_poles
 
     system = load_system(args)
     stage("deriving and linearizing")
@@ -311,14 +311,23 @@ def analyze_command(args: argparse.Namespace) -> int:
     stage("binding the linear model")
     bound = bind(lin, vals)
     stage("finding the poles")
-    fast = path_model_poles(bound, lin) if lin.order > EXACT_ORDER else None
-    rows, pole_data = _pole_rows(fast if fast is not None else poles(bound))
+    large = lin.order > EXACT_ORDER
+    fast = path_model_poles(bound, lin) if large else None
+    if fast is not None:
+        found = fast
+    elif large:  # A alone (one output: not a row of C per coordinate)
+        found = bound.state_space([lin.names[0]]).poles()
+    else:
+        found = poles(bound)
+    rows, pole_data = _pole_rows(found)
     sections: list[Section] = [("Poles of the system", POLE_HEADERS, rows)]
     tfs = []
     notes: list[str] = []
     for u, y in _pairs(args, system, lin):
         stage(f"the transfer function {y}/{u}")
         H: Any = path_analysis(bound, lin, u, y, fast) if fast is not None else None
+        if H is None and large:  # not a chain: dense eigenvalues, still no polynomial
+            H = dense_analysis(bound.state_space([y], [u]))
         if H is None:
             H = _bound_transfer(lin, u, y, vals)
             stable = all(p.real < 0 for p in H.poles)

@@ -48,12 +48,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CANCEL", "PathTransfer", "path_order", "path_poles", "path_transfer"]
+__all__ = [
+    "CANCEL",
+    "PathTransfer",
+    "cancel_common",
+    "conjugate_pairs",
+    "path_order",
+    "path_poles",
+    "path_transfer",
+]
 
 _EPS = float(np.finfo(float).eps)
 #: Points evaluated together in the recurrence and in the Aberth sums (memory per chunk).
 _CHUNK = 512
-_MAX_ITERATIONS = 200
+_MAX_ITERATIONS = 500
 #: A zero and a pole closer than this (relative) cancel: an uncontrollable or unobservable mode.
 CANCEL = 1e-10
 
@@ -211,8 +219,14 @@ def _modal_start(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarra
     return z + jitter
 
 
-def _paired(z: np.ndarray) -> np.ndarray | None:
-    """Real roots made real and complex ones exact conjugate pairs; None if they do not pair."""
+def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:
+    """Real roots made real and complex ones exact conjugate pairs; None if they do not pair.
+
+    Examples
+    --------
+    >>> conjugate_pairs(np.array([-1 + 2j, -1 - 2.0000000001j, -3 + 1e-14j])).tolist()
+    [(-3+0j), (-1+2.00000000005j), (-1-2.00000000005j)]
+    """
     size = np.abs(z)
     real = np.abs(z.imag) <= 1e-10 * size
     upper, lower = z[~real & (z.imag > 0)], z[~real & (z.imag < 0)]
@@ -249,7 +263,7 @@ def _det_roots(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray 
     z, ok = _aberth(lambda x: _log_derivative(diag, up, low, x), _modal_start(diag, up, low))
     if not ok or not np.isfinite(z).all():
         return None
-    return _paired(z)
+    return conjugate_pairs(z)
 
 
 def _sorted(z: np.ndarray) -> np.ndarray:
@@ -296,8 +310,17 @@ class PathTransfer:
     dc_gain: float
 
 
-def _cancel(zeros: np.ndarray, poles: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Remove the pairs of a zero and a pole closer than ``tol`` times their size."""
+def cancel_common(
+    zeros: np.ndarray, poles: np.ndarray, tol: float = CANCEL
+) -> tuple[np.ndarray, np.ndarray]:
+    """Remove the pairs of a zero and a pole closer than ``tol`` times their size.
+
+    Examples
+    --------
+    >>> z, p = cancel_common(np.array([-1.0 + 0j, -3.0]), np.array([-1.0 + 0j, -2.0]))
+    >>> z.tolist(), p.tolist()
+    ([(-3+0j)], [(-2+0j)])
+    """
     keep_z = np.ones(zeros.size, dtype=bool)
     keep_p = np.ones(poles.size, dtype=bool)
     for i, zi in enumerate(zeros.tolist()):
@@ -381,7 +404,7 @@ def path_transfer(
     zeros = np.concatenate(
         [head, tail, *[r.astype(complex) for r in coupling], np.zeros(derivative, complex)]
     )
-    zeros, kept = _cancel(zeros, np.asarray(poles, dtype=complex), CANCEL)
+    zeros, kept = cancel_common(zeros, np.asarray(poles, dtype=complex))
     unit = np.zeros(n)
     unit[i] = 1.0
     try:

@@ -30,10 +30,22 @@ import sympy as sp
 
 from eomgen.linear import LinearModel, output
 from eomgen.numeric.bind import BoundLinearModel
-from eomgen.numeric.kernels_large import path_order, path_poles, path_transfer
-from eomgen.numeric.results import unit_of_quantity
+from eomgen.numeric.kernels_large import (
+    cancel_common,
+    conjugate_pairs,
+    path_order,
+    path_poles,
+    path_transfer,
+)
+from eomgen.numeric.results import BoundStateSpace, unit_of_quantity
 
-__all__ = ["EXACT_ORDER", "LargeTransfer", "path_analysis", "path_model_poles"]
+__all__ = [
+    "EXACT_ORDER",
+    "LargeTransfer",
+    "dense_analysis",
+    "path_analysis",
+    "path_model_poles",
+]
 
 #: Up to this many states the exact route is used (it is then fast and exact).
 EXACT_ORDER = 16
@@ -149,4 +161,44 @@ def path_analysis(
         input,
         y.label,
         unit_of_quantity(y.quantity),
+    )
+
+
+def dense_analysis(ss: BoundStateSpace) -> LargeTransfer:
+    """Return y/u of a one-input, one-output bound state space by dense eigenvalues.
+
+    The poles are the eigenvalues of A, the zeros the finite eigenvalues of the
+    Rosenbrock pencil; a zero within :data:`~eomgen.numeric.kernels_large.CANCEL`
+    of a pole cancels it (an uncontrollable or unobservable mode); the DC gain
+    is a solve. O(n^3) time and O(n^2) memory, with no polynomial: the route for
+    a large model that is not a chain.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ss = BoundStateSpace(np.array([[0.0, 1], [-4, -1]]), np.array([[0.0], [1]]),
+    ...                      np.array([[1.0, 0]]), np.zeros((1, 1)), ("x", "v"), ("F",), ("x",))
+    >>> a = dense_analysis(ss)
+    >>> a.zeros.tolist(), round(a.dc_gain, 12), round(a.gain, 12)
+    ([], 0.25, 1.0)
+    """
+    from eomgen.numeric.interop import dc_gain, zeros
+    from eomgen.numeric.roundoff import eigenvalues
+
+    z, p = zeros(ss), eigenvalues(ss.A)
+    z, p = (x if x is None or (y := conjugate_pairs(x)) is None else y for x in (z, p))
+    z, p = cancel_common(z, p)
+    n = ss.n_states
+    s0 = 1j * 2.0 * max(1.0, float(np.abs(p).max(initial=0.0)), float(np.abs(z).max(initial=0.0)))
+    h0 = complex((ss.C @ np.linalg.solve(s0 * np.eye(n) - ss.A, ss.B) + ss.D)[0, 0])
+    with np.errstate(all="ignore"):
+        gain = float((h0 * np.exp(np.log(s0 - p).sum() - np.log(s0 - z).sum())).real)
+    return LargeTransfer(
+        z[np.lexsort((-z.imag, -z.real))],
+        p[np.lexsort((-p.imag, -p.real))],
+        gain,
+        float(np.real(dc_gain(ss)[0, 0])),
+        ss.inputs[0],
+        ss.outputs[0],
+        ss.units[0] if ss.units else "",
     )

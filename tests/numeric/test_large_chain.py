@@ -121,3 +121,26 @@ def test_the_two_routes_agree_on_a_bound_chain(n: int, spec: str) -> None:
     np.testing.assert_allclose(fast.zeros, exact.zeros, rtol=1e-10, atol=1e-10)
     assert fast.dc_gain == pytest.approx(exact.dc_gain(), rel=1e-11, abs=1e-300)
     assert fast.gain == pytest.approx(exact.gain, rel=1e-11)
+
+
+def test_the_dense_route_agrees_with_the_path_route_and_the_exact_one() -> None:
+    from eomgen.numeric.large import dense_analysis
+
+    n = 9  # order 18: above EXACT_ORDER
+    rng = np.random.default_rng(11)
+    lin = eg.linearize(eg.derive(_system(n)).eom)
+    vals = {
+        f"{p}{i}": float(rng.uniform(*r))
+        for i in range(1, n + 1)
+        for p, r in (("m", (1, 2)), ("k", (100, 900)), ("c", (0.5, 3)))
+    }
+    bound = bind(lin, vals)
+    fast = path_analysis(bound, lin, "F", "x5")
+    dense = dense_analysis(bound.state_space(["x5"], ["F"]))
+    exact = bind(eg.transfer(lin, "F", "x5"), vals)
+    assert fast is not None
+    for route in (fast, dense):
+        np.testing.assert_allclose(route.poles, exact.poles, rtol=1e-9)
+        np.testing.assert_allclose(route.zeros, exact.zeros, rtol=1e-8)
+        assert route.dc_gain == pytest.approx(exact.dc_gain(), rel=1e-10)
+        assert route.gain == pytest.approx(exact.gain, rel=1e-8)
