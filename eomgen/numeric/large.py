@@ -144,10 +144,11 @@ def path_analysis(
     cq, cv, ca, d0, d1, dd = parts
     if col is None or d0.any() or d1.any() or dd.any():
         return None
-    picked = [(k, _single(c)) for k, c in enumerate((cq, cv, ca)) if c.any()]
-    if len(picked) != 1 or picked[0][1] is None:
+    rows = [(k, c) for k, c in enumerate((cq, cv, ca)) if c.any()]
+    one = _single(rows[0][1]) if len(rows) == 1 else None
+    if one is None:  # not the position, velocity or acceleration of one coordinate
         return None
-    derivative, (j, scale) = picked[0][0], picked[0][1]  # type: ignore[misc]
+    derivative, (j, scale) = rows[0][0], one
     i, b = col
     M, C, K = (np.asarray(X) for X in (bound.M, bound.C, bound.K))
     found = path_transfer(M, C, K, order, i, j, derivative, poles)
@@ -185,14 +186,9 @@ def dense_analysis(ss: BoundStateSpace) -> LargeTransfer:
     from eomgen.numeric.interop import dc_gain, zeros
     from eomgen.numeric.roundoff import eigenvalues
 
-    z, p = zeros(ss), eigenvalues(ss.A)
-    z, p = (x if x is None or (y := conjugate_pairs(x)) is None else y for x in (z, p))
+    z, p = (_exact_pairs(x) for x in (zeros(ss), eigenvalues(ss.A)))
+    gain = _markov(ss, ss.n_states - z.size)  # before cancelling: the leading coefficient
     z, p = cancel_common(z, p)
-    n = ss.n_states
-    s0 = 1j * 2.0 * max(1.0, float(np.abs(p).max(initial=0.0)), float(np.abs(z).max(initial=0.0)))
-    h0 = complex((ss.C @ np.linalg.solve(s0 * np.eye(n) - ss.A, ss.B) + ss.D)[0, 0])
-    with np.errstate(all="ignore"):
-        gain = float((h0 * np.exp(np.log(s0 - p).sum() - np.log(s0 - z).sum())).real)
     return LargeTransfer(
         z[np.lexsort((-z.imag, -z.real))],
         p[np.lexsort((-p.imag, -p.real))],
@@ -202,3 +198,23 @@ def dense_analysis(ss: BoundStateSpace) -> LargeTransfer:
         ss.outputs[0],
         ss.units[0] if ss.units else "",
     )
+
+
+def _exact_pairs(z: np.ndarray) -> np.ndarray:
+    paired = conjugate_pairs(z)
+    return z if paired is None else paired
+
+
+def _markov(ss: BoundStateSpace, relative_degree: int) -> float:
+    """The leading coefficient: D, or C A^(r-1) B (a scaled power iteration: no overflow)."""
+    if relative_degree <= 0:
+        return float(ss.D[0, 0])
+    v, log_scale = ss.B[:, 0].astype(float), 0.0
+    for _ in range(relative_degree - 1):
+        v = ss.A @ v
+        size = float(np.abs(v).max(initial=0.0))
+        if size == 0:
+            return 0.0
+        v, log_scale = v / size, log_scale + np.log(size)
+    with np.errstate(over="ignore"):
+        return float(ss.C[0] @ v * np.exp(log_scale))
