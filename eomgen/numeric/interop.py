@@ -26,7 +26,7 @@ import numpy as np
 import sympy as sp
 
 from eomgen.errors import ModelError
-from eomgen.linear import TransferFunction
+from eomgen.linear import LinearModel, TransferFunction
 from eomgen.notation import s
 from eomgen.numeric.bind import BoundLinearModel, BoundTransferFunction
 from eomgen.numeric.response import as_state_space
@@ -140,6 +140,12 @@ def poles(model: Any) -> Any:
         return model.poles()
     if isinstance(model, BoundTransferFunction):
         return model.poles
+    if isinstance(model, BoundLinearModel) and isinstance(model.source, LinearModel):
+        from eomgen.numeric.large import EXACT_ORDER, path_model_poles
+
+        fast = path_model_poles(model, model.source) if model.source.order > EXACT_ORDER else None
+        if fast is not None:  # a large chain: no dense 2N x 2N eigenproblem
+            return fast
     return as_state_space(model).poles()
 
 

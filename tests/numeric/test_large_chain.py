@@ -144,3 +144,16 @@ def test_the_dense_route_agrees_with_the_path_route_and_the_exact_one() -> None:
         np.testing.assert_allclose(route.zeros, exact.zeros, rtol=1e-8)
         assert route.dc_gain == pytest.approx(exact.dc_gain(), rel=1e-10)
         assert route.gain == pytest.approx(exact.gain, rel=1e-8)
+
+
+def test_eg_poles_of_a_bound_large_chain_takes_the_path_route() -> None:
+    n = 10
+    lin = eg.linearize(eg.derive(_system(n)).eom)
+    vals = {
+        f"{p}{i}": 1.0 + 0.1 * i if p == "m" else 500.0 + i if p == "k" else 1.0
+        for i in range(1, n + 1)
+        for p in "mkc"
+    }
+    bound = bind(lin, vals)
+    ref = _sorted(sl.eigvals(_state_matrix(*(np.asarray(X) for X in (bound.M, bound.C, bound.K)))))
+    np.testing.assert_allclose(eg.poles(bound), ref, atol=1e-11 * np.abs(ref).max())
