@@ -209,6 +209,7 @@ def _shown(value: float, unit: str, units: str) -> tuple[float, str]:
 def _fit(args: argparse.Namespace, system: Any) -> int:
     import numpy as np
 
+    from eomgen.cli.progress import stage
     from eomgen.numeric.identify import fit_frequency_response, fit_response
 
     fit = _names([args.fit] if args.fit else None)
@@ -223,6 +224,7 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
     except csv.Error:
         header = []  # read_columns names the line
     header = [h.strip() for h in header]
+    stage(f"reading {path}")
     if args.omega:
         phases = [f"{o}_phase" for o in outputs if f"{o}_phase" in header]
         data = read_columns(path, [args.omega, *outputs, *phases], increasing=args.omega)
@@ -233,6 +235,7 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         if not args.input:
             msg = "a frequency response needs --input NAME"
             raise UsageError(msg)
+        stage(f"fitting {', '.join(fit)} to {len(w)} frequencies")
         result = fit_frequency_response(
             system, w, H, fit=fit, input=args.input, output=outputs, magnitude_only=not both
         )
@@ -250,6 +253,7 @@ def _fit(args: argparse.Namespace, system: Any) -> int:
         given = {item.partition("=")[0].strip() for item in getattr(args, "set", None) or []}
         declared = {p.name: p.value for p in system.parameters if p.value is not None}
         initial = {n: declared[n] for n in fit if n in given and n in declared}
+        stage(f"fitting {', '.join(fit)} to {len(t)} samples")
         result = fit_response(
             system, t, y, fit=fit, input=args.input, output=outputs, u=u, x0=x0, initial=initial
         )

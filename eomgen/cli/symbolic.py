@@ -57,9 +57,14 @@ def derive_command(args: argparse.Namespace) -> int:
     import eomgen.derivation as derivation
     from eomgen.present import report
 
+    from eomgen.cli.progress import stage
+
     system = load_system(args)
     methods = [getattr(derivation, name) for name in METHODS[args.method]]
-    emit(render(report(system, methods), args, standalone=args.standalone), args)
+    stage("deriving the equations")
+    derived = report(system, methods)
+    stage("writing the document")
+    emit(render(derived, args, standalone=args.standalone), args)
     return 0
 
 
