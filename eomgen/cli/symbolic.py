@@ -55,9 +55,8 @@ def derive_command(args: argparse.Namespace) -> int:
         msg = "--standalone needs --format latex"
         raise UsageError(msg)
     import eomgen.derivation as derivation
-    from eomgen.present import report
-
     from eomgen.cli.progress import stage
+    from eomgen.present import report
 
     system = load_system(args)
     methods = [getattr(derivation, name) for name in METHODS[args.method]]
