@@ -155,10 +155,17 @@ def _log_derivative(diag: np.ndarray, up: np.ndarray, low: np.ndarray, z: np.nda
     return out
 
 
-def _aberth(logd: Callable[[np.ndarray], np.ndarray], start: np.ndarray) -> tuple[np.ndarray, bool]:
-    """Ehrlich--Aberth iteration for all roots from ``start``; returns (roots, converged)."""
+def _aberth(
+    logd: Callable[[np.ndarray], np.ndarray],
+    start: np.ndarray,
+    moving: np.ndarray | None = None,
+) -> tuple[np.ndarray, bool]:
+    """Ehrlich--Aberth iteration for all roots from ``start``; returns (roots, converged).
+
+    ``moving`` (a mask) iterates only those points, the others held where they are.
+    """
     z = start.astype(complex).copy()
-    active = np.ones(z.size, dtype=bool)
+    active = np.ones(z.size, dtype=bool) if moving is None else moving.copy()
     last = np.full(z.size, np.inf)
     scale = max(1.0, float(np.abs(z).max(initial=0.0)))
     for _ in range(_MAX_ITERATIONS):
@@ -232,11 +239,25 @@ def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:
     upper, lower = z[~real & (z.imag > 0)], z[~real & (z.imag < 0)]
     if upper.size != lower.size:
         return None
-    upper = upper[np.lexsort((upper.imag, upper.real))]
     lower = np.conj(lower)
-    lower = lower[np.lexsort((lower.imag, lower.real))]
-    if upper.size and np.abs(upper - lower).max() > 1e-6 * max(1.0, float(size.max())):
-        return None
+    if upper.size:  # each root's partner: the nearest mirrored root not yet taken
+        from scipy.spatial import cKDTree
+
+        k = min(8, lower.size)  # a near-double root (10^-14 apart) has two candidates
+        gap, near = cKDTree(np.column_stack([lower.real, lower.imag])).query(
+            np.column_stack([upper.real, upper.imag]), k=k
+        )
+        gap, near = gap.reshape(upper.size, k), near.reshape(upper.size, k)
+        tol = 1e-6 * max(1.0, float(size.max()))
+        taken = np.zeros(lower.size, dtype=bool)
+        match = np.empty(upper.size, dtype=int)
+        for i in np.argsort(gap[:, 0]):
+            free = [j for g, j in zip(gap[i], near[i], strict=True) if g <= tol and not taken[j]]
+            if not free:
+                return None
+            match[i] = free[0]
+            taken[free[0]] = True
+        lower = lower[match]
     mid = (upper + lower) / 2
     return np.concatenate([z[real].real.astype(complex), mid, np.conj(mid)])
 
