@@ -157,3 +157,19 @@ def test_eg_poles_of_a_bound_large_chain_takes_the_path_route() -> None:
     bound = bind(lin, vals)
     ref = _sorted(sl.eigvals(_state_matrix(*(np.asarray(X) for X in (bound.M, bound.C, bound.K)))))
     np.testing.assert_allclose(eg.poles(bound), ref, atol=1e-11 * np.abs(ref).max())
+
+
+def test_conjugate_pairs_of_a_near_double_root() -> None:
+    from eomgen.numeric.kernels_large import conjugate_pairs
+
+    a = -3.0 + 52.0j
+    # two roots 1e-14 apart (a periodic chain has them) and their conjugates, computed
+    # with round-off, in scrambled order: the pairing must stay one to one
+    z = np.array([a, np.conj(a + 2e-14) + 1e-15, a + 1.5e-14, np.conj(a) - 1e-15j, -7.0 + 1e-15j])
+    out = conjugate_pairs(z)
+    assert out is not None
+    assert out.size == z.size
+    assert np.count_nonzero(out.imag == 0) == 1
+    upper = np.sort_complex(out[out.imag > 0])
+    np.testing.assert_array_equal(np.sort_complex(np.conj(out[out.imag < 0])), upper)
+    np.testing.assert_allclose(upper, [a, a], atol=1e-13)
