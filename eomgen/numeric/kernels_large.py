@@ -229,6 +229,12 @@ def _modal_start(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarra
 def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:
     """Real roots made real and complex ones exact conjugate pairs; None if they do not pair.
 
+    Each root in the upper half-plane is paired with the nearest unpaired mirrored
+    root of the lower one and both become the mean's conjugates. Where a cluster
+    of near-multiple roots (a periodic chain's, 10^-14 apart, each known only to
+    about 10^-6: their conditioning) cannot be paired one to one, the upper
+    half-plane's roots are taken with their conjugates.
+
     Examples
     --------
     >>> conjugate_pairs(np.array([-1 + 2j, -1 - 2.0000000001j, -3 + 1e-14j])).tolist()
@@ -253,8 +259,8 @@ def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:
         match = np.empty(upper.size, dtype=int)
         for i in np.argsort(gap[:, 0]):
             free = [j for g, j in zip(gap[i], near[i], strict=True) if g <= tol and not taken[j]]
-            if not free:
-                return None
+            if not free:  # a cluster of near-multiple roots, as accurate as its conditioning
+                return np.concatenate([z[real].real.astype(complex), upper, np.conj(upper)])
             match[i] = free[0]
             taken[free[0]] = True
         lower = lower[match]
