@@ -54,11 +54,15 @@ def derive_command(args: argparse.Namespace) -> int:
         msg = "--standalone needs --format latex"
         raise UsageError(msg)
     import eomgen.derivation as derivation
+    from eomgen.cli.progress import stage
     from eomgen.present import report
 
     system = load_system(args)
     methods = [getattr(derivation, name) for name in METHODS[args.method]]
-    emit(render(report(system, methods), args, standalone=args.standalone), args)
+    stage("deriving the equations")
+    derived = report(system, methods)
+    stage("writing the document")
+    emit(render(derived, args, standalone=args.standalone), args)
     return 0
 
 

@@ -26,10 +26,11 @@ from eomgen.numeric.bound import (
     BoundTransferFunction,
     Model,
 )
+from eomgen.numeric.kernels_large import path_order, path_poles
 from eomgen.numeric.lti import transmission_zeros
 from eomgen.numeric.response import as_state_space
 
-__all__ = ["dc_gain", "poles", "zeros"]
+__all__ = ["EXACT_ORDER", "dc_gain", "path_model_poles", "path_order_of", "poles", "zeros"]
 
 #: The models answered with numpy arrays (a symbolic one is bound first).
 _Arrays = BoundStateSpace | BoundLinearModel | StateSpace | LinearModel
@@ -55,6 +56,35 @@ def dc_gain(model: Model) -> sp.Expr | float | np.ndarray:
     return as_state_space(model).dc_gain()
 
 
+#: Up to this many states the exact route is used (it is then fast and exact).
+EXACT_ORDER = 16
+
+
+def path_order_of(bound: BoundLinearModel, lin: LinearModel) -> np.ndarray | None:
+    """Return the coordinates of a bound model in path (chain) order, or None if it is no path."""
+    if lin.rates or np.asarray(bound.B1).any() or np.asarray(bound.B2).any():
+        return None
+    return path_order(np.asarray(bound.M), np.asarray(bound.C), np.asarray(bound.K))
+
+
+def path_model_poles(bound: BoundLinearModel, lin: LinearModel) -> np.ndarray | None:
+    """Return the poles of a path model (None when it is not one, or is small).
+
+    Examples
+    --------
+    >>> import eomgen as eg
+    >>> from eomgen.numeric.bind import bind
+    >>> s1 = eg.System("s", (eg.Mass("m", at="x"), eg.Spring("k", between=("x", eg.GROUND))))
+    >>> lin = eg.linearize(eg.derive(s1).eom)
+    >>> path_model_poles(bind(lin, m=1, k=4), lin).tolist()
+    [2j, -2j]
+    """
+    order = path_order_of(bound, lin)
+    if order is None:
+        return None
+    return path_poles(np.asarray(bound.M), np.asarray(bound.C), np.asarray(bound.K), order)
+
+
 @overload
 def poles(model: TransferFunction) -> list[sp.Expr]: ...
 @overload
@@ -67,6 +97,10 @@ def poles(model: Model) -> list[sp.Expr] | np.ndarray:
         return model.poles()
     if isinstance(model, BoundTransferFunction):
         return model.poles
+    if isinstance(model, BoundLinearModel) and isinstance(model.source, LinearModel):
+        fast = path_model_poles(model, model.source) if model.source.order > EXACT_ORDER else None
+        if fast is not None:  # a large chain: no dense 2N x 2N eigenproblem
+            return fast
     return as_state_space(model).poles()
 
 
