@@ -12,6 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from eomgen.study.batched import golden
+from eomgen.study.steppair import pair_step_figures
 
 __all__ = ["step_figures"]
 
@@ -98,6 +99,12 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
     none = ok & (total == 0)  # a zero response: settled at once, no overshoot defined
     out["settling_time_2pct"][none] = out["settling_time_5pct"][none] = 0.0
     ok &= total > 0
+    if n == 2:  # one mode: zeros and extrema in closed form, no sampling
+        rows = np.flatnonzero(ok)
+        figs = pair_step_figures(poles[rows], c[rows], yss[rows], returns[rows])
+        for key, v in figs.items():
+            out[key][rows] = v
+        return out
     samples = np.clip(2 ** np.ceil(np.log2(np.maximum(need, 1.0))), _MIN_SAMPLES, _MAX_SAMPLES)
     for g in np.unique(samples[ok]):
         idx = np.flatnonzero(ok & (samples == g))
