@@ -160,7 +160,13 @@ def pair_step_figures(
         settle = np.zeros(n_sets)
         idx = np.flatnonzero(settles)
         noise = 8 * np.finfo(float).eps * (size.sum(axis=1) + np.abs(offset))[idx]
-        settle[idx] = _fall(response, slope, idx, lo[idx], hi[idx], offset[idx], band[idx], noise)
+        # start from the envelope's time, at or after the crossing (a pair), else the end
+        with np.errstate(all="ignore"):
+            env = np.log(amp / band) / sigma
+        start = np.where(pair & (env > lo) & (env < hi), env, hi)
+        settle[idx] = _fall(
+            response, slope, idx, lo[idx], hi[idx], start[idx], offset[idx], band[idx], noise
+        )
         out[key] = settle
     return out
 
@@ -171,19 +177,22 @@ def _fall(
     rows: np.ndarray,
     a: np.ndarray,
     b: np.ndarray,
+    start: np.ndarray,
     offset: np.ndarray,
     band: np.ndarray,
     noise: np.ndarray,
 ) -> np.ndarray:
-    """Where |offset + e| falls through the band in [a, b] (above at a, at or below at b).
+    r"""Where |offset + e| falls through the band in [a, b] (above at a, at or below at b).
 
-    Safeguarded Newton from ``b``: a step that leaves the bracket is a bisection; a set
+    Safeguarded Newton on :math:`\ln|y - y_\infty| - \ln b` from ``start`` (concave on the
+    falling half of a lobe, so from the envelope's time it converges without overshooting);
+    a step that leaves the bracket is a bisection; a set
     is done when its residual is at the rounding level ``noise`` or its step or bracket
     is below the resolution of its time.
     """
     a, b = a.copy(), b.copy()
     s = np.sign(offset + response(a, rows))
-    x = b.copy()
+    x = start.copy()
     active = np.arange(rows.size)
     for _ in range(_ITERATIONS):
         if active.size == 0:
@@ -191,17 +200,22 @@ def _fall(
         r = rows[active]
         xa = x[active]
         with np.errstate(all="ignore"):
-            g = s[active] * (offset[active] + response(xa, r)) - band[active]
-            d = s[active] * slope(xa, r)
+            v = s[active] * (offset[active] + response(xa, r))
+            g = v - band[active]
             pos = g > 0
             aa = np.where(pos, xa, a[active])
             bb = np.where(pos, b[active], xa)
-            new = xa - g / d
+            # the log's step near the crossing; far below the band (near a zero) the
+            # log is steep and the plain step is better
+            ratio = v / band[active]
+            step = np.where(ratio > 0.5, np.log(ratio) * v, g) / (s[active] * slope(xa, r))
+            new = xa - step
             inside = np.isfinite(new) & (new > aa) & (new < bb)
             new = np.where(inside, new, 0.5 * (aa + bb))
         a[active], b[active] = aa, bb
         still = np.abs(g) <= noise[active]
-        done = still | (np.abs(new - xa) <= 4e-16 * np.abs(xa)) | (bb - aa <= 4e-16 * bb)
+        stalled = (np.abs(new - xa) <= 1e-14 * np.abs(xa)) & (np.abs(g) <= 1e-6 * band[active])
+        done = still | stalled | (bb - aa <= 4e-16 * bb)
         x[active] = np.where(still, xa, new)
         active = active[~done]
     return x
