@@ -74,6 +74,14 @@ class _Modal:
     """The modal response of a block of sets and its bound."""
 
     def __init__(self, p: np.ndarray, c: np.ndarray) -> None:
+        # a conjugate pair is one term 2 Re(c e^{pt}) of its pole with Im p > 0: half the exps
+        weight = np.where(p.imag > 0, 2.0, np.where(p.imag < 0, 0.0, 1.0))
+        order = np.argsort(weight == 0, axis=1, kind="stable")
+        keep = max(int((weight > 0).sum(axis=1).max(initial=0)), 1)
+        order = order[:, :keep]
+        p = np.take_along_axis(p, order, axis=1)
+        c = np.take_along_axis(c * weight, order, axis=1)
+        c = np.where(np.take_along_axis(weight, order, axis=1) > 0, c, 0.0)
         self.p, self.c = p, c
         self.size = np.abs(c)
         self.sigma = np.where(self.size > 0, -p.real, np.inf)
