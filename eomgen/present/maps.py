@@ -37,13 +37,59 @@ def _label(name: str, unit: str) -> str:
     return f"{name} [{shown}]" if shown else name
 
 
+#: How the sweep's metrics are named on a plot.
+_SHOWN = {
+    "zeta": "damping ratio ζ",
+    "omega_n": "natural frequency ωn",
+    "poles": "poles",
+    "dc_gain": "DC gain",
+    "peak_gain": "peak gain",
+    "resonance": "resonance frequency",
+    "settling_time_2pct": "2 % settling time",
+    "settling_time_5pct": "5 % settling time",
+    "overshoot": "overshoot",
+}
+
+
+def _shown(metric: str) -> str:
+    """A metric's name for a reader: ``zeta_2`` is "damping ratio ζ (mode 2)".
+
+    >>> _shown("settling_time_2pct"), _shown("zeta_2"), _shown("peak_gain[x2 - x1]"), _shown("k/m")
+    ('2 % settling time', 'damping ratio ζ (mode 2)', 'peak gain of x2 - x1', 'k/m')
+    """
+    base, _, output = metric.partition("[")
+    if output.endswith("]") and base in _SHOWN:
+        return f"{_SHOWN[base]} of {output[:-1]}"
+    if metric in _SHOWN:
+        return _SHOWN[metric]
+    head, _, index = metric.rpartition("_")
+    if head in ("zeta", "omega_n") and index.isdigit():
+        return f"{_SHOWN[head]} (mode {index})"
+    return metric
+
+
+def _pretty(spec: str) -> str:
+    """A condition as a reader writes it.
+
+    >>> _pretty("0.3<=zeta<=0.7 and settling_time_2pct<1")
+    '0.3 ≤ zeta ≤ 0.7 and settling_time_2pct < 1'
+    """
+    spec = spec.replace("<=", "≤").replace(">=", "≥")
+    for op in ("≤", "≥", "<", ">"):
+        spec = spec.replace(op, f" {op} ")
+    return " ".join(spec.split())
+
+
 def _metric_values(result: Any, metric: str) -> tuple[np.ndarray, str]:
     """The metric over the grid, and its label (a per-mode metric: the first mode)."""
     values = np.asarray(result[metric])
+    shown = _shown(metric)
     if values.ndim > len(result.dims):
         several = values.size > result.size
         values = values.reshape(*result.shape, -1)[..., 0]
-        metric = f"{metric} (mode 1)" if several else metric
+        metric = f"{shown} (mode 1)" if several else shown
+    else:
+        metric = shown
     if np.iscomplexobj(values):
         msg = f"design_map: the metric {metric!r} is complex; map a real metric"
         raise ModelError(msg)
@@ -107,6 +153,7 @@ def design_map(
         )
         raise ModelError(msg)
     z, label = _metric_values(result, metric)
+    region_label = _pretty(region_label)
     unit = result.units.get(metric, "")
     if ax is None:
         fig, ax = plt.subplots(figsize=(7.0, 5.2), layout="constrained")
@@ -168,5 +215,8 @@ def design_map(
     if handles:
         ax.legend(handles=handles, loc="best", framealpha=0.85)
     system = getattr(result, "system", "")
-    ax.set_title(title if title is not None else f"{label}" + (f": {system}" if system else ""))
+    if title is None:
+        title = f"{label[:1].upper()}{label[1:]} over {' and '.join(dims)}"
+        title += f": {system}" if system else ""
+    ax.set_title(title)
     return fig, ax
