@@ -1,8 +1,9 @@
 r"""Step figures of many models at once, from the modal form: settling times and overshoot.
 
-:math:`y(t) = y_\infty + \sum_i c_i e^{p_i t}` with :math:`c_i = r_i/p_i`, sampled
-per set with a piecewise density, refined by bisection and golden section on
-the exact modal response; no loop over parameter sets (see :func:`step_figures`).
+:math:`y(t) = y_\infty + \sum_i c_i e^{p_i t}` with :math:`c_i = r_i/p_i`. The sets are
+classified here (unstable, undefined, zero response); one mode is solved in closed form
+(:mod:`eomgen.study.steppair`), any order by windows of the modal response
+(:mod:`eomgen.study.stepscan`); no loop over parameter sets (see :func:`step_figures`).
 """
 
 from __future__ import annotations
@@ -22,16 +23,16 @@ def step_figures(poles: np.ndarray, res: np.ndarray, direct: np.ndarray) -> dict
     r"""Return the 2 % and 5 % settling times [s] and the overshoot [%] of unit step responses.
 
     The response is the modal form :math:`y(t) = y_\infty + \sum_i c_i e^{p_i t}` with
-    :math:`c_i = r_i/p_i` and :math:`y_\infty = D - \sum_i c_i` (simple poles). It is
-    sampled on :math:`[0, T]`, :math:`T` the time after which the bound
-    :math:`\sum_i |c_i| e^{\mathrm{Re}\,p_i t}` stays within 0.5 % of the final value, with
-    24 samples per period (or time constant) of each mode as long as it exceeds 1e-3 of
-    that band, and at least 128 samples (sets grouped by the number of samples they
-    need, in powers of 2, and evaluated in blocks of bounded size). The last exit from the band is then
-    found by bisection on the exact modal response, and every later lobe whose
-    sampled extreme comes within 10 % of the band is refined (golden section), so a
-    lobe peaking between samples is not missed; the overshoot's peak is refined the
-    same way. An unstable or undamped set does not settle: ``inf`` and overshoot NaN.
+    :math:`c_i = r_i/p_i` and :math:`y_\infty = D - \sum_i c_i` (simple poles). Two poles
+    (one mode): the zeros and extrema of the deviation in closed form, the last exit from
+    each band by Newton in the bracket they give, the overshoot at the first extrema
+    (:func:`eomgen.study.steppair.pair_step_figures`). More poles: the peak scanned
+    forward, the last exit backward from where the bound
+    :math:`\sum_i |c_i| e^{\mathrm{Re}\,p_i t}` equals the band, in windows of samples
+    spaced for the modes alive there, refined by bisection and golden section on the
+    exact response (:func:`eomgen.study.stepscan.scan_step_figures`); a lobe peaking
+    between samples is refined when its sample comes within 10 % of the band.
+    An unstable or undamped set does not settle: ``inf`` and overshoot NaN.
     A response that returns to its start (final change below 1e-8 of its excursion)
     has no overshoot (NaN) and bands relative to its excursion.
 
