@@ -10,7 +10,7 @@ modes). Rows, per system and size:
 * `NumPy floor` (4.9 only): the textbook formulas written by hand for
   x/F = 1/(m s^2 + c s + k) and nothing else: the deviation
   (wn/wd) e^{-sigma t} cos(wd t - psi), its last lobe above the band from the envelope
-  e^{-sigma k pi/wd}, eight Newton steps on the log of the deviation from the
+  e^{-sigma k pi/wd}, twelve Newton steps on the log of the deviation from the
   envelope's time, the overshoot
   exp(-pi zeta/sqrt(1 - zeta^2)). Its results must equal eomgen's to 1e-9.
 * `python-control loop`: `control.step_info(control.tf(...), SettlingTimeThreshold=0.02)`
@@ -32,7 +32,7 @@ SYSTEMS = {
     "4.9": {"k": 5e4, "c": 2000.0, "m": 500.0},
     "4.18": {"m1": 25.0, "m2": 1.0, "k1": 100.0, "k2": 1e4, "b1": 1.0, "b2": 1.0},
 }
-ITER = 8
+ITER = 12
 STEPS = ["settling_time_2pct", "overshoot"]
 
 
