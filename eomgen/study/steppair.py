@@ -114,6 +114,14 @@ def pair_step_figures(
         )
         over = 100 * np.maximum(0.0, peak / np.abs(final) - 1)
     out: dict[str, np.ndarray] = {"overshoot": np.where(back, np.nan, over)}
+    pairs, reals = np.flatnonzero(pair), np.flatnonzero(~pair)
+
+    def deviation(t: np.ndarray, sub: np.ndarray) -> np.ndarray:
+        """|y - final| at times t (one per set), computed on the sets ``sub`` only (else 0)."""
+        dev = np.zeros(n_sets)
+        dev[sub] = np.abs(offset[sub] + response(t[sub], sub))
+        return dev
+
     size = np.abs(cr)
     for key, pct in (("settling_time_2pct", 0.02), ("settling_time_5pct", 0.05)):
         band = pct * scale
@@ -130,23 +138,19 @@ def pair_step_figures(
             k = np.floor((top - first) / period)
             k = np.where(np.isfinite(k), k, -np.inf)
             # round-off at the envelope's edge: step to the last extremum really above
-            for _ in range(2):
-                tk = np.maximum(first + k * period, 0.0)
-                under = np.abs(offset + response(np.where(np.isfinite(tk), tk, 0.0))) <= band
-                k = np.where(under & np.isfinite(k) & (first + k * period > 0), k - 1, k)
-            for _ in range(2):
-                tn = first + (k + 1) * period
-                over_ = np.abs(offset + response(np.where(np.isfinite(tn), tn, 0.0))) > band
-                k = np.where(over_ & np.isfinite(k) & (tn > 0), k + 1, k)
+            tk = first + k * period
+            under = deviation(np.where(np.isfinite(tk), np.maximum(tk, 0.0), 0.0), pairs) <= band
+            k = np.where(under & np.isfinite(k) & (tk > 0), k - 1, k)
+            tn = first + (k + 1) * period
+            over_ = deviation(np.where(np.isfinite(tn), tn, 0.0), pairs) > band
+            k = np.where(over_ & np.isfinite(k) & (tn > 0) & pair, k + 1, k)
             tk = first + k * period
             lo_p = np.maximum(tk, 0.0)
             hi_p = tk + arg / omega  # the next zero
             # the real pair: the last breakpoint (0, zero, extremum) above the band
             bps = np.stack([np.zeros(n_sets), zero_r, ext_r], axis=1)
             bps = np.sort(np.where(np.isnan(bps), -1.0, bps), axis=1)  # -1: absent
-            bv = np.stack(
-                [np.abs(offset + response(np.maximum(bps[:, i], 0.0))) for i in range(3)], axis=1
-            )
+            bv = np.stack([deviation(np.maximum(bps[:, i], 0.0), reals) for i in range(3)], axis=1)
             above = (bv > band[:, None]) & (bps >= 0)
             j = 2 - np.argmax(above[:, ::-1], axis=1)
             nxt = np.concatenate([bps[:, 1:], np.full((n_sets, 1), np.inf)], axis=1)
@@ -156,7 +160,7 @@ def pair_step_figures(
             lo = np.where(pair, lo_p, lo_r)
             hi = np.where(pair, np.minimum(hi_p, np.maximum(bound, lo_p)), hi_r)
             settles = np.where(pair, np.isfinite(k) & (hi_p > 0), above.any(axis=1))
-            settles &= np.abs(offset + response(np.where(np.isfinite(lo), lo, 0.0))) > band
+            settles &= deviation(np.where(np.isfinite(lo), lo, 0.0), rows) > band
         settle = np.zeros(n_sets)
         idx = np.flatnonzero(settles)
         noise = 8 * np.finfo(float).eps * (size.sum(axis=1) + np.abs(offset))[idx]
