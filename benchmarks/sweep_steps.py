@@ -65,7 +65,10 @@ def floor_4_9(p, band: float = 0.02):
         x = wd * t - psi
         v = s * np.cos(x) * amp * np.exp(-sigma * t)
         dv = s * amp * np.exp(-sigma * t) * (-sigma * np.cos(x) - wd * np.sin(x))
-        t = t - np.where(v > 0.5 * band, np.log(np.maximum(v, 0.5 * band) / band) * v, v - band) / dv
+        t = (
+            t
+            - np.where(v > 0.5 * band, np.log(np.maximum(v, 0.5 * band) / band) * v, v - band) / dv
+        )
     settle = np.where(j >= 0, t, 0.0)
     over = 100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2))
     return settle, over
