@@ -30,7 +30,7 @@ from eomgen.derivation.common import branch_jacobian, extension
 from eomgen.derivation.eom import EOM, Step
 from eomgen.errors import ModelError
 from eomgen.kinematics import Reduction
-from eomgen.model import Backlash, Friction, Stop
+from eomgen.model import GROUND, Backlash, Friction, RotationalFriction, Stop
 from eomgen.notation import dot, equation, t
 
 __all__ = ["friction_signs", "mode_steps", "stick_force"]
@@ -111,47 +111,91 @@ def stick_force(eom: EOM, f: Friction) -> sp.Expr:
     return sp.simplify(solution[0][F])
 
 
+def _words(f: Friction) -> dict[str, str]:
+    """The words of a sliding pad or of a brake / clutch in its mode steps."""
+    if isinstance(f, RotationalFriction):
+        return {
+            "force": "torque",
+            "surfaces": "linings",
+            "slide": "slip",
+            "v": "ω",
+            "F": "T",
+            "limit": "T_s",
+            "what": "brake" if GROUND in f.between else "clutch",
+        }
+    return {
+        "force": "force",
+        "surfaces": "surfaces",
+        "slide": "slide",
+        "v": "v",
+        "F": "F",
+        "limit": "μ_s N",
+        "what": "friction",
+    }
+
+
+def _slip_rows(f: Friction, edot: sp.Expr) -> tuple[list[sp.Eq], sp.Expr, sp.Expr]:
+    """The slip law's rows (relative rate, normal force / capacity, law), the symbols F and F_s."""
+    w = _words(f)
+    v_rel, F = sp.Symbol(f"{w['v']}_{f.name}"), sp.Symbol(f"{w['F']}_{f.name}")
+    rows = [equation(v_rel, edot)]
+    if isinstance(f, RotationalFriction):
+        Tk, Ts = sp.Symbol(f"T_k_{f.name}"), sp.Symbol(f"T_s_{f.name}")
+        if f.needs_normal:
+            N, r = sp.Symbol(f"N_{f.name}"), sp.Symbol(f"r_{f.name}")
+            rows += [equation(N, f.normal_force), equation(r, cast(sp.Expr, f.radius))]
+            rows.append(equation(Tk, f.mu_k * N * r))
+            limit: sp.Expr = f.mu_s * N * r
+        else:
+            rows.append(equation(Tk, f.slip_force))
+            limit = f.breakaway_force
+        rows.append(equation(F, Tk * sp.sign(v_rel)))
+        return rows, F, equation(Ts, limit)
+    N = sp.Symbol(f"N_{f.name}")
+    rows += [equation(N, f.normal_force), equation(F, f.mu_k * N * sp.sign(v_rel))]
+    return rows, F, equation(sp.Symbol(f"Fmax_{f.name}"), f.mu_s * N)
+
+
 def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
     _e, edot = extension(red, f, reduced=False)
-    v_rel, F, N = sp.Symbol(f"v_{f.name}"), sp.Symbol(f"F_{f.name}"), sp.Symbol(f"N_{f.name}")
-    Fs = sp.Symbol(f"Fmax_{f.name}")
+    w = _words(f)
+    law, F, limit = _slip_rows(f, edot)
     a, b = f.between
     formula = stick_force(eom, f) if len(eom.q) <= 6 else None
-    v_fn = sp.Function(f"v_{f.name}")(t)
+    v_fn = sp.Function(f"{w['v']}_{f.name}")(t)
     stick_rows = [equation(v_fn, 0), equation(dot(v_fn), 0)]
     if formula is not None:
         stick_rows.append(equation(F, formula))
+    kinetic = "T_k" if isinstance(f, RotationalFriction) else "μ_k N"
     return [
         Step(
             f"Friction {f.name}: slip mode",
-            f"While the surfaces slide, the friction force has the kinetic magnitude μ_k N and "
-            f"opposes the relative velocity of {b} with respect to {a}; it pushes {a} with +F "
-            f"and {b} with −F (this is the law in the equations of motion, a generalized "
-            "non-conservative force in Lagrange's equation).",
-            (
-                equation(v_rel, edot),
-                equation(N, f.normal_force),
-                equation(F, f.mu_k * N * sp.sign(v_rel)),
-            ),
+            f"While the {w['surfaces']} {w['slide']}, the friction {w['force']} has the kinetic "
+            f"magnitude {kinetic} and opposes the relative {'angular ' if w['v'] == 'ω' else ''}"
+            f"velocity of {b} with respect to {a}; it acts on {a} with +{w['F']} "
+            f"and on {b} with −{w['F']} (this is the law in the equations of motion, a "
+            "generalized non-conservative force in Lagrange's equation).",
+            tuple(law),
             kind="mode",
             body=f.name,
         ),
         Step(
             f"Friction {f.name}: stick mode",
-            "While the surfaces stick, the relative velocity is held at zero: a constraint. "
-            "The friction force is then whatever keeps it there; solving the equations of "
-            "motion with the unknown F and the constraint together gives it as a formula:",
+            f"While the {w['surfaces']} stick, the relative velocity is held at zero: a "
+            f"constraint. The friction {w['force']} is then whatever keeps it there; solving "
+            f"the equations of motion with the unknown {w['F']} and the constraint together "
+            "gives it as a formula:",
             tuple(stick_rows),
             kind="mode",
             body=f.name,
         ),
         Step(
             f"Friction {f.name}: breakaway",
-            f"The surfaces stay stuck while |F_{f.name}| ≤ μ_s N. They break away when "
-            f"|F_{f.name}| > μ_s N and then slip with sgn v = sgn F. A slip phase ends when "
-            "v returns to zero and the stick force there is within μ_s N (else the slip "
-            "reverses).",
-            (equation(Fs, f.mu_s * N),),
+            f"The {w['surfaces']} stay stuck while |{w['F']}_{f.name}| ≤ {w['limit']}. They "
+            f"break away when |{w['F']}_{f.name}| > {w['limit']} and then slip with "
+            f"sgn {w['v']} = sgn {w['F']}. A slip phase ends when {w['v']} returns to zero "
+            f"and the stick {w['force']} there is within {w['limit']} (else the slip reverses).",
+            (limit,),
             kind="mode",
             body=f.name,
         ),
@@ -160,16 +204,13 @@ def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
 
 def _driven_friction_step(red: Reduction, f: Friction) -> Step:
     _, edot = extension(red, f, reduced=False)
-    v_rel, F, N = sp.Symbol(f"v_{f.name}"), sp.Symbol(f"F_{f.name}"), sp.Symbol(f"N_{f.name}")
+    law, _F, _limit = _slip_rows(f, edot)
     return Step(
         f"Friction {f.name}",
         "Both of its ends move as prescribed: it slips whenever their relative velocity is "
-        "not zero, and its force acts on the sources only (it is not in the equations of motion).",
-        (
-            equation(v_rel, edot),
-            equation(N, f.normal_force),
-            equation(F, f.mu_k * N * sp.sign(v_rel)),
-        ),
+        f"not zero, and its {_words(f)['force']} acts on the sources only (it is not in the "
+        "equations of motion).",
+        tuple(law),
         kind="mode",
         body=f.name,
     )

@@ -18,7 +18,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
-from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop
+from eomgen.model.friction import Backlash, Friction, RotationalFriction, RotationalStop, Stop
 from eomgen.model.sources import Force, Motion, MotionKind, Torque
 from eomgen.model.system import Coordinate, Parameter, System
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Mesh, Pivot, Pulley, Sense
@@ -51,6 +51,7 @@ __all__ = [
     "Pivot",
     "Pulley",
     "RotationalDamper",
+    "RotationalFriction",
     "RotationalStop",
     "Sense",
     "Spring",

@@ -10,6 +10,9 @@ which the derivation states and the hybrid simulation
   the relative velocity; **stick**: the constraint :math:`\dot e = 0` and a
   constraint force :math:`F` solved from the other forces; **breakaway** when
   :math:`|F| > \mu_s N`. Its law in the EOM is the slip law.
+* :class:`RotationalFriction` — the same modes on a rotation: a brake (to the ground)
+  or a slipping clutch (between two shafts), torque :math:`\mu_k N r_{eff}` or a
+  torque capacity :math:`T_k` given directly.
 * :class:`Stop` — a rigid stop closing at :math:`e = -g` (``gap``): an impact maps the
   relative velocity :math:`\dot e^+ = -r\,\dot e^-` (``restitution`` :math:`r`); it carries
   no force while open, so it adds nothing to the EOM.
@@ -47,7 +50,7 @@ from eomgen.model.elements import (
 )
 from eomgen.notation import product
 
-__all__ = ["Backlash", "Friction", "RotationalStop", "Stop"]
+__all__ = ["Backlash", "Friction", "RotationalFriction", "RotationalStop", "Stop"]
 
 _ZERO = sp.Integer(0)
 
@@ -147,6 +150,25 @@ class Friction:
         """Friction is not viscous."""
         return None
 
+    @property
+    def needs_normal(self) -> bool:
+        """Whether the element's force is built from a normal force (always, for a sliding pad)."""
+        return True
+
+    def magnitudes(self) -> dict[str, sp.Expr]:
+        """The named quantities a simulation needs as positive constants.
+
+        Examples
+        --------
+        >>> sorted(Friction("f", between=("x", GROUND), mu_k=0.2, normal=5).magnitudes())
+        ['mu_k', 'mu_s', 'normal force']
+        """
+        return {
+            "mu_k": cast(sp.Expr, self.mu_k),
+            "mu_s": cast(sp.Expr, self.mu_s),
+            "normal force": self.normal_force,
+        }
+
     def tension(self, e: sp.Expr, edot: sp.Expr) -> sp.Expr:
         r"""Return the slip-mode tension :math:`\mu_k N \operatorname{sgn}\dot e`."""
         return self.slip_force * sp.sign(edot)
@@ -158,6 +180,107 @@ class Friction:
     def dissipation(self, edot: sp.Expr) -> sp.Expr:
         """Zero: friction enters Lagrange's equation as a generalized force, not through D."""
         return _ZERO
+
+
+@dataclass(frozen=True, slots=True)
+class RotationalFriction(Friction):
+    r"""Coulomb friction on a rotation: a brake (``between`` a shaft and the ground) or a clutch.
+
+    The friction torque of a brake or a clutch is the textbook
+    :math:`T = \mu N r_{eff}` (Shigley, Norton: the normal force :math:`N` pressing the
+    linings, the effective friction radius :math:`r_{eff}` — the mean radius
+    :math:`(r_o + r_i)/2` of an annular lining under uniform wear — and the friction
+    coefficient; several friction surfaces multiply :math:`N`). Give ``mu_k``, ``mu_s``,
+    ``normal`` (N) and ``radius`` (m), or the torque capacities directly: ``torque_k``
+    (the slipping torque :math:`T_k`, N·m) and ``torque_s`` (the breakaway torque
+    :math:`T_s`, defaults to :math:`T_k`), as a catalogue gives a brake's. Its modes are
+    :class:`Friction`'s with the relative angular velocity
+    :math:`\dot e = \dot\theta_b - \dot\theta_a`: slip,
+    :math:`T = T_k \operatorname{sgn}\dot e`; stick, :math:`\dot e = 0` with the torque
+    solved as a formula; breakaway when :math:`|T| > T_s`. The normal force is never
+    taken from a weight: a brake's normal force is its actuator's.
+
+    Examples
+    --------
+    >>> b = RotationalFriction("brake", between=("theta", GROUND), mu_k="mu_k", mu_s="mu_s",
+    ...     normal="N", radius="r")
+    >>> b.slip_force, b.breakaway_force
+    (N*mu_k*r, N*mu_s*r)
+    >>> RotationalFriction("clutch", between=("th1", "th2"), torque_k=12).breakaway_force
+    12
+    """
+
+    radius: sp.Expr | None = None
+    torque_k: sp.Expr | None = None
+    torque_s: sp.Expr | None = None
+
+    domain = Domain.ROTATIONAL
+
+    def __post_init__(self) -> None:
+        name = self.name
+        _check_name(name)
+        if self.torque_k is None and self.torque_s is not None:
+            msg = f"element '{name}': the breakaway torque torque_s needs the slipping torque torque_k"
+            raise ModelError(msg)
+        if self.torque_k is None:
+            if self.normal is None:
+                msg = f"element '{name}': missing normal force; give normal = ... (N) and radius = ... (m), or the torque capacity torque_k = ... (N·m)"
+                raise ModelError(msg)
+            Friction.__post_init__(self)
+            r = as_expr(self.radius, default=f"r_{name}", element=name, what="effective radius")
+            _check_positive(r, name, "effective radius")
+            object.__setattr__(self, "radius", r)
+            return
+        given = [w for w in ("mu_k", "mu_s", "normal", "radius") if getattr(self, w) is not None]
+        if given:
+            msg = f"element '{name}': give either the torque capacity torque_k (and torque_s) or mu_k, mu_s, normal and radius, not both ({', '.join(given)} given)"
+            raise ModelError(msg)
+        object.__setattr__(self, "between", _check_between(name, self.between))
+        tk = as_expr(self.torque_k, default=f"T_k_{name}", element=name, what="torque_k")
+        _number_in(tk, 0, None, name, "the slipping torque torque_k")
+        _check_positive(tk, name, "slipping torque torque_k")
+        ts = (
+            tk
+            if self.torque_s is None
+            else as_expr(self.torque_s, default=f"T_s_{name}", element=name, what="torque_s")
+        )
+        _number_in(ts, 0, None, name, "the breakaway torque torque_s")
+        if (ts - tk).is_number and ts < tk:
+            msg = f"element '{name}': the breakaway torque torque_s = {ts} is below the slipping torque torque_k = {tk}"
+            raise ModelError(msg)
+        object.__setattr__(self, "torque_k", tk)
+        object.__setattr__(self, "torque_s", ts)
+
+    @property
+    def needs_normal(self) -> bool:
+        r"""Whether the torque is :math:`\mu N r_{eff}` (else a torque capacity is given)."""
+        return self.torque_k is None
+
+    @property
+    def slip_force(self) -> sp.Expr:
+        r"""The slipping torque :math:`T_k = \mu_k N r_{eff}` (or as given)."""
+        if self.torque_k is not None:
+            return self.torque_k
+        return product(cast(sp.Expr, self.mu_k), self.normal_force, cast(sp.Expr, self.radius))
+
+    @property
+    def breakaway_force(self) -> sp.Expr:
+        r"""The breakaway torque :math:`T_s = \mu_s N r_{eff}` (or as given)."""
+        if self.torque_s is not None:
+            return self.torque_s
+        return product(cast(sp.Expr, self.mu_s), self.normal_force, cast(sp.Expr, self.radius))
+
+    def magnitudes(self) -> dict[str, sp.Expr]:
+        """The named quantities a simulation needs as positive constants.
+
+        Examples
+        --------
+        >>> sorted(RotationalFriction("c", between=("a", "b"), torque_k=3).magnitudes())
+        ['torque_k', 'torque_s']
+        """
+        if self.torque_k is not None:
+            return {"torque_k": self.torque_k, "torque_s": cast(sp.Expr, self.torque_s)}
+        return {**Friction.magnitudes(self), "effective radius": cast(sp.Expr, self.radius)}
 
 
 @dataclass(frozen=True, slots=True)
@@ -352,8 +475,11 @@ def resolve_normal(f: Friction, masses: dict[str, sp.Expr], gravity: sp.Expr | N
     >>> resolve_normal(f, {"x": sp.Symbol("m")}, sp.Symbol("g")).normal
     g*m
     """
-    if f.normal is not None:
+    if f.normal is not None or not f.needs_normal:
         return f
+    if isinstance(f, RotationalFriction):  # (a brake's normal force is its actuator's)
+        msg = f"friction '{f.name}': missing normal force; give normal = ... (N)"
+        raise ModelError(msg)
     loaded = [n for n in f.between if n != GROUND and n in masses]
     if gravity is None or len(loaded) != 1:
         why = (

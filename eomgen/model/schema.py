@@ -44,7 +44,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
-from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop
+from eomgen.model.friction import Backlash, Friction, RotationalFriction, RotationalStop, Stop
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.system import Element, Parameter, System
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley
@@ -260,6 +260,20 @@ _NONSMOOTH_KINDS = (
             *(_NAME, _BETWEEN, _expr("mu_k", "dimensionless")),
             FieldSpec("mu_s", "expr", ("dimensionless",)),
             FieldSpec("normal", "expr", ("force",)),
+        ),
+    ),
+    ElementSpec(  # a brake (to the ground) or a slipping clutch (between two shafts)
+        "rotational_friction",
+        RotationalFriction,
+        (
+            _NAME,
+            _BETWEEN,
+            FieldSpec("mu_k", "expr", ("dimensionless",)),
+            FieldSpec("mu_s", "expr", ("dimensionless",)),
+            FieldSpec("normal", "expr", ("force",)),
+            FieldSpec("radius", "expr", ("length",)),
+            FieldSpec("torque_k", "expr", ("torque",)),
+            FieldSpec("torque_s", "expr", ("torque",)),
         ),
     ),
     ElementSpec(

@@ -69,20 +69,25 @@ class _Constraint:
         self.edot_bound = plant.bound(ed)
         name = b.name
         if isinstance(b, Friction):
+            need = b.magnitudes()
             try:
-                mu_k = float(plant.bound(cast(sp.Expr, b.mu_k)))
-                mu_s = float(plant.bound(cast(sp.Expr, b.mu_s)))
-                normal = float(plant.bound(b.normal_force))  # (constants, or TypeError)
+                got = {w: float(plant.bound(v)) for w, v in need.items()}  # (or TypeError)
             except TypeError:
-                msg = f"friction '{name}': mu_k, mu_s and the normal force must be constants (N = {b.normal_force})"
+                shown = ", ".join(f"{w} = {v}" for w, v in need.items())
+                msg = f"friction '{name}': {', '.join(need)} must be constants ({shown})"
                 raise ModelError(msg) from None
-            if not 0 < mu_k <= mu_s:
-                msg = f"friction '{name}': need 0 < mu_k <= mu_s, got mu_k = {mu_k:g}, mu_s = {mu_s:g}"
+            if "mu_k" in got and not 0 < got["mu_k"] <= got["mu_s"]:
+                msg = f"friction '{name}': need 0 < mu_k <= mu_s, got mu_k = {got['mu_k']:g}, mu_s = {got['mu_s']:g}"
                 raise ModelError(msg)
-            if not normal > 0:
-                msg = f"friction '{name}': the normal force must be positive, got {normal:g} N"
+            for w, v in got.items():
+                if not v > 0:
+                    msg = f"friction '{name}': the {w} must be positive, got {v:g}"
+                    raise ModelError(msg)
+            self.slip = float(plant.bound(b.slip_force))
+            self.limit = float(plant.bound(b.breakaway_force))
+            if self.limit < self.slip:
+                msg = f"friction '{name}': the breakaway torque torque_s = {self.limit:g} is below the slipping torque torque_k = {self.slip:g}"
                 raise ModelError(msg)
-            self.slip, self.limit = mu_k * normal, mu_s * normal
         else:
             gap, r = float(plant.bound(b.gap)), float(plant.bound(b.restitution))
             if gap < 0:
