@@ -119,6 +119,7 @@ def _words(f: Friction) -> dict[str, str]:
             "surfaces": "linings",
             "slide": "slip",
             "v": "ω",
+            "v_symbol": "omega",
             "F": "T",
             "limit": "T_s",
             "what": "brake" if GROUND in f.between else "clutch",
@@ -128,6 +129,7 @@ def _words(f: Friction) -> dict[str, str]:
         "surfaces": "surfaces",
         "slide": "slide",
         "v": "v",
+        "v_symbol": "v",
         "F": "F",
         "limit": "μ_s N",
         "what": "friction",
@@ -137,7 +139,7 @@ def _words(f: Friction) -> dict[str, str]:
 def _slip_rows(f: Friction, edot: sp.Expr) -> tuple[list[sp.Eq], sp.Expr, sp.Expr]:
     """The slip law's rows (relative rate, normal force / capacity, law), the symbols F and F_s."""
     w = _words(f)
-    v_rel, F = sp.Symbol(f"{w['v']}_{f.name}"), sp.Symbol(f"{w['F']}_{f.name}")
+    v_rel, F = sp.Symbol(f"{w['v_symbol']}_{f.name}"), sp.Symbol(f"{w['F']}_{f.name}")
     rows = [equation(v_rel, edot)]
     if isinstance(f, RotationalFriction):
         Tk, Ts = sp.Symbol(f"T_k_{f.name}"), sp.Symbol(f"T_s_{f.name}")
@@ -162,7 +164,7 @@ def _friction_steps(red: Reduction, eom: EOM, f: Friction) -> list[Step]:
     law, F, limit = _slip_rows(f, edot)
     a, b = f.between
     formula = stick_force(eom, f) if len(eom.q) <= 6 else None
-    v_fn = sp.Function(f"{w['v']}_{f.name}")(t)
+    v_fn = sp.Function(f"{w['v_symbol']}_{f.name}")(t)
     stick_rows = [equation(v_fn, 0), equation(dot(v_fn), 0)]
     if formula is not None:
         stick_rows.append(equation(F, formula))

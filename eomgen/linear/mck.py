@@ -401,6 +401,9 @@ def equilibrium(
         point[forward[u]] = given.get(u, sp.Integer(0))
     eqs = [_subs_state(fi, forward).xreplace(point) for fi in entries(eom.forcing)]
     eqs = [e for e in eqs if e != 0]
+    if any(s.has(*unknowns) for e in eqs for s in e.atoms(sp.sign)):  # a friction's slip rate
+        msg = f"the steady state of '{eom.system_name}' is a rate in the sign of a Coulomb friction: it has no equilibrium to solve for (simulate it)"
+        raise NonlinearError(msg)
     sols = sp.solve(eqs, unknowns, dict=True) if eqs else [dict.fromkeys(unknowns, sp.Integer(0))]
     real = [sol for sol in sols if all(v.is_real is not False for v in sol.values())]
     if near and len(real) > 1:

@@ -30,7 +30,7 @@ import sympy as sp
 
 from eomgen.model import GROUND, System
 from eomgen.model.elements import Contact, Cord, Damper, Domain, Spring
-from eomgen.model.friction import Backlash, Friction, Stop
+from eomgen.model.friction import Backlash, Friction, RotationalFriction, Stop
 from eomgen.model.sources import Motion
 from eomgen.model.transformers import Drum, Gear, Sense
 from eomgen.present.draw import glyphs as G
@@ -464,6 +464,9 @@ class Builder:
                 self.lay.sides[(name, n)] = u if other > k else _neg(u)
         if isinstance(b, Contact):
             prims, sh = self._contact(p0, p1, b, i == ground_slot, u, v)
+        elif isinstance(b, RotationalFriction):  # a disc brake (one end on the frame) or clutch
+            grounded = 1 if i == ground_slot else 2 if j == ground_slot else 0
+            prims, sh = stops.clutch_plates(p0, p1, grounded=grounded)
         elif isinstance(b, Friction):
             prims, sh = stops.friction_pad(p0, p1)
         elif isinstance(b, Stop):

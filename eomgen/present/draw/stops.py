@@ -16,12 +16,12 @@ from typing import cast
 
 import sympy as sp
 
-from eomgen.model import Backlash, Friction, Stop
+from eomgen.model import Backlash, Friction, RotationalFriction, Stop
 from eomgen.present.draw.glyphs import _at, _unit, oriented_box
 from eomgen.present.draw.scene import Line, Primitive
 from eomgen.present.draw.text import Run, Runs, name_runs, runs_of
 
-__all__ = ["backlash", "friction_pad", "nonsmooth_label", "stop"]
+__all__ = ["backlash", "clutch_plates", "friction_pad", "nonsmooth_label", "stop"]
 
 Point = tuple[float, float]
 Parts = tuple[list[Primitive], list]  # type: ignore[type-arg]
@@ -56,6 +56,42 @@ def friction_pad(p0: Point, p1: Point, *, half: float = 9.0) -> Parts:
         prims.append(Line([_at(p0, u, v, s, w), _at(p0, u, v, s + 6, w - 5)], width=0.9))
     prims.append(Line([_at(p0, u, v, s + 6, 0), p1]))
     return prims, [oriented_box(_at(p0, u, v, a, 0), _at(p0, u, v, s + 6, 0), half + 5)]
+
+
+def clutch_plates(p0: Point, p1: Point, *, grounded: int = 0, half: float = 12.0) -> Parts:
+    """Return a disc clutch or brake: two plates pressed together across a friction lining.
+
+    ``grounded``: 0 for a clutch between two shafts; 1 (``p0``) or 2 (``p1``) for the end on
+    the frame, whose plate is then hatched as fixed (a brake).
+
+    Examples
+    --------
+    >>> len(clutch_plates((0, 0), (100, 0))[0]), len(clutch_plates((0, 0), (100, 0), grounded=2)[0])
+    11
+    16
+    """
+    ux, uy, vx, vy, n = _unit(p0, p1)
+    u, v = (ux, uy), (vx, vy)
+    a, b = n * 0.5 - 5.0, n * 0.5 + 5.0  # the two plates, the lining between them
+    prims: list[Primitive] = [
+        Line([p0, _at(p0, u, v, a - 1.5, 0)]),
+        Line([_at(p0, u, v, a, half), _at(p0, u, v, a, -half)], width=3.0),
+        Line([_at(p0, u, v, b, half), _at(p0, u, v, b, -half)], width=3.0),
+        Line([_at(p0, u, v, b + 1.5, 0), p1]),
+    ]
+    for k in range(7):  # the lining: short strokes across the gap
+        w = -half + 2 * half * (k + 0.5) / 7
+        prims.append(
+            Line([_at(p0, u, v, a + 2, w - 1.5), _at(p0, u, v, b - 2, w + 1.5)], width=0.8)
+        )
+    if grounded:
+        at, sign = (a, -1.0) if grounded == 1 else (b, 1.0)
+        for k in range(5):  # the frame behind the fixed plate
+            w = -half + 2 * half * (k + 0.5) / 5
+            prims.append(
+                Line([_at(p0, u, v, at, w), _at(p0, u, v, at + 6 * sign, w - 5)], width=0.9)
+            )
+    return prims, [oriented_box(_at(p0, u, v, a - 2, 0), _at(p0, u, v, b + 2, 0), half + 1)]
 
 
 def stop(p0: Point, p1: Point, *, body_first: bool = True, half: float = 12.0) -> Parts:
@@ -126,6 +162,9 @@ def nonsmooth_label(e: object) -> tuple[Runs, str] | None:
     from eomgen.notation import latex
 
     match e:
+        case RotationalFriction() if not e.needs_normal:
+            values = [e.torque_k] if e.torque_s == e.torque_k else [e.torque_k, e.torque_s]
+            prefix = ""
         case Friction():
             values = [e.mu_k] if e.mu_s == e.mu_k else [e.mu_k, e.mu_s]
             prefix = ""
