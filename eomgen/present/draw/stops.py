@@ -67,8 +67,7 @@ def clutch_plates(p0: Point, p1: Point, *, grounded: int = 0, half: float = 12.0
     Examples
     --------
     >>> len(clutch_plates((0, 0), (100, 0))[0]), len(clutch_plates((0, 0), (100, 0), grounded=2)[0])
-    11
-    16
+    (11, 16)
     """
     ux, uy, vx, vy, n = _unit(p0, p1)
     u, v = (ux, uy), (vx, vy)
