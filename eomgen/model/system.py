@@ -38,7 +38,14 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
-from eomgen.model.friction import Backlash, Friction, RotationalStop, Stop, resolve_normal
+from eomgen.model.friction import (
+    Backlash,
+    Friction,
+    RotationalFriction,
+    RotationalStop,
+    Stop,
+    resolve_normal,
+)
 from eomgen.model.sources import Force, Motion, Torque
 from eomgen.model.transformers import Cable, Drum, Gear, Lever, Pulley, Sense
 from eomgen.model.units import parameter_si
@@ -65,6 +72,7 @@ Branch = (
     | Cord
     | Contact
     | Friction
+    | RotationalFriction
     | Stop
     | RotationalStop
     | Backlash
