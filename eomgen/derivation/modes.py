@@ -136,7 +136,7 @@ def _words(f: Friction) -> dict[str, str]:
     }
 
 
-def _slip_rows(f: Friction, edot: sp.Expr) -> tuple[list[sp.Eq], sp.Expr, sp.Expr]:
+def _slip_rows(f: Friction, edot: sp.Expr) -> tuple[list[sp.Eq], sp.Symbol, sp.Eq]:
     """The slip law's rows (relative rate, normal force / capacity, law), the symbols F and F_s."""
     w = _words(f)
     v_rel, F = sp.Symbol(f"{w['v_symbol']}_{f.name}"), sp.Symbol(f"{w['F']}_{f.name}")
