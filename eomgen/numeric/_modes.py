@@ -390,14 +390,16 @@ class _Run:
         p = self.p
         if kind == "friction":
             c = p.frictions[k]
+            rot = c.element.domain.value == "rotational"  # a brake, a clutch: a torque
+            what, lim = ("stick torque", "T_s") if rot else ("stick force", "mu_s N")
             if self.fmode[k]:  # slipping, came to relative rest
                 x = p.impulse(tt, x, c, 0.0)  # removes the event's round-off
                 self.decide_frictions(tt, x, [k])
                 kind_: EventKind = "stick" if self.fmode[k] == 0 else "slip"
                 detail = (
-                    "relative velocity zero, stick force within mu_s N"
+                    f"relative velocity zero, {what} within {lim}"
                     if kind_ == "stick"
-                    else "the slip reverses: the stick force would exceed mu_s N"
+                    else f"the slip reverses: the {what} would exceed {lim}"
                 )
                 self.events.append(_event(tt, kind_, c.element.name, detail))
             else:
@@ -405,7 +407,10 @@ class _Run:
                 self.fmode[k] = 1 if sigma[k] > 0 else -1
                 self.events.append(
                     _event(
-                        tt, "slip", c.element.name, f"stick force reached mu_s N = {c.limit:.6g} N"
+                        tt,
+                        "slip",
+                        c.element.name,
+                        f"{what} reached {lim} = {c.limit:.6g} {'N*m' if rot else 'N'}",
                     )
                 )
         elif kind == "one-sided":
