@@ -264,7 +264,7 @@ def _ss_at(ss: eg.StateSpace, vals: dict, points: list[complex]) -> np.ndarray:
 
 
 #: friction, rigid stops and backlash have no linear route (tests/test_friction.py)
-_MODES = ('kind = "friction"', 'kind = "stop"', 'kind = "backlash"')
+_MODES = ('kind = "friction"', 'kind = "rotational_friction"', 'kind = "stop"', 'kind = "backlash"')
 LIBRARY = sorted(
     p.name for p in (ROOT / "systems").glob("*.toml") if not any(k in p.read_text() for k in _MODES)
 )
