@@ -101,7 +101,10 @@ def _has_inputs(path: Path) -> bool:
 def _non_smooth(path: Path) -> bool:
     """Friction, rigid stops, backlash: no linear route (tests/test_friction.py checks them)."""
     text = path.read_text()
-    return any(f'kind = "{k}"' in text for k in ("friction", "stop", "rotational_stop", "backlash"))
+    return any(
+        f'kind = "{k}"' in text
+        for k in ("friction", "rotational_friction", "stop", "rotational_stop", "backlash")
+    )
 
 
 WITH_INPUTS = [p.stem for p in SYSTEMS if _has_inputs(p) and not _non_smooth(p)]
