@@ -19,17 +19,18 @@ Examples
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, TypeAlias
 
 import numpy as np
+import numpy.typing as npt
 import sympy as sp
 
 from eomgen import display
 from eomgen.derivation import EOM
 from eomgen.errors import ModelError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
-from eomgen.model import System
 from eomgen.notation import s
 from eomgen.numeric.lti import dc_gain_matrix, realization
 from eomgen.numeric.polynomials import coefficients_and_roots
@@ -41,14 +42,18 @@ from eomgen.numeric.substitute import (
     numeric_values,
     symbol_values,
 )
-from eomgen.numeric.units import unit_of_label, unit_of_quantity
+from eomgen.numeric.units import unit_of_quantity
 
 __all__ = [
     "BoundEOM",
     "BoundLinearModel",
+    "BoundModel",
     "BoundStateSpace",
     "BoundTransferFunction",
+    "Model",
+    "ParameterValues",
     "StateSpaceSource",
+    "SymbolicModel",
     "Values",
     "bound_state_space",
 ]
@@ -88,7 +93,13 @@ class BoundTransferFunction(display.Shown):
 
     @classmethod
     def from_coefficients(
-        cls, num: Any, den: Any, *, input: str = "u", output: str = "y", unit: str = ""
+        cls,
+        num: npt.ArrayLike,
+        den: npt.ArrayLike,
+        *,
+        input: str = "u",
+        output: str = "y",
+        unit: str = "",
     ) -> BoundTransferFunction:
         """Build from coefficient lists in s (highest power first); common factors are cancelled."""
         expr = [
@@ -113,7 +124,7 @@ class BoundTransferFunction(display.Shown):
             return float(np.polyval(self.num[:-1], 0) / np.polyval(self.den[:-1], 0))
         return math.copysign(math.inf, self.num[-1] * self.den[np.flatnonzero(self.den)[-1]])
 
-    def evaluate(self, points: Any) -> np.ndarray:
+    def evaluate(self, points: npt.ArrayLike) -> np.ndarray:
         """Return H at complex ``points`` (factored form: accurate at any order)."""
         x = np.asarray(points, dtype=complex)
         out = np.full(x.shape, self.gain, dtype=complex)
@@ -189,7 +200,6 @@ class BoundLinearModel(display.Shown):
                 state_space(lin.subs(exact), outputs=[*specs], inputs=inputs),
                 exact,
                 self.values,
-                lin.reduction.system if lin.reduction else None,
             )
         cols = [lin.input_index(u) for u in chosen]
         n = len(self.names)
@@ -347,10 +357,11 @@ def _index(labels: tuple[str, ...], name: str | None, what: str, title: str) -> 
     raise ModelError(msg)
 
 
-def bound_state_space(
-    ss: StateSpace, exact: Exact, used: Values, system: System | None
-) -> BoundStateSpace:
-    """Return ``ss`` with the ``exact`` values substituted (``used`` records them; ``system`` names units)."""
+def bound_state_space(ss: StateSpace, exact: Exact, used: Values) -> BoundStateSpace:
+    """Return ``ss`` with the ``exact`` values substituted (``used`` records them).
+
+    The outputs' units are those of the quantities ``ss`` carries (``""`` without one).
+    """
     A, B, C, D = (numeric_matrix(X, exact) for X in (ss.A, ss.B, ss.C, ss.D))
     n, m, p = len(ss.states), len(ss.inputs), len(ss.outputs)
     labels = ss.state_labels or tuple(str(x) for x in ss.states)
@@ -362,7 +373,7 @@ def bound_state_space(
         labels,
         ss.inputs,
         ss.outputs,
-        tuple(unit_of_label(o, system) for o in ss.outputs),
+        tuple(unit_of_quantity(q) for q in ss.quantities) or ("",) * p,
         used,
         ss.system_name,
         ss,
@@ -371,3 +382,14 @@ def bound_state_space(
 
 #: The provenance of a bound state space.
 StateSpaceSource: TypeAlias = StateSpace | BoundTransferFunction | BoundLinearModel | None
+
+#: Parameter values as a user gives them: keyed by name (``str``) or ``sp.Symbol``; numbers
+#: (SI), pint quantities or strings with a unit (``"5e4 N/m"``). The key is ``Any`` because a
+#: ``Mapping`` is invariant in its key: ``dict[str, float]`` is not a ``Mapping[str | Symbol, ...]``.
+ParameterValues: TypeAlias = Mapping[Any, object]
+#: A numeric model the algorithms take as it is.
+BoundModel: TypeAlias = BoundTransferFunction | BoundStateSpace | BoundLinearModel
+#: A symbolic linear model: the algorithms bind it first (every parameter must be a number).
+SymbolicModel: TypeAlias = TransferFunction | StateSpace | LinearModel
+#: What the numeric algorithms (responses, poles, frequency responses, figures) accept.
+Model: TypeAlias = BoundModel | SymbolicModel
