@@ -60,6 +60,7 @@ _EXPORTS: dict[str, str] = {
             "Contact",
             "Friction",
             "Stop",
+            "RotationalFriction",
             "RotationalStop",
             "Backlash",
             "Gear",
@@ -236,6 +237,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.model import Parameter as Parameter
     from eomgen.model import Pulley as Pulley
     from eomgen.model import RotationalDamper as RotationalDamper
+    from eomgen.model import RotationalFriction as RotationalFriction
     from eomgen.model import RotationalStop as RotationalStop
     from eomgen.model import Spring as Spring
     from eomgen.model import Stop as Stop
