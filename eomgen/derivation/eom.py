@@ -11,7 +11,9 @@ Two EOMs from different methods can be compared with :meth:`EOM.equivalent`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal, TypeAlias
 
 import sympy as sp
@@ -285,17 +287,25 @@ class EOM(display.Shown):
         return rf"$\begin{{aligned}} {body} \end{{aligned}}$"
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Derivation(display.Shown):
     """The teaching trail of a derivation and the EOM it ends with.
 
-    ``method`` is a label only ("Newton" or "Lagrange"); ``steps`` are in order.
+    ``method`` is a label only ("Newton" or "Lagrange"). The EOM is derived at once;
+    the steps shown to a reader (``steps``, in order) are built by ``trail`` the first
+    time they are asked for, so that a caller who needs only the EOM (``linearize``,
+    a sweep) does not wait for the teaching trail's expressions.
     """
 
     method: str
     system_name: str
-    steps: tuple[Step, ...]
     eom: EOM
+    trail: Callable[[], tuple[Step, ...]] = field(repr=False, compare=False)
+
+    @cached_property
+    def steps(self) -> tuple[Step, ...]:
+        """The steps of the derivation, in order (built once, on first use)."""
+        return self.trail()
 
     def _repr_markdown_(self) -> str:
         lines = [f"**{self.method} derivation of {self.system_name}**", ""]

@@ -108,21 +108,25 @@ def lagrange(model: System | Reduction) -> Derivation:
         parameters=system.symbols,
         reduction=red,
     )
-    steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
-    if n <= MAX_SHOWN:
-        steps += _equation_steps(
-            red, eom, kinetic, gravity, potential, dissipative, generalized, friction
+
+    def trail() -> tuple[Step, ...]:
+        steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
+        if n <= MAX_SHOWN:
+            steps += _equation_steps(
+                red, eom, kinetic, gravity, potential, dissipative, generalized, friction
+            )
+        steps += mode_steps(red, eom)
+        steps.append(
+            Step(
+                "Equations of motion",
+                "In terms of " + ", ".join(red.names) + ":",
+                eom.equations,
+                kind="result",
+            )
         )
-    steps += mode_steps(red, eom)
-    steps.append(
-        Step(
-            "Equations of motion",
-            "In terms of " + ", ".join(red.names) + ":",
-            eom.equations,
-            kind="result",
-        )
-    )
-    return Derivation("Lagrange", system.name, tuple(steps), eom)
+        return tuple(steps)
+
+    return Derivation("Lagrange", system.name, eom, trail)
 
 
 def _equation_steps(

@@ -301,27 +301,31 @@ def newton(model: System | Reduction) -> Derivation:
         parameters=red.system.symbols,
         reduction=red,
     )
-    steps = [*kinematics_steps(red), *_fbd_steps(red)]
-    internal = _internal_force_steps(red, body_eqs)
-    steps += internal
-    if red.constraints and not internal:
+
+    def trail() -> tuple[Step, ...]:
+        steps = [*kinematics_steps(red), *_fbd_steps(red)]
+        internal = _internal_force_steps(red, body_eqs)
+        steps += internal
+        if red.constraints and not internal:
+            steps.append(
+                Step(
+                    "Project on the generalized coordinates",
+                    r"Multiplying each body's equation by the partial derivative of its displacement "
+                    "with respect to each generalized coordinate and adding (virtual work) cancels every "
+                    "constraint force, which does no work. This gives one equation per coordinate:",
+                    eom.equations,
+                    kind="result",
+                )
+            )
+        steps += mode_steps(red, eom)
         steps.append(
             Step(
-                "Project on the generalized coordinates",
-                r"Multiplying each body's equation by the partial derivative of its displacement "
-                "with respect to each generalized coordinate and adding (virtual work) cancels every "
-                "constraint force, which does no work. This gives one equation per coordinate:",
+                "Equations of motion",
+                "In terms of " + ", ".join(red.names) + ":",
                 eom.equations,
                 kind="result",
             )
         )
-    steps += mode_steps(red, eom)
-    steps.append(
-        Step(
-            "Equations of motion",
-            "In terms of " + ", ".join(red.names) + ":",
-            eom.equations,
-            kind="result",
-        )
-    )
-    return Derivation("Newton", red.system.name, tuple(steps), eom)
+        return tuple(steps)
+
+    return Derivation("Newton", red.system.name, eom, trail)
