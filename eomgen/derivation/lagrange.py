@@ -109,13 +109,15 @@ def lagrange(model: System | Reduction) -> Derivation:
         reduction=red,
     )
 
+    modes = mode_steps(red, eom)  # at once: it also checks the friction elements
+
     def trail() -> tuple[Step, ...]:
         steps: list[Step] = [*kinematics_steps(red), *_energy_steps(red)]
         if n <= MAX_SHOWN:
             steps += _equation_steps(
                 red, eom, kinetic, gravity, potential, dissipative, generalized, friction
             )
-        steps += mode_steps(red, eom)
+        steps += modes
         steps.append(
             Step(
                 "Equations of motion",

@@ -302,6 +302,8 @@ def newton(model: System | Reduction) -> Derivation:
         reduction=red,
     )
 
+    modes = mode_steps(red, eom)  # at once: it also checks the friction elements
+
     def trail() -> tuple[Step, ...]:
         steps = [*kinematics_steps(red), *_fbd_steps(red)]
         internal = _internal_force_steps(red, body_eqs)
@@ -317,7 +319,7 @@ def newton(model: System | Reduction) -> Derivation:
                     kind="result",
                 )
             )
-        steps += mode_steps(red, eom)
+        steps += modes
         steps.append(
             Step(
                 "Equations of motion",
