@@ -33,11 +33,21 @@ def test_analyze_of_a_chain_shows_its_stages(
     monkeypatch.setattr(progress, "FIRST", 0.0)
     monkeypatch.setattr(progress, "EVERY", 0.01)
     monkeypatch.setenv("EOMGEN_PROGRESS", "1")
+    announced: list[str] = []
+    shown = progress.stage
+
+    def stage(text: str) -> None:  # what analyze announces, whatever the heartbeat samples
+        announced.append(text)
+        shown(text)
+
+    monkeypatch.setattr(progress, "stage", stage)
     assert main(["analyze", str(_chain_file(tmp_path / "chain.toml", 10))]) == 0
     captured = capsys.readouterr()
     assert "Poles of the system" in captured.out
-    assert "eomgen: analyze" in captured.err
-    assert "deriving and linearizing" in captured.err or "finding the poles" in captured.err
+    assert "eomgen: analyze" in captured.err  # the heartbeat ran (its samples depend on timing)
+    expected = ["deriving and linearizing", "binding the linear model", "finding the poles"]
+    assert [a for a in announced if a in expected] == expected  # each once, in this order
+    assert "the transfer function x10/F" in announced
 
 
 def test_no_progress_when_stderr_is_not_a_terminal(
