@@ -577,8 +577,14 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         files.stage(args, "csv", _samples_csv(r.samples))
     units = {p.name: p.unit for p in system.parameters}
     lo, hi = r.ci
+    digits = _distinguishing_digits(100 * lo, 100 * hi)
     rows = [
-        [f"{100 * r.rate:.4g} %", f"{100 * lo:.4g} % to {100 * hi:.4g} %", str(r.passed), str(r.n)]
+        [
+            f"{100 * r.rate:.{digits}g} %",
+            f"{100 * lo:.{digits}g} % to {100 * hi:.{digits}g} %",
+            str(r.passed),
+            str(r.n),
+        ]
     ]
     law_rows = [
         [
@@ -644,6 +650,23 @@ def montecarlo_command(args: argparse.Namespace) -> int:
         "ranking": [{"parameter": p, "score": s_} for p, s_ in r.ranking],
     }
     return _emit(args, f"Tolerance study of {system.name}", sections, notes, data)
+
+
+def _distinguishing_digits(lo: float, hi: float) -> int:
+    """Significant digits (4 at least, 10 at most) that tell ``lo`` from ``hi`` when they differ.
+
+    A yield of 100000 out of 100000 has the Wilson interval 99.996 % to 100 %: at four
+    digits both ends would print as 100 %.
+
+    Examples
+    --------
+    >>> _distinguishing_digits(42.0, 47.5), _distinguishing_digits(99.99616, 100.0)
+    (4, 5)
+    """
+    digits = 4
+    while digits < 10 and lo != hi and f"{lo:.{digits}g}" == f"{hi:.{digits}g}":
+        digits += 1
+    return digits
 
 
 def register(subparsers: Any) -> None:
