@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import sympy as sp
 
-from eomgen.derivation.eom import Step, is_expanded
+from eomgen.derivation.eom import EOM, Step, is_expanded
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.kinematics import Reduction
 from eomgen.model import (
@@ -386,3 +386,13 @@ def stamp_sources(red: Reduction, asm: Assembly, *, only: str | None = None) -> 
         if isinstance(src, Force) and (only is None or src.name == only):  # (and Torque)
             for j, a in red.jacobian_of(src.at):
                 asm.add(j, src.signal, a * src.sign)
+
+
+def result_step(red: Reduction, eom: EOM) -> Step:
+    """The last step of every derivation: the equations of motion in the coordinates' names."""
+    return Step(
+        "Equations of motion",
+        "In terms of " + ", ".join(red.names) + ":",
+        eom.equations,
+        kind="result",
+    )

@@ -22,6 +22,7 @@ from eomgen.derivation.common import (
     display_position,
     extension,
     kinematics_steps,
+    result_step,
     stamp_branch,
     stamp_gravity,
     stamp_inertia,
@@ -118,14 +119,7 @@ def lagrange(model: System | Reduction) -> Derivation:
                 red, eom, kinetic, gravity, potential, dissipative, generalized, friction
             )
         steps += modes
-        steps.append(
-            Step(
-                "Equations of motion",
-                "In terms of " + ", ".join(red.names) + ":",
-                eom.equations,
-                kind="result",
-            )
-        )
+        steps.append(result_step(red, eom))
         return tuple(steps)
 
     return Derivation("Lagrange", system.name, eom, trail)

@@ -24,6 +24,7 @@ from eomgen.derivation.common import (
     display_position,
     extension,
     kinematics_steps,
+    result_step,
     stamp_branch,
     stamp_gravity,
     stamp_inertia,
@@ -320,14 +321,7 @@ def newton(model: System | Reduction) -> Derivation:
                 )
             )
         steps += modes
-        steps.append(
-            Step(
-                "Equations of motion",
-                "In terms of " + ", ".join(red.names) + ":",
-                eom.equations,
-                kind="result",
-            )
-        )
+        steps.append(result_step(red, eom))
         return tuple(steps)
 
     return Derivation("Newton", red.system.name, eom, trail)

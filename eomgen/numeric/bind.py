@@ -67,7 +67,7 @@ def parameter_values(
     overrides : Mapping, optional
         Values keyed by name or symbol: numbers (SI), pint quantities or strings
         with a unit (``"5e4 N/m"``, ``"2500 lbf"`` for a mass), converted with
-        :func:`eomgen.model.units.to_si` for the role of the declared unit.
+        :func:`eomgen.model.units.parameter_si` for the role of the declared unit.
 
     Returns
     -------
