@@ -175,7 +175,8 @@ def test_backlash_dead_time_after_a_reversal() -> None:
     J, c, b, omega, t_r = 0.02, 0.1, math.radians(2.0), 10.0, 1.0
     sim = eg.simulate(system, 1.5, inputs={"omega_m": [(0.0, omega), (t_r, -omega)]})
     kinds = [(ev.kind, ev.time) for ev in sim.events if ev.kind != "turning point"]
-    assert kinds[0] == ("impact", pytest.approx(b / 2 / omega, rel=1e-9))  # from mid-band
+    assert kinds[0] == ("initial", 0.0)  # the log opens with the mode at t = 0: in the band
+    assert kinds[1] == ("impact", pytest.approx(b / 2 / omega, rel=1e-9))  # from mid-band
     leave = next(tt for kind, tt in kinds if kind == "leave")
     closing = next(tt for kind, tt in kinds if kind == "impact" and tt > leave)
     assert leave == pytest.approx(t_r)

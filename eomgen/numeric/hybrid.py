@@ -36,8 +36,14 @@ Examples
 >>> block = eg.System("block", (eg.Mass("m", at="x"), eg.Force("P", at="x"),
 ...     eg.Friction("f", between=("x", eg.GROUND), mu_k=0.4, mu_s=0.5, normal=10)))
 >>> sim = eg.simulate(block, 2.0, values={"m": 1}, inputs={"P": [(1.0, 6.0)]})
->>> [(e.kind, round(e.time, 6)) for e in sim.events]
-[('slip', 1.0)]
+>>> for e in sim.events:
+...     print(f"{e.time:.6g} {e.kind}: {e.detail}")
+0 initial: sticking: stick force 0 N within mu_s N = 5 N
+1 slip: stick force reached mu_s N = 5 N
+
+The log opens with one ``initial`` entry per friction element, stop and backlash: its
+mode at t = 0 (a stop's as given, before an impact at t = 0); every later entry is a
+change.
 """
 
 from __future__ import annotations
@@ -49,7 +55,7 @@ import numpy as np
 
 from eomgen.derivation import EOM, derive
 from eomgen.errors import ModelError, SimulationError
-from eomgen.model import System
+from eomgen.model import Backlash, System
 from eomgen.numeric._modes import REST_FRACTION, _event, _HybridPlant, _Run, has_modes
 from eomgen.numeric.bind import parameter_values
 from eomgen.numeric.bound import ParameterValues
@@ -75,7 +81,11 @@ def _integrate(
 
     p = run.p
     guard, tt = 1e-12 * max(t_final, 1.0), 0.0
-    x = run.start(x)
+    given = np.array(x, dtype=float)
+    x = run.start(x)  # (logs an impact at t = 0 of a stop touched while approaching)
+    stops, others = _initial_modes(run, given, x)
+    run.events[:0] = stops  # the state given, then what happens to it at t = 0
+    run.events += others
     segments: list = []  # type: ignore[type-arg]  # (start, stop, dense, fmode, resting, turning times)
     while tt < t_final and len(segments) < limit:
         t_end = min([b for b in p.breaks if b > tt + guard] + [t_final])
@@ -121,6 +131,87 @@ def _integrate(
             x = run.decide_stops(tt, x)
             run.decide_frictions(tt, x, list(range(len(p.frictions))))
     return segments, tt < t_final
+
+
+def _initial_modes(run: _Run, given: np.ndarray, x: np.ndarray) -> tuple[list[Event], list[Event]]:
+    """The ``initial`` entries of the log: each stop's and each friction's, backlash's mode at t = 0.
+
+    A stop's entry describes the state ``given`` (before an impact at t = 0); a friction's
+    and a compliant backlash's the mode the run starts in (``x``, after it).
+    """
+    p, tol, at_rest = run.p, run.tol, run.p.base(0.0, given)
+    stuck = sum(1 for d in run.fmode if d == 0)
+    forces = run.forces(0.0, x)[2]
+    pressed = {j: forces[stuck + sum(run.resting[:j])] for j, r in enumerate(run.resting) if r}
+    stops: dict[str, str] = {}
+    sides: dict[str, list[int]] = {}
+    for j, c in enumerate(p.stops):
+        sides.setdefault(c.element.name, []).append(j)
+    for name, js in sides.items():
+        u, vu, _, f = _UNITS[p.stops[js[0]].element.domain.value]
+        touching = [
+            j
+            for j in js
+            if abs(float(p.stops[j].e(*at_rest)) + p.stops[j].gap) <= tol * (1 + p.stops[j].gap)
+        ]
+        rate = {j: float(p.stops[j].ed(*at_rest)) for j in touching}
+        if isinstance(p.system.element(name), Backlash):  # the two flanks at twist +-h
+            c0 = p.stops[js[0]]
+            where = f"twist {float(c0.e(*at_rest)) + 0.0:.6g} rad, edges at ±{c0.gap:.6g} rad"
+            seated = [j for j in js if run.resting[j]]
+            struck = [j for j in touching if rate[j] < -tol]
+            edge = {js[0]: "−", js[-1]: "+"}  # the flank (a, b) closes at twist -h
+            stops[name] = (
+                f"closing at the {edge[struck[0]]} edge at {-rate[struck[0]]:.6g} {vu} "
+                f"({where}): an impact at t = 0"
+                if struck
+                else f"in mesh at the {edge[seated[0]]} edge ({where}): the teeth drive"
+                if seated
+                else f"in the band, no torque ({where})"
+            )
+            continue
+        j, c = js[0], p.stops[js[0]]
+        opening = float(c.e(*at_rest)) + c.gap
+        stops[name] = (
+            f"touching, closing at {-rate[j]:.6g} {vu}: an impact at t = 0"
+            if j in touching and rate[j] < -tol
+            else f"resting on it, pressed with {-float(pressed[j]):.6g} {f}"
+            if run.resting[j]
+            else f"open, {opening:.6g} {u} from its seat"
+        )
+    start = p.base(0.0, x)
+    sigma = run.forces(0.0, x)[1]
+    others: list[Event] = []
+    for i, c in enumerate(p.frictions):
+        rot = c.element.domain.value == "rotational"
+        what, lim, unit = ("torque", "T_s", "N*m") if rot else ("force", "mu_s N", "N")
+        kinetic = "T_k" if rot else "mu_k N"
+        v = float(c.ed(*start))
+        if run.fmode[i] == 0:
+            detail = (
+                f"sticking: stick {what} {sigma[i] * c.slip + 0.0:.6g} {unit} within {lim} = "
+                f"{c.limit:.6g} {unit}"
+            )
+        elif abs(v) > tol * (1 + abs(v)):
+            detail = (
+                f"slipping, relative velocity {v:.6g} {_UNITS[c.element.domain.value][1]}, "
+                f"slip {what} {kinetic} = {c.slip:.6g} {unit}"
+            )
+        else:  # at rest, but the stick force would exceed the limit: it breaks away at once
+            held = [0 if k == i else d for k, d in enumerate(run.fmode)]
+            stick = p.solve(0.0, x, held, run.resting, run.engaged)[1][i] * c.slip
+            detail = (
+                f"slipping from rest: the stick {what} {stick:.6g} {unit} exceeds {lim} = "
+                f"{c.limit:.6g} {unit}"
+            )
+        others.append(_event(0.0, "initial", c.element.name, detail))
+    for b, (e, _, h) in zip(p.backlashes, p.band, strict=True):
+        twist = float(e(*start)) + 0.0
+        inside = abs(twist) < h - tol * (1 + h)
+        where = f"twist {twist:.6g} rad, edges at ±{h:.6g} rad"
+        detail = f"in the band, no torque ({where})" if inside else f"in mesh ({where})"
+        others.append(_event(0.0, "initial", b.name, detail))
+    return [_event(0.0, "initial", k, d) for k, d in stops.items()], others
 
 
 def _rhs(
@@ -169,7 +260,7 @@ def simulate(
     ...     mu_k=0.5, normal=2)))
     >>> sim = simulate(block, 3.0, values={"m": 1}, x0={"velocity(x)": 2})
     >>> [(e.kind, round(e.time, 9)) for e in sim.events if e.kind != "turning point"]
-    [('stick', 2.0)]
+    [('initial', 0.0), ('stick', 2.0)]
 
     (it stops at :math:`t = m v_0/(\mu_k N)` = 2 s.)
     """
@@ -221,8 +312,8 @@ def simulate_modes(
     ...     restitution=0.5)), coordinates=(eg.Coordinate("y", positive="up", gravity=-1),),
     ...     gravity=sp.Integer(10))
     >>> sim = eg.simulate(drop, 1.0, values={"m": 1}, x0={"y": 0.2})
-    >>> [e.kind for e in sim.events][:3]
-    ['impact', 'turning point', 'impact']
+    >>> [e.kind for e in sim.events][:4]
+    ['initial', 'impact', 'turning point', 'impact']
     """
     red = eom.reduction
     assert red is not None  # simulate() checked it
@@ -298,7 +389,7 @@ def simulate_modes(
 
 def _stopped(name: str, events: list[Event], t_final: float, limit: int) -> str:
     """One line: where the run stopped, which elements switched and how fast."""
-    switches = [e for e in events if e.kind != "turning point"]
+    switches = [e for e in events if e.kind not in ("turning point", "initial")]
     end = max((e.time for e in switches), default=0.0)
     who = ", ".join(sorted({e.element for e in switches})) or "the non-smooth elements"
     last = switches[-100:]

@@ -40,10 +40,11 @@ _RESPONSE_KINDS = frozenset(get_args(ResponseKind))
 
 #: What happened at an :class:`Event` of a simulation: a cord went slack or taut, a
 #: contact opened or closed, a coordinate turned (a velocity crossed zero), the run
-#: stopped (a switch limit).
+#: stopped (a switch limit); ``"initial"``: the mode a friction element, a stop or a
+#: backlash is in at t = 0 (one entry each, first in the log; not a switch).
 EventKind: TypeAlias = Literal[
     "slack", "taut", "open", "close", "turning point", "stopped",
-    "stick", "slip", "impact", "rest", "leave",  # friction, stops and backlash (hybrid.py)
+    "stick", "slip", "impact", "rest", "leave", "initial",  # friction, stops, backlash (hybrid.py)
 ]  # fmt: skip
 
 #: Where :attr:`StepInfo.steady_state` came from (``""`` when there is none).
