@@ -76,6 +76,7 @@ _EXPORTS: dict[str, str] = {
             "Coordinate",
             "Parameter",
             "System",
+            "ExprLike",
         ],
         "eomgen.model",
     ),
@@ -227,6 +228,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.model import Cord as Cord
     from eomgen.model import Damper as Damper
     from eomgen.model import Drum as Drum
+    from eomgen.model import ExprLike as ExprLike
     from eomgen.model import Force as Force
     from eomgen.model import Friction as Friction
     from eomgen.model import Gear as Gear

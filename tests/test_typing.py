@@ -163,3 +163,23 @@ def test_the_public_numeric_api_is_typed():
         [sys.executable, str(snippet)], env=env, capture_output=True, text=True, check=False
     )
     assert done.returncode == 0, done.stderr
+
+
+@pytest.mark.slow  # mypy over the model layer (warm cache: about 1 s; cold: half a minute)
+def test_elements_accept_numbers_names_and_expressions(tmp_path):
+    # tests/data/typing/elements_api.py builds every element kind from numbers, parameter
+    # names and sympy expressions (eg.Spring("k", k=100, ...)) and asserts each field reads
+    # as a sympy expression; mypy must pass it and running it must too. A value of another
+    # type (a list) is still a type error.
+    snippet = ROOT / "tests" / "data" / "typing" / "elements_api.py"
+    out = mb.run_mypy(["--follow-imports=silent", str(snippet)])
+    assert "Success: no issues found" in out, out
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run(
+        [sys.executable, str(snippet)], env=env, capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    bad = tmp_path / "bad_element.py"
+    bad.write_text('import eomgen as eg\n\neg.Spring("k", k=[100], between=("x", "ground"))\n')
+    out = mb.run_mypy(["--follow-imports=silent", str(bad)])
+    assert 'Argument "k" to "Spring" has incompatible type "list[int]"' in out, out

@@ -18,6 +18,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
+from eomgen.model.fields import ExprLike
 from eomgen.model.friction import Backlash, Friction, RotationalFriction, RotationalStop, Stop
 from eomgen.model.sources import Force, Motion, MotionKind, Torque
 from eomgen.model.system import Coordinate, Parameter, System
@@ -37,6 +38,7 @@ __all__ = [
     "Cord",
     "Damper",
     "Domain",
+    "ExprLike",
     "Drum",
     "Force",
     "Friction",

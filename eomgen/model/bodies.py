@@ -46,7 +46,7 @@ L**2*m
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any, cast
 
@@ -54,6 +54,7 @@ import sympy as sp
 
 from eomgen.errors import ModelError
 from eomgen.model.elements import GROUND, Domain, _check_name, as_expr
+from eomgen.model.fields import ExprField, ExprLike, OptionalExprField, PointsField, default
 from eomgen.notation import parameter
 
 __all__ = ["Axis", "Bar", "rolling_disk"]
@@ -147,13 +148,13 @@ class Bar:
     name: str
     angle: str
     pivot: str = GROUND
-    m: sp.Expr = field(default=None)  # type: ignore[assignment]
-    J: sp.Expr | None = None
-    J_pivot: sp.Expr | None = None
-    cm: sp.Expr = sp.Integer(0)
-    points: tuple[tuple[str, sp.Expr], ...] = ()
+    m: ExprField = default()
+    J: OptionalExprField = default()
+    J_pivot: OptionalExprField = default()
+    cm: ExprField = default(sp.Integer(0))
+    points: PointsField = default(())
     axis: Axis = Axis.HORIZONTAL
-    gravity: sp.Expr = sp.Integer(0)
+    gravity: ExprField = default(sp.Integer(0))
     large_angle: bool = False
 
     force_name = "force at the point"
@@ -274,9 +275,9 @@ def rolling_disk(
     center: str,
     angle: str,
     *,
-    r: sp.Expr | float | str | None = None,
-    m: sp.Expr | float | str | None = None,
-    J: sp.Expr | float | str | None = None,
+    r: ExprLike | None = None,
+    m: ExprLike | None = None,
+    J: ExprLike | None = None,
     on: str = GROUND,
 ) -> Bar:
     r"""A disk rolling without slip on ``on`` (the ground or a moving surface node).

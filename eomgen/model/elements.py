@@ -22,13 +22,14 @@ True
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, cast
 
 import sympy as sp
 
 from eomgen.errors import ModelError
+from eomgen.model.fields import ExprField, OptionalExprField, default
 from eomgen.notation import parameter, product, square
 
 _HALF = sp.Rational(1, 2)
@@ -155,7 +156,7 @@ class Mass:
 
     name: str
     at: str
-    m: sp.Expr = field(default=None)  # type: ignore[assignment]
+    m: ExprField = default()
 
     domain = Domain.TRANSLATIONAL
 
@@ -188,7 +189,7 @@ class Inertia:
 
     name: str
     at: str
-    J: sp.Expr = field(default=None)  # type: ignore[assignment]
+    J: ExprField = default()
 
     domain = Domain.ROTATIONAL
 
@@ -253,9 +254,9 @@ class Spring:
 
     name: str
     between: tuple[str, str]
-    k: sp.Expr | None = None
+    k: OptionalExprField = default()
     law: sp.Expr | None = None
-    free_length: sp.Expr = sp.Integer(0)
+    free_length: ExprField = default(sp.Integer(0))
 
     domain = Domain.TRANSLATIONAL
     law_variable = DELTA
@@ -337,7 +338,7 @@ class Damper:
 
     name: str
     between: tuple[str, str]
-    c: sp.Expr | None = None
+    c: OptionalExprField = default()
     law: sp.Expr | None = None
 
     domain = Domain.TRANSLATIONAL
@@ -462,9 +463,9 @@ class Cord(_OneSided):
 
     name: str
     between: tuple[str, str]
-    k: sp.Expr | None = None
-    c: sp.Expr = sp.Integer(0)
-    slack_length: sp.Expr = sp.Integer(0)
+    k: OptionalExprField = default()
+    c: ExprField = default(sp.Integer(0))
+    slack_length: ExprField = default(sp.Integer(0))
 
     domain = Domain.TRANSLATIONAL
     pulls = True
@@ -494,9 +495,9 @@ class Contact(_OneSided):
 
     name: str
     between: tuple[str, str]
-    k: sp.Expr | None = None
-    c: sp.Expr = sp.Integer(0)
-    gap: sp.Expr = sp.Integer(0)
+    k: OptionalExprField = default()
+    c: ExprField = default(sp.Integer(0))
+    gap: ExprField = default(sp.Integer(0))
 
     domain = Domain.TRANSLATIONAL
     pulls = False

@@ -48,6 +48,7 @@ from eomgen.model.elements import (
     _integral,
     as_expr,
 )
+from eomgen.model.fields import ExprField, OptionalExprField, default
 from eomgen.notation import product
 
 __all__ = ["Backlash", "Friction", "RotationalFriction", "RotationalStop", "Stop"]
@@ -89,9 +90,9 @@ class Friction:
 
     name: str
     between: tuple[str, str]
-    mu_k: sp.Expr | None = None
-    mu_s: sp.Expr | None = None
-    normal: sp.Expr | None = None
+    mu_k: OptionalExprField = default()
+    mu_s: OptionalExprField = default()
+    normal: OptionalExprField = default()
 
     domain = Domain.TRANSLATIONAL
 
@@ -210,9 +211,9 @@ class RotationalFriction(Friction):
     12
     """
 
-    radius: sp.Expr | None = None
-    torque_k: sp.Expr | None = None
-    torque_s: sp.Expr | None = None
+    radius: OptionalExprField = default()
+    torque_k: OptionalExprField = default()
+    torque_s: OptionalExprField = default()
 
     domain = Domain.ROTATIONAL
 
@@ -304,8 +305,8 @@ class Stop:
 
     name: str
     between: tuple[str, str]
-    gap: sp.Expr = _ZERO
-    restitution: sp.Expr = _ZERO
+    gap: ExprField = default(_ZERO)
+    restitution: ExprField = default(_ZERO)
 
     domain = Domain.TRANSLATIONAL
 
@@ -386,9 +387,9 @@ class Backlash:
 
     name: str
     between: tuple[str, str]
-    band: sp.Expr | None = None
-    k: sp.Expr | None = None
-    restitution: sp.Expr = _ZERO
+    band: OptionalExprField = default()
+    k: OptionalExprField = default()
+    restitution: ExprField = default(_ZERO)
 
     domain = Domain.ROTATIONAL
 

@@ -38,6 +38,7 @@ from eomgen.model.elements import (
     Spring,
     TorsionalSpring,
 )
+from eomgen.model.fields import Field, GravityField, Number, default
 from eomgen.model.friction import (
     Backlash,
     Friction,
@@ -126,7 +127,7 @@ class Coordinate:
     name: str
     kind: Domain = Domain.TRANSLATIONAL
     positive: str = ""
-    gravity: sp.Expr = sp.Integer(0)
+    gravity: GravityField = default(sp.Integer(0))
     velocity: str = ""
     description: str = ""
 
@@ -240,7 +241,7 @@ class System(display.Shown):
     name: str
     elements: tuple[Element, ...]
     coordinates: tuple[Coordinate, ...] = ()
-    gravity: sp.Expr | None = None
+    gravity: Field[Number | None, sp.Expr | None] = default()
     independent: tuple[str, ...] = ()
     outputs: tuple[str, ...] = ()
     parameters: tuple[Parameter, ...] = ()

@@ -25,6 +25,7 @@ import sympy as sp
 
 from eomgen.errors import ModelError
 from eomgen.model.elements import GROUND, Domain, _check_between, _check_name, as_expr
+from eomgen.model.fields import ExprField, default
 
 __all__ = ["Cable", "Drum", "Gear", "Lever", "Mesh", "Pivot", "Pulley", "Sense"]
 
@@ -85,8 +86,8 @@ class Gear:
 
     name: str
     between: tuple[str, str]
-    r_a: sp.Expr
-    r_b: sp.Expr
+    r_a: ExprField = default()
+    r_b: ExprField = default()
     mesh: Mesh = Mesh.EXTERNAL
 
     domains = (Domain.ROTATIONAL, Domain.ROTATIONAL)
@@ -140,7 +141,7 @@ class Drum:
 
     name: str
     between: tuple[str, str]
-    r: sp.Expr
+    r: ExprField = default()
     sign: int = 1
 
     domains = (Domain.ROTATIONAL, Domain.TRANSLATIONAL)
@@ -187,8 +188,8 @@ class Lever:
 
     name: str
     between: tuple[str, str]
-    l1: sp.Expr
-    l2: sp.Expr
+    l1: ExprField = default()
+    l2: ExprField = default()
     pivot: Pivot = Pivot.BETWEEN
 
     domains = (Domain.TRANSLATIONAL, Domain.TRANSLATIONAL)
