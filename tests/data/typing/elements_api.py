@@ -49,4 +49,6 @@ for held in (spring.k, damper.c, mass.m, inertia.J, cord.k, contact.gap, frictio
              friction.mu_s, clutch.torque_s, stop.gap, play.k, gear.r_b, lever.l2, drum.r,
              bar.m, bar.points[0][1], coordinate.gravity, system.gravity):  # fmt: skip
     assert isinstance(held, sp.Expr), held
-assert spring.k == 100 and mass.m == sp.Rational(5, 2) and damper.c == sp.Symbol("c_1", positive=True)
+assert spring.k == 100
+assert mass.m == sp.Rational(5, 2)
+assert damper.c == sp.Symbol("c_1", positive=True)
