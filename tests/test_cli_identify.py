@@ -73,7 +73,7 @@ def test_fit_table_and_plot(capsys, tmp_path):
     assert code == 0
     assert "estimate" in out
     assert "std. error" in out
-    assert "N*s/m" in out
+    assert "N·s/m" in out  # the unit as written for a terminal (docs/cli.md)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

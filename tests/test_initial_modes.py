@@ -51,7 +51,7 @@ def test_a_clutch_slipping_at_t0_logs_its_slip_then_its_lock_up() -> None:
     assert log[1][1] == pytest.approx(t_lock, rel=1e-9)
     # e' = theta_2' - theta_1' = -dw: slipping backwards, with the torque T_k
     assert _initial(sim)["clutch"] == (
-        f"slipping, relative velocity {-dw:g} rad/s, slip torque T_k = {CK:g} N*m"
+        f"slipping, relative velocity {-dw:g} rad/s, slip torque T_k = {CK:g} N·m"
     )
     mode = sim.x[sim.state_labels.index("mode(clutch)")]
     assert mode[0] == -1
@@ -62,7 +62,7 @@ def test_a_brake_holding_at_t0_logs_its_stick_torque() -> None:
     brake = eg.load(SYSTEMS / "flywheel_brake.toml")
     sim = eg.simulate(brake, 1.0, inputs={"T": 25.0})
     # at rest the brake carries the whole shaft torque, against it: tension -25 N m
-    assert _initial(sim) == {"brake": f"sticking: stick torque -25 N*m within T_s = {T_S:g} N*m"}
+    assert _initial(sim) == {"brake": f"sticking: stick torque -25 N·m within T_s = {T_S:g} N·m"}
     assert [k for k, _, _ in _switches(sim)] == ["initial"]
 
 
@@ -70,7 +70,7 @@ def test_a_brake_overloaded_at_t0_slips_from_rest_with_no_later_slip_event() -> 
     brake = eg.load(SYSTEMS / "flywheel_brake.toml")
     sim = eg.simulate(brake, 1.0, inputs={"T": 40.0})  # above T_s = 30
     assert _initial(sim) == {
-        "brake": f"slipping from rest: the stick torque -40 N*m exceeds T_s = {T_S:g} N*m"
+        "brake": f"slipping from rest: the stick torque -40 N·m exceeds T_s = {T_S:g} N·m"
     }
     assert [k for k, _, _ in _switches(sim)] == ["initial"]
     # slipping from rest: J w' = T - T_k, so w(1 s) = (40 - 22.5) / 2

@@ -168,15 +168,15 @@ def _with_unit(value: float, role: str, system: str = "SI") -> str:
 
 
 def _quantity(value: Any, unit: str, system: str = "SI") -> str:
-    """``value`` in the SI ``unit``, converted to ``system`` and followed by its unit."""
-    from eomgen.model.units import convert
+    """``value`` in the SI ``unit``, converted to ``system`` and followed by its unit (as written)."""
+    from eomgen.model.units import convert, unit_text
 
     if value is None:
         return "—"
     if isinstance(value, complex) or not math.isfinite(value):
-        return f"{_fmt(value)} {unit}".strip()
+        return f"{_fmt(value)} {unit_text(unit)}".strip()
     shown, shown_unit = convert(value, unit, system)
-    return f"{_fmt(shown)} {shown_unit}".strip()
+    return f"{_fmt(shown)} {unit_text(shown_unit)}".strip()
 
 
 def _gain_unit(output_unit: str, input_role: str) -> str:
@@ -529,7 +529,7 @@ def bode_command(args: argparse.Namespace) -> int:
         for e in group
     ]
     slopes = [[g.omega_from, g.omega_to, g.slope_db_per_decade] for g in asym.segments]
-    from eomgen.model.units import convert
+    from eomgen.model.units import convert, unit_text
 
     factor, shown_unit = convert(1.0, gain_unit, args.units)  # |H| in the units asked for
     if args.plot:
@@ -542,7 +542,13 @@ def bode_command(args: argparse.Namespace) -> int:
         ),
         (
             "Peaks",
-            ["", "ω [rad/s]", "f [Hz]", f"|{H.output}/{u}| [{shown_unit}]", "level [dB]"],
+            [
+                "",
+                "ω [rad/s]",
+                "f [Hz]",
+                f"|{H.output}/{u}| [{unit_text(shown_unit)}]",
+                "level [dB]",
+            ],
             [
                 [k, w, f, m * factor, 20 * math.log10(m * factor) if m > 0 else None]
                 for k, w, f, m, _ in peak_rows

@@ -54,7 +54,17 @@ from typing import Any
 
 from eomgen.errors import UnitError
 
-__all__ = ["G0", "ROLES", "US_UNITS", "SIValue", "from_si", "parameter_si", "role_of", "to_si"]
+__all__ = [
+    "G0",
+    "ROLES",
+    "US_UNITS",
+    "SIValue",
+    "from_si",
+    "parameter_si",
+    "role_of",
+    "to_si",
+    "unit_text",
+]
 
 #: Standard gravity in m/s^2, used to read a weight as a mass.
 G0 = 9.80665
@@ -652,3 +662,25 @@ def from_si(value: float, role: str, system: str = "SI") -> tuple[float, str]:
         return float(value), unit
     quantity = _registry().Quantity(float(value), _unit(ROLES[role]))
     return float(quantity.to(_unit(unit)).magnitude), unit
+
+
+_WRITTEN_POWERS = str.maketrans({"2": "²", "3": "³", "4": "⁴", "-": "⁻", "1": "¹"})
+
+
+def unit_text(unit: str) -> str:
+    """Return a unit as it is written for a reader: terminal text, plots, HTML (``N·s/m``, ``kg·m²``).
+
+    The engine's and the data's spelling (``"N*s/m"``, ``"m/s^2"``: what a system file
+    or ``--set`` takes, what JSON and CSV hold) becomes the printed one: a product dot
+    for ``*``, superscript digits for a power. LaTeX writes units with
+    :func:`eomgen.present.latex.unit_latex` instead (docs/cli.md, "How units are written").
+
+    Examples
+    --------
+    >>> unit_text("N*m*s/rad"), unit_text("kg*m^2"), unit_text("m/s^2"), unit_text("1/s")
+    ('N·m·s/rad', 'kg·m²', 'm/s²', '1/s')
+    >>> unit_text("lb*in^(-1)")
+    'lb·in⁻¹'
+    """
+    text = re.sub(r"\s*\*\s*", "·", unit)
+    return re.sub(r"\^\(?(-?\d+)\)?", lambda m: m.group(1).translate(_WRITTEN_POWERS), text)

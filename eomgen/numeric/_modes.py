@@ -28,6 +28,7 @@ from eomgen.derivation.modes import friction_signs
 from eomgen.errors import ModelError
 from eomgen.model import Backlash, Cord, Friction, System
 from eomgen.model.friction import Stop
+from eomgen.model.units import unit_text
 from eomgen.notation import t
 from eomgen.numeric.results import Event, EventKind
 from eomgen.numeric.simulate import _SWITCH, _UNITS, _events, _Plant
@@ -410,7 +411,7 @@ class _Run:
                         tt,
                         "slip",
                         c.element.name,
-                        f"{what} reached {lim} = {c.limit:.6g} {'N*m' if rot else 'N'}",
+                        f"{what} reached {lim} = {c.limit:.6g} {unit_text('N*m') if rot else 'N'}",
                     )
                 )
         elif kind == "one-sided":

@@ -56,6 +56,7 @@ import numpy as np
 from eomgen.derivation import EOM, derive
 from eomgen.errors import ModelError, SimulationError
 from eomgen.model import Backlash, System
+from eomgen.model.units import unit_text
 from eomgen.numeric._modes import REST_FRACTION, _event, _HybridPlant, _Run, has_modes
 from eomgen.numeric.bind import parameter_values
 from eomgen.numeric.bound import ParameterValues
@@ -148,7 +149,7 @@ def _initial_modes(run: _Run, given: np.ndarray, x: np.ndarray) -> tuple[list[Ev
     for j, c in enumerate(p.stops):
         sides.setdefault(c.element.name, []).append(j)
     for name, js in sides.items():
-        u, vu, _, f = _UNITS[p.stops[js[0]].element.domain.value]
+        u, vu, _, f = map(unit_text, _UNITS[p.stops[js[0]].element.domain.value])
         touching = [
             j
             for j in js
@@ -184,7 +185,7 @@ def _initial_modes(run: _Run, given: np.ndarray, x: np.ndarray) -> tuple[list[Ev
     others: list[Event] = []
     for i, c in enumerate(p.frictions):
         rot = c.element.domain.value == "rotational"
-        what, lim, unit = ("torque", "T_s", "N*m") if rot else ("force", "mu_s N", "N")
+        what, lim, unit = ("torque", "T_s", unit_text("N*m")) if rot else ("force", "mu_s N", "N")
         kinetic = "T_k" if rot else "mu_k N"
         v = float(c.ed(*start))
         if run.fmode[i] == 0:

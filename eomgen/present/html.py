@@ -30,6 +30,7 @@ import html as _html
 import re
 from collections.abc import Iterable
 
+from eomgen.model.units import unit_text
 from eomgen.present.blocks import (
     Block,
     Equations,
@@ -144,9 +145,6 @@ def mathml(tex: str, *, display: bool = False) -> str:
     return out.replace('fence="true"', 'fence="true" lspace="0em" rspace="0em"')
 
 
-_UNIT_POWERS = str.maketrans({"2": "²", "3": "³", "4": "⁴", "-": "⁻", "1": "¹"})
-
-
 def unit_html(unit: str) -> str:
     """Return a unit (``"N*s/m"``, ``"kg*m^2"``) as upright HTML text (``N·s/m``, ``kg·m²``).
 
@@ -155,9 +153,7 @@ def unit_html(unit: str) -> str:
     >>> unit_html("N*m*s/rad"), unit_html("kg*m^2"), unit_html("1/s")
     ('N·m·s/rad', 'kg·m²', '1/s')
     """
-    text = re.sub(r"\s*\*\s*", "·", unit.strip())
-    text = re.sub(r"\^\(?(-?\d+)\)?", lambda m: m.group(1).translate(_UNIT_POWERS), text)
-    return _html.escape(text)
+    return _html.escape(unit_text(unit.strip()))
 
 
 def _inline(parts: Iterable[Inline]) -> str:

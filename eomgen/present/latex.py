@@ -202,12 +202,15 @@ _UNIT_TOKEN = re.compile(r"\s*([*/])\s*|\s+")
 
 
 def unit_latex(unit: str) -> str:
-    r"""Return a unit such as ``"N*s/m"`` or ``"kg*m^2"`` as upright math.
+    r"""Return a unit such as ``"N*s/m"`` or ``"kg*m^2"`` as upright math, products dotted.
+
+    The centred dot is the product in every medium a reader sees (N·s/m in text, plots
+    and HTML: :func:`eomgen.model.units.unit_text`; docs/cli.md, "How units are written").
 
     Examples
     --------
     >>> unit_latex("N*m*s/rad"), unit_latex("kg*m^2")
-    ('\\mathrm{N}\\,\\mathrm{m}\\,\\mathrm{s}/\\mathrm{rad}', '\\mathrm{kg}\\,\\mathrm{m}^{2}')
+    ('\\mathrm{N}{\\cdot}\\mathrm{m}{\\cdot}\\mathrm{s}/\\mathrm{rad}', '\\mathrm{kg}{\\cdot}\\mathrm{m}^{2}')
     """
     out = []
     pos = 0
@@ -219,7 +222,7 @@ def unit_latex(unit: str) -> str:
     parts = []
     for tok in out:
         if tok in ("*", "/"):
-            parts.append(r"\," if tok == "*" else "/")
+            parts.append(r"{\cdot}" if tok == "*" else "/")
         elif tok:
             base, _, exp = tok.partition("^")
             base = "".join(_char(c) for c in base)

@@ -24,12 +24,13 @@ from typing import Any
 import numpy as np
 
 from eomgen.errors import ModelError
+from eomgen.model.units import unit_text
 
 __all__ = ["design_map"]
 
 
 def _unit(unit: str) -> str:
-    return "" if unit in ("", "1") else unit.replace("^2", "²").replace("*", "·")
+    return "" if unit in ("", "1") else unit_text(unit)
 
 
 def _label(name: str, unit: str) -> str:

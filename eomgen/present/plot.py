@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from eomgen.errors import ModelError
+from eomgen.model.units import unit_text
 from eomgen.numeric.results import FrequencyResponse, Simulation, TimeResponse
 
 if TYPE_CHECKING:  # matplotlib is imported when a plot is drawn
@@ -54,7 +55,7 @@ _COLORS = {
 
 def _unit(unit: str) -> str:
     """Return a unit as it is printed on an axis (``m/s²``, ``N·m``)."""
-    return unit.replace("^2", "²").replace("^3", "³").replace("*", "·")
+    return unit_text(unit)
 
 
 _CALL = re.compile(

@@ -23,6 +23,7 @@ from collections.abc import Iterable
 
 import sympy as sp
 
+from eomgen.model.units import unit_text
 from eomgen.notation import text as _print
 from eomgen.notation import textbook_order
 from eomgen.present.blocks import (
@@ -86,7 +87,7 @@ def _inline(parts: Iterable[Inline]) -> str:
             case Number(value=value):
                 out.append(f"{value:.6g}")
             case Unit(unit=unit):
-                out.append(unit)
+                out.append(unit_text(unit))
     return "".join(out)
 
 

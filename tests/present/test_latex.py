@@ -140,7 +140,7 @@ def test_numbers_and_units():
     assert number_latex(1e-5) == r"10^{-5}"
     assert number_latex(0.001) == "0.001"
     assert number_latex(0.523599) == "0.523599"
-    assert unit_latex("N*s/m") == r"\mathrm{N}\,\mathrm{s}/\mathrm{m}"
+    assert unit_latex("N*s/m") == r"\mathrm{N}{\cdot}\mathrm{s}/\mathrm{m}"  # docs/cli.md
 
 
 def test_long_equation_is_broken_between_terms():
