@@ -48,8 +48,9 @@ change.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
-from typing import Any
+from typing import Any, ParamSpec
 
 import numpy as np
 
@@ -62,16 +63,20 @@ from eomgen.numeric.bind import parameter_values
 from eomgen.numeric.bound import ParameterValues
 from eomgen.numeric.results import Event, Simulation
 from eomgen.numeric.simulate import (
-    _MAX_SWITCHES,
     _UNITS,
     InitialValues,
     Inputs,
+    _checked_t_final,
     _compile,
     _initial,
+    _solver_options,
+    _switch_limit,
 )
 from eomgen.numeric.simulate import simulate as _simulate_smooth
 
 __all__ = ["REST_FRACTION", "has_modes", "simulate", "simulate_modes"]
+
+_P = ParamSpec("_P")
 
 
 def _integrate(
@@ -232,27 +237,26 @@ def _rhs(
     return fun
 
 
-def simulate(
-    model: EOM | System,
-    t_final: float,
-    *,
-    values: ParameterValues | None = None,
-    inputs: Inputs | None = None,
-    x0: InitialValues | None = None,
-    outputs: list[str] | tuple[str, ...] | None = None,
-    max_step: float | None = None,
-    rtol: float = 1e-9,
-    atol: float = 1e-12,
-    points: int = 1001,
-    method: str = "DOP853",
-    max_switches: int | None = None,
-) -> Simulation:
+def _signature_of(
+    smooth: Callable[_P, Simulation],
+) -> Callable[[Callable[..., Simulation]], Callable[_P, Simulation]]:
+    """Give the decorated route ``smooth``'s signature, for type checkers and ``help()``."""
+
+    def give(route: Callable[..., Simulation]) -> Callable[_P, Simulation]:
+        route.__signature__ = inspect.signature(smooth)  # type: ignore[attr-defined]
+        return route
+
+    return give
+
+
+@_signature_of(_simulate_smooth)
+def simulate(model: EOM | System, t_final: float, **options: Any) -> Simulation:
     r"""Integrate the equations of motion, switching friction, stops, backlash, cords and contacts.
 
-    The parameters, the result and the errors are those of
-    :func:`eomgen.numeric.simulate.simulate`, which runs a system without friction,
-    rigid stops or backlash; a system with them runs here (:func:`simulate_modes`),
-    with the states and events described there.
+    The parameters (the same names, defaults and types), the result and the errors are
+    those of :func:`eomgen.numeric.simulate.simulate`, which runs a system without
+    friction, rigid stops or backlash; a system with them runs here
+    (:func:`simulate_modes`), with the states and events described there.
 
     Examples
     --------
@@ -266,21 +270,21 @@ def simulate(
     (it stops at :math:`t = m v_0/(\mu_k N)` = 2 s.)
     """
     system = model if isinstance(model, System) else getattr(model.reduction, "system", None)
-    options = {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf}
     if system is None or not has_modes(system):
-        return _simulate_smooth(
-            model, t_final, values=values, inputs=inputs, x0=x0, outputs=outputs,
-            max_step=max_step, rtol=rtol, atol=atol, points=points, method=method,
-            max_switches=max_switches,
-        )  # fmt: skip
-    if isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9:
-        msg = f"simulate: t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
-        raise ModelError(msg)
+        return _simulate_smooth(model, t_final, **options)
+    try:
+        given = inspect.signature(_simulate_smooth).bind(model, t_final, **options)
+    except TypeError as err:  # an unknown keyword: as Python words it for the smooth route
+        msg = f"simulate() {err}"
+        raise TypeError(msg) from None
+    given.apply_defaults()  # the defaults are the smooth route's, declared once there
+    a = given.arguments
+    t_final = _checked_t_final(t_final)
     eom = derive(model).eom if isinstance(model, System) else model
     return simulate_modes(
-        eom, float(t_final), values=values, inputs=inputs, x0=x0, outputs=outputs,
-        options=options, limit=_MAX_SWITCHES if max_switches is None else int(max_switches),
-        points=points,
+        eom, t_final, values=a["values"], inputs=a["inputs"], x0=a["x0"], outputs=a["outputs"],
+        options=_solver_options(a["method"], a["rtol"], a["atol"], a["max_step"]),
+        limit=_switch_limit(a["max_switches"]), points=a["points"],
     )  # fmt: skip
 
 

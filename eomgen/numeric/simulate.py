@@ -529,9 +529,7 @@ def simulate(
     >>> [(e.kind, e.element) for e in sim.events if e.kind != "turning point"][:2]
     [('close', 'pad'), ('open', 'pad')]
     """
-    if isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9:
-        msg = f"simulate: t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
-        raise ModelError(msg)
+    t_final = _checked_t_final(t_final)
     eom = derive(model).eom if isinstance(model, System) else model
     if eom.reduction is None:
         msg = "simulate needs an EOM that came from a derivation (it carries its system)"
@@ -543,13 +541,9 @@ def simulate(
     ] or [*plant.red.names, *(f"force({b.name})" for b in plant.one_sided)]
     compiled = [_compile(plant, s) for s in (default if outputs is None else outputs)]
     out_fn = sp.lambdify(plant.args, [plant.bound(e) for _, e, _ in compiled], "numpy", cse=True)
-    limit = _MAX_SWITCHES if max_switches is None else int(max_switches)
+    limit = _switch_limit(max_switches)
     segments, events, stopped = _integrate(
-        plant,
-        float(t_final),
-        _initial(plant, x0),
-        {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf},
-        limit,
+        plant, t_final, _initial(plant, x0), _solver_options(method, rtol, atol, max_step), limit
     )
     grid = np.linspace(0.0, float(t_final), max(int(points), 2))
     ts, ys, xs, n = [], [], [], plant.n
@@ -585,6 +579,26 @@ def simulate(
     if stopped:
         raise SimulationError(_stopped_message(plant.system.name, events, float(t_final)), sim)
     return sim
+
+
+def _checked_t_final(t_final: float) -> float:
+    """``t_final`` as a float, or the error: a finite time above 0 s, at most 1e9 s."""
+    if isinstance(t_final, bool | complex | str) or not 0 < float(t_final) < 1e9:
+        msg = f"simulate: t_final must be a finite time above 0 s (at most 1e9 s), got {t_final!r}"
+        raise ModelError(msg)
+    return float(t_final)
+
+
+def _solver_options(
+    method: str, rtol: float, atol: float, max_step: float | None
+) -> dict[str, Any]:
+    """The keyword arguments of :func:`scipy.integrate.solve_ivp` for :func:`simulate`'s options."""
+    return {"method": method, "rtol": rtol, "atol": atol, "max_step": max_step or np.inf}
+
+
+def _switch_limit(max_switches: int | None) -> int:
+    """The number of integration segments a run may take (``max_switches``, default 10,000)."""
+    return _MAX_SWITCHES if max_switches is None else int(max_switches)
 
 
 def _stopped_message(name: str, events: list[Event], t_final: float) -> str:
