@@ -26,8 +26,10 @@ from eomgen.derivation import EOM
 from eomgen.derivation.common import branch_jacobian
 from eomgen.derivation.modes import friction_signs
 from eomgen.errors import ModelError
+from eomgen.kinematics import Reduction
 from eomgen.model import Backlash, Cord, Friction, System
 from eomgen.model.friction import Stop
+from eomgen.model.schema import kind_of
 from eomgen.model.units import unit_text
 from eomgen.notation import t
 from eomgen.numeric.results import Event, EventKind
@@ -54,6 +56,43 @@ def has_modes(system: System) -> bool:
     False
     """
     return any(isinstance(b, Friction | Stop | Backlash) for b in system.branches)
+
+
+#: Why a non-smooth element needs mass on its nodes (docs/system-files.md).
+_WHY = {
+    "friction": "a massless node at a Coulomb contact has no defined slip velocity (the "
+    "friction force is fixed by the slip direction alone, so nothing sets the node's speed)",
+    "stop": "an impact at it has no defined rebound (the impulse law needs the mass of what "
+    "strikes)",
+    "backlash": "its motion in the dead band is not defined (no torque crosses the band, so "
+    "nothing sets the node's speed)",
+}
+
+
+def _massless_message(red: Reduction, system: System, j: int) -> str:
+    """One line: the massless coordinate ``j``, the non-smooth element it touches and why."""
+    name = red.names[j]
+    carries = "mass" if system.coordinate(name).kind.value == "translational" else "inertia"
+    fix = f"give '{name}' {'a mass' if carries == 'mass' else 'an inertia'} (or tie it to a node that has one)"
+    for b in system.branches:
+        if isinstance(b, Friction | Stop | Backlash) and j in branch_jacobian(red, b):
+            why = _WHY[
+                "friction"
+                if isinstance(b, Friction)
+                else "stop"
+                if isinstance(b, Stop)
+                else "backlash"
+            ]
+            kind = kind_of(b).replace("_", " ")
+            return f"{kind} '{b.name}': node '{name}' carries no {carries}: {why}; {fix}"
+    elements = ", ".join(
+        f"'{b.name}'" for b in system.branches if isinstance(b, Friction | Stop | Backlash)
+    )
+    return (
+        f"system '{system.name}': coordinate '{name}' carries no {carries}; a simulation with "
+        f"friction, stops or backlash ({elements}) switches their modes on M q'' = f - J^T F, "
+        f"which needs mass on every coordinate; {fix}"
+    )
 
 
 class _Constraint:
@@ -110,9 +149,7 @@ class _HybridPlant(_Plant):
     def __init__(self, eom: EOM, vals: dict[sp.Symbol, float], inputs: Mapping | None) -> None:  # type: ignore[type-arg]
         super().__init__(eom, vals, inputs)
         if self.massless:
-            names = ", ".join(self.red.names[j] for j in self.massless)
-            msg = f"system '{self.system.name}': friction, stops and backlash need mass on every coordinate; {names} carries none"
-            raise ModelError(msg)
+            raise ModelError(_massless_message(self.red, self.system, self.massless[0]))
         branches = self.system.branches
         self.frictions = [  # a friction between two prescribed nodes acts on the sources only
             _Constraint(self, b)
