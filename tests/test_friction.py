@@ -442,3 +442,29 @@ def test_friction_with_a_contact_slide_into_a_fender_and_back() -> None:
     assert x[np.flatnonzero(sim.t == reverse)[0]] == pytest.approx(d + delta, rel=1e-8)
     assert v[np.flatnonzero(sim.t == opened)[-1]] == pytest.approx(-v2, rel=1e-7)
     assert not eg.numeric.engaged_at_end(sim, "fender")
+
+
+def test_a_block_held_against_a_wall_on_a_rough_floor() -> None:
+    # The stop and the friction hold the same motion once the block rests on the wall
+    # (statically indeterminate; the wall carries the push). It used to stop the run
+    # with numpy's "Singular matrix".
+    system = eg.System(
+        "slide",
+        (
+            eg.Mass("m", at="x"),
+            eg.Friction("f", between=("x", eg.GROUND), mu_k=0.2, normal=1),
+            eg.Stop("wall", between=("x", eg.GROUND), gap=0.5),
+            eg.Force("P", at="x"),
+        ),
+    )
+    push = [(0.0, 0.0), (1.0, 0.5), (2.0, -0.5)]  # into the wall from 1 s, away from 2 s
+    sim = eg.simulate(system, 3.0, values={"m": 1}, x0={"velocity(x)": 2.0}, inputs={"P": push})
+    # sliding at 2 m/s against mu_k N = 0.2 N: x = 2 t - 0.1 t^2 reaches the wall at 0.5 m
+    hit = next(e.time for e in sim.events if e.kind == "impact")
+    assert hit == pytest.approx((2.0 - math.sqrt(4.0 - 0.2)) / 0.2, rel=1e-9)
+    x = sim.output("x")
+    held = (sim.t > hit + 1e-6) & (sim.t < 2.0)
+    assert x[held] == pytest.approx(0.5, abs=1e-9)
+    assert x.max() <= 0.5 + 1e-9
+    # pulled away from 2 s: m x'' = -0.5 + mu_k N, so x(3) = 0.5 - 0.3 / 2
+    assert x[-1] == pytest.approx(0.5 - 0.15, rel=1e-8)

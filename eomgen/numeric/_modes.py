@@ -95,6 +95,21 @@ def _massless_message(red: Reduction, system: System, j: int) -> str:
     )
 
 
+def _independent(J: np.ndarray, order: list[int]) -> list[int]:
+    """The rows of ``J`` taken in ``order`` that are independent of the rows taken before.
+
+    A body resting on a stop while a friction on the same motion sticks (a block pushed
+    against a wall on a rough floor) holds one motion twice: the split of the load is
+    statically indeterminate. The stop, listed first, carries it; the friction carries
+    what the stop cannot (nothing while the stop holds), and takes over when it leaves.
+    """
+    keep: list[int] = []
+    for r in order:
+        if np.linalg.matrix_rank(J[[*keep, r]]) > len(keep):
+            keep.append(r)
+    return sorted(keep)
+
+
 class _Constraint:
     """The numeric functions of one friction element or stop: e, e', J, e'' and its limits."""
 
@@ -225,7 +240,10 @@ class _HybridPlant(_Plant):
             J = np.array([c.jacobian(args) for c in held])
             edd = np.array([float(c.edd(*args)) for c in held])
             MiJ = np.linalg.solve(M, J.T)
-            forces = np.linalg.solve(J @ MiJ, edd)
+            nf = len(held) - sum(resting)  # the stuck frictions come first, then the stops
+            keep = _independent(J, [*range(nf, len(held)), *range(nf)])
+            forces = np.zeros(len(held))
+            forces[keep] = np.linalg.solve(J[keep] @ MiJ[:, keep], edd[keep])
             acc = acc - MiJ @ forces
             stuck = iter(forces)
             sigma = [
