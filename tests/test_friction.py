@@ -468,3 +468,33 @@ def test_a_block_held_against_a_wall_on_a_rough_floor() -> None:
     assert x.max() <= 0.5 + 1e-9
     # pulled away from 2 s: m x'' = -0.5 + mu_k N, so x(3) = 0.5 - 0.3 / 2
     assert x[-1] == pytest.approx(0.5 - 0.15, rel=1e-8)
+    # the log: the impact stops the slip (a stick at the same instant); the breakaway at the
+    # jump of P slips the way the new load pulls (away from the wall), once
+    log = [(e.kind, e.element) for e in sim.events if e.kind != "turning point"]
+    assert log[2:4] == [("impact", "wall"), ("stick", "f")]
+    slips = [e for e in sim.events if e.kind == "slip"]
+    assert [round(e.time, 9) for e in slips] == [1.0, 2.0]
+    assert not any("reverses" in e.detail for e in slips)
+
+
+def test_an_impact_that_reverses_a_slip_is_logged() -> None:
+    # sliding at 2 m/s into a wall with restitution 0.5: it leaves at 0.5 times the
+    # impact speed, sqrt(4 - 2 * 0.2 * 0.5) = sqrt(3.8), and the friction turns with it
+    system = eg.System(
+        "bounce",
+        (
+            eg.Mass("m", at="x"),
+            eg.Friction("f", between=("x", eg.GROUND), mu_k=0.2, normal=1),
+            eg.Stop("wall", between=("x", eg.GROUND), gap=0.5, restitution=0.5),
+        ),
+    )
+    sim = eg.simulate(system, 2.0, values={"m": 1}, x0={"velocity(x)": 2.0})
+    log = [(e.kind, e.element, e.detail) for e in sim.events if e.kind != "turning point"]
+    assert [k for k, _, _ in log] == ["initial", "initial", "impact", "slip"]
+    assert log[3][2] == "the impact at 'wall' reverses the slip"
+    v = _row(sim, "velocity(x)")
+    hit = sim.events[2].time
+    after = sim.t > hit + 1e-9
+    # back from the wall: v = -0.5 sqrt(3.8) + mu_k N t / m (friction now pushes +x)
+    expected = -0.5 * math.sqrt(3.8) + 0.2 * (sim.t[after] - hit)
+    assert v[after] == pytest.approx(expected, rel=1e-8)

@@ -293,6 +293,15 @@ class _Run:
     def forces(self, tt: float, x: np.ndarray) -> tuple[list[float], list[float], np.ndarray]:
         return self.p.solve(tt, x, self.fmode, self.resting, self.engaged)
 
+    def load_time(self, tt: float) -> float:
+        """The time whose inputs load a switch at ``tt``: an input jump just after it, if any.
+
+        A switch caused by a jump of a piecewise input is located just before it (where the
+        event function's sign changes); the forces that decide the new mode are those after.
+        """
+        jump = min((b for b in self.p.breaks if b >= tt), default=tt)
+        return jump if jump - tt <= self.tol * max(1.0, abs(tt)) else tt
+
     def decide_frictions(self, tt: float, x: np.ndarray, candidates: list[int]) -> None:
         """Stick the candidates at rest whose stick force is within the limit; the others slip."""
         p, todo = self.p, []
@@ -305,7 +314,7 @@ class _Run:
         for _ in range(len(todo) + 1):
             for i in todo:
                 self.fmode[i] = 0
-            _, sigma, _ = self.forces(tt, x)
+            _, sigma, _ = self.forces(self.load_time(tt), x)
             over = [i for i in todo if abs(sigma[i]) * p.frictions[i].slip > p.frictions[i].limit]
             if not over:
                 return
@@ -314,6 +323,30 @@ class _Run:
             )
             self.fmode[worst] = 1 if sigma[worst] > 0 else -1
             todo.remove(worst)
+
+    def redecide_frictions(self, tt: float, x: np.ndarray, cause: str) -> None:
+        """Decide every friction again after ``cause`` (an impact, a stop letting go); log changes.
+
+        An impact changes velocities at once: a slipping friction may stop or reverse and
+        a stuck one may be set slipping; a stop letting go changes the stick forces.
+        """
+        before = list(self.fmode)
+        self.decide_frictions(tt, x, list(range(len(self.fmode))))
+        for i, (was, now) in enumerate(zip(before, self.fmode, strict=True)):
+            if was == now:
+                continue
+            c = self.p.frictions[i]
+            rot = c.element.domain.value == "rotational"
+            what, lim = ("stick torque", "T_s") if rot else ("stick force", "mu_s N")
+            kind: EventKind = "stick" if now == 0 else "slip"
+            detail = (
+                f"{cause} stops the relative motion, {what} within {lim}"
+                if now == 0
+                else f"{cause} reverses the slip"
+                if was
+                else f"{cause} sets it slipping"
+            )
+            self.events.append(_event(tt, kind, c.element.name, detail))
 
     def seat(self, tt: float, x: np.ndarray, j: int) -> None:
         """A stop touched at zero relative speed: rest on it if it pushes, else stay open."""
@@ -459,7 +492,7 @@ class _Run:
                 )
                 self.events.append(_event(tt, kind_, c.element.name, detail))
             else:
-                sigma = self.forces(tt, x)[1]
+                sigma = self.forces(self.load_time(tt), x)[1]
                 self.fmode[k] = 1 if sigma[k] > 0 else -1
                 self.events.append(
                     _event(
@@ -478,9 +511,11 @@ class _Run:
                 self.events.append(
                     _event(tt, "leave", p.stops[k].element.name, "the stop would pull")
                 )
+                cause = f"'{p.stops[k].element.name}' let go"
             else:
                 x = self.impact(tt, x, k)
-            self.decide_frictions(tt, x, [i for i, d in enumerate(self.fmode) if d == 0])
+                cause = f"the impact at '{p.stops[k].element.name}'"
+            self.redecide_frictions(tt, x, cause)
         else:
             b, (e, ed, h) = p.backlashes[k], p.band[k]
             args = p.base(tt, x)
