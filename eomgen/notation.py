@@ -338,6 +338,23 @@ class _LatexPrinter(VectorLatexPrinter):
         moved = _s_last(expr)
         return super()._print_Mul(expr) if moved is None else self._print(moved)
 
+    _DOTS = (r"\dot", r"\ddot", r"\dddot", r"\ddddot")
+
+    def _print_Derivative(self, der: Any) -> str:
+        # A coordinate's time derivative prints as sympy.physics.vector prints it, without
+        # its re-evaluation (``doit``), which costs milliseconds on every dotted term.
+        f, n = der.expr, der.derivative_count
+        t_ = dynamicsymbols._t
+        if (
+            1 <= n <= len(self._DOTS)
+            and isinstance(f, AppliedUndef)
+            and f.args == (t_,)
+            and all(v == t_ for v in der.variables)
+        ):
+            base, *sub = self._print_Function(f).split("_", 1)
+            return rf"{self._DOTS[n - 1]}{{{base}}}" + (f"_{sub[0]}" if sub else "")
+        return str(super()._print_Derivative(der))
+
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.
         if expr.args == (t,) and isinstance(type(expr), sp.core.function.UndefinedFunction):

@@ -20,6 +20,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -47,6 +48,7 @@ __all__ = [
     "Unit",
     "join_terms",
     "line",
+    "matrix_width",
     "prose",
     "width",
 ]
@@ -263,12 +265,17 @@ def width(expr: object) -> float:
     """Estimate the printed width of ``expr`` in characters (fractions count once).
 
     Used to decide where to break long displayed equations; it only needs to
-    be roughly proportional to the typeset width.
+    be roughly proportional to the typeset width. The width of a sympy
+    expression is computed once and remembered (a large document asks for the
+    same term's width several times); a matrix's width walks only its nonzero
+    entries (a zero is one character wide), so a sparse matrix costs its nonzeros.
 
     Examples
     --------
     >>> m, c, k, s = sp.symbols("m c k s")
     >>> width(1 / (m * s**2 + c * s + k)) < width(m * s**2 + c * s + k) + 2
+    True
+    >>> width(sp.SparseMatrix(3, 3, {(0, 0): m})) == width(sp.diag(m, 0, 0))
     True
     """
     if isinstance(expr, tuple):
@@ -276,10 +283,31 @@ def width(expr: object) -> float:
     if isinstance(expr, Ratio):
         return max(width(expr.num), width(expr.den)) + 1
     if isinstance(expr, sp.MatrixBase):
-        cols = [max(width(expr[i, j]) for i in range(expr.rows)) for j in range(expr.cols)]
-        return sum(cols) + 2 * len(cols) + 1
+        return matrix_width(expr)
     if not isinstance(expr, sp.Basic):
         return len(str(expr))
+    return _basic_width(expr)
+
+
+def matrix_width(X: sp.MatrixBase) -> float:
+    """Estimate the printed width of a matrix from its nonzero entries only.
+
+    Examples
+    --------
+    >>> matrix_width(sp.Matrix([[1, 0], [0, 1]]))
+    7.0
+    """
+    cols = [0.0] * X.cols
+    count = [0] * X.cols  # nonzeros per column: a column with fewer shows a zero, width 1
+    for (_, j), v in X.todok().items():  # dense or sparse: only the nonzeros
+        cols[j] = max(cols[j], width(v))
+        count[j] += 1
+    cols = [max(w, 1.0) if n < X.rows else w for w, n in zip(cols, count, strict=True)]
+    return sum(cols) + 2 * X.cols + 1
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _basic_width(expr: sp.Basic) -> float:
     if isinstance(expr, sp.Symbol):
         return _name_width(expr.name)
     if isinstance(expr, sp.Number):

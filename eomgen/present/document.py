@@ -362,14 +362,15 @@ def tidy(expr: sp.Basic) -> sp.Basic:
     2*r1/(r1 + r2)**2
     """
     if isinstance(expr, sp.Add):
-        return sp.Add(*(tidy(a) for a in expr.args))
+        return _rebuilt(expr, sp.Add)
     if isinstance(expr, sp.Pow) and not expr.exp.is_negative:
-        return sp.Pow(tidy(expr.base), expr.exp)
+        base = tidy(expr.base)
+        return expr if base is expr.base else sp.Pow(base, expr.exp)
     if not isinstance(expr, sp.Mul):
         return expr
     num, den = sp.fraction(expr)
     if den == 1:
-        return sp.Mul(*(tidy(f) for f in expr.args))
+        return _rebuilt(expr, sp.Mul)
     if not _plain(den) or sp.count_ops(den) > _TIDY_OPS:
         return expr  # a long polynomial is left as it is (factoring it costs, rarely helps)
     den_f = sp.factor(den)
@@ -380,6 +381,14 @@ def tidy(expr: sp.Basic) -> sp.Basic:
     )
     out = num_f / den_f
     return out if sp.count_ops(out) < sp.count_ops(expr) else expr
+
+
+def _rebuilt(expr: sp.Basic, op: type[sp.Add] | type[sp.Mul]) -> sp.Basic:
+    """``op`` of the tidied arguments; ``expr`` itself when none changed (no re-sorting)."""
+    args = [tidy(a) for a in expr.args]
+    if all(new is old for new, old in zip(args, expr.args, strict=True)):
+        return expr
+    return op(*args)
 
 
 def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tuple[Row, ...]:

@@ -33,6 +33,7 @@ __all__ = [
     "column",
     "descending",
     "matrix_blocks",
+    "nonzeros",
     "operator_symbol",
     "ratio_rows",
     "shortest_form",
@@ -89,10 +90,37 @@ def column(items: Iterable[sp.Basic]) -> sp.Basic:
     return items[0] if len(items) == 1 else sp.Transpose(sp.Matrix([items]))
 
 
+#: A matrix with more rows than this is given by its nonzero entries even when it is
+#: narrow (the input matrix B of a 100-mass chain: one nonzero in 200 rows).
+_MATRIX_ROWS = 12
+
+
+def _whole(X: sp.MatrixBase) -> bool:
+    """Whether ``X`` is printed whole: few rows, and its columns fit on a line."""
+    if X.rows > _MATRIX_ROWS or 3 * X.cols + 1 > _MATRIX_WIDTH:
+        return False  # too tall, or too wide even with one-character entries
+    return width(X) <= _MATRIX_WIDTH
+
+
+def nonzeros(X: sp.MatrixBase) -> list[tuple[tuple[int, int], sp.Expr]]:
+    """Return the nonzero entries of a dense or sparse matrix, row by row.
+
+    Only the nonzeros are visited for a sparse matrix (:meth:`~sympy.matrices.MatrixBase.todok`).
+
+    Examples
+    --------
+    >>> nonzeros(sp.ImmutableSparseMatrix(2, 3, {(1, 0): 4, (0, 2): 5}))
+    [((0, 2), 5), ((1, 0), 4)]
+    """
+    return sorted(X.todok().items(), key=lambda item: item[0])
+
+
 def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
     """Return ``label = X`` rows in one block; a 1×1 matrix is shown as its entry.
 
-    A matrix too wide to print is given by its nonzero entries instead.
+    A matrix too wide to print on a line, or with more than 12 rows, is given by
+    its nonzero entries instead; dense and sparse matrices alike, only the
+    nonzeros are visited.
 
     Examples
     --------
@@ -102,21 +130,17 @@ def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
     rows: list[Row] = []
     blocks: list[Block] = []
     for label, X in matrices:
-        X = sp.Matrix(X)
+        if not isinstance(X, sp.MatrixBase):
+            X = sp.Matrix(X)
         if 0 in X.shape:
             continue  # no inputs: an empty B or D says nothing
         if X.shape == (1, 1):
             rows.append(Row(MatrixName(label), X[0, 0]))
-        elif width(X) <= _MATRIX_WIDTH:
+        elif _whole(X):
             rows.append(Row(MatrixName(label), X))
         else:
             base = sp.IndexedBase(MatrixName(label))
-            entries = tuple(
-                Row(base[i + 1, j + 1], X[i, j])
-                for i in range(X.rows)
-                for j in range(X.cols)
-                if X[i, j] != 0
-            )
+            entries = tuple(Row(base[i + 1, j + 1], v) for (i, j), v in nonzeros(X))
             blocks += [
                 Paragraph(line(f"The nonzero entries of {label} (the others are zero):")),
                 Equations(entries),
@@ -125,7 +149,7 @@ def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
 
 
 def _is_zero(X: sp.MatrixBase) -> bool:
-    return all(v == 0 for v in X)
+    return not X.todok()
 
 
 @document.register
