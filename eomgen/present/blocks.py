@@ -303,7 +303,7 @@ def matrix_width(X: sp.MatrixBase) -> float:
         cols[j] = max(cols[j], width(v))
         count[j] += 1
     cols = [max(w, 1.0) if n < X.rows else w for w, n in zip(cols, count, strict=True)]
-    return sum(cols) + 2 * X.cols + 1
+    return float(sum(cols) + 2 * X.cols + 1)
 
 
 @functools.lru_cache(maxsize=1 << 16)

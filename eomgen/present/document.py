@@ -373,12 +373,13 @@ def tidy(expr: sp.Basic) -> sp.Basic:
         return _rebuilt(expr, sp.Mul)
     if not _plain(den) or sp.count_ops(den) > _TIDY_OPS:
         return expr  # a long polynomial is left as it is (factoring it costs, rarely helps)
+    if _plain(num) and sp.count_ops(num) <= _TIDY_OPS:
+        num_f = sp.factor(num)
+    else:
+        num_f = _rebuilt(num, sp.Mul) if isinstance(num, sp.Mul) else tidy(num)
+        if num_f is num and den.is_Number:
+            return expr  # nothing to factor: c*x'^2/2 stays (a shortcut, the same result)
     den_f = sp.factor(den)
-    num_f = (
-        sp.factor(num)
-        if _plain(num) and sp.count_ops(num) <= _TIDY_OPS
-        else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
-    )
     out = num_f / den_f
     return out if sp.count_ops(out) < sp.count_ops(expr) else expr
 

@@ -78,15 +78,38 @@ def _vec(name: str) -> sp.Expr:
     return sp.Function(name, commutative=False)(t)
 
 
+class _Ellipsis(sp.Symbol):
+    r"""The elided middle of a long vector: :math:`\cdots` in LaTeX, ``...`` in text."""
+
+    def _latex(self, printer: Any) -> str:
+        return r"\cdots"
+
+    def _sympystr(self, printer: Any) -> str:
+        return "..."
+
+
+#: A vector of more items than this is written with its first three and its last one
+#: (:math:`[x_1\ x_2\ x_3 \cdots x_{200}]^T`); every item is listed elsewhere in the document.
+_COLUMN_ITEMS = 10
+
+
 def column(items: Iterable[sp.Basic]) -> sp.Basic:
-    """Return a column vector written as a transposed row (a lone item as itself).
+    r"""Return a column vector written as a transposed row (a lone item as itself).
+
+    A vector of more than 10 items shows its first three and its last, with
+    :math:`\cdots` between them (a bmatrix holds at most 10 columns).
 
     Examples
     --------
     >>> column([sp.Symbol("a"), sp.Symbol("b")]), column([sp.Symbol("a")])
     (Matrix([[a, b]]).T, a)
+    >>> from eomgen.present.text import text_math
+    >>> text_math(column(sp.symbols("x1:21")))
+    '[x1, x2, x3, ..., x20]^T'
     """
     items = list(items)
+    if len(items) > _COLUMN_ITEMS:
+        items = [*items[:3], _Ellipsis("cdots"), items[-1]]
     return items[0] if len(items) == 1 else sp.Transpose(sp.Matrix([items]))
 
 

@@ -23,6 +23,7 @@ m \ddot{x} + k x &= F
 
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 import unicodedata
@@ -237,11 +238,18 @@ def latex_math(expr: object) -> str:
     """
     if isinstance(expr, Ratio):
         return rf"\frac{{{join_terms(expr.num, latex_math)}}}{{{join_terms(expr.den, latex_math)}}}"
+    if isinstance(expr, sp.Basic) and not isinstance(expr, sp.MatrixBase):
+        return _printed(expr)  # a term is often printed more than once (action and reaction)
     out = _print(expr, mat_str="bmatrix", mat_delim="")
     if isinstance(expr, sp.MatrixBase) and r"\frac" in out:
         # fractions in a matrix at display size, with room between the rows
         out = out.replace(r"\frac", r"\dfrac").replace("\\\\", "\\\\[0.6ex]")
     return out
+
+
+@functools.lru_cache(maxsize=1 << 15)
+def _printed(expr: sp.Basic) -> str:
+    return _print(expr, mat_str="bmatrix", mat_delim="")
 
 
 def inline_latex(parts: Iterable[Inline], escape: Callable[[str], str] | None = None) -> str:

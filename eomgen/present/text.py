@@ -18,6 +18,7 @@ m*x'' + k*x = F
 
 from __future__ import annotations
 
+import functools
 import textwrap
 from collections.abc import Iterable
 
@@ -72,6 +73,13 @@ def text_math(expr: object) -> str:
     if isinstance(expr, sp.MatrixBase):
         rows = ("[" + ", ".join(text_math(x) for x in expr.row(i)) + "]" for i in range(expr.rows))
         return "[" + ", ".join(rows) + "]"
+    if isinstance(expr, sp.Basic):
+        return _printed(expr)
+    return _print(expr)
+
+
+@functools.lru_cache(maxsize=1 << 15)
+def _printed(expr: sp.Basic) -> str:
     return _print(expr)
 
 
