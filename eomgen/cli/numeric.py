@@ -295,6 +295,20 @@ def _bound_transfer(lin: Any, u: str, y: str, vals: dict[Any, float]) -> Any:
     return bind(eg.transfer(lin.subs(exact), u, y), vals)
 
 
+#: A transfer function with more zeros than this lists them in a table of their own,
+#: one zero (or conjugate pair) per row, instead of in one cell of its row.
+ZEROS_INLINE = 6
+
+
+def _zero_rows(zeros: list[complex]) -> list[list[Any]]:
+    """One row per real zero or conjugate pair (``a ± bj``), as the poles table orders them."""
+    upper = (z for z in zeros if z.imag >= -1e-12 * (1 + abs(z)))
+    return [
+        [f"{_fmt(z.real)} ± {_fmt(abs(z.imag))}j" if z.imag else _fmt(z.real)]
+        for z in sorted(upper, key=lambda z: (-z.real, z.imag))
+    ]
+
+
 #: Above this many poles analyze skips the step figures of a large chain (a dense simulation).
 STEP_ORDER = 200
 
@@ -346,13 +360,17 @@ def analyze_command(args: argparse.Namespace) -> int:
                     f"beyond {STEP_ORDER} (run eomgen step for the response)."
                 )
         gain_unit = _gain_unit(H.unit, _input_role(system, u))
+        zeros = [complex(z) for z in H.zeros]
+        listed = len(zeros) > ZEROS_INLINE  # many zeros: a table of their own, below
         sections.append(
             (
                 f"Transfer function {H.output}/{u}",
                 ["zeros [1/s]", "dc gain", "settling 2% [s]", "settling 5% [s]", "overshoot [%]"],
                 [
                     [
-                        ", ".join(_fmt(complex(z)) for z in H.zeros) or "none",
+                        f"{len(zeros)}, listed below"
+                        if listed
+                        else ", ".join(_fmt(z) for z in zeros) or "none",
                         _quantity(gain, gain_unit, args.units),
                         info and info.settling_time_2pct,
                         info and info.settling_time_5pct,
@@ -361,6 +379,8 @@ def analyze_command(args: argparse.Namespace) -> int:
                 ],
             )
         )
+        if listed:
+            sections.append((f"Zeros of {H.output}/{u}", ["zero [1/s]"], _zero_rows(zeros)))
         tfs.append(
             {
                 "input": u,

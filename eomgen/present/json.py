@@ -1,8 +1,11 @@
 """JSON output: :func:`to_json` returns plain dicts that :func:`json.dumps` accepts.
 
 Every expression becomes ``{"text": ..., "latex": ...}`` (printed by
-:func:`eomgen.notation.text` and :func:`eomgen.notation.latex`); matrices are
-lists of rows of such dicts; numbers stay numbers.
+:func:`eomgen.notation.text` and :func:`eomgen.notation.latex`); a matrix of at most 400 entries is a list of rows of
+such dicts, a larger one ``{"shape": [rows, columns], "nonzeros": [...]}`` with one
+``{"row", "column", "text", "latex"}`` per nonzero entry (rows and columns counted
+from 0), so the output of a large sparse model is proportional to its nonzeros;
+numbers stay numbers.
 
 Examples
 --------
@@ -26,25 +29,49 @@ from eomgen.derivation import EOM, Derivation, Step
 from eomgen.linear import LinearModel, StateSpace, TransferFunction
 from eomgen.model import System
 from eomgen.notation import latex, text
+from eomgen.present.forms import nonzeros
 from eomgen.present.report import Report, TransferEntry
 from eomgen.present.summary import TransferReport
 
-__all__ = ["expression", "to_json"]
+__all__ = ["DENSE_ENTRIES", "expression", "to_json"]
 
 
-def expression(expr: object) -> dict[str, str] | list[Any] | None:
-    """Return ``{"text", "latex"}`` for an expression, nested lists for a matrix.
+#: A matrix with more entries than this is written by its nonzero entries.
+DENSE_ENTRIES = 400
+
+
+def expression(expr: object) -> dict[str, Any] | list[Any] | None:
+    """Return ``{"text", "latex"}`` for an expression, nested lists for a small matrix.
+
+    A matrix of more than :data:`DENSE_ENTRIES` entries is
+    ``{"shape": [rows, columns], "nonzeros": [{"row", "column", "text", "latex"}, ...]}``
+    (counted from 0, row by row); only its nonzeros are visited.
 
     Examples
     --------
     >>> expression(sp.Matrix([[sp.Symbol("k")]]))
     [[{'text': 'k', 'latex': 'k'}]]
+    >>> big = expression(sp.SparseMatrix(30, 30, {(2, 5): sp.Symbol("k")}))
+    >>> big["shape"], big["nonzeros"]
+    ([30, 30], [{'row': 2, 'column': 5, 'text': 'k', 'latex': 'k'}])
     """
     if expr is None:
         return None
     if isinstance(expr, sp.MatrixBase):
-        return [[expression(expr[i, j]) for j in range(expr.cols)] for i in range(expr.rows)]
+        if expr.rows * expr.cols <= DENSE_ENTRIES:
+            return [[expression(expr[i, j]) for j in range(expr.cols)] for i in range(expr.rows)]
+        return {
+            "shape": [expr.rows, expr.cols],
+            "nonzeros": [
+                {"row": i, "column": j, "text": text(v), "latex": latex(v)}
+                for (i, j), v in nonzeros(expr)
+            ],
+        }
     return {"text": text(expr), "latex": latex(expr)}
+
+
+def _matrix(X: object) -> sp.MatrixBase:
+    return X if isinstance(X, sp.MatrixBase) else sp.Matrix(X)
 
 
 def _column(items: object) -> list[Any]:
@@ -151,7 +178,7 @@ def _(eom: EOM) -> dict[str, Any]:
         "inputs": [u.func.__name__ for u in eom.inputs],
         "linear": eom.is_linear,
         "equations": [{"lhs": expression(e.lhs), "rhs": expression(e.rhs)} for e in eom.equations],
-        "mass_matrix": expression(sp.Matrix(eom.mass_matrix)),
+        "mass_matrix": expression(_matrix(eom.mass_matrix)),
         "forcing": _column(eom.forcing),
     }
 
@@ -176,7 +203,7 @@ def _(lin: LinearModel) -> dict[str, Any]:
         "coordinates": list(lin.names),
         "inputs": [u.func.__name__ for u in lin.inputs],
         **{
-            name: expression(sp.Matrix(X))
+            name: expression(_matrix(X))
             for name, X in (
                 ("M", lin.M),
                 ("C", lin.C),

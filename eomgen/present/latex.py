@@ -54,7 +54,15 @@ from eomgen.present.blocks import (
 )
 from eomgen.present.document import document
 
-__all__ = ["align_lines", "escape_text", "number_latex", "to_latex", "unit_latex"]
+__all__ = [
+    "DISPLAY_LINES",
+    "align_displays",
+    "align_lines",
+    "escape_text",
+    "number_latex",
+    "to_latex",
+    "unit_latex",
+]
 
 #: Estimated width (in characters) of one displayed line.
 LINE_WIDTH = 64
@@ -339,6 +347,40 @@ def align_lines(
     return out
 
 
+#: At most this many lines go in one display (``align*``): TeX holds a whole display in
+#: memory, and the nonzero entries of a large model's matrices run to thousands of rows.
+DISPLAY_LINES = 200
+
+
+def align_displays(
+    rows: Iterable[Row],
+    line_width: float = LINE_WIDTH,
+    printer: Callable[[sp.Basic], str] = latex_math,
+    limit: int = DISPLAY_LINES,
+) -> list[list[str]]:
+    r"""Return the aligned lines of ``rows`` (:func:`align_lines`) split into displays.
+
+    A display holds at most ``limit`` lines; a new one begins at a row with a left
+    side (a chain ``= ...`` stays with its row) unless one row alone is longer.
+
+    Examples
+    --------
+    >>> a, b = sp.symbols("a b")
+    >>> align_displays([Row(a, b), Row(None, 2 * b), Row(b, a)], limit=2)
+    [['a &= b', '&= 2 b'], ['b &= a']]
+    """
+    out: list[list[str]] = [[]]
+    for row in rows:
+        lines = align_lines([row], line_width, printer)
+        if out[-1] and row.lhs is not None and len(out[-1]) + len(lines) > limit:
+            out.append([])
+        for text in lines:
+            if len(out[-1]) >= limit:
+                out.append([])  # one very long row goes on in the next display
+            out[-1].append(text)
+    return out
+
+
 def _tall(text: str) -> bool:
     return any(k in text for k in (r"\frac", "matrix", r"\partial"))
 
@@ -394,7 +436,10 @@ def render_block(block: Block) -> str:
         case Paragraph(content=content):
             return inline_latex(content)
         case Equations(rows=rows):
-            return "\\begin{align*}\n" + _stack(align_lines(rows)) + "\n\\end{align*}"
+            return "\n".join(
+                "\\begin{align*}\n" + _stack(lines) + "\n\\end{align*}"
+                for lines in align_displays(rows)
+            )
         case Items(items=items):
             inner = "\n".join(rf"\item {inline_latex(i)}" for i in items)
             return "\\begin{itemize}\\setlength{\\itemsep}{0pt}\n" + inner + "\n\\end{itemize}"

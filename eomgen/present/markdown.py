@@ -31,7 +31,7 @@ from eomgen.present.blocks import (
 from eomgen.present.document import document
 from eomgen.present.latex import (
     LINE_WIDTH,
-    align_lines,
+    align_displays,
     inline_latex,
 )
 
@@ -69,8 +69,10 @@ def _block(block: Block, numbers: list[int]) -> str:
         case Paragraph(content=content):
             return _inline(content)
         case Equations(rows=rows):
-            lines = align_lines(rows, LINE_WIDTH + 16)
-            return "$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}\n$$"
+            return "\n\n".join(
+                "$$\n\\begin{aligned}\n" + " \\\\\n".join(lines) + "\n\\end{aligned}\n$$"
+                for lines in align_displays(rows, LINE_WIDTH + 16)
+            )
         case Items(items=items):
             return "\n".join(f"- {_inline(i)}" for i in items)
         case Figure():

@@ -105,9 +105,18 @@ def _(H: BoundTransferFunction, *, units: str = "SI") -> Document:
     return Document(H.title or f"{H.output}/{H.input}", tuple(blocks))
 
 
-def _matrix(X: Any) -> sp.Matrix:
-    X = np.atleast_2d(np.asarray(X, dtype=float))
-    return sp.Matrix(X.shape[0], X.shape[1], [number(v) for v in X.ravel()])
+def _matrix(X: Any) -> sp.MatrixBase:
+    """The numbers of an array (dense, or scipy sparse) as a sympy matrix of their nonzeros."""
+    if hasattr(X, "tocoo"):  # a scipy sparse matrix: its nonzeros only
+        coo = X.tocoo()
+        rows, cols, vals = coo.row, coo.col, coo.data
+        shape = coo.shape
+    else:
+        dense = np.atleast_2d(np.asarray(X, dtype=float))
+        rows, cols = np.nonzero(dense)
+        vals, shape = dense[rows, cols], dense.shape
+    entries = {(int(i), int(j)): number(v) for i, j, v in zip(rows, cols, vals, strict=True) if v}
+    return sp.ImmutableSparseMatrix(shape[0], shape[1], entries)
 
 
 @document.register
@@ -136,6 +145,14 @@ def _(ss: BoundStateSpace, *, units: str = "SI") -> Document:
     return Document(ss.title or "State space", tuple(blocks))
 
 
+def _size(X: Any) -> int:
+    return int(np.prod(X.shape)) if hasattr(X, "tocoo") else int(np.size(X))
+
+
+def _any(X: Any) -> bool:
+    return bool(X.count_nonzero()) if hasattr(X, "tocoo") else bool(np.any(np.asarray(X) != 0))
+
+
 @document.register
 def _(lin: BoundLinearModel, *, units: str = "SI") -> Document:
     mats = [
@@ -146,11 +163,7 @@ def _(lin: BoundLinearModel, *, units: str = "SI") -> Document:
         ("B_1", lin.B1),
         ("B_2", lin.B2),
     ]
-    shown = [
-        (n, _matrix(X))
-        for n, X in mats
-        if np.size(X) and (n in "MCK" or np.any(np.asarray(X) != 0))
-    ]
+    shown = [(n, _matrix(X)) for n, X in mats if _size(X) and (n in "MCK" or _any(X))]
     rates = {"B_0": "u", "B_1": "u'", "B_2": "u''"}
     rhs = " + ".join(f"{n} {rates[n]}" for n, _ in shown if n in rates) or "0"
     blocks: list[Block] = [

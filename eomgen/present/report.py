@@ -64,6 +64,7 @@ from eomgen.present.forms import MatrixName, descending, signal, tf_rows
 
 __all__ = [
     "MAX_COORDINATES",
+    "MAX_DRAWN",
     "MAX_TERMS",
     "Report",
     "TransferEntry",
@@ -75,6 +76,10 @@ __all__ = [
 
 #: Polynomials with more terms than this are described, not printed.
 MAX_TERMS = 200
+#: Beyond this many coordinates the document has no drawings (schematic, free-body
+#: diagrams): a drawing of more bodies is not legible on a page, and laying one out costs
+#: more than the whole rest of the document (docs/cli.md, "Large models").
+MAX_DRAWN = 12
 #: Beyond this many coordinates the symbolic determinants are not formed at all: a coupled
 #: model's expand to about 4^N terms (N = 5 is already over MAX_TERMS), so they would not be
 #: printed anyway, and forming them costs minutes and gigabytes (a 100-mass chain: over 10 GB).
@@ -295,13 +300,15 @@ def _kinematic(step: Step) -> bool:
     return step.kind == "kinematics"
 
 
-def _method_blocks(d: Derivation, names: dict[str, sp.Basic], skip_kinematics: bool) -> list[Block]:
+def _method_blocks(
+    d: Derivation, names: dict[str, sp.Basic], skip_kinematics: bool, drawn: bool
+) -> list[Block]:
     blocks: list[Block] = [Heading(1, line(f"Derivation by {method_title(d)}"))]
     order = coordinate_order(d)
     for st in d.steps:
         if not (skip_kinematics and _kinematic(st)):
             more = step_blocks(st, names, order)
-            if st.kind == "fbd" and st.body:
+            if drawn and st.kind == "fbd" and st.body:
                 more.insert(1, Figure(d, st.body))  # the diagram next to its equations
             blocks += more
     return blocks
@@ -364,7 +371,19 @@ def _linear_blocks(r: Report, units: str) -> list[Block]:
 def _(r: Report, *, units: str = "SI") -> Document:
     sysdoc = document(r.system, units=units)
     blocks: list[Block] = list(sysdoc.blocks)
-    blocks.insert(1, Figure(r.system))  # the schematic, under the system's heading
+    n = len(r.system.coordinates)
+    drawn = n <= MAX_DRAWN
+    blocks.insert(  # the schematic, under the system's heading
+        1,
+        Figure(r.system)
+        if drawn
+        else Paragraph(
+            line(
+                f"The system has {n} coordinates: beyond {MAX_DRAWN} the schematic and the "
+                "free-body diagrams are not drawn (every equation is still written out)."
+            )
+        ),
+    )
     first = r.derivations[0]
     names = derivation_names(first)
     kin = [st for st in first.steps if _kinematic(st)]
@@ -373,7 +392,7 @@ def _(r: Report, *, units: str = "SI") -> Document:
         for st in kin:
             blocks += step_blocks(st, names, coordinate_order(first))
     for d in r.derivations:
-        blocks += _method_blocks(d, derivation_names(d), skip_kinematics=bool(kin))
+        blocks += _method_blocks(d, derivation_names(d), skip_kinematics=bool(kin), drawn=drawn)
     blocks.append(Heading(1, line("Result")))
     text = "" if r.agree is None else _agreement(r) + " "
     kind = "linear" if r.eom.is_linear else "nonlinear"
