@@ -47,6 +47,7 @@ def main() -> None:
 
     import eomgen as eg
     from eomgen.present import blocks, latex, report, text, to_json, to_latex, to_markdown, to_text
+    from eomgen.present import json as json_format
     from eomgen.present.document import document
 
     sizes = [5, 20] if args.quick else args.sizes
@@ -58,7 +59,7 @@ def main() -> None:
     points = []
     for n in sizes:
         sp.core.cache.clear_cache()
-        for cached in (latex._printed, text._printed, blocks._basic_width):
+        for cached in (latex._printed, text._printed, blocks._basic_width, json_format._printed):
             cached.cache_clear()
         system = eg.loads(make(n))
         t0 = time.perf_counter()

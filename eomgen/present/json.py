@@ -62,11 +62,16 @@ def expression(expr: object) -> dict[str, Any] | list[Any] | None:
             return [[expression(expr[i, j]) for j in range(expr.cols)] for i in range(expr.rows)]
         return {
             "shape": [expr.rows, expr.cols],
-            "nonzeros": [
-                {"row": i, "column": j, "text": text(v), "latex": latex(v)}
-                for (i, j), v in nonzeros(expr)
-            ],
+            "nonzeros": [{"row": i, "column": j, **_printed(v)} for (i, j), v in nonzeros(expr)],
         }
+    if isinstance(expr, sp.Basic):
+        return dict(_printed(expr))
+    return {"text": text(expr), "latex": latex(expr)}
+
+
+@functools.lru_cache(maxsize=1 << 15)
+def _printed(expr: sp.Basic) -> dict[str, str]:
+    """Both printings of an expression, once (the zeros of a matrix, a repeated term)."""
     return {"text": text(expr), "latex": latex(expr)}
 
 
