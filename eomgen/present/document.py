@@ -44,6 +44,7 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     line,
+    ordered_terms,
     prose,
 )
 
@@ -329,7 +330,7 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
                 best = min(best, (0, -order, rank[name]))
         return best
 
-    return tuple(sorted(side.as_ordered_terms(), key=key))
+    return tuple(sorted(ordered_terms(side), key=key))
 
 
 def _plain(expr: sp.Basic) -> bool:

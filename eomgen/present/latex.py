@@ -50,6 +50,7 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     join_terms,
+    ordered_terms,
     width,
 )
 from eomgen.present.document import document
@@ -291,7 +292,7 @@ def _terms(side: Side) -> list[sp.Basic]:
     if isinstance(side, tuple):
         return list(side) or [sp.Integer(0)]
     if isinstance(side, sp.Add):
-        return textbook_order(list(side.as_ordered_terms()))
+        return textbook_order(ordered_terms(side))
     return [side]  # type: ignore[list-item]
 
 

@@ -43,6 +43,7 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     join_terms,
+    ordered_terms,
 )
 from eomgen.present.document import document
 
@@ -103,7 +104,7 @@ def _side(side: Side) -> list[str]:
     if isinstance(side, tuple):
         terms = list(side)
     elif isinstance(side, sp.Add):
-        terms = textbook_order(list(side.as_ordered_terms()))
+        terms = textbook_order(ordered_terms(side))
     else:
         return [text_math(side)]
     first, *rest = terms
