@@ -115,13 +115,18 @@ def _element(e: object) -> dict[str, Any]:
         v = getattr(e, f.name)
         if f.name == "name" or v is None:
             continue
-        if isinstance(v, sp.Basic):
-            out[f.name] = expression(v)
-        elif isinstance(v, tuple):
-            out[f.name] = list(v)
-        else:
-            out[f.name] = getattr(v, "value", v)
+        out[f.name] = _field(v)
     return out
+
+
+def _field(v: object) -> Any:
+    """An element's field: an expression as text and LaTeX; a tuple (a bar's points
+    ``(node, position)``) as a list of the same."""
+    if isinstance(v, sp.Basic):
+        return expression(v)
+    if isinstance(v, tuple | list):
+        return [_field(x) for x in v]
+    return getattr(v, "value", v)
 
 
 @to_json.register
