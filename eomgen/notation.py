@@ -344,7 +344,7 @@ class _LatexPrinter(VectorLatexPrinter):
         # A coordinate's time derivative prints as sympy.physics.vector prints it, without
         # its re-evaluation (``doit``), which costs milliseconds on every dotted term.
         f, n = der.expr, der.derivative_count
-        t_ = dynamicsymbols._t
+        t_ = dynamicsymbols._t  # type: ignore[attr-defined]  # sympy's time symbol, as its printer tests
         if (
             1 <= n <= len(self._DOTS)
             and isinstance(f, AppliedUndef)
@@ -353,7 +353,7 @@ class _LatexPrinter(VectorLatexPrinter):
         ):
             base, *sub = self._print_Function(f).split("_", 1)
             return rf"{self._DOTS[n - 1]}{{{base}}}" + (f"_{sub[0]}" if sub else "")
-        return str(super()._print_Derivative(der))
+        return str(super()._print_Derivative(der))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
     def _print_Function(self, expr: Any, exp: Any = None) -> str:
         # Coordinates and inputs print without "(t)"; ordinary functions as usual.

@@ -342,7 +342,7 @@ def _basic_width(expr: sp.Basic) -> float:
 _FAST_TERMS = 32
 
 
-def ordered_terms(expr: sp.Basic) -> list[sp.Basic]:
+def ordered_terms(expr: sp.Expr) -> list[sp.Basic]:
     """Return ``expr.as_ordered_terms()``, the same list, in O(n log n) for a long sum.
 
     sympy orders the terms of a sum by their exponent vectors over *every*
