@@ -339,7 +339,7 @@ def _basic_width(expr: sp.Basic) -> float:
 
 
 #: Sums of at most this many terms are ordered by sympy itself.
-_FAST_TERMS = 32
+_FAST_TERMS = 256
 
 
 def ordered_terms(expr: sp.Expr) -> list[sp.Basic]:
@@ -354,8 +354,8 @@ def ordered_terms(expr: sp.Expr) -> list[sp.Basic]:
 
     Examples
     --------
-    >>> x = sp.symbols("x1:41")
-    >>> e = sum(i * x[i] ** 2 - x[i - 1] * x[i] / 3 for i in range(1, 40))
+    >>> x = sp.symbols("x1:301")
+    >>> e = sum(i * x[i] ** 2 - x[i - 1] * x[i] / 3 for i in range(1, 300))
     >>> ordered_terms(e) == e.as_ordered_terms()
     True
     """

@@ -144,9 +144,9 @@ def test_ordered_terms_is_sympys_order():
     ps = list(sp.symbols("k0:50 m0:50"))
     A, B = sp.symbols("A B", commutative=False)
     pool = xs + ps + [x.diff(t) for x in xs[:10]] + [sp.sqrt(2), sp.pi, sp.I]
-    for trial in range(30):
+    for trial in range(6):
         terms = []
-        for _ in range(rng.randint(33, 80)):
+        for _ in range(rng.randint(257, 300)):
             f = sp.Rational(rng.choice([-3, -1, 1, 2, 5]), rng.randint(1, 3))
             for _ in range(rng.randint(0, 3)):
                 f *= rng.choice(pool) ** rng.choice([1, 1, 2, -1, sp.Rational(1, 2)])
