@@ -40,6 +40,7 @@ __all__ = [
     "equation",
     "input_function",
     "latex",
+    "ordered_terms",
     "parameter",
     "partial",
     "product",
@@ -158,6 +159,74 @@ def _has_fraction(term: sp.Basic) -> bool:
         for p in sp.preorder_traversal(term)
         if isinstance(p, sp.Pow)
     )
+
+
+#: Sums of at most this many terms are ordered by sympy itself.
+_FAST_TERMS = 256
+
+
+def ordered_terms(expr: sp.Expr) -> list[sp.Basic]:
+    """Return ``expr.as_ordered_terms()``, the same list, in O(n log n) for a long sum.
+
+    sympy orders the terms of a sum by their exponent vectors over *every*
+    generator of the sum, so the 2000 terms of a chain's kinetic energy cost
+    2000 × 4000 exponents per comparison. Here each term's nonzero exponents alone
+    form a key that sorts the same way (lexicographic, highest first; then the
+    noncommutative factors and the coefficient, as sympy does), and Python's stable
+    sort keeps sympy's order among equal keys.
+
+    Examples
+    --------
+    >>> x = sp.symbols("x1:301")
+    >>> e = sum(i * x[i] ** 2 - x[i - 1] * x[i] / 3 for i in range(1, 300))
+    >>> ordered_terms(e) == e.as_ordered_terms()
+    True
+    """
+    args = sp.Add.make_args(expr)
+    if len(args) <= _FAST_TERMS:
+        return list(expr.as_ordered_terms())
+    from sympy.core.exprtools import decompose_power
+    from sympy.core.sorting import default_sort_key
+
+    rows: list[tuple[sp.Basic, complex, dict[sp.Basic, int], list[sp.Basic]]] = []
+    gens: set[sp.Basic] = set()
+    for term in args:
+        if term.is_Order:
+            return list(expr.as_ordered_terms())
+        number, rest = term.as_coeff_Mul()
+        coeff = complex(number)
+        cpart: dict[sp.Basic, int] = {}
+        ncpart: list[sp.Basic] = []
+        if rest is not sp.S.One:
+            for factor in sp.Mul.make_args(rest):
+                if factor.is_number:
+                    try:
+                        coeff *= complex(factor)
+                    except (TypeError, ValueError):
+                        pass
+                    else:
+                        continue
+                if factor.is_commutative:
+                    base, exp = decompose_power(factor)
+                    cpart[base] = exp
+                    gens.add(base)
+                else:
+                    ncpart.append(factor)
+        rows.append((term, coeff, cpart, ncpart))
+    index = {g: i for i, g in enumerate(sorted(gens, key=default_sort_key))}
+
+    def key(row: tuple[sp.Basic, complex, dict[sp.Basic, int], list[sp.Basic]]) -> tuple[Any, ...]:
+        _, coeff, cpart, ncpart = row
+        # the dense vector's descending lexicographic order, from its nonzeros: an
+        # entry sorts before an absent one (0) when positive, after it when negative
+        monom = tuple(
+            (0, k, -e) if e > 0 else (2, -k, -e)
+            for k, e in sorted((index[b], e) for b, e in cpart.items())
+        )
+        nc = tuple(f.sort_key() for f in ncpart)
+        return (*monom, (1,)), nc, ((bool(coeff.imag), coeff.imag), (coeff.real, coeff.imag))
+
+    return [row[0] for row in sorted(rows, key=key)]
 
 
 def textbook_order(terms: list[sp.Basic]) -> list[sp.Basic]:
@@ -332,6 +401,8 @@ class _LatexPrinter(VectorLatexPrinter):
         return base, supers, [rf"\mathrm{{{x}}}" if _wordy(x) else x for x in subs]
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        if (order or self.order) is None:  # sympy's default order, found in O(n log n)
+            return textbook_order(ordered_terms(expr))
         return textbook_order(super()._as_ordered_terms(expr, order=order))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
     def _print_Mul(self, expr: Any) -> str:
@@ -472,6 +543,8 @@ class _StrPrinter(VectorStrPrinter):
     """sympy's string printer with ``x'`` for derivatives; sums in textbook order (x2 - x1)."""
 
     def _as_ordered_terms(self, expr: Any, order: Any = None) -> list[sp.Basic]:
+        if (order or self.order) is None:  # sympy's default order, found in O(n log n)
+            return textbook_order(ordered_terms(expr))
         return textbook_order(super()._as_ordered_terms(expr, order=order))  # type: ignore[no-untyped-call]  # sympy's printers are unannotated
 
     def _print_Mul(self, expr: Any) -> str:

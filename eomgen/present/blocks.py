@@ -29,6 +29,8 @@ from typing import TypeAlias
 import sympy as sp
 from sympy.core.alphabets import greeks
 
+from eomgen.notation import ordered_terms
+
 __all__ = [
     "Block",
     "Document",
@@ -336,74 +338,6 @@ def _basic_width(expr: sp.Basic) -> float:
     if expr.args:
         return sum(width(a) for a in expr.args) + 3
     return len(str(expr))
-
-
-#: Sums of at most this many terms are ordered by sympy itself.
-_FAST_TERMS = 256
-
-
-def ordered_terms(expr: sp.Expr) -> list[sp.Basic]:
-    """Return ``expr.as_ordered_terms()``, the same list, in O(n log n) for a long sum.
-
-    sympy orders the terms of a sum by their exponent vectors over *every*
-    generator of the sum, so the 2000 terms of a chain's kinetic energy cost
-    2000 × 4000 exponents per comparison. Here each term's nonzero exponents alone
-    form a key that sorts the same way (lexicographic, highest first; then the
-    noncommutative factors and the coefficient, as sympy does), and Python's stable
-    sort keeps sympy's order among equal keys.
-
-    Examples
-    --------
-    >>> x = sp.symbols("x1:301")
-    >>> e = sum(i * x[i] ** 2 - x[i - 1] * x[i] / 3 for i in range(1, 300))
-    >>> ordered_terms(e) == e.as_ordered_terms()
-    True
-    """
-    args = sp.Add.make_args(expr)
-    if len(args) <= _FAST_TERMS:
-        return list(expr.as_ordered_terms())
-    from sympy.core.exprtools import decompose_power
-    from sympy.core.sorting import default_sort_key
-
-    rows = []
-    gens: set[sp.Basic] = set()
-    for term in args:
-        if term.is_Order:
-            return list(expr.as_ordered_terms())
-        number, rest = term.as_coeff_Mul()
-        coeff = complex(number)
-        cpart: dict[sp.Basic, int] = {}
-        ncpart: list[sp.Basic] = []
-        if rest is not sp.S.One:
-            for factor in sp.Mul.make_args(rest):
-                if factor.is_number:
-                    try:
-                        coeff *= complex(factor)
-                    except (TypeError, ValueError):
-                        pass
-                    else:
-                        continue
-                if factor.is_commutative:
-                    base, exp = decompose_power(factor)
-                    cpart[base] = exp
-                    gens.add(base)
-                else:
-                    ncpart.append(factor)
-        rows.append((term, coeff, cpart, ncpart))
-    index = {g: i for i, g in enumerate(sorted(gens, key=default_sort_key))}
-
-    def key(row: tuple[sp.Basic, complex, dict[sp.Basic, int], list[sp.Basic]]) -> tuple:  # type: ignore[type-arg]
-        _, coeff, cpart, ncpart = row
-        # the dense vector's descending lexicographic order, from its nonzeros: an
-        # entry sorts before an absent one (0) when positive, after it when negative
-        monom = tuple(
-            (0, k, -e) if e > 0 else (2, -k, -e)
-            for k, e in sorted((index[b], e) for b, e in cpart.items())
-        )
-        nc = tuple(f.sort_key() for f in ncpart)
-        return (*monom, (1,)), nc, ((bool(coeff.imag), coeff.imag), (coeff.real, coeff.imag))
-
-    return [row[0] for row in sorted(rows, key=key)]
 
 
 def _negative(term: sp.Basic) -> bool:
