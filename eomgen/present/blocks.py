@@ -309,7 +309,7 @@ def matrix_width(X: sp.MatrixBase) -> float:
     return float(sum(cols) + 2 * X.cols + 1)
 
 
-@functools.lru_cache(maxsize=1 << 16)
+@functools.lru_cache(maxsize=1 << 18)
 def _basic_width(expr: sp.Basic) -> float:
     if isinstance(expr, sp.Symbol):
         return _name_width(expr.name)

@@ -69,7 +69,7 @@ def expression(expr: object) -> dict[str, Any] | list[Any] | None:
     return {"text": text(expr), "latex": latex(expr)}
 
 
-@functools.lru_cache(maxsize=1 << 15)
+@functools.lru_cache(maxsize=1 << 18)
 def _printed(expr: sp.Basic) -> dict[str, str]:
     """Both printings of an expression, once (the zeros of a matrix, a repeated term)."""
     return {"text": text(expr), "latex": latex(expr)}

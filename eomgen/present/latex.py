@@ -256,7 +256,7 @@ def latex_math(expr: object) -> str:
     return out
 
 
-@functools.lru_cache(maxsize=1 << 15)
+@functools.lru_cache(maxsize=1 << 18)
 def _printed(expr: sp.Basic) -> str:
     return _print(expr, mat_str="bmatrix", mat_delim="")
 

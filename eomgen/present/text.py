@@ -79,7 +79,7 @@ def text_math(expr: object) -> str:
     return _print(expr)
 
 
-@functools.lru_cache(maxsize=1 << 15)
+@functools.lru_cache(maxsize=1 << 18)
 def _printed(expr: sp.Basic) -> str:
     return _print(expr)
 
