@@ -369,6 +369,8 @@ def tidy(expr: sp.Basic) -> sp.Basic:
         return expr if base is expr.base else sp.Pow(base, expr.exp)
     if not isinstance(expr, sp.Mul):
         return expr
+    if _no_denominator(expr):  # what sympy.fraction would find, without building num and den
+        return _rebuilt(expr, sp.Mul)
     num, den = sp.fraction(expr)
     if den == 1:
         return _rebuilt(expr, sp.Mul)
@@ -383,6 +385,18 @@ def tidy(expr: sp.Basic) -> sp.Basic:
     den_f = sp.factor(den)
     out = num_f / den_f
     return out if sp.count_ops(out) < sp.count_ops(expr) else expr
+
+
+def _no_denominator(expr: sp.Mul) -> bool:
+    """No factor that :func:`sympy.fraction` puts in the denominator (the check is safe:
+    an exponent of unknown sign counts as a denominator here)."""
+    for a in expr.args:
+        if a.is_commutative and (a.is_Pow or isinstance(a, sp.exp)):
+            if not a.as_base_exp()[1].is_positive:
+                return False
+        elif a.is_Rational and not a.is_Integer:
+            return False
+    return True
 
 
 def _rebuilt(expr: sp.Basic, op: type[sp.Add] | type[sp.Mul]) -> sp.Basic:
