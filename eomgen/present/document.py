@@ -301,6 +301,17 @@ def _ordered(lhs: sp.Basic) -> sp.Basic | tuple[sp.Basic, ...]:
     return tuple(sorted(lhs.args, key=key))
 
 
+_RANK: list[object] = [None, {}]  # the last coordinates' ranks: one list, many equations
+
+
+def _rank(coordinates: Sequence[str]) -> dict[str, int]:
+    """The position of each coordinate, built once for the list every equation shares
+    (building it per equation would cost N per equation, N^2 in all)."""
+    if _RANK[0] is not coordinates:
+        _RANK[:] = [coordinates, {name: i for i, name in enumerate(coordinates)}]
+    return _RANK[1]  # type: ignore[return-value]
+
+
 def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp.Basic, ...]:
     r"""Order a sum as a student writes an EOM: :math:`\ddot q` terms, then :math:`\dot q`, then q.
 
@@ -316,7 +327,7 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
     """
     if not isinstance(side, sp.Add) or not coordinates:
         return side
-    rank = {name: i for i, name in enumerate(coordinates)}
+    rank = _rank(coordinates)
 
     def key(term: sp.Basic) -> tuple[int, int, int]:
         best: tuple[int, int, int] = (1, 0, 0)
@@ -494,7 +505,8 @@ def coordinate_order(d: Derivation) -> tuple[str, ...]:
     """
     red = d.eom.reduction
     nodes = red.system.node_names if red is not None else ()
-    return tuple(d.eom.names) + tuple(n for n in nodes if n not in d.eom.names)
+    named = set(d.eom.names)
+    return tuple(d.eom.names) + tuple(n for n in nodes if n not in named)
 
 
 def method_title(d: Derivation) -> str:

@@ -389,8 +389,9 @@ def _(r: Report, *, units: str = "SI") -> Document:
     kin = [st for st in first.steps if _kinematic(st)]
     if kin:
         blocks.append(Heading(1, line("Kinematics")))
+        order = coordinate_order(first)
         for st in kin:
-            blocks += step_blocks(st, names, coordinate_order(first))
+            blocks += step_blocks(st, names, order)
     for d in r.derivations:
         blocks += _method_blocks(d, derivation_names(d), skip_kinematics=bool(kin), drawn=drawn)
     blocks.append(Heading(1, line("Result")))
