@@ -44,6 +44,7 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     line,
+    ordered_terms,
     prose,
 )
 
@@ -300,6 +301,17 @@ def _ordered(lhs: sp.Basic) -> sp.Basic | tuple[sp.Basic, ...]:
     return tuple(sorted(lhs.args, key=key))
 
 
+_RANK: list[object] = [None, {}]  # the last coordinates' ranks: one list, many equations
+
+
+def _rank(coordinates: Sequence[str]) -> dict[str, int]:
+    """The position of each coordinate, built once for the list every equation shares
+    (building it per equation would cost N per equation, N^2 in all)."""
+    if _RANK[0] is not coordinates:
+        _RANK[:] = [coordinates, {name: i for i, name in enumerate(coordinates)}]
+    return _RANK[1]  # type: ignore[return-value]
+
+
 def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp.Basic, ...]:
     r"""Order a sum as a student writes an EOM: :math:`\ddot q` terms, then :math:`\dot q`, then q.
 
@@ -315,7 +327,7 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
     """
     if not isinstance(side, sp.Add) or not coordinates:
         return side
-    rank = {name: i for i, name in enumerate(coordinates)}
+    rank = _rank(coordinates)
 
     def key(term: sp.Basic) -> tuple[int, int, int]:
         best: tuple[int, int, int] = (1, 0, 0)
@@ -329,7 +341,7 @@ def by_motion(side: sp.Basic, coordinates: Sequence[str]) -> sp.Basic | tuple[sp
                 best = min(best, (0, -order, rank[name]))
         return best
 
-    return tuple(sorted(side.as_ordered_terms(), key=key))
+    return tuple(sorted(ordered_terms(side), key=key))
 
 
 def _plain(expr: sp.Basic) -> bool:
@@ -362,24 +374,48 @@ def tidy(expr: sp.Basic) -> sp.Basic:
     2*r1/(r1 + r2)**2
     """
     if isinstance(expr, sp.Add):
-        return sp.Add(*(tidy(a) for a in expr.args))
+        return _rebuilt(expr, sp.Add)
     if isinstance(expr, sp.Pow) and not expr.exp.is_negative:
-        return sp.Pow(tidy(expr.base), expr.exp)
+        base = tidy(expr.base)
+        return expr if base is expr.base else sp.Pow(base, expr.exp)
     if not isinstance(expr, sp.Mul):
         return expr
+    if _no_denominator(expr):  # what sympy.fraction would find, without building num and den
+        return _rebuilt(expr, sp.Mul)
     num, den = sp.fraction(expr)
     if den == 1:
-        return sp.Mul(*(tidy(f) for f in expr.args))
+        return _rebuilt(expr, sp.Mul)
     if not _plain(den) or sp.count_ops(den) > _TIDY_OPS:
         return expr  # a long polynomial is left as it is (factoring it costs, rarely helps)
+    if _plain(num) and sp.count_ops(num) <= _TIDY_OPS:
+        num_f = sp.factor(num)
+    else:
+        num_f = _rebuilt(num, sp.Mul) if isinstance(num, sp.Mul) else tidy(num)
+        if num_f is num and den.is_Number:
+            return expr  # nothing to factor: c*x'^2/2 stays (a shortcut, the same result)
     den_f = sp.factor(den)
-    num_f = (
-        sp.factor(num)
-        if _plain(num) and sp.count_ops(num) <= _TIDY_OPS
-        else sp.Mul(*(tidy(f) for f in sp.Mul.make_args(num)))
-    )
     out = num_f / den_f
     return out if sp.count_ops(out) < sp.count_ops(expr) else expr
+
+
+def _no_denominator(expr: sp.Mul) -> bool:
+    """No factor that :func:`sympy.fraction` puts in the denominator (the check is safe:
+    an exponent of unknown sign counts as a denominator here)."""
+    for a in expr.args:
+        if a.is_commutative and (a.is_Pow or isinstance(a, sp.exp)):
+            if not a.as_base_exp()[1].is_positive:
+                return False
+        elif a.is_Rational and not a.is_Integer:
+            return False
+    return True
+
+
+def _rebuilt(expr: sp.Basic, op: type[sp.Add] | type[sp.Mul]) -> sp.Basic:
+    """``op`` of the tidied arguments; ``expr`` itself when none changed (no re-sorting)."""
+    args = [tidy(a) for a in expr.args]
+    if all(new is old for new, old in zip(args, expr.args, strict=True)):
+        return expr
+    return op(*args)
 
 
 def equation_rows(eqs: Iterable[sp.Eq], coordinates: Sequence[str] = ()) -> tuple[Row, ...]:
@@ -469,7 +505,8 @@ def coordinate_order(d: Derivation) -> tuple[str, ...]:
     """
     red = d.eom.reduction
     nodes = red.system.node_names if red is not None else ()
-    return tuple(d.eom.names) + tuple(n for n in nodes if n not in d.eom.names)
+    named = set(d.eom.names)
+    return tuple(d.eom.names) + tuple(n for n in nodes if n not in named)
 
 
 def method_title(d: Derivation) -> str:

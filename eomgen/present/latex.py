@@ -23,6 +23,7 @@ m \ddot{x} + k x &= F
 
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 import unicodedata
@@ -49,11 +50,20 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     join_terms,
+    ordered_terms,
     width,
 )
 from eomgen.present.document import document
 
-__all__ = ["align_lines", "escape_text", "number_latex", "to_latex", "unit_latex"]
+__all__ = [
+    "DISPLAY_LINES",
+    "align_displays",
+    "align_lines",
+    "escape_text",
+    "number_latex",
+    "to_latex",
+    "unit_latex",
+]
 
 #: Estimated width (in characters) of one displayed line.
 LINE_WIDTH = 64
@@ -240,11 +250,18 @@ def latex_math(expr: object) -> str:
     """
     if isinstance(expr, Ratio):
         return rf"\frac{{{join_terms(expr.num, latex_math)}}}{{{join_terms(expr.den, latex_math)}}}"
+    if isinstance(expr, sp.Basic) and not isinstance(expr, sp.MatrixBase):
+        return _printed(expr)  # a term is often printed more than once (action and reaction)
     out = _print(expr, mat_str="bmatrix", mat_delim="")
     if isinstance(expr, sp.MatrixBase) and r"\frac" in out:
         # fractions in a matrix at display size, with room between the rows
         out = out.replace(r"\frac", r"\dfrac").replace("\\\\", "\\\\[0.6ex]")
     return out
+
+
+@functools.lru_cache(maxsize=1 << 18)
+def _printed(expr: sp.Basic) -> str:
+    return _print(expr, mat_str="bmatrix", mat_delim="")
 
 
 def inline_latex(parts: Iterable[Inline], escape: Callable[[str], str] | None = None) -> str:
@@ -278,7 +295,7 @@ def _terms(side: Side) -> list[sp.Basic]:
     if isinstance(side, tuple):
         return list(side) or [sp.Integer(0)]
     if isinstance(side, sp.Add):
-        return textbook_order(list(side.as_ordered_terms()))
+        return textbook_order(ordered_terms(side))
     return [side]  # type: ignore[list-item]
 
 
@@ -331,6 +348,40 @@ def align_lines(
         chunks = _chunks(rhs, max(first, line_width / 3), line_width - 6)
         out.append(lead + _join(chunks[0], True, printer))
         out += [r"&\quad " + _join(c, False, printer) for c in chunks[1:]]
+    return out
+
+
+#: At most this many lines go in one display (``align*``): TeX holds a whole display in
+#: memory, and the nonzero entries of a large model's matrices run to thousands of rows.
+DISPLAY_LINES = 200
+
+
+def align_displays(
+    rows: Iterable[Row],
+    line_width: float = LINE_WIDTH,
+    printer: Callable[[sp.Basic], str] = latex_math,
+    limit: int = DISPLAY_LINES,
+) -> list[list[str]]:
+    r"""Return the aligned lines of ``rows`` (:func:`align_lines`) split into displays.
+
+    A display holds at most ``limit`` lines; a new one begins at a row with a left
+    side (a chain ``= ...`` stays with its row) unless one row alone is longer.
+
+    Examples
+    --------
+    >>> a, b = sp.symbols("a b")
+    >>> align_displays([Row(a, b), Row(None, 2 * b), Row(b, a)], limit=2)
+    [['a &= b', '&= 2 b'], ['b &= a']]
+    """
+    out: list[list[str]] = [[]]
+    for row in rows:
+        lines = align_lines([row], line_width, printer)
+        if out[-1] and row.lhs is not None and len(out[-1]) + len(lines) > limit:
+            out.append([])
+        for text in lines:
+            if len(out[-1]) >= limit:
+                out.append([])  # one very long row goes on in the next display
+            out[-1].append(text)
     return out
 
 
@@ -389,7 +440,10 @@ def render_block(block: Block) -> str:
         case Paragraph(content=content):
             return inline_latex(content)
         case Equations(rows=rows):
-            return "\\begin{align*}\n" + _stack(align_lines(rows)) + "\n\\end{align*}"
+            return "\n".join(
+                "\\begin{align*}\n" + _stack(lines) + "\n\\end{align*}"
+                for lines in align_displays(rows)
+            )
         case Items(items=items):
             inner = "\n".join(rf"\item {inline_latex(i)}" for i in items)
             return "\\begin{itemize}\\setlength{\\itemsep}{0pt}\n" + inner + "\n\\end{itemize}"

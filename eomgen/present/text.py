@@ -18,6 +18,7 @@ m*x'' + k*x = F
 
 from __future__ import annotations
 
+import functools
 import textwrap
 from collections.abc import Iterable
 
@@ -43,6 +44,7 @@ from eomgen.present.blocks import (
     Text,
     Unit,
     join_terms,
+    ordered_terms,
 )
 from eomgen.present.document import document
 
@@ -73,6 +75,13 @@ def text_math(expr: object) -> str:
     if isinstance(expr, sp.MatrixBase):
         rows = ("[" + ", ".join(text_math(x) for x in expr.row(i)) + "]" for i in range(expr.rows))
         return "[" + ", ".join(rows) + "]"
+    if isinstance(expr, sp.Basic):
+        return _printed(expr)
+    return _print(expr)
+
+
+@functools.lru_cache(maxsize=1 << 18)
+def _printed(expr: sp.Basic) -> str:
     return _print(expr)
 
 
@@ -96,7 +105,7 @@ def _side(side: Side) -> list[str]:
     if isinstance(side, tuple):
         terms = list(side)
     elif isinstance(side, sp.Add):
-        terms = textbook_order(list(side.as_ordered_terms()))
+        terms = textbook_order(ordered_terms(side))
     else:
         return [text_math(side)]
     first, *rest = terms
