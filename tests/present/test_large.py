@@ -25,10 +25,12 @@ from eomgen.notation import _LatexPrinter, t
 from eomgen.notation import latex as print_latex
 from eomgen.present import report, to_json, to_latex, to_markdown, to_text
 from eomgen.present.blocks import Document, Equations, Figure, Paragraph, Row, ordered_terms
-from eomgen.present.document import document
 from eomgen.present.forms import matrix_blocks
 from eomgen.present.latex import DISPLAY_LINES, align_displays
-from eomgen.present.report import MAX_DRAWN
+
+# `document` as report.py registered its types on it: a doctest run of document.py under
+# --import-mode=importlib can leave a second copy of that module in sys.modules
+from eomgen.present.report import MAX_DRAWN, document
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 from analyze_chain import chain_toml
