@@ -39,12 +39,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
-from sympy.polys.matrices import DomainMatrix
-from sympy.polys.matrices.exceptions import DMError
 
 from eomgen.errors import ModelError
 from eomgen.linear.generic import GenericPoint
 from eomgen.linear.mck import LinearModel
+from eomgen.linear.rows import Rows, solve
 from eomgen.notation import t
 
 __all__ = ["Descriptor", "Variable", "descriptor", "reduce_descriptor"]
@@ -69,44 +68,48 @@ class Descriptor:
     ``x0`` are the variables of the first-order form (``original``); ``P`` and
     ``Q`` express them in the current ``variables`` and the inputs' derivatives.
     ``B[k]`` and ``Q[k]`` multiply :math:`u^{(k)}`. Once :math:`E` is the
-    identity this is the ODE :math:`\dot x = Ax + \sum_k B_k u^{(k)}`.
+    identity this is the ODE :math:`\dot x = Ax + \sum_k B_k u^{(k)}`. The
+    matrices are sparse :class:`~eomgen.linear.rows.Rows` (``.to_sparse()``
+    gives the sympy matrix): every step walks their nonzeros only.
     """
 
-    E: sp.Matrix
-    A: sp.Matrix
-    B: tuple[sp.Matrix, ...]
+    E: Rows
+    A: Rows
+    B: tuple[Rows, ...]
     variables: tuple[Variable, ...]
     original: tuple[Variable, ...]
-    P: sp.Matrix
-    Q: tuple[sp.Matrix, ...]
+    P: Rows
+    Q: tuple[Rows, ...]
     system_name: str = ""
 
 
-def _cols(X: sp.MatrixBase, cols: list[int]) -> sp.Matrix:
-    return sp.Matrix(X.rows, len(cols), lambda i, j: X[i, cols[j]])
+def _by_column(X: sp.MatrixBase) -> dict[int, list[tuple[int, sp.Expr]]]:
+    out: dict[int, list[tuple[int, sp.Expr]]] = {}
+    for (i, j), e in X.todok().items():
+        out.setdefault(j, []).append((i, e))
+    return out
 
 
-def _input_columns(lin: LinearModel, chosen: list[str]) -> tuple[list[sp.Matrix], list[int]]:
+def _input_columns(lin: LinearModel, chosen: list[str]) -> tuple[list[Rows], list[int]]:
     """B_0, B_1, B_2 on the chosen inputs, with each driven position's columns folded onto its velocity."""
     n, m = lin.n, len(chosen)
     col = {name: k for k, name in enumerate(chosen)}
-    Bs = [sp.zeros(n, m) for _ in range(3)]
+    items: list[list[tuple[tuple[int, int], sp.Expr]]] = [[], [], []]
     for order, X in enumerate((lin.B0, lin.B1, lin.B2)):
         for (i, j), e in X.todok().items():
-            u = lin.inputs[j]
-            name = u.func.__name__
+            name = lin.inputs[j].func.__name__
             if name in col:
-                Bs[order][i, col[name]] += e
+                items[order].append(((i, col[name]), e))
     driven = []
+    cols1, cols2 = _by_column(lin.B1), _by_column(lin.B2)
     for w, v in lin.rates:
         if w not in lin.inputs or v.func.__name__ not in col:
             continue
         kw, kv = lin.inputs.index(w), col[v.func.__name__]
-        for order, X in ((0, lin.B1), (1, lin.B2)):  # w' = v, w'' = v'
-            for i in range(n):
-                Bs[order][i, kv] += X[i, kw]
+        for order, X in ((0, cols1), (1, cols2)):  # w' = v, w'' = v'
+            items[order] += [((i, kv), e) for i, e in X.get(kw, [])]
         driven.append(kw)
-    return Bs, driven
+    return [Rows.from_items(n, m, its) for its in items], driven
 
 
 def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Descriptor:
@@ -133,7 +136,7 @@ def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Des
     >>> car = eg.System("car", (eg.Mass("m", at="z"), eg.Spring("k", between=("z", eg.GROUND)),
     ...                         eg.Force("F", at="z")))
     >>> d = descriptor(linearize(eg.derive(car).eom), ["F"], set())
-    >>> d.E, d.A
+    >>> d.E.to_matrix(), d.A.to_matrix()
     (Matrix([
     [1, 0],
     [0, m]]), Matrix([
@@ -143,47 +146,45 @@ def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Des
     n, m = lin.n, len(chosen)
     Bs, _ = _input_columns(lin, chosen)
     col = {name: k for k, name in enumerate(chosen)}
+    b0 = _by_column(lin.B0)
     ws = []
     for w, v in lin.rates:
         if w not in lin.inputs or v.func.__name__ not in col:
             continue
         kw = lin.inputs.index(w)
-        if w in needed or any(lin.B0[i, kw] != 0 for i in range(n)):
+        if w in needed or b0.get(kw):
             ws.append((w, v, kw))
     N = 2 * n + len(ws)
-    M = sp.Matrix(lin.M)
-    E = sp.zeros(N, N)
-    A = sp.zeros(N, N)
-    B = [sp.zeros(N, m) for _ in range(3)]
-    for i in range(n):
-        E[i, i] = 1
-        A[i, n + i] = 1
-    for (i, j), e in lin.M.todok().items():
-        E[n + i, n + j] = e
-    for (i, j), e in lin.K.todok().items():
-        A[n + i, j] = -e
-    for (i, j), e in lin.C.todok().items():
-        A[n + i, n + j] = -e
-    for order in range(3):
-        B[order][n : 2 * n, :] = Bs[order]
+    one = sp.Integer(1)
+    E_items = [((i, i), one) for i in range(n)]
+    E_items += [((n + i, n + j), e) for (i, j), e in lin.M.todok().items()]
+    A_items = [((i, n + i), one) for i in range(n)]
+    A_items += [((n + i, j), -e) for (i, j), e in lin.K.todok().items()]
+    A_items += [((n + i, n + j), -e) for (i, j), e in lin.C.todok().items()]
+    B_items: list[list[tuple[tuple[int, int], sp.Expr]]] = [
+        [((n + i, j), e) for (i, j), e in Bk.items()] for Bk in Bs
+    ]
     for a, (_w, v, kw) in enumerate(ws):
         r = 2 * n + a
-        E[r, r] = 1
-        B[0][r, col[v.func.__name__]] = 1
-        for i in range(n):
-            A[n + i, r] = lin.B0[i, kw]
+        E_items.append(((r, r), one))
+        B_items[0].append(((r, col[v.func.__name__]), one))
+        A_items += [((n + i, r), e) for i, e in b0.get(kw, [])]
+    E, A = Rows.from_items(N, N, E_items), Rows.from_items(N, N, A_items)
+    B = [Rows.from_items(N, m, its) for its in B_items]
     # Elimination order: velocities of massless coordinates, then the positions of
     # massless ones held by no damper, then of damped ones, then inertial coordinates'
     # velocities and positions; the last declared first. Driven positions stay.
-    massless = [all(M[i, j] == 0 for j in range(n)) for i in range(n)]
-    damped = [any(lin.C[i, j] != 0 for j in range(n)) for i in range(n)]
+    M_rows = {i for (i, _), _e in lin.M.todok().items()}
+    C_rows = {i for (i, _), _e in lin.C.todok().items()}
+    massless = [i not in M_rows for i in range(n)]
+    damped = [i in C_rows for i in range(n)]
     pos_rank = [(3 if damped[i] else 2) if massless[i] else 5 for i in range(n)]
     variables = [Variable(lin.names[i], lin.q[i], (pos_rank[i], -i)) for i in range(n)] + [
         Variable(f"{lin.names[i]}'", lin.q[i].diff(t), (1 if massless[i] else 4, -i))
         for i in range(n)
     ]
     variables += [Variable(w.func.__name__, w, (6, -a)) for a, (w, _, _) in enumerate(ws)]
-    while len(B) > 1 and B[-1].is_zero_matrix:
+    while len(B) > 1 and B[-1].is_zero:
         B.pop()
     return Descriptor(
         E,
@@ -191,35 +192,18 @@ def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Des
         tuple(B),
         tuple(variables),
         tuple(variables),
-        sp.eye(N),
-        tuple(sp.zeros(N, m) for _ in B),
+        Rows.eye(N),
+        tuple(Rows(N, m) for _ in B),
         lin.system_name,
     )
 
 
-def _tidy(X: sp.Matrix) -> sp.Matrix:
-    return X.applyfunc(lambda e: sp.cancel(e) if e != 0 and not e.is_number else e)
+def _tidy(X: Rows) -> Rows:
+    return X.map(lambda e: sp.cancel(e) if not e.is_number else e)
 
 
-def _solve(Mat: sp.Matrix, rhs: sp.Matrix) -> sp.Matrix:
-    """``Mat^-1 rhs`` for a small nonsingular symbolic matrix (diagonal ones by division).
-
-    Solved over the field of the entries (rational functions of the
-    parameters): sympy's ``LUsolve`` on expressions nests fractions that the
-    cancel afterwards took minutes to undo for three coordinates coupled by
-    bars (found by the oracle).
-    """
-    if Mat.is_diagonal():
-        return sp.Matrix(rhs.rows, rhs.cols, lambda i, j: rhs[i, j] / Mat[i, i])
-    try:
-        dA, dB = DomainMatrix.from_Matrix(Mat).unify(DomainMatrix.from_Matrix(rhs))
-        return dA.to_field().lu_solve(dB.to_field()).to_Matrix()
-    except (DMError, ValueError, ZeroDivisionError):  # pragma: no cover - a domain it cannot place
-        return Mat.LUsolve(rhs)
-
-
-def _pad(Xs: list[sp.Matrix], k: int, rows: int, cols: int) -> list[sp.Matrix]:
-    return Xs + [sp.zeros(rows, cols) for _ in range(k - len(Xs))]
+def _pad(Xs: list[Rows], k: int, rows: int, cols: int) -> list[Rows]:
+    return Xs + [Rows(rows, cols) for _ in range(k - len(Xs))]
 
 
 def _step(d: Descriptor, point: GenericPoint) -> Descriptor:
@@ -227,21 +211,14 @@ def _step(d: Descriptor, point: GenericPoint) -> Descriptor:
     N = d.E.rows
     m = d.B[0].cols
     rows = point.independent(d.E.T)  # a row basis of E, in row order
-    others = [i for i in range(N) if i not in rows]
-    ER = d.E.extract(rows, list(range(N)))
+    in_rows = set(rows)
+    others = [i for i in range(N) if i not in in_rows]
+    ER = d.E.extract(rows, None)
     pcols = point.independent(ER)
-    G = sp.zeros(len(others), N)
-    Gk = [sp.zeros(len(others), m) for _ in d.B]
-    for r, i in enumerate(others):
-        Ei = d.E.row(i)
-        if Ei.is_zero_matrix:
-            alpha = sp.zeros(1, len(rows))
-        else:  # alpha E_R = E_i, solved on the pivot columns
-            alpha = _solve(_cols(ER, pcols).T, _cols(Ei, pcols).T).T
-        G[r, :] = d.A.row(i) - alpha * d.A.extract(rows, list(range(N)))
-        for k, Bk in enumerate(d.B):
-            Gk[k][r, :] = Bk.row(i) - alpha * Bk.extract(rows, list(range(m)))
-    G, Gk = _tidy(G), [_tidy(X) for X in Gk]
+    # alpha E_R = E_i on the pivot columns, for every other row i at once
+    alpha = solve(ER.extract(None, pcols).T, d.E.extract(others, pcols).T).T
+    G = _tidy(d.A.extract(others, None) - alpha @ d.A.extract(rows, None))
+    Gk = [_tidy(Bk.extract(others, None) - alpha @ Bk.extract(rows, None)) for Bk in d.B]
     order = sorted(range(N), key=lambda j: d.variables[j].rank)
     a = point.independent(G, order)
     if len(a) < len(others):
@@ -251,29 +228,30 @@ def _step(d: Descriptor, point: GenericPoint) -> Descriptor:
         )
         raise ModelError(msg)
     a = sorted(a)
-    keep = [j for j in range(N) if j not in a]
-    Ga = _cols(G, a)
+    in_a = set(a)
+    keep = [j for j in range(N) if j not in in_a]
     # x_a = S x_d + sum_k T_k u^(k)
-    sol = _tidy(-_solve(Ga, sp.Matrix.hstack(_cols(G, keep), *Gk)))
-    S = sol[:, : len(keep)]
-    T = [sol[:, len(keep) + k * m : len(keep) + (k + 1) * m] for k in range(len(Gk))]
+    rhs = Rows.hstack(len(others), G.extract(None, keep), *Gk)
+    sol = _tidy(-solve(G.extract(None, a), rhs))
+    S = sol.columns(0, len(keep))
+    T = [sol.columns(len(keep) + k * m, len(keep) + (k + 1) * m) for k in range(len(Gk))]
     T = _pad(T, len(T) + 1, len(a), m)  # T_k for k up to K; one more slot for the shift
-    ER_d, ER_a = _cols(ER, keep), _cols(ER, a)
-    AR = d.A.extract(rows, list(range(N)))
-    AR_d, AR_a = _cols(AR, keep), _cols(AR, a)
+    ER_d, ER_a = ER.extract(None, keep), ER.extract(None, a)
+    AR = d.A.extract(rows, None)
+    AR_d, AR_a = AR.extract(None, keep), AR.extract(None, a)
     K = len(d.B) + 1  # E_a x_a' brings T_k u^(k+1)
-    BR = _pad([Bk.extract(rows, list(range(m))) for Bk in d.B], K, len(rows), m)
-    E2 = _tidy(ER_d + ER_a * S)
-    A2 = _tidy(AR_d + AR_a * S)
+    BR = _pad([Bk.extract(rows, None) for Bk in d.B], K, len(rows), m)
+    E2 = _tidy(ER_d + ER_a @ S)
+    A2 = _tidy(AR_d + AR_a @ S)
     B2 = [
-        _tidy(BR[k] + AR_a * T[k] - (ER_a * T[k - 1] if k else sp.zeros(len(rows), m)))
+        _tidy(BR[k] + AR_a @ T[k] - (ER_a @ T[k - 1] if k else Rows(len(rows), m)))
         for k in range(K)
     ]
-    P_a = _cols(d.P, a)
-    P2 = _tidy(_cols(d.P, keep) + P_a * S)
+    P_a = d.P.extract(None, a)
+    P2 = _tidy(d.P.extract(None, keep) + P_a @ S)
     Q = _pad(list(d.Q), K, d.P.rows, m)
-    Q2 = [_tidy(Q[k] + P_a * T[k]) for k in range(K)]
-    while len(B2) > 1 and B2[-1].is_zero_matrix and Q2[-1].is_zero_matrix:
+    Q2 = [_tidy(Q[k] + P_a @ T[k]) for k in range(K)]
+    while len(B2) > 1 and B2[-1].is_zero and Q2[-1].is_zero:
         B2.pop()
         Q2.pop()
     return Descriptor(
@@ -291,32 +269,36 @@ def _step(d: Descriptor, point: GenericPoint) -> Descriptor:
 def _explicit(d: Descriptor) -> Descriptor:
     """Solve ``E x' = ...`` for ``x'`` (E nonsingular); unit rows of E are read directly."""
     N = d.E.rows
-    if d.E.is_Identity:
+    if d.E.is_identity():
         return d
     unit: dict[int, int] = {}  # row -> the column of its one unit entry
+    used: set[int] = set()
     for i in range(N):
-        nz = [j for j in range(N) if d.E[i, j] != 0]
-        if len(nz) == 1 and d.E[i, nz[0]] == 1 and nz[0] not in unit.values():
-            unit[i] = nz[0]
-    rhs = sp.Matrix.hstack(d.A, *d.B)
-    out = sp.zeros(N, rhs.cols)
-    for i, j in unit.items():
-        out[j, :] = rhs.row(i)
+        row = d.E.row(i)
+        if len(row) == 1:
+            ((j, v),) = row.items()
+            if v == 1 and j not in used:
+                unit[i] = j
+                used.add(j)
+    rhs = Rows.hstack(N, d.A, *d.B)
+    out: dict[int, dict[int, sp.Expr]] = {j: dict(rhs.row(i)) for i, j in unit.items()}
     rest_r = [i for i in range(N) if i not in unit]
-    rest_c = [j for j in range(N) if j not in unit.values()]
+    rest_c = [j for j in range(N) if j not in used]
     if rest_r:
         known = list(unit.values())
-        R = rhs.extract(rest_r, list(range(rhs.cols)))
+        R = rhs.extract(rest_r, None)
         if known:
-            R -= d.E.extract(rest_r, known) * out.extract(known, list(range(rhs.cols)))
-        X = _tidy(_solve(d.E.extract(rest_r, rest_c), R))
+            solved = Rows(N, rhs.cols, out).extract(known, None)
+            R = R - d.E.extract(rest_r, known) @ solved
+        X = _tidy(solve(d.E.extract(rest_r, rest_c), R))
         for r, j in enumerate(rest_c):
-            out[j, :] = X.row(r)
+            out[j] = dict(X.row(r))
+    full = Rows(N, rhs.cols, out)
     m = d.B[0].cols
     return Descriptor(
-        sp.eye(N),
-        out[:, :N],
-        tuple(out[:, N + k * m : N + (k + 1) * m] for k in range(len(d.B))),
+        Rows.eye(N),
+        full.columns(0, N),
+        tuple(full.columns(N + k * m, N + (k + 1) * m) for k in range(len(d.B))),
         d.variables,
         d.original,
         d.P,
@@ -340,7 +322,7 @@ def reduce_descriptor(d: Descriptor) -> Descriptor:
     >>> two = eg.System("two", (eg.Force("F", at="y1"), eg.Spring("k1", between=("y1", eg.GROUND)),
     ...     eg.Spring("k2", between=("y2", eg.GROUND)), eg.Damper("c", between=("y1", "y2"))))
     >>> ode = reduce_descriptor(descriptor(linearize(eg.derive(two).eom), ["F"], set()))
-    >>> [v.label for v in ode.variables], ode.A
+    >>> [v.label for v in ode.variables], ode.A.to_matrix()
     (['y1'], Matrix([[-k1*k2/(c*k1 + c*k2)]]))
     """
     syms = set().union(*(X.free_symbols for X in (d.E, d.A, *d.B)))

@@ -19,11 +19,14 @@ Examples
 
 from __future__ import annotations
 
+import heapq
 import random
 from collections.abc import Iterable, Sequence
 from typing import cast
 
 import sympy as sp
+
+from eomgen.linear.rows import Rows
 
 __all__ = ["GenericPoint"]
 
@@ -64,27 +67,49 @@ class GenericPoint:
 
     def evaluate(self, M: sp.MatrixBase) -> tuple[list[list[int]] | list[list[complex]], bool]:
         """Return the entries of ``M`` at the point, mod p (exact) or as floats, and which."""
-        for x in M.free_symbols:
-            self._value(x)
-        vals = [[sp.sympify(e).xreplace(self._values) for e in M.row(i)] for i in range(M.rows)]
-        if all(v.is_Rational for row in vals for v in row):
-            return [[_modp(v) for v in row] for row in vals], True
-        return [[complex(sp.N(v, 30)) for v in row] for row in vals], False
+        cols, exact = self._columns(Rows.from_matrix(M), list(range(M.cols)))
+        vals: list[list[int]] | list[list[complex]]
+        zero: int | complex = 0 if exact else 0j
+        vals = [[zero] * M.cols for _ in range(M.rows)]  # type: ignore[assignment]
+        for j, col in enumerate(cols):
+            for i, v in col.items():
+                vals[i][j] = v  # type: ignore[assignment]
+        return vals, exact
 
-    def independent(self, M: sp.MatrixBase, order: Sequence[int] | None = None) -> list[int]:
-        """Return a maximal set of generically independent columns of ``M``, taken greedily in ``order``."""
-        cols = list(range(M.cols)) if order is None else list(order)
-        if M.rows == 0 or not cols:
+    def _columns(
+        self, X: Rows, cols: Sequence[int]
+    ) -> tuple[list[dict[int, int]] | list[dict[int, complex]], bool]:
+        """The nonzeros of the columns ``cols`` of ``X`` at the point, mod p or as floats."""
+        for x in X.free_symbols:
+            self._value(x)
+        by_col: dict[int, dict[int, sp.Expr]] = {}
+        for (i, j), e in X.items():
+            by_col.setdefault(j, {})[i] = sp.sympify(e).xreplace(self._values)
+        picked = [by_col.get(j, {}) for j in cols]
+        if all(v.is_Rational for col in picked for v in col.values()):
+            exact = [{i: m for i, v in col.items() if (m := _modp(v))} for col in picked]
+            return exact, True
+        return [{i: complex(sp.N(v, 30)) for i, v in col.items()} for col in picked], False
+
+    def independent(self, M: sp.MatrixBase | Rows, order: Sequence[int] | None = None) -> list[int]:
+        """Return a maximal set of generically independent columns of ``M``, taken greedily in ``order``.
+
+        ``M`` may be a sympy matrix or sparse :class:`~eomgen.linear.rows.Rows`; the
+        elimination walks nonzeros only.
+        """
+        X = M if isinstance(M, Rows) else Rows.from_matrix(M)
+        cols = list(range(X.cols)) if order is None else list(order)
+        if X.rows == 0 or not cols:
             return []
-        vals, exact = self.evaluate(M)
-        vectors = [[vals[i][j] for i in range(M.rows)] for j in cols]
-        if exact:  # (evaluate gave ints mod p)
-            keep = _greedy_exact(cast("list[list[int]]", vectors))
+        vectors, exact = self._columns(X, cols)
+        if exact:  # (ints mod p)
+            keep = _greedy_exact(cast("list[dict[int, int]]", vectors))
         else:
-            keep = _greedy_float(cast("list[list[complex]]", vectors))
+            dense = [[v.get(i, 0j) for i in range(X.rows)] for v in vectors]
+            keep = _greedy_float(cast("list[list[complex]]", dense))
         return [cols[j] for j in keep]
 
-    def rank(self, M: sp.MatrixBase) -> int:
+    def rank(self, M: sp.MatrixBase | Rows) -> int:
         """Return the generic rank of ``M``."""
         return len(self.independent(M))
 
@@ -93,21 +118,38 @@ def _modp(v: sp.Rational) -> int:
     return (int(v.p) % PRIME) * pow(int(v.q) % PRIME, -1, PRIME) % PRIME
 
 
-def _greedy_exact(vectors: list[list[int]]) -> list[int]:
-    """Indices of vectors independent of the earlier kept ones, over GF(p)."""
-    basis: list[tuple[int, list[int]]] = []  # (pivot index, vector normalized to 1 there)
+def _greedy_exact(vectors: list[dict[int, int]]) -> list[int]:
+    """Indices of sparse vectors independent of the earlier kept ones, over GF(p).
+
+    Each kept vector is reduced by the earlier ones and normalized to 1 at its
+    pivot (its first nonzero place); a kept vector is 0 at the pivots of those
+    before it, so a new vector is reduced by the basis in the order it was
+    built, following the pivots it holds (a heap), in O(fill-in).
+    """
+    basis: dict[int, tuple[int, dict[int, int]]] = {}  # pivot -> (rank in the basis, vector)
     keep = []
-    for j, v in enumerate(vectors):
-        v = list(v)
-        for piv, b in basis:
-            f = v[piv]
-            if f:
-                v = [(x - f * y) % PRIME for x, y in zip(v, b, strict=True)]
-        first = next((i for i, x in enumerate(v) if x), None)
-        if first is None:
+    for j, v0 in enumerate(vectors):
+        v = dict(v0)
+        heap = [(basis[i][0], i) for i in v if i in basis]
+        heapq.heapify(heap)
+        while heap:
+            _, piv = heapq.heappop(heap)
+            f = v.get(piv, 0)
+            if not f:
+                continue
+            for i, y in basis[piv][1].items():
+                x = (v.get(i, 0) - f * y) % PRIME
+                if x:
+                    if i not in v and i in basis:
+                        heapq.heappush(heap, (basis[i][0], i))
+                    v[i] = x
+                else:
+                    v.pop(i, None)
+        if not v:
             continue
+        first = min(v)
         inv = pow(v[first], -1, PRIME)
-        basis.append((first, [x * inv % PRIME for x in v]))
+        basis[first] = (len(basis), {i: x * inv % PRIME for i, x in v.items()})
         keep.append(j)
     return keep
 

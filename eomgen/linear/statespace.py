@@ -26,7 +26,8 @@ from eomgen.errors import ModelError
 from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
-from eomgen.notation import Values, entries, latex, t
+from eomgen.linear.rows import Rows
+from eomgen.notation import Values, latex, t
 
 __all__ = ["StateSpace", "state_space"]
 
@@ -52,10 +53,10 @@ class StateSpace(display.Shown):
     True
     """
 
-    A: sp.ImmutableMatrix
-    B: sp.ImmutableMatrix
-    C: sp.ImmutableMatrix
-    D: sp.ImmutableMatrix
+    A: sp.ImmutableSparseMatrix
+    B: sp.ImmutableSparseMatrix
+    C: sp.ImmutableSparseMatrix
+    D: sp.ImmutableSparseMatrix
     states: tuple[sp.Expr, ...]
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
@@ -71,8 +72,8 @@ class StateSpace(display.Shown):
     def subs(self, values: Values) -> StateSpace:
         """Return the model with parameters substituted (``values`` keyed by symbol)."""
 
-        def sub(X: sp.ImmutableMatrix) -> sp.ImmutableMatrix:
-            return sp.ImmutableMatrix(X.xreplace(values))
+        def sub(X: sp.ImmutableSparseMatrix) -> sp.ImmutableSparseMatrix:
+            return Rows.from_matrix(X).map(lambda e: e.xreplace(values)).to_sparse()
 
         return replace(self, A=sub(self.A), B=sub(self.B), C=sub(self.C), D=sub(self.D))
 
@@ -86,8 +87,8 @@ class StateSpace(display.Shown):
         )
 
 
-def _simplify_matrix(X: sp.Matrix) -> sp.ImmutableMatrix:
-    return sp.ImmutableMatrix(X.applyfunc(lambda e: sp.factor(sp.cancel(e)) if e != 0 else e))
+def _simplify_matrix(X: Rows) -> sp.ImmutableSparseMatrix:
+    return X.map(lambda e: sp.factor(sp.cancel(e))).to_sparse()
 
 
 def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
@@ -106,43 +107,51 @@ def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
     return list(inputs)
 
 
+def _nonzeros(values: tuple[sp.Expr, ...]) -> list[tuple[int, sp.Expr]]:
+    return [(j, v) for j, v in enumerate(values) if v != 0]
+
+
 def _output_rows(
     lin: LinearModel, y: Output, chosen: list[str], d: Descriptor
-) -> tuple[sp.Matrix, sp.Matrix, list[sp.Matrix]]:
+) -> tuple[Rows, Rows, list[Rows]]:
     """Rows over the first-order variables x0 and their rates, and the D_k, of one output."""
     n, m = lin.n, len(chosen)
     col = {name: k for k, name in enumerate(chosen)}
     N0 = len(d.original)
-    cx, cxd = sp.zeros(1, N0), sp.zeros(1, N0)
-    D = [sp.zeros(1, m), sp.zeros(1, m), sp.zeros(1, m)]
-    for j in range(n):
-        cx[0, j] += y.cq[j]
-        cx[0, n + j] += y.cv[j]
-        cxd[0, n + j] += y.ca[j]
+    cx = [(j, v) for j, v in _nonzeros(y.cq)] + [(n + j, v) for j, v in _nonzeros(y.cv)]
+    cxd = [(n + j, v) for j, v in _nonzeros(y.ca)]
+    D: list[list[tuple[int, sp.Expr]]] = [[], [], []]
     wvar = {v.expr: 2 * n + a for a, v in enumerate(d.original[2 * n :])}
     rate_of = dict(lin.rates)
-    dd = y.dd
-    for k, u in enumerate(lin.inputs):
+    d0, d1, dd = dict(_nonzeros(y.d0)), dict(_nonzeros(y.d1)), dict(_nonzeros(y.dd))
+    for k in sorted(d0.keys() | d1.keys() | dd.keys()):
+        u = lin.inputs[k]
         name = u.func.__name__
+        zero = sp.Integer(0)
         if name in col:
-            D[0][0, col[name]] += y.d0[k]
-            D[1][0, col[name]] += y.d1[k]
-            D[2][0, col[name]] += dd[k]
+            D[0].append((col[name], d0.get(k, zero)))
+            D[1].append((col[name], d1.get(k, zero)))
+            D[2].append((col[name], dd.get(k, zero)))
         elif u in rate_of:  # a velocity-driven position: w is a state, w' = v
             v = rate_of[u].func.__name__
-            if y.d0[k] != 0 and u in wvar:
-                cx[0, wvar[u]] += y.d0[k]
+            if k in d0 and u in wvar:
+                cx.append((wvar[u], d0[k]))
             if v in col:
-                D[0][0, col[v]] += y.d1[k]
-                D[1][0, col[v]] += dd[k]
-    while len(D) > 1 and D[-1].is_zero_matrix:
-        D.pop()
-    return cx, cxd, D
+                D[0].append((col[v], d1.get(k, zero)))
+                D[1].append((col[v], dd.get(k, zero)))
+    rows = [Rows.from_items(1, m, (((0, j), e) for j, e in Dk)) for Dk in D]
+    while len(rows) > 1 and rows[-1].is_zero:
+        rows.pop()
+    return (
+        Rows.from_items(1, N0, (((0, j), e) for j, e in cx)),
+        Rows.from_items(1, N0, (((0, j), e) for j, e in cxd)),
+        rows,
+    )
 
 
 def _realize_output(
-    cx: sp.Matrix, cxd: sp.Matrix, D: list[sp.Matrix], ode: Descriptor, G: list[sp.Matrix]
-) -> tuple[sp.Matrix, list[sp.Matrix]]:
+    cx: Rows, cxd: Rows, D: list[Rows], ode: Descriptor, G: list[Rows]
+) -> tuple[Rows, list[Rows]]:
     r"""C and the coefficients of :math:`u^{(k)}` of one output in the shifted state.
 
     :math:`y = c_x x_0 + c_{\dot x} \dot x_0 + \sum_k D_k u^{(k)}`, :math:`x_0 = Px + \sum_k Q_k u^{(k)}`,
@@ -152,29 +161,30 @@ def _realize_output(
     m = D[0].cols
     K = max(len(H), len(Q) + 1, len(D))
 
-    def padded(X: list[sp.Matrix]) -> list[sp.Matrix | None]:
+    def padded(X: list[Rows]) -> list[Rows | None]:
         return [*X, *[None] * (K + 1 - len(X))]
 
     Hk, Qk, Dk, Gk = padded(list(H)), padded(list(Q)), padded(D), padded(G)
-    C = cx * P + cxd * P * F
+    cxdP = cxd @ P
+    C = cx @ P + cxdP @ F
     out = []
     for k in range(K + 1):
-        term = sp.zeros(1, m)
+        term = Rows(1, m)
         if (q := Qk[k]) is not None:
-            term += cx * q
+            term += cx @ q
         if (h := Hk[k]) is not None:
-            term += cxd * P * h
+            term += cxdP @ h
         if k and (q := Qk[k - 1]) is not None:
-            term += cxd * q
+            term += cxd @ q
         if (dk := Dk[k]) is not None:
             term += dk
         if k + 1 < len(Gk) and (g := Gk[k + 1]) is not None:
-            term += C * g
+            term += C @ g
         out.append(term)
     return C, out
 
 
-def _absorb(ode: Descriptor) -> tuple[sp.Matrix, list[sp.Matrix]]:
+def _absorb(ode: Descriptor) -> tuple[Rows, list[Rows]]:
     r"""B of the shifted state and the shifts :math:`G_k` (:math:`G_0` is B).
 
     :math:`G_K = H_K`, :math:`G_k = H_k + F G_{k+1}`: with
@@ -183,14 +193,14 @@ def _absorb(ode: Descriptor) -> tuple[sp.Matrix, list[sp.Matrix]]:
     F, H = ode.A, list(ode.B)
     G = list(H)  # G_K = H_K; the others are overwritten below
     for k in range(len(H) - 2, -1, -1):
-        G[k] = H[k] + F * G[k + 1]
+        G[k] = H[k] + F @ G[k + 1]
     return G[0], G
 
 
-def _refuse_improper(y: Output, terms: list[sp.Matrix], chosen: list[str]) -> None:
+def _refuse_improper(y: Output, terms: list[Rows], chosen: list[str]) -> None:
     """Raise when an output needs an input's rate: the coefficients of u', u'', ... are not 0."""
     for k, term in enumerate(terms[1:], start=1):
-        for j, e in enumerate(entries(term)):
+        for (_, j), e in sorted(term.items()):
             if sp.cancel(e) != 0:
                 what = "rate" if k == 1 else f"derivative of order {k}"
                 msg = (
@@ -259,8 +269,8 @@ def state_space(
         rows_c.append(C)
         rows_d.append(terms[0])
     nx, m = ode.A.rows, len(chosen)
-    Cy = sp.Matrix.vstack(*rows_c) if rows_c else sp.zeros(0, nx)
-    Dy = sp.Matrix.vstack(*rows_d) if rows_d else sp.zeros(0, m)
+    Cy = Rows.vstack(nx, *rows_c)
+    Dy = Rows.vstack(m, *rows_d)
     return StateSpace(
         _simplify_matrix(ode.A),
         _simplify_matrix(B),
