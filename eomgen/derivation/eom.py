@@ -257,9 +257,13 @@ class EOM(display.Shown):
         """
         if self.q != other.q:
             return False
-        dm = sp.ImmutableMatrix(self.mass_matrix - other.mass_matrix)
-        df = self.forcing - other.forcing
-        return all(_vanishes(e) for e in (*entries(dm), *entries(df)))
+        if self.mass_matrix.shape != other.mass_matrix.shape:
+            return False
+        mine, theirs = self.mass_matrix.todok(), other.mass_matrix.todok()
+        zero = sp.Integer(0)
+        dm = [mine.get(ij, zero) - theirs.get(ij, zero) for ij in mine.keys() | theirs.keys()]
+        df = [a - b for a, b in zip(entries(self.forcing), entries(other.forcing), strict=True)]
+        return all(e == 0 or _vanishes(e) for e in (*dm, *df))
 
     @property
     def is_linear(self) -> bool:

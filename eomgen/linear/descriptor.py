@@ -43,7 +43,7 @@ import sympy as sp
 from eomgen.errors import ModelError
 from eomgen.linear.generic import GenericPoint
 from eomgen.linear.mck import LinearModel
-from eomgen.linear.rows import Rows, solve
+from eomgen.linear.rows import Rows, by_shape, solve
 from eomgen.notation import t
 
 __all__ = ["Descriptor", "Variable", "descriptor", "reduce_descriptor"]
@@ -198,8 +198,15 @@ def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Des
     )
 
 
+def _cancel(e: sp.Expr) -> sp.Expr:
+    return sp.cancel(e) if not e.is_number else e
+
+
+_by_shape_cancel = by_shape(_cancel)
+
+
 def _tidy(X: Rows) -> Rows:
-    return X.map(lambda e: sp.cancel(e) if not e.is_number else e)
+    return X.map(_by_shape_cancel)
 
 
 def _pad(Xs: list[Rows], k: int, rows: int, cols: int) -> list[Rows]:

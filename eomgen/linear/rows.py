@@ -31,6 +31,7 @@ from eomgen.derivation.sparse import sparse_matrix
 __all__ = ["Rows", "solve"]
 
 Data = dict[int, dict[int, sp.Expr]]
+_SHAPES = 4096  # shapes kept by a by_shape cache
 
 
 class Rows:
@@ -355,3 +356,62 @@ def solve(Mat: Rows, rhs: Rows) -> Rows:
 def as_rows(values: Mapping[int, sp.Expr], n: int) -> Rows:
     """A row vector ``1 × n`` from ``{j: value}``."""
     return Rows(1, n, {0: dict(values)})
+
+
+def _rational_in_symbols(e: sp.Expr) -> bool:
+    """Whether ``e`` is built of symbols and rationals by +, × and integer powers only."""
+    stack: list[sp.Basic] = [e]
+    while stack:
+        x = stack.pop()
+        if x.is_Symbol or x.is_Rational:
+            continue
+        if x.is_Add or x.is_Mul:
+            stack.extend(x.args)
+        elif x.is_Pow and x.exp.is_Integer:
+            stack.append(x.base)
+        else:
+            return False
+    return True
+
+
+def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
+    """``f`` (a cancel, a factor) computed once per shape of expression, symbols renamed.
+
+    A rational expression in symbols is renamed to ``x0, x1, ...`` in the order
+    sympy's polynomials sort its symbols (so that signs and leading terms are
+    chosen alike), ``f`` is computed on the renamed form once (cached), and the
+    result renamed back. The entries of a chain's state matrix,
+    :math:`-(k_i + k_{i+1})/m_i`, are one shape: ``cancel`` runs once, not once
+    per mass. A result whose rebuilt tree differs in size from the renamed one
+    (sympy re-evaluated an unevaluated product), and any expression with other
+    atoms (functions, floats), are computed directly.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> k1, k2, m1 = sp.symbols("k1 k2 m1", positive=True)
+    >>> tidy = by_shape(lambda e: sp.factor(sp.cancel(e)))
+    >>> tidy((-k1 - k2) / m1) == sp.factor(sp.cancel((-k1 - k2) / m1))
+    True
+    """
+    from sympy.core.sorting import _node_count
+    from sympy.polys.polyutils import _sort_gens
+
+    cache: dict[sp.Expr, sp.Expr] = {}
+
+    def shaped(e: sp.Expr) -> sp.Expr:
+        if e.is_number or not _rational_in_symbols(e):
+            return f(e)
+        syms = _sort_gens(list(e.free_symbols))
+        names = {s: sp.Symbol(f"x{i}", **s.assumptions0) for i, s in enumerate(syms)}
+        if len(set(names.values())) != len(names):  # pragma: no cover - assumptions collide
+            return f(e)
+        key = e.xreplace(names)
+        if (r := cache.get(key)) is None:
+            if len(cache) >= _SHAPES:
+                cache.clear()
+            r = cache[key] = f(key)
+        out = r.xreplace({v: k for k, v in names.items()})
+        return out if _node_count(out) == _node_count(r) else f(e)
+
+    return shaped

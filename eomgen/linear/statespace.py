@@ -26,7 +26,7 @@ from eomgen.errors import ModelError
 from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.outputs import Output, output
-from eomgen.linear.rows import Rows
+from eomgen.linear.rows import Rows, by_shape
 from eomgen.notation import Values, latex, t
 
 __all__ = ["StateSpace", "state_space"]
@@ -88,7 +88,7 @@ class StateSpace(display.Shown):
 
 
 def _simplify_matrix(X: Rows) -> sp.ImmutableSparseMatrix:
-    return X.map(lambda e: sp.factor(sp.cancel(e))).to_sparse()
+    return X.map(by_shape(lambda e: sp.factor(sp.cancel(e)))).to_sparse()
 
 
 def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
