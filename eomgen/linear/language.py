@@ -168,7 +168,7 @@ class _Reader:
 
     def __init__(self, system: System, spec: str) -> None:
         self.system, self.spec = system, spec
-        self.velocities = {c.velocity: c.name for c in system.coordinates if c.velocity}
+        self.velocities = system.velocity_names
 
     def refuse(self, problem: str) -> NoReturn:
         msg = f"output {self.spec!r}: {problem}"
@@ -188,7 +188,7 @@ class _Reader:
     def term(self, node: ast.AST) -> Term:
         system = self.system
         match node:
-            case ast.Name(id=name) if name in system.node_names:
+            case ast.Name(id=name) if system.has_node(name):
                 return Motion(name, 0)
             case ast.Name(id=name) if name in self.velocities:
                 return Motion(self.velocities[name], 1)
@@ -201,7 +201,7 @@ class _Reader:
             case ast.Call(func=ast.Name(id=fn), args=[ast.Name(id=arg)], keywords=[]) if (
                 fn in _MOTIONS
             ):
-                if arg not in system.node_names:
+                if not system.has_node(arg):
                     names = ", ".join(system.node_names)
                     self.refuse(f"'{arg}' is not a coordinate (coordinates: {names})")
                 return Motion(arg, _MOTIONS.index(fn))

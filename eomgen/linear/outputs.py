@@ -20,8 +20,9 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, overload
 
 import sympy as sp
 
@@ -34,51 +35,137 @@ if TYPE_CHECKING:
     from eomgen.kinematics import Reduction
     from eomgen.linear.mck import LinearModel
 
-__all__ = ["Output", "output"]
+__all__ = ["Coefficients", "Output", "output"]
+
+
+_ZERO = sp.Integer(0)
+
+
+class Coefficients(Sequence[sp.Expr]):
+    """An immutable vector of coefficients that stores only its nonzeros and reads as a tuple.
+
+    An output of a 10⁵-spring network has one nonzero among tens of thousands
+    of coordinates; a tuple of zeros per output would make the outputs of every
+    coordinate quadratic in the size. It compares equal to the tuple of its
+    entries and prints like it.
+
+    Examples
+    --------
+    >>> k = sp.Symbol("k")
+    >>> c = Coefficients(3, {1: k})
+    >>> c, c[1], len(c), c == (0, k, 0), c.nonzero()
+    ((0, k, 0), k, 3, True, {1: k})
+    """
+
+    __slots__ = ("_n", "_nz")
+
+    def __init__(self, n: int, nonzero: Mapping[int, sp.Expr] | None = None) -> None:
+        self._n = n
+        self._nz: dict[int, sp.Expr] = {j: v for j, v in sorted((nonzero or {}).items()) if v != 0}
+
+    @classmethod
+    def of(cls, values: Sequence[sp.Expr]) -> Coefficients:
+        """The coefficients of a sequence (a tuple, or Coefficients themselves)."""
+        if isinstance(values, Coefficients):
+            return values
+        return cls(len(values), dict(enumerate(values)))
+
+    def nonzero(self) -> dict[int, sp.Expr]:
+        """``{index: value}`` of the nonzero coefficients, in index order (a copy)."""
+        return dict(self._nz)
+
+    def map(self, f: Callable[[sp.Expr], sp.Expr]) -> Coefficients:
+        """``f`` applied to the nonzeros (``f(0)`` must be 0)."""
+        return Coefficients(self._n, {j: f(v) for j, v in self._nz.items()})
+
+    def plus(self, other: Coefficients) -> Coefficients:
+        """The sum, entry by entry."""
+        out = dict(self._nz)
+        for j, v in other._nz.items():
+            out[j] = out[j] + v if j in out else v
+        return Coefficients(max(self._n, other._n), out)
+
+    def __len__(self) -> int:
+        return self._n
+
+    @overload
+    def __getitem__(self, k: int) -> sp.Expr: ...
+    @overload
+    def __getitem__(self, k: slice) -> tuple[sp.Expr, ...]: ...
+    def __getitem__(self, k: int | slice) -> sp.Expr | tuple[sp.Expr, ...]:
+        if isinstance(k, slice):
+            return tuple(self)[k]
+        j = k + self._n if k < 0 else k
+        if not 0 <= j < self._n:
+            msg = "coefficient index out of range"
+            raise IndexError(msg)
+        return self._nz.get(j, _ZERO)
+
+    def __iter__(self) -> Iterator[sp.Expr]:
+        nz = self._nz
+        return (nz.get(j, _ZERO) for j in range(self._n))
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Coefficients):
+            return self._n == other._n and self._nz == other._nz
+        if isinstance(other, tuple):
+            return len(other) == self._n and all(a == b for a, b in zip(self, other, strict=True))
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return repr(tuple(self))
 
 
 @dataclass(frozen=True, slots=True)
 class Output:
     """A linear output; ``quantity`` is what it measures (``"length"``, ``"force"``, ...).
 
-    ``d2`` holds the coefficients of the inputs' second derivatives (the
-    acceleration of a node moved by a position source); empty means zero.
+    The coefficients are :class:`Coefficients` (a tuple given is converted): they read
+    as tuples but store their nonzeros only. ``d2`` holds the coefficients of the
+    inputs' second derivatives (the acceleration of a node moved by a position
+    source); empty means zero.
     """
 
     label: str
-    cq: tuple[sp.Expr, ...]
-    cv: tuple[sp.Expr, ...]
-    ca: tuple[sp.Expr, ...]
-    d0: tuple[sp.Expr, ...]
-    d1: tuple[sp.Expr, ...]
+    cq: Coefficients
+    cv: Coefficients
+    ca: Coefficients
+    d0: Coefficients
+    d1: Coefficients
     quantity: str = ""
-    d2: tuple[sp.Expr, ...] = ()
+    d2: Coefficients | tuple[()] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("cq", "cv", "ca", "d0", "d1"):
+            object.__setattr__(self, name, Coefficients.of(getattr(self, name)))
+        if self.d2:
+            object.__setattr__(self, "d2", Coefficients.of(self.d2))
 
     @property
-    def dd(self) -> tuple[sp.Expr, ...]:
+    def dd(self) -> Coefficients:
         """The coefficients of the inputs' second derivatives, zeros included."""
-        return self.d2 or tuple(sp.Integer(0) for _ in self.d0)
+        return self.d2 if isinstance(self.d2, Coefficients) else Coefficients(len(self.d0))
 
     def __add__(self, other: Output) -> Output:
-        def add(x: tuple[sp.Expr, ...], y: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
-            return tuple(a + b for a, b in zip(x, y, strict=True))
-
         return Output(
             f"{self.label} + {other.label}",
-            add(self.cq, other.cq),
-            add(self.cv, other.cv),
-            add(self.ca, other.ca),
-            add(self.d0, other.d0),
-            add(self.d1, other.d1),
+            self.cq.plus(other.cq),
+            self.cv.plus(other.cv),
+            self.ca.plus(other.ca),
+            self.d0.plus(other.d0),
+            self.d1.plus(other.d1),
             quantity=self.quantity if self.quantity == other.quantity else "",
-            d2=add(self.dd, other.dd),
+            d2=self.dd.plus(other.dd),
         )
 
     def scaled(self, k: sp.Expr | int, label: str) -> Output:
         """Return ``k`` times this output."""
 
-        def times(x: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
-            return tuple(k * a for a in x)
+        def times(x: Coefficients) -> Coefficients:
+            return x.map(lambda a: k * a)
 
         return Output(
             label,
@@ -98,17 +185,13 @@ class Output:
 
     def time_expression(self, q: tuple[sp.Expr, ...], inputs: tuple[sp.Expr, ...]) -> sp.Expr:
         """Return the output as an expression in q, its rates and the inputs."""
-        terms = [a * qi for a, qi in zip(self.cq, q, strict=True)]
-        terms += [a * qi.diff(t) for a, qi in zip(self.cv, q, strict=True)]
-        terms += [a * qi.diff(t, 2) for a, qi in zip(self.ca, q, strict=True)]
-        terms += [a * u for a, u in zip(self.d0, inputs, strict=True)]
-        terms += [a * u.diff(t) for a, u in zip(self.d1, inputs, strict=True)]
-        terms += [a * u.diff(t, 2) for a, u in zip(self.dd, inputs, strict=True)]
+        terms = [a * q[j] for j, a in self.cq.nonzero().items()]
+        terms += [a * q[j].diff(t) for j, a in self.cv.nonzero().items()]
+        terms += [a * q[j].diff(t, 2) for j, a in self.ca.nonzero().items()]
+        terms += [a * inputs[j] for j, a in self.d0.nonzero().items()]
+        terms += [a * inputs[j].diff(t) for j, a in self.d1.nonzero().items()]
+        terms += [a * inputs[j].diff(t, 2) for j, a in self.dd.nonzero().items()]
         return sp.Add(*terms)
-
-
-def _zeros(n: int) -> list[sp.Expr]:
-    return [sp.Integer(0)] * n
 
 
 def _at_operating_point(lin: LinearModel, expr: sp.Expr) -> sp.Expr:
@@ -132,13 +215,13 @@ def _node_map(lin: LinearModel, node: str, order: int, label: str, quantity: str
     """The displacement (order 0), velocity (1) or acceleration (2) of ``node``."""
     red = _reduction(lin)
     n, m = lin.n, len(lin.inputs)
-    rows = [_zeros(n), _zeros(n), _zeros(n)]
-    d = [_zeros(m), _zeros(m), _zeros(m)]
+    rows: list[dict[int, sp.Expr]] = [{}, {}, {}]
+    d: list[dict[int, sp.Expr]] = [{}, {}, {}]
     if node != GROUND:
         for j, a in red.jacobian_of(node):
             if node in red.swinging:  # a large-angle bar's point: its Jacobian at the point
                 a = _at_operating_point(lin, a)
-            rows[order][j] += a
+            rows[order][j] = rows[order].get(j, _ZERO) + a
         driven = red.driven_of(node)
         if driven != 0:
             expr = red.rate_subs(sp.diff(driven, t, order)) if order else driven
@@ -147,16 +230,17 @@ def _node_map(lin: LinearModel, node: str, order: int, label: str, quantity: str
                 e = expr.xreplace({u.diff(t, 2): marks[2]}).xreplace({u.diff(t): marks[1]})
                 e = e.xreplace({u: marks[0]})
                 for i in range(3):
-                    d[i][k] += sp.diff(e, marks[i])
+                    d[i][k] = d[i].get(k, _ZERO) + sp.diff(e, marks[i])
+    d2 = Coefficients(m, d[2])
     return Output(
         label,
-        tuple(rows[0]),
-        tuple(rows[1]),
-        tuple(rows[2]),
-        tuple(d[0]),
-        tuple(d[1]),
+        Coefficients(n, rows[0]),
+        Coefficients(n, rows[1]),
+        Coefficients(n, rows[2]),
+        Coefficients(m, d[0]),
+        Coefficients(m, d[1]),
         quantity,
-        tuple(d[2]) if any(x != 0 for x in d[2]) else (),
+        d2 if d2.nonzero() else (),
     )
 
 

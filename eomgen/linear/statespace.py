@@ -25,7 +25,7 @@ from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
-from eomgen.linear.outputs import Output, output
+from eomgen.linear.outputs import Coefficients, Output, output
 from eomgen.linear.rows import Rows, by_shape
 from eomgen.notation import Values, latex, t
 
@@ -107,8 +107,8 @@ def _chosen_inputs(lin: LinearModel, inputs: list[str] | None) -> list[str]:
     return list(inputs)
 
 
-def _nonzeros(values: tuple[sp.Expr, ...]) -> list[tuple[int, sp.Expr]]:
-    return [(j, v) for j, v in enumerate(values) if v != 0]
+def _nonzeros(values: Coefficients) -> list[tuple[int, sp.Expr]]:
+    return list(values.nonzero().items())
 
 
 def _output_rows(
@@ -253,11 +253,8 @@ def state_space(
     chosen = _chosen_inputs(lin, inputs)
     specs = outputs if outputs is not None else list(lin.names)
     ys = [output(lin, o) if isinstance(o, str) else o for o in specs]
-    needed = {
-        u
-        for k, u in enumerate(lin.inputs)
-        if u in dict(lin.rates) and any(y.d0[k] != 0 for y in ys)
-    }
+    rates = dict(lin.rates)
+    needed = {u for k, u in enumerate(lin.inputs) if u in rates and any(y.d0[k] != 0 for y in ys)}
     first = descriptor(lin, chosen, needed)
     ode = reduce_descriptor(first)
     B, G = _absorb(ode)

@@ -29,7 +29,7 @@ from sympy.polys.rings import PolyElement, PolyRing
 from eomgen import display
 from eomgen.errors import ModelError
 from eomgen.linear.mck import LinearModel
-from eomgen.linear.outputs import Output
+from eomgen.linear.outputs import Coefficients, Output
 from eomgen.linear.outputs import output as _output
 from eomgen.linear.polyalg import (
     ExprLane,
@@ -536,8 +536,8 @@ def _through_roots(
     fresh = {a: sp.Dummy(f"sqrt_{a.name}", positive=True) for a in radicands}
     forward = {a: r**2 for a, r in fresh.items()}
 
-    def squared(x: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
-        return tuple(sp.sympify(e).xreplace(forward) for e in x)
+    def squared(x: Coefficients) -> Coefficients:
+        return x.map(lambda e: sp.sympify(e).xreplace(forward))
 
     y2 = Output(
         y.label,
@@ -547,7 +547,7 @@ def _through_roots(
         squared(y.d0),
         squared(y.d1),
         quantity=y.quantity,
-        d2=squared(y.d2),
+        d2=squared(y.dd),
     )
     H = transfer(lin.subs(forward), input, y2)
     ring = H.num_poly.ring

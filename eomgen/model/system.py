@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 from typing import Any, Self, TypeVar, cast, overload
 
 import sympy as sp
@@ -249,6 +250,7 @@ class System(display.Shown):
     # built by __post_init__ (None only until then)
     _index: dict[str, Element] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
     _coords: dict[str, Coordinate] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
+    _velocities: dict[str, str] = field(default=None, repr=False, compare=False)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "elements", tuple(self.elements))
@@ -329,6 +331,8 @@ class System(display.Shown):
         object.__setattr__(self, "coordinates", tuple(coords.values()))
         object.__setattr__(self, "_index", index)
         object.__setattr__(self, "_coords", coords)
+        velocities = {c.velocity: c.name for c in coords.values() if c.velocity}
+        object.__setattr__(self, "_velocities", velocities)
 
     def _resolve_normals(self) -> None:
         """Give each friction element without a normal force the weight on its massive node."""
@@ -457,6 +461,31 @@ class System(display.Shown):
     def node_names(self) -> tuple[str, ...]:
         """The coordinate names, in declaration order."""
         return tuple(c.name for c in self.coordinates)
+
+    def has_node(self, name: str) -> bool:
+        """Whether ``name`` is a coordinate of the system (in O(1)).
+
+        Examples
+        --------
+        >>> from eomgen.model import Mass
+        >>> s = System("s", (Mass("m", at="x"),))
+        >>> s.has_node("x"), s.has_node("y")
+        (True, False)
+        """
+        return name in self._coords
+
+    @property
+    def velocity_names(self) -> Mapping[str, str]:
+        """The velocity names the coordinates declare, each mapped to its coordinate's name.
+
+        Examples
+        --------
+        >>> from eomgen.model import Coordinate, Mass
+        >>> s = System("s", (Mass("m", at="x"),), coordinates=(Coordinate("x", velocity="v"),))
+        >>> dict(s.velocity_names)
+        {'v': 'x'}
+        """
+        return MappingProxyType(self._velocities)
 
     def coordinate(self, name: str) -> Coordinate:
         """Return the coordinate called ``name``."""
