@@ -39,7 +39,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy as sp
 from sympy.polys.rings import PolyElement
@@ -94,6 +94,13 @@ class Reduction:
     rates: tuple[tuple[sp.Expr, sp.Expr], ...] = ()
     driven: tuple[sp.Expr, ...] = ()
     swinging: tuple[str, ...] = ()
+    _where: dict[str, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        where: dict[str, int] = {}
+        for i, name in enumerate(self.nodes):
+            where.setdefault(name, i)  # the first, as tuple.index
+        object.__setattr__(self, "_where", where)
 
     def driven_of(self, node: str) -> sp.Expr:
         """Return the part of a node's displacement set by the inputs alone (0 for most)."""
@@ -103,11 +110,11 @@ class Reduction:
 
     def index(self, node: str) -> int:
         """Return the position of ``node`` in :attr:`nodes`."""
-        try:
-            return self.nodes.index(node)
-        except ValueError:
+        i = self._where.get(node)
+        if i is None:
             msg = f"'{node}' is not a node of system '{self.system.name}'"
-            raise KinematicsError(msg) from None
+            raise KinematicsError(msg)
+        return i
 
     def position_of(self, node: str) -> sp.Expr:
         """Return the displacement of ``node`` in terms of ``q`` and the inputs (0 for ground)."""

@@ -44,7 +44,7 @@ from eomgen.errors import ModelError
 from eomgen.linear.generic import GenericPoint
 from eomgen.linear.mck import LinearModel
 from eomgen.linear.rows import Rows, by_shape, solve
-from eomgen.notation import t
+from eomgen.notation import dot
 
 __all__ = ["Descriptor", "Variable", "descriptor", "reduce_descriptor"]
 
@@ -180,8 +180,7 @@ def descriptor(lin: LinearModel, chosen: list[str], needed: set[sp.Expr]) -> Des
     damped = [i in C_rows for i in range(n)]
     pos_rank = [(3 if damped[i] else 2) if massless[i] else 5 for i in range(n)]
     variables = [Variable(lin.names[i], lin.q[i], (pos_rank[i], -i)) for i in range(n)] + [
-        Variable(f"{lin.names[i]}'", lin.q[i].diff(t), (1 if massless[i] else 4, -i))
-        for i in range(n)
+        Variable(f"{lin.names[i]}'", dot(lin.q[i]), (1 if massless[i] else 4, -i)) for i in range(n)
     ]
     variables += [Variable(w.func.__name__, w, (6, -a)) for a, (w, _, _) in enumerate(ws)]
     while len(B) > 1 and B[-1].is_zero:

@@ -374,6 +374,18 @@ def _rational_in_symbols(e: sp.Expr) -> bool:
     return True
 
 
+def _is_monomial(e: sp.Expr) -> bool:
+    """Whether ``e`` is a symbol, or a rational times integer powers of distinct symbols."""
+    if e.is_Symbol:
+        return True
+    if not e.is_Mul:
+        return False
+    return all(
+        a.is_Rational or a.is_Symbol or (a.is_Pow and a.base.is_Symbol and a.exp.is_Integer)
+        for a in e.args
+    )
+
+
 def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     """``f`` (a cancel, a factor) computed once per shape of expression, symbols renamed.
 
@@ -382,7 +394,9 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     chosen alike), ``f`` is computed on the renamed form once (cached), and the
     result renamed back. The entries of a chain's state matrix,
     :math:`-(k_i + k_{i+1})/m_i`, are one shape: ``cancel`` runs once, not once
-    per mass. A result whose rebuilt tree differs in size from the renamed one
+    per mass. ``f`` must leave rationals and monomials (a rational times integer
+    powers of symbols) as they are, as ``cancel`` and ``factor`` do: those are
+    returned at once. A result whose rebuilt tree differs in size from the renamed one
     (sympy re-evaluated an unevaluated product), and any expression with other
     atoms (functions, floats), are computed directly.
 
@@ -400,6 +414,8 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     cache: dict[sp.Expr, sp.Expr] = {}
 
     def shaped(e: sp.Expr) -> sp.Expr:
+        if e.is_Rational or _is_monomial(e):
+            return e
         if e.is_number or not _rational_in_symbols(e):
             return f(e)
         syms = _sort_gens(list(e.free_symbols))
