@@ -155,9 +155,11 @@ def _preference(system: System) -> dict[str, int]:
             massive.add(b.angle)
         if b.m != 0:
             massive.add(b.pivot)
-    order = list(system.independent)
-    order += [n for n in system.node_names if n in massive and n not in order]
-    order += [n for n in system.node_names if n not in order]
+    order = list(dict.fromkeys(system.independent))
+    taken = set(order)
+    order += [n for n in system.node_names if n in massive and n not in taken]
+    taken.update(order)
+    order += [n for n in system.node_names if n not in taken]
     return {n: i for i, n in enumerate(order)}
 
 

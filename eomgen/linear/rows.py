@@ -396,9 +396,9 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     :math:`-(k_i + k_{i+1})/m_i`, are one shape: ``cancel`` runs once, not once
     per mass. ``f`` must leave rationals and monomials (a rational times integer
     powers of symbols) as they are, as ``cancel`` and ``factor`` do: those are
-    returned at once. A result whose rebuilt tree differs in size from the renamed one
-    (sympy re-evaluated an unevaluated product), and any expression with other
-    atoms (functions, floats), are computed directly.
+    returned at once. A result that sympy changes when it is renamed back (an
+    unevaluated product such as ``2*(a + b)`` comes back distributed), and any
+    expression with other atoms (functions, floats), are computed directly.
 
     Examples
     --------
@@ -408,7 +408,6 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     >>> tidy((-k1 - k2) / m1) == sp.factor(sp.cancel((-k1 - k2) / m1))
     True
     """
-    from sympy.core.sorting import _node_count
     from sympy.polys.polyutils import _sort_gens
 
     cache: dict[sp.Expr, sp.Expr] = {}
@@ -428,6 +427,8 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
                 cache.clear()
             r = cache[key] = f(key)
         out = r.xreplace({v: k for k, v in names.items()})
-        return out if _node_count(out) == _node_count(r) else f(e)
+        # renamed back, sympy rebuilds each node: an unevaluated product such as
+        # 2*(a + b) comes back distributed, and then renaming again misses r
+        return out if out.xreplace(names) == r else f(e)
 
     return shaped
