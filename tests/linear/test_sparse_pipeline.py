@@ -221,9 +221,12 @@ def test_a_300_mass_chain_stays_sparse():
         assert isinstance(X, sp.ImmutableSparseMatrix)
     # A: n ones (q' = v), and the tridiagonal -M^-1 K and -M^-1 C: 2 (3n - 2)
     assert len(ss.A.todok()) == n + 2 * (3 * n - 2)
-    assert len(ss.B.todok()) == 1 and len(ss.C.todok()) == 1 and not ss.D.todok()
+    assert len(ss.B.todok()) == 1
+    assert len(ss.C.todok()) == 1
+    assert not ss.D.todok()
     ode = reduce_descriptor(descriptor(lin, ["F"], set()))
-    assert ode.A.nnz == n + 2 * (3 * n - 2) and ode.E.is_identity()
+    assert ode.A.nnz == n + 2 * (3 * n - 2)
+    assert ode.E.is_identity()
 
 
 def test_outputs_store_their_nonzeros():
@@ -232,9 +235,11 @@ def test_outputs_store_their_nonzeros():
     y = eg.output(lin, "x7 - x3")
     assert isinstance(y.cq, Coefficients)
     assert y.cq.nonzero() == {6: 1, 2: -1}
-    assert len(y.cq) == n and y.cq[6] == 1 and y.cq[0] == 0 and y.cq[-1] == 0
+    assert len(y.cq) == n
+    assert (y.cq[6], y.cq[0], y.cq[-1]) == (1, 0, 0)
     assert tuple(y.cq) == tuple(1 if j == 6 else -1 if j == 2 else 0 for j in range(n))
-    assert y.cq == tuple(y.cq) and y.cv == (0,) * n
+    assert y.cq == tuple(y.cq)
+    assert y.cv == (0,) * n
 
 
 def test_by_shape_is_the_direct_computation():
