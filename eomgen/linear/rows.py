@@ -386,6 +386,22 @@ def _is_monomial(e: sp.Expr) -> bool:
     )
 
 
+def _signature(e: sp.Expr, names: Mapping[sp.Basic, sp.Symbol]) -> tuple[object, ...]:
+    """The tree of ``e`` in preorder, symbols renamed: equal signatures, equal renamed trees."""
+    out: list[object] = []
+    stack: list[sp.Basic] = [e]
+    while stack:
+        x = stack.pop()
+        if x.is_Symbol:
+            out.append(names[x])
+        elif x.is_Rational:
+            out.append(("q", int(x.p), int(x.q)))
+        else:
+            out.append((type(x), len(x.args)))
+            stack.extend(reversed(x.args))
+    return tuple(out)
+
+
 def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     """``f`` (a cancel, a factor) computed once per shape of expression, symbols renamed.
 
@@ -410,7 +426,7 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
     """
     from sympy.polys.polyutils import _sort_gens
 
-    cache: dict[sp.Expr, sp.Expr] = {}
+    cache: dict[tuple[object, ...], tuple[sp.Expr, bool]] = {}
 
     def shaped(e: sp.Expr) -> sp.Expr:
         if e.is_Rational or _is_monomial(e):
@@ -421,14 +437,19 @@ def by_shape(f: Callable[[sp.Expr], sp.Expr]) -> Callable[[sp.Expr], sp.Expr]:
         names = {s: sp.Symbol(f"x{i}", **s.assumptions0) for i, s in enumerate(syms)}
         if len(set(names.values())) != len(names):  # pragma: no cover - assumptions collide
             return f(e)
-        key = e.xreplace(names)
-        if (r := cache.get(key)) is None:
+        back = {v: k for k, v in names.items()}
+        key = _signature(e, names)
+        if (hit := cache.get(key)) is None:
             if len(cache) >= _SHAPES:
                 cache.clear()
-            r = cache[key] = f(key)
-        out = r.xreplace({v: k for k, v in names.items()})
-        # renamed back, sympy rebuilds each node: an unevaluated product such as
-        # 2*(a + b) comes back distributed, and then renaming again misses r
-        return out if out.xreplace(names) == r else f(e)
+            r = f(e.xreplace(names))
+            out = r.xreplace(back)
+            # renamed back, sympy rebuilds each node: an unevaluated product such as
+            # 2*(a + b) comes back distributed (then renaming again misses r); such a
+            # shape is computed directly each time
+            hit = cache[key] = (r, out.xreplace(names) == r)
+            return out if hit[1] else f(e)
+        r, stable = hit
+        return r.xreplace(back) if stable else f(e)
 
     return shaped

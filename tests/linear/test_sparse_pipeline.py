@@ -260,6 +260,15 @@ def test_by_shape_is_the_direct_computation():
         direct = sp.factor(sp.cancel(e))
         assert tidy(e) == direct
         assert sp.srepr(tidy(e)) == sp.srepr(direct)
+    k = sp.symbols("k1:14", positive=True)
+    m = sp.symbols("m1:14", positive=True)
+    for i in range(12):  # one shape along a chain (k9, k10 sort unlike their names)
+        for e in (
+            (-k[i] - k[i + 1]) / m[i],
+            (k[i + 1] - k[i]) / (m[i] * k[i] + m[i + 1]),
+            2 * k[i] * m[i] + 2 * m[i + 1],  # factors as 2*(...), unevaluated
+        ):
+            assert sp.srepr(tidy(e)) == sp.srepr(sp.factor(sp.cancel(e)))
     x = sp.Symbol("x")
     assert tidy(sp.sin(x) / x + 1) == sp.factor(sp.cancel(sp.sin(x) / x + 1))  # not a shape
 
