@@ -106,8 +106,8 @@ def _input_columns(lin: LinearModel, chosen: list[str]) -> tuple[list[Rows], lis
         if w not in lin.inputs or v.func.__name__ not in col:
             continue
         kw, kv = lin.inputs.index(w), col[v.func.__name__]
-        for order, X in ((0, cols1), (1, cols2)):  # w' = v, w'' = v'
-            items[order] += [((i, kv), e) for i, e in X.get(kw, [])]
+        for order, by_col in ((0, cols1), (1, cols2)):  # w' = v, w'' = v'
+            items[order] += [((i, kv), e) for i, e in by_col.get(kw, [])]
         driven.append(kw)
     return [Rows.from_items(n, m, its) for its in items], driven
 

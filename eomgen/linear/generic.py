@@ -68,13 +68,17 @@ class GenericPoint:
     def evaluate(self, M: sp.MatrixBase) -> tuple[list[list[int]] | list[list[complex]], bool]:
         """Return the entries of ``M`` at the point, mod p (exact) or as floats, and which."""
         cols, exact = self._columns(Rows.from_matrix(M), list(range(M.cols)))
-        vals: list[list[int]] | list[list[complex]]
-        zero: int | complex = 0 if exact else 0j
-        vals = [[zero] * M.cols for _ in range(M.rows)]  # type: ignore[assignment]
-        for j, col in enumerate(cols):
-            for i, v in col.items():
-                vals[i][j] = v  # type: ignore[assignment]
-        return vals, exact
+        if exact:
+            ints = [[0] * M.cols for _ in range(M.rows)]
+            for j, col in enumerate(cast("list[dict[int, int]]", cols)):
+                for i, v in col.items():
+                    ints[i][j] = v
+            return ints, True
+        floats = [[0j] * M.cols for _ in range(M.rows)]
+        for j, fcol in enumerate(cast("list[dict[int, complex]]", cols)):
+            for i, w in fcol.items():
+                floats[i][j] = w
+        return floats, False
 
     def _columns(
         self, X: Rows, cols: Sequence[int]
@@ -87,7 +91,10 @@ class GenericPoint:
             by_col.setdefault(j, {})[i] = sp.sympify(e).xreplace(self._values)
         picked = [by_col.get(j, {}) for j in cols]
         if all(v.is_Rational for col in picked for v in col.values()):
-            exact = [{i: m for i, v in col.items() if (m := _modp(v))} for col in picked]
+            exact = [
+                {i: m for i, v in col.items() if (m := _modp(cast("sp.Rational", v)))}
+                for col in picked
+            ]
             return exact, True
         return [{i: complex(sp.N(v, 30)) for i, v in col.items()} for col in picked], False
 

@@ -21,6 +21,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from typing import cast
 
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
@@ -137,7 +138,7 @@ class Rows:
         """The free symbols of the entries."""
         out: set[sp.Symbol] = set()
         for _, v in self.items():
-            out |= v.free_symbols
+            out |= cast("set[sp.Symbol]", v.free_symbols)
         return out
 
     def is_identity(self) -> bool:
@@ -367,7 +368,7 @@ def _rational_in_symbols(e: sp.Expr) -> bool:
             continue
         if x.is_Add or x.is_Mul:
             stack.extend(x.args)
-        elif x.is_Pow and x.exp.is_Integer:
+        elif isinstance(x, sp.Pow) and x.exp.is_Integer:
             stack.append(x.base)
         else:
             return False
@@ -381,7 +382,9 @@ def _is_monomial(e: sp.Expr) -> bool:
     if not e.is_Mul:
         return False
     return all(
-        a.is_Rational or a.is_Symbol or (a.is_Pow and a.base.is_Symbol and a.exp.is_Integer)
+        a.is_Rational
+        or a.is_Symbol
+        or (isinstance(a, sp.Pow) and a.base.is_Symbol and a.exp.is_Integer)
         for a in e.args
     )
 
@@ -394,7 +397,7 @@ def _signature(e: sp.Expr, names: Mapping[sp.Basic, sp.Symbol]) -> tuple[object,
         x = stack.pop()
         if x.is_Symbol:
             out.append(names[x])
-        elif x.is_Rational:
+        elif isinstance(x, sp.Rational):
             out.append(("q", int(x.p), int(x.q)))
         else:
             out.append((type(x), len(x.args)))

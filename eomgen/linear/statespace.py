@@ -41,6 +41,12 @@ class StateSpace(display.Shown):
     (:func:`eomgen.linear.language.parse_output`) reports it; a bound state space takes
     its outputs' units from it. Empty when the model was built by hand.
 
+    :func:`state_space` gives ``A``, ``B``, ``C``, ``D`` as
+    :class:`sympy.ImmutableSparseMatrix` (a 2000-mass chain's ``A`` has 14 thousand
+    nonzeros among 16 million places): read them by their nonzeros (``A.todok()``).
+    They compare equal to dense matrices of the same entries; a model built by
+    hand may hold any sympy matrices.
+
     Examples
     --------
     >>> import eomgen as eg
@@ -53,10 +59,10 @@ class StateSpace(display.Shown):
     True
     """
 
-    A: sp.ImmutableSparseMatrix
-    B: sp.ImmutableSparseMatrix
-    C: sp.ImmutableSparseMatrix
-    D: sp.ImmutableSparseMatrix
+    A: sp.MatrixBase
+    B: sp.MatrixBase
+    C: sp.MatrixBase
+    D: sp.MatrixBase
     states: tuple[sp.Expr, ...]
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
@@ -72,7 +78,7 @@ class StateSpace(display.Shown):
     def subs(self, values: Values) -> StateSpace:
         """Return the model with parameters substituted (``values`` keyed by symbol)."""
 
-        def sub(X: sp.ImmutableSparseMatrix) -> sp.ImmutableSparseMatrix:
+        def sub(X: sp.MatrixBase) -> sp.ImmutableSparseMatrix:
             return Rows.from_matrix(X).map(lambda e: e.xreplace(values)).to_sparse()
 
         return replace(self, A=sub(self.A), B=sub(self.B), C=sub(self.C), D=sub(self.D))

@@ -13,6 +13,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -75,7 +76,7 @@ def numeric_matrix(X: sp.MatrixBase, exact: Exact) -> np.ndarray:
     return frozen_array(out)
 
 
-def numeric_values(exprs: tuple[sp.Expr, ...], exact: Exact, label: str) -> np.ndarray:
+def numeric_values(exprs: Sequence[sp.Expr], exact: Exact, label: str) -> np.ndarray:
     """Return the floats of ``exprs`` with ``exact`` substituted (``label`` names them in an error)."""
     vals = [sp.sympify(e).xreplace(exact) for e in exprs]
     left = sorted({x.name for v in vals for x in v.free_symbols})
