@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from eomgen.derivation.bulk import paused_gc
 from eomgen.derivation.eom import EOM, Derivation, Force, Step, StepKind
 from eomgen.derivation.lagrange import lagrange
 from eomgen.derivation.newton import newton
@@ -52,4 +53,5 @@ def derive(model: System | Reduction, method: Method | str = lagrange) -> Deriva
             msg = f"unknown method {method!r}; expected 'lagrange' or 'newton' (or eomgen.lagrange, eomgen.newton)"
             raise ModelError(msg)
         method = chosen
-    return method(model)
+    with paused_gc():
+        return method(model)

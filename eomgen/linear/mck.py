@@ -16,6 +16,7 @@ import sympy as sp
 
 from eomgen import display
 from eomgen.derivation import EOM
+from eomgen.derivation.bulk import paused_gc
 from eomgen.derivation.linearity import affine_parts
 from eomgen.derivation.sparse import sparse_matrix
 from eomgen.errors import ModelError, NonlinearError
@@ -224,6 +225,11 @@ def linearize(eom: EOM, at: OperatingPoint | Values | None = None) -> LinearMode
     >>> sp.simplify(lin.C[0, 0] - 3 * a * (tau / a) ** sp.Rational(2, 3)) == 0
     True
     """
+    with paused_gc():
+        return _linearize(eom, at)
+
+
+def _linearize(eom: EOM, at: OperatingPoint | Values | None) -> LinearModel:
     n, m = len(eom.q), len(eom.inputs)
     parts = affine_parts(eom) if at is None else None
     if parts is not None:

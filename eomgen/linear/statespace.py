@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from eomgen import display
+from eomgen.derivation.bulk import paused_gc
 from eomgen.errors import ModelError
 from eomgen.linear.descriptor import Descriptor, descriptor, reduce_descriptor
 from eomgen.linear.mck import LinearModel
@@ -256,6 +257,13 @@ def state_space(
     >>> state_space(linearize(eg.derive(s2).eom), outputs=["x"]).n_states
     3
     """
+    with paused_gc():
+        return _state_space(lin, outputs, inputs)
+
+
+def _state_space(
+    lin: LinearModel, outputs: list[str | Output] | None, inputs: list[str] | None
+) -> StateSpace:
     chosen = _chosen_inputs(lin, inputs)
     specs = outputs if outputs is not None else list(lin.names)
     ys = [output(lin, o) if isinstance(o, str) else o for o in specs]
