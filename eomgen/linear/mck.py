@@ -272,16 +272,29 @@ def _linearize(eom: EOM, at: OperatingPoint | Values | None) -> LinearModel:
     for _k, ph in forward.items():
         values.setdefault(ph, sp.Integer(0))
 
-    def jac(var: sp.Expr) -> list[sp.Expr]:
-        ph = forward[var]
-        return [sp.diff(fi, ph).xreplace(values) for fi in f]
-
-    C = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(dot(qj)))}
-    K = {(i, j): -v for j, qj in enumerate(eom.q) for i, v in enumerate(jac(qj))}
-    B0 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(u))}
-    B1 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u)))}
-    B2 = {(i, k): v for k, u in enumerate(eom.inputs) for i, v in enumerate(jac(dot(u, 2)))}
-    M = sp.ImmutableSparseMatrix(sp.Matrix(eom.mass_matrix).xreplace(forward).xreplace(values))
+    # each row is differentiated by the placeholders it holds only (O(nonzeros))
+    where: dict[sp.Symbol, tuple[str, int]] = {}
+    for j, qj in enumerate(eom.q):
+        where[forward[dot(qj)]] = ("C", j)
+        where[forward[qj]] = ("K", j)
+    for k, u in enumerate(eom.inputs):
+        where[forward[u]] = ("B0", k)
+        where[forward[dot(u)]] = ("B1", k)
+        where[forward[dot(u, 2)]] = ("B2", k)
+    jac: dict[str, dict[tuple[int, int], sp.Expr]] = {x: {} for x in ("C", "K", "B0", "B1", "B2")}
+    for i, fi in enumerate(f):
+        for x in fi.free_symbols:
+            if (place := where.get(cast("sp.Symbol", x))) is None:
+                continue
+            name, col = place
+            v = sp.diff(fi, x).xreplace(values)
+            jac[name][i, col] = -v if name in ("C", "K") else v
+    C, K, B0, B1, B2 = (jac[x] for x in ("C", "K", "B0", "B1", "B2"))
+    M = _sparse(
+        n,
+        n,
+        {ij: v.xreplace(forward).xreplace(values) for ij, v in eom.mass_matrix.todok().items()},
+    )
     residual = sp.ImmutableMatrix([sp.simplify(fi.xreplace(values)) for fi in f])
     return LinearModel(
         eom.names,
