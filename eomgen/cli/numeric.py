@@ -297,26 +297,149 @@ def _bound_transfer(lin: Any, u: str, y: str, vals: dict[Any, float]) -> Any:
 
 #: Above this many poles analyze skips the step figures of a large chain (a dense simulation).
 STEP_ORDER = 200
+#: The lowest modes ``analyze`` gives of a model beyond the dense budget (``--modes``).
+MODES = 20
+
+
+def _is_path(sparse: Any) -> bool:
+    """Whether a sparse bound model is a chain: diagonal M, each coordinate coupled to <= 2, a tree."""
+    import numpy as np
+    import scipy.sparse as sps
+
+    M = sparse.M
+    if M.nnz != (M.diagonal() != 0).sum():
+        return False
+    pattern = sps.csr_matrix((abs(sparse.C) + abs(sparse.K)) != 0)
+    pattern.setdiag(False)
+    pattern.eliminate_zeros()
+    degree = np.diff(pattern.indptr)
+    n = sparse.coordinates
+    return bool(degree.max(initial=0) <= 2 and pattern.nnz // 2 == n - 1)
+
+
+def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, count: int) -> int:
+    """``analyze`` of a large model by its lowest modes: sparse shift-invert, no dense matrix."""
+    import numpy as np
+
+    from eomgen.cli.progress import stage
+    from eomgen.numeric.sparse_bind import output_vectors
+    from eomgen.numeric.sparse_modes import lowest_modes, transfer_at
+
+    if sparse.massless():
+        msg = (
+            f"analyze --modes: '{system.name}' has {sparse.massless()} coordinates without mass; "
+            "the sparse modes need a mass (or inertia) on every coordinate"
+        )
+        raise UsageError(msg)
+    n = sparse.coordinates
+    stage(f"the {count} lowest modes of {2 * n:,} states (sparse shift-invert)")
+    found = lowest_modes(sparse.M, sparse.C, sparse.K, count)
+    rows, pole_data = _pole_rows(found.poles)
+    mode_rows = [[j + 1, w, w / (2 * math.pi)] for j, w in enumerate(found.omega)]
+    sections: list[Section] = [
+        (
+            f"The {found.omega.size} lowest undamped natural frequencies",
+            ["mode", "ωn [rad/s]", "f [Hz]"],
+            mode_rows,
+        ),
+        (f"Poles of the {found.poles.size} slowest modes", POLE_HEADERS, rows),
+    ]
+    tfs = []
+    for u, y in _pairs(args, system, lin):
+        stage(f"the DC gain {y}/{u} (a sparse solve)")
+        j = sparse.input_index(u)
+        b = tuple(
+            np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2)
+        )
+        out = output_vectors(sparse, y, u)
+        gain = complex(
+            transfer_at(
+                sparse.M, sparse.C, sparse.K, b, (out.cq, out.cv, out.ca), out.d, np.zeros(1)
+            )[0]
+        ).real
+        gain_unit = _gain_unit(out.unit, _input_role(system, u))
+        sections.append(
+            (
+                f"Transfer function {out.label}/{u}",
+                ["dc gain"],
+                [[_quantity(gain, gain_unit, args.units)]],
+            )
+        )
+        tfs.append(
+            {
+                "input": u,
+                "output": out.label,
+                "unit": out.unit,
+                "order": 2 * n,
+                "dc_gain": _num(gain),
+                "dc_gain_unit": gain_unit,
+            }
+        )
+    notes = [
+        f"The {found.omega.size} lowest modes of {2 * n:,} states, by sparse shift-invert "
+        f"(--modes N; LU fill {found.fill:.2g}): ωn are the undamped natural frequencies, the "
+        "poles those of the damped model nearest s = 0. Zeros and settling times need the "
+        'dense route (docs/numerics.md, "Large models that are not chains").',
+    ]
+    data = {
+        "system": system.name,
+        "order": lin.order,
+        "route": "sparse lowest modes",
+        "modes": [{"mode": j + 1, "omega_n": _num(w)} for j, w in enumerate(found.omega)],
+        "poles": pole_data,
+        "transfer_functions": tfs,
+    }
+    title = f"Lowest modes of {system.name} (order {lin.order})"
+    return _emit(args, title, sections, notes, data)
 
 
 def analyze_command(args: argparse.Namespace) -> int:
     """Run ``eomgen analyze``."""
     from eomgen.cli.progress import stage
     from eomgen.numeric import bind, poles, step_info
+    from eomgen.numeric.dense_cost import (
+        DenseBudgetError,
+        analysis_cost,
+        check,
+        state_space_cost,
+    )
     from eomgen.numeric.large import dense_analysis, path_analysis
     from eomgen.numeric.poles_zeros import EXACT_ORDER, path_model_poles
 
     system = load_system(args)
     stage("deriving and linearizing")
     lin, vals = _linear(args, system), system.values()
+    large = lin.order > EXACT_ORDER
+    count = getattr(args, "modes", None)
+    if large or count:
+        from eomgen.numeric.sparse_bind import bind_sparse
+
+        stage("binding the linear model (sparse)")
+        sparse = bind_sparse(lin, vals)
+        if count:
+            return _modes_route(args, system, lin, sparse, count)
+        pairs = len(_pairs(args, system, lin))
+        if not _is_path(sparse):
+            try:
+                check("analyze", system.name, analysis_cost(sparse.coordinates, pairs), "")
+            except DenseBudgetError:
+                return _modes_route(args, system, lin, sparse, MODES)
+        else:
+            check(
+                "analyze",
+                system.name,
+                state_space_cost(sparse.coordinates),
+                f"eomgen analyze --modes {MODES} (its lowest modes)",
+                flops=math.inf,  # the chain kernel is O(n^2): only its dense M, C, K count
+            )
     stage("binding the linear model")
     bound = bind(lin, vals)
     stage("finding the poles")
-    large = lin.order > EXACT_ORDER
     fast = path_model_poles(bound, lin) if large else None
     if fast is not None:
         found = fast
     elif large:  # A alone (one output: not a row of C per coordinate)
+        stage(f"the dense eigenvalues of {lin.order:,} states")
         found = bound.state_space([lin.names[0]]).poles()
     else:
         found = poles(bound)
@@ -328,6 +451,7 @@ def analyze_command(args: argparse.Namespace) -> int:
         stage(f"the transfer function {y}/{u}")
         H: Any = path_analysis(bound, lin, u, y, fast) if fast is not None else None
         if H is None and large:  # not a chain: dense eigenvalues, still no polynomial
+            stage(f"the dense poles and zeros of {y}/{u} ({lin.order:,} states)")
             H = dense_analysis(bound.state_space([y], [u]))
         if H is None:
             H = _bound_transfer(lin, u, y, vals)
@@ -676,6 +800,18 @@ def simulate_command(args: argparse.Namespace) -> int:
     return _emit(args, f"Simulation of {system.name}", sections, notes, data)
 
 
+def _mode_count(text: str) -> int:
+    """``--modes N``: a positive whole number of modes."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value <= 0 or value > 10_000:
+        msg = f"--modes: expected a whole number of modes from 1 to 10000, got {text!r}"
+        raise argparse.ArgumentTypeError(msg)
+    return value
+
+
 def register(subparsers: Any) -> None:
     """Add ``analyze``, ``step``, ``bode`` and ``simulate`` to the ``eomgen`` parser."""
     specs = {
@@ -770,6 +906,15 @@ def register(subparsers: Any) -> None:
         if name in ("step", "simulate"):
             p.add_argument(
                 "--csv", metavar="OUT.csv", help="write the time histories to a CSV file"
+            )
+        if name == "analyze":
+            p.add_argument(
+                "--modes",
+                type=_mode_count,
+                default=None,
+                metavar="N",
+                help=f"only the N lowest modes, by sparse shift-invert (default for a model "
+                f"beyond the dense budget: {MODES}; docs/numerics.md)",
             )
         if name != "analyze":
             p.add_argument(

@@ -135,7 +135,9 @@ def analysis_cost(coordinates: int, pairs: int = 1) -> DenseCost:
     pencil = n + 2
     memory = base.bytes + 8.0 * 3 * pencil * pencil  # the pencil's two matrices and a work copy
     flops = base.flops + 10.0 * n**3 + pairs * 30.0 * pencil**3
-    return DenseCost("dense poles and zeros (eigenvalues of A and of the Rosenbrock pencil)", n, memory, flops)
+    return DenseCost(
+        "dense poles and zeros (eigenvalues of A and of the Rosenbrock pencil)", n, memory, flops
+    )
 
 
 def _size(x: float) -> str:

@@ -74,7 +74,9 @@ class SparseLinearModel:
     def input_index(self, name: str) -> int:
         """Return the column of input ``name``."""
         if name not in self.inputs:
-            msg = f"no input '{name}' of '{self.title}' (inputs: {', '.join(self.inputs) or 'none'})"
+            msg = (
+                f"no input '{name}' of '{self.title}' (inputs: {', '.join(self.inputs) or 'none'})"
+            )
             raise ModelError(msg)
         return self.inputs.index(name)
 

@@ -62,6 +62,7 @@ __all__ = [
 #: A connected part of at most this many coordinates is solved densely (ARPACK above it).
 DENSE_BELOW = 60
 _NEWTON_STEPS = 2
+_U = float(np.finfo(float).eps) / 2
 #: ARPACK's tolerance: 0 is machine precision, which also finds every copy of a repeated mode.
 _TOL = 0
 
@@ -134,7 +135,8 @@ def _undamped(M: sps.csc_matrix, K: sps.csc_matrix, count: int) -> tuple[np.ndar
     sigma = -1e-6 * _spectral_scale(M, K)
     lu, fill = factor_fill(K - sigma * M)
     op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
-    lam = spla.eigsh(K, count, M, sigma=sigma, which="LM", OPinv=op, tol=_TOL, return_eigenvectors=False
+    lam = spla.eigsh(
+        K, count, M, sigma=sigma, which="LM", OPinv=op, tol=_TOL, return_eigenvectors=False
     )
     lam = np.sort(lam)
     return np.sqrt(np.clip(lam, 0.0, None)), fill
@@ -195,7 +197,15 @@ def _damped(
         values, vectors = nu
         lam = sigma + 1.0 / values
         lam = _refine(M, C, K, lam, vectors[:n])
-    return _nearest(lam, want), fill
+    return _nearest(_clean(lam, n), want), fill
+
+
+def _clean(lam: np.ndarray, n: int) -> np.ndarray:
+    """Parts below round-off of each pole (10 n u |p|, as in :mod:`eomgen.numeric.roundoff`) are 0."""
+    radius = 10.0 * n * _U * np.abs(lam)
+    real = np.where(np.abs(lam.real) <= radius, 0.0, lam.real)
+    imag = np.where(np.abs(lam.imag) <= radius, 0.0, lam.imag)
+    return real + 1j * imag
 
 
 def _refine(
@@ -225,8 +235,10 @@ def _nearest(lam: np.ndarray, want: int) -> np.ndarray:
     lam = np.where(np.abs(lam.imag) <= 1e-13 * size, lam.real, lam)
     order = np.argsort(np.abs(lam), kind="stable")
     chosen = list(lam[order][:want])
-    if chosen and chosen[-1].imag != 0 and not any(
-        np.isclose(z, np.conj(chosen[-1]), rtol=1e-9, atol=0) for z in chosen[:-1]
+    if (
+        chosen
+        and chosen[-1].imag != 0
+        and not any(np.isclose(z, np.conj(chosen[-1]), rtol=1e-9, atol=0) for z in chosen[:-1])
     ):
         chosen.pop()  # its conjugate fell outside: the pair goes together
     out = np.array(chosen, dtype=complex)
