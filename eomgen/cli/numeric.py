@@ -550,7 +550,9 @@ def _write_csv(args: argparse.Namespace, t: Any, columns: list[tuple[str, Any]])
 
 def step_command(args: argparse.Namespace) -> int:
     """Run ``eomgen step``."""
+    from eomgen.cli.progress import stage
     from eomgen.numeric import bind, step_info, step_response
+    from eomgen.numeric.dense_cost import response_cost
     from eomgen.present.plot import downward, plot
 
     system = load_system(args)
@@ -565,6 +567,8 @@ def step_command(args: argparse.Namespace) -> int:
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, "--amplitude")
     title = f"Step of {_with_unit(amplitude, role, args.units)} in {args.input}: {system.name}"
+    _check_dense("step", system, lin, response_cost(lin.order // 2 or 1, len(specs)))
+    stage(f"the step response ({lin.order:,} states)")
     ss = bind(lin, system.values()).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
     keys = [
@@ -620,7 +624,9 @@ def step_command(args: argparse.Namespace) -> int:
 
 def bode_command(args: argparse.Namespace) -> int:
     """Run ``eomgen bode``."""
+    from eomgen.cli.progress import stage
     from eomgen.numeric import asymptotes, frequency_response, peaks
+    from eomgen.numeric.dense_cost import analysis_cost
     from eomgen.present.plot import bode
 
     system = load_system(args)
@@ -630,6 +636,10 @@ def bode_command(args: argparse.Namespace) -> int:
         msg = f"bode needs an input and an output; system '{system.name}' has no input"
         raise UsageError(msg)
     (u, y), *_ = pairs
+    if args.at:
+        return _bode_at(args, system, lin, u, y)
+    _check_dense("bode", system, lin, analysis_cost(lin.order // 2 or 1))
+    stage(f"the transfer function {y}/{u} ({lin.order:,} states)")
     H = _bound_transfer(lin, u, y, system.values())
     gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
@@ -707,6 +717,105 @@ def bode_command(args: argparse.Namespace) -> int:
         [f"DC gain: {_quantity(H.dc_gain(), gain_unit, args.units)}"],
         data,
     )
+
+
+#: What works on a model beyond the dense budget (named in the message).
+INSTEAD = (
+    f"eomgen analyze --modes {MODES} (its lowest modes) or eomgen bode --at W1,W2,... "
+    "(|H| at given frequencies), both sparse"
+)
+
+
+def _check_dense(command: str, system: Any, lin: Any, cost: Any) -> None:
+    """Refuse a dense step of a large model that is not a chain when it is beyond the budget.
+
+    A chain (a path of couplings) has its own O(n^2) kernels; its dense M, C, K still count.
+    """
+    from eomgen.numeric.dense_cost import check, state_space_cost
+    from eomgen.numeric.poles_zeros import EXACT_ORDER
+
+    if lin.order <= EXACT_ORDER:
+        return
+    from eomgen.numeric.sparse_bind import bind_sparse
+
+    if _is_path(bind_sparse(lin, system.values())):
+        cost = state_space_cost(lin.order // 2)
+    check(command, system.name, cost, INSTEAD)
+
+
+def _frequencies(text: str) -> list[float]:
+    """``--at 1,10,100``: frequencies (rad/s, or Hz with --hz), finite and not negative."""
+    out = []
+    for part in text.split(","):
+        try:
+            value = float(part)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and 0 <= value <= 1e12):
+            msg = f"--at: expected frequencies such as 1,10,100 (finite, 0 or more), got {part.strip()!r}"
+            raise argparse.ArgumentTypeError(msg)
+        out.append(value)
+    if not out or len(out) > 10_000:
+        msg = "--at: give from 1 to 10000 frequencies"
+        raise argparse.ArgumentTypeError(msg)
+    return out
+
+
+def _bode_at(args: argparse.Namespace, system: Any, lin: Any, u: str, y: str) -> int:
+    """``bode --at``: H(jω) at the given frequencies, one sparse solve of Z(jω) each."""
+    import numpy as np
+
+    from eomgen.cli.progress import stage
+    from eomgen.model.units import convert
+    from eomgen.numeric.sparse_bind import bind_sparse, output_vectors
+    from eomgen.numeric.sparse_modes import transfer_at
+
+    stage("binding the linear model (sparse)")
+    sparse = bind_sparse(lin, system.values())
+    j = sparse.input_index(u)
+    b = tuple(np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2))
+    out = output_vectors(sparse, y, u)
+    omegas = np.array(args.at) * (2 * math.pi if args.hz else 1.0)
+    stage(f"{y}/{u} at {omegas.size} frequencies ({lin.order:,} states, sparse solves)")
+    H = transfer_at(sparse.M, sparse.C, sparse.K, b, (out.cq, out.cv, out.ca), out.d, omegas)
+    gain_unit = _gain_unit(out.unit, _input_role(system, u))
+    factor, shown_unit = convert(1.0, gain_unit, args.units)
+    rows, points = [], []
+    for w, h in zip(omegas, H, strict=True):
+        mag = abs(h)
+        finite = math.isfinite(mag)
+        phase = math.degrees(math.atan2(h.imag, h.real)) if finite and mag > 0 else None
+        db = 20 * math.log10(mag * factor) if finite and mag > 0 else None
+        rows.append([w, w / (2 * math.pi), mag * factor if finite else math.inf, db, phase])
+        points.append(
+            {
+                "omega": _num(w),
+                "hz": _num(w / (2 * math.pi)),
+                "magnitude": _num(mag) if finite else None,
+                "db": _num(db),
+                "phase_deg": _num(phase),
+                "re": _num(h.real) if finite else None,
+                "im": _num(h.imag) if finite else None,
+            }
+        )
+    data = {
+        "system": system.name,
+        "input": u,
+        "output": out.label,
+        "unit": gain_unit,
+        "points": points,
+    }
+    sections: list[Section] = [
+        (
+            "Frequency response",
+            ["ω [rad/s]", "f [Hz]", f"|{out.label}/{u}| [{shown_unit}]", "level [dB]", "phase [°]"],
+            rows,
+        )
+    ]
+    notes = [
+        "One sparse LU of Z(jω) = K + jωC - ω²M per frequency (∞: an undamped pole at that ω)."
+    ]
+    return _emit(args, f"Frequency response {out.label}/{u}: {system.name}", sections, notes, data)
 
 
 def _input_spec(system: Any, name: str, text: str) -> Any:
@@ -903,6 +1012,14 @@ def register(subparsers: Any) -> None:
             )
         if name == "bode":
             p.add_argument("--hz", action="store_true", help="frequency axis of the plot in Hz")
+            p.add_argument(
+                "--at",
+                type=_frequencies,
+                default=None,
+                metavar="W1,W2,...",
+                help="|H|, dB and phase at these frequencies only (rad/s; Hz with --hz), one "
+                "sparse solve each: the route for a large model",
+            )
         if name in ("step", "simulate"):
             p.add_argument(
                 "--csv", metavar="OUT.csv", help="write the time histories to a CSV file"

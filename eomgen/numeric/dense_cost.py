@@ -42,6 +42,7 @@ __all__ = [
     "analysis_cost",
     "budget",
     "check",
+    "response_cost",
     "state_space_cost",
 ]
 
@@ -137,6 +138,22 @@ def analysis_cost(coordinates: int, pairs: int = 1) -> DenseCost:
     flops = base.flops + 10.0 * n**3 + pairs * 30.0 * pencil**3
     return DenseCost(
         "dense poles and zeros (eigenvalues of A and of the Rosenbrock pencil)", n, memory, flops
+    )
+
+
+def response_cost(coordinates: int, outputs: int = 1) -> DenseCost:
+    """Return the cost of a dense time response: the state space, then an eigen- or
+    exponential-based solution of the 2n states (about 30 (2n)^3 flops, four 2n-by-2n arrays).
+
+    Examples
+    --------
+    >>> response_cost(100).states
+    200
+    """
+    base = state_space_cost(coordinates, outputs)
+    n = base.states
+    return DenseCost(
+        "a dense time response", n, base.bytes + 8.0 * 4 * n * n, base.flops + 30.0 * n**3
     )
 
 
