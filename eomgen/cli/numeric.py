@@ -319,11 +319,11 @@ def _is_path(sparse: Any) -> bool:
 
 def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, count: int) -> int:
     """``analyze`` of a large model by its lowest modes: sparse shift-invert, no dense matrix."""
-    import numpy as np
 
     from eomgen.cli.progress import stage
     from eomgen.numeric.sparse_bind import output_vectors
-    from eomgen.numeric.sparse_modes import lowest_modes, transfer_at
+    from eomgen.numeric.sparse_modes import lowest_modes, static_solve
+    from eomgen.numeric.units import unit_of_quantity
 
     if sparse.massless():
         msg = (
@@ -345,22 +345,23 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
         (f"Poles of the {found.poles.size} slowest modes", POLE_HEADERS, rows),
     ]
     tfs = []
+    statics: dict[str, Any] = {}  # input -> K^-1 b0: one sparse solve per input
     for u, y in _pairs(args, system, lin):
-        stage(f"the DC gain {y}/{u} (a sparse solve)")
-        j = sparse.input_index(u)
-        b = tuple(
-            np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2)
-        )
-        out = output_vectors(sparse, y, u)
-        gain = complex(
-            transfer_at(
-                sparse.M, sparse.C, sparse.K, b, (out.cq, out.cv, out.ca), out.d, np.zeros(1)
-            )[0]
-        ).real
-        gain_unit = _gain_unit(out.unit, _input_role(system, u))
+        if u not in statics:
+            stage(f"the static deflection under {u} (a sparse solve)")
+            j = sparse.input_index(u)
+            statics[u] = static_solve(sparse.K, sparse.B0[:, [j]].toarray().ravel())
+        if y in sparse.names:  # a coordinate: its entry
+            label, unit = y, unit_of_quantity(_state_role(system, y))
+            gain = float(statics[u][sparse.names.index(y)])
+        else:
+            out = output_vectors(sparse, y, u)
+            label, unit = out.label, out.unit
+            gain = float(out.cq @ statics[u] + out.d[0])
+        gain_unit = _gain_unit(unit, _input_role(system, u))
         sections.append(
             (
-                f"Transfer function {out.label}/{u}",
+                f"Transfer function {label}/{u}",
                 ["dc gain"],
                 [[_quantity(gain, gain_unit, args.units)]],
             )
@@ -368,8 +369,8 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
         tfs.append(
             {
                 "input": u,
-                "output": out.label,
-                "unit": out.unit,
+                "output": label,
+                "unit": unit,
                 "order": 2 * n,
                 "dc_gain": _num(gain),
                 "dc_gain_unit": gain_unit,

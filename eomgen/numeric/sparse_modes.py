@@ -55,6 +55,7 @@ __all__ = [
     "damped_poles",
     "factor_fill",
     "lowest_modes",
+    "static_solve",
     "transfer_at",
     "undamped_modes",
 ]
@@ -307,6 +308,20 @@ def components(
     order = np.argsort(labels, kind="stable")
     cuts = np.flatnonzero(np.diff(labels[order])) + 1
     return list(np.split(order, cuts)) if count > 1 else [np.arange(M.shape[0])]
+
+
+def static_solve(K: sps.spmatrix | sps.sparray | np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Return K^-1 b by a sparse LU (``inf`` entries when K is singular: a free mode).
+
+    Examples
+    --------
+    >>> static_solve(np.array([[2.0, -1.0], [-1.0, 2.0]]), np.array([1.0, 0.0])).tolist()
+    [0.6666666666666666, 0.3333333333333333]
+    """
+    try:
+        return np.asarray(factor_fill(_csc(K))[0].solve(np.asarray(b, dtype=float)), dtype=float)
+    except RuntimeError:  # "Factor is exactly singular"
+        return np.full(len(b), np.inf)
 
 
 def transfer_at(
