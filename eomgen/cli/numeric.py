@@ -557,6 +557,7 @@ def step_command(args: argparse.Namespace) -> int:
     from eomgen.present.plot import downward, plot
 
     system = load_system(args)
+    stage("deriving and linearizing")
     lin = _linear(args, system)
     specs = args.output or [y for _, y in _pairs(args, system, lin)]
     if not args.input:
@@ -631,6 +632,7 @@ def bode_command(args: argparse.Namespace) -> int:
     from eomgen.present.plot import bode
 
     system = load_system(args)
+    stage("deriving and linearizing")
     lin = _linear(args, system)
     pairs = _pairs(args, system, lin)
     if not pairs:
