@@ -776,11 +776,15 @@ def _bode_at(args: argparse.Namespace, system: Any, lin: Any, u: str, y: str) ->
     stage("binding the linear model (sparse)")
     sparse = bind_sparse(lin, system.values())
     j = sparse.input_index(u)
-    b = tuple(np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2))
+    b0, b1, b2 = (
+        np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2)
+    )
     out = output_vectors(sparse, y, u)
     omegas = np.array(args.at) * (2 * math.pi if args.hz else 1.0)
     stage(f"{y}/{u} at {omegas.size} frequencies ({lin.order:,} states, sparse solves)")
-    H = transfer_at(sparse.M, sparse.C, sparse.K, b, (out.cq, out.cv, out.ca), out.d, omegas)
+    H = transfer_at(
+        sparse.M, sparse.C, sparse.K, (b0, b1, b2), (out.cq, out.cv, out.ca), out.d, omegas
+    )
     gain_unit = _gain_unit(out.unit, _input_role(system, u))
     factor, shown_unit = convert(1.0, gain_unit, args.units)
     rows, points = [], []

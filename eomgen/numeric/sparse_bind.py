@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sps
@@ -116,10 +117,10 @@ class _Evaluator:
         return out
 
 
-def _values(lin: LinearModel, values: Mapping[object, object] | System | None) -> dict[str, float]:
+def _values(lin: LinearModel, values: Mapping[Any, object] | System | None) -> dict[str, float]:
     red = lin.reduction
     system = values if isinstance(values, System) else (red.system if red is not None else None)
-    given = dict(values) if isinstance(values, Mapping) else {}
+    given: dict[Any, object] = dict(values) if isinstance(values, Mapping) else {}
     if system is not None:
         return {x.name: v for x, v in system.values(given).items()}
     return {
@@ -129,7 +130,7 @@ def _values(lin: LinearModel, values: Mapping[object, object] | System | None) -
 
 
 def bind_sparse(
-    lin: LinearModel, values: Mapping[object, object] | System | None = None
+    lin: LinearModel, values: Mapping[Any, object] | System | None = None
 ) -> SparseLinearModel:
     """Return ``lin`` with parameter values substituted, as ``scipy.sparse`` CSR matrices.
 
