@@ -51,6 +51,7 @@ __all__ = [
     "prepare",
     "select",
     "simulate",
+    "uniform_step",
 ]
 
 Matrices = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
@@ -125,6 +126,38 @@ def _recurse(Phi: np.ndarray, drive: np.ndarray, x0: np.ndarray) -> np.ndarray:
     return x
 
 
+#: Sample times within this fraction of the largest |t| of a uniform grid are that grid.
+UNIFORM = 1e-6
+
+
+def uniform_step(t: np.ndarray) -> float | None:
+    """Return the step of ``t`` when its samples are a uniform grid to the precision printed, else None.
+
+    A CSV holds times rounded to some digits (``%.6g``: 99.9999 s beside a step
+    of 1e-4 s), so the printed steps differ where the grid does not. The
+    times are taken as the uniform grid t0 + k h, h = (t_end - t0)/(N - 1), when
+    every sample is within ``UNIFORM`` times the largest |t| of it and within
+    half a step (the grid has the same samples in the same order).
+
+    Examples
+    --------
+    >>> t = np.round(np.linspace(0, 100, 1_000_001), 4)  # printed with 6 digits
+    >>> uniform_step(t)
+    0.0001
+    >>> uniform_step(np.array([0.0, 1.0, 3.0])) is None
+    True
+    """
+    if len(t) < 2:
+        return None
+    h = (float(t[-1]) - float(t[0])) / (len(t) - 1)
+    if not h > 0:
+        return None
+    grid = float(t[0]) + h * np.arange(len(t))
+    worst = float(np.abs(t - grid).max())
+    scale = float(np.abs(t).max())
+    return h if worst <= min(UNIFORM * scale, 0.5 * h) else None
+
+
 def simulate(
     A: np.ndarray,
     B: np.ndarray,
@@ -138,16 +171,17 @@ def simulate(
     n = A.shape[0]
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float)
     dt = np.diff(t)
-    if len(dt) and np.allclose(dt, dt[0], rtol=1e-9, atol=0):
-        Phi, G0, G1 = first_order_hold(A, B, float(dt[0]))
+    step = uniform_step(t)
+    if step is not None:
+        Phi, G0, G1 = first_order_hold(A, B, step)
         x = _recurse(Phi, u[:-1] @ G0.T + u[1:] @ G1.T, x0)
     else:
         x = np.empty((len(t), n))
         x[0] = x0
         cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        for k, h in enumerate(dt):
-            key = float(np.round(h, 12))
-            Phi, G0, G1 = cache.get(key) or cache.setdefault(key, first_order_hold(A, B, float(h)))
+        keys = np.round(dt, 12).tolist()
+        for k, (h, key) in enumerate(zip(dt.tolist(), keys, strict=True)):
+            Phi, G0, G1 = cache.get(key) or cache.setdefault(key, first_order_hold(A, B, h))
             x[k + 1] = Phi @ x[k] + G0 @ u[k] + G1 @ u[k + 1]
     return C @ x.T + D @ u.T
 
