@@ -99,6 +99,10 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(["observe", "Behaviour"], "eomgen.numeric.observe"),
     **dict.fromkeys(["ElementValues", "behaviour_of", "element_values"], "eomgen.numeric.elements"),
     **dict.fromkeys(["Fit", "fit_frequency_response", "fit_response"], "eomgen.numeric.identify"),
+    # large models: sparse binding, their lowest modes, the budget of dense steps
+    **dict.fromkeys(["SparseLinearModel", "bind_sparse"], "eomgen.numeric.sparse_bind"),
+    **dict.fromkeys(["LowestModes", "lowest_modes"], "eomgen.numeric.sparse_modes"),
+    **dict.fromkeys(["DenseBudgetError"], "eomgen.numeric.dense_cost"),
 }
 
 __all__ = sorted(_EXPORTS)
@@ -129,6 +133,7 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.numeric.bound import BoundLinearModel as BoundLinearModel
     from eomgen.numeric.bound import BoundStateSpace as BoundStateSpace
     from eomgen.numeric.bound import BoundTransferFunction as BoundTransferFunction
+    from eomgen.numeric.dense_cost import DenseBudgetError as DenseBudgetError
     from eomgen.numeric.elements import ElementValues as ElementValues
     from eomgen.numeric.elements import behaviour_of as behaviour_of
     from eomgen.numeric.elements import element_values as element_values
@@ -171,5 +176,9 @@ if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
     from eomgen.numeric.results import StepInfo as StepInfo
     from eomgen.numeric.results import TimeResponse as TimeResponse
     from eomgen.numeric.simulate import engaged_at_end as engaged_at_end
+    from eomgen.numeric.sparse_bind import SparseLinearModel as SparseLinearModel
+    from eomgen.numeric.sparse_bind import bind_sparse as bind_sparse
+    from eomgen.numeric.sparse_modes import LowestModes as LowestModes
+    from eomgen.numeric.sparse_modes import lowest_modes as lowest_modes
     from eomgen.numeric.units import UNITS as UNITS
     from eomgen.numeric.units import unit_of_quantity as unit_of_quantity
