@@ -46,6 +46,7 @@ from eomgen.numeric.bound import (
     Values,
     bound_state_space,
 )
+from eomgen.numeric.dense_cost import DenseCost, check
 from eomgen.numeric.polynomials import coefficients_and_roots
 from eomgen.numeric.substitute import Exact, free_parameters, frozen_array, numeric_matrix
 from eomgen.numeric.units import unit_of_quantity
@@ -238,6 +239,13 @@ def bind(
         case StateSpace():
             return bound_state_space(obj, exact, used)
         case LinearModel():
+            n = len(obj.names)
+            check(
+                "bind",
+                obj.system_name or "the model",
+                DenseCost("its dense M, C, K", 2 * n, 24.0 * n * n, 0.0),
+                "eomgen.numeric.bind_sparse (scipy.sparse M, C, K from the nonzeros)",
+            )
             M, C, K, B0, B1, B2, f0 = (
                 numeric_matrix(X, exact)
                 for X in (obj.M, obj.C, obj.K, obj.B0, obj.B1, obj.B2, obj.f0)

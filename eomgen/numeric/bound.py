@@ -32,6 +32,7 @@ from eomgen.derivation import EOM
 from eomgen.errors import ModelError
 from eomgen.linear import LinearModel, StateSpace, TransferFunction, output, state_space
 from eomgen.notation import s
+from eomgen.numeric.dense_cost import check, state_space_cost
 from eomgen.numeric.lti import dc_gain_matrix, realization
 from eomgen.numeric.polynomials import coefficients_and_roots
 from eomgen.numeric.roundoff import eigenvalues
@@ -203,6 +204,12 @@ class BoundLinearModel(display.Shown):
             )
         cols = [lin.input_index(u) for u in chosen]
         n = len(self.names)
+        check(
+            "state_space",
+            self.title or "the model",
+            state_space_cost(n, len(specs), len(cols)),
+            "the sparse kernels (eomgen.numeric.bind_sparse, lowest_modes)",
+        )
         sol = np.linalg.solve(self.M, np.hstack([self.K, self.C, self.B0[:, cols]]))
         Minv_K, Minv_C, Minv_B = sol[:, :n], sol[:, n : 2 * n], sol[:, 2 * n :]
         A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])

@@ -204,3 +204,17 @@ def test_costs_and_budget(monkeypatch):
     monkeypatch.setenv("EOMGEN_DENSE_FLOPS", "lots")
     with pytest.raises(DenseBudgetError, match="EOMGEN_DENSE_FLOPS='lots'"):
         budget()
+
+
+def test_dense_binding_and_state_space_check_the_budget(monkeypatch):
+    lin = eg.linearize(eg.derive(chain_system(30)).eom)
+    values = {f"{p}{i}": 1.0 for p in "mkc" for i in range(1, 31)}
+    monkeypatch.setenv("EOMGEN_DENSE_MEMORY", "10k")
+    with pytest.raises(DenseBudgetError, match=r"bind: 'chain' has 60 states.*bind_sparse"):
+        bind(lin, values)
+    monkeypatch.setenv("EOMGEN_DENSE_MEMORY", "1M")
+    b = bind(lin, values)
+    monkeypatch.setenv("EOMGEN_DENSE_FLOPS", "100")
+    with pytest.raises(DenseBudgetError, match="state_space: 'chain' has 60 states"):
+        b.state_space(["x30"], ["F"])
+    assert bind_sparse(lin, values).K.nnz == 30 + 2 * 29  # the sparse route has no such limit
