@@ -95,7 +95,8 @@ def test_analyze_beyond_the_budget_takes_the_modes_route(capsys, net, monkeypatc
     code, out, err = run(capsys, "analyze", net, "--output", "x3")
     assert code == 0, err
     assert "The 20 lowest undamped natural frequencies" in out
-    assert "Transfer function x3/F" in out
+    assert "x3/F" in out
+    assert "DC gains" in out
 
 
 def test_step_beyond_the_budget_is_one_line(capsys, net, monkeypatch):

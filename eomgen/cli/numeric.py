@@ -332,6 +332,14 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
         )
         raise UsageError(msg)
     n = sparse.coordinates
+    index = {name: i for i, name in enumerate(sparse.names)}
+    kinds = {c.name: c.kind.value for c in system.coordinates}
+    units = {  # a coordinate's unit, without the O(n) search of _state_role for each
+        q: unit_of_quantity("angle" if kinds.get(q) == "rotational" else "length")
+        if q in kinds
+        else unit_of_quantity(_state_role(system, q))
+        for q in sparse.names
+    }
     stage(f"the {count} lowest modes of {2 * n:,} states (sparse shift-invert)")
     found = lowest_modes(sparse.M, sparse.C, sparse.K, count)
     rows, pole_data = _pole_rows(found.poles)
@@ -346,26 +354,25 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
     ]
     tfs = []
     statics: dict[str, Any] = {}  # input -> K^-1 b0: one sparse solve per input
+    gain_rows = []
     for u, y in _pairs(args, system, lin):
         if u not in statics:
             stage(f"the static deflection under {u} (a sparse solve)")
             j = sparse.input_index(u)
-            statics[u] = static_solve(sparse.K, sparse.B0[:, [j]].toarray().ravel())
-        if y in sparse.names:  # a coordinate: its entry
-            label, unit = y, unit_of_quantity(_state_role(system, y))
-            gain = float(statics[u][sparse.names.index(y)])
+            statics[u] = (
+                static_solve(sparse.K, sparse.B0[:, [j]].toarray().ravel()),
+                _input_role(system, u),
+            )
+        deflection, role = statics[u]
+        if y in index:  # a coordinate: its entry
+            label, unit = y, units[y]
+            gain = float(deflection[index[y]])
         else:
             out = output_vectors(sparse, y, u)
             label, unit = out.label, out.unit
-            gain = float(out.cq @ statics[u] + out.d[0])
-        gain_unit = _gain_unit(unit, _input_role(system, u))
-        sections.append(
-            (
-                f"Transfer function {label}/{u}",
-                ["dc gain"],
-                [[_quantity(gain, gain_unit, args.units)]],
-            )
-        )
+            gain = float(out.cq @ deflection + out.d[0])
+        gain_unit = _gain_unit(unit, role)
+        gain_rows.append([f"{label}/{u}", _quantity(gain, gain_unit, args.units)])
         tfs.append(
             {
                 "input": u,
@@ -376,6 +383,8 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
                 "dc_gain_unit": gain_unit,
             }
         )
+    if gain_rows:
+        sections.append(("DC gains (static solves)", ["transfer function", "dc gain"], gain_rows))
     notes = [
         f"The {found.omega.size} lowest modes of {2 * n:,} states, by sparse shift-invert "
         f"(--modes N; LU fill {found.fill:.2g}): ωn are the undamped natural frequencies, the "

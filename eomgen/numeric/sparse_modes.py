@@ -107,6 +107,26 @@ def _spectral_scale(M: sps.csc_matrix, K: sps.csc_matrix) -> float:
     return k / m if m > 0 and k > 0 else 1.0
 
 
+def _lower_shift(M: sps.csc_matrix, K: sps.csc_matrix) -> float:
+    """A shift below every eigenvalue of (K, M), as close to the lowest as is safe.
+
+    For a diagonal M, Gershgorin's theorem on M^-1/2 K M^-1/2 bounds the spectrum
+    below by g = min_i (K_ii - sum_j |K_ij|) / M_ii (the springs to the ground,
+    where they are all there); the shift is g less a thousandth of it, so the
+    lowest modes are the largest of (K - σM)^-1 M by a wide margin even when they
+    cluster (long rings: gaps of 10^-5 relative). Otherwise, just left of 0.
+    """
+    scale = _spectral_scale(M, K)
+    diagonal = M.nnz == np.count_nonzero(M.diagonal())
+    if diagonal:
+        d = M.diagonal()
+        off = np.asarray(abs(K).sum(axis=1)).ravel() - np.abs(K.diagonal())
+        g = float(np.min((K.diagonal() - off) / d)) if d.min() > 0 else 0.0
+        if g > 1e-8 * scale:
+            return g * (1 - 1e-3)
+    return -1e-6 * scale
+
+
 def undamped_modes(
     M: sps.spmatrix | sps.sparray | np.ndarray,
     K: sps.spmatrix | sps.sparray | np.ndarray,
@@ -122,7 +142,10 @@ def undamped_modes(
     >>> undamped_modes(np.diag([1.0, 1.0]), np.array([[2.0, -1.0], [-1.0, 2.0]]), 2).tolist()
     [1.0, 1.7320508075688772]
     """
-    return _undamped(_csc(M), _csc(K), count)[0]
+    Ms, Ks = _csc(M), _csc(K)
+    none = sps.csc_matrix(Ms.shape)
+    parts = [_undamped(Ms[p][:, p], Ks[p][:, p], count)[0] for p in components(Ms, none, Ks)]
+    return np.sort(np.concatenate(parts))[:count]
 
 
 def _undamped(M: sps.csc_matrix, K: sps.csc_matrix, count: int) -> tuple[np.ndarray, float]:
@@ -133,7 +156,7 @@ def _undamped(M: sps.csc_matrix, K: sps.csc_matrix, count: int) -> tuple[np.ndar
 
         lam = sl.eigh(K.toarray(), M.toarray(), eigvals_only=True)[:count]
         return np.sqrt(np.clip(lam, 0.0, None)), 1.0
-    sigma = -1e-6 * _spectral_scale(M, K)
+    sigma = _lower_shift(M, K)
     lu, fill = factor_fill(K - sigma * M)
     op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
     lam = spla.eigsh(
