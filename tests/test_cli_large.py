@@ -173,3 +173,23 @@ def test_at_option_refuses_nonsense(capsys, net, bad):
     assert code == 2
     assert "--at" in err
     assert err.count("\n") == 1
+
+
+def test_path_test_tells_a_chain_from_a_ring_beside_a_node():
+    import scipy.sparse as sps
+
+    from eomgen.cli.numeric import _is_path
+
+    class Model:
+        def __init__(self, K):
+            self.K = sps.csr_matrix(K)
+            self.C = sps.csr_matrix(K.shape)
+            self.M = sps.eye(K.shape[0], format="csr")
+            self.coordinates = K.shape[0]
+
+    chain = 2 * np.eye(4) - np.eye(4, k=1) - np.eye(4, k=-1)
+    ring = np.zeros((4, 4))
+    ring[:3, :3] = 3 * np.eye(3) - 1
+    ring[3, 3] = 1.0
+    assert _is_path(Model(chain))
+    assert not _is_path(Model(ring))  # 3 edges for 4 nodes, but a ring and a lone node

@@ -314,7 +314,11 @@ def _is_path(sparse: Any) -> bool:
     pattern.eliminate_zeros()
     degree = np.diff(pattern.indptr)
     n = sparse.coordinates
-    return bool(degree.max(initial=0) <= 2 and pattern.nnz // 2 == n - 1)
+    if degree.max(initial=0) > 2 or pattern.nnz // 2 != n - 1:
+        return False
+    from scipy.sparse.csgraph import connected_components
+
+    return bool(connected_components(pattern, directed=False)[0] == 1)  # no ring beside a node
 
 
 def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, count: int) -> int:
