@@ -7,7 +7,8 @@ form a dense matrix:
 * :func:`undamped_modes`: the ``count`` lowest natural frequencies of the
   undamped model, :math:`K\phi = \omega^2 M\phi`, by the symmetric Lanczos
   iteration (ARPACK, ``scipy.sparse.linalg.eigsh``) in shift-invert mode about
-  a shift :math:`\sigma \le 0` just left of the spectrum: one sparse LU of
+  a shift below the spectrum (a Gershgorin lower bound when every coordinate
+  has its spring to the ground, else just left of 0): one sparse LU of
   :math:`K - \sigma M` (positive definite even when K is singular, a free
   mode), then a sparse solve per iteration.
 * :func:`damped_poles`: the ``2 count`` poles nearest the origin (the slowest,
