@@ -102,6 +102,11 @@ def factor_fill(Z: sps.spmatrix | sps.sparray) -> tuple[spla.SuperLU, float]:
     return lu, float(fill)
 
 
+def _start(n: int) -> np.ndarray:
+    """A fixed starting vector for ARPACK: the same answer on every run."""
+    return np.random.default_rng(20261217).standard_normal(n)
+
+
 def _spectral_scale(M: sps.csc_matrix, K: sps.csc_matrix) -> float:
     """A typical eigenvalue size: mean |diag K| / mean |diag M| (1 when either is zero)."""
     m, k = float(np.abs(M.diagonal()).mean()), float(np.abs(K.diagonal()).mean())
@@ -161,7 +166,15 @@ def _undamped(M: sps.csc_matrix, K: sps.csc_matrix, count: int) -> tuple[np.ndar
     lu, fill = factor_fill(K - sigma * M)
     op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
     lam = spla.eigsh(
-        K, count, M, sigma=sigma, which="LM", OPinv=op, tol=_TOL, return_eigenvectors=False
+        K,
+        count,
+        M,
+        sigma=sigma,
+        which="LM",
+        OPinv=op,
+        tol=_TOL,
+        v0=_start(n),
+        return_eigenvectors=False,
     )
     lam = np.sort(lam)
     return np.sqrt(np.clip(lam, 0.0, None)), fill
@@ -218,7 +231,14 @@ def _damped(
             return np.concatenate([y1, x1 + sigma * y1])
 
         op = spla.LinearOperator((2 * n, 2 * n), matvec=apply, dtype=float)
-        nu = spla.eigs(op, min(want + 2, 2 * n - 2), which="LM", tol=_TOL, return_eigenvectors=True)
+        nu = spla.eigs(
+            op,
+            min(want + 2, 2 * n - 2),
+            which="LM",
+            tol=_TOL,
+            v0=_start(2 * n),
+            return_eigenvectors=True,
+        )
         values, vectors = nu
         lam = sigma + 1.0 / values
         lam = _refine(M, C, K, lam, vectors[:n])
