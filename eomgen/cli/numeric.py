@@ -311,26 +311,163 @@ def _zero_rows(zeros: list[complex]) -> list[list[Any]]:
 
 #: Above this many poles analyze skips the step figures of a large chain (a dense simulation).
 STEP_ORDER = 200
+#: The lowest modes ``analyze`` gives of a model beyond the dense budget (``--modes``).
+MODES = 20
+
+
+def _is_path(sparse: Any) -> bool:
+    """Whether a sparse bound model is a chain: diagonal M, each coordinate coupled to <= 2, a tree."""
+    import numpy as np
+    import scipy.sparse as sps
+
+    M = sparse.M
+    if M.nnz != (M.diagonal() != 0).sum():
+        return False
+    pattern = sps.csr_matrix((abs(sparse.C) + abs(sparse.K)) != 0)
+    pattern.setdiag(False)
+    pattern.eliminate_zeros()
+    degree = np.diff(pattern.indptr)
+    n = sparse.coordinates
+    if degree.max(initial=0) > 2 or pattern.nnz // 2 != n - 1:
+        return False
+    from scipy.sparse.csgraph import connected_components
+
+    return bool(connected_components(pattern, directed=False)[0] == 1)  # no ring beside a node
+
+
+def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, count: int) -> int:
+    """``analyze`` of a large model by its lowest modes: sparse shift-invert, no dense matrix."""
+
+    from eomgen.cli.progress import stage
+    from eomgen.numeric.sparse_bind import output_vectors
+    from eomgen.numeric.sparse_modes import lowest_modes, static_solve
+    from eomgen.numeric.units import unit_of_quantity
+
+    if sparse.massless():
+        msg = (
+            f"analyze --modes: '{system.name}' has {sparse.massless()} coordinates without mass; "
+            "the sparse modes need a mass (or inertia) on every coordinate"
+        )
+        raise UsageError(msg)
+    n = sparse.coordinates
+    index = {name: i for i, name in enumerate(sparse.names)}
+    kinds = {c.name: c.kind.value for c in system.coordinates}
+    units = {  # a coordinate's unit, without the O(n) search of _state_role for each
+        q: unit_of_quantity("angle" if kinds.get(q) == "rotational" else "length")
+        if q in kinds
+        else unit_of_quantity(_state_role(system, q))
+        for q in sparse.names
+    }
+    stage(f"the {count} lowest modes of {2 * n:,} states (sparse shift-invert)")
+    found = lowest_modes(sparse.M, sparse.C, sparse.K, count)
+    rows, pole_data = _pole_rows(found.poles)
+    mode_rows = [[j + 1, w, w / (2 * math.pi)] for j, w in enumerate(found.omega)]
+    sections: list[Section] = [
+        (
+            f"The {found.omega.size} lowest undamped natural frequencies",
+            ["mode", "ωn [rad/s]", "f [Hz]"],
+            mode_rows,
+        ),
+        (f"Poles of the {found.poles.size} slowest modes", POLE_HEADERS, rows),
+    ]
+    tfs = []
+    statics: dict[str, Any] = {}  # input -> K^-1 b0: one sparse solve per input
+    gain_rows = []
+    for u, y in _pairs(args, system, lin):
+        if u not in statics:
+            stage(f"the static deflection under {u} (a sparse solve)")
+            j = sparse.input_index(u)
+            statics[u] = (
+                static_solve(sparse.K, sparse.B0[:, [j]].toarray().ravel()),
+                _input_role(system, u),
+            )
+        deflection, role = statics[u]
+        if y in index:  # a coordinate: its entry
+            label, unit = y, units[y]
+            gain = float(deflection[index[y]])
+        else:
+            out = output_vectors(sparse, y, u)
+            label, unit = out.label, out.unit
+            gain = float(out.cq @ deflection + out.d[0])
+        gain_unit = _gain_unit(unit, role)
+        gain_rows.append([f"{label}/{u}", _quantity(gain, gain_unit, args.units)])
+        tfs.append(
+            {
+                "input": u,
+                "output": label,
+                "unit": unit,
+                "order": 2 * n,
+                "dc_gain": _num(gain),
+                "dc_gain_unit": gain_unit,
+            }
+        )
+    if gain_rows:
+        sections.append(("DC gains (static solves)", ["transfer function", "dc gain"], gain_rows))
+    notes = [
+        f"The {found.omega.size} lowest modes of {2 * n:,} states, by sparse shift-invert "
+        f"(--modes N; LU fill {found.fill:.2g}): ωn are the undamped natural frequencies, the "
+        "poles those of the damped model nearest s = 0. Zeros and settling times need the "
+        'dense route (docs/numerics.md, "Large models that are not chains").',
+    ]
+    data = {
+        "system": system.name,
+        "order": lin.order,
+        "route": "sparse lowest modes",
+        "modes": [{"mode": j + 1, "omega_n": _num(w)} for j, w in enumerate(found.omega)],
+        "poles": pole_data,
+        "transfer_functions": tfs,
+    }
+    title = f"Lowest modes of {system.name} (order {lin.order})"
+    return _emit(args, title, sections, notes, data)
 
 
 def analyze_command(args: argparse.Namespace) -> int:
     """Run ``eomgen analyze``."""
     from eomgen.cli.progress import stage
     from eomgen.numeric import bind, poles, step_info
+    from eomgen.numeric.dense_cost import (
+        DenseBudgetError,
+        analysis_cost,
+        check,
+        state_space_cost,
+    )
     from eomgen.numeric.large import dense_analysis, path_analysis
     from eomgen.numeric.poles_zeros import EXACT_ORDER, path_model_poles
 
     system = load_system(args)
     stage("deriving and linearizing")
     lin, vals = _linear(args, system), system.values()
+    large = lin.order > EXACT_ORDER
+    count = getattr(args, "modes", None)
+    if large or count:
+        from eomgen.numeric.sparse_bind import bind_sparse
+
+        stage("binding the linear model (sparse)")
+        sparse = bind_sparse(lin, vals)
+        if count:
+            return _modes_route(args, system, lin, sparse, count)
+        pairs = len(_pairs(args, system, lin))
+        if not _is_path(sparse):
+            try:
+                check("analyze", system.name, analysis_cost(sparse.coordinates, pairs), "")
+            except DenseBudgetError:
+                return _modes_route(args, system, lin, sparse, MODES)
+        else:
+            check(
+                "analyze",
+                system.name,
+                state_space_cost(sparse.coordinates),
+                f"eomgen analyze --modes {MODES} (its lowest modes)",
+                flops=math.inf,  # the chain kernel is O(n^2): only its dense M, C, K count
+            )
     stage("binding the linear model")
     bound = bind(lin, vals)
     stage("finding the poles")
-    large = lin.order > EXACT_ORDER
     fast = path_model_poles(bound, lin) if large else None
     if fast is not None:
         found = fast
     elif large:  # A alone (one output: not a row of C per coordinate)
+        stage(f"the dense eigenvalues of {lin.order:,} states")
         found = bound.state_space([lin.names[0]]).poles()
     else:
         found = poles(bound)
@@ -342,6 +479,7 @@ def analyze_command(args: argparse.Namespace) -> int:
         stage(f"the transfer function {y}/{u}")
         H: Any = path_analysis(bound, lin, u, y, fast) if fast is not None else None
         if H is None and large:  # not a chain: dense eigenvalues, still no polynomial
+            stage(f"the dense poles and zeros of {y}/{u} ({lin.order:,} states)")
             H = dense_analysis(bound.state_space([y], [u]))
         if H is None:
             H = _bound_transfer(lin, u, y, vals)
@@ -446,10 +584,13 @@ def _write_csv(args: argparse.Namespace, t: Any, columns: list[tuple[str, Any]])
 
 def step_command(args: argparse.Namespace) -> int:
     """Run ``eomgen step``."""
+    from eomgen.cli.progress import stage
     from eomgen.numeric import bind, step_info, step_response
+    from eomgen.numeric.dense_cost import response_cost
     from eomgen.present.plot import downward, plot
 
     system = load_system(args)
+    stage("deriving and linearizing")
     lin = _linear(args, system)
     specs = args.output or [y for _, y in _pairs(args, system, lin)]
     if not args.input:
@@ -461,6 +602,8 @@ def step_command(args: argparse.Namespace) -> int:
     role = _input_role(system, args.input)
     amplitude = _si(args.amplitude, role, "--amplitude")
     title = f"Step of {_with_unit(amplitude, role, args.units)} in {args.input}: {system.name}"
+    _check_dense("step", system, lin, response_cost(lin.order // 2 or 1, len(specs)))
+    stage(f"the step response ({lin.order:,} states)")
     ss = bind(lin, system.values()).state_space(outputs=specs, inputs=[args.input])
     r = step_response(ss, amplitude=amplitude, t_final=args.t_final)
     keys = [
@@ -516,16 +659,23 @@ def step_command(args: argparse.Namespace) -> int:
 
 def bode_command(args: argparse.Namespace) -> int:
     """Run ``eomgen bode``."""
+    from eomgen.cli.progress import stage
     from eomgen.numeric import asymptotes, frequency_response, peaks
+    from eomgen.numeric.dense_cost import analysis_cost
     from eomgen.present.plot import bode
 
     system = load_system(args)
+    stage("deriving and linearizing")
     lin = _linear(args, system)
     pairs = _pairs(args, system, lin)
     if not pairs:
         msg = f"bode needs an input and an output; system '{system.name}' has no input"
         raise UsageError(msg)
     (u, y), *_ = pairs
+    if args.at:
+        return _bode_at(args, system, lin, u, y)
+    _check_dense("bode", system, lin, analysis_cost(lin.order // 2 or 1))
+    stage(f"the transfer function {y}/{u} ({lin.order:,} states)")
     H = _bound_transfer(lin, u, y, system.values())
     gain_unit = _gain_unit(H.unit, _input_role(system, u))
     fr, asym = frequency_response(H), asymptotes(H)
@@ -609,6 +759,109 @@ def bode_command(args: argparse.Namespace) -> int:
         [f"DC gain: {_quantity(H.dc_gain(), gain_unit, args.units)}"],
         data,
     )
+
+
+#: What works on a model beyond the dense budget (named in the message).
+INSTEAD = (
+    f"eomgen analyze --modes {MODES} (its lowest modes) or eomgen bode --at W1,W2,... "
+    "(|H| at given frequencies), both sparse"
+)
+
+
+def _check_dense(command: str, system: Any, lin: Any, cost: Any) -> None:
+    """Refuse a dense step of a large model that is not a chain when it is beyond the budget.
+
+    A chain (a path of couplings) has its own O(n^2) kernels; its dense M, C, K still count.
+    """
+    from eomgen.numeric.dense_cost import check, state_space_cost
+    from eomgen.numeric.poles_zeros import EXACT_ORDER
+
+    if lin.order <= EXACT_ORDER:
+        return
+    from eomgen.numeric.sparse_bind import bind_sparse
+
+    if _is_path(bind_sparse(lin, system.values())):
+        cost = state_space_cost(lin.order // 2)
+    check(command, system.name, cost, INSTEAD)
+
+
+def _frequencies(text: str) -> list[float]:
+    """``--at 1,10,100``: frequencies (rad/s, or Hz with --hz), finite and not negative."""
+    out = []
+    for part in text.split(","):
+        try:
+            value = float(part)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and 0 <= value <= 1e12):
+            msg = f"--at: expected frequencies such as 1,10,100 (finite, 0 or more), got {part.strip()!r}"
+            raise argparse.ArgumentTypeError(msg)
+        out.append(value)
+    if not out or len(out) > 10_000:
+        msg = "--at: give from 1 to 10000 frequencies"
+        raise argparse.ArgumentTypeError(msg)
+    return out
+
+
+def _bode_at(args: argparse.Namespace, system: Any, lin: Any, u: str, y: str) -> int:
+    """``bode --at``: H(jω) at the given frequencies, one sparse solve of Z(jω) each."""
+    import numpy as np
+
+    from eomgen.cli.progress import stage
+    from eomgen.model.units import convert
+    from eomgen.numeric.sparse_bind import bind_sparse, output_vectors
+    from eomgen.numeric.sparse_modes import transfer_at
+
+    stage("binding the linear model (sparse)")
+    sparse = bind_sparse(lin, system.values())
+    j = sparse.input_index(u)
+    b0, b1, b2 = (
+        np.asarray(B[:, [j]].toarray()).ravel() for B in (sparse.B0, sparse.B1, sparse.B2)
+    )
+    out = output_vectors(sparse, y, u)
+    omegas = np.array(args.at) * (2 * math.pi if args.hz else 1.0)
+    stage(f"{y}/{u} at {omegas.size} frequencies ({lin.order:,} states, sparse solves)")
+    H = transfer_at(
+        sparse.M, sparse.C, sparse.K, (b0, b1, b2), (out.cq, out.cv, out.ca), out.d, omegas
+    )
+    gain_unit = _gain_unit(out.unit, _input_role(system, u))
+    factor, shown_unit = convert(1.0, gain_unit, args.units)
+    rows, points = [], []
+    for w, h in zip(omegas, H, strict=True):
+        mag = abs(h)
+        finite = math.isfinite(mag)
+        phase = math.degrees(math.atan2(h.imag, h.real)) if finite and mag > 0 else None
+        db = 20 * math.log10(mag * factor) if finite and mag > 0 else None
+        rows.append([w, w / (2 * math.pi), mag * factor if finite else math.inf, db, phase])
+        points.append(
+            {
+                "omega": _num(w),
+                "hz": _num(w / (2 * math.pi)),
+                "magnitude": _num(mag) if finite else None,
+                "db": _num(db),
+                "phase_deg": _num(phase),
+                "re": _num(h.real) if finite else None,
+                "im": _num(h.imag) if finite else None,
+            }
+        )
+    data = {
+        "system": system.name,
+        "input": u,
+        "output": out.label,
+        "unit": gain_unit,
+        "points": points,
+    }
+    sections: list[Section] = [
+        (
+            "Frequency response",
+            ["ω [rad/s]", "f [Hz]", f"|{out.label}/{u}| [{shown_unit}]", "level [dB]", "phase [°]"],
+            rows,
+        )
+    ]
+    notes = [
+        "One sparse LU of Z(jω) = K + jωC - ω²M per frequency (∞: an undamped pole at that ω)."
+    ]
+    return _emit(args, f"Frequency response {out.label}/{u}: {system.name}", sections, notes, data)
 
 
 def _input_spec(system: Any, name: str, text: str) -> Any:
@@ -702,6 +955,18 @@ def simulate_command(args: argparse.Namespace) -> int:
     return _emit(args, f"Simulation of {system.name}", sections, notes, data)
 
 
+def _mode_count(text: str) -> int:
+    """``--modes N``: a positive whole number of modes."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value <= 0 or value > 10_000:
+        msg = f"--modes: expected a whole number of modes from 1 to 10000, got {text!r}"
+        raise argparse.ArgumentTypeError(msg)
+    return value
+
+
 def register(subparsers: Any) -> None:
     """Add ``analyze``, ``step``, ``bode`` and ``simulate`` to the ``eomgen`` parser."""
     specs = {
@@ -793,9 +1058,26 @@ def register(subparsers: Any) -> None:
             )
         if name == "bode":
             p.add_argument("--hz", action="store_true", help="frequency axis of the plot in Hz")
+            p.add_argument(
+                "--at",
+                type=_frequencies,
+                default=None,
+                metavar="W1,W2,...",
+                help="|H|, dB and phase at these frequencies only (rad/s; Hz with --hz), one "
+                "sparse solve each: the route for a large model",
+            )
         if name in ("step", "simulate"):
             p.add_argument(
                 "--csv", metavar="OUT.csv", help="write the time histories to a CSV file"
+            )
+        if name == "analyze":
+            p.add_argument(
+                "--modes",
+                type=_mode_count,
+                default=None,
+                metavar="N",
+                help=f"only the N lowest modes, by sparse shift-invert (default for a model "
+                f"beyond the dense budget: {MODES}; docs/numerics.md)",
             )
         if name != "analyze":
             p.add_argument(
