@@ -25,7 +25,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,6 +35,7 @@ import sympy as sp
 
 from eomgen.errors import ModelError, UnboundParameterError
 from eomgen.linear import LinearModel, output
+from eomgen.linear.outputs import Coefficients
 from eomgen.model import System
 from eomgen.model.units import parameter_si
 from eomgen.numeric.substitute import free_parameters
@@ -109,9 +110,10 @@ class _Evaluator:
         out.eliminate_zeros()
         return out
 
-    def vector(self, exprs: tuple[sp.Expr, ...]) -> np.ndarray:
+    def vector(self, exprs: Sequence[sp.Expr]) -> np.ndarray:
         out = np.zeros(len(exprs))
-        for i, e in enumerate(exprs):
+        nonzero = exprs.nonzero() if isinstance(exprs, Coefficients) else dict(enumerate(exprs))
+        for i, e in nonzero.items():
             if e != 0:
                 out[i] = self(sp.sympify(e))
         return out
