@@ -43,10 +43,13 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import hashlib
+import threading
 from dataclasses import dataclass
 
 import numpy as np
+
+from eomgen.numeric.kernels_aberth import Tree
 
 __all__ = [
     "CANCEL",
@@ -59,9 +62,8 @@ __all__ = [
 ]
 
 _EPS = float(np.finfo(float).eps)
-#: Points evaluated together in the recurrence and in the Aberth sums (memory per chunk).
-_CHUNK = 512
-_MAX_ITERATIONS = 500
+_LAST: list[tuple[bytes, Tree]] = []
+_LOCK = threading.Lock()
 #: A zero and a pole closer than this (relative) cancel: an uncontrollable or unobservable mode.
 CANCEL = 1e-10
 
@@ -126,106 +128,6 @@ def _bands(
     return diag, up, low
 
 
-def _quad(c: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Values and derivatives of the quadratics c[:, 0] s^2 + c[:, 1] s + c[:, 2] at z: (rows, points)."""
-    a, b, k = (c[:, i : i + 1] for i in range(3))
-    return (a * z + b) * z + k, 2 * a * z + b
-
-
-def _log_derivative(diag: np.ndarray, up: np.ndarray, low: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """f'/f of f = det Z at the points z, by the pivot recurrence (chunks of points)."""
-    out = np.empty(z.shape, dtype=complex)
-    with np.errstate(all="ignore"):
-        for start in range(0, z.size, _CHUNK):
-            x = z[start : start + _CHUNK][None, :]
-            d, dp = _quad(diag, x)
-            u, upd = _quad(up, x)
-            lo, lod = _quad(low, x)
-            e, ep = u * lo, upd * lo + u * lod
-            r, rp = d[0], dp[0]
-            inv = 1 / r
-            acc = rp * inv
-            for k in range(1, diag.shape[0]):  # one division a step: r' = d' - (e' - e r'/r)/r
-                t = e[k - 1] * inv
-                r = d[k] - t
-                rp = dp[k] - (ep[k - 1] - t * rp) * inv
-                inv = 1 / r
-                acc += rp * inv
-            out[start : start + _CHUNK] = np.where(r == 0, np.inf, acc)  # f = 0: a root
-    return out
-
-
-def _aberth(
-    logd: Callable[[np.ndarray], np.ndarray],
-    start: np.ndarray,
-    moving: np.ndarray | None = None,
-) -> tuple[np.ndarray, bool]:
-    """Ehrlich--Aberth iteration for all roots from ``start``; returns (roots, converged).
-
-    ``moving`` (a mask) iterates only those points, the others held where they are.
-    """
-    z = start.astype(complex).copy()
-    active = np.ones(z.size, dtype=bool) if moving is None else moving.copy()
-    last = np.full(z.size, np.inf)
-    scale = max(1.0, float(np.abs(z).max(initial=0.0)))
-    for _ in range(_MAX_ITERATIONS):
-        idx = np.flatnonzero(active)
-        if not idx.size:
-            return z, True
-        with np.errstate(all="ignore"):
-            newton = 1.0 / logd(z[idx])
-            step = np.empty(idx.size, dtype=complex)
-            for s0 in range(0, idx.size, _CHUNK):
-                part = idx[s0 : s0 + _CHUNK]
-                diff = z[part][:, None] - z[None, :]
-                diff[np.arange(part.size), part] = np.inf
-                repel = (1.0 / diff).sum(axis=1)
-                w = newton[s0 : s0 + _CHUNK]
-                step[s0 : s0 + _CHUNK] = w / (1.0 - w * repel)
-        bad = ~np.isfinite(step)
-        step[bad] = 1e-8 * scale * (1 + 1j)  # a point on a pivot's zero: nudge it
-        z[idx] -= step
-        size = np.abs(step)
-        small = size <= 4 * _EPS * np.abs(z[idx]) + 1e-300
-        # round-off reached: the correction no longer shrinks once it is tiny
-        stalled = (size >= last[idx]) & (size <= 1e-8 * np.abs(z[idx]))
-        done = (small | stalled) & ~bad
-        last[idx] = np.where(bad, np.inf, size)
-        active[idx[done]] = False
-    left = np.flatnonzero(active)
-    return z, bool((last[left] <= 1e-9 * np.abs(z[left])).all())
-
-
-def _modal_start(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray:
-    """Starting points: the undamped modes of (K, M) with their modal damping (symmetric case)."""
-    from scipy.linalg import eigh_tridiagonal
-
-    n = diag.shape[0]
-    m, c0, k0 = diag[:, 0], diag[:, 1], diag[:, 2]
-    scale = 1 / np.sqrt(m)
-    symmetric = np.allclose(up, low, rtol=1e-12, atol=0.0)
-    if symmetric:
-        w2, V = eigh_tridiagonal(k0 * scale**2, up[:, 2] * scale[:-1] * scale[1:])
-        cd = c0 * scale**2
-        co = up[:, 1] * scale[:-1] * scale[1:]
-        two_zeta_w = (cd[:, None] * V**2).sum(0) + 2 * (co[:, None] * V[:-1] * V[1:]).sum(0)
-    else:
-        w2 = k0 / m
-        two_zeta_w = c0 / m
-    roots = []
-    for b, q in zip(two_zeta_w.tolist(), w2.tolist(), strict=True):
-        disc = b * b / 4 - q
-        if disc < 0:
-            roots += [complex(-b / 2, np.sqrt(-disc)), complex(-b / 2, -np.sqrt(-disc))]
-        else:
-            r = np.sqrt(disc)
-            roots += [complex(-b / 2 + r * (1 + 1e-6)), complex(-b / 2 - r * (1 + 1e-6))]
-    z = np.array(roots, dtype=complex)
-    size = max(1.0, float(np.abs(z).max(initial=0.0)))
-    jitter = 1e-7 * size * np.exp(1j * np.arange(2 * n))  # no two starting points coincide
-    return z + jitter
-
-
 def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:
     """Real roots made real and complex ones exact conjugate pairs; None if they do not pair.
 
@@ -282,13 +184,35 @@ def _stiff(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> bool:
     return not small
 
 
-def _det_roots(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> np.ndarray | None:
-    if diag.shape[0] == 0:
+def _tree(diag: np.ndarray, up: np.ndarray, low: np.ndarray) -> Tree:
+    """The block tree of this path: the last one again when the bands are the same.
+
+    :func:`path_poles` and then :func:`path_transfer` of the same model share the
+    roots of the blocks that the whole path and its head and tail have in common.
+    """
+    key = hashlib.blake2b(
+        b"".join(x.tobytes() for x in (diag, up, low)) + bytes(diag.shape[0])
+    ).digest()
+    with _LOCK:
+        if _LAST and _LAST[0][0] == key:
+            return _LAST[0][1]
+        tree = Tree(diag, up, low)
+        _LAST[:] = [(key, tree)]
+        return tree
+
+
+def _det_roots(
+    diag: np.ndarray, up: np.ndarray, low: np.ndarray, a: int, b: int
+) -> np.ndarray | None:
+    """The roots of det Z over the rows a .. b-1 of the path, exact conjugate pairs; None: not found."""
+    if b <= a:
         return np.zeros(0, complex)
-    if not _stiff(diag, up, low):  # roots at (or within round-off of) s = 0: the dense route
+    if not _stiff(
+        diag[a:b], up[a : b - 1], low[a : b - 1]
+    ):  # roots at (or within round-off of) s = 0
         return None
-    z, ok = _aberth(lambda x: _log_derivative(diag, up, low, x), _modal_start(diag, up, low))
-    if not ok or not np.isfinite(z).all():
+    z = _tree(diag, up, low).roots(a, b)
+    if z is None or not np.isfinite(z).all():
         return None
     return conjugate_pairs(z)
 
@@ -320,7 +244,7 @@ def path_poles(M: np.ndarray, C: np.ndarray, K: np.ndarray, order: np.ndarray) -
     [(-1+10j), (-1-10j)]
     """
     diag, up, low = _bands(M, C, K, order)
-    z = _det_roots(diag, up, low)
+    z = _det_roots(diag, up, low, 0, diag.shape[0])
     return None if z is None else _sorted(z)
 
 
@@ -422,11 +346,11 @@ def path_transfer(
     i, j = int(where[force]), int(where[output])
     a, b = min(i, j), max(i, j)
     if poles is None:
-        poles = _det_roots(diag, up, low)
+        poles = _det_roots(diag, up, low, 0, n)
         if poles is None:
             return None
-    head = _det_roots(diag[:a], up[: max(a - 1, 0)], low[: max(a - 1, 0)])
-    tail = _det_roots(diag[b + 1 :], up[b + 1 :], low[b + 1 :])
+    head = _det_roots(diag, up, low, 0, a)
+    tail = _det_roots(diag, up, low, b + 1, n)
     if head is None or tail is None:
         return None
     links = up[a:b] if j <= i else low[a:b]
