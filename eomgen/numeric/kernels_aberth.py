@@ -40,6 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from eomgen.numeric.kernels_pivots import Blocks, log_derivative
+from eomgen.numeric.kernels_repulsion import repulsion
 
 __all__ = ["LEAF", "Tree", "cut"]
 
@@ -51,8 +52,6 @@ _MIRRORED = 40
 _MAX_ITERATIONS = 300
 #: A far point for the empty slots of a block: it adds nothing to the repulsion sums.
 _FAR = 1e300
-#: Active points whose repulsion sums are formed together (memory: this times the block's points).
-_PAIRS = 1 << 21
 
 
 def cut(a: int, b: int) -> int:
@@ -205,23 +204,6 @@ def _apart(p: np.ndarray) -> np.ndarray:
     return out
 
 
-def _repulsion(
-    z: np.ndarray, mirrored: np.ndarray, used: np.ndarray, rows: np.ndarray, cols: np.ndarray
-) -> np.ndarray:
-    """Sum over the other points of each active point's block of 1/(z - w), images included."""
-    far = np.where(used, z, _FAR)
-    image = np.where(used & mirrored, np.conj(z), _FAR)
-    out = np.empty(rows.size, dtype=complex)
-    step = max(1, _PAIRS // z.shape[1])
-    for s0 in range(0, rows.size, step):
-        r, c = rows[s0 : s0 + step], cols[s0 : s0 + step]
-        x = z[r, c][:, None]
-        w = far[r]
-        w[np.arange(r.size), c] = _FAR  # not itself; its own image stays
-        out[s0 : s0 + step] = (1.0 / (x - w)).sum(axis=1) + (1.0 / (x - image[r])).sum(axis=1)
-    return out
-
-
 def _aberth(
     blocks: Blocks, starts: list[tuple[np.ndarray, np.ndarray]]
 ) -> list[tuple[np.ndarray, np.ndarray]] | None:
@@ -242,7 +224,7 @@ def _aberth(
             packed = np.zeros((nodes.size, int(rank.max()) + 1), dtype=complex)
             packed[slot, rank] = z[rows, cols]
             newton = 1.0 / log_derivative(blocks.take(nodes), packed)[slot, rank]
-            repel = _repulsion(z, mirrored, used, rows, cols)
+            repel = repulsion(z, mirrored, used, rows, cols)
             pull = newton * repel
             step = newton / (1.0 - pull)
             # on another point at a root: two points at a multiple root (Aberth puts the

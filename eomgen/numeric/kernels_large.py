@@ -118,14 +118,11 @@ def _bands(
     M: np.ndarray, C: np.ndarray, K: np.ndarray, order: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Coefficients (s^2, s, 1) of the diagonal, upper and lower bands of Z in path order."""
-    P = np.ix_(order, order)
-    Mp, Cp, Kp = M[P], C[P], K[P]
-    n = len(order)
-    idx = np.arange(n)
-    diag = np.stack([Mp[idx, idx], Cp[idx, idx], Kp[idx, idx]], axis=1)
-    up = np.stack([Mp[idx[:-1], idx[1:]], Cp[idx[:-1], idx[1:]], Kp[idx[:-1], idx[1:]]], axis=1)
-    low = np.stack([Mp[idx[1:], idx[:-1]], Cp[idx[1:], idx[:-1]], Kp[idx[1:], idx[:-1]]], axis=1)
-    return diag, up, low
+    here, after = order[:-1], order[1:]
+    diag = np.stack([X[order, order] for X in (M, C, K)], axis=1).astype(float)
+    up = np.stack([X[here, after] for X in (M, C, K)], axis=1).astype(float)
+    low = np.stack([X[after, here] for X in (M, C, K)], axis=1).astype(float)
+    return diag, up.reshape(-1, 3), low.reshape(-1, 3)
 
 
 def conjugate_pairs(z: np.ndarray) -> np.ndarray | None:

@@ -35,9 +35,9 @@ import numpy as np
 __all__ = ["Blocks", "log_derivative"]
 
 #: Rows of the recurrence whose coefficients are evaluated together (memory per chunk).
-_ROWS = 128
+_ROWS = 16
 #: Points (all blocks together) that go through the recurrence together.
-_POINTS = 2048
+_POINTS = 4096
 
 
 @dataclass(frozen=True, slots=True)
