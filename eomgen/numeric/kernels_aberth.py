@@ -50,6 +50,8 @@ _EPS = float(np.finfo(float).eps)
 #: Iterations of a level with mirror images before its unfinished blocks go without them.
 _MIRRORED = 40
 _MAX_ITERATIONS = 300
+#: Iterations of a block after which a stalled step of 10^-8 (relative) is round-off.
+_PATIENCE = 25
 #: A far point for the empty slots of a block: it adds nothing to the repulsion sums.
 _FAR = 1e300
 
@@ -247,12 +249,15 @@ def _aberth(
             z[rows, cols] = here
             size = np.abs(step)
             small = size <= 4 * _EPS * np.abs(here) + 1e-300
-            stalled = (size >= last[rows, cols]) & (size <= 1e-8 * np.abs(here))
-            # cubic convergence seen (the step fell by 10^3 or more): the next step, about
-            # size^4 / last^3, would be below round-off; stop without evaluating it
+            # round-off reached: the step no longer shrinks once it is tiny (a little less
+            # tiny after many steps: an ill-conditioned root)
+            loose = np.where(since[rows] > _PATIENCE, 1e-8, 1e-10)
+            stalled = (size >= last[rows, cols]) & (size <= loose * np.abs(here))
+            # cubic convergence seen (small steps falling by 10^3 or more): the next step,
+            # about size^4 / last^3, would be below round-off; stop without evaluating it
             before = last[rows, cols]
             cubic = (size <= 1e-3 * before) & (size**4 <= _EPS * np.abs(here) * before**3)
-            cubic &= np.isfinite(before)
+            cubic &= (before <= 1e-4 * np.abs(here)) & (size <= 1e-7 * np.abs(here))
             done = ((small | stalled | cubic) & ~bad & ~crowded) | onto
             last[rows, cols] = np.where(bad, np.inf, size)
             active[rows[done], cols[done]] = False

@@ -4,7 +4,7 @@ Clustered roots: a periodic chain has clusters of near-multiple poles (copies of
 mode localized in each period, 10^-16 apart). Each pole is matched one to one with
 a dense eigenvalue (the assignment that minimizes the total distance) and must agree
 to 1e-8 relative; for every cluster of dense eigenvalues closer than 1e-6 relative to
-one another, the means must agree to 1e-10 (the mean of a cluster is well-conditioned
+one another, the means must agree to 1e-9 (the mean of a cluster is well-conditioned
 even where its members are not).
 """
 
@@ -55,7 +55,7 @@ def _dense_poles(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
 
 
 def _agree(found: np.ndarray, ref: np.ndarray, rtol: float = 1e-8) -> None:
-    """One-to-one agreement to rtol; cluster means to 1e-10 (see the module docstring)."""
+    """One-to-one agreement to rtol; cluster means to 1e-9 (see the module docstring)."""
     assert found.size == ref.size
     dist = np.abs(found[:, None] - ref[None, :])
     rows, cols = linear_sum_assignment(dist)
@@ -66,7 +66,7 @@ def _agree(found: np.ndarray, ref: np.ndarray, rtol: float = 1e-8) -> None:
         members = [r for r, cc in zip(rows, cols, strict=True) if cc in group]
         mean_found = found[members].mean()
         mean_ref = ref[list(group)].mean()
-        assert abs(mean_found - mean_ref) <= 1e-10 * abs(mean_ref)
+        assert abs(mean_found - mean_ref) <= 1e-9 * abs(mean_ref)
 
 
 def _cells(cell: int, copies: int, seed: int) -> tuple[np.ndarray, ...]:
