@@ -3,17 +3,18 @@ r"""Array kernels for large chains: poles, zeros and DC gain of a path-shaped M,
 A model whose coordinates form a path (each one coupled to at most two others,
 a chain of masses, a train of inertias on shafts) has a tridiagonal dynamic
 stiffness :math:`Z(s) = M s^2 + C s + K` once the coordinates are put in path
-order. Its determinant and the logarithmic derivative
-:math:`f'(s)/f(s) = \sum_k r_k'/r_k` follow from the pivots of the three-term
-recurrence :math:`r_1 = z_{11}`, :math:`r_k = z_{kk} - z_{k,k-1} z_{k-1,k}/r_{k-1}`
-in :math:`O(n)` per point, without forming a polynomial (whose coefficients
-lose every digit beyond a few dozen states). The :math:`2n` roots of
-:math:`\det Z` are found together by the Ehrlich--Aberth iteration (as for the
-tridiagonal quadratic eigenvalue problem, Plestenjak 2006), started from the
-undamped modes with their modal damping, so that a few iterations suffice.
-The work is :math:`O(n^2)` flops, done as :math:`O(n)` vectorized steps, and
-the memory :math:`O(n^2)` bytes at most for the modal start (32 MB at
-:math:`n = 2000`), instead of the :math:`O(n^3)` time and several dense
+order. Its determinant and the logarithmic derivative :math:`f'(s)/f(s)` follow
+from the three-term recurrence of its leading minors (the continuants,
+:mod:`eomgen.numeric.kernels_pivots`) in :math:`O(n)` per point, without forming a
+polynomial (whose coefficients lose every digit beyond a few dozen states). The
+:math:`2n` roots of :math:`\det Z` are found by divide and conquer over the path
+(:mod:`eomgen.numeric.kernels_aberth`): the roots of the two halves of a block
+start the Ehrlich--Aberth iteration for the block (as for the tridiagonal
+eigenvalue problems of Bini, Gemignani and Tisseur 2005 and Plestenjak 2006), a
+few iterations a level whatever n, the points of a conjugate pair iterated as
+one. The work is :math:`O(n^2)` flops with a small constant (the far parts of
+the Aberth sums from expansions, :mod:`eomgen.numeric.kernels_repulsion`) and
+the memory :math:`O(n)`, instead of the :math:`O(n^3)` time and several dense
 :math:`2n \times 2n` complex matrices of a dense eigenvalue solver.
 
 The zeros of a coordinate output :math:`y = q_j` (or its velocity, or
@@ -23,6 +24,10 @@ entries of a tridiagonal inverse: :math:`(Z^{-1})_{ji}` is
 :math:`a = \min(i,j)`, :math:`b = \max(i,j)`, :math:`\theta` the leading and
 :math:`\varphi` the trailing principal minors, so the zeros are the roots of
 two shorter path determinants and of the coupling terms between ``a`` and ``b``.
+The blocks of those shorter paths are mostly blocks of the whole path: the kernel
+keeps the last path's block roots (keyed by its coefficients), so that
+:func:`path_transfer` after :func:`path_poles` of the same model computes only
+the blocks that differ.
 
 These functions take and return numpy arrays only (no eomgen types); a
 function returns ``None`` when its structure does not apply (the caller then
