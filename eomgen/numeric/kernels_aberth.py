@@ -246,9 +246,9 @@ def _aberth(
             here = z[rows, cols] - step
             real = ~mirrored[rows, cols] & (z[rows, cols].imag == 0)
             here[real] = here[real].real  # a real point of a real function stays real
-            z[rows, cols] = here
             size = np.abs(step)
             small = size <= 4 * _EPS * np.abs(here) + 1e-300
+            z[rows, cols] = here
             # round-off reached: the step no longer shrinks once it is tiny (a little less
             # tiny after many steps: an ill-conditioned root)
             loose = np.where(since[rows] > _PATIENCE, 1e-8, 1e-10)

@@ -216,7 +216,11 @@ def _det_roots(
     z = _tree(diag, up, low).roots(a, b)
     if z is None or not np.isfinite(z).all():
         return None
-    return conjugate_pairs(z)
+    z = conjugate_pairs(z)
+    if z is None:
+        return None
+    # a real part below round-off of the root is none (an undamped mode), as in numeric.roundoff
+    return np.where(np.abs(z.real) <= 2 * _EPS * np.abs(z), 0.0 + 1j * z.imag, z)
 
 
 def _sorted(z: np.ndarray) -> np.ndarray:

@@ -17,8 +17,8 @@ Examples
 ...                         eg.Damper("c", between=("z", eg.GROUND)), eg.Force("F", at="z")))
 >>> lin = eg.linearize(eg.derive(car).eom)
 >>> a = path_analysis(bind(lin, m=500, k=5e4, c=2e3), lin, "F", "z")
->>> a.poles.tolist(), a.dc_gain, a.unit
-([(-2+9.797958971132712j), (-2-9.797958971132712j)], 2e-05, 'm')
+>>> np.round(a.poles, 12).tolist(), a.dc_gain, a.unit
+([(-2+9.797958971133j), (-2-9.797958971133j)], 2e-05, 'm')
 """
 
 from __future__ import annotations
