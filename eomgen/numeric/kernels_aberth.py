@@ -283,14 +283,19 @@ def _unmirror(
     active: np.ndarray,
     last: np.ndarray,
 ) -> tuple[np.ndarray, ...]:
-    """Block ``i`` with each mirrored point and its image as two points, slightly apart."""
+    """Block ``i`` with each mirrored point and its image as two points.
+
+    The converged ones stay where they are (a root's conjugate is a root); the
+    others move slightly apart, so that a point and its image no longer move alike.
+    """
     p = z[i, used[i]]
     m = mirrored[i, used[i]]
+    a = active[i, used[i]]
     both = np.concatenate([p, np.conj(p[m])])
-    rng = np.random.default_rng(both.size)  # reproducible: no two points move alike
-    both = both * (
-        1 + 1e-6 * (rng.standard_normal(both.size) + 1j * rng.standard_normal(both.size))
-    )
+    moving = np.concatenate([a, a[m]])
+    rng = np.random.default_rng(both.size)  # reproducible
+    kick = rng.standard_normal(both.size) + 1j * rng.standard_normal(both.size)
+    both = np.where(moving, both * (1 + 1e-6 * kick), both)
     width = max(z.shape[1], both.size)
     if width > z.shape[1]:
         grow = width - z.shape[1]
@@ -298,5 +303,5 @@ def _unmirror(
         mirrored, used, active = (np.pad(x, ((0, 0), (0, grow))) for x in (mirrored, used, active))
         last = np.pad(last, ((0, 0), (0, grow)), constant_values=np.inf)
     z[i], mirrored[i], used[i], active[i], last[i] = _FAR, False, False, False, np.inf
-    z[i, : both.size], used[i, : both.size], active[i, : both.size] = both, True, True
+    z[i, : both.size], used[i, : both.size], active[i, : both.size] = both, True, moving
     return z, mirrored, used, active, last
