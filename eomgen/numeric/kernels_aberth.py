@@ -52,6 +52,8 @@ _MIRRORED = 40
 _MAX_ITERATIONS = 300
 #: Iterations of a block after which a stalled step of 10^-8 (relative) is round-off.
 _PATIENCE = 25
+#: Rounds of the check for two points on one root.
+_CHECKS = 3
 #: A far point for the empty slots of a block: it adds nothing to the repulsion sums.
 _FAR = 1e300
 
@@ -216,11 +218,15 @@ def _aberth(
     last = np.full(z.shape, np.inf)
     since = np.zeros(len(starts), dtype=int)  # iterations of each block since its last reset
     size_scale = np.maximum(1.0, np.abs(np.where(used, z, 0)).max(axis=1))
+    checks = 0
     with np.errstate(all="ignore"):
         for _ in range(_MAX_ITERATIONS):
             rows, cols = np.nonzero(active)
             if not rows.size:
-                break
+                checks += 1
+                if checks > _CHECKS or not _part_doubles(blocks, z, mirrored, used, active, last):
+                    break
+                rows, cols = np.nonzero(active)
             nodes, first, slot = np.unique(rows, return_index=True, return_inverse=True)
             rank = np.arange(rows.size) - first[slot]
             packed = np.zeros((nodes.size, int(rank.max()) + 1), dtype=complex)
@@ -273,6 +279,67 @@ def _aberth(
         if active.any():
             return None
     return [(z[i, used[i]], mirrored[i, used[i]]) for i in range(len(starts))]
+
+
+def _part_doubles(
+    blocks: Blocks,
+    z: np.ndarray,
+    mirrored: np.ndarray,
+    used: np.ndarray,
+    active: np.ndarray,
+    last: np.ndarray,
+) -> bool:
+    """Two converged points within 10^-9 of each other: one root twice, or a double root?
+
+    At a point x a little away from the pair's centre c, (x - c) times f'/f minus
+    the other points' terms is the number of roots there: about 2 for a double root,
+    about 1 when the two points sit on one simple root (a neighbour then lacks its
+    point: in a cluster of near roots two points can settle together). Such a pair
+    is parted (the second point moved by half the distance to the nearest other
+    point) and iterated again. Returns whether any pair was parted.
+    """
+    from scipy.spatial import cKDTree
+
+    found: list[tuple[int, int, int]] = []
+    for i in range(z.shape[0]):
+        slots = np.flatnonzero(used[i])
+        if slots.size < 2:
+            continue
+        p = z[i, slots]
+        tree = cKDTree(np.column_stack([p.real, p.imag]))
+        tol = 1e-9 * float(np.abs(p).max())
+        found += [(i, int(slots[j]), int(slots[k])) for j, k in sorted(tree.query_pairs(tol))]
+    if not found:
+        return False
+    rows = np.array([f[0] for f in found])
+    one, two = np.array([f[1] for f in found]), np.array([f[2] for f in found])
+    c = (z[rows, one] + z[rows, two]) / 2
+    rho = np.maximum(100 * np.abs(z[rows, one] - z[rows, two]), 1e-11 * np.abs(c))
+    x = c + rho * np.exp(0.7j)
+    nodes, slot = np.unique(rows, return_inverse=True)
+    rank = np.zeros(rows.size, dtype=int)
+    for q in range(rows.size):
+        rank[q] = int((slot[:q] == slot[q]).sum())
+    packed = np.zeros((nodes.size, int(rank.max()) + 1), dtype=complex)
+    packed[slot, rank] = x
+    ld = log_derivative(blocks.take(nodes), packed)[slot, rank]
+    parted = False
+    for q in range(rows.size):
+        i, j, k = int(rows[q]), int(one[q]), int(two[q])
+        w = z[i, used[i]]
+        w = np.concatenate([w, np.conj(w[mirrored[i, used[i]]])])
+        others = (1.0 / (x[q] - w)).sum() - 1.0 / (x[q] - z[i, j]) - 1.0 / (x[q] - z[i, k])
+        count = ((x[q] - c[q]) * (ld[q] - others)).real
+        if not count < 1.5:  # a double root (or no verdict): leave it
+            continue
+        gap = np.abs(w - c[q])
+        gap = gap[gap > rho[q]]
+        reach = 0.5 * float(gap.min()) if gap.size else float(rho[q])
+        z[i, k] = c[q] + reach * np.exp(2.4j * (k + 1.0))
+        active[i, j] = active[i, k] = True
+        last[i, j] = last[i, k] = np.inf
+        parted = True
+    return parted
 
 
 def _unmirror(

@@ -78,8 +78,11 @@ def _cells(cell: int, copies: int, seed: int) -> tuple[np.ndarray, ...]:
     return _matrices(m, k, c)
 
 
-def test_poles_of_a_periodic_chain_with_clustered_modes() -> None:
-    M, C, K = _cells(60, 4, 0)
+@pytest.mark.parametrize(
+    ("copies", "seed"), [(4, 0), pytest.param(8, 2, marks=pytest.mark.slow)]
+)  # 8 copies: clusters of 7 roots 1e-7 wide, where two points once settled on one root
+def test_poles_of_a_periodic_chain_with_clustered_modes(copies: int, seed: int) -> None:
+    M, C, K = _cells(60, copies, seed)
     p = path_poles(M, C, K, path_order(M, C, K))
     assert p is not None
     ref = _dense_poles(M, C, K)
