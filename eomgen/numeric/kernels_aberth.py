@@ -316,29 +316,32 @@ def _part_doubles(
     c = (z[rows, one] + z[rows, two]) / 2
     rho = np.maximum(100 * np.abs(z[rows, one] - z[rows, two]), 1e-11 * np.abs(c))
     x = c + rho * np.exp(0.7j)
-    nodes, slot = np.unique(rows, return_inverse=True)
-    rank = np.zeros(rows.size, dtype=int)
-    for q in range(rows.size):
-        rank[q] = int((slot[:q] == slot[q]).sum())
+    nodes, first, slot = np.unique(rows, return_index=True, return_inverse=True)
+    rank = np.arange(rows.size) - first[slot]  # rows ascend: the pairs of a block are together
     packed = np.zeros((nodes.size, int(rank.max()) + 1), dtype=complex)
     packed[slot, rank] = x
     ld = log_derivative(blocks.take(nodes), packed)[slot, rank]
     parted = False
-    for q in range(rows.size):
-        i, j, k = int(rows[q]), int(one[q]), int(two[q])
+    for i in np.unique(rows).tolist():
         w = z[i, used[i]]
         w = np.concatenate([w, np.conj(w[mirrored[i, used[i]]])])
-        others = (1.0 / (x[q] - w)).sum() - 1.0 / (x[q] - z[i, j]) - 1.0 / (x[q] - z[i, k])
-        count = ((x[q] - c[q]) * (ld[q] - others)).real
-        if not count < 1.5:  # a double root (or no verdict): leave it
-            continue
-        gap = np.abs(w - c[q])
-        gap = gap[gap > rho[q]]
-        reach = 0.5 * float(gap.min()) if gap.size else float(rho[q])
-        z[i, k] = c[q] + reach * np.exp(2.4j * (k + 1.0))
-        active[i, j] = active[i, k] = True
-        last[i, j] = last[i, k] = np.inf
-        parted = True
+        tree = cKDTree(np.column_stack([w.real, w.imag]))
+        for q in np.flatnonzero(rows == i).tolist():
+            j, k = int(one[q]), int(two[q])
+            # the points within 10^5 rho: a farther one adds under 10^-5 to the count
+            near = w[tree.query_ball_point([x[q].real, x[q].imag], 1e5 * rho[q])]
+            others = (1.0 / (x[q] - near)).sum() - 1.0 / (x[q] - z[i, j]) - 1.0 / (x[q] - z[i, k])
+            count = ((x[q] - c[q]) * (ld[q] - others)).real
+            if not count < 1.5:  # about 2: a double root (NaN: no verdict), leave it
+                continue
+            dist, _ = tree.query([c[q].real, c[q].imag], k=min(w.size, 8))
+            dist = np.atleast_1d(dist)
+            beyond = dist[np.isfinite(dist) & (dist > rho[q])]
+            reach = 0.5 * float(beyond[0]) if beyond.size else float(rho[q])
+            z[i, k] = c[q] + reach * np.exp(2.4j * (k + 1.0))
+            active[i, j] = active[i, k] = True
+            last[i, j] = last[i, k] = np.inf
+            parted = True
     return parted
 
 
