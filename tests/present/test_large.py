@@ -34,19 +34,7 @@ from eomgen.present.report import MAX_DRAWN, document
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 from analyze_chain import chain_toml
-
-
-def _chain(n: int) -> eg.System:
-    els, prev = [], eg.GROUND
-    for i in range(1, n + 1):
-        els += [
-            eg.Mass(f"m{i}", at=f"x{i}"),
-            eg.Spring(f"k{i}", between=(prev, f"x{i}")),
-            eg.Damper(f"c{i}", between=(prev, f"x{i}")),
-        ]
-        prev = f"x{i}"
-    els.append(eg.Force("F", at=f"x{n}"))
-    return eg.System(f"chain{n}", tuple(els))
+from common import chain as _chain
 
 
 def _chain_K(n: int) -> dict[tuple[int, int], sp.Expr]:
