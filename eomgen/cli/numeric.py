@@ -368,7 +368,11 @@ def _modes_route(args: argparse.Namespace, system: Any, lin: Any, sparse: Any, c
             ["mode", "ωn [rad/s]", "f [Hz]"],
             mode_rows,
         ),
-        (f"Poles of the {found.poles.size} slowest modes", POLE_HEADERS, rows),
+        (
+            f"The {found.poles.size} slowest poles (of the damped modes nearest s = 0)",
+            POLE_HEADERS,
+            rows,
+        ),
     ]
     tfs = []
     statics: dict[str, Any] = {}  # input -> K^-1 b0: one sparse solve per input
