@@ -165,7 +165,9 @@ def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
             base = sp.IndexedBase(MatrixName(label))
             entries = tuple(Row(base[i + 1, j + 1], v) for (i, j), v in nonzeros(X))
             blocks += [
-                Paragraph(line(f"The nonzero entries of {label} (the others are zero):")),
+                Paragraph(
+                    line("The nonzero entries of ", MatrixName(label), " (the others are zero):")
+                ),
                 Equations(entries),
             ]
     return ([Equations(tuple(rows))] if rows else []) + blocks

@@ -56,7 +56,9 @@ def chain300() -> eg.LinearModel:
 def _k_block(doc) -> Equations:
     blocks = list(doc.blocks)
     for i, b in enumerate(blocks):
-        if isinstance(b, Paragraph) and "nonzero entries of K " in b.content[0].text:
+        if not (isinstance(b, Paragraph) and "nonzero entries of" in b.content[0].text):
+            continue
+        if str(b.content[1].expr) == "K":  # the matrix's name, set in math
             return blocks[i + 1]
     raise AssertionError("no K entries")
 
