@@ -26,11 +26,21 @@ from eomgen.numeric.bound import (
     BoundTransferFunction,
     Model,
 )
+from eomgen.numeric.dense_cost import DenseCost, analysis_cost, check
 from eomgen.numeric.kernels_large import path_order, path_poles
 from eomgen.numeric.lti import transmission_zeros
 from eomgen.numeric.response import as_state_space
 
-__all__ = ["EXACT_ORDER", "dc_gain", "path_model_poles", "path_order_of", "poles", "zeros"]
+__all__ = [
+    "EXACT_ORDER",
+    "INSTEAD",
+    "check_dense",
+    "dc_gain",
+    "path_model_poles",
+    "path_order_of",
+    "poles",
+    "zeros",
+]
 
 #: The models answered with numpy arrays (a symbolic one is bound first).
 _Arrays = BoundStateSpace | BoundLinearModel | StateSpace | LinearModel
@@ -58,6 +68,52 @@ def dc_gain(model: Model) -> sp.Expr | float | np.ndarray:
 
 #: Up to this many states the exact route is used (it is then fast and exact).
 EXACT_ORDER = 16
+
+#: What works on a model whose dense poles or zeros are beyond the budget.
+INSTEAD = (
+    "eomgen.numeric.lowest_modes on eomgen.numeric.bind_sparse (its lowest modes, sparse), "
+    "or eomgen analyze --modes 20"
+)
+
+
+def check_dense(command: str, model: _Arrays, pairs: int) -> None:
+    """Refuse dense poles (``pairs=0``) or zeros of a large model beyond the dense budget.
+
+    The cost is :func:`~eomgen.numeric.dense_cost.analysis_cost` of a linear
+    model's coordinates (its state space, then eig(A) and ``pairs`` Rosenbrock
+    pencils), or, for a state space, 10 n^3 flops per eigenvalue problem of its
+    n states. Up to :data:`EXACT_ORDER` states nothing is checked.
+
+    Raises
+    ------
+    DenseBudgetError
+        Beyond the budget (``EOMGEN_DENSE_MEMORY``, ``EOMGEN_DENSE_FLOPS``).
+
+    Examples
+    --------
+    >>> from eomgen.numeric.bound import BoundTransferFunction
+    >>> ss = BoundTransferFunction.from_coefficients([1], [1, 2, 5]).state_space()
+    >>> check_dense("poles", ss, 0)
+    """
+    if isinstance(model, BoundLinearModel | LinearModel):
+        n = len(model.names)
+        title = model.system_name if isinstance(model, LinearModel) else model.title
+        if 2 * n <= EXACT_ORDER:
+            return
+        cost = analysis_cost(n, pairs)
+    else:
+        n = int(model.A.shape[0])
+        title = model.title if isinstance(model, BoundStateSpace) else ""
+        if n <= EXACT_ORDER:
+            return
+        p = n + 2
+        cost = DenseCost(
+            "dense poles and zeros (eigenvalues of A and of the Rosenbrock pencil)",
+            n,
+            8.0 * (n * n + 3 * p * p * min(pairs, 1)),
+            10.0 * n**3 + pairs * 30.0 * p**3,
+        )
+    check(command, title or "the model", cost, INSTEAD)
 
 
 def path_order_of(bound: BoundLinearModel, lin: LinearModel) -> np.ndarray | None:
@@ -101,6 +157,7 @@ def poles(model: Model) -> list[sp.Expr] | np.ndarray:
         fast = path_model_poles(model, model.source) if model.source.order > EXACT_ORDER else None
         if fast is not None:  # a large chain: no dense 2N x 2N eigenproblem
             return fast
+    check_dense("poles", model, 0)
     return as_state_space(model).poles()
 
 
@@ -122,6 +179,7 @@ def zeros(
         return model.zeros()
     if isinstance(model, BoundTransferFunction):
         return model.zeros
+    check_dense("zeros", model, 1)
     ss = as_state_space(model)
     i, k = ss.output_index(output), ss.input_index(input)
     return transmission_zeros(ss.A, ss.B[:, k], ss.C[i], float(ss.D[i, k]))

@@ -10,7 +10,7 @@ the step response and Bode plot of each transfer function as inline SVG.
 The page needs no network: the style sheet is inline, the mathematics is
 MathML (rendered natively by browsers), the plots are SVG drawn by
 matplotlib. The symbolic content is the "derive" :class:`~eomgen.present.Report`;
-the numbers come from the numeric layer (:func:`~eomgen.numeric.bind`,
+the numbers come from the numeric layer (:func:`~eomgen.numeric.bind`, :func:`~eomgen.numeric.poles`,
 :func:`~eomgen.numeric.step_response`, :func:`~eomgen.numeric.frequency_response`);
 this module only arranges them.
 
@@ -137,9 +137,19 @@ def _pole_table(poles: Sequence[complex]) -> Table:
     return Table(("pole", "ωₙ", "ζ (dimensionless)", "time constant"), tuple(rows))
 
 
+def _beyond_budget(states: int) -> str:
+    """The page's one sentence for a model whose dense poles are beyond the budget."""
+    return (
+        f"The poles of these {states:,} states are not computed here: a dense eigenvalue "
+        "problem of this size is beyond the budget (EOMGEN_DENSE_MEMORY, EOMGEN_DENSE_FLOPS); "
+        "eomgen analyze --modes 20 gives its 20 lowest modes by sparse methods."
+    )
+
+
 def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
     """The numeric section's blocks and its figures (SVG), or why there are none."""
-    from eomgen.numeric import bind, frequency_response, step_response
+    from eomgen.numeric import bind, frequency_response, poles, step_response
+    from eomgen.numeric.dense_cost import DenseBudgetError
     from eomgen.present.plot import bode, downward, plot
 
     system = r.system
@@ -154,13 +164,15 @@ def _numbers(r: Report, units: str) -> tuple[list[Block], list[str]]:
     if r.state_space is None:  # its section says why
         return [*blocks, Paragraph(line("There is no state space to compute with."))], []
     figures: list[str] = []
-    try:
-        poles = np.linalg.eigvals(bind(r.state_space, system).A)
+    try:  # the numeric layer's poles: a large chain by its path kernel, else dense in budget
+        found = poles(bind(r.linear, system))
+    except DenseBudgetError:
+        return [*blocks, Paragraph(line(_beyond_budget(r.linear.order)))], []
     except (EomgenError, ValueError, TypeError) as err:
         blocks.append(Paragraph(line(f"The state space cannot be evaluated: {err}")))
         return blocks, []
     blocks.append(Paragraph(line("Poles of the system (eigenvalues of the state matrix):")))
-    blocks.append(_pole_table([complex(p) for p in poles]))
+    blocks.append(_pole_table([complex(p) for p in found]))
     for e in r.transfers:
         if e.tf is None:
             continue
