@@ -111,3 +111,29 @@ def test_api_poles_and_zeros_check_the_dense_budget(
     monkeypatch.delenv("EOMGEN_DENSE_FLOPS")
     found = answer(bound, **kwargs)  # type: ignore[operator]
     assert len(found) == 20 if answer is eg.poles else len(found) < 20  # in the default budget
+
+
+def test_tf_of_a_large_chain_is_refused_in_one_line(tmp_path: Path) -> None:
+    import os
+    import subprocess
+
+    path = tmp_path / "chain60.toml"
+    path.write_text(chain_toml(60))
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    done = subprocess.run(
+        [sys.executable, "-m", "eomgen", "tf", str(path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert done.stdout == ""
+    err = done.stderr.strip()
+    assert "\n" not in err
+    assert "Traceback" not in err
+    assert "'chain60' has 60 coordinates" in err
+    assert "not formed beyond 8" in err
+    assert "eomgen analyze" in err
+    assert "eomgen bode --at" in err

@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from eomgen.derivation import derive, lagrange
-from eomgen.errors import EomgenError
+from eomgen.errors import EomgenError, ModelError
 from eomgen.linear import TransferFunction, transfer
 from eomgen.model import System
 from eomgen.model.roles import gain_unit, input_role
@@ -51,7 +51,7 @@ from eomgen.present.blocks import (
 )
 from eomgen.present.document import document, listed
 from eomgen.present.forms import ratio_rows, signal, tf_label, tf_rows
-from eomgen.present.report import io_pairs, linear_model
+from eomgen.present.report import MAX_COORDINATES, io_pairs, linear_model
 
 __all__ = ["Transfer", "TransferReport", "transfer_report"]
 
@@ -155,6 +155,13 @@ def transfer_report(
     -------
     TransferReport
 
+    Raises
+    ------
+    ModelError
+        Beyond :data:`~eomgen.present.report.MAX_COORDINATES` coordinates (the
+        transfer functions are not formed, as in the derive document), naming
+        ``eomgen analyze`` and ``eomgen bode --at`` instead.
+
     Examples
     --------
     >>> import eomgen as eg
@@ -169,6 +176,14 @@ def transfer_report(
     lin, note = linear_model(eom)
     if lin is None:
         return TransferReport(system.name, note, ())
+    if lin.n > MAX_COORDINATES:  # as the derive document: its expansion is about 4^N terms
+        msg = (
+            f"'{system.name}' has {lin.n:,} coordinates: its transfer functions are not "
+            f"formed beyond {MAX_COORDINATES} (too large to print); instead: eomgen analyze "
+            "(poles, zeros, DC gain by numbers) or eomgen bode --at W1,W2,... (|H| at given "
+            "frequencies)"
+        )
+        raise ModelError(msg)
     ins, outs = io_pairs(system, lin, None)
     values = dict(values or {})
     out = []
