@@ -137,3 +137,25 @@ def test_tf_of_a_large_chain_is_refused_in_one_line(tmp_path: Path) -> None:
     assert "not formed beyond 8" in err
     assert "eomgen analyze" in err
     assert "eomgen bode --at" in err
+
+
+def test_bode_at_with_plot_is_refused_in_one_line(tmp_path: Path) -> None:
+    import os
+    import subprocess
+
+    path, plot = tmp_path / "chain3.toml", tmp_path / "b.png"
+    path.write_text(chain_toml(3))
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    done = subprocess.run(
+        [sys.executable, "-m", "eomgen", "bode", str(path), "--at", "1,10", "--plot", str(plot)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1
+    assert "--plot" in done.stderr
+    assert "--at" in done.stderr
+    assert not plot.exists()

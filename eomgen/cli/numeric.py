@@ -673,6 +673,9 @@ def bode_command(args: argparse.Namespace) -> int:
         raise UsageError(msg)
     (u, y), *_ = pairs
     if args.at:
+        if args.plot:
+            msg = "bode: --plot draws the whole Bode diagram; --at W1,W2,... gives a table only (drop one)"
+            raise UsageError(msg)
         return _bode_at(args, system, lin, u, y)
     _check_dense("bode", system, lin, analysis_cost(lin.order // 2 or 1))
     stage(f"the transfer function {y}/{u} ({lin.order:,} states)")
