@@ -162,12 +162,11 @@ def matrix_blocks(matrices: Iterable[tuple[str, sp.MatrixBase]]) -> list[Block]:
         elif _whole(X):
             rows.append(Row(MatrixName(label), X))
         else:
-            base = sp.IndexedBase(MatrixName(label))
+            name = MatrixName(label)
+            base = sp.IndexedBase(name)
             entries = tuple(Row(base[i + 1, j + 1], v) for (i, j), v in nonzeros(X))
             blocks += [
-                Paragraph(
-                    line("The nonzero entries of ", MatrixName(label), " (the others are zero):")
-                ),
+                Paragraph(line("The nonzero entries of ", name, " (the others are zero):")),
                 Equations(entries),
             ]
     return ([Equations(tuple(rows))] if rows else []) + blocks
