@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import time
@@ -22,6 +23,16 @@ def chain(n: int):
         prev = f"x{i}"
     els.append(eg.Force("F", at=f"x{n}"))
     return eg.System(f"chain of {n}", tuple(els))
+
+
+def growth(rows: list[tuple[int, float]]) -> float:
+    """Least-squares slope of log t against log N."""
+    xs = [math.log(n) for n, _ in rows]
+    ys = [math.log(t) for _, t in rows]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum(
+        (x - mx) ** 2 for x in xs
+    )
 
 
 def setup(doc: str, quick_help: str) -> argparse.Namespace:

@@ -34,14 +34,13 @@ Usage: python benchmarks/derive_chain.py [--quick] [--runs R] [--peer-max N] [--
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the checkout's eomgen
-from common import chain
+from common import chain, growth
 
 SIZES = (1, 2, 5, 10, 20, 40, 80, 100, 200, 400, 1000)
 
@@ -227,16 +226,6 @@ def user(n: int, method) -> object:
     import eomgen as eg
 
     return eg.linearize(eg.derive(chain(n), method=method).eom)
-
-
-def growth(rows: list[tuple[int, float]]) -> float:
-    """Least-squares slope of log t against log N."""
-    xs = [math.log(n) for n, _ in rows]
-    ys = [math.log(t) for _, t in rows]
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum(
-        (x - mx) ** 2 for x in xs
-    )
 
 
 def cli_wall(path: str, runs: int) -> float:

@@ -26,8 +26,6 @@ Usage: python benchmarks/sparse_pipeline.py [--quick] [--network-max N]
 
 from __future__ import annotations
 
-import math
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -35,6 +33,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the checkout's eomgen
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from analyze_chain import chain_toml
+from common import growth
 from edge_inputs import network
 
 CHAIN = (200, 500, 1000, 2000)
@@ -76,15 +75,6 @@ def pipeline(text: str) -> tuple[dict[str, float], int]:
     lin = step("linearize", lambda: linearize(dn.eom))
     ss = step("state", lambda: state_space(lin, outputs=list(system.outputs) or None))
     return out, len(ss.A.todok())
-
-
-def growth(rows: list[tuple[int, float]]) -> float:
-    xs = [math.log(n) for n, _ in rows]
-    ys = [math.log(t) for _, t in rows]
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum(
-        (x - mx) ** 2 for x in xs
-    )
 
 
 def table(title: str, sizes: tuple[int, ...], make) -> list[tuple[int, float]]:
